@@ -1,0 +1,71 @@
+"""Exceptions raised by des-robot: one base class, model errors that list every problem."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+__all__ = [
+    "CheckFailed",
+    "DeclarationError",
+    "DesRobotError",
+    "InvalidModel",
+    "ModelLoadError",
+    "SimulationError",
+]
+
+
+class DesRobotError(Exception):
+    """Base class of every error des-robot raises on purpose."""
+
+
+class _ProblemList(DesRobotError):
+    """An error that carries a list of problems and prints them all."""
+
+    heading = "problems"
+
+    def __init__(self, problems: Iterable[str], *, subject: str = "") -> None:
+        self.problems: list[str] = list(problems)
+        """Every problem found, one readable sentence each."""
+        self.subject = subject
+        """Name of the object the problems belong to (may be empty)."""
+        where = f" in {subject!r}" if subject else ""
+        if len(self.problems) == 1:
+            message = f"{self.heading}{where}: {self.problems[0]}"
+        else:
+            lines = "\n".join(f"  - {p}" for p in self.problems)
+            message = f"{len(self.problems)} {self.heading}{where}:\n{lines}"
+        super().__init__(message)
+
+
+class DeclarationError(_ProblemList, ValueError):
+    """A declaration that cannot be a model (undeclared names, two initial states, ...)."""
+
+    heading = "invalid declaration"
+
+
+class InvalidModel(_ProblemList):
+    """A model that builds but breaks one or more validation rules."""
+
+    heading = "invalid model"
+
+
+class CheckFailed(DesRobotError, AssertionError):
+    """A declared property check failed; ``witness`` holds the counterexample path."""
+
+    def __init__(self, message: str, *, witness: object = None) -> None:
+        self.witness = witness
+        """The counterexample (a :class:`~des_robot.queries.Path` or ``None``)."""
+        super().__init__(message)
+
+
+class ModelLoadError(DesRobotError):
+    """A model or scenario file could not be loaded (missing, syntax error, nothing in it)."""
+
+
+class SimulationError(DesRobotError):
+    """A simulation run could not go on; carries the simulated time ``t`` when known."""
+
+    def __init__(self, message: str, *, t: float | None = None) -> None:
+        self.t = t
+        """Simulated time at which the run stopped, or ``None``."""
+        super().__init__(message)
