@@ -36,6 +36,11 @@ class _ProblemList(DesRobotError):
             message = f"{len(self.problems)} {self.heading}{where}:\n{lines}"
         super().__init__(message)
 
+    def one_line(self) -> str:
+        """All problems on one line, for command-line messages."""
+        where = f" in {self.subject!r}" if self.subject else ""
+        return f"{self.heading}{where}: " + "; ".join(self.problems)
+
 
 class DeclarationError(_ProblemList, ValueError):
     """A declaration that cannot be a model (undeclared names, two initial states, ...)."""
