@@ -1,0 +1,24 @@
+"""Shared fixtures: the LABMATE model loaded once, and pytester for the plugin tests."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from des_robot.loader import load_file
+from des_robot.model import Model
+
+pytest_plugins = ["pytester"]
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="session")
+def labmate_module():
+    return load_file(ROOT / "models" / "labmate.py")
+
+
+@pytest.fixture(scope="session")
+def labmate(labmate_module) -> Model:
+    return labmate_module.model
