@@ -1,0 +1,156 @@
+"""The LABMATE of the paper: commands, the state diagram (Figure 13), Table 1, logical sensors.
+
+Units: command arguments are typed as the paper does (inches, degrees); every other figure
+here is SI (metres, seconds, radians). Load it with ``des-robot check models/labmate.py``.
+"""
+
+import math
+
+from des_robot import (
+    Arg,
+    Automaton,
+    Bands,
+    ClientKind,
+    ClientSpec,
+    CommandSet,
+    CommandSpec,
+    DecisionTable,
+    Event,
+    LogicalSensor,
+    Model,
+    checks,
+)
+
+# -- commands (paper Section 5.1) -----------------------------------------------------------
+COMMANDS = CommandSet([
+    CommandSpec("GO-FRWD", Arg("d", "in", minimum=0, default=0,
+                               meaning="distance; 0 = until another command"),
+                "move forward d inches"),
+    CommandSpec("GO-BKWD", Arg("d", "in", minimum=0, default=0,
+                               meaning="distance; 0 = until another command"),
+                "move backward d inches"),
+    CommandSpec("TURN-RIGHT", Arg("a", "deg", minimum=0, strict=True, default=15,
+                                  meaning="angle"), "turn right a degrees"),
+    CommandSpec("TURN-LEFT", Arg("a", "deg", minimum=0, strict=True, default=15,
+                                 meaning="angle"), "turn left a degrees"),
+    CommandSpec("STOP", description="stop moving or turning"),
+    CommandSpec("RESET", description="restart operation after a fault"),
+    CommandSpec("READ-SONAR", description="read the sonar ring"),
+    CommandSpec("GET-POSITION", description="get the robot's position"),
+])
+
+# -- the state diagram (Figure 13) -------------------------------------------------------
+MOTION = {"FORWARD": "GO-FRWD", "BACKWARD": "GO-BKWD", "RIGHT": "TURN-RIGHT",
+          "LEFT": "TURN-LEFT"}
+QUERIES = ("READ-SONAR", "GET-POSITION")
+STATES = ("IDLE", *MOTION, "FAULT")
+
+transitions = []
+for state, cmd in MOTION.items():
+    transitions.append(("IDLE", cmd, state))          # start a motion
+    transitions.append((state, cmd, state))           # repeating it keeps the state
+    transitions += [(state, other, "IDLE")            # a different one stops first
+                    for other in MOTION.values() if other != cmd]
+    transitions.append((state, "STOP", "IDLE"))
+    transitions.append((state, "DONE", "IDLE"))       # the motion finished
+    transitions.append((state, "BUMP", "FAULT"))      # a bumper hit
+transitions.append(("IDLE", "STOP", "IDLE"))
+transitions.append(("FAULT", "RESET", "IDLE"))
+transitions += [(s, q, s) for s in STATES for q in QUERIES]
+
+labmate = Automaton(
+    "labmate",
+    description="LABMATE command/state diagram (paper Figure 13)",
+    states={"IDLE": {"initial": True, "marked": True}, **{s: {} for s in MOTION},
+            "FAULT": {"fault": True}},
+    events=[*COMMANDS.events(),
+            Event("DONE", controllable=False, description="the motion finished"),
+            Event("BUMP", controllable=False, description="a bumper touched an obstacle")],
+    transitions=transitions,
+    complete_over=list(COMMANDS),
+    ignored={"IDLE": ["RESET"], **{s: ["RESET"] for s in MOTION},
+             "FAULT": [*MOTION.values(), "STOP"]},
+)
+
+# -- Table 1: reaction control for FORWARD and BACKWARD (paper Section 5.2) --------------
+# Printed as in the paper: right, left, front, back in {c, f}; outputs for FORWARD, BACKWARD.
+# TURN-L/R becomes the alternatives TURN-LEFT|TURN-RIGHT; "-" is no command.
+TR, TL, LR = "TURN-RIGHT", "TURN-LEFT", "TURN-LEFT|TURN-RIGHT"
+table1 = DecisionTable.wide(
+    "table1",
+    description="An example of a decision function for reaction control (paper Table 1)",
+    inputs={"d_right": ("c", "f"), "d_left": ("c", "f"), "d_frwd": ("c", "f"),
+            "d_bkwd": ("c", "f")},
+    split="state", values=("FORWARD", "BACKWARD"),
+    commands=COMMANDS,
+    rows=[
+        ("c", "c", "c", "c", "STOP", "STOP"),
+        ("c", "c", "c", "f", "GO-BKWD", "-"),
+        ("c", "c", "f", "c", "-", "GO-FRWD"),
+        ("c", "c", "f", "f", "-", "-"),
+        ("c", "f", "c", "c", TR, TL),
+        ("c", "f", "c", "f", TR, TL),
+        ("c", "f", "f", "c", TR, TL),
+        ("c", "f", "f", "f", TR, TL),
+        ("f", "c", "c", "c", TL, TR),
+        ("f", "c", "c", "f", TL, TR),
+        ("f", "c", "f", "c", TL, TR),
+        ("f", "c", "f", "f", TL, TR),
+        ("f", "f", "c", "c", LR, LR),
+        ("f", "f", "c", "f", LR, "-"),
+        ("f", "f", "f", "c", "-", LR),
+        ("f", "f", "f", "f", "-", "-"),
+    ],
+)
+
+# -- sensors (paper Figure 14) ------------------------------------------------------------
+# 24 transducers, 15 degrees apart, transducer i at 7.5 + 15 i degrees counter-clockwise from
+# the heading, so that each group of six is symmetric about its side.
+N_SONARS = 24
+FIRST_ANGLE_DEG = 7.5
+SENSORS = {
+    "LS-FRWD": LogicalSensor("LS-FRWD", (21, 22, 23, 0, 1, 2)),
+    "LS-LEFT": LogicalSensor("LS-LEFT", (3, 4, 5, 6, 7, 8)),
+    "LS-BKWD": LogicalSensor("LS-BKWD", (9, 10, 11, 12, 13, 14)),
+    "LS-RIGHT": LogicalSensor("LS-RIGHT", (15, 16, 17, 18, 19, 20)),
+}
+Y_MIN, Y_MAX = 0.15, 10.7  # metres
+CLOSE_FAR = Bands("close-far", [("c", Y_MIN, 0.75), ("f", 0.75, Y_MAX)],
+                  range=(Y_MIN, Y_MAX), hysteresis=0.05)
+
+# -- clients and their priorities (paper Section 5.3-5.4; 1 is the highest) ---------------
+CLIENTS = {
+    "collision-avoidance": ClientSpec("collision-avoidance", ClientKind.COMMANDING_SENSOR, 1),
+    "goal-directed": ClientSpec("goal-directed", ClientKind.GENERAL_CONTROLLER, 5),
+    "navigator": ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9),
+}
+
+fsm = labmate
+model = Model(
+    "labmate",
+    automaton=labmate,
+    commands=COMMANDS,
+    tables={"table1": table1},
+    interpretations={"close-far": CLOSE_FAR},
+    sensors=SENSORS,
+    clients=CLIENTS,
+    parameters={
+        "n_sensors": N_SONARS,
+        "first_angle": math.radians(FIRST_ANGLE_DEG),
+        "theta": math.radians(11.0),
+        "y_min": Y_MIN,
+        "y_max": Y_MAX,
+    },
+    checks=[
+        checks.passes_through(fsm, MOTION, MOTION, via={"IDLE"},
+                              name="every direction change passes IDLE"),
+        checks.left_only_by(fsm, "FAULT", {"RESET"}, name="FAULT is left only by RESET"),
+        checks.leads_to(fsm, MOTION, "BUMP", "FAULT",
+                        name="a bumper hit leads to FAULT from every motion state"),
+        checks.leads_to(fsm, MOTION, "DONE", "IDLE",
+                        name="finishing a motion returns to IDLE"),
+        checks.enabled_everywhere(fsm, QUERIES,
+                                  name="READ-SONAR and GET-POSITION are accepted everywhere"),
+        checks.reachable(fsm, "FAULT"),
+    ],
+)
