@@ -1,0 +1,22 @@
+"""Diagrams of models: a small description, then DOT, Mermaid and table text, then files."""
+
+from des_robot.diagram.describe import Diagram, EdgeSpec, NodeSpec, describe
+from des_robot.diagram.dot import render_svg, to_dot
+from des_robot.diagram.files import FORMATS, have_dot, write
+from des_robot.diagram.mermaid import to_mermaid
+from des_robot.diagram.tables import table_html, table_markdown
+
+__all__ = [
+    "FORMATS",
+    "Diagram",
+    "EdgeSpec",
+    "NodeSpec",
+    "describe",
+    "have_dot",
+    "render_svg",
+    "table_html",
+    "table_markdown",
+    "to_dot",
+    "to_mermaid",
+    "write",
+]

@@ -1,0 +1,101 @@
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from des_robot import Automaton, Event
+from des_robot.diagram import describe, have_dot, render_svg, to_dot, to_mermaid, write
+
+
+def test_labmate_dot_text(labmate):
+    dot = to_dot(labmate.automaton)
+    lines = dot.splitlines()
+    assert lines[0] == 'digraph "labmate" {'
+    assert '  "__start__" -> "IDLE";' in lines
+    assert '  "IDLE" [shape=doublecircle];' in lines
+    assert any(line.startswith('  "FAULT" [style=filled') for line in lines)
+    # parallel transitions merged into one labelled edge
+    assert '  "FORWARD" -> "IDLE" [label="GO-BKWD\\nTURN-RIGHT\\nTURN-LEFT\\nSTOP"];' in lines
+    # uncontrollable events are dashed, and kept apart from controllable ones
+    assert '  "FORWARD" -> "IDLE" [label="DONE", style=dashed];' in lines
+    assert '  "FORWARD" -> "FAULT" [label="BUMP", style=dashed];' in lines
+    assert '  "FAULT" -> "IDLE" [label="RESET"];' in lines
+    edges = [line for line in lines if "->" in line and "__start__" not in line]
+    assert len(edges) == len({(s, d, labmate.automaton.events[e].controllable)
+                              for s, e, d in labmate.automaton.transitions()})
+    assert dot.count("{") == dot.count("}")
+
+
+def test_describe_merges_by_pair_and_controllability():
+    a = Automaton("a", states={"A": {"initial": True}, "B": {}},
+                  events=["x", "y", Event("u", controllable=False)],
+                  transitions=[("A", "x", "B"), ("A", "y", "B"), ("A", "u", "B")])
+    d = describe(a)
+    assert [(e.events, e.controllable) for e in d.edges] == [(("x", "y"), True),
+                                                            (("u",), False)]
+
+
+def test_dot_quotes_awkward_names():
+    a = Automaton('q"uote', states={'S "1"': {"initial": True}}, events=["e"],
+                  transitions=[('S "1"', "e", 'S "1"')])
+    assert 'digraph "q\\"uote" {' in to_dot(a)
+    assert '"S \\"1\\"" -> "S \\"1\\""' in to_dot(a)
+
+
+def test_labmate_mermaid(labmate):
+    text = to_mermaid(labmate.automaton)
+    lines = text.splitlines()
+    assert lines[0] == "stateDiagram-v2"
+    assert "    [*] --> IDLE" in lines
+    assert "    FORWARD --> FAULT : BUMP (u)" in lines
+    assert "    FAULT --> IDLE : RESET" in lines
+    assert "    class FAULT fault" in lines
+    assert "    class IDLE marked" in lines
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="Graphviz's dot is not installed")
+def test_svg_through_dot(labmate, tmp_path):
+    svg = render_svg(labmate.automaton)
+    assert svg is not None
+    assert "<svg" in svg
+    assert "FAULT" in svg
+    path = write(labmate.automaton, tmp_path, "svg")
+    assert path.read_text().lstrip().startswith("<?xml")
+    png = write(labmate.automaton, tmp_path, "png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_write_text_formats(labmate, tmp_path):
+    paths = [write(labmate.automaton, tmp_path, f) for f in ("dot", "mermaid", "md")]
+    assert [p.name for p in paths] == ["labmate.dot", "labmate.mmd", "labmate.md"]
+    assert write(labmate.tables["table1"], tmp_path, "svg") is None
+    md = write(labmate.tables["table1"], tmp_path, "md").read_text()
+    assert "| d_right | d_left | d_frwd | d_bkwd | FORWARD | BACKWARD |" in md
+    with pytest.raises(ValueError, match="format 'jpeg' must be one of"):
+        write(labmate.automaton, tmp_path, "jpeg")
+
+
+def test_missing_dot_is_reported_clearly(labmate, tmp_path, monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    assert not have_dot()
+    assert render_svg(labmate.automaton) is None
+    with pytest.raises(RuntimeError, match="apt-get install graphviz"):
+        write(labmate.automaton, tmp_path, "svg")
+    assert write(labmate.automaton, tmp_path, "dot").exists()
+
+
+def test_jupyter_reprs(labmate):
+    md = labmate.automaton._repr_markdown_()
+    assert md.startswith("```mermaid\nstateDiagram-v2")
+    assert labmate.tables["table1"]._repr_markdown_().startswith("| d_right")
+    assert "<table>" in labmate.tables["table1"]._repr_html_()
+
+
+def test_import_does_not_pull_heavy_optional_packages():
+    code = ("import sys, des_robot, des_robot.diagram, des_robot.cli; "
+            "heavy = [m for m in ('graphviz', 'matplotlib', 'dask', 'simpy') "
+            "if m in sys.modules]; print(heavy)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "[]"
