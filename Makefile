@@ -1,0 +1,50 @@
+# The two set-up commands of the README: `make demo` and `make test`.
+# Each creates .venv if missing, installs the project and what it needs, and installs Debian's
+# graphviz when the `dot` program is missing and we are root.
+
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+OUT    ?= out
+STAMP  := $(VENV)/.installed
+
+.PHONY: demo test setup graphviz lint bench clean
+
+setup: $(STAMP) graphviz
+
+$(STAMP): pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	@$(BIN)/python -m pip install --quiet --upgrade pip
+	@$(BIN)/python -m pip install --quiet -e '.[plot,test,dask,dev]'
+	@touch $(STAMP)
+
+graphviz:
+	@if ! command -v dot >/dev/null 2>&1; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing Debian's graphviz (for SVG/PNG/PDF diagrams)"; \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq graphviz >/dev/null) \
+	      || echo "warning: could not install graphviz; DOT and Mermaid are still written"; \
+	  else \
+	    echo "note: Graphviz's 'dot' is missing; install it with 'sudo apt-get install graphviz' for SVG/PNG/PDF (DOT and Mermaid still work)"; \
+	  fi; \
+	fi
+
+demo: setup
+	@$(BIN)/des-robot check models/labmate.py
+	@$(BIN)/des-robot render models/labmate.py --out $(OUT) >/dev/null
+	@echo
+	@echo "Diagrams and tables are in $(OUT)/:"
+	@ls -1 $(OUT) | sed 's/^/  $(OUT)\//'
+
+test: setup
+	@$(BIN)/python -m pytest -q
+
+lint: setup
+	@$(BIN)/ruff check .
+	@$(BIN)/mypy
+
+bench: setup
+	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+
+clean:
+	rm -rf $(OUT) .pytest_cache .mypy_cache .ruff_cache

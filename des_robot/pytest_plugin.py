@@ -1,0 +1,97 @@
+"""The pytest plugin: model files collected as test items, and assertion helpers.
+
+Registered through the ``pytest11`` entry point. ``pytest models/`` turns each check a model
+file declares (its objects' validation and its ``checks=[...]``) into one test item, which
+fails with the witness path in its message. Which files count as model files: ``*.py`` files
+that mention ``des_robot`` and sit in a folder named ``models``, or match one of the globs of
+the ini option ``des_robot_models``.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from des_robot.checks import Check, assert_check
+from des_robot.errors import CheckFailed, ModelLoadError
+
+__all__ = ["ModelCheckItem", "ModelFile", "assert_check"]
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    """Declare the ``des_robot_models`` ini option."""
+    parser.addini("des_robot_models", type="args", default=[],
+                  help="glob patterns of des-robot model files to collect (besides models/*.py)")
+
+
+def _is_model_file(path: Path, config: pytest.Config) -> bool:
+    if path.suffix != ".py" or path.name == "conftest.py":
+        return False
+    python_files = config.getini("python_files")
+    if any(fnmatch.fnmatch(path.name, pat) for pat in python_files):
+        return False  # an ordinary test module: the python plugin collects it
+    globs = config.getini("des_robot_models")
+    if path.parent.name != "models" and not any(fnmatch.fnmatch(str(path), g) for g in globs):
+        return False
+    try:
+        return "des_robot" in path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return False
+
+
+def pytest_collect_file(file_path: Path, parent: pytest.Collector) -> ModelFile | None:
+    """Collect des-robot model files."""
+    if _is_model_file(file_path, parent.config):
+        return ModelFile.from_parent(parent, path=file_path)
+    return None
+
+
+class ModelFile(pytest.File):
+    """A model file: one test item per declared check."""
+
+    def collect(self) -> Iterator[ModelCheckItem]:
+        """Load the file and yield its checks."""
+        from des_robot.loader import load_checks
+
+        try:
+            found = load_checks(self.path)
+        except ModelLoadError as exc:
+            raise self.CollectError(str(exc)) from None
+        seen: dict[str, int] = {}
+        for check in found:
+            name = f"{check.subject_name}: {check.name}"
+            seen[name] = seen.get(name, 0) + 1
+            if seen[name] > 1:
+                name = f"{name} [{seen[name]}]"
+            yield ModelCheckItem.from_parent(self, name=name, check=check)
+
+
+class ModelCheckItem(pytest.Item):
+    """One declared check of a model file."""
+
+    def __init__(self, *, check: Check, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self.check = check
+
+    def runtest(self) -> None:
+        """Run the check; a failing property raises :class:`CheckFailed` with its witness."""
+        assert_check(self.check)
+
+    def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException],
+                     style: Any = None) -> str:
+        """Show the check's message and witness instead of a traceback."""
+        if isinstance(excinfo.value, CheckFailed):
+            witness = excinfo.value.witness
+            text = str(excinfo.value)
+            if witness is not None and str(witness) not in text:
+                text += f"\nwitness: {witness}"
+            return text
+        return str(super().repr_failure(excinfo))
+
+    def reportinfo(self) -> tuple[Path, int, str]:
+        """Where the item comes from."""
+        return self.path, 0, f"model check: {self.name}"
