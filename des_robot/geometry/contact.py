@@ -1,0 +1,230 @@
+"""Swept regions of the two motion primitives, first-contact times and random free poses.
+
+:func:`swept` gives a polygon covering every footprint position during a motion, and
+:func:`first_contact` uses it to find the first time the footprint touches an obstacle or a wall:
+a free swept region proves "no contact" at once; otherwise the interval is bisected, so that a
+thin wall can never be jumped over between two events.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+import shapely
+from shapely import Polygon
+
+from des_robot.geometry.kinematics import (
+    LABMATE,
+    Body,
+    Motion,
+    Pose,
+    _corners,
+    _finite,
+    footprint,
+    footprints,
+    pose_at,
+)
+
+if TYPE_CHECKING:
+    from des_robot.geometry.world import World
+
+__all__ = ["first_contact", "random_free_poses", "swept"]
+
+_ARC_STEP = math.radians(5.0)
+
+
+def _check_duration(duration: float) -> None:
+    _finite("motion", duration=duration)
+    if duration < 0:
+        raise ValueError(f"duration must be >= 0, got {duration!r}")
+
+
+def swept(
+    pose: Pose,
+    motion: Motion,
+    duration: float,
+    *,
+    body: Body = LABMATE,
+    arc_step: float = _ARC_STEP,
+) -> Polygon:
+    """Return a polygon covering every footprint position during ``motion`` for ``duration`` s.
+
+    A translation sweeps exactly the convex hull of the start and end footprints (the body is
+    convex). A rotation in place by ``a = w * duration`` sweeps exactly the union of the two end
+    footprints and, for each corner, the circular sector (centre at the pose, radius
+    :attr:`Body.radius`) that the corner traverses: a direction no corner passes stays inside one
+    edge, whose distance from the centre is largest at an end position. The arcs are drawn as
+    tangent polygons with steps of at most ``arc_step`` radians, so the result is conservative:
+    it contains the exact region and exceeds it by at most ``radius * (sec(arc_step / 2) - 1)``
+    (0.51 mm for the LABMATE with the default 5 degree step). ``|a| >= 2 pi`` gives the full disc.
+
+    Raises
+    ------
+    ValueError
+        If ``duration`` is negative or ``arc_step`` is not in (0, 45] degrees.
+
+    Examples
+    --------
+    >>> round(swept(Pose(0.0, 0.0), Motion.translate(1.0), 2.0).area, 4)
+    2.1046
+    >>> swept(Pose(0.0, 0.0), Motion.rotate(1.0), 0.5).contains(footprint(Pose(0.0, 0.0, 0.2)))
+    True
+    """
+    _check_duration(duration)
+    if not 0 < arc_step <= math.pi / 4:
+        raise ValueError(f"arc_step must be in (0, 45] degrees, got {math.degrees(arc_step):g}")
+    if motion.kind == "stop" or duration == 0:
+        return footprint(pose, body)
+    end = pose_at(pose, motion, duration)
+    if motion.kind == "translate":
+        points = np.vstack((_corners(pose, body), _corners(end, body)))
+        return shapely.convex_hull(shapely.multipoints(points))
+    angle = motion.w * duration
+    r = body.radius
+    if abs(angle) >= 2 * math.pi:
+        return _disc(pose.x, pose.y, r, arc_step)
+    local = body.corners()
+    starts = pose.heading + np.arctan2(local[:, 1], local[:, 0])
+    sectors = [_sector(pose.x, pose.y, r, a0, angle, arc_step) for a0 in starts]
+    return shapely.union_all([footprint(pose, body), footprint(end, body), *sectors])
+
+
+def _sector(x: float, y: float, r: float, a0: float, span: float, step: float) -> Polygon:
+    k = max(1, math.ceil(abs(span) / step))
+    delta = span / k
+    mids = a0 + delta * (np.arange(k) + 0.5)
+    rr = r / math.cos(delta / 2)
+    ring = [(x, y), (x + r * math.cos(a0), y + r * math.sin(a0))]
+    ring += list(zip(x + rr * np.cos(mids), y + rr * np.sin(mids), strict=True))
+    ring.append((x + r * math.cos(a0 + span), y + r * math.sin(a0 + span)))
+    return Polygon(ring)
+
+
+def _disc(x: float, y: float, r: float, step: float) -> Polygon:
+    k = max(8, math.ceil(2 * math.pi / step))
+    a = 2 * math.pi * np.arange(k) / k
+    rr = r / math.cos(math.pi / k)
+    return Polygon(np.column_stack((x + rr * np.cos(a), y + rr * np.sin(a))))
+
+
+def first_contact(
+    world: World,
+    pose: Pose,
+    motion: Motion,
+    duration: float,
+    *,
+    body: Body = LABMATE,
+    tol: float = 1e-6,
+) -> float | None:
+    """Return the time of the first contact with an obstacle or wall, or ``None`` if there is none.
+
+    Touching counts as contact. The answer ``t`` brackets the true contact time ``t*`` as
+    ``t <= t* <= t + tol``; the footprint at ``t`` touches nothing (unless ``t`` is 0 because
+    the motion starts in contact). Sub-intervals whose swept region is free are discarded whole,
+    the others are halved, earliest first, down to ``tol``; a wall of any thickness is found.
+
+    Parameters
+    ----------
+    world : World
+        The static world.
+    pose : Pose
+        Pose at the start of the motion (time 0).
+    motion : Motion
+        The motion primitive.
+    duration : float
+        Length of the interval to search (s), >= 0.
+    body : Body, optional
+        Robot body (default the LABMATE).
+    tol : float, optional
+        Time resolution (s), > 0.
+
+    Returns
+    -------
+    float or None
+        Time of the first contact (s), or ``None`` if the whole motion is free.
+
+    Raises
+    ------
+    ValueError
+        If ``duration`` is negative or ``tol`` is not positive.
+
+    Examples
+    --------
+    >>> from des_robot.geometry.world import Obstacle, World
+    >>> wall = Obstacle("wall", shapely.box(4.0, -2.0, 4.01, 2.0))
+    >>> w = World("demo", shapely.box(-5.0, -5.0, 10.0, 5.0), [wall])
+    >>> t = first_contact(w, Pose(0.0, 0.0), Motion.translate(10.0), 10.0)
+    >>> abs(t - (4.0 - 0.381) / 10.0) < 1e-6
+    True
+    """
+    _check_duration(duration)
+    _finite("first_contact", tol=tol)
+    if tol <= 0:
+        raise ValueError(f"tol must be > 0, got {tol!r}")
+    if world.collides(footprint(pose, body)):
+        return 0.0
+    if motion.kind == "translate":  # exact and vectorised; bisection is for rotations
+        from des_robot.geometry.sweep import translation_contact
+
+        hit = translation_contact(world, pose, motion.v, duration, body=body)
+        return None if hit is None else max(0.0, hit - tol / 2)
+    if motion.kind == "rotate":
+        from des_robot.geometry.sweep import point_clearance
+
+        if point_clearance(world, pose.x, pose.y) > body.radius and \
+                world.contains_free(shapely.Point(pose.x, pose.y)):
+            return None  # every point the body can sweep turning in place is free
+    stack = [(0.0, duration)]
+    while stack:
+        a, b = stack.pop()
+        if not world.collides(swept(pose_at(pose, motion, a), motion, b - a, body=body)):
+            continue
+        if b - a <= tol:
+            return a
+        mid = 0.5 * (a + b)
+        stack += [(mid, b), (a, mid)]  # earlier half on top: searched first
+    return None
+
+
+def random_free_poses(
+    world: World,
+    count: int,
+    rng: np.random.Generator,
+    *,
+    body: Body = LABMATE,
+    max_tries: int = 100_000,
+) -> list[Pose]:
+    """Draw ``count`` poses uniformly over the world's bounds whose footprints are free.
+
+    Raises
+    ------
+    ValueError
+        If ``count`` free poses are not found within ``max_tries`` draws.
+
+    Examples
+    --------
+    >>> from des_robot.geometry.world import World
+    >>> w = World("room", shapely.box(0.0, 0.0, 4.0, 3.0))
+    >>> poses = random_free_poses(w, 5, np.random.default_rng(1))
+    >>> len(poses), all(not w.collides(footprint(p)) for p in poses)
+    (5, True)
+    """
+    xmin, ymin, xmax, ymax = world.bounds
+    found: list[Pose] = []
+    tries = 0
+    while len(found) < count:
+        if tries >= max_tries:
+            raise ValueError(
+                f"found only {len(found)} of {count} free poses in world {world.name!r} "
+                f"after {max_tries} tries"
+            )
+        k = min(max(64, 2 * count), max_tries - tries)
+        tries += k
+        xy = rng.uniform((xmin, ymin), (xmax, ymax), size=(k, 2))
+        h = rng.uniform(-math.pi, math.pi, size=k)
+        ok = world.contains_free(footprints(xy, h, body))
+        found += [Pose(float(x), float(y), float(a)) for (x, y), a in zip(xy[ok], h[ok],
+                                                                          strict=True)]
+    return found[:count]

@@ -1,0 +1,207 @@
+"""Robot pose, the LABMATE body and footprint, and its two motion primitives in closed form.
+
+The LABMATE (Transitions Research Corporation) is a square platform about 30 in (0.762 m) on a
+side that either translates along its heading or rotates in place; it never drives an arc. A
+:class:`Motion` is therefore a translation at signed speed ``v`` (m/s, negative = backward) or a
+rotation in place at signed angular speed ``w`` (rad/s, positive = counter-clockwise), and the
+pose during a motion has a closed form (:func:`pose_at`). Swept regions and contact times are in
+:mod:`des_robot.geometry.contact`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from shapely import Polygon
+
+__all__ = [
+    "LABMATE",
+    "Body",
+    "Motion",
+    "Pose",
+    "footprint",
+    "footprints",
+    "pose_at",
+]
+
+
+def _finite(owner: str, **values: float) -> None:
+    for key, value in values.items():
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise TypeError(f"{owner}.{key} must be a number, got {type(value).__name__}")
+        if not math.isfinite(value):
+            raise ValueError(f"{owner}.{key} must be finite, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Pose:
+    """Position (m) and heading (rad, 0 = +x, counter-clockwise positive; not wrapped).
+
+    Examples
+    --------
+    >>> Pose(1.0, 2.0, math.pi / 2).heading_deg
+    90.0
+    """
+
+    x: float
+    """Position along the world x axis (m)."""
+    y: float
+    """Position along the world y axis (m)."""
+    heading: float = 0.0
+    """Heading in radians, 0 along +x, counter-clockwise positive."""
+
+    def __post_init__(self) -> None:
+        _finite("Pose", x=self.x, y=self.y, heading=self.heading)
+
+    @property
+    def heading_deg(self) -> float:
+        """Heading in degrees."""
+        return math.degrees(self.heading)
+
+
+@dataclass(frozen=True)
+class Body:
+    """Rectangular robot body centred on the pose: ``length`` along the heading, ``width`` across.
+
+    Raises
+    ------
+    ValueError
+        If a side is not positive.
+
+    Examples
+    --------
+    >>> round(Body().radius, 4)
+    0.5388
+    """
+
+    length: float = 0.762
+    """Extent along the heading (m); the LABMATE is 30 in = 0.762 m."""
+    width: float = 0.762
+    """Extent across the heading (m)."""
+
+    def __post_init__(self) -> None:
+        _finite("Body", length=self.length, width=self.width)
+        for key in ("length", "width"):
+            if getattr(self, key) <= 0:
+                raise ValueError(f"Body.{key} must be > 0, got {getattr(self, key)!r}")
+
+    @property
+    def radius(self) -> float:
+        """Distance from the centre to a corner (m): the radius swept by a rotation in place."""
+        return math.hypot(self.length / 2, self.width / 2)
+
+    def corners(self) -> NDArray[np.float64]:
+        """Corners in the body frame, counter-clockwise from front-right, shape (4, 2)."""
+        a, b = self.length / 2, self.width / 2
+        return np.array([[a, -b], [a, b], [-a, b], [-a, -b]])
+
+
+LABMATE = Body()
+"""The LABMATE body: a 0.762 m (30 in) square."""
+
+
+@dataclass(frozen=True)
+class Motion:
+    """A motion primitive: translate at ``v`` (m/s) or rotate in place at ``w`` (rad/s).
+
+    Raises
+    ------
+    ValueError
+        If both ``v`` and ``w`` are non-zero (the LABMATE does one or the other).
+
+    Examples
+    --------
+    >>> Motion.translate(0.5).kind, Motion.rotate(-0.3).kind, Motion().kind
+    ('translate', 'rotate', 'stop')
+    """
+
+    v: float = 0.0
+    """Signed linear speed along the heading (m/s); negative drives backward."""
+    w: float = 0.0
+    """Signed angular speed (rad/s); positive turns counter-clockwise."""
+
+    def __post_init__(self) -> None:
+        _finite("Motion", v=self.v, w=self.w)
+        if self.v != 0 and self.w != 0:
+            raise ValueError(
+                f"Motion(v={self.v!r}, w={self.w!r}) combines translation and rotation; "
+                "the LABMATE either translates or rotates in place"
+            )
+
+    @classmethod
+    def translate(cls, v: float) -> Motion:
+        """Translate along the heading at signed speed ``v`` (m/s)."""
+        return cls(v=v)
+
+    @classmethod
+    def rotate(cls, w: float) -> Motion:
+        """Rotate in place at signed angular speed ``w`` (rad/s)."""
+        return cls(w=w)
+
+    @property
+    def kind(self) -> str:
+        """``'translate'``, ``'rotate'`` or ``'stop'``."""
+        if self.v != 0:
+            return "translate"
+        return "rotate" if self.w != 0 else "stop"
+
+
+def footprint(pose: Pose, body: Body = LABMATE) -> Polygon:
+    """Return the body's rectangle at ``pose`` as a shapely polygon.
+
+    Examples
+    --------
+    >>> round(footprint(Pose(0.0, 0.0, 0.3)).area, 6)
+    0.580644
+    """
+    return Polygon(_corners(pose, body))
+
+
+def _corners(pose: Pose, body: Body) -> NDArray[np.float64]:
+    c, s = math.cos(pose.heading), math.sin(pose.heading)
+    local = body.corners()
+    return np.column_stack(
+        (pose.x + c * local[:, 0] - s * local[:, 1], pose.y + s * local[:, 0] + c * local[:, 1])
+    )
+
+
+def pose_at(pose: Pose, motion: Motion, t: float) -> Pose:
+    """Return the pose ``t`` seconds into ``motion`` started at ``pose`` (closed form).
+
+    Examples
+    --------
+    >>> pose_at(Pose(0.0, 0.0, 0.0), Motion.translate(-0.5), 2.0)
+    Pose(x=-1.0, y=0.0, heading=0.0)
+    """
+    if motion.v != 0:
+        d = motion.v * t
+        return Pose(pose.x + d * math.cos(pose.heading), pose.y + d * math.sin(pose.heading),
+                    pose.heading)
+    return Pose(pose.x, pose.y, pose.heading + motion.w * t)
+
+
+def footprints(
+    xy: NDArray[np.float64] | Sequence[Sequence[float]],
+    heading: NDArray[np.float64] | Sequence[float],
+    body: Body = LABMATE,
+) -> NDArray[np.object_]:
+    """Return footprints for arrays of positions (k, 2) and headings (k,) as an array of polygons.
+
+    Examples
+    --------
+    >>> footprints([[0.0, 0.0], [1.0, 1.0]], [0.0, 1.0]).shape
+    (2,)
+    """
+    xy = np.asarray(xy, dtype=float)
+    h = np.asarray(heading, dtype=float)[:, None]
+    local = body.corners()
+    c, s = np.cos(h), np.sin(h)
+    x = xy[:, :1] + c * local[:, 0] - s * local[:, 1]
+    y = xy[:, 1:] + s * local[:, 0] + c * local[:, 1]
+    result: NDArray[np.object_] = shapely.polygons(np.stack((x, y), axis=-1))
+    return result

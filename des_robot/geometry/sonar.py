@@ -1,0 +1,266 @@
+"""The LABMATE sonar ring: transducer layout, the cone model of each beam and vectorised scans.
+
+Each transducer sits on a circle of radius ``mount_radius`` round the robot's centre and points
+radially outward; transducer ``i`` is at angle ``first_angle + 2 pi i / n`` from the heading, so
+with the default ``first_angle = 0`` index 0 points forward and the numbering runs
+counter-clockwise (index 6 of 24 points left, 12 backward, 18 right).
+
+Following the paper's simplified beam pattern (Section 4, Figure 4), a transducer returns the
+distance ``y`` from its apex to the closest obstacle or wall point inside its cone, the 2-D wedge
+of half-angle ``theta`` round its axis. The reading is clipped: nothing within ``y_max`` gives
+``y_max`` (no echo) and anything closer than ``y_min`` gives ``y_min`` (the blind zone). Apexes are
+assumed to lie in free space (the robot does not overlap an obstacle).
+
+:meth:`SonarRing.ranges` is the vectorised hot path (:mod:`des_robot.geometry.cone`);
+:meth:`SonarRing.ranges_reference` computes the same readings with plain shapely.
+Firing order and timing are in :mod:`des_robot.geometry.firing`, noise models in
+:mod:`des_robot.geometry.sonar_noise`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from des_robot.geometry.cone import _cone_rows, _kernel, _table
+from des_robot.geometry.kinematics import Pose
+from des_robot.geometry.world import World
+
+__all__ = ["Scan", "SonarRing"]
+
+_F = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Scan:
+    """One full scan of the ring: readings and, per transducer, what produced them."""
+
+    ranges: _F
+    """Clipped readings (m), shape (n,)."""
+    distances: _F
+    """Unclipped distance to the closest point in the cone (m), ``inf`` if none, shape (n,)."""
+    segments: NDArray[np.intp]
+    """Index into :attr:`World.segments` of the segment hit, -1 if none, shape (n,)."""
+    points: _F
+    """Closest point hit, ``nan`` if none, shape (n, 2)."""
+    incidence: _F
+    """Angle (rad) between the ray to the hit point and the surface normal, ``nan`` if none."""
+
+
+def _to_robot(pose: Pose, origin: _F) -> _F:
+    """Map robot-frame kernel rows to the world (table) frame.
+
+    A point p in the robot frame is R^T (P - c), and |p|^2 = |P|^2 - 2 c.P + |c|^2, all linear
+    in the table's columns.
+    """
+    c, s = math.cos(pose.heading), math.sin(pose.heading)
+    cx, cy = pose.x - origin[0], pose.y - origin[1]
+    return np.array([
+        [c, s, -(c * cx + s * cy), 0.0, 0.0],
+        [-s, c, s * cx - c * cy, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0, 0.0],
+        [-2.0 * cx, -2.0 * cy, cx * cx + cy * cy, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 1.0],
+    ])
+
+
+@dataclass(frozen=True)
+class SonarRing:
+    """A ring of ``n`` sonar transducers with the cone model (see the module docstring).
+
+    Parameters
+    ----------
+    n : int
+        Number of transducers (24 on the LABMATE).
+    theta : float
+        Cone half-angle in radians, strictly between 0 and 90 degrees (11 degrees in the paper).
+    y_min, y_max : float
+        Shortest and longest measurable distances (m), ``0 <= y_min < y_max``.
+    mount_radius : float
+        Distance of each transducer from the robot's centre (m), >= 0.
+    first_angle : float
+        Angle of transducer 0 from the heading (rad).
+
+    Raises
+    ------
+    ValueError
+        If a parameter is out of range; the message names the limit.
+
+    Examples
+    --------
+    >>> ring = SonarRing()
+    >>> ring.n, round(ring.theta_deg, 6), round(math.degrees(ring.angles[6]), 6)
+    (24, 11.0, 90.0)
+    """
+
+    n: int = 24
+    """Number of transducers."""
+    theta: float = math.radians(11.0)
+    """Cone half-angle (rad)."""
+    y_min: float = 0.15
+    """Shortest measurable distance (m); closer readings are clipped up to it."""
+    y_max: float = 10.7
+    """Longest measurable distance (m); no echo within it reads ``y_max``."""
+    mount_radius: float = 0.38
+    """Distance of the transducers from the robot's centre (m)."""
+    first_angle: float = 0.0
+    """Angle of transducer 0 relative to the heading (rad)."""
+    _robot_rows: _F = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.n, bool) or not isinstance(self.n, int):
+            raise TypeError(f"SonarRing.n must be an int, got {type(self.n).__name__}")
+        if self.n < 1:
+            raise ValueError(f"SonarRing.n must be >= 1, got {self.n}")
+        if not 0 < self.theta < math.pi / 2:
+            raise ValueError(f"SonarRing.theta must be in (0, 90) degrees, got "
+                             f"{math.degrees(self.theta):g} degrees ({self.theta!r} rad)")
+        if not 0 <= self.y_min < self.y_max < math.inf:
+            raise ValueError(f"SonarRing needs 0 <= y_min < y_max < inf, got "
+                             f"y_min={self.y_min!r}, y_max={self.y_max!r}")
+        if not 0 <= self.mount_radius < math.inf:
+            raise ValueError(f"SonarRing.mount_radius must be >= 0, got {self.mount_radius!r}")
+        a = self.angles
+        apex = self.mount_radius * np.column_stack((np.cos(a), np.sin(a)))
+        # Cone rows for the robot at the origin with heading 0, mapped to each pose in _nearest.
+        object.__setattr__(self, "_robot_rows", _cone_rows(apex, a, self.theta))
+
+    @property
+    def theta_deg(self) -> float:
+        """Cone half-angle in degrees."""
+        return math.degrees(self.theta)
+
+    @property
+    def angles(self) -> _F:
+        """Axis angle of each transducer relative to the heading (rad), shape (n,)."""
+        return self.first_angle + 2 * math.pi * np.arange(self.n) / self.n
+
+    def apexes(self, pose: Pose) -> tuple[_F, _F]:
+        """Return the transducer positions (n, 2) and world axis angles (n,) at ``pose``."""
+        a = pose.heading + self.angles
+        xy = np.column_stack((pose.x + self.mount_radius * np.cos(a),
+                              pose.y + self.mount_radius * np.sin(a)))
+        return xy, a
+
+    def clip(self, distances: _F) -> _F:
+        """Clip distances to ``[y_min, y_max]`` (``inf``, no echo, becomes ``y_max``)."""
+        return np.clip(distances, self.y_min, self.y_max)
+
+    def ranges(self, world: World, pose: Pose, indices: Sequence[int] | None = None) -> _F:
+        """Return the clipped readings (m) of all transducers at ``pose``, shape (n,).
+
+        With ``indices``, only those transducers are computed (a firing group), in that order.
+
+        The STRtree is queried once for the segments near the disc of radius
+        ``y_max + mount_radius`` round the centre (by its bounding box); every (transducer,
+        segment) pair is then treated at once (see :func:`~des_robot.geometry.cone_distances`),
+        with no Python loop over either.
+
+        Examples
+        --------
+        >>> import shapely
+        >>> room = World("room", shapely.box(-5.0, -5.0, 2.0, 5.0))
+        >>> SonarRing(n=4).ranges(room, Pose(0.0, 0.0)).round(3).tolist()
+        [1.62, 4.62, 4.62, 4.62]
+        """
+        d2, _, _, _ = self._nearest(world, pose, indices)
+        return self.clip(np.sqrt(np.maximum(d2, 0.0)))
+
+    def _rows_for(self, indices: Sequence[int] | None) -> tuple[_F, int]:
+        """The kernel rows of a subset of transducers (cached per subset)."""
+        if indices is None:
+            return self._robot_rows, self.n
+        key = tuple(int(i) for i in indices)
+        cache = self.__dict__.setdefault("_subset_rows", {})
+        if key not in cache:
+            idx = np.asarray(key, dtype=np.intp)
+            if len(idx) and (idx.min() < 0 or idx.max() >= self.n):
+                raise ValueError(f"transducer indices must be in 0..{self.n - 1}, got {key}")
+            n = self.n
+            cache[key] = self._robot_rows[np.concatenate((idx, n + idx, 2 * n + idx))]
+        return cache[key], len(key)
+
+    def ranges_reference(self, world: World, pose: Pose) -> _F:
+        """Return the same readings as :meth:`ranges`, computed one cone at a time with shapely.
+
+        See :func:`des_robot.geometry.sonar_reference.ranges_reference`.
+        """
+        from des_robot.geometry.sonar_reference import ranges_reference
+
+        return ranges_reference(world, pose, self)
+
+    def scan(self, world: World, pose: Pose) -> Scan:
+        """Return a full :class:`Scan`: readings plus the segment, point and incidence of each hit.
+
+        Examples
+        --------
+        >>> import shapely
+        >>> room = World("room", shapely.box(-5.0, -5.0, 2.0, 5.0))
+        >>> s = SonarRing().scan(room, Pose(0.0, 0.0))
+        >>> round(float(s.ranges[0]), 6), int(s.segments[0]), float(s.incidence[0])
+        (1.62, 0, 0.0)
+        """
+        d2, local, t, idx = self._nearest(world, pose)
+        dist = np.sqrt(np.maximum(d2, 0.0))
+        hit = np.isfinite(dist)
+        seg = np.where(hit, idx[local] if len(idx) else -1, -1)
+        rows = world.segments[np.where(hit, seg, 0)] if len(world.segments) else np.zeros((0, 4))
+        d = rows[:, 2:] - rows[:, :2]
+        points = np.where(hit[:, None], rows[:, :2] + t[:, None] * d, np.nan)
+        ray = points - self.apexes(pose)[0]
+        cross = np.abs(d[:, 0] * ray[:, 1] - d[:, 1] * ray[:, 0])
+        norm = np.hypot(d[:, 0], d[:, 1]) * np.hypot(ray[:, 0], ray[:, 1])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            cos_inc = np.where(norm > 0, cross / np.where(norm > 0, norm, 1.0), 1.0)
+        incidence = np.where(hit, np.arccos(np.clip(cos_inc, 0.0, 1.0)), np.nan)
+        return Scan(self.clip(dist), dist, seg, points, incidence)
+
+    def _segments_for(self, world: World, pose: Pose) -> NDArray[np.intp]:
+        reach = self.y_max + self.mount_radius
+        box = (pose.x - reach, pose.y - reach, pose.x + reach, pose.y + reach)
+        wx0, wy0, wx1, wy1 = world.bounds
+        if box[0] <= wx0 and box[1] <= wy0 and box[2] >= wx1 and box[3] >= wy1:
+            return world.all_segments  # the disc's box covers the world: skip the tree
+        return world.segments_near(box)
+
+    def _nearest(
+        self, world: World, pose: Pose, indices: Sequence[int] | None = None
+    ) -> tuple[_F, NDArray[np.intp], _F, NDArray[np.intp]]:
+        rows, n = self._rows_for(indices)
+        idx = self._segments_for(world, pose)
+        if len(idx) == 0:
+            return np.full(n, np.inf), np.zeros(n, np.intp), np.zeros(n), idx
+        origin, table = _table(world)
+        d2, seg, t = _kernel(rows @ _to_robot(pose, origin), table[idx], n)
+        return d2, seg, t, idx
+
+    def ranges_batch(self, world: World, firings: Sequence[tuple[Pose, Sequence[int]]]
+                     ) -> list[_F]:
+        """Readings of several firings (each a pose and a group of transducers) in one pass.
+
+        Equivalent to ``[ranges(world, pose, group) for pose, group in firings]``, with one
+        kernel call for all of them.
+        """
+        if not firings:
+            return []
+        parts = []
+        sizes = []
+        segs: list[NDArray[np.intp]] = []
+        origin, table = _table(world)
+        for pose, group in firings:
+            rows, n = self._rows_for(group)
+            parts.append((rows @ _to_robot(pose, origin)).reshape(3, n, 5))
+            sizes.append(n)
+            segs.append(self._segments_for(world, pose))
+        idx = segs[0] if all(s is segs[0] for s in segs) else np.unique(np.concatenate(segs))
+        total = sum(sizes)
+        if len(idx) == 0:
+            return [np.full(n, self.y_max) for n in sizes]
+        rows = np.concatenate(parts, axis=1).reshape(3 * total, 5)
+        d2, _, _ = _kernel(rows, table[idx], total)
+        flat = self.clip(np.sqrt(np.maximum(d2, 0.0)))
+        return np.split(flat, np.cumsum(sizes)[:-1])
