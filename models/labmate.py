@@ -74,8 +74,9 @@ labmate = Automaton(
 
 # -- Table 1: reaction control for FORWARD and BACKWARD (paper Section 5.2) --------------
 # Printed as in the paper: right, left, front, back in {c, f}; outputs for FORWARD, BACKWARD.
-# TURN-L/R becomes the alternatives TURN-LEFT|TURN-RIGHT; "-" is no command.
-TR, TL, LR = "TURN-RIGHT", "TURN-LEFT", "TURN-LEFT|TURN-RIGHT"
+# TURN-L/R becomes the alternatives TURN-LEFT|TURN-RIGHT; "-" is no command. The paper gives
+# no turning angle; 30 degrees is ours (see docs/simulation.md for how it was chosen).
+TR, TL, LR = "TURN-RIGHT 30", "TURN-LEFT 30", "TURN-LEFT 30|TURN-RIGHT 30"
 table1 = DecisionTable.wide(
     "table1",
     description="An example of a decision function for reaction control (paper Table 1)",
@@ -115,7 +116,7 @@ SENSORS = {
     "LS-RIGHT": LogicalSensor("LS-RIGHT", (15, 16, 17, 18, 19, 20)),
 }
 Y_MIN, Y_MAX = 0.15, 10.7  # metres
-CLOSE_FAR = Bands("close-far", [("c", Y_MIN, 0.75), ("f", 0.75, Y_MAX)],
+CLOSE_FAR = Bands("close-far", [("c", Y_MIN, 0.6), ("f", 0.6, Y_MAX)],
                   range=(Y_MIN, Y_MAX), hysteresis=0.05)
 
 # -- clients and their priorities (paper Section 5.3-5.4; 1 is the highest) ---------------

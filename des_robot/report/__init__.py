@@ -1,0 +1,1 @@
+"""Reports computed from traces: summaries, the server log, trajectory plots."""

@@ -1,0 +1,38 @@
+"""The runtime: the paper's client/server process network in SimPy, driving a robot."""
+
+from des_robot.runtime.channel import Channel
+from des_robot.runtime.clients import collision_avoidance, goal_directed, navigator
+from des_robot.runtime.context import ClientContext, SensorBus
+from des_robot.runtime.controller import LABMATE_BINDINGS, Controller
+from des_robot.runtime.driver import Driver, Segment, SimulatedLabmate
+from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject, Signature
+from des_robot.runtime.params import Timing
+from des_robot.runtime.server import Server
+from des_robot.runtime.system import ClientDef, Simulation
+from des_robot.runtime.trace import Trace, read_trace
+
+__all__ = [
+    "LABMATE_BINDINGS",
+    "Broadcast",
+    "Channel",
+    "ClientContext",
+    "ClientDef",
+    "CommandMsg",
+    "Controller",
+    "Driver",
+    "Notice",
+    "Position",
+    "Reject",
+    "Segment",
+    "SensorBus",
+    "Server",
+    "Signature",
+    "SimulatedLabmate",
+    "Simulation",
+    "Timing",
+    "Trace",
+    "collision_avoidance",
+    "goal_directed",
+    "navigator",
+    "read_trace",
+]

@@ -1,0 +1,160 @@
+"""The paper's clients as SimPy processes: collision avoidance, simple navigator, goal-directed."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Generator, Mapping
+from typing import Any
+
+import numpy as np
+import simpy
+
+from des_robot.commands import Command
+from des_robot.runtime.context import ClientContext
+from des_robot.runtime.messages import Position
+from des_robot.table import DecisionTable, OneOf
+
+__all__ = ["MIRROR", "collision_avoidance", "goal_directed", "navigator"]
+
+Process = Generator[simpy.Event, Any, None]
+
+MIRROR = {"TURN-LEFT": "TURN-RIGHT", "TURN-RIGHT": "TURN-LEFT"}
+"""Swap of the turn commands (see ``collision_avoidance(mirror=...)``)."""
+
+TABLE1_INPUTS = {"d_right": "LS-RIGHT", "d_left": "LS-LEFT", "d_frwd": "LS-FRWD",
+                 "d_bkwd": "LS-BKWD"}
+"""Which logical sensor feeds each input column of the paper's Table 1."""
+
+TURNING = ("RIGHT", "LEFT")
+
+
+def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
+                        inputs: Mapping[str, str] = TABLE1_INPUTS,
+                        mirror: bool = False, angle: float | None = None) -> Process:
+    """The commanding sensor of the paper's Section 5.2.
+
+    After every complete scan it reads the four logical sensors as intelligent sensors
+    (close/far through T), takes ``t_d`` to decide, and sends what the reaction table F gives
+    for the broadcast state, if anything, then waits for the server to execute or clear it
+    before reacting again. States outside the table's ``state`` column (IDLE,
+    turning, FAULT) get no reaction, as in the paper ("always enough space to rotate").
+
+    ``mirror=True`` swaps TURN-LEFT and TURN-RIGHT in the table's answers: read with the
+    usual meaning of left and right, the printed Table 1 turns towards the close side (see
+    ``docs/model.md``); the swap turns away from it. ``angle`` (degrees) replaces the
+    table's turning angle. Alternatives (TURN-L/R) are drawn with the client's seeded
+    generator and then kept while the same row keeps answering, so that a blocked front is
+    turned away from in one direction instead of left, right, left.
+    """
+    states = table.domains.get("state", ())
+    stuck = False
+    sticky: tuple[int, Command] | None = None  # (row, choice) of the last alternative taken
+    while True:
+        yield ctx.next_scan()
+        state = ctx.state
+        if state not in states:
+            continue
+        events = {col: ctx.event(ls) for col, ls in inputs.items()}
+        all_close = all(v == "c" for v in events.values())
+        if all_close and not stuck:  # the paper's deadlock: close on every side
+            ctx.trace.emit(ctx.env.now, "deadlock", client=ctx.name, state=state)
+        stuck = all_close
+        yield ctx.decide()
+        values = {"state": state, **events}
+        row = table.row_for(values)
+        out = table.lookup(values)
+        if isinstance(out, OneOf) and sticky is not None and sticky[0] == row:
+            cmd: Command | None = sticky[1]  # keep turning the way we chose
+        else:
+            cmd = table.decide(values, rng=ctx.rng)
+            sticky = (row, cmd) if isinstance(out, OneOf) and cmd is not None and \
+                row is not None else None
+        if cmd is None or ctx.state != state:  # nothing to do, or the news overtook us
+            continue
+        if cmd.name in MIRROR and (mirror or angle is not None):
+            name = MIRROR[cmd.name] if mirror else cmd.name
+            cmd = ctx.commands.make(name, cmd.arg if angle is None else angle)
+        # one reaction at a time: scans that arrive before the server has answered describe
+        # the robot before the reaction, so they would only repeat it
+        yield from ctx.outcome(ctx.send(cmd))
+
+
+def navigator(ctx: ClientContext, *, period: float = 1.0, command: str = "GO-FRWD") -> Process:
+    """The simple navigator: always asks to go forward.
+
+    Whenever the broadcast state says the robot is at rest (IDLE), it takes its decision
+    time and, if the robot is still at rest, sends ``GO-FRWD 0``; it looks again every
+    ``period`` seconds and whenever another client's command leaves the robot at rest. It
+    never interrupts a turn or a fault: a GO-FRWD in RIGHT or LEFT would stop the turn.
+    """
+    while True:
+        if ctx.state == "IDLE":
+            yield ctx.decide()
+            if ctx.state == "IDLE":
+                yield from ctx.outcome(ctx.send(command, 0), timeout=period)
+        yield from ctx.pause(period)
+
+
+def free_direction(ranges: np.ndarray, angles: np.ndarray, desired: float, *,
+                   clear: float, side: float = 1.0) -> float | None:
+    """The transducer direction nearest ``desired`` that reads ``clear`` metres free.
+
+    Both neighbouring beams must read at least ``side`` metres too, which widens the tested
+    corridor so that a gap the beam fits through but the robot does not is not taken.
+    Angles are relative to the heading (rad); returns ``None`` when no direction is clear.
+    """
+    ok = (ranges >= clear) & (np.roll(ranges, 1) >= side) & (np.roll(ranges, -1) >= side)
+    if not ok.any():
+        return None
+    diff = (angles - desired + math.pi) % (2 * math.pi) - math.pi
+    diff = np.where(ok, np.abs(diff), np.inf)
+    return float((angles[int(diff.argmin())] + math.pi) % (2 * math.pi) - math.pi)
+
+
+def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float = 0.5,
+                  heading_tolerance: float = math.radians(10.0), period: float = 1.0,
+                  hold_off: float = 1.0, clear: float = 2.0,
+                  yield_to: tuple[str, ...] = ("collision-avoidance",),
+                  angles: np.ndarray | None = None,
+                  on_goal: Callable[[float], None] | None = None) -> Process:
+    """The goal-directed client of experiment 2: steers towards ``goal``.
+
+    Every ``period`` seconds, and when another client's command leaves the robot at rest,
+    it asks for the position with GET-POSITION (through the server, like any command).
+    Within ``reach`` metres of the goal it sends STOP, calls ``on_goal(t)`` and ends.
+    Otherwise, as a general controller with the ring as dumb-sensor feedback, it picks the
+    clear direction nearest the goal's bearing (:func:`free_direction`; clear means at least
+    ``clear`` metres, or the goal's distance if nearer) and sends a turn towards it when
+    that exceeds ``heading_tolerance``, else GO-FRWD. It leaves the robot alone while a turn
+    is in progress and for ``hold_off`` seconds after a command of a client in ``yield_to``
+    was executed, so an avoiding manoeuvre is not undone at once (paper, Section 5.4).
+    ``angles`` are the transducer axes relative to the heading (rad).
+    """
+    gx, gy = goal
+    axes = np.asarray(angles if angles is not None else
+                      2 * math.pi * np.arange(len(ctx.ring())) / len(ctx.ring()))
+    if ctx.bus.scans == 0:
+        yield ctx.next_scan()  # no feedback before the ring has fired once
+    while True:
+        pos: Position | None = yield from ctx.ask("GET-POSITION")
+        if pos is None:  # cleared in favour of another command: try again shortly
+            yield from ctx.pause(period / 4)
+            continue
+        dist = math.hypot(gx - pos.x, gy - pos.y)
+        if dist <= reach:
+            ctx.send("STOP")
+            if on_goal is not None:
+                on_goal(ctx.env.now)
+            return
+        bearing = math.atan2(gy - pos.y, gx - pos.x) - pos.heading
+        bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+        yield ctx.decide()
+        avoided = max((ctx.heard.get(n, -math.inf) for n in yield_to), default=-math.inf)
+        if ctx.state not in TURNING and ctx.env.now - avoided >= hold_off:
+            way = free_direction(ctx.ring(), axes, bearing, clear=min(clear, dist))
+            if way is not None and abs(way) > heading_tolerance:
+                name = "TURN-LEFT" if way > 0 else "TURN-RIGHT"
+                ctx.send(ctx.commands.make(name, round(math.degrees(abs(way)), 3)))
+            elif way is not None and ctx.state != "FORWARD":
+                ctx.send("GO-FRWD", 0)
+        yield from ctx.pause(period)

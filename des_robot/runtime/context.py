@@ -1,0 +1,257 @@
+"""What a client process sees: its sensors, its inbox, the broadcast state, and ``send``."""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Callable, Generator, Mapping
+from typing import Any
+
+import numpy as np
+import simpy
+
+from des_robot.commands import Command, CommandSet
+from des_robot.interpretation import Bands, BandTracker
+from des_robot.runtime.channel import Channel
+from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject, Signature
+from des_robot.runtime.trace import Trace
+from des_robot.sensors import LogicalSensor
+
+__all__ = ["ClientContext", "SensorBus"]
+
+
+class SensorBus:
+    """The latest physical readings, and an event for each completed scan of the ring.
+
+    A firing is recorded with its firing time; its readings become visible at its echo
+    time. They are computed lazily, all pending firings in one vectorised pass, when someone
+    looks (:meth:`current`) or when the scan completes, which gives the same numbers as
+    computing each firing on its own.
+    """
+
+    def __init__(self, env: simpy.Environment, n: int, initial: float,
+                 compute: Callable[[list[tuple[Any, list[int]]]], list[np.ndarray]]) -> None:
+        self.env = env
+        self._values = np.full(n, float(initial))
+        self.scans = 0
+        """Completed scans so far."""
+        self._scan: simpy.Event = env.event()
+        self._compute = compute
+        self._pending: list[tuple[float, Any, list[int]]] = []
+
+    def fire(self, when: Any, group: list[int], echo: float) -> None:
+        """Record a firing of ``group`` at time ``when``; its readings count from ``echo``."""
+        self._pending.append((echo, when, group))
+
+    def current(self) -> np.ndarray:
+        """Latest reading of every physical sensor (firings whose echo has come back)."""
+        if self._pending:
+            now = self.env.now
+            ready = [p for p in self._pending if p[0] <= now]
+            if ready:
+                self._pending = [p for p in self._pending if p[0] > now]
+                results = self._compute([(pose, group) for _, pose, group in ready])
+                for (_, _, group), values in zip(ready, results, strict=True):
+                    self._values[group] = values
+        return self._values
+
+    def next_scan(self) -> simpy.Event:
+        """An event that fires when the next full scan is complete."""
+        return self._scan
+
+    def publish(self) -> None:
+        """Mark a scan complete and wake the waiting clients."""
+        self.scans += 1
+        done, self._scan = self._scan, self.env.event()
+        done.succeed(self.scans)
+
+
+class ClientContext:
+    """The handle a client generator receives: it reads sensors and sends commands with it.
+
+    Clients talk to the rest of the system only through messages: commands go to the
+    server on a channel with the message latency; notices, broadcasts, refusals and
+    positions arrive in the client's inbox the same way.
+    """
+
+    def __init__(self, env: simpy.Environment, signature: Signature, commands: CommandSet,
+                 bus: SensorBus, sensors: dict[str, LogicalSensor],
+                 interpretation: Bands | Mapping[str, Bands] | None, decision_time: float,
+                 rng: random.Random,
+                 trace: Trace, seq: Callable[[], int]) -> None:
+        self.env = env
+        self.signature = signature
+        self.name = signature.name
+        self.commands = commands
+        self.bus = bus
+        self.sensors = sensors
+        self.decision_time = decision_time
+        """t_d of this client (seconds)."""
+        self.rng = rng
+        """This client's own seeded generator."""
+        self.trace = trace
+        self.state = "IDLE"
+        """The system state as last broadcast."""
+        self.last_broadcast: Broadcast | None = None
+        self.heard: dict[str, float] = {}
+        """Per sender, when its last executed command was broadcast."""
+        self.position: Position | None = None
+        """The last answer to GET-POSITION."""
+        self.notices = 0
+        self.rejects = 0
+        self.sent = 0
+        self._seq = seq
+        self._trackers: dict[str, BandTracker] = {}
+        if isinstance(interpretation, Bands) or interpretation is None:
+            self._interp: Bands | None = interpretation
+            self._per_sensor: dict[str, Bands] = {}
+        else:
+            self._per_sensor = {k: v for k, v in interpretation.items() if k in sensors}
+            self._interp = next((v for k, v in interpretation.items() if k not in sensors),
+                                None)
+        self._broadcast: simpy.Event = env.event()
+        self._waiting: dict[type, simpy.Event] = {}
+        self.outbox: Channel | None = None
+
+    # -- sensing ---------------------------------------------------------------------
+    def read(self, sensor: str) -> float:
+        """The raw reading of a logical sensor (the dumb-sensor view)."""
+        return self._sensor(sensor).read(self.bus.current())
+
+    def ring(self) -> np.ndarray:
+        """Every physical sensor's latest reading (the dumb view of the whole ring)."""
+        return self.bus.current().copy()
+
+    def event(self, sensor: str) -> str:
+        """The event of a logical sensor through T (the intelligent-sensor view)."""
+        tracker = self._trackers.get(sensor)
+        if tracker is None:
+            bands = self._per_sensor.get(sensor, self._interp)
+            if bands is None:
+                raise ValueError(f"client {self.name!r}: no interpretation for {sensor!r}")
+            tracker = self._trackers[sensor] = bands.tracker()
+        return tracker.update(self.read(sensor))
+
+    def _sensor(self, name: str) -> LogicalSensor:
+        try:
+            return self.sensors[name]
+        except KeyError:
+            raise ValueError(f"client {self.name!r}: unknown logical sensor {name!r}; must be "
+                             f"one of {sorted(self.sensors)!r}") from None
+
+    def next_scan(self) -> simpy.Event:
+        """An event for the ring's next complete scan."""
+        return self.bus.next_scan()
+
+    def decide(self, seconds: float | None = None) -> simpy.Event:
+        """The time this client takes to decide (its t_d, unless given)."""
+        return self.env.timeout(self.decision_time if seconds is None else seconds)
+
+    # -- messages ----------------------------------------------------------------------
+    def send(self, command: str | Command, arg: float | None = None) -> CommandMsg:
+        """Send a command (by name with its argument, or a made :class:`Command`)."""
+        cmd = command if isinstance(command, Command) else self.commands.make(command, arg)
+        if cmd.name not in self.commands:
+            raise ValueError(f"client {self.name!r}: unknown command {cmd.name!r}")
+        msg = CommandMsg(self.signature, cmd, self.env.now, self._seq())
+        self.trace.emit(self.env.now, "command", client=self.name,
+                        priority=self.signature.priority, command=cmd.name, arg=cmd.arg)
+        assert self.outbox is not None, "client is not connected to a server"
+        self.outbox.send(msg)
+        self.sent += 1
+        return msg
+
+    @property
+    def close_label(self) -> str:
+        """The interpretation's lowest band label (``"c"`` for close/far)."""
+        bands = self._interp or next(iter(self._per_sensor.values()), None)
+        if bands is None:
+            raise ValueError(f"client {self.name!r}: no interpretation")
+        return bands.labels[0]
+
+    def pause(self, seconds: float, *, wake_at_rest: bool = True
+              ) -> Generator[simpy.Event, Any, None]:
+        """Wait ``seconds``, or less if another client's command leaves the robot at rest.
+
+        Use as ``yield from ctx.pause(1.0)``. Broadcasts of this client's own commands never
+        cut the pause short, so a client cannot wake itself in a loop.
+        """
+        env = self.env
+        deadline = env.now + seconds
+        while env.now < deadline:
+            bc = self.next_broadcast()
+            yield env.any_of([env.timeout(deadline - env.now), bc])
+            msg = bc.value if bc.triggered else None
+            if wake_at_rest and msg is not None and msg.sender != self.name \
+                    and msg.state == "IDLE":
+                return
+
+    def outcome(self, msg: CommandMsg, *, timeout: float = 2.0
+                ) -> Generator[simpy.Event, Any, str]:
+        """Wait until the fate of ``msg`` is known.
+
+        Returns ``"executed"``, ``"cleared"``, ``"refused"``, or ``"unknown"`` after
+        ``timeout`` seconds. Use as ``fate = yield from ctx.outcome(ctx.send(...))``.
+        """
+        env = self.env
+        deadline = env.now + timeout
+        while env.now < deadline:
+            waits = [self.next_broadcast(), self.wait_for(Notice), self.wait_for(Reject)]
+            got = yield env.any_of([env.timeout(deadline - env.now), *waits])
+            for value in got.values():
+                if isinstance(value, Broadcast) and value.sender == self.name and \
+                        value.command == msg.command:
+                    return "executed"
+                if isinstance(value, Notice) and value.own.seq == msg.seq:
+                    return "cleared"
+                if isinstance(value, Reject) and value.command == msg.command:
+                    return "refused"
+        return "unknown"
+
+    def ask(self, command: str, arg: float | None = None
+            ) -> Generator[simpy.Event, Any, Any]:
+        """Send a query (e.g. GET-POSITION) and wait for its answer.
+
+        Use as ``answer = yield from ctx.ask("GET-POSITION")``. Returns the answer, or
+        ``None`` when the server cleared the query in favour of another client's command (a
+        notice) or the controller refused it.
+        """
+        msg = self.send(command, arg)
+        while True:
+            got = yield self.env.any_of([self.wait_for(Position), self.wait_for(Notice),
+                                         self.wait_for(Reject)])
+            for value in got.values():
+                if isinstance(value, Position):
+                    return value
+                if isinstance(value, Notice) and value.own.seq == msg.seq:
+                    return None
+                if isinstance(value, Reject) and value.command == msg.command:
+                    return None
+
+    def next_broadcast(self) -> simpy.Event:
+        """An event carrying the next :class:`Broadcast`."""
+        return self._broadcast
+
+    def wait_for(self, kind: type) -> simpy.Event:
+        """An event carrying the next inbox message of ``kind`` (e.g. :class:`Position`)."""
+        ev = self._waiting.get(kind)
+        if ev is None or ev.triggered:
+            ev = self._waiting[kind] = self.env.event()
+        return ev
+
+    def deliver(self, msg: Any) -> None:
+        """Inbox: called by the channel when a message arrives."""
+        if isinstance(msg, Broadcast):
+            self.state = msg.state
+            self.last_broadcast = msg
+            self.heard[msg.sender] = msg.t
+            done, self._broadcast = self._broadcast, self.env.event()
+            done.succeed(msg)
+        elif isinstance(msg, Position):
+            self.position = msg
+        elif isinstance(msg, Notice):
+            self.notices += 1
+        elif isinstance(msg, Reject):
+            self.rejects += 1
+        ev = self._waiting.pop(type(msg), None)
+        if ev is not None and not ev.triggered:
+            ev.succeed(msg)

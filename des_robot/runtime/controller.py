@@ -1,0 +1,148 @@
+"""The low-level controller: executes commands against the model's own automaton."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Generator, Mapping
+from typing import Any
+
+import simpy
+
+from des_robot.automaton import Automaton
+from des_robot.commands import Command
+from des_robot.runtime.driver import Driver
+from des_robot.runtime.messages import CommandMsg
+from des_robot.runtime.params import Timing
+from des_robot.runtime.trace import Trace
+
+__all__ = ["LABMATE_BINDINGS", "Controller"]
+
+LABMATE_BINDINGS: dict[str, tuple[str, int]] = {
+    "GO-FRWD": ("go", +1),
+    "GO-BKWD": ("go", -1),
+    "TURN-LEFT": ("turn", +1),
+    "TURN-RIGHT": ("turn", -1),
+    "STOP": ("stop", 0),
+    "RESET": ("reset", 0),
+    "READ-SONAR": ("sonar", 0),
+    "GET-POSITION": ("position", 0),
+}
+"""How each LABMATE command drives the robot: (driver action, direction)."""
+
+
+class Controller:
+    """Translates high-level commands into driver calls, enforcing the automaton.
+
+    A command the automaton does not accept in the current state is refused (``reject``
+    trace record, a notice to the sender). A motion command that the automaton sends to a
+    rest state (the paper's "go to IDLE first") stops the robot, waits ``stop_time``, and is
+    applied again from there. Uncontrollable events (``DONE`` when a motion finishes,
+    ``BUMP`` from an emergency exit) step the same automaton.
+
+    Parameters
+    ----------
+    env : simpy.Environment
+    automaton : Automaton
+        The model's command/state automaton, the very object ``check`` validates.
+    driver : Driver
+        The robot.
+    timing : Timing
+        Stop and start times.
+    trace : Trace
+        Where state changes and refusals are recorded.
+    bindings : mapping
+        Command name -> (driver action, direction); see :data:`LABMATE_BINDINGS`.
+    """
+
+    def __init__(self, env: simpy.Environment, automaton: Automaton, driver: Driver,
+                 timing: Timing, trace: Trace,
+                 bindings: Mapping[str, tuple[str, int]] = LABMATE_BINDINGS) -> None:
+        missing = sorted(set(bindings) - set(automaton.events))
+        if missing:
+            raise ValueError(f"controller bindings name events the automaton lacks: {missing!r}")
+        self.env = env
+        self.aut = automaton
+        self.driver = driver
+        self.timing = timing
+        self.trace = trace
+        self.bindings = dict(bindings)
+        self.state = automaton.initial
+        """The current state of the automaton."""
+        self.mover: str | None = None
+        """The client whose command is moving the robot (``None`` when at rest)."""
+        self.busy = False
+        self.executed = 0
+        """Commands executed (selected or emergency, not refused)."""
+
+    # -- state changes -----------------------------------------------------------------
+    def _set(self, new: str, cause: str) -> None:
+        if new != self.state:
+            self.trace.emit(self.env.now, "state", **{"from": self.state, "to": new,
+                                                      "cause": cause})
+            self.state = new
+
+    def event(self, name: str) -> bool:
+        """Apply an uncontrollable event (``DONE``, ``BUMP``); return whether it was enabled."""
+        target = self.aut.step(self.state, name)
+        if target is None:
+            return False
+        if self.aut.states[target].fault or target == self.aut.initial:
+            self.mover = None
+        self._set(target, name)
+        return True
+
+    # -- commands ------------------------------------------------------------------------
+    def execute(self, msg: CommandMsg, reply: Callable[[tuple[str, Any]], None]
+                ) -> Generator[simpy.Event, Any, bool]:
+        """Process: execute one command; ``reply((kind, payload))`` answers the sender.
+
+        Returns whether the command was accepted.
+        """
+        cmd = msg.command
+        target = self.aut.step(self.state, cmd.name)
+        if target is None:
+            reason = f"{cmd.name} is not accepted in state {self.state}"
+            self.trace.emit(self.env.now, "reject", client=msg.sender.name, command=cmd.name,
+                            state=self.state, reason=reason)
+            reply(("reject", reason))
+            return False
+        action, direction = self.bindings.get(cmd.name, ("none", 0))
+        self.executed += 1
+        if action in ("go", "turn") and target != self.state and \
+                self.aut.step(target, cmd.name) not in (None, target):
+            # the automaton stops first (e.g. FORWARD --GO-BKWD--> IDLE): stop, wait, go on
+            self.driver.stop()
+            self.mover = None
+            self._set(target, cmd.name)
+            yield self.env.timeout(self.timing.stop_time)
+            if self.aut.states[self.state].fault:  # a bumper fired while stopping
+                return True
+            target = self.aut.step(self.state, cmd.name)
+            if target is None:  # pragma: no cover - excluded by the test above
+                return True
+        if action in ("go", "turn"):
+            if self.timing.start_time > 0:
+                yield self.env.timeout(self.timing.start_time)
+            self.mover = msg.sender.name
+            self._drive(action, direction, cmd)
+        elif action == "stop":
+            self.driver.stop()
+            self.mover = None
+        elif action == "position":
+            reply(("position", self.driver.get_position()))
+        elif action == "sonar":
+            reply(("sonar", self.driver.read_sonars()))
+        self._set(target, cmd.name)
+        return True
+
+    def _drive(self, action: str, direction: int, cmd: Command) -> None:
+        amount = cmd.si or 0.0
+        if action == "go":
+            self.driver.go(amount, direction)
+        else:
+            self.driver.turn(amount, direction)
+
+    def emergency(self, source: str, cmd: Command, event: str) -> None:
+        """An emergency exit: stop now and step ``event`` (e.g. ``BUMP``), bypassing the server."""
+        self.trace.emit(self.env.now, "emergency", source=source, command=cmd.name)
+        self.driver.stop()
+        self.event(event)

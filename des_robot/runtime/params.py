@@ -1,0 +1,70 @@
+"""Timing and motion parameters of a run, with their defaults and where each comes from."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields, replace
+from typing import Any
+
+__all__ = ["Timing"]
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Every time constant of the process network and the robot (SI units).
+
+    The paper gives the cone half-angle (11 degrees), the 24-transducer ring and the form
+    t_m = 2 y_max / v_s; it gives no figures for latencies or speeds, so the defaults below
+    are ours, chosen to be plausible for a LABMATE driven over a LAN, and documented in
+    ``docs/simulation.md``.
+    """
+
+    message_latency: float = 0.005
+    """Seconds a message takes on any channel (MPI over a LAN: a few ms)."""
+    server_window: float = 0.02
+    """Selection window: commands arriving within this time of the first one compete."""
+    server_latency: float = 0.002
+    """Seconds the server needs to select, after the window closes."""
+    decision_time: float = 0.05
+    """t_d: default seconds a client takes to decide after reading its sensors."""
+    v_s: float = 343.0
+    """Speed of sound in m/s (dry air at 20 degrees C)."""
+    n_groups: int = 4
+    """The ring fires in this many groups, one after another (crosstalk avoidance)."""
+    v_r: float = 0.3
+    """Robot linear speed in m/s."""
+    w_r: float = math.radians(45.0)
+    """Robot angular speed in rad/s."""
+    stop_time: float = 0.3
+    """Seconds to come to rest before a change of direction (LABMATE must stop first)."""
+    start_time: float = 0.0
+    """Seconds before a new motion starts moving (dead time after the command)."""
+    navigator_period: float = 1.0
+    """How often the simple navigator re-sends GO-FRWD (s)."""
+
+    def __post_init__(self) -> None:
+        bad = [f.name for f in fields(self)
+               if not isinstance(getattr(self, f.name), (int, float))
+               or not math.isfinite(getattr(self, f.name)) or getattr(self, f.name) < 0]
+        if bad:
+            raise ValueError(f"timing parameters must be finite numbers >= 0: {bad!r}")
+        positive = [n for n in ("v_s", "v_r", "w_r", "navigator_period", "n_groups")
+                    if getattr(self, n) <= 0]
+        if positive:
+            raise ValueError(f"timing parameters must be > 0: {positive!r}")
+
+    def t_m(self, y_max: float) -> float:
+        """Time of one sonar firing, 2 y_max / v_s (paper Section 3.4)."""
+        return 2.0 * y_max / self.v_s
+
+    def with_(self, **changes: Any) -> Timing:
+        """A copy with some parameters changed (validated)."""
+        unknown = sorted(set(changes) - {f.name for f in fields(self)})
+        if unknown:
+            raise ValueError(f"unknown timing parameters {unknown!r}; must be among "
+                             f"{sorted(f.name for f in fields(self))!r}")
+        return replace(self, **changes)
+
+    def as_dict(self) -> dict[str, Any]:
+        """All parameters by name."""
+        return asdict(self)

@@ -1,0 +1,234 @@
+"""The whole process network of one run: sonar ring, clients, server, controller, bumpers."""
+
+from __future__ import annotations
+
+import itertools
+import math
+import random
+import traceback
+from collections.abc import Callable, Generator, Iterable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import simpy
+
+from des_robot.commands import Command
+from des_robot.errors import DesRobotError, SimulationError
+from des_robot.geometry import FiringSchedule, Pose, SonarRing, World
+from des_robot.model import Model
+from des_robot.runtime.context import ClientContext, SensorBus
+from des_robot.runtime.controller import Controller
+from des_robot.runtime.driver import Segment, SimulatedLabmate
+from des_robot.runtime.messages import Broadcast, Signature
+from des_robot.runtime.params import Timing
+from des_robot.runtime.server import PriorityFunction, Server
+from des_robot.runtime.trace import Trace
+from des_robot.sensors import ClientSpec
+
+__all__ = ["ClientDef", "Simulation"]
+
+ClientProcess = Callable[[ClientContext], Generator[simpy.Event, Any, None]]
+_PACKAGE = str(Path(__file__).resolve().parent.parent)
+_CLIENT_CODE = str(Path(__file__).resolve().parent / "clients.py")
+
+
+@dataclass(frozen=True)
+class ClientDef:
+    """A client to start: its signature, its process function and its decision time."""
+
+    spec: ClientSpec
+    process: ClientProcess
+    decision_time: float | None = None
+
+
+def ring_for(model: Model) -> SonarRing:
+    """The sonar ring a model's parameters describe (LABMATE defaults otherwise)."""
+    p = model.parameters
+    kw = {k: p[k] for k in ("theta", "y_min", "y_max", "first_angle", "mount_radius") if k in p}
+    return SonarRing(n=int(p.get("n_sensors", 24)), **kw)
+
+
+class Simulation:
+    """One run of a model in a world, with its clients, under one seed.
+
+    Parameters
+    ----------
+    model : Model
+        The robot model; its automaton is enforced by the controller.
+    world : World
+        Where the robot is.
+    start : Pose
+        Where it starts.
+    clients : iterable of ClientDef
+        The clients to run.
+    timing : Timing
+        Time constants.
+    seed : int
+        Seeds tie-breaks at the server and every client's own generator.
+    trace : Trace, optional
+        Where records go (a fresh in-memory trace if omitted).
+    priorities : mapping, optional
+        Dynamic priority functions by client name.
+    noise : callable, optional
+        ``noise(readings, rng) -> readings`` applied to each firing (seeded).
+    """
+
+    def __init__(self, model: Model, world: World, start: Pose, clients: Iterable[ClientDef],
+                 *, timing: Timing | None = None, seed: int = 0, trace: Trace | None = None,
+                 priorities: Mapping[str, PriorityFunction] | None = None,
+                 noise: Callable[[np.ndarray, np.random.Generator], np.ndarray] | None = None,
+                 record_scans: bool = True) -> None:
+        self.model = model
+        self.world = world
+        self.timing = timing or Timing()
+        self.seed = seed
+        self.trace = trace or Trace()
+        self.env = env = simpy.Environment()
+        self.ring = ring_for(model)
+        self.schedule = FiringSchedule.for_ring(self.ring, n_groups=self.timing.n_groups,
+                                                v_s=self.timing.v_s)
+        self.driver = SimulatedLabmate(env, world, start, self.ring, v_r=self.timing.v_r,
+                                       w_r=self.timing.w_r)
+        self.controller = Controller(env, model.automaton, self.driver, self.timing,
+                                     self.trace)
+        self.server = Server(env, self.controller, self.timing, random.Random(seed),
+                             self.trace, priorities)
+        self.bus = SensorBus(env, self.ring.n, self.ring.y_max, self._readings)
+        self.noise = noise
+        self.record_scans = record_scans
+        self._noise_rng = np.random.default_rng(seed)
+        self._seq = itertools.count(1)
+        self.contexts: dict[str, ClientContext] = {}
+        self.goal_time: float | None = None
+        self._stop = env.event()
+        self.driver.on_done = self._on_done
+        self.driver.on_contact = self._on_contact
+        self.driver.on_segment = self._on_segment
+        self.trace.emit(0.0, "start", seed=seed, world=world.name, x=start.x, y=start.y,
+                        heading=start.heading, model=model.name)
+        self._on_segment(self.driver.segment)
+        env.process(self._sonar())
+        for cdef in clients:
+            self.add_client(cdef)
+
+    # -- wiring --------------------------------------------------------------------------
+    def add_client(self, cdef: ClientDef) -> None:
+        """Connect a client to the server and start its process."""
+        spec = cdef.spec
+        if spec.name in self.contexts:
+            raise ValueError(f"two clients are named {spec.name!r}")
+        interp = dict(self.model.interpretations)  # per logical sensor, else the default
+        ctx = ClientContext(self.env, Signature(spec.name, spec.kind, spec.priority),
+                            self.model.commands, self.bus, dict(self.model.sensors), interp,
+                            self.timing.decision_time if cdef.decision_time is None
+                            else cdef.decision_time,
+                            random.Random(f"{self.seed}:{spec.name}"), self.trace,
+                            lambda: next(self._seq))
+        ctx.outbox = self.server.connect(spec.name, ctx.deliver)
+        self.contexts[spec.name] = ctx
+        self.env.process(self._guard(spec.name, cdef.process(ctx)))
+
+    def _guard(self, name: str, gen: Generator[simpy.Event, Any, None]
+               ) -> Generator[simpy.Event, Any, None]:
+        try:
+            yield from gen
+        except DesRobotError:
+            raise
+        except Exception as exc:
+            where = _user_frame(exc)
+            raise SimulationError(f"client {name!r} raised {type(exc).__name__}: {exc} "
+                                  f"({where})", t=self.env.now) from None
+
+    def _readings(self, firings: list[tuple[float, list[int]]]) -> list[np.ndarray]:
+        poses = [(self.driver.pose_at_time(t), g) for t, g in firings]
+        values = self.ring.ranges_batch(self.world, poses)
+        if self.noise is not None:
+            values = [self.noise(v, self._noise_rng) for v in values]
+        return values
+
+    def _sonar(self) -> Generator[simpy.Event, Any, None]:
+        # The ring fires on a fixed schedule, so one event per cycle suffices: each group's
+        # pose is taken from the robot's recent path at its own firing time, and its readings
+        # count from its echo time (see SensorBus).
+        t_m = self.schedule.t_m
+        groups = [list(g) for g in self.schedule.groups]
+        cycle = t_m * len(groups)
+        while True:
+            t0 = self.env.now
+            for k, g in enumerate(groups):
+                self.bus.fire(t0 + k * t_m, g, t0 + (k + 1) * t_m)
+            yield self.env.timeout(cycle)
+            values = self.bus.current()
+            if self.record_scans:
+                self.trace.write_raw(self.env.now, "scan", "ranges",
+                                     np.round(values, 3).tolist())
+            self.bus.publish()
+
+    def _broadcast_event(self, name: str) -> None:
+        self.server.broadcast(Broadcast(Command(name), "robot", self.controller.state,
+                                        self.env.now))
+
+    def _on_done(self) -> None:
+        if self.controller.event("DONE"):
+            self._broadcast_event("DONE")
+
+    def _on_contact(self, side: str, pose: Pose) -> None:
+        self.trace.emit(self.env.now, "collision", x=pose.x, y=pose.y, side=side)
+        self.controller.emergency(f"{side}-bumper", Command("STOP"), "BUMP")
+        self._broadcast_event("BUMP")
+
+    def _on_segment(self, seg: Segment) -> None:
+        m = seg.motion
+        self.trace.emit(self.env.now, "motion", x=seg.pose.x, y=seg.pose.y,
+                        heading=seg.pose.heading, v=m.v, w=m.w,
+                        client=self.controller.mover if (m.v or m.w) else None)
+
+    # -- running -------------------------------------------------------------------------
+    def goal_reached(self, t: float) -> None:
+        """Record that the goal was reached and end the run."""
+        if self.goal_time is None:
+            self.goal_time = t
+            p = self.driver.get_position()
+            self.trace.emit(t, "goal", x=p.x, y=p.y)
+            if not self._stop.triggered:
+                self._stop.succeed()
+
+    def run(self, until: float, *, progress: Callable[[float], None] | None = None,
+            chunk: float = 5.0) -> None:
+        """Run to simulated time ``until`` (or the goal), calling ``progress(t)`` per chunk.
+
+        Raises
+        ------
+        SimulationError
+            When a client raises; the trace keeps every record up to that moment.
+        """
+        if not until > 0 or not math.isfinite(until):
+            raise ValueError(f"until must be a positive number of seconds, got {until!r}")
+        try:
+            t = 0.0
+            while t < until and not self._stop.triggered:
+                t = min(until, t + chunk)
+                self.env.run(until=t)
+                if progress is not None:
+                    progress(self.env.now)
+            self.trace.emit(self.env.now, "end", state=self.controller.state)
+        finally:
+            self.trace.close()
+
+
+def _user_frame(exc: BaseException) -> str:
+    """``file:line`` of the innermost frame of the client's own code."""
+    frames = traceback.extract_tb(exc.__traceback__)
+    pick = None
+    for f in frames:
+        path = str(Path(f.filename).resolve())
+        if "simpy" in Path(path).parts:
+            continue
+        if path.startswith(_PACKAGE) and path != _CLIENT_CODE:
+            continue
+        pick = f
+    if pick is None and frames:
+        pick = frames[-1]
+    return f"{pick.filename}:{pick.lineno}" if pick is not None else "?"
