@@ -75,8 +75,8 @@ labmate = Automaton(
 # -- Table 1: reaction control for FORWARD and BACKWARD (paper Section 5.2) --------------
 # Printed as in the paper: right, left, front, back in {c, f}; outputs for FORWARD, BACKWARD.
 # TURN-L/R becomes the alternatives TURN-LEFT|TURN-RIGHT; "-" is no command. The paper gives
-# no turning angle; 30 degrees is ours (see docs/simulation.md for how it was chosen).
-TR, TL, LR = "TURN-RIGHT 30", "TURN-LEFT 30", "TURN-LEFT 30|TURN-RIGHT 30"
+# no turning angle; 45 degrees is ours (see docs/simulation.md for how it was chosen).
+TR, TL, LR = "TURN-RIGHT 45", "TURN-LEFT 45", "TURN-LEFT 45|TURN-RIGHT 45"
 table1 = DecisionTable.wide(
     "table1",
     description="An example of a decision function for reaction control (paper Table 1)",

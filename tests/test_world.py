@@ -67,8 +67,8 @@ def test_lab_has_obstacles_between_start_and_goal():
 
 def test_hallway_is_a_long_narrow_corridor():
     hall = load_world("hallway", WORLDS)
-    # Area / (mean width 2 m) gives the centre-line length, recesses aside.
-    assert 20 <= hall.boundary.area / 2.0 <= 32
+    # Area / (mean width 2.4 m) gives the centre-line length, recesses aside.
+    assert 20 <= hall.boundary.area / 2.4 <= 32
     assert not hall.boundary.equals(shapely.box(*hall.bounds))  # L-shaped, not a rectangle
     assert len(hall.boundary.exterior.coords) > 20  # door recesses
     assert {"bin", "cart"} <= {o.name for o in hall.obstacles}

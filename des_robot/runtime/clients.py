@@ -112,7 +112,7 @@ def free_direction(ranges: np.ndarray, angles: np.ndarray, desired: float, *,
 
 
 def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float = 0.5,
-                  heading_tolerance: float = math.radians(10.0), period: float = 1.0,
+                  heading_tolerance: float = math.radians(40.0), period: float = 1.0,
                   hold_off: float = 1.0, clear: float = 2.0,
                   yield_to: tuple[str, ...] = ("collision-avoidance",),
                   angles: np.ndarray | None = None,
