@@ -51,6 +51,18 @@ class Scan:
     """Angle (rad) between the ray to the hit point and the surface normal, ``nan`` if none."""
 
 
+_BOUNDS: dict[int, tuple[World, tuple[float, float, float, float]]] = {}
+
+
+def _bounds(world: World) -> tuple[float, float, float, float]:
+    """The world's bounds, cached (shapely computes them on every access)."""
+    hit = _BOUNDS.get(id(world))
+    if hit is None or hit[0] is not world:
+        hit = (world, world.bounds)
+        _BOUNDS[id(world)] = hit
+    return hit[1]
+
+
 def _to_robot(pose: Pose, origin: _F) -> _F:
     """Map robot-frame kernel rows to the world (table) frame.
 
@@ -222,7 +234,7 @@ class SonarRing:
     def _segments_for(self, world: World, pose: Pose) -> NDArray[np.intp]:
         reach = self.y_max + self.mount_radius
         box = (pose.x - reach, pose.y - reach, pose.x + reach, pose.y + reach)
-        wx0, wy0, wx1, wy1 = world.bounds
+        wx0, wy0, wx1, wy1 = _bounds(world)
         if box[0] <= wx0 and box[1] <= wy0 and box[2] >= wx1 and box[3] >= wy1:
             return world.all_segments  # the disc's box covers the world: skip the tree
         return world.segments_near(box)
@@ -243,24 +255,55 @@ class SonarRing:
         """Readings of several firings (each a pose and a group of transducers) in one pass.
 
         Equivalent to ``[ranges(world, pose, group) for pose, group in firings]``, with one
-        kernel call for all of them.
+        kernel call for all of them and the pose transforms built as one array.
         """
         if not firings:
             return []
-        parts = []
-        sizes = []
-        segs: list[NDArray[np.intp]] = []
         origin, table = _table(world)
-        for pose, group in firings:
-            rows, n = self._rows_for(group)
-            parts.append((rows @ _to_robot(pose, origin)).reshape(3, n, 5))
-            sizes.append(n)
-            segs.append(self._segments_for(world, pose))
-        idx = segs[0] if all(s is segs[0] for s in segs) else np.unique(np.concatenate(segs))
+        groups = [tuple(int(i) for i in g) for _, g in firings]
+        sizes = [len(g) for g in groups]
+        key = tuple(groups)
+        cache = self.__dict__.setdefault("_batch_rows", {})
+        stacked = cache.get(key)
+        if stacked is None:
+            if len(set(sizes)) != 1:  # ragged groups: stack them one by one
+                stacked = [self._rows_for(g)[0] for g in groups]
+            else:
+                stacked = np.stack([self._rows_for(g)[0] for g in groups])  # (K, 3m, 5)
+            cache[key] = stacked
+        poses = [p for p, _ in firings]
+        heading = np.array([p.heading for p in poses])
+        cx = np.array([p.x for p in poses]) - origin[0]
+        cy = np.array([p.y for p in poses]) - origin[1]
+        c, sn = np.cos(heading), np.sin(heading)
+        k = len(poses)
+        t = np.zeros((k, 5, 5))
+        t[:, 0, 0], t[:, 0, 1], t[:, 0, 2] = c, sn, -(c * cx + sn * cy)
+        t[:, 1, 0], t[:, 1, 1], t[:, 1, 2] = -sn, c, sn * cx - c * cy
+        t[:, 2, 2] = 1.0
+        t[:, 3, 0], t[:, 3, 1], t[:, 3, 2], t[:, 3, 3] = -2.0 * cx, -2.0 * cy, cx * cx + cy * cy, 1
+        t[:, 4, 4] = 1.0
         total = sum(sizes)
+        if isinstance(stacked, np.ndarray):
+            m = sizes[0]
+            mapped = np.matmul(stacked, t).reshape(k, 3, m, 5).transpose(1, 0, 2, 3)
+        else:
+            mapped_parts = [(r @ t[i]).reshape(3, sizes[i], 5) for i, r in enumerate(stacked)]
+            mapped = np.concatenate(mapped_parts, axis=1)
+        rows = mapped.reshape(3 * total, 5)
+        idx = self._segments_for_many(world, poses)
         if len(idx) == 0:
             return [np.full(n, self.y_max) for n in sizes]
-        rows = np.concatenate(parts, axis=1).reshape(3 * total, 5)
-        d2, _, _ = _kernel(rows, table[idx], total)
+        d2, _, _ = _kernel(rows, table if idx is world.all_segments else table[idx], total)
         flat = self.clip(np.sqrt(np.maximum(d2, 0.0)))
         return np.split(flat, np.cumsum(sizes)[:-1])
+
+    def _segments_for_many(self, world: World, poses: Sequence[Pose]) -> NDArray[np.intp]:
+        reach = self.y_max + self.mount_radius
+        xs = [p.x for p in poses]
+        ys = [p.y for p in poses]
+        box = (min(xs) - reach, min(ys) - reach, max(xs) + reach, max(ys) + reach)
+        wx0, wy0, wx1, wy1 = _bounds(world)
+        if box[0] <= wx0 and box[1] <= wy0 and box[2] >= wx1 and box[3] >= wy1:
+            return world.all_segments
+        return world.segments_near(box)
