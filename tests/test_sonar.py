@@ -291,3 +291,28 @@ def test_noisy_ranges_checks_rng_and_models():
         noisy_ranges(RING, lab, pose, [Dropout()], 42)
     with pytest.raises(TypeError, match=r"noise model 'loud' has no apply"):
         noisy_ranges(RING, lab, pose, ["loud"], np.random.default_rng(0))
+
+
+@pytest.mark.parametrize("name", ["lab", "hallway"])
+def test_batched_firings_equal_one_firing_at_a_time(name):
+    world = load_world(name, WORLDS)
+    ring = SonarRing(first_angle=math.radians(7.5))
+    poses = random_free_poses(world, 24, np.random.default_rng(5))
+    even = [list(range(i, 24, 4)) for i in range(4)]
+    ragged = [[0, 1, 2], [5], list(range(6, 24))]
+    for groups in (even, ragged):
+        firings = [(p, groups[i % len(groups)]) for i, p in enumerate(poses)]
+        batched = ring.ranges_batch(world, firings)
+        for values, (pose, group) in zip(batched, firings, strict=True):
+            np.testing.assert_array_equal(values, ring.ranges(world, pose, group))
+    assert ring.ranges_batch(world, []) == []
+
+
+def test_a_firing_group_reads_its_own_transducers():
+    world = load_world("lab", WORLDS)
+    ring = SonarRing()
+    pose = random_free_poses(world, 1, np.random.default_rng(9))[0]
+    full = ring.ranges(world, pose)
+    np.testing.assert_array_equal(ring.ranges(world, pose, [7, 3, 20]), full[[7, 3, 20]])
+    with pytest.raises(ValueError, match="transducer indices must be in 0..23"):
+        ring.ranges(world, pose, [24])
