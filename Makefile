@@ -32,9 +32,15 @@ graphviz:
 demo: setup
 	@$(BIN)/des-robot check models/labmate.py
 	@$(BIN)/des-robot render models/labmate.py --out $(OUT) >/dev/null
+	@$(BIN)/des-robot run sim/experiment1.py --world lab --out $(OUT)/experiment1-lab
+	@$(BIN)/des-robot run sim/experiment1.py --world hallway --out $(OUT)/experiment1-hallway
+	@$(BIN)/des-robot run sim/experiment2.py --world lab --out $(OUT)/experiment2-lab
+	@$(BIN)/des-robot run sim/experiment2.py --world hallway --out $(OUT)/experiment2-hallway
+	@$(BIN)/python examples/server_timeline.py >/dev/null
 	@echo
-	@echo "Diagrams and tables are in $(OUT)/:"
-	@ls -1 $(OUT) | sed 's/^/  $(OUT)\//'
+	@echo "State diagram and Table 1: $(OUT)/labmate.svg $(OUT)/labmate.mmd $(OUT)/table1.md"
+	@echo "Trajectories:             $(OUT)/experiment{1,2}-{lab,hallway}/trajectory.png"
+	@echo "Server timeline:          $(OUT)/server-timeline.png"
 
 test: setup
 	@$(BIN)/python -m pytest -q

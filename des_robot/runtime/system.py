@@ -207,10 +207,11 @@ class Simulation:
         if not until > 0 or not math.isfinite(until):
             raise ValueError(f"until must be a positive number of seconds, got {until!r}")
         try:
-            t = 0.0
+            t = self.env.now
             while t < until and not self._stop.triggered:
                 t = min(until, t + chunk)
-                self.env.run(until=t)
+                step = self.env.timeout(t - self.env.now)
+                self.env.run(until=self.env.any_of([self._stop, step]))
                 if progress is not None:
                     progress(self.env.now)
             self.trace.emit(self.env.now, "end", state=self.controller.state)
