@@ -314,5 +314,5 @@ def test_a_firing_group_reads_its_own_transducers():
     pose = random_free_poses(world, 1, np.random.default_rng(9))[0]
     full = ring.ranges(world, pose)
     np.testing.assert_array_equal(ring.ranges(world, pose, [7, 3, 20]), full[[7, 3, 20]])
-    with pytest.raises(ValueError, match="transducer indices must be in 0..23"):
+    with pytest.raises(ValueError, match=r"transducer indices must be in 0\.\.23"):
         ring.ranges(world, pose, [24])
