@@ -7,12 +7,23 @@ import json
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from des_robot.errors import DesRobotError, ModelLoadError, SimulationError
+from des_robot.errors import DesRobotError, ModelLoadError, SimulationError, _ProblemList
 
-__all__ = ["register", "run_scenario"]
+__all__ = ["RunResult", "register", "run_scenario"]
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """What a run produced: its summary, the wall time, extra report files, the folder."""
+
+    summary: dict[str, Any]
+    wall_seconds: float
+    extra: list[str]
+    out: Path
 
 
 def _progress(total: float, enabled: bool) -> tuple[Callable[[float], None], Callable[[], None]]:
@@ -31,10 +42,10 @@ def _progress(total: float, enabled: bool) -> tuple[Callable[[float], None], Cal
 
 def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
                  seed: int | None = None, until: float | None = None,
-                 progress: bool = False, plots: bool = True) -> dict[str, Any]:
+                 progress: bool = False, plots: bool = True) -> RunResult:
     """Run a scenario file and write ``trace.jsonl``, ``server.log``, ``summary.json`` and plots.
 
-    Returns the summary. The trace is streamed while the run goes, so a failing run keeps
+    Returns a :class:`RunResult`. The trace is streamed while the run goes, so a failing run keeps
     every record up to the failure.
     """
     from des_robot.report.summary import server_log, summarize
@@ -69,8 +80,8 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
         plot_trajectory(prep.world, trace.records,
                         [out / "trajectory.png", out / "trajectory.svg"], title=title,
                         goal=prep.goal)
-    summary["_wall_seconds"] = wall
-    return summary
+    extra = [str(p) for report in sc.reports for p in report(prep, out)]
+    return RunResult(summary, wall, extra, out)
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -79,19 +90,21 @@ def _cmd_run(args: argparse.Namespace) -> int:
         stem = Path(args.scenario).stem
         out = Path("out") / (f"{stem}-{args.world}" if args.world else stem)
     try:
-        summary = run_scenario(args.scenario, out, world=args.world, seed=args.seed,
-                               until=args.until, progress=sys.stderr.isatty())
-    except (ModelLoadError, ValueError, TypeError) as exc:
-        print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
-        return 2
+        result = run_scenario(args.scenario, out, world=args.world, seed=args.seed,
+                              until=args.until, progress=sys.stderr.isatty())
     except SimulationError as exc:
-        print(f"error: run stopped at t={exc.t:.3f} s: {exc} (trace kept in {out})",
-              file=sys.stderr)
+        when = f"t={exc.t:.3f} s" if exc.t is not None else "an unknown time"
+        print(f"error: run stopped at {when}: {exc} (trace kept in {out})", file=sys.stderr)
         return 1
+    except (ModelLoadError, ValueError, TypeError) as exc:
+        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+        print(f"error: {text}".replace("\n", " "), file=sys.stderr)
+        return 2
     except DesRobotError as exc:
         print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
         return 2
-    wall = summary.pop("_wall_seconds")
+    wall, extra = result.wall_seconds, result.extra
+    summary = result.summary
     goal = (f"goal reached at {summary['goal_time']:.1f} s" if summary["goal_reached"]
             else "goal not reached")
     print(f"{summary['scenario']} in {summary['world']}: {summary['simulated_time']:.1f} s "
@@ -99,6 +112,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
           f"{summary['selections']} selections, {summary['collisions']} collisions, {goal}")
     print(f"outputs in {out}/: trace.jsonl server.log summary.json trajectory.png "
           f"trajectory.svg")
+    for path in extra:
+        print(f"  and {path}")
     return 0
 
 

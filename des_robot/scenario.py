@@ -134,6 +134,8 @@ class Scenario:
         The run's seed.
     timing : mapping
         Overrides of :class:`~des_robot.runtime.params.Timing`.
+    reports : sequence of callables
+        Scenario-specific outputs written after the run.
     """
 
     name: str
@@ -146,6 +148,8 @@ class Scenario:
     seed: int = 0
     timing: Mapping[str, Any] = field(default_factory=dict)
     description: str = ""
+    reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()
+    """Extra outputs: ``f(prepared, out_dir) -> paths`` called after a run (maps, tables)."""
     source: Path | None = None
 
 
@@ -199,7 +203,12 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
 
     base = sc.source.parent if sc.source is not None else Path.cwd()
     model = load_model(base / sc.model)
-    w = load_world(world or sc.world, scenario=sc.source)
+    name = world or sc.world
+    if name.endswith(".json") or "/" in name or "\\" in name:
+        path = Path(name)
+        w = load_world(path if path.is_absolute() or world is not None else base / path)
+    else:  # a bare name: worlds/ beside the scenario first, then sim/worlds here
+        w = load_world(name, [base / "worlds", Path.cwd() / "sim" / "worlds"])
     start = _pose(w, sc.start, "start")
     if not w.contains_free(footprint(start)):
         raise ValueError(f"the robot starts inside an obstacle or outside world {w.name!r} "

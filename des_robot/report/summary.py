@@ -61,6 +61,8 @@ def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None
     start = next(r for r in records if r["kind"] == "start")
     end = next((r for r in reversed(records) if r["kind"] == "end"), records[-1])
     moves = [r for r in records if r["kind"] == "motion"]
+    if "x" in end and end["kind"] == "end":
+        moves.append(end)  # the stretch still under way when the run ended
     distance = sum(math.hypot(b["x"] - a["x"], b["y"] - a["y"])
                    for a, b in itertools.pairwise(moves))
     sent: dict[str, int] = {}

@@ -20,16 +20,17 @@ def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t
     (filled) or was cleared (open); the server lane shows each decision from the first
     competing command to its broadcast; the robot lane shows its states.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
 
     recs = [r for r in records if t0 <= r["t"] <= t1]
     clients = sorted({r["client"] for r in recs if r["kind"] == "command"})
     lanes = {c: i for i, c in enumerate(clients)}
     server_y, robot_y = len(clients), len(clients) + 1
-    fig, ax = plt.subplots(figsize=(11, 1.0 + 0.55 * (len(clients) + 2)), dpi=110)
+    fig = Figure(figsize=(11, 1.0 + 0.55 * (len(clients) + 2)), dpi=110)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
     pending: list[dict[str, Any]] = []
     for r in recs:
         if r["kind"] == "command":
@@ -46,7 +47,7 @@ def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t
                 if won:
                     ax.annotate(p["command"], (p["t"], y), xytext=(2, 6), rotation=25,
                                 textcoords="offset points", fontsize=7)
-            ax.add_patch(plt.Rectangle((start, server_y - 0.3), max(r["t"] - start, 1e-3), 0.6,
+            ax.add_patch(Rectangle((start, server_y - 0.3), max(r["t"] - start, 1e-3), 0.6,
                                        color="#6a51a3", alpha=0.8))
             pending = []
         elif r["kind"] == "broadcast":
@@ -62,7 +63,7 @@ def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t
     edges = [t0] + [r["t"] for r in states if t0 <= r["t"] <= t1] + [t1]
     names = [current] + [r["to"] for r in states if t0 <= r["t"] <= t1]
     for a, b, name in zip(edges, edges[1:], names, strict=False):
-        ax.add_patch(plt.Rectangle((a, robot_y - 0.3), max(b - a, 1e-4), 0.6,
+        ax.add_patch(Rectangle((a, robot_y - 0.3), max(b - a, 1e-4), 0.6,
                                    color=STATE_COLOURS.get(name, "#bbbbbb")))
         if b - a > (t1 - t0) / 40:
             ax.text((a + b) / 2, robot_y, name, ha="center", va="center", fontsize=7)
@@ -78,5 +79,4 @@ def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t
     for path in paths:
         fig.savefig(path, metadata={"Date": None} if str(path).endswith(".svg") else None)
         written.append(Path(path))
-    plt.close(fig)
     return written

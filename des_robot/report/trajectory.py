@@ -22,7 +22,7 @@ def path_segments(records: Iterable[dict[str, Any]]) -> list[tuple[float, float,
     Between two motion records the robot translates along a line or turns in place, so
     joining the successive positions is the exact path.
     """
-    moves = [r for r in records if r["kind"] == "motion"]
+    moves = [r for r in records if r["kind"] == "motion" or (r["kind"] == "end" and "x" in r)]
     out = []
     for a, b in itertools.pairwise(moves):
         if (a["x"], a["y"]) != (b["x"], b["y"]):
@@ -33,14 +33,14 @@ def path_segments(records: Iterable[dict[str, Any]]) -> list[tuple[float, float,
 def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iterable[Path],
                     *, title: str = "", goal: tuple[float, float] | None = None) -> list[Path]:
     """Draw the run into each of ``paths`` (PNG, SVG, ... by suffix) and return them."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
     from matplotlib.patches import Polygon as MplPolygon
 
-    fig, ax = plt.subplots(figsize=(9, 9 * _aspect(world)), dpi=110)
+    fig = Figure(figsize=(9, 9 * _aspect(world)), dpi=110)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
     bx, by = world.boundary.exterior.xy
     ax.fill(bx, by, color="#f7f7f2", zorder=0)
     ax.plot(bx, by, color="black", lw=1.5, zorder=2)
@@ -90,7 +90,6 @@ def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iter
     for p in paths:
         fig.savefig(p, metadata={"Date": None} if str(p).endswith(".svg") else None)
         written.append(Path(p))
-    plt.close(fig)
     return written
 
 

@@ -111,6 +111,8 @@ class ClientContext:
         self._broadcast: simpy.Event = env.event()
         self._waiting: dict[type, simpy.Event] = {}
         self.outbox: Channel | None = None
+        self.cpu: simpy.Resource | None = None
+        """The shared processors, when the run models them (else ``None``)."""
 
     # -- sensing ---------------------------------------------------------------------
     def read(self, sensor: str) -> float:
@@ -143,15 +145,30 @@ class ClientContext:
         return self.bus.next_scan()
 
     def decide(self, seconds: float | None = None) -> simpy.Event:
-        """The time this client takes to decide (its t_d, unless given)."""
-        return self.env.timeout(self.decision_time if seconds is None else seconds)
+        """The time this client takes to decide (its t_d, unless given).
+
+        When the run models a limited number of processors (``Timing.processors``), the
+        client first waits for a free one and holds it while it decides.
+        """
+        t = self.decision_time if seconds is None else seconds
+        if self.cpu is None:
+            return self.env.timeout(t)
+        return self.env.process(self._on_cpu(t))
+
+    def _on_cpu(self, seconds: float) -> Generator[simpy.Event, Any, None]:
+        assert self.cpu is not None
+        with self.cpu.request() as req:
+            yield req
+            yield self.env.timeout(seconds)
 
     # -- messages ----------------------------------------------------------------------
     def send(self, command: str | Command, arg: float | None = None) -> CommandMsg:
         """Send a command (by name with its argument, or a made :class:`Command`)."""
+        name = command.name if isinstance(command, Command) else command
+        if name not in self.commands:
+            raise ValueError(f"client {self.name!r}: unknown command {name!r}; must be one "
+                             f"of {sorted(self.commands)!r}")
         cmd = command if isinstance(command, Command) else self.commands.make(command, arg)
-        if cmd.name not in self.commands:
-            raise ValueError(f"client {self.name!r}: unknown command {cmd.name!r}")
         msg = CommandMsg(self.signature, cmd, self.env.now, self._seq())
         self.trace.emit(self.env.now, "command", client=self.name,
                         priority=self.signature.priority, command=cmd.name, arg=cmd.arg)

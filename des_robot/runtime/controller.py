@@ -128,7 +128,7 @@ class Controller:
             self.driver.stop()
             self.mover = None
         elif action == "position":
-            reply(("position", self.driver.get_position()))
+            reply(("position", (self.driver.get_position(), self.env.now)))
         elif action == "sonar":
             reply(("sonar", self.driver.read_sonars()))
         self._set(target, cmd.name)

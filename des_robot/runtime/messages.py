@@ -60,7 +60,7 @@ class Reject:
 
 @dataclass(frozen=True)
 class Position:
-    """The answer to GET-POSITION: the robot's pose (metres, radians)."""
+    """The answer to GET-POSITION: the robot's pose (metres, radians) at time ``t``."""
 
     x: float
     y: float

@@ -40,7 +40,9 @@ class Timing:
     start_time: float = 0.0
     """Seconds before a new motion starts moving (dead time after the command)."""
     navigator_period: float = 1.0
-    """How often the simple navigator re-sends GO-FRWD (s)."""
+    """How often the simple navigator looks again whether to send GO-FRWD (s)."""
+    processors: int = 0
+    """Processors the clients share for their decisions; 0 = one each (no contention)."""
 
     def __post_init__(self) -> None:
         bad = [f.name for f in fields(self)
@@ -50,8 +52,12 @@ class Timing:
             raise ValueError(f"timing parameters must be finite numbers >= 0: {bad!r}")
         positive = [n for n in ("v_s", "v_r", "w_r", "navigator_period", "n_groups")
                     if getattr(self, n) <= 0]
+        if not float(self.processors).is_integer() or not float(self.n_groups).is_integer():
+            positive += [n for n in ("processors", "n_groups")
+                         if not float(getattr(self, n)).is_integer()]
         if positive:
-            raise ValueError(f"timing parameters must be > 0: {positive!r}")
+            raise ValueError(f"timing parameters must be > 0 (and whole for counts): "
+                             f"{positive!r}")
 
     def t_m(self, y_max: float) -> float:
         """Time of one sonar firing, 2 y_max / v_s (paper Section 3.4)."""

@@ -158,7 +158,7 @@ class Server:
         if kind == "reject":
             self._tell(msg.sender.name, Reject(msg.command, self.controller.state, payload))
         elif kind == "position":
-            p = payload
-            self._tell(msg.sender.name, Position(p.x, p.y, p.heading, self.env.now))
+            p, read_at = payload
+            self._tell(msg.sender.name, Position(p.x, p.y, p.heading, read_at))
         else:
             self._tell(msg.sender.name, payload)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+import inspect
 import itertools
 import math
 import random
@@ -9,7 +11,7 @@ import traceback
 from collections.abc import Callable, Generator, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import simpy
@@ -91,6 +93,8 @@ class Simulation:
                                                 v_s=self.timing.v_s)
         self.driver = SimulatedLabmate(env, world, start, self.ring, v_r=self.timing.v_r,
                                        w_r=self.timing.w_r)
+        # a scan asks for the poses of its firings up to one cycle back
+        self.driver.keep_history = max(2.0, 2.0 * self.schedule.cycle)
         self.controller = Controller(env, model.automaton, self.driver, self.timing,
                                      self.trace)
         self.server = Server(env, self.controller, self.timing, random.Random(seed),
@@ -101,6 +105,9 @@ class Simulation:
         self._noise_rng = np.random.default_rng(seed)
         self._seq = itertools.count(1)
         self.contexts: dict[str, ClientContext] = {}
+        self.cpu = (simpy.Resource(env, capacity=int(self.timing.processors))
+                    if self.timing.processors else None)
+        """The processors the clients share, or ``None`` (one each)."""
         self.goal_time: float | None = None
         self._stop = env.event()
         self.driver.on_done = self._on_done
@@ -127,19 +134,48 @@ class Simulation:
                             random.Random(f"{self.seed}:{spec.name}"), self.trace,
                             lambda: next(self._seq))
         ctx.outbox = self.server.connect(spec.name, ctx.deliver)
+        ctx.cpu = self.cpu
         self.contexts[spec.name] = ctx
-        self.env.process(self._guard(spec.name, cdef.process(ctx)))
+        try:
+            gen = cdef.process(ctx)
+        except Exception as exc:
+            raise SimulationError(f"client {spec.name!r} raised {type(exc).__name__}: "
+                                  f"{_one_line(exc)} ({_user_frame(exc)})", t=self.env.now
+                                  ) from None
+        if not inspect.isgenerator(gen):
+            raise SimulationError(
+                f"client {spec.name!r}: its process function must be a generator function "
+                f"that yields SimPy events, but it returned {gen!r} "
+                f"({_definition(cdef.process)})", t=self.env.now)
+        self.env.process(self._guard(spec.name, cast("Generator[simpy.Event, Any, None]", gen)))
 
     def _guard(self, name: str, gen: Generator[simpy.Event, Any, None]
                ) -> Generator[simpy.Event, Any, None]:
-        try:
-            yield from gen
-        except DesRobotError:
-            raise
-        except Exception as exc:
-            where = _user_frame(exc)
-            raise SimulationError(f"client {name!r} raised {type(exc).__name__}: {exc} "
-                                  f"({where})", t=self.env.now) from None
+        """Drive a client's generator, naming the client and its line when it misbehaves."""
+        value: Any = None
+        error: BaseException | None = None
+        while True:
+            try:
+                event = gen.send(value) if error is None else gen.throw(error)
+            except StopIteration:
+                return
+            except Exception as exc:
+                raise SimulationError(f"client {name!r} raised {type(exc).__name__}: "
+                                      f"{_one_line(exc)} ({_user_frame(exc)})",
+                                      t=self.env.now) from None
+            if not isinstance(event, simpy.Event):
+                frame = gen.gi_frame
+                where = f"{frame.f_code.co_filename}:{frame.f_lineno}" if frame else "?"
+                raise SimulationError(f"client {name!r} yielded {event!r}, which is not a "
+                                      f"SimPy event ({where})", t=self.env.now)
+            error = None
+            try:
+                value = yield event
+            except GeneratorExit:
+                gen.close()
+                raise
+            except BaseException as exc:  # a failed event or an interrupt: hand it on
+                error = exc
 
     def _readings(self, firings: list[tuple[float, list[int]]]) -> list[np.ndarray]:
         poses = [(self.driver.pose_at_time(t), g) for t, g in firings]
@@ -204,19 +240,40 @@ class Simulation:
         SimulationError
             When a client raises; the trace keeps every record up to that moment.
         """
-        if not until > 0 or not math.isfinite(until):
-            raise ValueError(f"until must be a positive number of seconds, got {until!r}")
         try:
+            if not until > 0 or not math.isfinite(until):
+                raise ValueError(f"until must be a positive number of seconds, got {until!r}")
             t = self.env.now
             while t < until and not self._stop.triggered:
                 t = min(until, t + chunk)
                 step = self.env.timeout(t - self.env.now)
-                self.env.run(until=self.env.any_of([self._stop, step]))
+                try:
+                    self.env.run(until=self.env.any_of([self._stop, step]))
+                except DesRobotError as exc:
+                    # SimPy re-raises a copy built from the arguments; the original (with
+                    # its attributes, e.g. the time) is the copy's cause.
+                    cause = exc.__cause__
+                    raise (cause if isinstance(cause, type(exc)) else exc) from None
                 if progress is not None:
                     progress(self.env.now)
-            self.trace.emit(self.env.now, "end", state=self.controller.state)
+            p = self.driver.get_position()
+            self.trace.emit(self.env.now, "end", state=self.controller.state, x=p.x, y=p.y,
+                            heading=p.heading)
         finally:
             self.trace.close()
+
+
+def _one_line(exc: BaseException) -> str:
+    one = getattr(exc, "one_line", None)
+    return str(one() if callable(one) else exc).replace("\n", " ")
+
+
+def _definition(func: Any) -> str:
+    """``file:line`` where a function is defined (through partials)."""
+    while isinstance(func, functools.partial):
+        func = func.func
+    code = getattr(func, "__code__", None)
+    return f"{code.co_filename}:{code.co_firstlineno}" if code is not None else repr(func)
 
 
 def _user_frame(exc: BaseException) -> str:

@@ -46,7 +46,7 @@ class Trace:
 
     def emit(self, t: float, kind: str, **fields: Any) -> dict[str, Any]:
         """Record one happening and return the record."""
-        rec = _clean({"t": t, "kind": kind, **fields})
+        rec = _clean({"t": float(t), "kind": kind, **fields})
         self.counts[kind] = self.counts.get(kind, 0) + 1
         if self.keep:
             self.records.append(rec)
@@ -56,7 +56,7 @@ class Trace:
 
     def write_raw(self, t: float, kind: str, key: str, values: list[float]) -> None:
         """Record ``{t, kind, key: values}`` for values already rounded (the scan fast path)."""
-        rec = {"t": _clean(t), "kind": kind, key: values}
+        rec = {"t": _clean(float(t)), "kind": kind, key: values}
         self.counts[kind] = self.counts.get(kind, 0) + 1
         if self.keep:
             self.records.append(rec)

@@ -1,0 +1,120 @@
+"""Runtime speed: experiment 1 against the wall clock, and the server's cost per message.
+
+Run from the repository root: ``python benchmarks/bench_runtime.py [--repeat 5]``.
+
+(a) Experiment 1 in the lab for 600 simulated seconds (trace kept in memory, no files):
+    simulated seconds per wall second, median over the repeats (the issue's target: >= 2000x).
+(b) One client sends N commands through a ``Simulation``'s server, one at a time (send, wait
+    for the broadcast, send the next), with commands that do not move the robot and the sonar
+    slowed so that it never fires; against a bare ``simpy.Store`` put/get loop of N messages
+    in the same process. Wall time per message, medians over the repeats, and their ratio (the
+    issue's target: <= 3x).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import shapely
+import simpy
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from des_robot.geometry import Pose, World  # noqa: E402
+from des_robot.loader import load_model  # noqa: E402
+from des_robot.runtime import ClientDef, Simulation, Timing, Trace  # noqa: E402
+from des_robot.scenario import load_scenario, prepare  # noqa: E402
+from des_robot.sensors import ClientKind, ClientSpec  # noqa: E402
+
+
+def experiment1_speed(until: float) -> tuple[float, float]:
+    """(simulated s per wall s of the run, wall s of prepare) for one run in the lab."""
+    sc = load_scenario(ROOT / "sim" / "experiment1.py")
+    t0 = time.perf_counter()
+    prep = prepare(sc, world="lab")
+    t1 = time.perf_counter()
+    prep.sim.run(until)
+    t2 = time.perf_counter()
+    return prep.sim.env.now / (t2 - t1), t1 - t0
+
+
+def server_per_message(model, n: int) -> float:
+    """Wall seconds per command sent through the server and answered by a broadcast."""
+    timing = Timing(v_s=1e-6)  # t_m = 2 y_max / v_s: the ring never completes a firing
+    finished: dict[str, simpy.Event] = {}
+
+    def client(ctx):
+        for _ in range(n):
+            ctx.send("STOP")  # IDLE --STOP--> IDLE: executed, the robot stays put
+            yield ctx.next_broadcast()
+        finished["event"].succeed()
+
+    spec = ClientSpec("bench", ClientKind.GENERAL_CONTROLLER, 5)
+    sim = Simulation(model, World("room", shapely.box(0.0, 0.0, 20.0, 20.0)),
+                     Pose(10.0, 10.0, 0.0), [ClientDef(spec, client)], timing=timing,
+                     trace=Trace(keep=False), record_scans=False)
+    finished["event"] = sim.env.event()
+    t0 = time.perf_counter()
+    sim.env.run(until=finished["event"])
+    elapsed = time.perf_counter() - t0
+    assert sim.server.selections == n, sim.server.selections
+    return elapsed / n
+
+
+def store_per_message(n: int) -> float:
+    """Wall seconds per message through a bare simpy.Store (put, then get)."""
+    env = simpy.Environment()
+    store = simpy.Store(env)
+
+    def producer(env):
+        for i in range(n):
+            yield store.put(i)
+
+    def consumer(env):
+        for _ in range(n):
+            yield store.get()
+
+    env.process(producer(env))
+    env.process(consumer(env))
+    t0 = time.perf_counter()
+    env.run()
+    return (time.perf_counter() - t0) / n
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--until", type=float, default=600.0)
+    parser.add_argument("--messages", type=int, default=20000)
+    args = parser.parse_args()
+
+    runs = [experiment1_speed(args.until) for _ in range(args.repeat)]
+    speed = statistics.median(s for s, _ in runs)
+    setup = statistics.median(p for _, p in runs)
+    print(f"(a) experiment 1, lab, {args.until:g} simulated s: {speed:,.0f}x real time "
+          f"(median of {args.repeat}; runs {', '.join(f'{s:,.0f}x' for s, _ in runs)}; "
+          f"prepare {setup * 1e3:.0f} ms) -- target >= 2000x: "
+          f"{'met' if speed >= 2000 else 'NOT met'}")
+
+    model = load_model(ROOT / "models" / "labmate.py")
+    server_per_message(model, 200)  # warm up
+    store_per_message(200)
+    server_t, store_t = [], []
+    for _ in range(args.repeat):
+        server_t.append(server_per_message(model, args.messages))
+        store_t.append(store_per_message(args.messages))
+    server, store = statistics.median(server_t), statistics.median(store_t)
+    ratio = server / store
+    print(f"(b) per message, N = {args.messages}: server {server * 1e6:.1f} us, bare "
+          f"simpy.Store {store * 1e6:.2f} us, ratio {ratio:.1f}x (medians of {args.repeat}) "
+          f"-- target <= 3x: {'met' if ratio <= 3 else 'NOT met'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
