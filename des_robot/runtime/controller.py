@@ -91,6 +91,37 @@ class Controller:
         return True
 
     # -- commands ------------------------------------------------------------------------
+    def _refuse(self, msg: CommandMsg, reply: Callable[[tuple[str, Any]], None]) -> bool:
+        reason = f"{msg.command.name} is not accepted in state {self.state}"
+        self.trace.emit(self.env.now, "reject", client=msg.sender.name,
+                        command=msg.command.name, state=self.state, reason=reason)
+        reply(("reject", reason))
+        return False
+
+    def _stops_first(self, name: str, target: str) -> bool:
+        """Whether the automaton sends this motion command through a rest state first."""
+        action = self.bindings.get(name, ("none", 0))[0]
+        return action in ("go", "turn") and target != self.state and \
+            self.aut.step(target, name) not in (None, target)
+
+    def waits(self, msg: CommandMsg) -> bool:
+        """Whether executing ``msg`` takes simulated time (a stop first, or a start time)."""
+        target = self.aut.step(self.state, msg.command.name)
+        if target is None:
+            return False
+        action = self.bindings.get(msg.command.name, ("none", 0))[0]
+        return self._stops_first(msg.command.name, target) or (
+            action in ("go", "turn") and self.timing.start_time > 0)
+
+    def execute_now(self, msg: CommandMsg, reply: Callable[[tuple[str, Any]], None]) -> bool:
+        """Execute a command that takes no simulated time (see :meth:`waits`)."""
+        target = self.aut.step(self.state, msg.command.name)
+        if target is None:
+            return self._refuse(msg, reply)
+        self.executed += 1
+        self._finish(msg, target, reply)
+        return True
+
     def execute(self, msg: CommandMsg, reply: Callable[[tuple[str, Any]], None]
                 ) -> Generator[simpy.Event, Any, bool]:
         """Process: execute one command; ``reply((kind, payload))`` answers the sender.
@@ -100,15 +131,9 @@ class Controller:
         cmd = msg.command
         target = self.aut.step(self.state, cmd.name)
         if target is None:
-            reason = f"{cmd.name} is not accepted in state {self.state}"
-            self.trace.emit(self.env.now, "reject", client=msg.sender.name, command=cmd.name,
-                            state=self.state, reason=reason)
-            reply(("reject", reason))
-            return False
-        action, direction = self.bindings.get(cmd.name, ("none", 0))
+            return self._refuse(msg, reply)
         self.executed += 1
-        if action in ("go", "turn") and target != self.state and \
-                self.aut.step(target, cmd.name) not in (None, target):
+        if self._stops_first(cmd.name, target):
             # the automaton stops first (e.g. FORWARD --GO-BKWD--> IDLE): stop, wait, go on
             self.driver.stop()
             self.mover = None
@@ -117,11 +142,19 @@ class Controller:
             if self.aut.states[self.state].fault:  # a bumper fired while stopping
                 return True
             target = self.aut.step(self.state, cmd.name)
-            if target is None:  # pragma: no cover - excluded by the test above
+            if target is None:  # pragma: no cover - excluded by _stops_first
                 return True
+        action = self.bindings.get(cmd.name, ("none", 0))[0]
+        if action in ("go", "turn") and self.timing.start_time > 0:
+            yield self.env.timeout(self.timing.start_time)
+        self._finish(msg, target, reply)
+        return True
+
+    def _finish(self, msg: CommandMsg, target: str,
+                reply: Callable[[tuple[str, Any]], None]) -> None:
+        cmd = msg.command
+        action, direction = self.bindings.get(cmd.name, ("none", 0))
         if action in ("go", "turn"):
-            if self.timing.start_time > 0:
-                yield self.env.timeout(self.timing.start_time)
             self.mover = msg.sender.name
             self._drive(action, direction, cmd)
         elif action == "stop":
@@ -132,7 +165,6 @@ class Controller:
         elif action == "sonar":
             reply(("sonar", self.driver.read_sonars()))
         self._set(target, cmd.name)
-        return True
 
     def _drive(self, action: str, direction: int, cmd: Command) -> None:
         amount = cmd.si or 0.0

@@ -98,8 +98,14 @@ class Server:
         c = message.command
         self.trace.emit(self.env.now, "broadcast", command=c.name, arg=c.arg,
                         state=message.state, sender=message.sender)
-        for name in self.inboxes:
-            self._tell(name, message)
+        # one delivery event for all clients: the same latency on every link
+        ev = self.env.timeout(self.timing.message_latency, message)
+        ev.callbacks.append(self._deliver_all)
+
+    def _deliver_all(self, event: simpy.Event) -> None:
+        for inbox in self.inboxes.values():
+            inbox.sent += 1
+            inbox.sink(event.value)
 
     # -- deciding ------------------------------------------------------------------------
     def priority(self, msg: CommandMsg) -> int:
@@ -144,7 +150,11 @@ class Server:
             if self._to_controller_latency > 0:
                 yield self.env.timeout(self._to_controller_latency)
             replies: list[tuple[str, Any]] = []
-            accepted = yield self.env.process(self.controller.execute(winner, replies.append))
+            if self.controller.waits(winner):
+                accepted = yield self.env.process(
+                    self.controller.execute(winner, replies.append))
+            else:  # takes no simulated time: no process needed
+                accepted = self.controller.execute_now(winner, replies.append)
             if self._to_controller_latency > 0:
                 yield self.env.timeout(self._to_controller_latency)
             for kind, payload in replies:

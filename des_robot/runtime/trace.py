@@ -11,6 +11,13 @@ from typing import IO, Any
 __all__ = ["Trace", "read_trace"]
 
 
+def _round(value: float) -> float | None:
+    if value != value or value in (math.inf, -math.inf):
+        return None
+    r = round(value, 9)
+    return 0.0 if r == 0 else r
+
+
 def _clean(value: Any) -> Any:
     """Round floats to nanoseconds/nanometres so text is short and identical across runs."""
     if isinstance(value, float):
@@ -46,7 +53,14 @@ class Trace:
 
     def emit(self, t: float, kind: str, **fields: Any) -> dict[str, Any]:
         """Record one happening and return the record."""
-        rec = _clean({"t": float(t), "kind": kind, **fields})
+        rec: dict[str, Any] = {"t": _round(float(t)), "kind": kind}
+        for key, value in fields.items():  # flat fast path; nested values go through _clean
+            if isinstance(value, float):
+                rec[key] = _round(value)
+            elif value is None or isinstance(value, (str, int)):
+                rec[key] = value
+            else:
+                rec[key] = _clean(value)
         self.counts[kind] = self.counts.get(kind, 0) + 1
         if self.keep:
             self.records.append(rec)
