@@ -148,6 +148,8 @@ class Scenario:
     seed: int = 0
     timing: Mapping[str, Any] = field(default_factory=dict)
     description: str = ""
+    noise: Sequence[Any] = ()
+    """Sonar noise models (:mod:`des_robot.geometry.sonar_noise`), seeded by the run."""
     reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()
     """Extra outputs: ``f(prepared, out_dir) -> paths`` called after a run (maps, tables)."""
     source: Path | None = None
@@ -224,7 +226,7 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
         goal = (g.x, g.y)
     t = Timing().with_(**{**sc.timing, **(timing or {})})
     sim = Simulation(model, w, start, [], timing=t, seed=sc.seed if seed is None else seed,
-                     trace=trace)
+                     trace=trace, noise=sc.noise)
     frame = Frame(model, w, goal, sim)
     for recipe in sc.clients:
         sim.add_client(ClientDef(recipe.spec(model), recipe.make(frame), recipe.decision_time))

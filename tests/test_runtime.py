@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import pytest
 import shapely
@@ -16,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from des_robot.errors import SimulationError
-from des_robot.geometry import Pose, World
+from des_robot.geometry import Pose, World, load_world
 from des_robot.runtime import (
     Broadcast,
     Channel,
@@ -30,6 +31,8 @@ from des_robot.runtime import (
     read_trace,
 )
 from des_robot.sensors import ClientKind, ClientSpec
+
+ROOT = Path(__file__).resolve().parent.parent
 
 ROOM = World("room", shapely.box(0.0, 0.0, 20.0, 20.0))
 CENTRE = Pose(10.0, 10.0, 0.0)
@@ -452,3 +455,26 @@ def test_a_slow_sonar_cycle_still_gets_the_poses_of_its_firings(labmate):
 
     sim = simulate(labmate, [client("stopper", 5, stopper)], timing=timing, until=10.0)
     assert sim.bus.scans == 3
+
+
+def test_sonar_noise_is_seeded_and_changes_readings(labmate):
+    from des_robot.geometry import Dropout, ProportionalGaussian
+
+    world = load_world("hallway", ROOT / "sim" / "worlds")
+
+    def run(noise, seed):
+        sim = Simulation(labmate, world, world.pose("start"), [], seed=seed, noise=noise)
+        sim.run(5.0)
+        return [r["ranges"] for r in sim.trace.of("scan")]
+
+    clean = run((), 0)
+    noisy = run((ProportionalGaussian(0.05), Dropout(0.2)), 0)
+    assert len(clean) == len(noisy) == 20
+    assert noisy != clean
+    assert noisy == run((ProportionalGaussian(0.05), Dropout(0.2)), 0)
+    assert noisy != run((ProportionalGaussian(0.05), Dropout(0.2)), 1)
+    # dropouts read the maximum range
+    assert any(10.7 in scan for scan in noisy)
+    assert not any(10.7 in scan for scan in clean)
+    with pytest.raises(TypeError, match="has no apply"):
+        Simulation(labmate, world, world.pose("start"), [], noise=[object()])

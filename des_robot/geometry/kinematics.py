@@ -63,6 +63,15 @@ class Pose:
         """Heading in degrees."""
         return math.degrees(self.heading)
 
+    @classmethod
+    def _trusted(cls, x: float, y: float, heading: float) -> Pose:
+        """A pose from values already known to be finite floats (the kinematics' hot path)."""
+        pose = object.__new__(cls)
+        object.__setattr__(pose, "x", x)
+        object.__setattr__(pose, "y", y)
+        object.__setattr__(pose, "heading", heading)
+        return pose
+
 
 @dataclass(frozen=True)
 class Body:
@@ -178,11 +187,13 @@ def pose_at(pose: Pose, motion: Motion, t: float) -> Pose:
     >>> pose_at(Pose(0.0, 0.0, 0.0), Motion.translate(-0.5), 2.0)
     Pose(x=-1.0, y=0.0, heading=0.0)
     """
+    if not math.isfinite(t):
+        raise ValueError(f"pose_at: t must be finite, got {t!r}")
     if motion.v != 0:
         d = motion.v * t
-        return Pose(pose.x + d * math.cos(pose.heading), pose.y + d * math.sin(pose.heading),
-                    pose.heading)
-    return Pose(pose.x, pose.y, pose.heading + motion.w * t)
+        return Pose._trusted(pose.x + d * math.cos(pose.heading),
+                             pose.y + d * math.sin(pose.heading), pose.heading)
+    return Pose._trusted(pose.x, pose.y, pose.heading + motion.w * t)
 
 
 def footprints(

@@ -260,7 +260,7 @@ class SonarRing:
         if not firings:
             return []
         origin, table = _table(world)
-        groups = [tuple(int(i) for i in g) for _, g in firings]
+        groups = [g if type(g) is tuple else tuple(int(i) for i in g) for _, g in firings]
         sizes = [len(g) for g in groups]
         key = tuple(groups)
         cache = self.__dict__.setdefault("_batch_rows", {})
@@ -296,7 +296,11 @@ class SonarRing:
             return [np.full(n, self.y_max) for n in sizes]
         d2, _, _ = _kernel(rows, table if idx is world.all_segments else table[idx], total)
         flat = self.clip(np.sqrt(np.maximum(d2, 0.0)))
-        return np.split(flat, np.cumsum(sizes)[:-1])
+        out, at = [], 0
+        for n in sizes:
+            out.append(flat[at:at + n])
+            at += n
+        return out
 
     def _segments_for_many(self, world: World, poses: Sequence[Pose]) -> NDArray[np.intp]:
         reach = self.y_max + self.mount_radius

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import random
-from collections.abc import Callable, Generator, Mapping
+from collections.abc import Callable, Generator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -29,16 +29,17 @@ class SensorBus:
     """
 
     def __init__(self, env: simpy.Environment, n: int, initial: float,
-                 compute: Callable[[list[tuple[Any, list[int]]]], list[np.ndarray]]) -> None:
+                 compute: Callable[[list[tuple[Any, Sequence[int]]]], list[np.ndarray]]
+                 ) -> None:
         self.env = env
         self._values = np.full(n, float(initial))
         self.scans = 0
         """Completed scans so far."""
         self._scan: simpy.Event = env.event()
         self._compute = compute
-        self._pending: list[tuple[float, Any, list[int]]] = []
+        self._pending: list[tuple[float, Any, Sequence[int]]] = []
 
-    def fire(self, when: Any, group: list[int], echo: float) -> None:
+    def fire(self, when: Any, group: Sequence[int], echo: float) -> None:
         """Record a firing of ``group`` at time ``when``; its readings count from ``echo``."""
         self._pending.append((echo, when, group))
 
@@ -51,7 +52,7 @@ class SensorBus:
                 self._pending = [p for p in self._pending if p[0] > now]
                 results = self._compute([(pose, group) for _, pose, group in ready])
                 for (_, _, group), values in zip(ready, results, strict=True):
-                    self._values[group] = values
+                    self._values[list(group)] = values
         return self._values
 
     def next_scan(self) -> simpy.Event:

@@ -8,7 +8,7 @@ import itertools
 import math
 import random
 import traceback
-from collections.abc import Callable, Generator, Iterable, Mapping
+from collections.abc import Callable, Generator, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, cast
@@ -19,6 +19,7 @@ import simpy
 from des_robot.commands import Command
 from des_robot.errors import DesRobotError, SimulationError
 from des_robot.geometry import FiringSchedule, Pose, SonarRing, World
+from des_robot.geometry.sonar_noise import NoiseModel
 from des_robot.model import Model
 from des_robot.runtime.context import ClientContext, SensorBus
 from des_robot.runtime.controller import Controller
@@ -73,14 +74,15 @@ class Simulation:
         Where records go (a fresh in-memory trace if omitted).
     priorities : mapping, optional
         Dynamic priority functions by client name.
-    noise : callable, optional
-        ``noise(readings, rng) -> readings`` applied to each firing (seeded).
+    noise : sequence of NoiseModel
+        Sonar noise models (:mod:`des_robot.geometry.sonar_noise`), applied in order to each
+        firing with the run's seeded generator.
     """
 
     def __init__(self, model: Model, world: World, start: Pose, clients: Iterable[ClientDef],
                  *, timing: Timing | None = None, seed: int = 0, trace: Trace | None = None,
                  priorities: Mapping[str, PriorityFunction] | None = None,
-                 noise: Callable[[np.ndarray, np.random.Generator], np.ndarray] | None = None,
+                 noise: Sequence[NoiseModel] = (),
                  record_scans: bool = True) -> None:
         self.model = model
         self.world = world
@@ -100,7 +102,10 @@ class Simulation:
         self.server = Server(env, self.controller, self.timing, random.Random(seed),
                              self.trace, priorities)
         self.bus = SensorBus(env, self.ring.n, self.ring.y_max, self._readings)
-        self.noise = noise
+        self.noise = tuple(noise)
+        for nm in self.noise:
+            if not isinstance(nm, NoiseModel):
+                raise TypeError(f"noise model {nm!r} has no apply(readings, scan, ring, rng)")
         self.record_scans = record_scans
         self._noise_rng = np.random.default_rng(seed)
         self._seq = itertools.count(1)
@@ -177,19 +182,25 @@ class Simulation:
             except BaseException as exc:  # a failed event or an interrupt: hand it on
                 error = exc
 
-    def _readings(self, firings: list[tuple[float, list[int]]]) -> list[np.ndarray]:
+    def _readings(self, firings: list[tuple[float, Sequence[int]]]) -> list[np.ndarray]:
         poses = [(self.driver.pose_at_time(t), g) for t, g in firings]
-        values = self.ring.ranges_batch(self.world, poses)
-        if self.noise is not None:
-            values = [self.noise(v, self._noise_rng) for v in values]
-        return values
+        if not self.noise:
+            return self.ring.ranges_batch(self.world, poses)
+        out = []
+        for pose, group in poses:  # the models need the whole scan (incidence angles)
+            scan = self.ring.scan(self.world, pose)
+            readings = scan.ranges.copy()
+            for nm in self.noise:
+                readings = nm.apply(readings, scan, self.ring, self._noise_rng)
+            out.append(self.ring.clip(readings)[list(group)])
+        return out
 
     def _sonar(self) -> Generator[simpy.Event, Any, None]:
         # The ring fires on a fixed schedule, so one event per cycle suffices: each group's
         # pose is taken from the robot's recent path at its own firing time, and its readings
         # count from its echo time (see SensorBus).
         t_m = self.schedule.t_m
-        groups = [list(g) for g in self.schedule.groups]
+        groups = [tuple(int(i) for i in g) for g in self.schedule.groups]
         cycle = t_m * len(groups)
         while True:
             t0 = self.env.now
