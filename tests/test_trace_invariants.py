@@ -146,14 +146,20 @@ def test_experiment_traces_keep_every_invariant(name, world, seed, motions):
     assert n == prep.sim.server.selections > 0
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("seed", range(3, 11))
+@pytest.mark.parametrize("seed", range(10))
 @pytest.mark.parametrize("world", WORLDS)
 @pytest.mark.parametrize("name", sorted(EXPERIMENTS))
 def test_long_experiment_traces_keep_every_invariant(name, world, seed, motions):
+    # The claim, with the default parameters: experiments 1 and 2 in both worlds over
+    # ten seeds have no collision (docs/simulation.md); experiment 2 reaches its goal.
     prep = run(name, world, seed, until=600.0)
-    n = check_all(prep.sim.trace.records, prep.sim.timing, prep.model.automaton, motions)
+    records = prep.sim.trace.records
+    n = check_all(records, prep.sim.timing, prep.model.automaton, motions)
     assert n == prep.sim.server.selections > 0
+    assert [r for r in records if r["kind"] == "collision"] == []
+    assert [r for r in records if r["kind"] == "deadlock"] == []
+    if name == "experiment2":
+        assert prep.sim.goal_time is not None
 
 
 def test_the_checks_catch_a_wrong_selection(labmate, motions):
