@@ -128,7 +128,8 @@ def _add_render(sub: Any) -> None:
 def _optional_registrars() -> list[Callable[[Any], None]]:
     """Subcommands of higher layers, registered when their modules exist."""
     regs: list[Callable[[Any], None]] = []
-    for module in ("des_robot.cli_run", "des_robot.tolerance.cli"):
+    for module in ("des_robot.cli_run", "des_robot.tolerance.cli", "des_robot.timing.cli",
+                   "des_robot.paper"):
         try:
             mod = __import__(module, fromlist=["register"])
         except ImportError:
