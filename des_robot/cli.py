@@ -132,7 +132,9 @@ def _optional_registrars() -> list[Callable[[Any], None]]:
                    "des_robot.paper"):
         try:
             mod = __import__(module, fromlist=["register"])
-        except ImportError:
+        except ModuleNotFoundError as exc:
+            if exc.name != module:  # the module exists but something it imports is missing
+                raise
             continue
         regs.append(mod.register)
     return regs
