@@ -133,8 +133,9 @@ def _optional_registrars() -> list[Callable[[Any], None]]:
         try:
             mod = __import__(module, fromlist=["register"])
         except ModuleNotFoundError as exc:
-            if exc.name != module:  # the module exists but something it imports is missing
-                raise
+            missing = exc.name or ""
+            if not (module == missing or module.startswith(missing + ".")):
+                raise  # the module exists but something it imports is missing
             continue
         regs.append(mod.register)
     return regs
