@@ -124,7 +124,9 @@ class SimulatedLabmate:
         self._start(Motion.rotate(direction * self.w_r), angle / self.w_r)
 
     def stop(self) -> None:
-        """Stop where the robot is now."""
+        """Stop where the robot is now (nothing changes if it is already at rest)."""
+        if not self.moving:
+            return
         self._start(Motion.translate(0.0), math.inf)
 
     def read_sonars(self) -> np.ndarray:

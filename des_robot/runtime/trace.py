@@ -12,10 +12,10 @@ __all__ = ["Trace", "read_trace"]
 
 
 def _round(value: float) -> float | None:
-    if value != value or value in (math.inf, -math.inf):
-        return None
     r = round(value, 9)
-    return 0.0 if r == 0 else r
+    if r == 0:
+        return 0.0
+    return r if -math.inf < r < math.inf else None  # NaN and infinities become null
 
 
 def _clean(value: Any) -> Any:
