@@ -32,15 +32,13 @@ graphviz:
 demo: setup
 	@$(BIN)/des-robot check models/labmate.py
 	@$(BIN)/des-robot render models/labmate.py --out $(OUT) >/dev/null
-	@$(BIN)/des-robot run sim/experiment1.py --world lab --out $(OUT)/experiment1-lab
-	@$(BIN)/des-robot run sim/experiment1.py --world hallway --out $(OUT)/experiment1-hallway
-	@$(BIN)/des-robot run sim/experiment2.py --world lab --out $(OUT)/experiment2-lab
-	@$(BIN)/des-robot run sim/experiment2.py --world hallway --out $(OUT)/experiment2-hallway
+	@$(BIN)/des-robot paper --out $(OUT)/paper
 	@$(BIN)/python examples/server_timeline.py >/dev/null
 	@echo
-	@echo "State diagram and Table 1: $(OUT)/labmate.svg $(OUT)/labmate.mmd $(OUT)/table1.md"
-	@echo "Trajectories:             $(OUT)/experiment{1,2}-{lab,hallway}/trajectory.png"
-	@echo "Server timeline:          $(OUT)/server-timeline.png"
+	@echo "The paper, regenerated: $(OUT)/paper/index.html (Markdown twin: $(OUT)/paper/index.md)"
+	@echo "State diagram, Table 1: $(OUT)/labmate.svg $(OUT)/labmate.dot $(OUT)/labmate.mmd $(OUT)/table1.md"
+	@echo "Trajectories:           $(OUT)/paper/experiment{1,2}-{lab,hallway}/trajectory.png"
+	@echo "Server timeline:        $(OUT)/server-timeline.png"
 
 test: setup
 	@$(BIN)/python -m pytest -q

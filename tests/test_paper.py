@@ -1,0 +1,55 @@
+import re
+
+import pytest
+
+from des_robot.cli import main
+from des_robot.paper import build
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper")
+    index = build(out)
+    return out, index.read_text(), (out / "index.md").read_text()
+
+
+def test_every_entry_names_its_section_and_its_images_exist(report):
+    out, html_text, md = report
+    titles = re.findall(r"^## (.+)$", md, flags=re.M)
+    sections = re.findall(r"^\*Paper: (.+)\*$", md, flags=re.M)
+    assert len(titles) == len(sections) >= 9
+    for needed in ("Figure 13", "Figure 14", "Table 1", "Figures 15 and 16", "Figure 17",
+                   "Figure 18", "Figure 19", "Tolerance"):
+        assert any(t.startswith(needed) for t in titles), needed
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
+    assert len(images) >= 8
+    for image in images:
+        assert (out / image).stat().st_size > 1000, image
+    assert html_text.count("<h2>") == len(titles)
+    assert all(f'src="{img}"' in html_text for img in images)
+
+
+def test_the_report_carries_measured_numbers_not_placeholders(report):
+    _, _, md = report
+    assert md.count("| pass |") == 8
+    runs = re.findall(r"(\d+) simulated seconds, ([\d.]+) m travelled", md)
+    assert len(runs) == 4
+    assert all(float(d) > 1.0 for _, d in runs)
+    assert "0 collisions" in md
+    assert "TURN-LEFT 45 / TURN-RIGHT 45" in md  # Table 1 rendered from the model
+
+
+def test_missing_parts_are_flagged_not_faked(report):
+    _, _, md = report
+    for line in re.findall(r"\*\*Not available yet:\*\* (.+)", md):
+        assert line.endswith(".")
+    # whatever is flagged missing has no image under it
+    for block in md.split("\n## ")[1:]:
+        if "Not available yet" in block:
+            assert "![" not in block
+
+
+def test_cli_writes_the_report(tmp_path, capsys):
+    assert main(["paper", "--out", str(tmp_path)]) == 0
+    assert f"report: {tmp_path / 'index.html'}" in capsys.readouterr().out
+    assert (tmp_path / "index.md").exists()
