@@ -60,7 +60,8 @@ def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iter
     takeovers = _takeovers(records)
     if takeovers:
         ax.scatter([p[0] for p in takeovers], [p[1] for p in takeovers], marker="o",
-                   s=28, facecolors="none", edgecolors="#d62728", zorder=4)
+                   s=16, facecolors="none", edgecolors="#d62728", linewidths=0.8, alpha=0.7,
+                   zorder=4)
     hits = [r for r in records if r["kind"] == "collision"]
     if hits:
         ax.scatter([r["x"] for r in hits], [r["y"] for r in hits], marker="X", s=120,
