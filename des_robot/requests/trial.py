@@ -1,0 +1,70 @@
+"""One request in one short simulation: the unit of experiment 4's sweeps and of the tests."""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from des_robot.geometry import Pose, World
+from des_robot.model import Model
+from des_robot.requests.client import request_client
+from des_robot.requests.rig import Rig
+from des_robot.requests.spec import Request
+from des_robot.runtime import clients as builtin
+from des_robot.runtime.params import Timing
+from des_robot.runtime.system import ClientDef, Simulation
+from des_robot.sensors import ClientKind, ClientSpec
+
+__all__ = ["Trial", "run_request"]
+
+
+@dataclass(frozen=True)
+class Trial:
+    """What one request did: its ``measure`` (or ``request_failed``) record and the trace."""
+
+    record: dict[str, Any] | None
+    """The ``measure`` record, or ``None`` if the request failed."""
+    failure: str | None
+    """The failure's reason, or ``None``."""
+    cause: str | None
+    """Why it failed: ``"infeasible"`` (no plan), ``"lost"``, ``"fault"``, ``"no echo"``."""
+    records: list[dict[str, Any]]
+    """Every trace record of the run."""
+    retries: int
+    """How often the request started again."""
+
+
+def run_request(model: Model, world: World, start: Pose, request: Request, *, seed: int = 0,
+                avoidance: bool = True, priority: int = 3, until: float = 120.0,
+                timing: Mapping[str, Any] | None = None, noise: Sequence[Any] = (),
+                table: str = "table1") -> Trial:
+    """Run ``request`` once from ``start`` (with collision avoidance unless ``avoidance=False``).
+
+    The run ends when the request has been answered (or has failed), or at ``until``.
+    Collision avoidance is the model's ``collision-avoidance`` client with ``table`` (Table
+    1, turning away from the close side as in the experiments' scenarios).
+    """
+    t = Timing().with_(**dict(timing or {}))
+    sim = Simulation(model, world, start, [], timing=t, seed=seed, noise=noise,
+                     record_scans=False)
+    if avoidance:
+        spec = model.clients.get("collision-avoidance") or ClientSpec(
+            "collision-avoidance", ClientKind.COMMANDING_SENSOR, 1)
+        sim.add_client(ClientDef(spec, functools.partial(
+            builtin.collision_avoidance, table=model.tables[table], mirror=True)))
+    rig = Rig.of(sim)
+    sim.add_client(ClientDef(ClientSpec("ls-request", ClientKind.GENERAL_CONTROLLER, priority),
+                             functools.partial(request_client, requests=(request,), rig=rig,
+                                               on_done=sim.goal_reached)))
+    sim.run(until)
+    records = sim.trace.records
+    measured = next((r for r in records if r["kind"] == "measure"), None)
+    failed = next((r for r in records if r["kind"] == "request_failed"), None)
+    retries = sum(1 for r in records if r["kind"] == "request_retry")
+    reason = failed["reason"] if failed is not None else (
+        None if measured is not None else f"no answer within {until:g} s")
+    cause = failed["cause"] if failed is not None else (None if measured is not None
+                                                        else "timeout")
+    return Trial(measured, reason, cause, records, retries)

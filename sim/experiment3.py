@@ -1,0 +1,28 @@
+"""Experiment 3 (ours; the paper's text of it is lost): the sensors at three levels at once
+(paper, Section 5.1). While collision avoidance (priority 1) and the simple navigator
+(priority 9) drive the robot as in experiment 1, a monitoring process listens to the four
+logical sensors as intelligent sensors only (close/far events, "obstacle close on the
+left"), and a general controller builds an occupancy map from the raw ring (dumb sensors),
+marking each reading's arc, its tolerance region, occupied and the cone before it free.
+
+    des-robot run sim/experiment3.py
+    des-robot run sim/experiment3.py --world hallway
+
+Besides the standard outputs it writes map.png (the map beside the true world), map.json
+(its accuracy against the world's geometry) and monitor.log.
+"""
+
+from des_robot.mapping.recipes import map_recipe, monitor_recipe
+from des_robot.mapping.reports import map_report
+from des_robot.scenario import Scenario, collision_avoidance, navigator
+
+scenario = Scenario(
+    name="experiment3",
+    description="collision avoidance + navigator, a monitor and a map builder",
+    model="../models/labmate.py",
+    world="lab",
+    clients=[collision_avoidance(), navigator(), monitor_recipe(), map_recipe()],
+    until=600.0,
+    seed=0,
+    reports=[map_report],
+)
