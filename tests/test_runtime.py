@@ -478,3 +478,34 @@ def test_sonar_noise_is_seeded_and_changes_readings(labmate):
     assert not any(10.7 in scan for scan in clean)
     with pytest.raises(TypeError, match="has no apply"):
         Simulation(labmate, world, world.pose("start"), [], noise=[object()])
+
+
+def test_outcome_sees_its_broadcast_when_two_arrive_at_the_same_instant(labmate):
+    from des_robot.commands import Command
+
+    fates = []
+
+    def waiter(ctx):
+        msg = ctx.send("GET-POSITION")  # selected and broadcast at ~0.03 s
+        fates.append((yield from ctx.outcome(msg, timeout=1.0)))
+
+    def crowd(ctx):
+        # at the very instant of the waiter's own broadcast, a second one lands in its inbox
+        yield ctx.env.timeout(0.0)
+        target = sim_box["sim"].contexts["waiter"]
+        original = target.deliver
+
+        def deliver_twice(message):
+            if isinstance(message, Broadcast) and message.sender == "waiter":
+                original(Broadcast(Command("DONE"), "robot", "IDLE", ctx.env.now))
+            original(message)
+
+        target.deliver = deliver_twice
+        sim_box["sim"].server.inboxes["waiter"].sink = deliver_twice
+
+    sim_box: dict = {}
+    sim = Simulation(labmate, ROOM, CENTRE, [client("waiter", 5, waiter),
+                                            client("crowd", 6, crowd)], record_scans=False)
+    sim_box["sim"] = sim
+    sim.run(2.0)
+    assert fates == ["executed"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import random
+from collections import deque
 from collections.abc import Callable, Generator, Mapping, Sequence
 from typing import Any
 
@@ -112,6 +113,9 @@ class ClientContext:
         self._broadcast: simpy.Event = env.event()
         self._waiting: dict[type, simpy.Event] = {}
         self.outbox: Channel | None = None
+        self._received = 0
+        self._log: deque[tuple[int, Any]] = deque(maxlen=256)
+        self._sent_marks: dict[int, int] = {}
         self.cpu: simpy.Resource | None = None
         """The shared processors, when the run models them (else ``None``)."""
 
@@ -171,6 +175,9 @@ class ClientContext:
                              f"of {sorted(self.commands)!r}")
         cmd = command if isinstance(command, Command) else self.commands.make(command, arg)
         msg = CommandMsg(self.signature, cmd, self.env.now, self._seq())
+        self._sent_marks[msg.seq] = self._received
+        if len(self._sent_marks) > 256:  # marks of commands nobody waited for
+            self._sent_marks.pop(next(iter(self._sent_marks)))
         self.trace.emit(self.env.now, "command", client=self.name,
                         priority=self.signature.priority, command=cmd.name, arg=cmd.arg)
         assert self.outbox is not None, "client is not connected to a server"
@@ -212,10 +219,11 @@ class ClientContext:
         """
         env = self.env
         deadline = env.now + timeout
-        while env.now < deadline:
-            waits = [self.next_broadcast(), self.wait_for(Notice), self.wait_for(Reject)]
-            got = yield env.any_of([env.timeout(deadline - env.now), *waits])
-            for value in got.values():
+        mark = self._mark_of(msg)
+        while True:
+            # scan everything delivered since the command was sent: several messages can
+            # arrive at the same instant, and a wake-up only says that something came
+            for value in self._since(mark):
                 if isinstance(value, Broadcast) and value.sender == self.name and \
                         value.command == msg.command:
                     return "executed"
@@ -223,7 +231,18 @@ class ClientContext:
                     return "cleared"
                 if isinstance(value, Reject) and value.command == msg.command:
                     return "refused"
-        return "unknown"
+            if env.now >= deadline:
+                return "unknown"
+            mark = self._received
+            yield env.any_of([env.timeout(deadline - env.now), self.next_broadcast(),
+                              self.wait_for(Notice), self.wait_for(Reject)])
+
+    def _mark_of(self, msg: CommandMsg) -> int:
+        """The inbox position when ``msg`` was sent (nothing about it can come earlier)."""
+        return self._sent_marks.pop(msg.seq, self._received)
+
+    def _since(self, mark: int) -> list[Any]:
+        return [m for n, m in self._log if n > mark]
 
     def ask(self, command: str, arg: float | None = None
             ) -> Generator[simpy.Event, Any, Any]:
@@ -234,16 +253,18 @@ class ClientContext:
         notice) or the controller refused it.
         """
         msg = self.send(command, arg)
+        mark = self._mark_of(msg)
         while True:
-            got = yield self.env.any_of([self.wait_for(Position), self.wait_for(Notice),
-                                         self.wait_for(Reject)])
-            for value in got.values():
+            for value in self._since(mark):
                 if isinstance(value, Position):
                     return value
                 if isinstance(value, Notice) and value.own.seq == msg.seq:
                     return None
                 if isinstance(value, Reject) and value.command == msg.command:
                     return None
+            mark = self._received
+            yield self.env.any_of([self.wait_for(Position), self.wait_for(Notice),
+                                   self.wait_for(Reject)])
 
     def next_broadcast(self) -> simpy.Event:
         """An event carrying the next :class:`Broadcast`."""
@@ -258,6 +279,8 @@ class ClientContext:
 
     def deliver(self, msg: Any) -> None:
         """Inbox: called by the channel when a message arrives."""
+        self._received += 1
+        self._log.append((self._received, msg))
         if isinstance(msg, Broadcast):
             self.state = msg.state
             self.last_broadcast = msg
