@@ -394,3 +394,13 @@ def test_register_adds_the_tolerance_subcommand(capsys):
     args = parser.parse_args(["tolerance", "ring", "2", "--json"])
     assert args.func(args) == 0
     assert json.loads(capsys.readouterr().out)["n_sensors"] == 24
+
+
+def test_a_tolerance_the_first_reading_meets_needs_no_strategy():
+    # 2 * 2.13 * tan(11 deg) = 0.828 m <= 0.9 m: one reading answers, even if the caller
+    # only allowed the neighbour strategy (this used to be refused as unreachable).
+    p = SonarParams()
+    got = plan(p, 2.13, tolerance=0.9, strategies=("neighbour",), min_probability=0.1)
+    assert got.strategy == "repeat"
+    assert got.tolerance == pytest.approx(2 * 2.13 * math.tan(math.radians(11)))
+    assert got.probability == 1.0

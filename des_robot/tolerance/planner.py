@@ -184,6 +184,11 @@ def _plan_tolerance(ctx: Context, y: float, width: float, chosen: tuple[str, ...
     found = _pick([_fastest(ctx, s, y, width) for s in chosen], _by_time)
     if found is not None:
         return found
+    if "repeat" not in chosen:
+        # whatever the strategies, a request the first reading already meets needs no more
+        single = _fastest(ctx, "repeat", y, width)
+        if single is not None:
+            return single
     best = _pick([_within(ctx, s, y, math.inf) for s in chosen], _by_width)
     limit = min_width(ctx.params)
     if best is None:
