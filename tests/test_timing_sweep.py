@@ -1,0 +1,232 @@
+"""Sweeps: the grid, resuming an interrupted sweep, the summary, and the Dask executor."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+from des_robot.timing.grid import Grid, parse_vary
+from des_robot.timing.runner import RunSpec, run
+from des_robot.timing.summary import summarize, summary_markdown
+from des_robot.timing.sweep import (
+    RESULTS,
+    ExecutorUnavailable,
+    SweepError,
+    dask_executor,
+    read_results,
+    sweep,
+)
+
+ROOT = Path(__file__).resolve().parent.parent
+MODEL = ROOT / "models" / "labmate.py"
+LAB = ROOT / "sim" / "worlds" / "lab.json"
+
+FLAKY = f"""
+from pathlib import Path
+from des_robot.scenario import Scenario, custom
+from des_robot.timing import SCHEMES, Scheme, SensorCosts, centralized
+
+MARKER = Path(__file__).with_name("broken")
+
+def probe(ctx):
+    if MARKER.exists() and len(ctx.ring()) == 16:
+        raise RuntimeError("transducer 16 is broken")
+    while True:
+        yield ctx.env.timeout(10.0)
+
+costs = SensorCosts(read=0.001, interpret=0.001)
+schemes = {{**SCHEMES, "flaky": Scheme(
+    "flaky", lambda c: [centralized(c), custom("probe", probe, priority=5)],
+    {{"central": "central"}}, bound="centralized")}}
+scenario = Scenario(name="flaky", model={str(MODEL)!r}, world={str(LAB)!r}, clients=[],
+                    until=20.0)
+"""
+
+
+@pytest.fixture
+def study(tmp_path) -> Path:
+    path = tmp_path / "flaky.py"
+    path.write_text(FLAKY, encoding="utf-8")
+    return path
+
+
+def grid(path: Path, sensors=(8, 12), scheme=("flaky",), reps=2, until=15.0) -> Grid:
+    return Grid(path, {"scheme": list(scheme), "sensors": list(sensors), "processors": [1]},
+                reps, until)
+
+
+def keys(path: Path) -> list[str]:
+    return [r["key"] for r in read_results(path)]
+
+
+# -- the grid -----------------------------------------------------------------------------------
+
+
+def test_the_grid_makes_every_combination_with_one_seed_per_replication(study):
+    g = Grid(study, {"scheme": ["a", "b"], "sensors": [8, 12, 24], "processors": [1, 2]}, 3,
+             60.0)
+    specs = g.specs()
+    assert len(specs) == 2 * 3 * 2 * 3
+    assert sorted({s.replication for s in specs}) == [0, 1, 2]
+    assert len({s.key("x") for s in specs}) == len(specs)
+    assert g.varied == ["scheme", "sensors", "processors"]
+
+
+@pytest.mark.parametrize(("item", "message"), [
+    ("bogus=1", r"--vary 'bogus': unknown parameter; must be one of \['sensors'"),
+    ("sensors=8,a", r"--vary sensors: 'a' is not a whole number"),
+    ("sensors=6", r"--vary sensors=6: the number of sensors must be a positive multiple of 4"),
+    ("processors=-1", r"--vary processors=-1: must be >= 0"),
+    ("scheme=magic", r"--vary scheme: unknown scheme 'magic'; must be one of \['flaky'\]"),
+    ("sensors", r"expected NAME=V1,V2"),
+    ("sensors=", r"--vary sensors: no values given"),
+    ("read_time=fast", r"--vary read_time: 'fast' is not a number"),
+    ("decision_time=-0.1", r"--vary decision_time=-0.1: must be a finite number >= 0"),
+])
+def test_bad_vary_options_name_the_option(item, message):
+    with pytest.raises(ValueError, match=message):
+        parse_vary([item], schemes=["flaky"])
+
+
+def test_a_parameter_varied_twice_is_refused():
+    with pytest.raises(ValueError, match="--vary sensors is given twice"):
+        parse_vary(["sensors=8", "sensors=12"], schemes=[])
+
+
+def test_vary_accepts_timing_parameters_and_dashes():
+    axes = parse_vary(["message-latency=0.005,0.05", "sensors=8,8,12"], schemes=[])
+    assert axes == {"message_latency": [0.005, 0.05], "sensors": [8, 12]}
+
+
+@pytest.mark.parametrize(("reps", "until", "message"), [
+    (0, 10.0, "--replications must be a whole number >= 1"),
+    (1, 0.0, "--until must be a positive number"),
+])
+def test_bad_grids_are_refused(study, reps, until, message):
+    with pytest.raises(ValueError, match=message):
+        grid(study, reps=reps, until=until)
+
+
+# -- running, resuming ---------------------------------------------------------------------------
+
+
+def test_runs_are_reproducible():
+    spec = RunSpec(str(ROOT / "sim" / "timing.py"), "distributed", 12, 1, 3, 20.0)
+    a, b = run(spec), run(spec)
+    a.pop("wall_seconds")
+    b.pop("wall_seconds")
+    assert a == b
+    assert a["seed"] == 3
+
+
+def test_a_sweep_of_part_of_the_grid_resumes_with_the_rest(study, tmp_path):
+    out = tmp_path / "out"
+    seen: list[tuple[int, int]] = []
+    first = sweep(grid(study, sensors=(8,)), out, workers=2,
+                  progress=lambda d, t: seen.append((d, t)))
+    assert (first.ran, first.skipped) == (2, 0)
+    assert seen[0] == (0, 2)
+    assert seen[-1] == (2, 2)
+    second = sweep(grid(study, sensors=(8, 12)), out, workers=2)
+    assert (second.ran, second.skipped) == (2, 2)
+    assert len(second.rows) == 4
+    again = sweep(grid(study, sensors=(8, 12)), out, workers=2)
+    assert again.ran == 0
+    assert len(keys(out / RESULTS)) == 4 == len(set(keys(out / RESULTS)))
+
+
+def test_a_sweep_stopped_by_a_failing_run_loses_nothing_and_resumes(study, tmp_path):
+    out = tmp_path / "out"
+    (study.parent / "broken").write_text("", encoding="utf-8")
+    g = grid(study, sensors=(8, 12, 16))
+    with pytest.raises(SweepError, match=r"run scheme=flaky, sensors=16, processors=1, "
+                                         r"replication \d failed: SimulationError: .*"
+                                         r"transducer 16 is broken") as info:
+        sweep(g, out, workers=2)
+    kept = keys(out / RESULTS)
+    assert info.value.done == len(kept) >= 4  # every run that finished is in the file
+    assert all('"sensors": 16' not in k for k in kept)
+    (study.parent / "broken").unlink()
+    resumed = sweep(g, out, workers=2)
+    assert resumed.ran == 6 - len(kept)
+    assert resumed.skipped == len(kept)
+    assert len(set(keys(out / RESULTS))) == 6 == len(keys(out / RESULTS))
+
+
+def test_a_line_cut_short_by_an_interruption_is_ignored_and_repaired(study, tmp_path):
+    out = tmp_path / "out"
+    sweep(grid(study, sensors=(8,), reps=1), out, workers=1)
+    with open(out / RESULTS, "a", encoding="utf-8") as fh:
+        fh.write('{"key": "half a li')
+    assert len(read_results(out / RESULTS)) == 1
+    result = sweep(grid(study, sensors=(8, 12), reps=1), out, workers=1)
+    assert result.ran == 1
+    assert len(read_results(out / RESULTS)) == 2
+
+
+# -- the summary ----------------------------------------------------------------------------------
+
+
+def test_the_summary_has_a_row_per_scheme_and_point_with_confidence_intervals(tmp_path):
+    g = Grid(ROOT / "sim" / "timing.py",
+             {"scheme": ["centralized", "distributed"], "sensors": [8, 24], "processors": [2]},
+             2, 30.0)
+    result = sweep(g, tmp_path, workers=2)
+    entries = summarize(result.rows, g.axes)
+    assert [(e["params"]["scheme"], e["params"]["sensors"]) for e in entries] == [
+        ("centralized", 8), ("centralized", 24), ("distributed", 8), ("distributed", 24)]
+    for e in entries:
+        assert e["replications"] == 2
+        assert e["seeds"] == [0, 1]
+        rt = e["response_time"]["mean"]
+        values = [r["response_time"]["mean"] for r in result.rows if r["params"] == e["params"]]
+        assert rt["mean"] == pytest.approx(sum(values) / 2)
+        assert rt["ci95"] is not None
+        assert rt["worst"] == max(values)
+        assert e["bound_holds"] is True
+    md = summary_markdown(entries, g.axes)
+    assert md.count("\n") == 2 + len(entries)
+    assert md.splitlines()[0].startswith("| scheme | sensors | response mean")
+
+
+# -- Dask ----------------------------------------------------------------------------------------
+
+
+def test_a_sweep_on_a_dask_cluster_gives_the_same_results(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    g = Grid(ROOT / "sim" / "timing.py",
+             {"scheme": ["centralized", "distributed"], "sensors": [8, 24], "processors": [1]},
+             1, 20.0)
+    local = sweep(g, tmp_path / "local", workers=2)
+    with distributed.LocalCluster(processes=False, n_workers=1, threads_per_worker=2,
+                                  dashboard_address=None) as cluster, \
+            dask_executor(cluster.scheduler_address) as ex:
+        remote = sweep(g, tmp_path / "dask", executor=ex)
+    assert remote.ran == 4
+
+    def strip(rows):
+        return {r["key"]: {k: v for k, v in r.items() if k != "wall_seconds"} for r in rows}
+
+    assert strip(remote.rows) == strip(local.rows)
+    lines = (tmp_path / "dask" / RESULTS).read_text(encoding="utf-8").splitlines()
+    assert [json.loads(x)["key"] for x in lines] == [r["key"] for r in read_results(
+        tmp_path / "dask" / RESULTS)]
+
+
+def test_no_dask_scheduler_at_the_address_is_one_clear_error():
+    pytest.importorskip("distributed")
+    with pytest.raises(ExecutorUnavailable, match=r"no Dask scheduler answers at "
+                                                  r"'tcp://127.0.0.1:9': .*"), \
+            dask_executor("tcp://127.0.0.1:9", timeout=0.5):
+        pass
+
+
+def test_missing_dask_is_one_clear_error(monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    with pytest.raises(ExecutorUnavailable, match=r"--dask needs the 'distributed' package; "
+                                                  r"install it with pip install"), \
+            dask_executor("tcp://127.0.0.1:8786"):
+        pass
