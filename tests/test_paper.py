@@ -1,4 +1,5 @@
 import re
+from pathlib import Path
 
 import pytest
 
@@ -49,7 +50,26 @@ def test_missing_parts_are_flagged_not_faked(report):
             assert "![" not in block
 
 
-def test_cli_writes_the_report(tmp_path, capsys):
-    assert main(["paper", "--out", str(tmp_path)]) == 0
+def test_cli_runs_the_build_and_reports_where(tmp_path, capsys, monkeypatch):
+    # the build itself is exercised by the fixture above; here only the command's wiring
+    import des_robot.paper as paper
+
+    seen = {}
+
+    def fake_build(out, *, seed, progress):
+        seen.update(out=out, seed=seed)
+        return Path(out) / "index.html"
+
+    monkeypatch.setattr(paper, "build", fake_build)
+    assert main(["paper", "--out", str(tmp_path), "--seed", "3"]) == 0
+    assert seen == {"out": str(tmp_path), "seed": 3}
     assert f"report: {tmp_path / 'index.html'}" in capsys.readouterr().out
-    assert (tmp_path / "index.md").exists()
+
+
+def test_timing_comparison_is_in_the_report(report):
+    out, _, md = report
+    block = md.split("## Timing: distributed against centralized control")[1]
+    assert "Not available yet" not in block
+    assert "| centralized | 48 | 1 |" in block
+    assert "| distributed | 48 | 4 |" in block
+    assert (out / "timing" / "results.jsonl").read_text().count("\n") == 24

@@ -7,8 +7,10 @@ of the paper it answers. Parts whose code is not there yet are listed as missing
 from __future__ import annotations
 
 import argparse
+import contextlib
 import html
 import importlib
+import io
 import json
 import sys
 import time
@@ -149,17 +151,36 @@ def _optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> 
         entries.append(Entry(title, section, "Ours: the paper's text of this experiment is "
                              "lost.", images=images or [f"{name}/trajectory.png"],
                              markdown="\n".join(t.read_text(encoding="utf-8") for t in tables)))
+    study = _repo_file("sim", "timing.py")
     try:
-        timing = importlib.import_module("des_robot.timing")
+        importlib.import_module("des_robot.timing.cli")
     except ModuleNotFoundError:
-        timing = None
-    entry = getattr(timing, "paper_entry", None)
-    if entry is None:
         entries.append(Entry("Timing: distributed against centralized control",
                              "Sections 1 and 5", missing="the timing analysis is not there yet"))
-    else:
-        progress("timing comparison")
-        entries.append(entry(out / "timing", seed=seed))
+        return entries
+    progress("timing comparison (a small sweep)")
+    folder = out / "timing"
+    from des_robot.cli import main
+
+    argv = ["timing", str(study), "--vary", "sensors=8,24,48", "--vary", "processors=1,4",
+            "--vary", "scheme=centralized,distributed", "--replications", "2",
+            "--until", "120", "--out", str(folder)]
+    with contextlib.redirect_stdout(io.StringIO()):  # the report shows the table itself
+        code = main(argv)
+    if code != 0:
+        entries.append(Entry("Timing: distributed against centralized control",
+                             "Sections 1 and 5", missing="the timing sweep failed"))
+        return entries
+    entries.append(Entry(
+        "Timing: distributed against centralized control", "Sections 1 and 5",
+        "The paper's central claim, measured: response time (between consecutive executed "
+        "commands) and reaction latency (from an obstacle entering the close band to the "
+        "avoiding command) as sensors are added, for one central controller and for the "
+        "distributed scheme, on 1 and 4 processors (a small sweep: 2 replications of 120 s; "
+        "docs/timing.md has the full one and the assumptions). `worst / bound` compares the "
+        "longest simulated reaction with the analytic worst case.",
+        images=["timing/response_time.png", "timing/reaction_latency.png"],
+        markdown=(folder / "summary.md").read_text(encoding="utf-8")))
     return entries
 
 
