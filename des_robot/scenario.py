@@ -210,7 +210,9 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
         path = Path(name)
         w = load_world(path if path.is_absolute() or world is not None else base / path)
     else:  # a bare name: worlds/ beside the scenario first, then sim/worlds here
-        w = load_world(name, [base / "worlds", Path.cwd() / "sim" / "worlds"])
+        dirs = list(dict.fromkeys([(base / "worlds").resolve(),
+                                   (Path.cwd() / "sim" / "worlds").resolve()]))
+        w = load_world(name, dirs)
     start = _pose(w, sc.start, "start")
     if not w.contains_free(footprint(start)):
         raise ValueError(f"the robot starts inside an obstacle or outside world {w.name!r} "

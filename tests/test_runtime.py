@@ -509,3 +509,8 @@ def test_outcome_sees_its_broadcast_when_two_arrive_at_the_same_instant(labmate)
     sim_box["sim"] = sim
     sim.run(2.0)
     assert fates == ["executed"]
+
+
+def test_timing_refuses_booleans_for_numbers():
+    with pytest.raises(ValueError, match=r"\['processors'\]"):
+        Timing(processors=True)

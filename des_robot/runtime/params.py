@@ -46,7 +46,8 @@ class Timing:
 
     def __post_init__(self) -> None:
         bad = [f.name for f in fields(self)
-               if not isinstance(getattr(self, f.name), (int, float))
+               if isinstance(getattr(self, f.name), bool)
+               or not isinstance(getattr(self, f.name), (int, float))
                or not math.isfinite(getattr(self, f.name)) or getattr(self, f.name) < 0]
         if bad:
             raise ValueError(f"timing parameters must be finite numbers >= 0: {bad!r}")
