@@ -6,12 +6,12 @@ import gc
 import itertools
 import json
 import math
-import re
 import warnings
 from collections import Counter
 from pathlib import Path
 
 import pytest
+from helpers import assert_one_line_error
 
 from des_robot.cli import main
 from des_robot.cli_run import run_scenario
@@ -57,14 +57,6 @@ def run_cli(capsys, *args) -> tuple[int, str, str]:
     code = main(["run", *map(str, args)])
     out, err = capsys.readouterr()
     return code, out, err
-
-
-def assert_one_line_error(err: str, pattern: str) -> None:
-    assert "Traceback" not in err
-    lines = err.splitlines()
-    assert len(lines) == 1, err
-    assert lines[0].startswith("error: ")
-    assert re.search(pattern, lines[0]), (pattern, lines[0])
 
 
 # -- a normal run ---------------------------------------------------------------------------

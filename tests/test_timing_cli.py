@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import json
-import re
 from pathlib import Path
 
 import pytest
+from helpers import assert_one_line_error
 
 import des_robot.timing.sweep as sweep_module
 from des_robot.cli import main
@@ -21,14 +21,6 @@ def timing(capsys, *args) -> tuple[int, str, str]:
     code = main(["timing", *map(str, args)])
     out, err = capsys.readouterr()
     return code, out, err
-
-
-def assert_one_line_error(err: str, pattern: str) -> None:
-    assert "Traceback" not in err
-    lines = err.splitlines()
-    assert len(lines) == 1, err
-    assert lines[0].startswith("error: ")
-    assert re.search(pattern, lines[0]), (pattern, lines[0])
 
 
 def test_help_has_an_example(capsys):

@@ -14,6 +14,7 @@ from des_robot.geometry import FiringSchedule, Pose, SonarRing, World
 from des_robot.mapping.accuracy import accuracy
 from des_robot.mapping.clients import integrate
 from des_robot.mapping.grid import OccupancyGrid
+from des_robot.report.figures import new_figure, save_figure
 
 __all__ = ["grid_from_records", "map_report", "monitor_log", "plot_map"]
 
@@ -55,16 +56,13 @@ def plot_map(world: World, grid: OccupancyGrid, records: Sequence[dict[str, Any]
              paths: Iterable[Path], *, title: str = "", scores: dict[str, Any] | None = None
              ) -> list[Path]:
     """The true world with the robot's path (left) beside the occupancy map (right)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
     from matplotlib.patches import Polygon as MplPolygon
 
     from des_robot.report.trajectory import path_segments
 
     x0, y0, x1, y1 = grid.bounds
     aspect = (y1 - y0) / max(x1 - x0, 1e-9)
-    fig = Figure(figsize=(13, max(3.5, 6.2 * aspect) + 1.0), dpi=110)
-    FigureCanvasAgg(fig)
+    fig = new_figure(13, max(3.5, 6.2 * aspect) + 1.0)
     left, right = fig.subplots(1, 2, sharex=True, sharey=True)
     bx, by = world.boundary.exterior.xy
     left.fill(bx, by, color="#f7f7f2", zorder=0)
@@ -97,11 +95,7 @@ def plot_map(world: World, grid: OccupancyGrid, records: Sequence[dict[str, Any]
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    written = []
-    for p in paths:
-        fig.savefig(p, metadata={"Date": None} if str(p).endswith(".svg") else None)
-        written.append(Path(p))
-    return written
+    return save_figure(fig, paths)
 
 
 def map_report(prepared: Any, out: Path) -> list[Path]:

@@ -9,21 +9,13 @@ from typing import Any
 import numpy as np
 
 from des_robot.model import Model
+from des_robot.report.figures import new_figure
 from des_robot.table import Command, NoCommand, OneOf
 
 __all__ = ["plot_reaction_cases", "plot_sensor_groups", "plot_tolerance_curves"]
 
 GROUP_COLOURS = {"LS-FRWD": "#1f77b4", "LS-LEFT": "#2ca02c", "LS-BKWD": "#9467bd",
                  "LS-RIGHT": "#d62728"}
-
-
-def _figure(width: float, height: float) -> Any:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width, height), dpi=110)
-    FigureCanvasAgg(fig)
-    return fig
 
 
 def plot_sensor_groups(model: Model, path: Path) -> Path:
@@ -35,7 +27,7 @@ def plot_sensor_groups(model: Model, path: Path) -> Path:
     theta = math.degrees(float(p.get("theta", math.radians(11.0))))
     first = float(p.get("first_angle", 0.0))
     owner = {i: name for name, s in model.sensors.items() for i in s.sensors}
-    fig = _figure(6.5, 6.5)
+    fig = new_figure(6.5, 6.5)
     ax = fig.add_subplot()
     ax.add_patch(Rectangle((-0.38, -0.38), 0.76, 0.76, facecolor="#eeeeee", edgecolor="black"))
     ax.annotate("", xy=(0.3, 0), xytext=(-0.1, 0), arrowprops={"arrowstyle": "->", "lw": 2})
@@ -88,7 +80,7 @@ def plot_reaction_cases(model: Model, table_name: str, path: Path, *, mirror: bo
     combos = list(table.combinations())
     states = table.domains["state"]
     cases = sorted({c[1:] for c in combos})
-    fig = _figure(13, 1.6 * len(states) + 0.5)
+    fig = new_figure(13, 1.6 * len(states) + 0.5)
     for row, state in enumerate(states):
         for k, case in enumerate(cases):
             ax = fig.add_subplot(len(states), len(cases), row * len(cases) + k + 1)
@@ -129,7 +121,7 @@ def plot_tolerance_curves(path: Path) -> Path:
 
     p = SonarParams()
     ys = np.linspace(p.y_min, 6.0, 200)
-    fig = _figure(7.5, 4.5)
+    fig = new_figure(7.5, 4.5)
     ax = fig.add_subplot()
     ax.plot(ys, [region_width(p, y) for y in ys], label="one reading: 2 y tan(theta)")
     wide = ys[2 * ys * math.tan(p.theta) > 0.2]  # the cones overlap only beyond this

@@ -6,6 +6,8 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from des_robot.report.figures import new_figure, save_figure
+
 __all__ = ["plot_timeline"]
 
 STATE_COLOURS = {"IDLE": "#dddddd", "FORWARD": "#9ecae1", "BACKWARD": "#c6dbef",
@@ -20,16 +22,13 @@ def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t
     (filled) or was cleared (open); the server lane shows each decision from the first
     competing command to its broadcast; the robot lane shows its states.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
     from matplotlib.patches import Rectangle
 
     recs = [r for r in records if t0 <= r["t"] <= t1]
     clients = sorted({r["client"] for r in recs if r["kind"] == "command"})
     lanes = {c: i for i, c in enumerate(clients)}
     server_y, robot_y = len(clients), len(clients) + 1
-    fig = Figure(figsize=(11, 1.0 + 0.55 * (len(clients) + 2)), dpi=110)
-    FigureCanvasAgg(fig)
+    fig = new_figure(11, 1.0 + 0.55 * (len(clients) + 2))
     ax = fig.add_subplot()
     pending: list[dict[str, Any]] = []
     for r in recs:
@@ -75,8 +74,4 @@ def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t
                  "decisions (window, selection, execution)", fontsize=9)
     ax.grid(axis="x", alpha=0.3)
     fig.tight_layout()
-    written = []
-    for path in paths:
-        fig.savefig(path, metadata={"Date": None} if str(path).endswith(".svg") else None)
-        written.append(Path(path))
-    return written
+    return save_figure(fig, paths)

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.geometry import World
+from des_robot.report.figures import new_figure, save_figure
 
 __all__ = ["path_segments", "plot_trajectory"]
 
@@ -33,13 +34,10 @@ def path_segments(records: Iterable[dict[str, Any]]) -> list[tuple[float, float,
 def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iterable[Path],
                     *, title: str = "", goal: tuple[float, float] | None = None) -> list[Path]:
     """Draw the run into each of ``paths`` (PNG, SVG, ... by suffix) and return them."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
     from matplotlib.patches import Polygon as MplPolygon
 
-    fig = Figure(figsize=(9, 9 * _aspect(world)), dpi=110)
-    FigureCanvasAgg(fig)
+    fig = new_figure(9, 9 * _aspect(world))
     ax = fig.add_subplot()
     bx, by = world.boundary.exterior.xy
     ax.fill(bx, by, color="#f7f7f2", zorder=0)
@@ -87,11 +85,7 @@ def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iter
     ax.set_ylabel("y (m)")
     ax.set_title(title)
     fig.tight_layout()
-    written = []
-    for p in paths:
-        fig.savefig(p, metadata={"Date": None} if str(p).endswith(".svg") else None)
-        written.append(Path(p))
-    return written
+    return save_figure(fig, paths)
 
 
 def _aspect(world: World) -> float:

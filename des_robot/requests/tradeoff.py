@@ -8,6 +8,8 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from des_robot.report.figures import new_figure, save_figure
+
 __all__ = ["plot_tradeoff", "table", "table_markdown"]
 
 COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
@@ -100,12 +102,9 @@ def plot_tradeoff(entries: Sequence[dict[str, Any]], paths: Iterable[Path], *,
     estimate to the doorway's edge (bars from the mean to the largest). One colour per
     strategy, one point per requested tolerance.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
     from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
 
-    fig = Figure(figsize=(12, 5.4), dpi=110)
-    FigureCanvasAgg(fig)
+    fig = new_figure(12, 5.4)
     left, right = fig.subplots(1, 2, sharey=True)
     configs = list(dict.fromkeys(e["config"] for e in entries))
     for k, cfg in enumerate(configs):
@@ -136,8 +135,4 @@ def plot_tradeoff(entries: Sequence[dict[str, Any]], paths: Iterable[Path], *,
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    written = []
-    for p in paths:
-        fig.savefig(p, metadata={"Date": None} if str(p).endswith(".svg") else None)
-        written.append(Path(p))
-    return written
+    return save_figure(fig, paths)

@@ -13,6 +13,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from des_robot.report.figures import new_figure
+
 __all__ = ["plot_metric", "x_axis"]
 
 COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b")
@@ -46,9 +48,6 @@ def plot_metric(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]], m
     intervals; dashed lines each run's 95th percentile (averaged); for the reaction latency,
     dotted lines are the worst run's maximum and dash-dotted ones the analytic bound.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
     x = x_axis(axes)
     schemes = list(axes.get("scheme", []))
     panel_keys = [k for k, v in axes.items() if k not in (x, "scheme") and len(v) > 1]
@@ -58,8 +57,7 @@ def plot_metric(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]], m
     wrapped = [line for n in notes for line in textwrap.wrap(n, int(width * 15))]
     text_h = 0.13 * len(wrapped) + 0.1  # inches of notes below the panels
     height = 3.4 + 1.1 + 0.7 + text_h  # panels, title and legend, axis labels, notes
-    fig = Figure(figsize=(width, height), dpi=110)
-    FigureCanvasAgg(fig)
+    fig = new_figure(width, height)
     grid = fig.add_gridspec(1, len(panels), left=0.8 / width, right=1 - 0.2 / width,
                             top=1 - 1.1 / height, bottom=(text_h + 0.7) / height, wspace=0.25)
     share = None
