@@ -7,8 +7,9 @@ Run from the repository root: ``python benchmarks/bench_runtime.py [--repeat 5]`
 (b) One client sends N commands through a ``Simulation``'s server, one at a time (send, wait
     for the broadcast, send the next), with commands that do not move the robot and the sonar
     slowed so that it never fires; against a bare ``simpy.Store`` put/get loop of N messages
-    in the same process. Wall time per message, medians over the repeats, and their ratio (the
-    issue's target: <= 3x).
+    in the same process, and against a bare round trip through a SimPy server process (the
+    same hops: request Store, server process, reply Store). Wall time per message, medians
+    over the repeats, and the ratios (the issue's target: <= 3x).
 """
 
 from __future__ import annotations
@@ -86,6 +87,30 @@ def store_per_message(n: int) -> float:
     return (time.perf_counter() - t0) / n
 
 
+def store_round_trip(n: int) -> float:
+    """Wall seconds per request through a bare SimPy server process: the same hops as a
+    command and its broadcast (client -> server Store -> server process -> reply Store ->
+    client), with no window, latency, selection or trace."""
+    env = simpy.Environment()
+    requests, replies = simpy.Store(env), simpy.Store(env)
+
+    def server(env):
+        while True:
+            msg = yield requests.get()
+            yield replies.put(msg)
+
+    def client(env):
+        for i in range(n):
+            yield requests.put(i)
+            yield replies.get()
+
+    env.process(server(env))
+    done = env.process(client(env))
+    t0 = time.perf_counter()
+    env.run(until=done)
+    return (time.perf_counter() - t0) / n
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
@@ -104,15 +129,21 @@ def main() -> int:
     model = load_model(ROOT / "models" / "labmate.py")
     server_per_message(model, 200)  # warm up
     store_per_message(200)
-    server_t, store_t = [], []
+    store_round_trip(200)
+    server_t, store_t, trip_t = [], [], []
     for _ in range(args.repeat):
         server_t.append(server_per_message(model, args.messages))
         store_t.append(store_per_message(args.messages))
-    server, store = statistics.median(server_t), statistics.median(store_t)
-    ratio = server / store
-    print(f"(b) per message, N = {args.messages}: server {server * 1e6:.1f} us, bare "
-          f"simpy.Store {store * 1e6:.2f} us, ratio {ratio:.1f}x (medians of {args.repeat}) "
-          f"-- target <= 3x: {'met' if ratio <= 3 else 'NOT met'}")
+        trip_t.append(store_round_trip(args.messages))
+    server = statistics.median(server_t)
+    store, trip = statistics.median(store_t), statistics.median(trip_t)
+    ratio, ratio_trip = server / store, server / trip
+    print(f"(b) per command, N = {args.messages}: through the server {server * 1e6:.1f} us; "
+          f"bare simpy.Store put/get {store * 1e6:.2f} us (ratio {ratio:.1f}x); bare round "
+          f"trip through a SimPy server process {trip * 1e6:.2f} us (ratio {ratio_trip:.1f}x) "
+          f"(medians of {args.repeat}) -- target <= 3x: "
+          f"{'met' if ratio <= 3 else 'NOT met'} against put/get, "
+          f"{'met' if ratio_trip <= 3 else 'NOT met'} against the round trip")
     return 0
 
 

@@ -294,6 +294,15 @@ class Automaton:
                              f"{list(targets)!r}")
         return targets[0] if targets else None
 
+    def next_state(self, state: str, event: str) -> str | None:
+        """The first target of ``event`` in ``state``, or ``None``.
+
+        :meth:`step` without the checks, for hot paths that only use declared names on a
+        deterministic model.
+        """
+        targets = self._delta.get((state, event))
+        return targets[0] if targets else None
+
     def enabled(self, state: str) -> list[str]:
         """Events with at least one transition out of ``state``, in alphabet order."""
         return [e for e in self._events if (state, e) in self._delta]

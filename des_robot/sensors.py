@@ -101,13 +101,16 @@ class LogicalSensor:
         object.__setattr__(self, "sensors", tuple(self.sensors))
         if not self.sensors:
             raise ValueError(f"logical sensor {self.name!r} groups no sensors")
+        object.__setattr__(self, "_index", np.asarray(self.sensors, dtype=np.intp))
         if isinstance(self.fusion, str) and self.fusion not in FUSIONS:
             raise ValueError(f"logical sensor {self.name!r}: fusion {self.fusion!r} must be "
                              f"one of {sorted(FUSIONS)!r} or a callable")
 
     def read(self, physical: Sequence[float] | np.ndarray) -> float:
         """Fuse the group's readings out of the full array of physical readings."""
-        values = np.asarray(physical, dtype=float)[list(self.sensors)]
+        values = np.asarray(physical, dtype=float)[self._index]  # type: ignore[attr-defined]
+        if self.fusion == "min":  # the common case, without the table lookup
+            return float(values.min())
         f = FUSIONS[self.fusion] if isinstance(self.fusion, str) else self.fusion
         return float(f(values))
 

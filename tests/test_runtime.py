@@ -514,3 +514,18 @@ def test_outcome_sees_its_broadcast_when_two_arrive_at_the_same_instant(labmate)
 def test_timing_refuses_booleans_for_numbers():
     with pytest.raises(ValueError, match=r"\['processors'\]"):
         Timing(processors=True)
+
+
+def test_a_nondeterministic_automaton_cannot_drive_the_robot(labmate):
+    from dataclasses import replace
+
+    from des_robot import Automaton
+
+    aut = labmate.automaton
+    twice = Automaton("twice", states={n: {"initial": s.initial, "marked": s.marked,
+                                           "fault": s.fault} for n, s in aut.states.items()},
+                      events=list(aut.events.values()),
+                      transitions=[*aut.transitions(), ("IDLE", "GO-FRWD", "LEFT")],
+                      rules_off=["nondeterminism"])
+    with pytest.raises(ValueError, match="cannot drive a robot: Nondeterministic"):
+        Simulation(replace(labmate, automaton=twice), ROOM, CENTRE, [])

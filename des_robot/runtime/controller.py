@@ -59,6 +59,11 @@ class Controller:
         missing = sorted(set(bindings) - set(automaton.events))
         if missing:
             raise ValueError(f"controller bindings name events the automaton lacks: {missing!r}")
+        from des_robot.rules import nondeterminism
+
+        ambiguous = nondeterminism(automaton)
+        if ambiguous is not None:  # the controller must know the one next state
+            raise ValueError(f"automaton {automaton.name!r} cannot drive a robot: {ambiguous}")
         self.env = env
         self.aut = automaton
         self.driver = driver
@@ -82,7 +87,7 @@ class Controller:
 
     def event(self, name: str) -> bool:
         """Apply an uncontrollable event (``DONE``, ``BUMP``); return whether it was enabled."""
-        target = self.aut.step(self.state, name)
+        target = self.aut.next_state(self.state, name)
         if target is None:
             return False
         if self.aut.states[target].fault or target == self.aut.initial:
@@ -102,11 +107,11 @@ class Controller:
         """Whether the automaton sends this motion command through a rest state first."""
         action = self.bindings.get(name, ("none", 0))[0]
         return action in ("go", "turn") and target != self.state and \
-            self.aut.step(target, name) not in (None, target)
+            self.aut.next_state(target, name) not in (None, target)
 
     def waits(self, msg: CommandMsg) -> bool:
         """Whether executing ``msg`` takes simulated time (a stop first, or a start time)."""
-        target = self.aut.step(self.state, msg.command.name)
+        target = self.aut.next_state(self.state, msg.command.name)
         if target is None:
             return False
         action = self.bindings.get(msg.command.name, ("none", 0))[0]
@@ -115,7 +120,7 @@ class Controller:
 
     def execute_now(self, msg: CommandMsg, reply: Callable[[tuple[str, Any]], None]) -> bool:
         """Execute a command that takes no simulated time (see :meth:`waits`)."""
-        target = self.aut.step(self.state, msg.command.name)
+        target = self.aut.next_state(self.state, msg.command.name)
         if target is None:
             return self._refuse(msg, reply)
         self.executed += 1
@@ -129,7 +134,7 @@ class Controller:
         Returns whether the command was accepted.
         """
         cmd = msg.command
-        target = self.aut.step(self.state, cmd.name)
+        target = self.aut.next_state(self.state, cmd.name)
         if target is None:
             return self._refuse(msg, reply)
         self.executed += 1
@@ -141,7 +146,7 @@ class Controller:
             yield self.env.timeout(self.timing.stop_time)
             if self.aut.states[self.state].fault:  # a bumper fired while stopping
                 return True
-            target = self.aut.step(self.state, cmd.name)
+            target = self.aut.next_state(self.state, cmd.name)
             if target is None:  # pragma: no cover - excluded by _stops_first
                 return True
         action = self.bindings.get(cmd.name, ("none", 0))[0]

@@ -117,11 +117,19 @@ class Server:
 
     def select(self, window: list[CommandMsg]) -> tuple[CommandMsg, list[CommandMsg]]:
         """The winner (highest priority, ties by the seeded rng) and the losers."""
-        ranked = [(self.priority(m), m) for m in window]
-        best = min(p for p, _ in ranked)
-        top = [m for p, m in ranked if p == best]
+        winner, losers, _ = self._select(window)
+        return winner, losers
+
+    def _select(self, window: list[CommandMsg]
+                ) -> tuple[CommandMsg, list[CommandMsg], list[int]]:
+        """Winner, losers, and each message's priority (asked once, in window order)."""
+        prios = [self.priority(m) for m in window]
+        if len(window) == 1:
+            return window[0], [], prios
+        best = min(prios)
+        top = [m for p, m in zip(prios, window, strict=True) if p == best]
         winner = top[0] if len(top) == 1 else top[self.rng.randrange(len(top))]
-        return winner, [m for m in window if m is not winner]
+        return winner, [m for m in window if m is not winner], prios
 
     def _run(self) -> Generator[simpy.Event, Any, None]:
         t = self.timing
@@ -135,12 +143,13 @@ class Server:
             self.max_queue = max(self.max_queue, len(window))
             if t.server_latency > 0:
                 yield self.env.timeout(t.server_latency)
-            winner, losers = self.select(window)
+            winner, losers, prios = self._select(window)
+            prio = {id(m): p for m, p in zip(window, prios, strict=True)}
             self.selections += 1
             self.trace.emit(self.env.now, "select", client=winner.sender.name,
-                            priority=self.priority(winner), command=winner.command.name,
+                            priority=prio[id(winner)], command=winner.command.name,
                             arg=winner.command.arg, seq=winner.seq,
-                            losers=[{"client": m.sender.name, "priority": self.priority(m),
+                            losers=[{"client": m.sender.name, "priority": prio[id(m)],
                                      "command": m.command.name, "arg": m.command.arg}
                                     for m in losers])
             for m in losers:
