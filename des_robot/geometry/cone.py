@@ -89,6 +89,26 @@ def _kernel(rows: _F, table: _F, n: int) -> tuple[_F, NDArray[np.intp], _F]:
     return d2[pick, seg], seg, t[pick, seg]
 
 
+def _kernel_min(rows: _F, table: _F, n: int) -> _F:
+    """Only the squared distance of :func:`_kernel` (the readings' hot path)."""
+    xp = rows @ table[:, :5].T
+    xd = rows @ table[:, 5:10].T
+    n2 = 2 * n
+    nd = xd[:n2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bound = xp[:n2] / nd
+    rising = nd > 0
+    lower = np.where(rising, bound, -np.inf)
+    upper = np.where(rising, np.inf, bound)
+    t_lo = np.maximum(np.maximum(lower[:n], lower[n:]), 0.0)
+    t_hi = np.minimum(np.minimum(upper[:n], upper[n:]), 1.0)
+    u = xd[n2:]
+    t = np.minimum(np.maximum(u * table[:, 11], t_lo), t_hi)
+    d2 = t * (t * table[:, 10] - u) + xp[n2:]
+    d2[t_lo > t_hi] = np.inf
+    return d2.min(axis=1)
+
+
 def cone_distances(
     apex: _F, axis: _F, theta: float, segments: _F
 ) -> tuple[_F, NDArray[np.intp], _F]:

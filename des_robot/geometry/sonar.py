@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from des_robot.geometry.cone import _cone_rows, _kernel, _table
+from des_robot.geometry.cone import _cone_rows, _kernel, _kernel_min, _table
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import World
 
@@ -61,6 +61,16 @@ def _bounds(world: World) -> tuple[float, float, float, float]:
         hit = (world, world.bounds)
         _BOUNDS[id(world)] = hit
     return hit[1]
+
+
+def _transform(cx: float, cy: float, heading: float) -> list[list[float]]:
+    """The 5 x 5 map of :func:`_to_robot` for a centre ``(cx, cy)`` relative to the origin."""
+    c, s = math.cos(heading), math.sin(heading)
+    return [[c, s, -(c * cx + s * cy), 0.0, 0.0],
+            [-s, c, s * cx - c * cy, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0],
+            [-2.0 * cx, -2.0 * cy, cx * cx + cy * cy, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 1.0]]
 
 
 def _to_robot(pose: Pose, origin: _F) -> _F:
@@ -272,17 +282,10 @@ class SonarRing:
                 stacked = np.stack([self._rows_for(g)[0] for g in groups])  # (K, 3m, 5)
             cache[key] = stacked
         poses = [p for p, _ in firings]
-        heading = np.array([p.heading for p in poses])
-        cx = np.array([p.x for p in poses]) - origin[0]
-        cy = np.array([p.y for p in poses]) - origin[1]
-        c, sn = np.cos(heading), np.sin(heading)
         k = len(poses)
-        t = np.zeros((k, 5, 5))
-        t[:, 0, 0], t[:, 0, 1], t[:, 0, 2] = c, sn, -(c * cx + sn * cy)
-        t[:, 1, 0], t[:, 1, 1], t[:, 1, 2] = -sn, c, sn * cx - c * cy
-        t[:, 2, 2] = 1.0
-        t[:, 3, 0], t[:, 3, 1], t[:, 3, 2], t[:, 3, 3] = -2.0 * cx, -2.0 * cy, cx * cx + cy * cy, 1
-        t[:, 4, 4] = 1.0
+        ox, oy = float(origin[0]), float(origin[1])
+        # a handful of poses: building the transforms in plain floats beats array arithmetic
+        t = np.array([_transform(p.x - ox, p.y - oy, p.heading) for p in poses])
         total = sum(sizes)
         if isinstance(stacked, np.ndarray):
             m = sizes[0]
@@ -294,7 +297,7 @@ class SonarRing:
         idx = self._segments_for_many(world, poses)
         if len(idx) == 0:
             return [np.full(n, self.y_max) for n in sizes]
-        d2, _, _ = _kernel(rows, table if idx is world.all_segments else table[idx], total)
+        d2 = _kernel_min(rows, table if idx is world.all_segments else table[idx], total)
         flat = self.clip(np.sqrt(np.maximum(d2, 0.0)))
         out, at = [], 0
         for n in sizes:
