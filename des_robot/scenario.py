@@ -148,6 +148,8 @@ class Scenario:
     seed: int = 0
     timing: Mapping[str, Any] = field(default_factory=dict)
     description: str = ""
+    stale: str = "keep"
+    """Commands arriving during a server decision: ``"keep"`` or ``"clear"``."""
     noise: Sequence[Any] = ()
     """Sonar noise models (:mod:`des_robot.geometry.sonar_noise`), seeded by the run."""
     reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()
@@ -228,7 +230,7 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
         goal = (g.x, g.y)
     t = Timing().with_(**{**sc.timing, **(timing or {})})
     sim = Simulation(model, w, start, [], timing=t, seed=sc.seed if seed is None else seed,
-                     trace=trace, noise=sc.noise)
+                     trace=trace, noise=sc.noise, stale=sc.stale)
     frame = Frame(model, w, goal, sim)
     for recipe in sc.clients:
         sim.add_client(ClientDef(recipe.spec(model), recipe.make(frame), recipe.decision_time))

@@ -529,3 +529,27 @@ def test_a_nondeterministic_automaton_cannot_drive_the_robot(labmate):
                       rules_off=["nondeterminism"])
     with pytest.raises(ValueError, match="cannot drive a robot: Nondeterministic"):
         Simulation(replace(labmate, automaton=twice), ROOM, CENTRE, [])
+
+
+@pytest.mark.parametrize("stale", ["keep", "clear"])
+def test_commands_arriving_during_a_decision_are_kept_or_cleared(labmate, stale):
+    # "first" reaches the server at 0.005 s and opens a window that closes at 0.025 s; "late"
+    # reaches it at 0.029 s, while that decision is under way (it is broadcast at 0.037 s)
+    log: dict = {}
+    sim = simulate(labmate, [client("first", 5, sends([(0.0, "GET-POSITION", None)])),
+                             client("late", 5, sends([(0.024, "READ-SONAR", None)], log))],
+                   until=1.0, stale=stale)
+    selected = [(r["client"], r["command"]) for r in of(sim, "select")]
+    if stale == "keep":
+        assert selected == [("first", "GET-POSITION"), ("late", "READ-SONAR")]
+        assert of(sim, "notice") == []
+    else:
+        assert selected == [("first", "GET-POSITION")]
+        assert [(r["client"], r["command"]) for r in of(sim, "notice")] == [
+            ("late", "GET-POSITION")]
+        assert sim.server.cleared_stale == 1
+
+
+def test_an_unknown_stale_policy_is_refused(labmate):
+    with pytest.raises(ValueError, match=r"stale 'drop' must be one of \['keep', 'clear'\]"):
+        simulate(labmate, [], stale="drop")

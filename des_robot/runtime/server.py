@@ -12,7 +12,8 @@ Timeline of one decision (times relative to the first command of the window)::
 
 W is ``Timing.server_window``, L ``Timing.server_latency``, c ``Timing.message_latency``.
 While a decision is under way the server is busy; commands that arrive meanwhile wait, and
-the next window opens when the current decision is broadcast (or at once, if any wait).
+the next window opens when the current decision is broadcast (or at once, if any wait). With
+``stale="clear"`` they are cleared instead, with a notice, when the decision is broadcast.
 """
 
 from __future__ import annotations
@@ -31,6 +32,11 @@ from des_robot.runtime.trace import Trace
 from des_robot.sensors import check_priority
 
 __all__ = ["PriorityFunction", "Server"]
+
+STALE_POLICIES = ("keep", "clear")
+"""Commands that arrive while a decision is under way: ``"keep"`` them for the next window
+(the default), or ``"clear"`` them with a notice once the decision is broadcast, since they
+were decided on before the state changed (the paper's reason for clearing the losers)."""
 
 PriorityFunction = Callable[[CommandMsg, str], int]
 """``f(message, state) -> priority`` for clients whose priority depends on the system state."""
@@ -56,7 +62,12 @@ class Server:
 
     def __init__(self, env: simpy.Environment, controller: Controller, timing: Timing,
                  rng: random.Random, trace: Trace,
-                 priorities: Mapping[str, PriorityFunction] | None = None) -> None:
+                 priorities: Mapping[str, PriorityFunction] | None = None,
+                 stale: str = "keep") -> None:
+        if stale not in STALE_POLICIES:
+            raise ValueError(f"stale {stale!r} must be one of {list(STALE_POLICIES)!r}")
+        self.stale = stale
+        """What happens to commands that arrive while a decision is under way."""
         self.env = env
         self.controller = controller
         self.timing = timing
@@ -69,6 +80,8 @@ class Server:
         """Decisions made so far."""
         self.busy_time = 0.0
         """Simulated seconds the server spent deciding (window to broadcast)."""
+        self.cleared_stale = 0
+        """Commands cleared because they arrived during a decision (``stale="clear"``)."""
         self.max_queue = 0
         """The longest list of commands competing in one window."""
         self._wake: simpy.Event = env.event()
@@ -171,6 +184,15 @@ class Server:
             if accepted:
                 self.broadcast(Broadcast(winner.command, winner.sender.name,
                                          self.controller.state, self.env.now))
+            if self.stale == "clear" and self.pending:
+                # they were decided on before this command changed the state: clear them,
+                # telling each sender what was executed, as for the losers
+                for m in self.pending:
+                    self.trace.emit(self.env.now, "notice", client=m.sender.name,
+                                    command=winner.command.name, arg=winner.command.arg)
+                    self._tell(m.sender.name, Notice(winner, m))
+                self.cleared_stale += len(self.pending)
+                self.pending = []
             self.busy_time += self.env.now - start
 
     def _answer(self, msg: CommandMsg, kind: str, payload: Any) -> None:

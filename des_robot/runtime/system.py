@@ -74,6 +74,9 @@ class Simulation:
         Where records go (a fresh in-memory trace if omitted).
     priorities : mapping, optional
         Dynamic priority functions by client name.
+    stale : {"keep", "clear"}
+        Commands arriving during a decision: kept for the next window or cleared (see
+        :data:`des_robot.runtime.server.STALE_POLICIES`).
     noise : sequence of NoiseModel
         Sonar noise models (:mod:`des_robot.geometry.sonar_noise`), applied in order to each
         firing with the run's seeded generator.
@@ -83,7 +86,7 @@ class Simulation:
                  *, timing: Timing | None = None, seed: int = 0, trace: Trace | None = None,
                  priorities: Mapping[str, PriorityFunction] | None = None,
                  noise: Sequence[NoiseModel] = (),
-                 record_scans: bool = True) -> None:
+                 record_scans: bool = True, stale: str = "keep") -> None:
         self.model = model
         self.world = world
         self.timing = timing or Timing()
@@ -100,7 +103,7 @@ class Simulation:
         self.controller = Controller(env, model.automaton, self.driver, self.timing,
                                      self.trace)
         self.server = Server(env, self.controller, self.timing, random.Random(seed),
-                             self.trace, priorities)
+                             self.trace, priorities, stale=stale)
         self.bus = SensorBus(env, self.ring.n, self.ring.y_max, self._readings)
         self.noise = tuple(noise)
         for nm in self.noise:
