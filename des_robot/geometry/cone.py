@@ -62,13 +62,12 @@ def _table(world: World) -> tuple[_F, _F]:
     return _TABLES[world]
 
 
-def _kernel(rows: _F, table: _F, n: int) -> tuple[_F, NDArray[np.intp], _F]:
-    """Squared distance, segment and parameter of the closest in-cone point, per cone."""
+def _pairs(rows: _F, table: _F, n: int) -> tuple[_F, _F]:
+    """Squared distance and parameter of the closest in-cone point, per (cone, segment)."""
     # Two small matrix products give, for every (cone, segment) pair:
     # num = n.A - n.P and nd = n.D for both edges; |P - A|^2; and U = -2 (P - A).D.
     xp = rows @ table[:, :5].T
     xd = rows @ table[:, 5:10].T
-    dd, half_inv = table[:, 10], table[:, 11]
     n2 = 2 * n
     nd = xd[:n2]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -81,9 +80,15 @@ def _kernel(rows: _F, table: _F, n: int) -> tuple[_F, NDArray[np.intp], _F]:
     t_hi = np.minimum(np.minimum(upper[:n], upper[n:]), 1.0)
     u = xd[n2:]
     # |P - A + t D|^2 is convex in t: its minimum over [t_lo, t_hi] is the clamped vertex.
-    t = np.minimum(np.maximum(u * half_inv, t_lo), t_hi)
-    d2 = t * (t * dd - u) + xp[n2:]
-    np.copyto(d2, np.inf, where=t_lo > t_hi)
+    t = np.minimum(np.maximum(u * table[:, 11], t_lo), t_hi)
+    d2 = t * (t * table[:, 10] - u) + xp[n2:]
+    d2[t_lo > t_hi] = np.inf  # the segment misses the cone
+    return d2, t
+
+
+def _kernel(rows: _F, table: _F, n: int) -> tuple[_F, NDArray[np.intp], _F]:
+    """Squared distance, segment and parameter of the closest in-cone point, per cone."""
+    d2, t = _pairs(rows, table, n)
     seg = d2.argmin(axis=1)
     pick = np.arange(n)
     return d2[pick, seg], seg, t[pick, seg]
@@ -91,22 +96,7 @@ def _kernel(rows: _F, table: _F, n: int) -> tuple[_F, NDArray[np.intp], _F]:
 
 def _kernel_min(rows: _F, table: _F, n: int) -> _F:
     """Only the squared distance of :func:`_kernel` (the readings' hot path)."""
-    xp = rows @ table[:, :5].T
-    xd = rows @ table[:, 5:10].T
-    n2 = 2 * n
-    nd = xd[:n2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        bound = xp[:n2] / nd
-    rising = nd > 0
-    lower = np.where(rising, bound, -np.inf)
-    upper = np.where(rising, np.inf, bound)
-    t_lo = np.maximum(np.maximum(lower[:n], lower[n:]), 0.0)
-    t_hi = np.minimum(np.minimum(upper[:n], upper[n:]), 1.0)
-    u = xd[n2:]
-    t = np.minimum(np.maximum(u * table[:, 11], t_lo), t_hi)
-    d2 = t * (t * table[:, 10] - u) + xp[n2:]
-    d2[t_lo > t_hi] = np.inf
-    return d2.min(axis=1)
+    return _pairs(rows, table, n)[0].min(axis=1)
 
 
 def cone_distances(
