@@ -200,6 +200,40 @@ class Prepared:
     sim: Simulation
 
 
+def scenario_world(sc: Scenario, name: str | None = None) -> World:
+    """The world of a scenario, or ``name`` given on the command line instead.
+
+    A path is relative to the scenario file when the scenario names it, to the current
+    directory when given on the command line; a bare name is looked up in ``worlds/`` beside
+    the scenario, then in ``sim/worlds`` of the current directory.
+    """
+    base = sc.source.parent if sc.source is not None else Path.cwd()
+    text = name or sc.world
+    if text.endswith(".json") or "/" in text or "\\" in text:
+        path = Path(text)
+        return load_world(path if path.is_absolute() or name is not None else base / path)
+    dirs = list(dict.fromkeys([(base / "worlds").resolve(),
+                               (Path.cwd() / "sim" / "worlds").resolve()]))
+    return load_world(text, dirs)
+
+
+def scenario_poses(sc: Scenario, w: World) -> tuple[Pose, tuple[float, float] | None]:
+    """The scenario's start pose and goal in ``w``, refused when not in free space."""
+    import shapely
+
+    start = _pose(w, sc.start, "start")
+    if not w.contains_free(footprint(start)):
+        raise ValueError(f"the robot starts inside an obstacle or outside world {w.name!r} "
+                         f"at ({start.x:g}, {start.y:g})")
+    if sc.goal is None:
+        return start, None
+    g = _pose(w, sc.goal, "goal")
+    if not w.contains_free(shapely.Point(g.x, g.y)):
+        raise ValueError(f"goal ({g.x:g}, {g.y:g}) is inside an obstacle or outside world "
+                         f"{w.name!r}")
+    return start, (g.x, g.y)
+
+
 def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
             trace: Any = None, timing: Mapping[str, Any] | None = None) -> Prepared:
     """Load the model and world, check the poses, and build the simulation (not run)."""
@@ -207,27 +241,8 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
 
     base = sc.source.parent if sc.source is not None else Path.cwd()
     model = load_model(base / sc.model)
-    name = world or sc.world
-    if name.endswith(".json") or "/" in name or "\\" in name:
-        path = Path(name)
-        w = load_world(path if path.is_absolute() or world is not None else base / path)
-    else:  # a bare name: worlds/ beside the scenario first, then sim/worlds here
-        dirs = list(dict.fromkeys([(base / "worlds").resolve(),
-                                   (Path.cwd() / "sim" / "worlds").resolve()]))
-        w = load_world(name, dirs)
-    start = _pose(w, sc.start, "start")
-    if not w.contains_free(footprint(start)):
-        raise ValueError(f"the robot starts inside an obstacle or outside world {w.name!r} "
-                         f"at ({start.x:g}, {start.y:g})")
-    goal = None
-    if sc.goal is not None:
-        g = _pose(w, sc.goal, "goal")
-        import shapely
-
-        if not w.contains_free(shapely.Point(g.x, g.y)):
-            raise ValueError(f"goal ({g.x:g}, {g.y:g}) is inside an obstacle or outside world "
-                             f"{w.name!r}")
-        goal = (g.x, g.y)
+    w = scenario_world(sc, world)
+    start, goal = scenario_poses(sc, w)
     t = Timing().with_(**{**sc.timing, **(timing or {})})
     sim = Simulation(model, w, start, [], timing=t, seed=sc.seed if seed is None else seed,
                      trace=trace, noise=sc.noise, stale=sc.stale)

@@ -16,13 +16,13 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.errors import ModelLoadError
-from des_robot.geometry import World, footprint, load_world
+from des_robot.geometry import World
 from des_robot.model import Model
 from des_robot.runtime.clients import TABLE1_INPUTS
 from des_robot.runtime.params import Timing
 from des_robot.runtime.system import ClientDef, Simulation, ring_for
 from des_robot.runtime.trace import Trace
-from des_robot.scenario import Frame, Scenario, _pose
+from des_robot.scenario import Frame, Scenario, scenario_poses, scenario_world
 from des_robot.timing.bound import reaction_bound
 from des_robot.timing.metrics import (
     avoiding,
@@ -102,12 +102,7 @@ def study_world(study: Study, name: str | None) -> World:
     hit = _WORLDS.get(key)
     if hit is not None:
         return hit
-    base = study.path.parent
-    if name.endswith(".json") or "/" in name or "\\" in name:
-        p = Path(name)
-        w = load_world(p if p.is_absolute() else base / p)
-    else:  # as des_robot.scenario.prepare looks a bare name up
-        w = load_world(name, [base / "worlds", Path.cwd() / "sim" / "worlds"])
+    w = scenario_world(study.scenario, name if name != study.scenario.world else None)
     _WORLDS[key] = w
     return w
 
@@ -159,14 +154,7 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
                          f"{sorted(study.schemes)!r}")
     model = with_sensors(study.model, spec.sensors)
     world = study_world(study, spec.world)
-    start = _pose(world, sc.start, "start")
-    if not world.contains_free(footprint(start)):
-        raise ValueError(f"the robot starts inside an obstacle or outside world "
-                         f"{world.name!r} at ({start.x:g}, {start.y:g})")
-    goal = None
-    if sc.goal is not None:
-        g = _pose(world, sc.goal, "goal")
-        goal = (g.x, g.y)
+    start, goal = scenario_poses(sc, world)
     changes = {**sc.timing, **dict(spec.timing), "processors": spec.processors}
     if "n_groups" in changes:  # a count, though a sweep carries it as a number
         changes["n_groups"] = int(changes["n_groups"])
