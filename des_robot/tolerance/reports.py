@@ -19,8 +19,8 @@ from des_robot.tolerance.planner import plan
 from des_robot.tolerance.plans import STRATEGIES, Move, Read, Step, Turn
 from des_robot.tolerance.regions import Region
 from des_robot.tolerance.ring import ring
-from des_robot.tolerance.rotation import max_rotation, rotate, rotation_regions
-from des_robot.tolerance.sideways import sideways, sideways_regions
+from des_robot.tolerance.rotation import Rotation, max_rotation, rotate, rotation_regions
+from des_robot.tolerance.sideways import Sideways, sideways, sideways_regions
 
 __all__ = [
     "Handler",
@@ -137,30 +137,34 @@ def approach_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]
     return rows + _regions_rows(args, regions), data
 
 
+def _second_reading(args: argparse.Namespace, result: Sideways | Rotation,
+                    labels: tuple[str, str], move_label: str, head: list[Row],
+                    data: dict[str, Any],
+                    regions: Sequence[Region]) -> tuple[list[Row], dict[str, Any]]:
+    """Rows and JSON shared by the strategies that read again after a move."""
+    rows = [
+        *head,
+        _m(args, labels[0], result.overlap),
+        _m(args, labels[1], result.union),
+        ("probability in overlap", result.probability, ""),
+        (move_label, result.move_time, "s"),
+        ("time with reading", result.time, "s"),
+    ]
+    data = {**data, "overlap_m": result.overlap, "union_m": result.union,
+            "probability": result.probability, "move_time_s": result.move_time,
+            "time_s": result.time, "regions": _regions_json(regions)}
+    return rows + _regions_rows(args, regions), data
+
+
 def sideways_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
     """Rows and JSON data for a sideways move."""
     p, y, dx = _params(args), _length(args, args.y), _length(args, args.dx)
     s = sideways(p, y, dx)
     y_new = None if args.y_new is None else _length(args, args.y_new)
     regions = sideways_regions(p, y, dx, y_new)
-    rows = [
-        _m(args, "overlap 2z - |dx|", s.overlap),
-        _m(args, "union 2z + |dx|", s.union),
-        ("probability in overlap", s.probability, ""),
-        ("move time pi/w_r + |dx|/v_r + t_d", s.move_time, "s"),
-        ("time with reading", s.time, "s"),
-    ]
-    data = {
-        "y_m": y,
-        "dx_m": dx,
-        "overlap_m": s.overlap,
-        "union_m": s.union,
-        "probability": s.probability,
-        "move_time_s": s.move_time,
-        "time_s": s.time,
-        "regions": _regions_json(regions),
-    }
-    return rows + _regions_rows(args, regions), data
+    return _second_reading(args, s, ("overlap 2z - |dx|", "union 2z + |dx|"),
+                           "move time pi/w_r + |dx|/v_r + t_d", [], {"y_m": y, "dx_m": dx},
+                           regions)
 
 
 def rotate_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
@@ -170,28 +174,11 @@ def rotate_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
     y_new = None if args.y_new is None else _length(args, args.y_new)
     regions = rotation_regions(p, y, phi, y_new)
     limit = max_rotation(p, y)
-    rows = [
-        _m(args, "overlap starts at d_o", rot.d_o),
-        ("limit on |phi| for this y", math.degrees(limit), "deg"),
-        _m(args, "overlap", rot.overlap),
-        _m(args, "union", rot.union),
-        ("probability in overlap", rot.probability, ""),
-        ("move time |phi|/w_r + t_d", rot.move_time, "s"),
-        ("time with reading", rot.time, "s"),
-    ]
-    data = {
-        "y_m": y,
-        "phi_rad": phi,
-        "d_o_m": rot.d_o,
-        "phi_max_rad": limit,
-        "overlap_m": rot.overlap,
-        "union_m": rot.union,
-        "probability": rot.probability,
-        "move_time_s": rot.move_time,
-        "time_s": rot.time,
-        "regions": _regions_json(regions),
-    }
-    return rows + _regions_rows(args, regions), data
+    head: list[Row] = [_m(args, "overlap starts at d_o", rot.d_o),
+                       ("limit on |phi| for this y", math.degrees(limit), "deg")]
+    data = {"y_m": y, "phi_rad": phi, "d_o_m": rot.d_o, "phi_max_rad": limit}
+    return _second_reading(args, rot, ("overlap", "union"), "move time |phi|/w_r + t_d",
+                           head, data, regions)
 
 
 def ring_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
