@@ -27,9 +27,17 @@ def format_table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     return "\n".join(out)
 
 
-def _error(message: str) -> int:
-    print(f"error: {message}", file=sys.stderr)
-    return EXIT_BAD_INPUT
+def error(problem: str | BaseException, code: int = EXIT_BAD_INPUT) -> int:
+    """Print ``problem`` as one ``error: ...`` line on stderr and return ``code``.
+
+    Every subcommand reports bad input this way; an error that lists several problems is
+    printed on one line.
+    """
+    one = getattr(problem, "one_line", None)
+    text = one() if callable(one) else str(problem)
+    print(f"error: {text}".replace("\n", " "), file=sys.stderr)
+    return code
+
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
@@ -38,13 +46,13 @@ def _cmd_check(args: argparse.Namespace) -> int:
     try:
         found = load_checks(args.model)
     except ModelLoadError as exc:
-        return _error(str(exc))
+        return error(str(exc))
     results = []
     for check in found:
         try:
             results.append(check.run())
         except (ValueError, TypeError) as exc:  # a check naming unknown states, say
-            return _error(f"{args.model}: check {check.name!r} could not run: {exc}")
+            return error(f"{args.model}: check {check.name!r} could not run: {exc}")
     rows = [(r.subject, r.check, "pass" if r.passed else "FAIL",
              "" if r.passed else r.detail) for r in results]
     print(format_table(("object", "check", "result", "witness / reason"), rows))
@@ -74,11 +82,11 @@ def _cmd_render(args: argparse.Namespace) -> int:
     formats = [f.strip() for part in args.format for f in part.split(",") if f.strip()]
     bad = [f for f in formats if f not in FORMATS]
     if bad:
-        return _error(f"--format {bad[0]!r} must be one of {list(FORMATS)!r}")
+        return error(f"--format {bad[0]!r} must be one of {list(FORMATS)!r}")
     try:
         objs = _render_targets(args.model)
     except ModelLoadError as exc:
-        return _error(str(exc))
+        return error(str(exc))
     images = [f for f in formats if f in ("svg", "png", "pdf")]
     if images and not have_dot():
         print(f"note: Graphviz's 'dot' program is missing, so {images} are skipped; install it "
@@ -93,7 +101,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
                 written.append(path)
                 print(path)
     if not written:
-        return _error(f"no file written: none of {formats} applies to {args.model}")
+        return error(f"no file written: none of {formats} applies to {args.model}")
     return EXIT_OK
 
 
@@ -174,7 +182,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         code: int = args.func(args)
     except DeclarationError as exc:
-        return _error(exc.one_line())
+        return error(exc)
     except BrokenPipeError:  # pragma: no cover - e.g. piped into head
         return EXIT_OK
     return code

@@ -11,7 +11,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from des_robot.errors import DesRobotError, ModelLoadError, SimulationError, _ProblemList
+from des_robot.cli import error
+from des_robot.errors import DesRobotError, SimulationError
 
 __all__ = ["RunResult", "register", "run_scenario"]
 
@@ -94,15 +95,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
                               until=args.until, progress=sys.stderr.isatty())
     except SimulationError as exc:
         when = f"t={exc.t:.3f} s" if exc.t is not None else "an unknown time"
-        print(f"error: run stopped at {when}: {exc} (trace kept in {out})", file=sys.stderr)
-        return 1
-    except (ModelLoadError, ValueError, TypeError) as exc:
-        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
-        print(f"error: {text}".replace("\n", " "), file=sys.stderr)
-        return 2
-    except DesRobotError as exc:
-        print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
-        return 2
+        return error(f"run stopped at {when}: {exc} (trace kept in {out})", 1)
+    except (DesRobotError, ValueError, TypeError) as exc:
+        return error(exc)
     wall, extra = result.wall_seconds, result.extra
     summary = result.summary
     goal = (f"goal reached at {summary['goal_time']:.1f} s" if summary["goal_reached"]

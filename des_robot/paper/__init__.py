@@ -292,8 +292,9 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     try:
         index = build(args.out, seed=args.seed, progress=say)
     except (DesRobotError, ValueError, OSError) as exc:
-        print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
-        return 2
+        from des_robot.cli import error
+
+        return error(exc)
     print(f"report: {index} (and {index.with_suffix('.md')})")
     return 0
 

@@ -10,7 +10,8 @@ from concurrent.futures import Executor
 from pathlib import Path
 from typing import Any
 
-from des_robot.errors import DesRobotError, ModelLoadError, _ProblemList
+from des_robot.cli import error as _error
+from des_robot.errors import DesRobotError, ModelLoadError
 
 __all__ = ["register"]
 
@@ -116,7 +117,7 @@ def _cmd_timing(args: argparse.Namespace) -> int:
     except ModelLoadError as exc:
         return _error(str(exc))
     except (ValueError, TypeError) as exc:
-        return _error(exc.one_line() if isinstance(exc, _ProblemList) else str(exc))
+        return _error(exc)
     out = Path(args.out) if args.out else Path("out") / f"timing-{Path(args.scenario).stem}"
     tick, stop = _progress(sys.stderr.isatty())
     try:
@@ -127,14 +128,12 @@ def _cmd_timing(args: argparse.Namespace) -> int:
         return _error(str(exc))
     except SweepError as exc:
         stop()
-        print(f"error: {exc}; the {exc.done} finished runs are in {out}/results.jsonl, run "
-              f"the same command again to resume".replace("\n", " "), file=sys.stderr)
-        return 1
+        return _error(f"{exc}; the {exc.done} finished runs are in {out}/results.jsonl, run "
+                      f"the same command again to resume", 1)
     except KeyboardInterrupt:
         stop()
-        print(f"error: interrupted; finished runs are in {out}/results.jsonl, run the same "
-              f"command again to resume", file=sys.stderr)
-        return 130
+        return _error(f"interrupted; finished runs are in {out}/results.jsonl, run the same "
+                      f"command again to resume", 130)
     except DesRobotError as exc:
         stop()
         return _error(str(exc))
@@ -164,11 +163,6 @@ def _report(study: Any, grid: Any, rows: list[dict[str, Any]], out: Path) -> lis
                              title=f"{name}: reaction latency (close onset ahead to avoiding "
                                    f"command)", notes=notes))
     return paths
-
-
-def _error(message: str) -> int:
-    print(f"error: {message}".replace("\n", " "), file=sys.stderr)
-    return 2
 
 
 def register(sub: Any) -> None:

@@ -36,8 +36,9 @@ def _runner(handler: Handler) -> Callable[[argparse.Namespace], int]:
         try:
             rows, data = handler(args)
         except ValueError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
+            from des_robot.cli import error
+
+            return error(exc)
         print(json.dumps(data, indent=2) if args.json else _table(rows))
         return 0
 
