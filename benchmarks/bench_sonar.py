@@ -1,9 +1,11 @@
-"""Sonar scan speed: the vectorised ring against the plain-shapely reference, same poses, same run.
+"""Sonar scan speed: the ring's kernels against the plain-shapely reference, same poses, same run.
 
 Run from the repository root: ``python benchmarks/bench_sonar.py [--poses 200] [--seed 1]``.
-For each world, every pose is scanned ``--repeat`` times each way (timing a block amortises the
-timer); the figure per pose is the block time over the repeats, and the medians over poses are
-printed, with their ratio and the largest disagreement between the two.
+For each world, every pose is scanned ``--repeat`` times with the kernel in use (compiled with
+Numba where installed, see ``des_robot.geometry.cone_jit``), the same with the vectorised numpy
+kernel, and ``--repeat-reference`` times with the shapely reference (timing a block amortises
+the timer); the figure per pose is the block time over the repeats, and the medians over poses
+are printed, with the ratios to the reference and the largest disagreement with it.
 """
 
 from __future__ import annotations
@@ -19,7 +21,13 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from des_robot.geometry import SonarRing, load_world, random_free_poses, ranges_reference  # noqa: E402
+from des_robot.geometry import (  # noqa: E402
+    SonarRing,
+    cone_jit,
+    load_world,
+    random_free_poses,
+    ranges_reference,
+)
 
 
 def per_call(fn, args: tuple, repeat: int) -> float:
@@ -38,26 +46,31 @@ def main() -> int:
     args = parser.parse_args()
 
     ring = SonarRing()
+    kernels = cone_jit.compiled()
     print(f"{ring.n} transducers, theta = {ring.theta_deg:g} deg, y_max = {ring.y_max} m; "
-          f"{args.poses} random free poses per world (seed {args.seed}); medians over poses")
-    print(f"{'world':<9} {'segments':>8} {'vectorised':>12} {'reference':>12} {'ratio':>7} "
-          f"{'max |diff| (m)':>15}")
+          f"{args.poses} random free poses per world (seed {args.seed}); medians over poses; "
+          f"kernel in use: {cone_jit.backend()}")
+    print(f"{'world':<9} {'segments':>8} {'in use':>10} {'numpy':>10} {'reference':>10} "
+          f"{'ratio':>7} {'numpy ratio':>11} {'max |diff| (m)':>15}")
     ok = True
     for name in ("lab", "hallway"):
         world = load_world(name, ROOT / "sim" / "worlds")
         poses = random_free_poses(world, args.poses, np.random.default_rng(args.seed))
-        ring.ranges(world, poses[0])  # build the per-world table once, outside the timing
-        fast_t, slow_t, worst = [], [], 0.0
+        ring.ranges(world, poses[0])  # load the kernel and build the per-world table first
+        fast_t, numpy_t, slow_t, worst = [], [], [], 0.0
         for pose in poses:
             fast_t.append(per_call(ring.ranges, (world, pose), args.repeat))
+            cone_jit._STATE["kernels"] = None  # the numpy kernel, for this block only
+            numpy_t.append(per_call(ring.ranges, (world, pose), args.repeat))
+            cone_jit._STATE["kernels"] = kernels
             slow_t.append(per_call(ranges_reference, (world, pose, ring), args.repeat_reference))
             diff = np.abs(ring.ranges(world, pose) - ranges_reference(world, pose, ring)).max()
             worst = max(worst, float(diff))
-        fast, slow = statistics.median(fast_t), statistics.median(slow_t)
+        fast, vec, slow = (statistics.median(t) for t in (fast_t, numpy_t, slow_t))
         ratio = slow / fast
         ok &= ratio >= 20 and worst < 1e-9
-        print(f"{name:<9} {len(world.segments):>8} {fast * 1e3:>9.3f} ms {slow * 1e3:>9.3f} ms "
-              f"{ratio:>6.1f}x {worst:>15.2e}")
+        print(f"{name:<9} {len(world.segments):>8} {fast * 1e6:>7.1f} us {vec * 1e6:>7.1f} us "
+              f"{slow * 1e6:>7.0f} us {ratio:>6.1f}x {slow / vec:>10.1f}x {worst:>15.2e}")
     print("targets (ratio >= 20x, max diff < 1e-9 m):", "met" if ok else "NOT met")
     return 0 if ok else 1
 

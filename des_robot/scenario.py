@@ -246,6 +246,11 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
     t = Timing().with_(**{**sc.timing, **(timing or {})})
     sim = Simulation(model, w, start, [], timing=t, seed=sc.seed if seed is None else seed,
                      trace=trace, noise=sc.noise, stale=sc.stale)
+    # load (or, on a machine's first run, compile) the sonar kernel now: a one-time cost of
+    # the set-up, not of the run (des_robot.geometry.cone_jit)
+    sim.ring.ranges(w, start)
+    if sc.noise:
+        sim.ring.scan(w, start)
     frame = Frame(model, w, goal, sim)
     for recipe in sc.clients:
         sim.add_client(ClientDef(recipe.spec(model), recipe.make(frame), recipe.decision_time))

@@ -93,8 +93,8 @@ def test_jupyter_reprs(labmate):
 
 
 def test_import_does_not_pull_heavy_optional_packages():
-    code = ("import sys, des_robot, des_robot.diagram, des_robot.cli; "
-            "heavy = [m for m in ('graphviz', 'matplotlib', 'dask', 'simpy') "
+    code = ("import sys, des_robot, des_robot.diagram, des_robot.cli, des_robot.geometry; "
+            "heavy = [m for m in ('graphviz', 'matplotlib', 'dask', 'simpy', 'numba') "
             "if m in sys.modules]; print(heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)

@@ -22,11 +22,13 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from des_robot.geometry.cone import _cone_rows, _kernel, _kernel_min, _table
+from des_robot.geometry.cone_jit import compiled
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import World
 
@@ -189,6 +191,9 @@ class SonarRing:
         >>> SonarRing(n=4).ranges(room, Pose(0.0, 0.0)).round(3).tolist()
         [1.62, 4.62, 4.62, 4.62]
         """
+        if compiled() is not None:
+            group = range(self.n) if indices is None else indices
+            return self.ranges_batch(world, [(pose, group)])[0]
         d2, _, _, _ = self._nearest(world, pose, indices)
         return self.clip(np.sqrt(np.maximum(d2, 0.0)))
 
@@ -256,6 +261,14 @@ class SonarRing:
         idx = self._segments_for(world, pose)
         if len(idx) == 0:
             return np.full(n, np.inf), np.zeros(n, np.intp), np.zeros(n), idx
+        kernels = compiled()
+        if kernels is not None:
+            group = tuple(range(self.n)) if indices is None else tuple(int(i) for i in indices)
+            pose_of, angle_of, _ = self._cones((group,))
+            d2, local, t = np.empty(n), np.empty(n, np.intp), np.empty(n)
+            kernels[1](np.array([(pose.x, pose.y, pose.heading)]), pose_of, angle_of,
+                       self.mount_radius, self.theta, world.segments, idx, d2, local, t)
+            return d2, local, t, idx
         origin, table = _table(world)
         d2, seg, t = _kernel(rows @ _to_robot(pose, origin), table[idx], n)
         return d2, seg, t, idx
@@ -269,8 +282,11 @@ class SonarRing:
         """
         if not firings:
             return []
-        origin, table = _table(world)
         groups = [g if type(g) is tuple else tuple(int(i) for i in g) for _, g in firings]
+        kernels = compiled()
+        if kernels is not None:
+            return self._ranges_batch_compiled(kernels[0], world, firings, groups)
+        origin, table = _table(world)
         sizes = [len(g) for g in groups]
         key = tuple(groups)
         cache = self.__dict__.setdefault("_batch_rows", {})
@@ -304,6 +320,34 @@ class SonarRing:
             out.append(flat[at:at + n])
             at += n
         return out
+
+    def _ranges_batch_compiled(self, kernel: Any, world: World,
+                               firings: Sequence[tuple[Pose, Sequence[int]]],
+                               groups: list[tuple[int, ...]]) -> list[_F]:
+        """:meth:`ranges_batch` through the compiled kernel (:mod:`.cone_jit`)."""
+        pose_of, angle_of, bounds = self._cones(tuple(groups))
+        poses = [p for p, _ in firings]
+        xyh = np.array([(p.x, p.y, p.heading) for p in poses])
+        out = np.empty(len(pose_of))
+        kernel(xyh, pose_of, angle_of, self.mount_radius, self.theta, world.segments,
+               self._segments_for_many(world, poses), self.y_min, self.y_max, out)
+        return [out[a:b] for a, b in bounds]
+
+    def _cones(self, groups: tuple[tuple[int, ...], ...]
+               ) -> tuple[NDArray[np.intp], _F, list[tuple[int, int]]]:
+        """Per cone of these firings: its firing, its axis angle; each firing's slice (cached)."""
+        cache = self.__dict__.setdefault("_compiled_cones", {})
+        cones = cache.get(groups)
+        if cones is None:
+            for g in groups:
+                self._rows_for(g)  # validates the indices
+            flat = np.array([i for g in groups for i in g], dtype=np.intp)
+            sizes = [len(g) for g in groups]
+            pose_of = np.repeat(np.arange(len(groups), dtype=np.intp), sizes)
+            ends = np.cumsum(sizes).tolist()
+            bounds = list(zip([0, *ends[:-1]], ends, strict=True))
+            cones = cache[groups] = (pose_of, np.ascontiguousarray(self.angles[flat]), bounds)
+        return cones
 
     def _segments_for_many(self, world: World, poses: Sequence[Pose]) -> NDArray[np.intp]:
         reach = self.y_max + self.mount_radius

@@ -1,0 +1,133 @@
+"""The sonar readings' hot path compiled with Numba, and the switch between it and numpy.
+
+:func:`des_robot.geometry.cone._kernel_min` evaluates every (cone, segment) pair with about
+twenty numpy operations; for one firing cycle of the LABMATE ring (24 cones against the ~50
+segments of the lab) each operation costs more in numpy's per-call overhead than in
+arithmetic. Here the same geometry runs as one compiled loop: per cone, the apex and edge
+normals are built from the pose, each segment is clipped to the wedge by Liang-Barsky against
+the two edge half-planes, and the squared distance is minimised over the clipped interval at
+the clamped vertex of the convex quadratic (the derivation is in :mod:`des_robot.geometry.cone`).
+The arithmetic is plain IEEE double (no ``fastmath``), in the world frame with differences
+taken directly, so it agrees with the numpy kernel and the shapely reference to rounding
+(about 1e-13 m; tested).
+
+Numba is imported the first time readings are computed, not with :mod:`des_robot`; the
+compiled function is cached on disk next to this file (or in Numba's user-wide cache where
+that is not writable), so only the first run on a machine pays the compilation (about a
+second). Set the environment variable ``DES_ROBOT_JIT=0`` to use the numpy kernel instead,
+or run where Numba is not installed: :func:`backend` says which one is in use.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from typing import Any
+
+__all__ = ["backend", "compiled"]
+
+_STATE: dict[str, Any] = {}
+
+
+def _build() -> tuple[Callable[..., None], Callable[..., None]] | None:
+    if os.environ.get("DES_ROBOT_JIT", "1").strip().lower() in ("0", "no", "off", "false"):
+        return None
+    try:
+        import numba
+    except ImportError:
+        return None
+    import math
+
+    jit = numba.njit(cache=True, nogil=True)
+
+    @jit
+    def wedge(poses: Any, k: int, angle: float, mount: float, theta: float
+              ) -> tuple[float, float, float, float, float, float]:  # pragma: no cover
+        """Apex and the inward normals of the two edge rays: inside is n.(X - A) >= 0."""
+        a = poses[k, 2] + angle
+        ap, am = a + theta, a - theta
+        return (poses[k, 0] + mount * math.cos(a), poses[k, 1] + mount * math.sin(a),
+                math.sin(ap), -math.cos(ap), -math.sin(am), math.cos(am))
+
+    @jit
+    def pair(ax: float, ay: float, n1x: float, n1y: float, n2x: float, n2y: float,
+             segments: Any, j: int) -> tuple[float, float]:  # pragma: no cover
+        """Squared distance and parameter of segment j's closest point in the wedge."""
+        x1, y1 = segments[j, 0], segments[j, 1]
+        px, py = x1 - ax, y1 - ay
+        dx, dy = segments[j, 2] - x1, segments[j, 3] - y1
+        lo, hi = 0.0, 1.0
+        num, nd = n1x * px + n1y * py, n1x * dx + n1y * dy
+        if nd > 0.0:
+            lo = max(lo, -num / nd)
+        elif nd < 0.0:
+            hi = min(hi, -num / nd)
+        elif num < 0.0:
+            return math.inf, 0.0  # parallel to the edge and outside it
+        num, nd = n2x * px + n2y * py, n2x * dx + n2y * dy
+        if nd > 0.0:
+            lo = max(lo, -num / nd)
+        elif nd < 0.0:
+            hi = min(hi, -num / nd)
+        elif num < 0.0:
+            return math.inf, 0.0
+        if lo > hi:
+            return math.inf, 0.0  # the segment misses the wedge
+        t = min(max(-(px * dx + py * dy) / (dx * dx + dy * dy), lo), hi)
+        qx, qy = px + t * dx, py + t * dy
+        return qx * qx + qy * qy, t
+
+    @jit
+    def ranges_min(poses: Any, pose_of: Any, angle_of: Any, mount: float, theta: float,
+                   segments: Any, idx: Any, y_min: float, y_max: float,
+                   out: Any) -> None:  # pragma: no cover - compiled; tested through callers
+        for c in range(pose_of.shape[0]):
+            ax, ay, n1x, n1y, n2x, n2y = wedge(poses, pose_of[c], angle_of[c], mount, theta)
+            best = math.inf
+            for jj in range(idx.shape[0]):
+                d2 = pair(ax, ay, n1x, n1y, n2x, n2y, segments, idx[jj])[0]
+                if d2 < best:
+                    best = d2
+            d = math.sqrt(best)
+            out[c] = y_min if d < y_min else (y_max if d > y_max else d)
+
+    @jit
+    def nearest(poses: Any, pose_of: Any, angle_of: Any, mount: float, theta: float,
+                segments: Any, idx: Any, d2_out: Any, local_out: Any,
+                t_out: Any) -> None:  # pragma: no cover - compiled; tested through callers
+        for c in range(pose_of.shape[0]):
+            ax, ay, n1x, n1y, n2x, n2y = wedge(poses, pose_of[c], angle_of[c], mount, theta)
+            best, at, tt = math.inf, 0, 0.0
+            for jj in range(idx.shape[0]):
+                d2, t = pair(ax, ay, n1x, n1y, n2x, n2y, segments, idx[jj])
+                if d2 < best:
+                    best, at, tt = d2, jj, t
+            d2_out[c], local_out[c], t_out[c] = best, at, tt
+
+    return ranges_min, nearest
+
+
+def compiled() -> tuple[Callable[..., None], Callable[..., None]] | None:
+    """The compiled kernels ``(ranges_min, nearest)``, or ``None`` to use the numpy kernel.
+
+    Both treat cone ``c`` as the transducer at angle ``angle_of[c]`` (from the heading) on a
+    ring of radius ``mount``, robot at ``poses[pose_of[c]]`` (x, y, heading), against the rows
+    ``idx`` of ``segments``. ``ranges_min`` fills ``out[c]`` with the reading clipped to
+    ``[y_min, y_max]``; ``nearest`` fills the squared distance (``inf`` if no segment meets
+    the cone), the position in ``idx`` of the segment attaining it (0 if none) and the
+    parameter of the closest point along that segment.
+    """
+    if "kernels" not in _STATE:
+        _STATE["kernels"] = _build()
+    return _STATE["kernels"]
+
+
+def backend() -> str:
+    """``"numba"`` or ``"numpy"``: which kernel computes the sonar readings in this process.
+
+    Examples
+    --------
+    >>> backend() in ("numba", "numpy")
+    True
+    """
+    return "numpy" if compiled() is None else "numba"

@@ -1,0 +1,125 @@
+"""The compiled sonar kernel against the numpy kernel and the shapely reference, and its switch."""
+
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+
+from des_robot.geometry import (
+    Obstacle,
+    Pose,
+    SonarRing,
+    World,
+    cone_jit,
+    load_world,
+    random_free_poses,
+    ranges_reference,
+)
+
+pytest.importorskip("numba")
+
+WORLDS = Path(__file__).resolve().parent.parent / "sim" / "worlds"
+RING = SonarRing()
+GROUPS = [tuple(range(k, 24, 4)) for k in range(4)]  # the LABMATE's four firing groups
+
+
+def _numpy(fn, *args):
+    """``fn(*args)`` computed with the numpy kernel."""
+    saved = cone_jit._STATE.get("kernels")
+    cone_jit._STATE["kernels"] = None
+    try:
+        return fn(*args)
+    finally:
+        cone_jit._STATE["kernels"] = saved
+
+
+def test_numba_is_the_default_backend_here():
+    # numba is a dependency: on a machine where it installed, it computes the readings
+    assert cone_jit.backend() == "numba"
+
+
+@pytest.mark.parametrize("name", ["lab", "hallway"])
+def test_compiled_readings_agree_with_numpy_and_the_reference(name):
+    world = load_world(name, WORLDS)
+    poses = random_free_poses(world, 60, np.random.default_rng(31))
+    worst_np = worst_ref = 0.0
+    for pose in poses:
+        fast = RING.ranges(world, pose)
+        worst_np = max(worst_np, float(np.abs(fast - _numpy(RING.ranges, world, pose)).max()))
+        worst_ref = max(worst_ref, float(np.abs(fast - ranges_reference(world, pose, RING)).max()))
+    assert worst_np < 1e-12
+    assert worst_ref < 1e-9
+
+
+def test_compiled_batch_of_groups_equals_one_firing_at_a_time():
+    world = load_world("lab", WORLDS)
+    poses = random_free_poses(world, 4, np.random.default_rng(2))
+    firings = list(zip(poses, GROUPS, strict=True))
+    batched = RING.ranges_batch(world, firings)
+    assert [len(v) for v in batched] == [6, 6, 6, 6]
+    for (pose, group), values in zip(firings, batched, strict=True):
+        np.testing.assert_array_equal(values, RING.ranges(world, pose)[list(group)])
+        np.testing.assert_allclose(values, _numpy(RING.ranges, world, pose, group), atol=1e-12)
+
+
+def test_compiled_scan_finds_the_same_segments_points_and_incidence():
+    world = load_world("hallway", WORLDS)
+    agree = hits = 0
+    for pose in random_free_poses(world, 30, np.random.default_rng(8)):
+        fast, slow = RING.scan(world, pose), _numpy(RING.scan, world, pose)
+        np.testing.assert_allclose(fast.distances, slow.distances, atol=1e-12)
+        hit = np.isfinite(slow.distances)
+        # where two segments tie (a shared corner) either may be named: compare the points
+        np.testing.assert_allclose(fast.points[hit], slow.points[hit], atol=1e-9)
+        same = hit & (fast.segments == slow.segments)
+        np.testing.assert_allclose(fast.incidence[same], slow.incidence[same], atol=1e-6)
+        assert ((fast.segments >= 0) == hit).all()
+        agree += int(same.sum())
+        hits += int(hit.sum())
+    assert agree >= 0.9 * hits  # ties are corners: rare
+
+
+@pytest.mark.parametrize(("y0", "seen"), [(1e-3, True), (-2e-3, False)])
+def test_a_wall_exactly_parallel_to_a_cone_edge(y0, seen):
+    # the transducer points at +theta, so the cone's lower edge ray is the x axis exactly
+    # and a horizontal wall is parallel to it (n.D == 0): just inside it is seen at its near
+    # corner, just outside it is missed (the room's walls are beyond y_max)
+    ring = SonarRing(n=1, mount_radius=0.0, first_angle=math.radians(11.0))
+    panel = Obstacle("panel", shapely.box(1.0, y0, 3.0, y0 + 1e-3))
+    world = World("room", shapely.box(-20, -20, 20, 20), [panel])
+    pose = Pose(0.0, 0.0)
+    compiled, numpy_value = ring.ranges(world, pose)[0], _numpy(ring.ranges, world, pose)[0]
+    expected = math.hypot(1.0, y0) if seen else ring.y_max
+    assert compiled == pytest.approx(expected, abs=1e-12)
+    assert numpy_value == pytest.approx(expected, abs=1e-12)
+    assert ranges_reference(world, pose, ring)[0] == pytest.approx(expected, abs=1e-9)
+
+
+def test_empty_world_reads_y_max_with_both_kernels():
+    world = World("empty", shapely.box(-50, -50, 50, 50))
+    pose = Pose(0.0, 0.0, 0.3)
+    assert RING.ranges(world, pose).tolist() == [RING.y_max] * 24
+    assert _numpy(RING.ranges, world, pose).tolist() == [RING.y_max] * 24
+
+
+def test_bad_transducer_index_is_refused_by_the_compiled_path():
+    world = load_world("lab", WORLDS)
+    with pytest.raises(ValueError, match=r"transducer indices must be in 0\.\.23"):
+        RING.ranges_batch(world, [(Pose(2.0, 2.0), (0, 24))])
+
+
+@pytest.mark.parametrize(("value", "expected"), [("0", "numpy"), ("off", "numpy"),
+                                                 ("1", "numba")])
+def test_environment_switch_chooses_the_backend(value, expected):
+    code = ("from des_robot.geometry import cone_jit, SonarRing, Pose, load_world; "
+            "import sys; w = load_world('lab'); SonarRing().ranges(w, Pose(2.0, 2.0)); "
+            "print(cone_jit.backend(), 'numba' in sys.modules)")
+    env = {**os.environ, "DES_ROBOT_JIT": value}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env=env)
+    assert out.stdout.split() == [expected, str(expected == "numba")]
