@@ -56,21 +56,21 @@ def _build() -> tuple[Callable[..., None], Callable[..., None]] | None:
         x1, y1 = segments[j, 0], segments[j, 1]
         px, py = x1 - ax, y1 - ay
         dx, dy = segments[j, 2] - x1, segments[j, 3] - y1
-        lo, hi = 0.0, 1.0
-        num, nd = n1x * px + n1y * py, n1x * dx + n1y * dy
-        if nd > 0.0:
-            lo = max(lo, -num / nd)
-        elif nd < 0.0:
-            hi = min(hi, -num / nd)
-        elif num < 0.0:
-            return math.inf, 0.0  # parallel to the edge and outside it
-        num, nd = n2x * px + n2y * py, n2x * dx + n2y * dy
-        if nd > 0.0:
-            lo = max(lo, -num / nd)
-        elif nd < 0.0:
-            hi = min(hi, -num / nd)
-        elif num < 0.0:
+        num1, nd1 = n1x * px + n1y * py, n1x * dx + n1y * dy
+        num2, nd2 = n2x * px + n2y * py, n2x * dx + n2y * dy
+        # n.(X - A) at the two ends: both ends outside one edge's half-plane is a miss (most
+        # pairs), found without a division
+        if (num1 < 0.0 and num1 + nd1 < 0.0) or (num2 < 0.0 and num2 + nd2 < 0.0):
             return math.inf, 0.0
+        lo, hi = 0.0, 1.0
+        if nd1 > 0.0:
+            lo = max(lo, -num1 / nd1)
+        elif nd1 < 0.0:
+            hi = min(hi, -num1 / nd1)
+        if nd2 > 0.0:
+            lo = max(lo, -num2 / nd2)
+        elif nd2 < 0.0:
+            hi = min(hi, -num2 / nd2)
         if lo > hi:
             return math.inf, 0.0  # the segment misses the wedge
         t = min(max(-(px * dx + py * dy) / (dx * dx + dy * dy), lo), hi)

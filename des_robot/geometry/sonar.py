@@ -20,6 +20,7 @@ Firing order and timing are in :mod:`des_robot.geometry.firing`, noise models in
 from __future__ import annotations
 
 import math
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -63,6 +64,22 @@ def _bounds(world: World) -> tuple[float, float, float, float]:
         hit = (world, world.bounds)
         _BOUNDS[id(world)] = hit
     return hit[1]
+
+
+_WRITABLE: weakref.WeakKeyDictionary[World, tuple[_F, NDArray[np.intp]]] = (
+    weakref.WeakKeyDictionary())
+
+
+def _compiled_inputs(world: World, idx: NDArray[np.intp]) -> tuple[_F, NDArray[np.intp]]:
+    """The world's segments and ``idx`` as writable arrays, for the compiled kernels.
+
+    Numba checks a read-only array's type on a slow path (~8 us a call against ~0.7 us), and
+    :class:`World` keeps its arrays read-only; writable copies are kept per world.
+    """
+    hit = _WRITABLE.get(world)
+    if hit is None:
+        hit = _WRITABLE[world] = (world.segments.copy(), world.all_segments.copy())
+    return hit[0], (hit[1] if idx is world.all_segments else idx)
 
 
 def _transform(cx: float, cy: float, heading: float) -> list[list[float]]:
@@ -266,8 +283,9 @@ class SonarRing:
             group = tuple(range(self.n)) if indices is None else tuple(int(i) for i in indices)
             pose_of, angle_of, _ = self._cones((group,))
             d2, local, t = np.empty(n), np.empty(n, np.intp), np.empty(n)
+            segments, sub = _compiled_inputs(world, idx)
             kernels[1](np.array([(pose.x, pose.y, pose.heading)]), pose_of, angle_of,
-                       self.mount_radius, self.theta, world.segments, idx, d2, local, t)
+                       self.mount_radius, self.theta, segments, sub, d2, local, t)
             return d2, local, t, idx
         origin, table = _table(world)
         d2, seg, t = _kernel(rows @ _to_robot(pose, origin), table[idx], n)
@@ -329,8 +347,9 @@ class SonarRing:
         poses = [p for p, _ in firings]
         xyh = np.array([(p.x, p.y, p.heading) for p in poses])
         out = np.empty(len(pose_of))
-        kernel(xyh, pose_of, angle_of, self.mount_radius, self.theta, world.segments,
-               self._segments_for_many(world, poses), self.y_min, self.y_max, out)
+        segments, idx = _compiled_inputs(world, self._segments_for_many(world, poses))
+        kernel(xyh, pose_of, angle_of, self.mount_radius, self.theta, segments, idx,
+               self.y_min, self.y_max, out)
         return [out[a:b] for a, b in bounds]
 
     def _cones(self, groups: tuple[tuple[int, ...], ...]
