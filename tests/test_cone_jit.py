@@ -123,3 +123,21 @@ def test_environment_switch_chooses_the_backend(value, expected):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env=env)
     assert out.stdout.split() == [expected, str(expected == "numba")]
+
+
+@pytest.mark.parametrize("world", ["lab", "hallway"])
+def test_a_run_is_the_same_with_either_kernel(world):
+    # the compiled kernel changes speed, not behaviour: experiment 2 (three clients) for 120 s
+    # gives the same trace record for record, scans included
+    from des_robot.scenario import load_scenario, prepare
+
+    sc = load_scenario(Path(__file__).resolve().parent.parent / "sim" / "experiment2.py")
+
+    def records():
+        prep = prepare(sc, world=world, seed=3)
+        prep.sim.run(120.0)
+        return prep.sim.trace.records
+
+    compiled = records()
+    assert sum(r["kind"] == "scan" for r in compiled) > 400
+    assert compiled == _numpy(records)
