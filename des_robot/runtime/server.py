@@ -19,7 +19,7 @@ the next window opens when the current decision is broadcast (or at once, if any
 from __future__ import annotations
 
 import random
-from collections.abc import Callable, Generator, Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import simpy
@@ -84,9 +84,14 @@ class Server:
         """Commands cleared because they arrived during a decision (``stale="clear"``)."""
         self.max_queue = 0
         """The longest list of commands competing in one window."""
-        self._wake: simpy.Event = env.event()
         self._to_controller_latency = timing.message_latency
-        self.process = env.process(self._run())
+        self._busy = False
+        """Whether a decision is under way (from a window's first command to its broadcast)."""
+        self._start = 0.0
+        self._window: list[CommandMsg] = []
+        self._winner: CommandMsg = None  # type: ignore[assignment]  # set per decision
+        self._replies: list[tuple[str, Any]] = []
+        self._accepted = False
 
     # -- clients -----------------------------------------------------------------------
     def connect(self, name: str, sink: Callable[[Any], None]) -> Channel:
@@ -98,8 +103,11 @@ class Server:
 
     def _receive(self, msg: CommandMsg) -> None:
         self.pending.append(msg)
-        if not self._wake.triggered:
-            self._wake.succeed()
+        if not self._busy:
+            self._busy = True
+            # the window opens in an event of its own at this instant, after whatever else
+            # is due now (as a process woken by this arrival would be)
+            self.env.timeout(0).callbacks.append(self._open)
 
     def _tell(self, name: str, message: Any) -> None:
         inbox = self.inboxes.get(name)
@@ -144,56 +152,138 @@ class Server:
         winner = top[0] if len(top) == 1 else top[self.rng.randrange(len(top))]
         return winner, [m for m in window if m is not winner], prios
 
-    def _run(self) -> Generator[simpy.Event, Any, None]:
-        t = self.timing
-        while True:
-            if not self.pending:
-                self._wake = self.env.event()
-                yield self._wake
-            start = self.env.now
-            yield self.env.timeout(t.server_window)
+    # The decision is driven by callbacks on its timeouts instead of a generator process:
+    # the same events are scheduled at the same moments (so same-time events keep their
+    # order), without SimPy resuming a process at every step. ``_decide`` is the whole
+    # timeline of one decision, from the window opening to the broadcast, with each of its
+    # waits an event and the step after it that event's callback.
+    def _open(self, _event: Any = None) -> None:
+        """The first command of a window has arrived: wait for the window to close."""
+        self._start = self.env.now
+        self.env.timeout(self.timing.server_window).callbacks.append(self._step_close)
+
+    def _step_close(self, _event: Any) -> None:
+        try:
             window, self.pending = self.pending, []
-            self.max_queue = max(self.max_queue, len(window))
-            if t.server_latency > 0:
-                yield self.env.timeout(t.server_latency)
-            winner, losers, prios = self._select(window)
+            self._window = window
+            if len(window) > self.max_queue:
+                self.max_queue = len(window)
+            if self.timing.server_latency > 0:
+                self.env.timeout(self.timing.server_latency).callbacks.append(self._step_select)
+            else:
+                self._select_now()
+        except BaseException as exc:
+            self._fail(exc)
+
+    def _step_select(self, _event: Any) -> None:
+        try:
+            self._select_now()
+        except BaseException as exc:
+            self._fail(exc)
+
+    def _select_now(self) -> None:
+        window = self._window
+        winner, losers, prios = self._select(window)
+        self.selections += 1
+        now = self.env.now
+        trace = self.trace
+        sender = winner.sender
+        command = winner.command
+        if losers:
             prio = {id(m): p for m, p in zip(window, prios, strict=True)}
-            self.selections += 1
-            self.trace.emit(self.env.now, "select", client=winner.sender.name,
-                            priority=prio[id(winner)], command=winner.command.name,
-                            arg=winner.command.arg, seq=winner.seq,
-                            losers=[{"client": m.sender.name, "priority": prio[id(m)],
-                                     "command": m.command.name, "arg": m.command.arg}
-                                    for m in losers])
+            trace.emit(now, "select", client=sender.name, priority=prio[id(winner)],
+                       command=command.name, arg=command.arg, seq=winner.seq,
+                       losers=[{"client": m.sender.name, "priority": prio[id(m)],
+                                "command": m.command.name, "arg": m.command.arg}
+                               for m in losers])
             for m in losers:
+                trace.emit(now, "notice", client=m.sender.name,
+                           command=command.name, arg=command.arg)
+                self._tell(m.sender.name, Notice(winner, m))
+        else:  # a window of one: its priority is prios[0]
+            trace.emit(now, "select", client=sender.name, priority=prios[0],
+                       command=command.name, arg=command.arg, seq=winner.seq, losers=[])
+        self._winner = winner
+        if self._to_controller_latency > 0:
+            self.env.timeout(self._to_controller_latency).callbacks.append(self._step_execute)
+        else:
+            self._execute_now()
+
+    def _step_execute(self, _event: Any) -> None:
+        try:
+            self._execute_now()
+        except BaseException as exc:
+            self._fail(exc)
+
+    def _execute_now(self) -> None:
+        winner = self._winner
+        replies: list[tuple[str, Any]] = []
+        self._replies = replies
+        if self.controller.waits(winner):
+            proc = self.env.process(self.controller.execute(winner, replies.append))
+            proc.callbacks.append(self._step_executed)
+        else:  # takes no simulated time: no process needed
+            self._executed(self.controller.execute_now(winner, replies.append))
+
+    def _step_executed(self, event: simpy.Event) -> None:
+        try:
+            if not event._ok:  # the controller failed: so does the decision (as a process)
+                event._defused = True
+                cause = event._value
+                exc = type(cause)(*cause.args)
+                exc.__cause__ = cause
+                raise exc
+            self._executed(event._value)
+        except BaseException as exc:
+            self._fail(exc)
+
+    def _executed(self, accepted: bool) -> None:
+        self._accepted = accepted
+        if self._to_controller_latency > 0:
+            self.env.timeout(self._to_controller_latency).callbacks.append(self._step_back)
+        else:
+            self._back()
+
+    def _step_back(self, _event: Any) -> None:
+        try:
+            self._back()
+        except BaseException as exc:
+            self._fail(exc)
+
+    def _back(self) -> None:
+        winner = self._winner
+        for kind, payload in self._replies:
+            self._answer(winner, kind, payload)
+        if self._accepted:
+            self.broadcast(Broadcast(winner.command, winner.sender.name,
+                                     self.controller.state, self.env.now))
+        if self.stale == "clear" and self.pending:
+            # they were decided on before this command changed the state: clear them,
+            # telling each sender what was executed, as for the losers
+            for m in self.pending:
                 self.trace.emit(self.env.now, "notice", client=m.sender.name,
                                 command=winner.command.name, arg=winner.command.arg)
                 self._tell(m.sender.name, Notice(winner, m))
-            if self._to_controller_latency > 0:
-                yield self.env.timeout(self._to_controller_latency)
-            replies: list[tuple[str, Any]] = []
-            if self.controller.waits(winner):
-                accepted = yield self.env.process(
-                    self.controller.execute(winner, replies.append))
-            else:  # takes no simulated time: no process needed
-                accepted = self.controller.execute_now(winner, replies.append)
-            if self._to_controller_latency > 0:
-                yield self.env.timeout(self._to_controller_latency)
-            for kind, payload in replies:
-                self._answer(winner, kind, payload)
-            if accepted:
-                self.broadcast(Broadcast(winner.command, winner.sender.name,
-                                         self.controller.state, self.env.now))
-            if self.stale == "clear" and self.pending:
-                # they were decided on before this command changed the state: clear them,
-                # telling each sender what was executed, as for the losers
-                for m in self.pending:
-                    self.trace.emit(self.env.now, "notice", client=m.sender.name,
-                                    command=winner.command.name, arg=winner.command.arg)
-                    self._tell(m.sender.name, Notice(winner, m))
-                self.cleared_stale += len(self.pending)
-                self.pending = []
-            self.busy_time += self.env.now - start
+            self.cleared_stale += len(self.pending)
+            self.pending = []
+        self.busy_time += self.env.now - self._start
+        self._window = []
+        self._replies = []
+        if self.pending:  # commands waited: the next window opens at once
+            self._open()
+        else:
+            self._busy = False
+
+    def _fail(self, exc: BaseException) -> None:
+        """A step raised: the server stops and the run fails one event later.
+
+        The run fails with a copy of the exception, just as when a SimPy process fails.
+        """
+        self._busy = True  # for good: no later command opens a window
+        failed = self.env.event()
+        failed._ok = False
+        failed._value = exc
+        self.env.schedule(failed)
 
     def _answer(self, msg: CommandMsg, kind: str, payload: Any) -> None:
         if kind == "reject":
