@@ -105,9 +105,15 @@ class Server:
         self.pending.append(msg)
         if not self._busy:
             self._busy = True
-            # the window opens in an event of its own at this instant, after whatever else
-            # is due now (as a process woken by this arrival would be)
-            self.env.timeout(0).callbacks.append(self._open)
+            env = self.env
+            if env.peek() > env.now:
+                # nothing else is due now, and the channel's delivery schedules nothing
+                # after this: a wake-up event would be the very next one, so open at once
+                self._open()
+            else:
+                # the window opens in an event of its own at this instant, after whatever
+                # else is due now (as a process woken by this arrival would be)
+                env.timeout(0).callbacks.append(self._open)
 
     def _tell(self, name: str, message: Any) -> None:
         inbox = self.inboxes.get(name)
