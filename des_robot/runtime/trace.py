@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
 
@@ -16,6 +16,49 @@ def _round(value: float) -> float | None:
     if r == 0:
         return 0.0
     return r if -math.inf < r < math.inf else None  # NaN and infinities become null
+
+
+_ROUNDED: dict[float, float | None] = {}
+"""``_round`` of recent floats: the same few values (speeds, arguments, instants shared by
+several records) recur, and a look-up is cheaper than ``round``. Equal floats round alike
+(0.0 and -0.0 both to 0.0), so the cache returns exactly what ``_round`` would."""
+_ROUNDED_MAX = 1 << 15
+_MISS: Any = object()
+
+
+def _rounded(value: float) -> float | None:
+    """``_round(value)`` for a float that is exactly a ``float`` (not a subclass)."""
+    r = _ROUNDED.get(value, _MISS)
+    if r is _MISS:
+        if len(_ROUNDED) >= _ROUNDED_MAX:
+            _ROUNDED.clear()
+        r = _ROUNDED[value] = _round(value)
+    return r
+
+
+def _make_encoder() -> Callable[[Any], str]:
+    """``json.dumps(rec, separators=(",", ":"))``, without building an encoder per call.
+
+    The C encoder is made once; if a record cannot be encoded (or the C encoder is not
+    there), ``json.dumps`` itself runs, so errors are the ones it raises.
+    """
+    c_make = getattr(json.encoder, "c_make_encoder", None)
+    if c_make is None:  # pragma: no cover - CPython has it
+        return lambda rec: json.dumps(rec, separators=(",", ":"))
+    base = json.JSONEncoder(separators=(",", ":"))
+    encode = c_make(None, base.default, json.encoder.encode_basestring_ascii, None,
+                    base.key_separator, base.item_separator, False, False, True)
+
+    def dumps(rec: Any) -> str:
+        try:
+            return "".join(encode(rec, 0))
+        except Exception:
+            return json.dumps(rec, separators=(",", ":"))
+
+    return dumps
+
+
+_dumps = _make_encoder()
 
 
 def _clean(value: Any) -> Any:
@@ -53,20 +96,42 @@ class Trace:
 
     def emit(self, t: float, kind: str, **fields: Any) -> dict[str, Any]:
         """Record one happening and return the record."""
-        rec: dict[str, Any] = {"t": _round(float(t)), "kind": kind}
+        t = float(t)
+        rec: dict[str, Any] = {"t": _rounded(t), "kind": kind}
         for key, value in fields.items():  # flat fast path; nested values go through _clean
-            if isinstance(value, float):
+            tp = type(value)
+            if tp is float:
+                rec[key] = _rounded(value)
+            elif tp is str or value is None or tp is int:
+                rec[key] = value
+            elif isinstance(value, float):
                 rec[key] = _round(value)
-            elif value is None or isinstance(value, (str, int)):
+            elif isinstance(value, (str, int)):
                 rec[key] = value
             else:
                 rec[key] = _clean(value)
-        self.counts[kind] = self.counts.get(kind, 0) + 1
+        counts = self.counts
+        counts[kind] = counts.get(kind, 0) + 1
         if self.keep:
             self.records.append(rec)
         if self._fh is not None:
-            self._fh.write(json.dumps(rec, separators=(",", ":")) + "\n")
+            self._fh.write(_dumps(rec) + "\n")
         return rec
+
+    @property
+    def recording(self) -> bool:
+        """Whether records are kept or written.
+
+        If not, :meth:`count` may stand for :meth:`emit`: hot paths skip building records
+        nobody will see.
+        """
+        return self.keep or self._fh is not None or \
+            getattr(self.emit, "__func__", None) is not Trace.emit
+
+    def count(self, kind: str) -> None:
+        """Count a record of ``kind`` without making it (see :attr:`recording`)."""
+        counts = self.counts
+        counts[kind] = counts.get(kind, 0) + 1
 
     def write_raw(self, t: float, kind: str, key: str, values: list[float]) -> None:
         """Record ``{t, kind, key: values}`` for values already rounded (the scan fast path)."""
@@ -75,7 +140,7 @@ class Trace:
         if self.keep:
             self.records.append(rec)
         if self._fh is not None:
-            self._fh.write(json.dumps(rec, separators=(",", ":")) + "\n")
+            self._fh.write(_dumps(rec) + "\n")
 
     def of(self, kind: str) -> list[dict[str, Any]]:
         """The kept records of one kind."""
