@@ -13,7 +13,15 @@ import simpy
 from des_robot.commands import Command, CommandSet
 from des_robot.interpretation import Bands, BandTracker
 from des_robot.runtime.channel import Channel
-from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject, Signature
+from des_robot.runtime.messages import (
+    Broadcast,
+    CommandMsg,
+    Notice,
+    Position,
+    Reject,
+    Signature,
+    command_msg,
+)
 from des_robot.runtime.trace import Trace
 from des_robot.sensors import LogicalSensor
 
@@ -67,6 +75,21 @@ class SensorBus:
         done.succeed(self.scans)
 
 
+def _made_key(name: str, arg: Any) -> tuple[str, Any] | None:
+    """The key under which ``CommandSet.make(name, arg)`` can be remembered, or ``None``.
+
+    Only ``None`` and exact ints and floats qualify: equal keys then make equal commands
+    (``make`` converts the argument with ``float``). A float zero does not, since -0.0 and
+    0.0 are equal keys but different arguments.
+    """
+    if arg is None:
+        return (name, None)
+    tp = type(arg)
+    if tp is int or (tp is float and arg != 0):
+        return (name, arg)
+    return None
+
+
 class ClientContext:
     """The handle a client generator receives: it reads sensors and sends commands with it.
 
@@ -116,6 +139,9 @@ class ClientContext:
         self._received = 0
         self._log: deque[tuple[int, Any]] = deque(maxlen=256)
         self._sent_marks: dict[int, int] = {}
+        self._made: dict[tuple[str, Any], Command] = {}
+        """Commands already made and validated, by :func:`_made_key` (they are immutable)."""
+        self._made_for: CommandSet | None = None
         self.cpu: simpy.Resource | None = None
         """The shared processors, when the run models them (else ``None``)."""
 
@@ -169,17 +195,37 @@ class ClientContext:
     # -- messages ----------------------------------------------------------------------
     def send(self, command: str | Command, arg: float | None = None) -> CommandMsg:
         """Send a command (by name with its argument, or a made :class:`Command`)."""
-        name = command.name if isinstance(command, Command) else command
-        if name not in self.commands:
-            raise ValueError(f"client {self.name!r}: unknown command {name!r}; must be one "
-                             f"of {sorted(self.commands)!r}")
-        cmd = command if isinstance(command, Command) else self.commands.make(command, arg)
-        msg = CommandMsg(self.signature, cmd, self.env.now, self._seq())
-        self._sent_marks[msg.seq] = self._received
-        if len(self._sent_marks) > 256:  # marks of commands nobody waited for
-            self._sent_marks.pop(next(iter(self._sent_marks)))
-        self.trace.emit(self.env.now, "command", client=self.name,
-                        priority=self.signature.priority, command=cmd.name, arg=cmd.arg)
+        cmd: Command | None = None
+        key: tuple[str, Any] | None = None
+        if type(command) is str:
+            key = _made_key(command, arg)
+            if key is not None:
+                if self._made_for is not self.commands:
+                    self._made, self._made_for = {}, self.commands
+                cmd = self._made.get(key)
+        if cmd is None:
+            name = command.name if isinstance(command, Command) else command
+            if name not in self.commands:
+                raise ValueError(f"client {self.name!r}: unknown command {name!r}; must be "
+                                 f"one of {sorted(self.commands)!r}")
+            cmd = command if isinstance(command, Command) else self.commands.make(command, arg)
+            if key is not None:
+                if len(self._made) >= 1024:
+                    self._made.clear()
+                self._made[key] = cmd
+        env = self.env
+        seq = self._seq()
+        msg = command_msg(self.signature, cmd, env.now, seq)
+        marks = self._sent_marks
+        marks[seq] = self._received
+        if len(marks) > 256:  # marks of commands nobody waited for
+            marks.pop(next(iter(marks)))
+        trace = self.trace
+        if trace.recording:
+            trace.emit(env.now, "command", client=self.name,
+                       priority=self.signature.priority, command=cmd.name, arg=cmd.arg)
+        else:
+            trace.count("command")
         assert self.outbox is not None, "client is not connected to a server"
         self.outbox.send(msg)
         self.sent += 1

@@ -72,6 +72,32 @@ class Position:
         return (self.x, self.y, self.heading)
 
 
+def command_msg(sender: Signature, command: Command, sent: float, seq: int) -> CommandMsg:
+    """``CommandMsg(sender, command, sent, seq)``, made faster.
+
+    A frozen dataclass sets each field with ``object.__setattr__``; this fills the
+    instance's ``__dict__`` directly (one message is made for every command sent).
+    """
+    msg = object.__new__(CommandMsg)
+    d = msg.__dict__
+    d["sender"] = sender
+    d["command"] = command
+    d["sent"] = sent
+    d["seq"] = seq
+    return msg
+
+
+def broadcast(command: Command, sender: str, state: str, t: float) -> Broadcast:
+    """``Broadcast(command, sender, state, t)``, made as :func:`command_msg` is."""
+    msg = object.__new__(Broadcast)
+    d = msg.__dict__
+    d["command"] = command
+    d["sender"] = sender
+    d["state"] = state
+    d["t"] = t
+    return msg
+
+
 Message = CommandMsg | Notice | Broadcast | Reject | Position
 """Anything a client's inbox may receive (besides what scenario code sends)."""
 

@@ -27,6 +27,7 @@ import simpy
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.controller import Controller
 from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject
+from des_robot.runtime.messages import broadcast as make_broadcast
 from des_robot.runtime.params import Timing
 from des_robot.runtime.trace import Trace
 from des_robot.sensors import check_priority
@@ -123,8 +124,12 @@ class Server:
     def broadcast(self, message: Broadcast) -> None:
         """Send ``message`` to every client and record it."""
         c = message.command
-        self.trace.emit(self.env.now, "broadcast", command=c.name, arg=c.arg,
-                        state=message.state, sender=message.sender)
+        trace = self.trace
+        if trace.recording:
+            trace.emit(self.env.now, "broadcast", command=c.name, arg=c.arg,
+                       state=message.state, sender=message.sender)
+        else:
+            trace.count("broadcast")
         # one delivery event for all clients: the same latency on every link
         ev = self.env.timeout(self.timing.message_latency, message)
         ev.callbacks.append(self._deliver_all)
@@ -195,20 +200,29 @@ class Server:
         trace = self.trace
         sender = winner.sender
         command = winner.command
+        recording = trace.recording
         if losers:
-            prio = {id(m): p for m, p in zip(window, prios, strict=True)}
-            trace.emit(now, "select", client=sender.name, priority=prio[id(winner)],
-                       command=command.name, arg=command.arg, seq=winner.seq,
-                       losers=[{"client": m.sender.name, "priority": prio[id(m)],
-                                "command": m.command.name, "arg": m.command.arg}
-                               for m in losers])
+            if recording:
+                prio = {id(m): p for m, p in zip(window, prios, strict=True)}
+                trace.emit(now, "select", client=sender.name, priority=prio[id(winner)],
+                           command=command.name, arg=command.arg, seq=winner.seq,
+                           losers=[{"client": m.sender.name, "priority": prio[id(m)],
+                                    "command": m.command.name, "arg": m.command.arg}
+                                   for m in losers])
+            else:
+                trace.count("select")
             for m in losers:
-                trace.emit(now, "notice", client=m.sender.name,
-                           command=command.name, arg=command.arg)
+                if recording:
+                    trace.emit(now, "notice", client=m.sender.name,
+                               command=command.name, arg=command.arg)
+                else:
+                    trace.count("notice")
                 self._tell(m.sender.name, Notice(winner, m))
-        else:  # a window of one: its priority is prios[0]
+        elif recording:  # a window of one: its priority is prios[0]
             trace.emit(now, "select", client=sender.name, priority=prios[0],
                        command=command.name, arg=command.arg, seq=winner.seq, losers=[])
+        else:
+            trace.count("select")
         self._winner = winner
         if self._to_controller_latency > 0:
             self.env.timeout(self._to_controller_latency).callbacks.append(self._step_execute)
@@ -261,8 +275,8 @@ class Server:
         for kind, payload in self._replies:
             self._answer(winner, kind, payload)
         if self._accepted:
-            self.broadcast(Broadcast(winner.command, winner.sender.name,
-                                     self.controller.state, self.env.now))
+            self.broadcast(make_broadcast(winner.command, winner.sender.name,
+                                          self.controller.state, self.env.now))
         if self.stale == "clear" and self.pending:
             # they were decided on before this command changed the state: clear them,
             # telling each sender what was executed, as for the losers
