@@ -54,7 +54,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
         state = ctx.state
         if state not in states:
             continue
-        events = {col: ctx.event(ls) for col, ls in inputs.items()}
+        events = ctx.events(inputs)
         all_close = all(v == "c" for v in events.values())
         if all_close and not stuck:  # the paper's deadlock: close on every side
             ctx.trace.emit(ctx.env.now, "deadlock", client=ctx.name, state=state)

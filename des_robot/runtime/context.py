@@ -164,6 +164,29 @@ class ClientContext:
             tracker = self._trackers[sensor] = bands.tracker()
         return tracker.update(self.read(sensor))
 
+    def events(self, sensors: Mapping[str, str]) -> dict[str, str]:
+        """``{key: self.event(sensor) for key, sensor in sensors.items()}``, in that order.
+
+        The ring's readings cannot change between the reads of one instant, so they are
+        fetched once for all the sensors.
+        """
+        out: dict[str, str] = {}
+        values: np.ndarray | None = None
+        trackers = self._trackers
+        for key, sensor in sensors.items():
+            tracker = trackers.get(sensor)
+            if tracker is None:
+                bands = self._per_sensor.get(sensor, self._interp)
+                if bands is None:
+                    raise ValueError(f"client {self.name!r}: no interpretation for "
+                                     f"{sensor!r}")
+                tracker = trackers[sensor] = bands.tracker()
+            logical = self._sensor(sensor)
+            if values is None:
+                values = self.bus.current()
+            out[key] = tracker.update(logical.read(values))
+        return out
+
     def _sensor(self, name: str) -> LogicalSensor:
         try:
             return self.sensors[name]
@@ -288,7 +311,16 @@ class ClientContext:
         return self._sent_marks.pop(msg.seq, self._received)
 
     def _since(self, mark: int) -> list[Any]:
-        return [m for n, m in self._log if n > mark]
+        # the log holds the last deliveries numbered ..., _received - 1, _received: those
+        # after ``mark`` are its last ``_received - mark`` entries
+        log = self._log
+        k = self._received - mark
+        if k <= 0:
+            return []
+        n = len(log)
+        if k >= n:
+            return [m for _, m in log]
+        return [log[i][1] for i in range(n - k, n)]
 
     def ask(self, command: str, arg: float | None = None
             ) -> Generator[simpy.Event, Any, Any]:
