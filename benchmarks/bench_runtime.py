@@ -9,7 +9,9 @@ Run from the repository root: ``python benchmarks/bench_runtime.py [--repeat 5]`
     slowed so that it never fires; against a bare ``simpy.Store`` put/get loop of N messages
     in the same process, and against a bare round trip through a SimPy server process (the
     same hops: request Store, server process, reply Store). Wall time per message, medians
-    over the repeats, and the ratios (the issue's target: <= 3x).
+    over the repeats, and the ratios (the issue's target: <= 3x). The server's trace keeps
+    nothing there, as the bare loops record nothing; the same run with the trace's records
+    kept in memory is printed after it.
 """
 
 from __future__ import annotations
@@ -44,8 +46,12 @@ def experiment1_speed(until: float) -> tuple[float, float]:
     return prep.sim.env.now / (t2 - t1), t1 - t0
 
 
-def server_per_message(model, n: int) -> float:
-    """Wall seconds per command sent through the server and answered by a broadcast."""
+def server_per_message(model, n: int, keep: bool = False) -> float:
+    """Wall seconds per command sent through the server and answered by a broadcast.
+
+    With ``keep``, the trace keeps its records in memory (as every real run does, in memory
+    or in a file); without, nothing records them and the runtime skips building them.
+    """
     timing = Timing(v_s=1e-6)  # t_m = 2 y_max / v_s: the ring never completes a firing
     finished: dict[str, simpy.Event] = {}
 
@@ -58,7 +64,7 @@ def server_per_message(model, n: int) -> float:
     spec = ClientSpec("bench", ClientKind.GENERAL_CONTROLLER, 5)
     sim = Simulation(model, World("room", shapely.box(0.0, 0.0, 20.0, 20.0)),
                      Pose(10.0, 10.0, 0.0), [ClientDef(spec, client)], timing=timing,
-                     trace=Trace(keep=False), record_scans=False)
+                     trace=Trace(keep=keep), record_scans=False)
     finished["event"] = sim.env.event()
     t0 = time.perf_counter()
     sim.env.run(until=finished["event"])
@@ -130,12 +136,13 @@ def main() -> int:
     server_per_message(model, 200)  # warm up
     store_per_message(200)
     store_round_trip(200)
-    server_t, store_t, trip_t = [], [], []
+    server_t, kept_t, store_t, trip_t = [], [], [], []
     for _ in range(args.repeat):
         server_t.append(server_per_message(model, args.messages))
+        kept_t.append(server_per_message(model, args.messages, keep=True))
         store_t.append(store_per_message(args.messages))
         trip_t.append(store_round_trip(args.messages))
-    server = statistics.median(server_t)
+    server, kept = statistics.median(server_t), statistics.median(kept_t)
     store, trip = statistics.median(store_t), statistics.median(trip_t)
     ratio, ratio_trip = server / store, server / trip
     print(f"(b) per command, N = {args.messages}: through the server {server * 1e6:.1f} us; "
@@ -144,6 +151,9 @@ def main() -> int:
           f"(medians of {args.repeat}) -- target <= 3x: "
           f"{'met' if ratio <= 3 else 'NOT met'} against put/get, "
           f"{'met' if ratio_trip <= 3 else 'NOT met'} against the round trip")
+    print(f"    with the trace's records kept in memory: {kept * 1e6:.1f} us per command "
+          f"(ratio {kept / store:.1f}x against put/get, {kept / trip:.1f}x against the round "
+          f"trip)")
     return 0
 
 

@@ -156,13 +156,17 @@ class ClientContext:
 
     def event(self, sensor: str) -> str:
         """The event of a logical sensor through T (the intelligent-sensor view)."""
+        return self._tracker(sensor).update(self.read(sensor))
+
+    def _tracker(self, sensor: str) -> BandTracker:
+        """The hysteresis state of ``sensor``'s interpretation (made on first use)."""
         tracker = self._trackers.get(sensor)
         if tracker is None:
             bands = self._per_sensor.get(sensor, self._interp)
             if bands is None:
                 raise ValueError(f"client {self.name!r}: no interpretation for {sensor!r}")
             tracker = self._trackers[sensor] = bands.tracker()
-        return tracker.update(self.read(sensor))
+        return tracker
 
     def events(self, sensors: Mapping[str, str]) -> dict[str, str]:
         """``{key: self.event(sensor) for key, sensor in sensors.items()}``, in that order.
@@ -174,13 +178,7 @@ class ClientContext:
         values: np.ndarray | None = None
         trackers = self._trackers
         for key, sensor in sensors.items():
-            tracker = trackers.get(sensor)
-            if tracker is None:
-                bands = self._per_sensor.get(sensor, self._interp)
-                if bands is None:
-                    raise ValueError(f"client {self.name!r}: no interpretation for "
-                                     f"{sensor!r}")
-                tracker = trackers[sensor] = bands.tracker()
+            tracker = trackers.get(sensor) or self._tracker(sensor)
             logical = self._sensor(sensor)
             if values is None:
                 values = self.bus.current()

@@ -46,8 +46,11 @@ def _make_encoder() -> Callable[[Any], str]:
     if c_make is None:  # pragma: no cover - CPython has it
         return lambda rec: json.dumps(rec, separators=(",", ":"))
     base = json.JSONEncoder(separators=(",", ":"))
-    encode = c_make(None, base.default, json.encoder.encode_basestring_ascii, None,
-                    base.key_separator, base.item_separator, False, False, True)
+    try:  # the arguments json.JSONEncoder.iterencode passes (CPython's private API)
+        encode = c_make(None, base.default, json.encoder.encode_basestring_ascii, None,
+                        base.key_separator, base.item_separator, False, False, True)
+    except TypeError:  # pragma: no cover - another signature: the public path
+        return base.encode
 
     def dumps(rec: Any) -> str:
         try:
