@@ -141,3 +141,26 @@ def test_a_run_is_the_same_with_either_kernel(world):
     compiled = records()
     assert sum(r["kind"] == "scan" for r in compiled) > 400
     assert compiled == _numpy(records)
+
+
+def test_a_kernel_that_cannot_compile_falls_back_to_numpy_with_a_warning(monkeypatch):
+    def broken(*args):
+        raise RuntimeError("no LLVM target here")
+
+    def wrong(poses, pose_of, angle_of, mount, theta, segments, idx, *outs):
+        for out in outs:
+            if isinstance(out, np.ndarray):
+                out[:] = 7  # a kernel that runs but answers nonsense
+
+    for kernels, match in (((broken, broken), "RuntimeError: no LLVM target here"),
+                           ((wrong, wrong), "wrong answer")):
+        monkeypatch.setattr(cone_jit, "_build", lambda k=kernels: k)
+        monkeypatch.delitem(cone_jit._STATE, "kernels", raising=False)
+        with pytest.warns(RuntimeWarning, match=match):
+            assert cone_jit.compiled() is None
+        assert cone_jit.backend() == "numpy"
+        world = load_world("lab", WORLDS)
+        assert RING.ranges(world, Pose(2.0, 2.0)).shape == (24,)  # the numpy kernel reads
+    monkeypatch.delitem(cone_jit._STATE, "kernels")
+    monkeypatch.undo()
+    assert cone_jit.backend() == "numba"

@@ -15,12 +15,15 @@ Numba is imported the first time readings are computed, not with :mod:`des_robot
 compiled function is cached on disk next to this file (or in Numba's user-wide cache where
 that is not writable), so only the first run on a machine pays the compilation (about a
 second). Set the environment variable ``DES_ROBOT_JIT=0`` to use the numpy kernel instead,
-or run where Numba is not installed: :func:`backend` says which one is in use.
+or run where Numba is not installed: :func:`backend` says which one is in use. On first use
+both kernels are checked on a tiny case; if that fails (Numba installed but unable to
+compile, say), a ``RuntimeWarning`` says why and the numpy kernel is used.
 """
 
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Callable
 from typing import Any
 
@@ -107,6 +110,37 @@ def _build() -> tuple[Callable[..., None], Callable[..., None]] | None:
     return ranges_min, nearest
 
 
+def _checked(kernels: tuple[Callable[..., None], Callable[..., None]]
+             ) -> tuple[Callable[..., None], Callable[..., None]] | None:
+    """Compile (or load) both kernels now on a tiny case and check their answer.
+
+    A machine where Numba imports but cannot compile gets the numpy kernel and one warning,
+    not a failure in the middle of a run.
+    """
+    import numpy as np
+
+    ranges_min, nearest = kernels
+    poses = np.zeros((1, 3))
+    cone = np.zeros(1, np.intp)
+    axis = np.zeros(1)
+    wall = np.array([[2.0, -1.0, 2.0, 1.0]])  # 2 m straight ahead, across the axis
+    seg = np.zeros(1, np.intp)
+    out, d2, local, t = np.empty(1), np.empty(1), np.empty(1, np.intp), np.empty(1)
+    try:
+        ranges_min(poses, cone, axis, 0.0, 0.2, wall, seg, 0.1, 10.0, out)
+        nearest(poses, cone, axis, 0.0, 0.2, wall, seg, d2, local, t)
+    except Exception as exc:
+        warnings.warn(f"des-robot: the compiled sonar kernel is unavailable "
+                      f"({type(exc).__name__}: {exc}); using the numpy kernel",
+                      RuntimeWarning, stacklevel=3)
+        return None
+    if not (out[0] == 2.0 and d2[0] == 4.0 and local[0] == 0 and t[0] == 0.5):
+        warnings.warn("des-robot: the compiled sonar kernel gave a wrong answer on its check; "
+                      "using the numpy kernel", RuntimeWarning, stacklevel=3)
+        return None
+    return kernels
+
+
 def compiled() -> tuple[Callable[..., None], Callable[..., None]] | None:
     """The compiled kernels ``(ranges_min, nearest)``, or ``None`` to use the numpy kernel.
 
@@ -118,7 +152,8 @@ def compiled() -> tuple[Callable[..., None], Callable[..., None]] | None:
     parameter of the closest point along that segment.
     """
     if "kernels" not in _STATE:
-        _STATE["kernels"] = _build()
+        kernels = _build()
+        _STATE["kernels"] = None if kernels is None else _checked(kernels)
     return _STATE["kernels"]
 
 
