@@ -343,6 +343,26 @@ def test_cli_client_that_raises_exits_1_with_one_line(capsys, tmp_path):
     assert (tmp_path / "o" / "trace.jsonl").is_file()
 
 
+SPAWNS = {"body": ("def helper(ctx):\n    yield ctx.env.timeout(1.5)\n"
+                   "    raise RuntimeError('sensor unplugged')\n\n\n"
+                   "def spawner(ctx):\n    ctx.env.process(helper(ctx))\n"
+                   "    while True:\n        yield ctx.next_scan()\n"),
+          "clients": "navigator(), custom('spawner', spawner, priority=4)"}
+
+
+def test_a_process_a_client_started_that_raises_is_one_line_with_its_code(capsys, tmp_path):
+    # not the client's own generator, so not its guard: the run still names the code
+    path = write_scenario(tmp_path, **SPAWNS)
+    code, _, err = run_cli(capsys, path, "--out", tmp_path / "o")
+    assert code == 1
+    assert_one_line_error(err, rf"^error: run stopped at t=1\.500 s: a process raised "
+                               rf"RuntimeError: sensor unplugged \(in helper, "
+                               rf"{path}:{raise_line(path)}\)")
+    records = list(read_trace(tmp_path / "o" / "trace.jsonl"))
+    assert records[-1]["t"] > 1.2
+    assert "end" not in {r["kind"] for r in records}
+
+
 MISBEHAVING = {
     "plain function that raises": (
         "def flaky(ctx):\n    raise RuntimeError('sensor unplugged')\n",

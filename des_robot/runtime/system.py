@@ -268,6 +268,14 @@ class Simulation:
                     # its attributes, e.g. the time) is the copy's cause.
                     cause = exc.__cause__
                     raise (cause if isinstance(cause, type(exc)) else exc) from None
+                except Exception as exc:
+                    # a process that is not a client's own generator (one a client started
+                    # with env.process, say) failed: name its code, as for a client
+                    cause = exc.__cause__ if isinstance(exc.__cause__, type(exc)) else exc
+                    raise SimulationError(
+                        f"a process raised {type(cause).__name__}: {_one_line(cause)} "
+                        f"(in {_user_function(cause)}, {_user_frame(cause)})",
+                        t=self.env.now) from None
                 if progress is not None:
                     progress(self.env.now)
             p = self.driver.get_position()
@@ -290,8 +298,20 @@ def _definition(func: Any) -> str:
     return f"{code.co_filename}:{code.co_firstlineno}" if code is not None else repr(func)
 
 
+def _user_function(exc: BaseException) -> str:
+    """Name of the function of :func:`_user_frame`'s frame."""
+    pick = _user_summary(exc)
+    return pick.name if pick is not None else "?"
+
+
 def _user_frame(exc: BaseException) -> str:
     """``file:line`` of the innermost frame of the client's own code."""
+    pick = _user_summary(exc)
+    return f"{pick.filename}:{pick.lineno}" if pick is not None else "?"
+
+
+def _user_summary(exc: BaseException) -> traceback.FrameSummary | None:
+    """The innermost frame outside SimPy and des_robot (else the innermost frame)."""
     frames = traceback.extract_tb(exc.__traceback__)
     pick = None
     for f in frames:
@@ -303,4 +323,4 @@ def _user_frame(exc: BaseException) -> str:
         pick = f
     if pick is None and frames:
         pick = frames[-1]
-    return f"{pick.filename}:{pick.lineno}" if pick is not None else "?"
+    return pick
