@@ -10,6 +10,7 @@ from collections import deque
 import pytest
 import shapely
 
+from des_robot.errors import SimulationError
 from des_robot.geometry import Pose, World
 from des_robot.runtime import ClientDef, Simulation, Timing, Trace
 from des_robot.runtime.context import _made_key
@@ -253,10 +254,12 @@ def test_a_failing_priority_function_fails_the_run_with_a_copy_one_event_later(l
                ClientDef(spec("back", 4), pusher("STOP", None, 0.7))]
     sim = Simulation(labmate, ROOM, CENTRE, clients, seed=3, priorities={"walker": f},
                      record_scans=False)
-    with pytest.raises(KeyError, match="boom") as err:
+    # the user's function raised: the run stops naming it and its line (SimPy hands the
+    # server's failure on one event later, as for a failed process)
+    line = f.__code__.co_firstlineno + 3
+    with pytest.raises(SimulationError, match=rf"a process raised KeyError: 'boom' \(in f, "
+                                              rf".*test_runtime_fastpaths\.py:{line}\)"):
         sim.run(10.0)
-    assert isinstance(err.value.__cause__, KeyError)
-    assert err.value.__cause__ is not err.value
     selections = sim.server.selections
     sim.env.run(until=sim.env.now + 3.0)  # the server stays down: no more decisions
     assert sim.server.selections == selections

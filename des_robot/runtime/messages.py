@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 from des_robot.commands import Command
 from des_robot.sensors import ClientKind
 
 __all__ = ["Broadcast", "CommandMsg", "Notice", "Position", "Reject", "Signature"]
+
+_T = TypeVar("_T")
 
 
 @dataclass(frozen=True)
@@ -72,30 +74,25 @@ class Position:
         return (self.x, self.y, self.heading)
 
 
-def command_msg(sender: Signature, command: Command, sent: float, seq: int) -> CommandMsg:
-    """``CommandMsg(sender, command, sent, seq)``, made faster.
+def _filled(cls: type[_T], fields: dict[str, Any]) -> _T:
+    """An instance of the frozen dataclass ``cls`` with ``fields``, made faster.
 
     A frozen dataclass sets each field with ``object.__setattr__``; this fills the
-    instance's ``__dict__`` directly (one message is made for every command sent).
+    instance's ``__dict__`` at once (a message is made for every command and broadcast).
     """
-    msg = object.__new__(CommandMsg)
-    d = msg.__dict__
-    d["sender"] = sender
-    d["command"] = command
-    d["sent"] = sent
-    d["seq"] = seq
+    msg = object.__new__(cls)
+    msg.__dict__.update(fields)
     return msg
+
+
+def command_msg(sender: Signature, command: Command, sent: float, seq: int) -> CommandMsg:
+    """``CommandMsg(sender, command, sent, seq)``, made faster (see :func:`_filled`)."""
+    return _filled(CommandMsg, {"sender": sender, "command": command, "sent": sent, "seq": seq})
 
 
 def broadcast(command: Command, sender: str, state: str, t: float) -> Broadcast:
-    """``Broadcast(command, sender, state, t)``, made as :func:`command_msg` is."""
-    msg = object.__new__(Broadcast)
-    d = msg.__dict__
-    d["command"] = command
-    d["sender"] = sender
-    d["state"] = state
-    d["t"] = t
-    return msg
+    """``Broadcast(command, sender, state, t)``, made faster (see :func:`_filled`)."""
+    return _filled(Broadcast, {"command": command, "sender": sender, "state": state, "t": t})
 
 
 Message = CommandMsg | Notice | Broadcast | Reject | Position

@@ -93,6 +93,8 @@ class Server:
         self._winner: CommandMsg = None  # type: ignore[assignment]  # set per decision
         self._replies: list[tuple[str, Any]] = []
         self._accepted = False
+        self._next: Callable[[], None] = self._close
+        """The step of the decision that the pending timeout resumes."""
 
     # -- clients -----------------------------------------------------------------------
     def connect(self, name: str, sink: Callable[[Any], None]) -> Channel:
@@ -165,32 +167,37 @@ class Server:
 
     # The decision is driven by callbacks on its timeouts instead of a generator process:
     # the same events are scheduled at the same moments (so same-time events keep their
-    # order), without SimPy resuming a process at every step. ``_decide`` is the whole
-    # timeline of one decision, from the window opening to the broadcast, with each of its
-    # waits an event and the step after it that event's callback.
+    # order), without SimPy resuming a process at every step. The steps of one decision,
+    # window opening to broadcast, are _open, _close, _select_now, _execute_now, _executed
+    # and _back; a decision waits for one thing at a time, so one slot (``_next``) holds the
+    # step that a timeout resumes.
+    def _after(self, delay: float, step: Callable[[], None]) -> None:
+        """Run ``step`` after ``delay`` seconds (at once, with no event, if the delay is 0)."""
+        if delay > 0:
+            self._next = step
+            self.env.timeout(delay).callbacks.append(self._resume)
+        else:
+            step()
+
+    def _resume(self, _event: Any) -> None:
+        try:
+            self._next()
+        except BaseException as exc:
+            self._fail(exc)
+
     def _open(self, _event: Any = None) -> None:
         """The first command of a window has arrived: wait for the window to close."""
         self._start = self.env.now
-        self.env.timeout(self.timing.server_window).callbacks.append(self._step_close)
+        self._next = self._close
+        # an event even for a zero window: arrivals at this instant still join it
+        self.env.timeout(self.timing.server_window).callbacks.append(self._resume)
 
-    def _step_close(self, _event: Any) -> None:
-        try:
-            window, self.pending = self.pending, []
-            self._window = window
-            if len(window) > self.max_queue:
-                self.max_queue = len(window)
-            if self.timing.server_latency > 0:
-                self.env.timeout(self.timing.server_latency).callbacks.append(self._step_select)
-            else:
-                self._select_now()
-        except BaseException as exc:
-            self._fail(exc)
-
-    def _step_select(self, _event: Any) -> None:
-        try:
-            self._select_now()
-        except BaseException as exc:
-            self._fail(exc)
+    def _close(self) -> None:
+        window, self.pending = self.pending, []
+        self._window = window
+        if len(window) > self.max_queue:
+            self.max_queue = len(window)
+        self._after(self.timing.server_latency, self._select_now)
 
     def _select_now(self) -> None:
         window = self._window
@@ -224,16 +231,7 @@ class Server:
         else:
             trace.count("select")
         self._winner = winner
-        if self._to_controller_latency > 0:
-            self.env.timeout(self._to_controller_latency).callbacks.append(self._step_execute)
-        else:
-            self._execute_now()
-
-    def _step_execute(self, _event: Any) -> None:
-        try:
-            self._execute_now()
-        except BaseException as exc:
-            self._fail(exc)
+        self._after(self._to_controller_latency, self._execute_now)
 
     def _execute_now(self) -> None:
         winner = self._winner
@@ -259,16 +257,7 @@ class Server:
 
     def _executed(self, accepted: bool) -> None:
         self._accepted = accepted
-        if self._to_controller_latency > 0:
-            self.env.timeout(self._to_controller_latency).callbacks.append(self._step_back)
-        else:
-            self._back()
-
-    def _step_back(self, _event: Any) -> None:
-        try:
-            self._back()
-        except BaseException as exc:
-            self._fail(exc)
+        self._after(self._to_controller_latency, self._back)
 
     def _back(self) -> None:
         winner = self._winner

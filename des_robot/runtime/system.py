@@ -270,11 +270,16 @@ class Simulation:
                     raise (cause if isinstance(cause, type(exc)) else exc) from None
                 except Exception as exc:
                     # a process that is not a client's own generator (one a client started
-                    # with env.process, say) failed: name its code, as for a client
+                    # with env.process, say) failed in user code: name that code, as for a
+                    # client. An error raised by des_robot itself (a check of a value a user
+                    # function returned, say) already says what is wrong: it goes on as is.
                     cause = exc.__cause__ if isinstance(exc.__cause__, type(exc)) else exc
+                    where = _user_summary(cause, fallback=False)
+                    if where is None:
+                        raise
                     raise SimulationError(
                         f"a process raised {type(cause).__name__}: {_one_line(cause)} "
-                        f"(in {_user_function(cause)}, {_user_frame(cause)})",
+                        f"(in {where.name}, {where.filename}:{where.lineno})",
                         t=self.env.now) from None
                 if progress is not None:
                     progress(self.env.now)
@@ -298,20 +303,15 @@ def _definition(func: Any) -> str:
     return f"{code.co_filename}:{code.co_firstlineno}" if code is not None else repr(func)
 
 
-def _user_function(exc: BaseException) -> str:
-    """Name of the function of :func:`_user_frame`'s frame."""
-    pick = _user_summary(exc)
-    return pick.name if pick is not None else "?"
-
-
 def _user_frame(exc: BaseException) -> str:
     """``file:line`` of the innermost frame of the client's own code."""
     pick = _user_summary(exc)
     return f"{pick.filename}:{pick.lineno}" if pick is not None else "?"
 
 
-def _user_summary(exc: BaseException) -> traceback.FrameSummary | None:
-    """The innermost frame outside SimPy and des_robot (else the innermost frame)."""
+def _user_summary(exc: BaseException, *, fallback: bool = True
+                  ) -> traceback.FrameSummary | None:
+    """The innermost frame outside SimPy and des_robot, else (with ``fallback``) the last."""
     frames = traceback.extract_tb(exc.__traceback__)
     pick = None
     for f in frames:
@@ -321,6 +321,6 @@ def _user_summary(exc: BaseException) -> traceback.FrameSummary | None:
         if path.startswith(_PACKAGE) and path != _CLIENT_CODE:
             continue
         pick = f
-    if pick is None and frames:
+    if pick is None and frames and fallback:
         pick = frames[-1]
     return pick
