@@ -36,78 +36,10 @@ def _build() -> tuple[Callable[..., None], Callable[..., None]] | None:
     if os.environ.get("DES_ROBOT_JIT", "1").strip().lower() in ("0", "no", "off", "false"):
         return None
     try:
-        import numba
+        from des_robot.geometry import _cone_numba
     except ImportError:
         return None
-    import math
-
-    jit = numba.njit(cache=True, nogil=True)
-
-    @jit
-    def wedge(poses: Any, k: int, angle: float, mount: float, theta: float
-              ) -> tuple[float, float, float, float, float, float]:  # pragma: no cover
-        """Apex and the inward normals of the two edge rays: inside is n.(X - A) >= 0."""
-        a = poses[k, 2] + angle
-        ap, am = a + theta, a - theta
-        return (poses[k, 0] + mount * math.cos(a), poses[k, 1] + mount * math.sin(a),
-                math.sin(ap), -math.cos(ap), -math.sin(am), math.cos(am))
-
-    @jit
-    def pair(ax: float, ay: float, n1x: float, n1y: float, n2x: float, n2y: float,
-             segments: Any, j: int) -> tuple[float, float]:  # pragma: no cover
-        """Squared distance and parameter of segment j's closest point in the wedge."""
-        x1, y1 = segments[j, 0], segments[j, 1]
-        px, py = x1 - ax, y1 - ay
-        dx, dy = segments[j, 2] - x1, segments[j, 3] - y1
-        num1, nd1 = n1x * px + n1y * py, n1x * dx + n1y * dy
-        num2, nd2 = n2x * px + n2y * py, n2x * dx + n2y * dy
-        # n.(X - A) at the two ends: both ends outside one edge's half-plane is a miss (most
-        # pairs), found without a division
-        if (num1 < 0.0 and num1 + nd1 < 0.0) or (num2 < 0.0 and num2 + nd2 < 0.0):
-            return math.inf, 0.0
-        lo, hi = 0.0, 1.0
-        if nd1 > 0.0:
-            lo = max(lo, -num1 / nd1)
-        elif nd1 < 0.0:
-            hi = min(hi, -num1 / nd1)
-        if nd2 > 0.0:
-            lo = max(lo, -num2 / nd2)
-        elif nd2 < 0.0:
-            hi = min(hi, -num2 / nd2)
-        if lo > hi:
-            return math.inf, 0.0  # the segment misses the wedge
-        t = min(max(-(px * dx + py * dy) / (dx * dx + dy * dy), lo), hi)
-        qx, qy = px + t * dx, py + t * dy
-        return qx * qx + qy * qy, t
-
-    @jit
-    def ranges_min(poses: Any, pose_of: Any, angle_of: Any, mount: float, theta: float,
-                   segments: Any, idx: Any, y_min: float, y_max: float,
-                   out: Any) -> None:  # pragma: no cover - compiled; tested through callers
-        for c in range(pose_of.shape[0]):
-            ax, ay, n1x, n1y, n2x, n2y = wedge(poses, pose_of[c], angle_of[c], mount, theta)
-            best = math.inf
-            for jj in range(idx.shape[0]):
-                d2 = pair(ax, ay, n1x, n1y, n2x, n2y, segments, idx[jj])[0]
-                if d2 < best:
-                    best = d2
-            d = math.sqrt(best)
-            out[c] = y_min if d < y_min else (y_max if d > y_max else d)
-
-    @jit
-    def nearest(poses: Any, pose_of: Any, angle_of: Any, mount: float, theta: float,
-                segments: Any, idx: Any, d2_out: Any, local_out: Any,
-                t_out: Any) -> None:  # pragma: no cover - compiled; tested through callers
-        for c in range(pose_of.shape[0]):
-            ax, ay, n1x, n1y, n2x, n2y = wedge(poses, pose_of[c], angle_of[c], mount, theta)
-            best, at, tt = math.inf, 0, 0.0
-            for jj in range(idx.shape[0]):
-                d2, t = pair(ax, ay, n1x, n1y, n2x, n2y, segments, idx[jj])
-                if d2 < best:
-                    best, at, tt = d2, jj, t
-            d2_out[c], local_out[c], t_out[c] = best, at, tt
-
-    return ranges_min, nearest
+    return _cone_numba.ranges_min, _cone_numba.nearest
 
 
 def _checked(kernels: tuple[Callable[..., None], Callable[..., None]]
