@@ -241,7 +241,7 @@ def test_decisions_follow_the_documented_timeline(labmate, timing):
             2 * c + t.start_time) or min(gaps) == pytest.approx(2 * c + t.stop_time)
 
 
-def test_a_failing_priority_function_fails_the_run_with_a_copy_one_event_later(labmate):
+def test_a_failing_priority_function_stops_the_run_naming_it_and_the_server_stays_down(labmate):
     calls = []
 
     def f(msg, state):
