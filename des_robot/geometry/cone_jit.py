@@ -9,15 +9,16 @@ the two edge half-planes, and the squared distance is minimised over the clipped
 the clamped vertex of the convex quadratic (the derivation is in :mod:`des_robot.geometry.cone`).
 The arithmetic is plain IEEE double (no ``fastmath``), in the world frame with differences
 taken directly, so it agrees with the numpy kernel and the shapely reference to rounding
-(about 1e-13 m; tested).
+(about 1e-14 m; tested).
 
 Numba is imported the first time readings are computed, not with :mod:`des_robot`; the
-compiled function is cached on disk next to this file (or in Numba's user-wide cache where
-that is not writable), so only the first run on a machine pays the compilation (about a
-second); later processes load it in about half a second, importing numba included. Set the environment variable ``DES_ROBOT_JIT=0`` to use the numpy kernel instead,
-or run where Numba is not installed: :func:`backend` says which one is in use. On first use
-both kernels are checked on a tiny case; if that fails (Numba installed but unable to
-compile, say), a ``RuntimeWarning`` says why and the numpy kernel is used.
+kernels (in :mod:`des_robot.geometry._cone_numba`) are cached on disk beside their module (or
+in Numba's user-wide cache where that is not writable), so only the first run on a machine
+pays the compilation (about a second); later processes load them in about half a second,
+importing numba included. Set the environment variable ``DES_ROBOT_JIT=0`` to use the numpy
+kernel instead, or run where Numba is not installed: :func:`backend` says which one is in
+use. On first use both kernels are checked on a tiny case; if that fails (Numba installed but
+unable to compile, say), a ``RuntimeWarning`` says why and the numpy kernel is used.
 """
 
 from __future__ import annotations
