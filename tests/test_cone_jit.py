@@ -164,3 +164,23 @@ def test_a_kernel_that_cannot_compile_falls_back_to_numpy_with_a_warning(monkeyp
     monkeypatch.delitem(cone_jit._STATE, "kernels")
     monkeypatch.undo()
     assert cone_jit.backend() == "numba"
+
+
+@pytest.mark.parametrize("name", ["lab", "hallway"])
+def test_read_into_writes_each_firing_at_its_transducers_later_ones_last(name):
+    world = load_world(name, WORLDS)
+    poses = random_free_poses(world, 6, np.random.default_rng(12))
+    # a full cycle, then group 0 fired again from another pose: its second readings win
+    firings = [*zip(poses[:4], GROUPS, strict=True), (poses[4], GROUPS[0]), (poses[5], (3, 17))]
+    expected = np.full(24, -1.0)
+    for (_, group), values in zip(firings, _numpy(RING.ranges_batch, world, firings),
+                                  strict=True):
+        expected[list(group)] = values
+    for compute in (lambda f, out: RING.read_into(world, f, out),
+                    lambda f, out: _numpy(RING.read_into, world, f, out)):
+        out = np.full(24, -1.0)
+        compute(firings, out)
+        np.testing.assert_allclose(out, expected, atol=1e-12)
+    np.testing.assert_allclose(expected[list(GROUPS[0])],
+                               RING.ranges(world, poses[4])[list(GROUPS[0])], atol=1e-12)
+    assert expected.min() >= RING.y_min  # every slot was written

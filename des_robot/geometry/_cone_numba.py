@@ -57,7 +57,7 @@ def pair(ax: float, ay: float, n1x: float, n1y: float, n2x: float, n2y: float,
 
 @_jit
 def ranges_min(poses: Any, pose_of: Any, angle_of: Any, mount: float, theta: float,
-               segments: Any, idx: Any, y_min: float, y_max: float,
+               segments: Any, idx: Any, y_min: float, y_max: float, slot_of: Any,
                out: Any) -> None:  # pragma: no cover - compiled; tested through callers
     for c in range(pose_of.shape[0]):
         ax, ay, n1x, n1y, n2x, n2y = wedge(poses, pose_of[c], angle_of[c], mount, theta)
@@ -67,7 +67,7 @@ def ranges_min(poses: Any, pose_of: Any, angle_of: Any, mount: float, theta: flo
             if d2 < best:
                 best = d2
         d = math.sqrt(best)
-        out[c] = y_min if d < y_min else (y_max if d > y_max else d)
+        out[slot_of[c]] = y_min if d < y_min else (y_max if d > y_max else d)
 
 
 @_jit

@@ -60,7 +60,7 @@ def _checked(kernels: tuple[Callable[..., None], Callable[..., None]]
     seg = np.zeros(1, np.intp)
     out, d2, local, t = np.empty(1), np.empty(1), np.empty(1, np.intp), np.empty(1)
     try:
-        ranges_min(poses, cone, axis, 0.0, 0.2, wall, seg, 0.1, 10.0, out)
+        ranges_min(poses, cone, axis, 0.0, 0.2, wall, seg, 0.1, 10.0, cone, out)
         nearest(poses, cone, axis, 0.0, 0.2, wall, seg, d2, local, t)
     except Exception as exc:
         warnings.warn(f"des-robot: the compiled sonar kernel is unavailable "
@@ -79,10 +79,11 @@ def compiled() -> tuple[Callable[..., None], Callable[..., None]] | None:
 
     Both treat cone ``c`` as the transducer at angle ``angle_of[c]`` (from the heading) on a
     ring of radius ``mount``, robot at ``poses[pose_of[c]]`` (x, y, heading), against the rows
-    ``idx`` of ``segments``. ``ranges_min`` fills ``out[c]`` with the reading clipped to
-    ``[y_min, y_max]``; ``nearest`` fills the squared distance (``inf`` if no segment meets
-    the cone), the position in ``idx`` of the segment attaining it (0 if none) and the
-    parameter of the closest point along that segment.
+    ``idx`` of ``segments``. ``ranges_min`` fills ``out[slot_of[c]]`` with the reading clipped
+    to ``[y_min, y_max]`` (cones in order, so a later cone overwrites an earlier one's slot);
+    ``nearest`` fills the squared distance (``inf`` if no segment meets the cone), the
+    position in ``idx`` of the segment attaining it (0 if none) and the parameter of the
+    closest point along that segment.
     """
     if "kernels" not in _STATE:
         kernels = _build()

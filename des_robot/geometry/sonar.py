@@ -66,6 +66,11 @@ def _bounds(world: World) -> tuple[float, float, float, float]:
     return hit[1]
 
 
+_NO_CULL = 256
+"""Worlds of at most this many segments skip the tree query on the compiled path."""
+
+_Cones = tuple[NDArray[np.intp], _F, list[tuple[int, int]], NDArray[np.intp], NDArray[np.intp]]
+
 _WRITABLE: weakref.WeakKeyDictionary[World, tuple[_F, NDArray[np.intp]]] = (
     weakref.WeakKeyDictionary())
 
@@ -281,7 +286,7 @@ class SonarRing:
         kernels = compiled()
         if kernels is not None:
             group = tuple(range(self.n)) if indices is None else tuple(int(i) for i in indices)
-            pose_of, angle_of, _ = self._cones((group,))
+            pose_of, angle_of = self._cones((group,))[:2]
             d2, local, t = np.empty(n), np.empty(n, np.intp), np.empty(n)
             segments, sub = _compiled_inputs(world, idx)
             kernels[1](np.array([(pose.x, pose.y, pose.heading)]), pose_of, angle_of,
@@ -343,18 +348,51 @@ class SonarRing:
                                firings: Sequence[tuple[Pose, Sequence[int]]],
                                groups: list[tuple[int, ...]]) -> list[_F]:
         """:meth:`ranges_batch` through the compiled kernel (:mod:`.cone_jit`)."""
-        pose_of, angle_of, bounds = self._cones(tuple(groups))
-        poses = [p for p, _ in firings]
-        xyh = np.array([(p.x, p.y, p.heading) for p in poses])
-        out = np.empty(len(pose_of))
-        segments, idx = _compiled_inputs(world, self._segments_for_many(world, poses))
-        kernel(xyh, pose_of, angle_of, self.mount_radius, self.theta, segments, idx,
-               self.y_min, self.y_max, out)
-        return [out[a:b] for a, b in bounds]
+        cones = self._cones(tuple(groups))
+        out = np.empty(len(cones[0]))
+        self._compiled_into(kernel, world, firings, cones, cones[3], out)
+        return [out[a:b] for a, b in cones[2]]
 
-    def _cones(self, groups: tuple[tuple[int, ...], ...]
-               ) -> tuple[NDArray[np.intp], _F, list[tuple[int, int]]]:
-        """Per cone of these firings: its firing, its axis angle; each firing's slice (cached)."""
+    def read_into(self, world: World, firings: Sequence[tuple[Pose, Sequence[int]]],
+                  out: _F) -> None:
+        """Write each firing's readings into ``out`` at its transducers, in order.
+
+        The same as ``out[list(group)] = values`` for each firing of :meth:`ranges_batch`
+        (a later firing of a transducer overwrites an earlier one), without the
+        intermediate arrays: the sonar bus's hot path. ``out`` is a float array of length
+        :attr:`n`.
+        """
+        kernels = compiled()
+        if kernels is None or not firings:
+            for (_, group), values in zip(firings, self.ranges_batch(world, firings),
+                                          strict=True):
+                out[list(group)] = values
+            return
+        groups = tuple(g if type(g) is tuple else tuple(int(i) for i in g) for _, g in firings)
+        cones = self._cones(groups)
+        self._compiled_into(kernels[0], world, firings, cones, cones[4], out)
+
+    def _compiled_into(self, kernel: Any, world: World,
+                       firings: Sequence[tuple[Pose, Sequence[int]]], cones: _Cones,
+                       slots: NDArray[np.intp], out: _F) -> None:
+        pose_of, angle_of = cones[0], cones[1]
+        xyh = np.array([(p.x, p.y, p.heading) for p, _ in firings])
+        if len(world.segments) <= _NO_CULL:
+            # a segment beyond the reach box is farther than y_max from every apex, so its
+            # reading clips to y_max anyway: below this size the kernel's division-free miss
+            # is cheaper than querying the tree, and the readings are the same
+            idx = world.all_segments
+        else:
+            idx = self._segments_for_many(world, [p for p, _ in firings])
+        segments, idx = _compiled_inputs(world, idx)
+        kernel(xyh, pose_of, angle_of, self.mount_radius, self.theta, segments, idx,
+               self.y_min, self.y_max, slots, out)
+
+    def _cones(self, groups: tuple[tuple[int, ...], ...]) -> _Cones:
+        """Per cone of these firings (cached): firing, axis angle, flat position, transducer.
+
+        Also each firing's slice of the flat output.
+        """
         cache = self.__dict__.setdefault("_compiled_cones", {})
         cones = cache.get(groups)
         if cones is None:
@@ -365,7 +403,8 @@ class SonarRing:
             pose_of = np.repeat(np.arange(len(groups), dtype=np.intp), sizes)
             ends = np.cumsum(sizes).tolist()
             bounds = list(zip([0, *ends[:-1]], ends, strict=True))
-            cones = cache[groups] = (pose_of, np.ascontiguousarray(self.angles[flat]), bounds)
+            cones = cache[groups] = (pose_of, np.ascontiguousarray(self.angles[flat]), bounds,
+                                     np.arange(len(flat), dtype=np.intp), flat)
         return cones
 
     def _segments_for_many(self, world: World, poses: Sequence[Pose]) -> NDArray[np.intp]:

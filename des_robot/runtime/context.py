@@ -38,7 +38,7 @@ class SensorBus:
     """
 
     def __init__(self, env: simpy.Environment, n: int, initial: float,
-                 compute: Callable[[list[tuple[Any, Sequence[int]]]], list[np.ndarray]]
+                 compute: Callable[[list[tuple[Any, Sequence[int]]], np.ndarray], None]
                  ) -> None:
         self.env = env
         self._values = np.full(n, float(initial))
@@ -59,9 +59,7 @@ class SensorBus:
             ready = [p for p in self._pending if p[0] <= now]
             if ready:
                 self._pending = [p for p in self._pending if p[0] > now]
-                results = self._compute([(pose, group) for _, pose, group in ready])
-                for (_, _, group), values in zip(ready, results, strict=True):
-                    self._values[list(group)] = values
+                self._compute([(pose, group) for _, pose, group in ready], self._values)
         return self._values
 
     def next_scan(self) -> simpy.Event:

@@ -185,18 +185,19 @@ class Simulation:
             except BaseException as exc:  # a failed event or an interrupt: hand it on
                 error = exc
 
-    def _readings(self, firings: list[tuple[float, Sequence[int]]]) -> list[np.ndarray]:
+    def _readings(self, firings: list[tuple[float, Sequence[int]]], values: np.ndarray
+                  ) -> None:
+        """Write the readings of firings (time, group) into the bus's ``values``."""
         poses = [(self.driver.pose_at_time(t), g) for t, g in firings]
         if not self.noise:
-            return self.ring.ranges_batch(self.world, poses)
-        out = []
+            self.ring.read_into(self.world, poses, values)
+            return
         for pose, group in poses:  # the models need the whole scan (incidence angles)
             scan = self.ring.scan(self.world, pose)
             readings = scan.ranges.copy()
             for nm in self.noise:
                 readings = nm.apply(readings, scan, self.ring, self._noise_rng)
-            out.append(self.ring.clip(readings)[list(group)])
-        return out
+            values[list(group)] = self.ring.clip(readings)[list(group)]
 
     def _sonar(self) -> Generator[simpy.Event, Any, None]:
         # The ring fires on a fixed schedule, so one event per cycle suffices: each group's
