@@ -184,3 +184,48 @@ def test_read_into_writes_each_firing_at_its_transducers_later_ones_last(name):
     np.testing.assert_allclose(expected[list(GROUPS[0])],
                                RING.ranges(world, poses[4])[list(GROUPS[0])], atol=1e-12)
     assert expected.min() >= RING.y_min  # every slot was written
+
+
+def _numpy_sweep(fn, *args, **kw):
+    """``fn(*args, **kw)`` computed with the numpy contact code."""
+    saved = cone_jit._STATE.get("sweep")
+    cone_jit._STATE["sweep"] = None
+    try:
+        return fn(*args, **kw)
+    finally:
+        cone_jit._STATE["sweep"] = saved
+
+
+@pytest.mark.parametrize("name", ["lab", "hallway"])
+def test_compiled_contact_kernels_give_the_numpy_answers_exactly(name):
+    from des_robot.geometry import Motion, first_contact
+    from des_robot.geometry.sweep import point_clearance, translation_contact
+
+    assert cone_jit.sweep_kernels() is not None
+    world = load_world(name, WORLDS)
+    rng = np.random.default_rng(44)
+    hits = 0
+    for pose in random_free_poses(world, 80, rng):
+        v = float(rng.choice([-0.3, 0.3, 1.0]))
+        fast = translation_contact(world, pose, v, 30.0)
+        assert fast == _numpy_sweep(translation_contact, world, pose, v, 30.0)
+        hits += fast is not None
+        c = point_clearance(world, pose.x, pose.y)
+        assert c == _numpy_sweep(point_clearance, world, pose.x, pose.y)
+        for motion in (Motion.translate(v), Motion.rotate(float(rng.choice([-0.8, 0.8])))):
+            assert first_contact(world, pose, motion, 4.0) == \
+                _numpy_sweep(first_contact, world, pose, motion, 4.0)
+    assert hits > 40  # most 30 s drives meet something
+
+
+def test_a_pose_in_contact_still_reports_contact_at_once():
+    from des_robot.geometry import Motion, first_contact
+
+    box = Obstacle("box", shapely.box(1.0, -1.0, 2.0, 1.0))
+    world = World("room", shapely.box(-5, -5, 5, 5), [box])
+    touching = Pose(1.0 - 0.38, 0.0)  # the front face on the box's face
+    overlapping = Pose(1.2, 0.0)
+    for pose in (touching, overlapping):
+        for motion in (Motion.translate(-0.3), Motion.rotate(0.5)):
+            assert first_contact(world, pose, motion, 2.0) == 0.0
+    assert first_contact(world, Pose(-3.0, 0.0), Motion.rotate(0.5), 2.0) is None

@@ -28,7 +28,7 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["backend", "compiled"]
+__all__ = ["backend", "compiled", "sweep_kernels"]
 
 _STATE: dict[str, Any] = {}
 
@@ -89,6 +89,24 @@ def compiled() -> tuple[Callable[..., None], Callable[..., None]] | None:
         kernels = _build()
         _STATE["kernels"] = None if kernels is None else _checked(kernels)
     return _STATE["kernels"]
+
+
+def sweep_kernels() -> tuple[Callable[..., float], Callable[..., float]] | None:
+    """The compiled contact kernels ``(translation_min, clearance)``, or ``None``.
+
+    Available exactly when :func:`compiled` is (same switch, same check on first use):
+    ``translation_min(corners, ux, uy, segments, vertices)`` is the shortest ray of
+    :func:`des_robot.geometry.sweep.translation_contact`, ``clearance(x, y, segments)`` the
+    distance of :func:`des_robot.geometry.sweep.point_clearance`.
+    """
+    if "sweep" not in _STATE:
+        kernels = None
+        if compiled() is not None:
+            from des_robot.geometry import _sweep_numba as k
+
+            kernels = (k.translation_min, k.clearance)
+        _STATE["sweep"] = kernels
+    return _STATE["sweep"]
 
 
 def backend() -> str:

@@ -163,19 +163,20 @@ def first_contact(
     _finite("first_contact", tol=tol)
     if tol <= 0:
         raise ValueError(f"tol must be > 0, got {tol!r}")
-    if world.collides(footprint(pose, body)):
+    from des_robot.geometry.sweep import point_clearance, translation_contact
+
+    # the disc round the centre through the corners: if no wall comes within it and its
+    # centre is in free space, the footprint (inside it) is free, and so is every rotation
+    # in place; only otherwise is the footprint itself tested
+    disc_free = point_clearance(world, pose.x, pose.y) > body.radius and \
+        bool(world.contains_free(shapely.Point(pose.x, pose.y)))
+    if not disc_free and world.collides(footprint(pose, body)):
         return 0.0
     if motion.kind == "translate":  # exact and vectorised; bisection is for rotations
-        from des_robot.geometry.sweep import translation_contact
-
         hit = translation_contact(world, pose, motion.v, duration, body=body)
         return None if hit is None else max(0.0, hit - tol / 2)
-    if motion.kind == "rotate":
-        from des_robot.geometry.sweep import point_clearance
-
-        if point_clearance(world, pose.x, pose.y) > body.radius and \
-                world.contains_free(shapely.Point(pose.x, pose.y)):
-            return None  # every point the body can sweep turning in place is free
+    if motion.kind == "rotate" and disc_free:
+        return None  # every point the body can sweep turning in place is free
     stack = [(0.0, duration)]
     while stack:
         a, b = stack.pop()

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
+import weakref
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
+from des_robot.geometry.cone_jit import sweep_kernels
 from des_robot.geometry.kinematics import LABMATE, Body, Pose, _corners
 
 if TYPE_CHECKING:
@@ -45,8 +47,25 @@ def _vertices(world: World) -> _F:
     return hit[1]
 
 
+_WRITABLE: weakref.WeakKeyDictionary[World, tuple[_F, _F]] = weakref.WeakKeyDictionary()
+
+
+def _writable(world: World) -> tuple[_F, _F]:
+    """Writable copies of the world's segments and vertices, for the compiled kernels.
+
+    Cached per world; Numba checks read-only arrays on a slow path.
+    """
+    hit = _WRITABLE.get(world)
+    if hit is None:
+        hit = _WRITABLE[world] = (world.segments.copy(), np.ascontiguousarray(_vertices(world)))
+    return hit
+
+
 def point_clearance(world: World, x: float, y: float) -> float:
     """Distance from ``(x, y)`` to the nearest wall or obstacle segment (vectorised)."""
+    kernels = sweep_kernels()
+    if kernels is not None:
+        return float(kernels[1](float(x), float(y), _writable(world)[0]))
     segs = world.segments
     a = segs[:, :2]
     d = segs[:, 2:] - a
@@ -80,6 +99,11 @@ def translation_contact(world: World, pose: Pose, v: float, duration: float, *,
     u = np.array([math.cos(pose.heading), math.sin(pose.heading)]) * math.copysign(1.0, v)
     reach = abs(v) * duration
     corners = _corners(pose, body)
+    kernels = sweep_kernels()
+    if kernels is not None:
+        segs, verts = _writable(world)
+        dist = float(kernels[0](corners, float(u[0]), float(u[1]), segs, verts))
+        return None if dist > reach else dist / abs(v)
     segs = world.segments
     d1 = _ray_hits(corners, u, segs).min(initial=math.inf)
     edges = np.hstack((corners, np.roll(corners, -1, axis=0)))
