@@ -229,3 +229,13 @@ def test_a_pose_in_contact_still_reports_contact_at_once():
         for motion in (Motion.translate(-0.3), Motion.rotate(0.5)):
             assert first_contact(world, pose, motion, 2.0) == 0.0
     assert first_contact(world, Pose(-3.0, 0.0), Motion.rotate(0.5), 2.0) is None
+
+
+@pytest.mark.parametrize(("value", "loaded"), [("1", "True True"), ("0", "False False")])
+def test_the_sweeps_preload_module_leaves_the_kernels_loaded(value, loaded):
+    # the sweep's fork server imports it, so that workers fork with the kernels in memory
+    code = ("import sys, des_robot.geometry._preload; from des_robot.geometry import cone_jit; "
+            "print(cone_jit._STATE['kernels'] is not None, cone_jit._STATE['sweep'] is not None)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env={**os.environ, "DES_ROBOT_JIT": value})
+    assert out.stdout.strip() == loaded

@@ -203,10 +203,12 @@ def _executor(given: Executor | None, workers: int | None, jobs: int) -> Iterato
     n = max(1, min(workers or os.cpu_count() or 1, jobs))
     # workers forked from a fresh server process that loaded numpy with the thread limits
     # (forking this process would copy its BLAS threads, and threads of its own, e.g. Dask's)
+    # and the compiled sonar and contact kernels
     context: BaseContext
     if "forkserver" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("forkserver")
-        multiprocessing.set_forkserver_preload(["des_robot.timing.runner"])
+        multiprocessing.set_forkserver_preload(["des_robot.timing.runner",
+                                                "des_robot.geometry._preload"])
     else:  # pragma: no cover - Windows
         context = multiprocessing.get_context("spawn")
     with _single_threaded_children():
