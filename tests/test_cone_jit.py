@@ -22,6 +22,8 @@ from des_robot.geometry import (
 )
 
 pytest.importorskip("numba")
+pytestmark = pytest.mark.skipif(cone_jit.switched_off(),
+                                reason="DES_ROBOT_JIT switches the compiled kernels off")
 
 WORLDS = Path(__file__).resolve().parent.parent / "sim" / "worlds"
 RING = SonarRing()

@@ -28,13 +28,18 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["backend", "compiled", "sweep_kernels"]
+__all__ = ["backend", "compiled", "sweep_kernels", "switched_off"]
 
 _STATE: dict[str, Any] = {}
 
 
+def switched_off() -> bool:
+    """Whether ``DES_ROBOT_JIT`` asks for the numpy kernel (``0``, ``no``, ``off``, ``false``)."""
+    return os.environ.get("DES_ROBOT_JIT", "1").strip().lower() in ("0", "no", "off", "false")
+
+
 def _build() -> tuple[Callable[..., None], Callable[..., None]] | None:
-    if os.environ.get("DES_ROBOT_JIT", "1").strip().lower() in ("0", "no", "off", "false"):
+    if switched_off():
         return None
     try:
         from des_robot.geometry import _cone_numba
