@@ -316,3 +316,22 @@ def test_a_firing_group_reads_its_own_transducers():
     np.testing.assert_array_equal(ring.ranges(world, pose, [7, 3, 20]), full[[7, 3, 20]])
     with pytest.raises(ValueError, match=r"transducer indices must be in 0\.\.23"):
         ring.ranges(world, pose, [24])
+
+
+def test_the_geometry_caches_do_not_keep_a_world_alive():
+    import gc
+    import weakref
+
+    from des_robot.geometry import Motion, first_contact
+
+    world = load_world("hallway", WORLDS)
+    alive = weakref.ref(world)
+    pose = random_free_poses(world, 1, np.random.default_rng(3))[0]
+    RING.ranges(world, pose)
+    RING.scan(world, pose)
+    RING.ranges_batch(world, [(pose, (0, 1))])
+    first_contact(world, pose, Motion.translate(0.3), 5.0)
+    first_contact(world, pose, Motion.rotate(0.5), 2.0)
+    del world
+    gc.collect()
+    assert alive() is None

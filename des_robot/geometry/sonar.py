@@ -54,16 +54,16 @@ class Scan:
     """Angle (rad) between the ray to the hit point and the surface normal, ``nan`` if none."""
 
 
-_BOUNDS: dict[int, tuple[World, tuple[float, float, float, float]]] = {}
+_BOUNDS: weakref.WeakKeyDictionary[World, tuple[float, float, float, float]] = (
+    weakref.WeakKeyDictionary())
 
 
 def _bounds(world: World) -> tuple[float, float, float, float]:
     """The world's bounds, cached (shapely computes them on every access)."""
-    hit = _BOUNDS.get(id(world))
-    if hit is None or hit[0] is not world:
-        hit = (world, world.bounds)
-        _BOUNDS[id(world)] = hit
-    return hit[1]
+    hit = _BOUNDS.get(world)
+    if hit is None:
+        hit = _BOUNDS[world] = world.bounds
+    return hit
 
 
 _NO_CULL = 256

@@ -35,16 +35,15 @@ def _ray_hits(origins: _F, u: _F, segs: _F) -> _F:
     return np.where(ok, np.maximum(s, 0.0), np.inf)
 
 
-_VERTS: dict[int, tuple[object, _F]] = {}
+_VERTS: weakref.WeakKeyDictionary[World, _F] = weakref.WeakKeyDictionary()
 
 
 def _vertices(world: World) -> _F:
     """The distinct wall and obstacle vertices (cached per world)."""
-    hit = _VERTS.get(id(world))
-    if hit is None or hit[0] is not world:
-        hit = (world, np.unique(world.segments[:, :2], axis=0))
-        _VERTS[id(world)] = hit
-    return hit[1]
+    hit = _VERTS.get(world)
+    if hit is None:
+        hit = _VERTS[world] = np.unique(world.segments[:, :2], axis=0)
+    return hit
 
 
 _WRITABLE: weakref.WeakKeyDictionary[World, tuple[_F, _F]] = weakref.WeakKeyDictionary()
