@@ -25,12 +25,48 @@ from __future__ import annotations
 
 import os
 import warnings
+import weakref
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
-__all__ = ["backend", "compiled", "sweep_kernels", "switched_off"]
+import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from des_robot.geometry.world import World
+
+__all__ = ["WorldArrays", "backend", "compiled", "sweep_kernels", "switched_off",
+           "world_arrays"]
 
 _STATE: dict[str, Any] = {}
+
+
+class WorldArrays(NamedTuple):
+    """A world's arrays as the kernels take them: writable, C-contiguous copies.
+
+    Numba checks a read-only array's type on a slow path (~8 us a call against ~0.7 us), and
+    :class:`~des_robot.geometry.world.World` keeps its arrays read-only.
+    """
+
+    segments: NDArray[np.float64]
+    """Copy of :attr:`World.segments`, shape (m, 4)."""
+    all_segments: NDArray[np.intp]
+    """Copy of :attr:`World.all_segments` (``0 .. m - 1``)."""
+    vertices: NDArray[np.float64]
+    """The distinct segment start points (every wall and obstacle vertex), shape (k, 2)."""
+
+
+_ARRAYS: weakref.WeakKeyDictionary[World, WorldArrays] = weakref.WeakKeyDictionary()
+
+
+def world_arrays(world: World) -> WorldArrays:
+    """The :class:`WorldArrays` of ``world`` (made once per world, held weakly)."""
+    hit = _ARRAYS.get(world)
+    if hit is None:
+        hit = _ARRAYS[world] = WorldArrays(
+            world.segments.copy(), world.all_segments.copy(),
+            np.ascontiguousarray(np.unique(world.segments[:, :2], axis=0)))
+    return hit
 
 
 def switched_off() -> bool:
@@ -55,8 +91,6 @@ def _checked(kernels: tuple[Callable[..., None], Callable[..., None]]
     A machine where Numba imports but cannot compile gets the numpy kernel and one warning,
     not a failure in the middle of a run.
     """
-    import numpy as np
-
     ranges_min, nearest = kernels
     poses = np.zeros((1, 3))
     cone = np.zeros(1, np.intp)

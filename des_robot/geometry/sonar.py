@@ -23,13 +23,13 @@ import math
 import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from des_robot.geometry.cone import _cone_rows, _kernel, _kernel_min, _table
-from des_robot.geometry.cone_jit import compiled
+from des_robot.geometry.cone_jit import compiled, world_arrays
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import World
 
@@ -69,22 +69,30 @@ def _bounds(world: World) -> tuple[float, float, float, float]:
 _NO_CULL = 256
 """Worlds of at most this many segments skip the tree query on the compiled path."""
 
-_Cones = tuple[NDArray[np.intp], _F, list[tuple[int, int]], NDArray[np.intp], NDArray[np.intp]]
+class _Cones(NamedTuple):
+    """The cones of a list of firings, for the compiled kernel (see ``SonarRing._cones``)."""
 
-_WRITABLE: weakref.WeakKeyDictionary[World, tuple[_F, NDArray[np.intp]]] = (
-    weakref.WeakKeyDictionary())
+    pose_of: NDArray[np.intp]
+    """Per cone, the firing (pose) it belongs to."""
+    angle_of: _F
+    """Per cone, its transducer's axis angle from the heading (rad)."""
+    bounds: list[tuple[int, int]]
+    """Per firing, its slice of a flat output."""
+    flat: NDArray[np.intp]
+    """Per cone, its position in a flat output (``0 .. cones - 1``)."""
+    transducer: NDArray[np.intp]
+    """Per cone, its transducer."""
 
 
 def _compiled_inputs(world: World, idx: NDArray[np.intp]) -> tuple[_F, NDArray[np.intp]]:
-    """The world's segments and ``idx`` as writable arrays, for the compiled kernels.
+    """The world's segments and the rows ``idx`` as the compiled kernels take them."""
+    arrays = world_arrays(world)
+    return arrays.segments, (arrays.all_segments if idx is world.all_segments else idx)
 
-    Numba checks a read-only array's type on a slow path (~8 us a call against ~0.7 us), and
-    :class:`World` keeps its arrays read-only; writable copies are kept per world.
-    """
-    hit = _WRITABLE.get(world)
-    if hit is None:
-        hit = _WRITABLE[world] = (world.segments.copy(), world.all_segments.copy())
-    return hit[0], (hit[1] if idx is world.all_segments else idx)
+
+def _groups(firings: Sequence[tuple[Pose, Sequence[int]]]) -> list[tuple[int, ...]]:
+    """Each firing's transducers as a tuple of ints (the cache key of its cones)."""
+    return [g if type(g) is tuple else tuple(int(i) for i in g) for _, g in firings]
 
 
 def _transform(cx: float, cy: float, heading: float) -> list[list[float]]:
@@ -286,11 +294,11 @@ class SonarRing:
         kernels = compiled()
         if kernels is not None:
             group = tuple(range(self.n)) if indices is None else tuple(int(i) for i in indices)
-            pose_of, angle_of = self._cones((group,))[:2]
+            cones = self._cones((group,))
             d2, local, t = np.empty(n), np.empty(n, np.intp), np.empty(n)
             segments, sub = _compiled_inputs(world, idx)
-            kernels[1](np.array([(pose.x, pose.y, pose.heading)]), pose_of, angle_of,
-                       self.mount_radius, self.theta, segments, sub, d2, local, t)
+            kernels[1](np.array([(pose.x, pose.y, pose.heading)]), cones.pose_of,
+                       cones.angle_of, self.mount_radius, self.theta, segments, sub, d2, local, t)
             return d2, local, t, idx
         origin, table = _table(world)
         d2, seg, t = _kernel(rows @ _to_robot(pose, origin), table[idx], n)
@@ -305,7 +313,7 @@ class SonarRing:
         """
         if not firings:
             return []
-        groups = [g if type(g) is tuple else tuple(int(i) for i in g) for _, g in firings]
+        groups = _groups(firings)
         kernels = compiled()
         if kernels is not None:
             return self._ranges_batch_compiled(kernels[0], world, firings, groups)
@@ -349,9 +357,9 @@ class SonarRing:
                                groups: list[tuple[int, ...]]) -> list[_F]:
         """:meth:`ranges_batch` through the compiled kernel (:mod:`.cone_jit`)."""
         cones = self._cones(tuple(groups))
-        out = np.empty(len(cones[0]))
-        self._compiled_into(kernel, world, firings, cones, cones[3], out)
-        return [out[a:b] for a, b in cones[2]]
+        out = np.empty(len(cones.flat))
+        self._compiled_into(kernel, world, firings, cones, cones.flat, out)
+        return [out[a:b] for a, b in cones.bounds]
 
     def read_into(self, world: World, firings: Sequence[tuple[Pose, Sequence[int]]],
                   out: _F) -> None:
@@ -368,14 +376,12 @@ class SonarRing:
                                           strict=True):
                 out[list(group)] = values
             return
-        groups = tuple(g if type(g) is tuple else tuple(int(i) for i in g) for _, g in firings)
-        cones = self._cones(groups)
-        self._compiled_into(kernels[0], world, firings, cones, cones[4], out)
+        cones = self._cones(tuple(_groups(firings)))
+        self._compiled_into(kernels[0], world, firings, cones, cones.transducer, out)
 
     def _compiled_into(self, kernel: Any, world: World,
                        firings: Sequence[tuple[Pose, Sequence[int]]], cones: _Cones,
                        slots: NDArray[np.intp], out: _F) -> None:
-        pose_of, angle_of = cones[0], cones[1]
         xyh = np.array([(p.x, p.y, p.heading) for p, _ in firings])
         if len(world.segments) <= _NO_CULL:
             # a segment beyond the reach box is farther than y_max from every apex, so its
@@ -385,14 +391,11 @@ class SonarRing:
         else:
             idx = self._segments_for_many(world, [p for p, _ in firings])
         segments, idx = _compiled_inputs(world, idx)
-        kernel(xyh, pose_of, angle_of, self.mount_radius, self.theta, segments, idx,
-               self.y_min, self.y_max, slots, out)
+        kernel(xyh, cones.pose_of, cones.angle_of, self.mount_radius, self.theta, segments,
+               idx, self.y_min, self.y_max, slots, out)
 
     def _cones(self, groups: tuple[tuple[int, ...], ...]) -> _Cones:
-        """Per cone of these firings (cached): firing, axis angle, flat position, transducer.
-
-        Also each firing's slice of the flat output.
-        """
+        """The :class:`_Cones` of firings of these groups (cached per list of groups)."""
         cache = self.__dict__.setdefault("_compiled_cones", {})
         cones = cache.get(groups)
         if cones is None:
@@ -403,8 +406,8 @@ class SonarRing:
             pose_of = np.repeat(np.arange(len(groups), dtype=np.intp), sizes)
             ends = np.cumsum(sizes).tolist()
             bounds = list(zip([0, *ends[:-1]], ends, strict=True))
-            cones = cache[groups] = (pose_of, np.ascontiguousarray(self.angles[flat]), bounds,
-                                     np.arange(len(flat), dtype=np.intp), flat)
+            cones = cache[groups] = _Cones(pose_of, np.ascontiguousarray(self.angles[flat]),
+                                           bounds, np.arange(len(flat), dtype=np.intp), flat)
         return cones
 
     def _segments_for_many(self, world: World, poses: Sequence[Pose]) -> NDArray[np.intp]:

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import math
-import weakref
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from des_robot.geometry.cone_jit import sweep_kernels
+from des_robot.geometry.cone_jit import sweep_kernels, world_arrays
 from des_robot.geometry.kinematics import LABMATE, Body, Pose, _corners
 
 if TYPE_CHECKING:
@@ -35,36 +34,11 @@ def _ray_hits(origins: _F, u: _F, segs: _F) -> _F:
     return np.where(ok, np.maximum(s, 0.0), np.inf)
 
 
-_VERTS: weakref.WeakKeyDictionary[World, _F] = weakref.WeakKeyDictionary()
-
-
-def _vertices(world: World) -> _F:
-    """The distinct wall and obstacle vertices (cached per world)."""
-    hit = _VERTS.get(world)
-    if hit is None:
-        hit = _VERTS[world] = np.unique(world.segments[:, :2], axis=0)
-    return hit
-
-
-_WRITABLE: weakref.WeakKeyDictionary[World, tuple[_F, _F]] = weakref.WeakKeyDictionary()
-
-
-def _writable(world: World) -> tuple[_F, _F]:
-    """Writable copies of the world's segments and vertices, for the compiled kernels.
-
-    Cached per world; Numba checks read-only arrays on a slow path.
-    """
-    hit = _WRITABLE.get(world)
-    if hit is None:
-        hit = _WRITABLE[world] = (world.segments.copy(), np.ascontiguousarray(_vertices(world)))
-    return hit
-
-
 def point_clearance(world: World, x: float, y: float) -> float:
     """Distance from ``(x, y)`` to the nearest wall or obstacle segment (vectorised)."""
     kernels = sweep_kernels()
     if kernels is not None:
-        return float(kernels[1](float(x), float(y), _writable(world)[0]))
+        return float(kernels[1](float(x), float(y), world_arrays(world).segments))
     segs = world.segments
     a = segs[:, :2]
     d = segs[:, 2:] - a
@@ -100,13 +74,14 @@ def translation_contact(world: World, pose: Pose, v: float, duration: float, *,
     corners = _corners(pose, body)
     kernels = sweep_kernels()
     if kernels is not None:
-        segs, verts = _writable(world)
+        arrays = world_arrays(world)
+        segs, verts = arrays.segments, arrays.vertices
         dist = float(kernels[0](corners, float(u[0]), float(u[1]), segs, verts))
         return None if dist > reach else dist / abs(v)
     segs = world.segments
     d1 = _ray_hits(corners, u, segs).min(initial=math.inf)
     edges = np.hstack((corners, np.roll(corners, -1, axis=0)))
-    verts = _vertices(world)
+    verts = world_arrays(world).vertices
     d2 = _ray_hits(verts, -u, edges).min(initial=math.inf)
     dist = float(min(d1, d2))
     if dist > reach:
