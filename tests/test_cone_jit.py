@@ -241,3 +241,18 @@ def test_the_sweeps_preload_module_leaves_the_kernels_loaded(value, loaded):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env={**os.environ, "DES_ROBOT_JIT": value})
     assert out.stdout.strip() == loaded
+
+
+def test_contact_kernels_that_fail_their_check_leave_the_numpy_code_with_a_warning():
+    def broken(*args):
+        raise RuntimeError("no LLVM target here")
+
+    def wrong(*args):
+        return 7.0
+
+    with pytest.warns(RuntimeWarning, match="RuntimeError: no LLVM target here"):
+        assert cone_jit._checked_sweep((broken, broken)) is None
+    with pytest.warns(RuntimeWarning, match="wrong answer"):
+        assert cone_jit._checked_sweep((wrong, wrong)) is None
+    real = cone_jit.sweep_kernels()
+    assert cone_jit._checked_sweep(real) is real

@@ -133,7 +133,8 @@ def compiled() -> tuple[Callable[..., None], Callable[..., None]] | None:
 def sweep_kernels() -> tuple[Callable[..., float], Callable[..., float]] | None:
     """The compiled contact kernels ``(translation_min, clearance)``, or ``None``.
 
-    Available exactly when :func:`compiled` is (same switch, same check on first use):
+    Offered only where :func:`compiled` is (the same switch) and checked on a tiny case on
+    first use, as those are (a failure warns and leaves the numpy code in use):
     ``translation_min(corners, ux, uy, segments, vertices)`` is the shortest ray of
     :func:`des_robot.geometry.sweep.translation_contact`, ``clearance(x, y, segments)`` the
     distance of :func:`des_robot.geometry.sweep.point_clearance`.
@@ -143,9 +144,30 @@ def sweep_kernels() -> tuple[Callable[..., float], Callable[..., float]] | None:
         if compiled() is not None:
             from des_robot.geometry import _sweep_numba as k
 
-            kernels = (k.translation_min, k.clearance)
+            kernels = _checked_sweep((k.translation_min, k.clearance))
         _STATE["sweep"] = kernels
     return _STATE["sweep"]
+
+
+def _checked_sweep(kernels: tuple[Callable[..., float], Callable[..., float]]
+                   ) -> tuple[Callable[..., float], Callable[..., float]] | None:
+    """Compile (or load) the contact kernels on a unit square facing a wall 2 m ahead."""
+    translation_min, clearance = kernels
+    square = np.array([[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]])
+    wall = np.array([[2.0, -1.0, 2.0, 1.0]])
+    try:
+        answers = (translation_min(square, 1.0, 0.0, wall, wall[:, :2].copy()),
+                   clearance(0.0, 0.0, wall))
+    except Exception as exc:
+        warnings.warn(f"des-robot: the compiled contact kernels are unavailable "
+                      f"({type(exc).__name__}: {exc}); using the numpy code",
+                      RuntimeWarning, stacklevel=3)
+        return None
+    if answers != (1.5, 2.0):
+        warnings.warn("des-robot: the compiled contact kernels gave a wrong answer on their "
+                      "check; using the numpy code", RuntimeWarning, stacklevel=3)
+        return None
+    return kernels
 
 
 def backend() -> str:
