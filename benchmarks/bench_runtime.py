@@ -28,11 +28,12 @@ import simpy
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from des_robot.core.loader import load_model  # noqa: E402
+from des_robot.core.sensors import ClientKind, ClientSpec  # noqa: E402
+from des_robot.experiments.scenario import load_scenario, prepare  # noqa: E402
 from des_robot.geometry import Pose, World  # noqa: E402
-from des_robot.loader import load_model  # noqa: E402
-from des_robot.runtime import ClientDef, Simulation, Timing, Trace  # noqa: E402
-from des_robot.scenario import load_scenario, prepare  # noqa: E402
-from des_robot.sensors import ClientKind, ClientSpec  # noqa: E402
+from des_robot.runtime import ClientDef, Simulation, Timing  # noqa: E402
+from des_robot.trace import Trace  # noqa: E402
 
 
 def experiment1_speed(until: float) -> tuple[float, float]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
 __all__ = [
     "CheckFailed",
@@ -59,7 +60,7 @@ class CheckFailed(DesRobotError, AssertionError):
 
     def __init__(self, message: str, *, witness: object = None) -> None:
         self.witness = witness
-        """The counterexample (a :class:`~des_robot.queries.Path` or ``None``)."""
+        """The counterexample (a :class:`~des_robot.analysis.queries.Path` or ``None``)."""
         super().__init__(message)
 
 
@@ -74,3 +75,40 @@ class SimulationError(DesRobotError):
         self.t = t
         """Simulated time at which the run stopped, or ``None``."""
         super().__init__(message)
+
+
+class InvalidWorld(_ProblemList, ValueError):
+    """A world (file or objects) that breaks one or more rules; ``problems`` lists them all."""
+
+    heading = "invalid world"
+
+
+class SweepError(DesRobotError):
+    """A run of a sweep failed; the runs finished before are kept in the results file."""
+
+    def __init__(self, message: str, *, spec: Any = None, done: int = 0) -> None:
+        self.spec = spec
+        """The run that failed (a :class:`~des_robot.experiments.timing.runner.RunSpec`)."""
+        self.done = done
+        """Runs of the grid in the results file when the sweep stopped."""
+        super().__init__(message)
+
+
+class ExecutorUnavailable(SweepError):
+    """The executor asked for cannot be had (dask missing, no scheduler at the address)."""
+
+
+class InfeasibleRequest(DesRobotError, ValueError):
+    """A tolerance or deadline that no considered strategy can meet.
+
+    ``best`` holds the best achievable plan: for a tolerance request the plan with the
+    smallest tolerance (whatever its time), for a deadline request a single reading (the
+    fastest plan there is).
+    """
+
+    def __init__(self, message: str, *, best: Any = None) -> None:
+        self.best = best
+        """The best achievable plan (a :class:`~des_robot.experiments.tolerance.Plan`), or
+        ``None``."""
+        super().__init__(message)
+

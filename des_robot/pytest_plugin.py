@@ -16,7 +16,7 @@ from typing import Any
 
 import pytest
 
-from des_robot.checks import Check, assert_check
+from des_robot.analysis.checks import Check, assert_check
 from des_robot.errors import CheckFailed, ModelLoadError
 
 __all__ = ["ModelCheckItem", "ModelFile", "assert_check"]
@@ -55,7 +55,7 @@ class ModelFile(pytest.File):
 
     def collect(self) -> Iterator[ModelCheckItem]:
         """Load the file and yield its checks."""
-        from des_robot.loader import load_checks
+        from des_robot.core.loader import load_checks
 
         try:
             found = load_checks(self.path)

@@ -7,7 +7,7 @@ import random
 from pathlib import Path
 
 from des_robot import passes_through, reachable, shortest_path
-from des_robot.loader import load_model
+from des_robot.core.loader import load_model
 
 model = load_model(Path(__file__).resolve().parent.parent / "models" / "labmate.py")
 fsm = model.automaton

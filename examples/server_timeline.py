@@ -8,11 +8,11 @@ are told what was executed. Run from the repository root:
 
 from pathlib import Path
 
+from des_robot.core.loader import load_model
+from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.geometry import Pose, load_world
-from des_robot.loader import load_model
-from des_robot.report.timeline import plot_timeline
 from des_robot.runtime import ClientDef, Simulation
-from des_robot.sensors import ClientKind, ClientSpec
+from des_robot.trace.timeline import plot_timeline
 
 ROOT = Path(__file__).resolve().parent.parent
 

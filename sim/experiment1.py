@@ -5,7 +5,7 @@ navigator that always sends GO-FRWD (priority 9). Run it in the lab and in the h
     des-robot run sim/experiment1.py --world hallway
 """
 
-from des_robot.scenario import Scenario, collision_avoidance, navigator
+from des_robot import Scenario, collision_avoidance, navigator
 
 scenario = Scenario(
     name="experiment1",

@@ -5,7 +5,7 @@
     des-robot run sim/experiment2.py --world hallway
 """
 
-from des_robot.scenario import Scenario, collision_avoidance, goal_directed, navigator
+from des_robot import Scenario, collision_avoidance, goal_directed, navigator
 
 scenario = Scenario(
     name="experiment2",

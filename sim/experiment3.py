@@ -12,9 +12,9 @@ Besides the standard outputs it writes map.png (the map beside the true world), 
 (its accuracy against the world's geometry) and monitor.log.
 """
 
-from des_robot.mapping.recipes import map_recipe, monitor_recipe
-from des_robot.mapping.reports import map_report
-from des_robot.scenario import Scenario, collision_avoidance, navigator
+from des_robot import Scenario, collision_avoidance, navigator
+from des_robot.experiments.mapping.recipes import map_recipe, monitor_recipe
+from des_robot.experiments.mapping.reports import map_report
 
 scenario = Scenario(
     name="experiment3",

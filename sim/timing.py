@@ -7,8 +7,8 @@ scheme, as the number of sonar transducers and processors grows.
 ``des-robot run sim/timing.py`` runs the distributed scheme once, like any scenario.
 """
 
-from des_robot.scenario import Scenario
-from des_robot.timing import SCHEMES, SensorCosts, distributed
+from des_robot import Scenario
+from des_robot.experiments.timing import SCHEMES, SensorCosts, distributed
 
 # Per transducer: 2 ms to fetch a raw reading (I/O), 3 ms to interpret it (computing).
 costs = SensorCosts(read=0.002, interpret=0.003)

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from des_robot.loader import load_file
-from des_robot.model import Model
+from des_robot.core.loader import load_file
+from des_robot.core.model import Model
 
 pytest_plugins = ["pytester"]
 

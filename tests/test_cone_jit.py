@@ -15,11 +15,11 @@ from des_robot.geometry import (
     Pose,
     SonarRing,
     World,
-    cone_jit,
     load_world,
     random_free_poses,
     ranges_reference,
 )
+from des_robot.geometry.sonar import cone_jit
 
 pytest.importorskip("numba")
 pytestmark = pytest.mark.skipif(cone_jit.switched_off(),
@@ -118,7 +118,8 @@ def test_bad_transducer_index_is_refused_by_the_compiled_path():
 @pytest.mark.parametrize(("value", "expected"), [("0", "numpy"), ("off", "numpy"),
                                                  ("1", "numba")])
 def test_environment_switch_chooses_the_backend(value, expected):
-    code = ("from des_robot.geometry import cone_jit, SonarRing, Pose, load_world; "
+    code = ("from des_robot.geometry.sonar import cone_jit; "
+            "from des_robot.geometry import SonarRing, Pose, load_world; "
             "import sys; w = load_world('lab'); SonarRing().ranges(w, Pose(2.0, 2.0)); "
             "print(cone_jit.backend(), 'numba' in sys.modules)")
     env = {**os.environ, "DES_ROBOT_JIT": value}
@@ -131,7 +132,7 @@ def test_environment_switch_chooses_the_backend(value, expected):
 def test_a_run_is_the_same_with_either_kernel(world):
     # the compiled kernel changes speed, not behaviour: experiment 2 (three clients) for 120 s
     # gives the same trace record for record, scans included
-    from des_robot.scenario import load_scenario, prepare
+    from des_robot.experiments.scenario import load_scenario, prepare
 
     sc = load_scenario(Path(__file__).resolve().parent.parent / "sim" / "experiment2.py")
 
@@ -236,7 +237,8 @@ def test_a_pose_in_contact_still_reports_contact_at_once():
 @pytest.mark.parametrize(("value", "loaded"), [("1", "True True"), ("0", "False False")])
 def test_the_sweeps_preload_module_leaves_the_kernels_loaded(value, loaded):
     # the sweep's fork server imports it, so that workers fork with the kernels in memory
-    code = ("import sys, des_robot.geometry._preload; from des_robot.geometry import cone_jit; "
+    code = ("import sys, des_robot.geometry._preload; "
+            "from des_robot.geometry.sonar import cone_jit; "
             "print(cone_jit._STATE['kernels'] is not None, cone_jit._STATE['sweep'] is not None)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env={**os.environ, "DES_ROBOT_JIT": value})

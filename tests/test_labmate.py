@@ -4,7 +4,7 @@ import math
 import pytest
 
 from des_robot import Automaton, Command, InvalidModel, OneOf, checks
-from des_robot.queries import passes_through
+from des_robot.analysis.queries import passes_through
 
 MOTION = ("FORWARD", "BACKWARD", "RIGHT", "LEFT")
 CMD = {"FORWARD": "GO-FRWD", "BACKWARD": "GO-BKWD", "RIGHT": "TURN-RIGHT", "LEFT": "TURN-LEFT"}

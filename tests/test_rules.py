@@ -1,7 +1,7 @@
 import pytest
 
 from des_robot import Automaton, InvalidModel
-from des_robot.rules import RULES, problems
+from des_robot.core.rules import RULES, problems
 
 
 def make(transitions, states=None, **kw):

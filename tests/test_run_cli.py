@@ -14,9 +14,9 @@ import pytest
 from helpers import assert_one_line_error
 
 from des_robot.cli import main
-from des_robot.cli_run import run_scenario
+from des_robot.experiments.run import run_scenario
 from des_robot.errors import SimulationError
-from des_robot.runtime import read_trace
+from des_robot.trace import read_trace
 
 ROOT = Path(__file__).resolve().parent.parent
 MODEL = ROOT / "models" / "labmate.py"
@@ -38,7 +38,7 @@ def write_scenario(tmp_path: Path, body: str = "", *, world: dict | str | None =
         path = tmp_path / "world.json"
         path.write_text(json.dumps(world), encoding="utf-8")
         world = str(path)
-    text = (f"from des_robot.scenario import Scenario, custom, goal_directed, navigator\n"
+    text = (f"from des_robot import Scenario, custom, goal_directed, navigator\n"
             f"{body}\n"
             f"scenario = Scenario(name='probe', model={str(MODEL)!r}, world={world!r},\n"
             f"                    clients=[{clients}], until=5.0{extra})\n")

@@ -16,6 +16,7 @@ import simpy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.errors import SimulationError
 from des_robot.geometry import Pose, World, load_world
 from des_robot.runtime import (
@@ -27,10 +28,8 @@ from des_robot.runtime import (
     Reject,
     Simulation,
     Timing,
-    Trace,
-    read_trace,
 )
-from des_robot.sensors import ClientKind, ClientSpec
+from des_robot.trace import Trace, read_trace
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -481,7 +480,7 @@ def test_sonar_noise_is_seeded_and_changes_readings(labmate):
 
 
 def test_outcome_sees_its_broadcast_when_two_arrive_at_the_same_instant(labmate):
-    from des_robot.commands import Command
+    from des_robot.core.commands import Command
 
     fates = []
 

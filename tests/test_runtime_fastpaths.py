@@ -10,13 +10,14 @@ from collections import deque
 import pytest
 import shapely
 
+from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.errors import SimulationError
 from des_robot.geometry import Pose, World
-from des_robot.runtime import ClientDef, Simulation, Timing, Trace
+from des_robot.runtime import ClientDef, Simulation, Timing
 from des_robot.runtime.context import _made_key
 from des_robot.runtime.messages import Broadcast, CommandMsg, broadcast, command_msg
-from des_robot.runtime.trace import _ROUNDED, _clean, _dumps, _round, _rounded
-from des_robot.sensors import ClientKind, ClientSpec
+from des_robot.trace import Trace
+from des_robot.trace.records import _ROUNDED, _clean, _dumps, _round, _rounded
 
 ROOM = World("room", shapely.box(0.0, 0.0, 20.0, 20.0))
 CENTRE = Pose(10.0, 10.0, 0.0)

@@ -22,7 +22,7 @@ from des_robot.geometry import (
     random_free_poses,
     ranges_reference,
 )
-from des_robot.geometry.sonar_reference import wedge
+from des_robot.geometry.sonar.reference import wedge
 
 WORLDS = Path(__file__).resolve().parent.parent / "sim" / "worlds"
 RING = SonarRing()
@@ -120,7 +120,7 @@ def test_vectorised_scan_agrees_with_the_shapely_reference(world):
         slow = ranges_reference(world, pose, RING)
         worst = max(worst, float(np.abs(fast - slow).max()))
     assert worst < 1e-9
-    same = ranges_reference(world, poses[0])
+    same = ranges_reference(world, poses[0], SonarRing())
     assert RING.ranges_reference(world, poses[0]) == pytest.approx(same)
 
 

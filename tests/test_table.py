@@ -15,6 +15,7 @@ from des_robot import (
     InvalidModel,
     OneOf,
 )
+from des_robot.diagram import table_html, table_markdown
 
 CMDS = CommandSet([CommandSpec("STOP"), CommandSpec("GO", Arg("d", "in", minimum=0, default=0)),
                    CommandSpec("LEFT"), CommandSpec("RIGHT")])
@@ -122,10 +123,10 @@ def test_wide_layout_and_markdown():
                            rows=[("c", "STOP", "GO"), ("f", "-", "-")])
     assert t.columns == ("state", "d")
     assert t.lookup(state="BWD", d="c") == Command("GO", 0.0, 0.0)
-    md = t.to_markdown()
+    md = table_markdown(t)
     assert md.splitlines() == ["| d | FWD | BWD |", "|---|---|---|", "| c | STOP | GO 0 |",
                                "| f | — | — |"]
-    assert "<th>FWD</th>" in t.to_html()
+    assert "<th>FWD</th>" in table_html(t)
 
 
 def test_to_graph_is_a_decision_tree():

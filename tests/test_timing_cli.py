@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from helpers import assert_one_line_error
 
-import des_robot.timing.sweep as sweep_module
+import des_robot.experiments.timing.sweep as sweep_module
 from des_robot.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -70,8 +70,8 @@ def test_the_same_sweep_again_runs_nothing(swept, capsys):
 def test_a_failing_run_exits_1_keeping_the_finished_runs(tmp_path, capsys):
     scenario = tmp_path / "bad.py"
     scenario.write_text(
-        "from des_robot.scenario import Scenario, custom\n"
-        "from des_robot.timing import Scheme\n"
+        "from des_robot import Scenario, custom\n"
+        "from des_robot.experiments.timing import Scheme\n"
         "def oops(ctx):\n"
         "    raise RuntimeError('no sonar')\n"
         "    yield\n"
@@ -140,7 +140,7 @@ def test_the_timing_scenario_also_runs_with_des_robot_run(tmp_path, capsys):
 
 
 def test_the_progress_bar_counts_runs_on_a_terminal(capsys):
-    from des_robot.timing.cli import _progress
+    from des_robot.cli.timing import _progress
 
     tick, stop = _progress(True)
     tick(0, 4)

@@ -10,21 +10,21 @@ import numpy as np
 import pytest
 import shapely
 
-from des_robot.geometry import SonarRing, World
-from des_robot.runtime import Timing
-from des_robot.timing import SensorCosts, with_sensors
-from des_robot.timing.metrics import (
+from des_robot.experiments.timing import SensorCosts, with_sensors
+from des_robot.experiments.timing.metrics import (
     avoiding,
     decisions,
     reaction_latencies,
     response_times,
     server_metrics,
 )
-from des_robot.timing.onsets import Onset, close_onsets
-from des_robot.timing.onsets import Path as RobotPath
-from des_robot.timing.runner import RunSpec, run
-from des_robot.timing.sensing import close_entry, ring_layout
-from des_robot.timing.stats import describe, mean_ci, t_quantile
+from des_robot.experiments.timing.onsets import Onset, close_onsets
+from des_robot.experiments.timing.onsets import Path as RobotPath
+from des_robot.experiments.timing.runner import RunSpec, run
+from des_robot.experiments.timing.sensing import close_entry, ring_layout
+from des_robot.experiments.timing.stats import describe, mean_ci, t_quantile
+from des_robot.geometry import SonarRing, World
+from des_robot.runtime import Timing
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = str(ROOT / "sim" / "timing.py")

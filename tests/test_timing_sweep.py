@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from des_robot.timing.grid import Grid, parse_vary
-from des_robot.timing.runner import RunSpec, run
-from des_robot.timing.summary import summarize, summary_markdown
-from des_robot.timing.sweep import (
+from des_robot.experiments.timing.grid import Grid, parse_vary
+from des_robot.experiments.timing.runner import RunSpec, run
+from des_robot.experiments.timing.summary import summarize, summary_markdown
+from des_robot.experiments.timing.sweep import (
     RESULTS,
     ExecutorUnavailable,
     SweepError,
@@ -26,8 +26,8 @@ LAB = ROOT / "sim" / "worlds" / "lab.json"
 
 FLAKY = f"""
 from pathlib import Path
-from des_robot.scenario import Scenario, custom
-from des_robot.timing import SCHEMES, Scheme, SensorCosts, centralized
+from des_robot import Scenario, custom
+from des_robot.experiments.timing import SCHEMES, Scheme, SensorCosts, centralized
 
 MARKER = Path(__file__).with_name("broken")
 

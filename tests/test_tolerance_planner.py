@@ -10,8 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from des_robot.cli.tolerance import main, register
 from des_robot.errors import DesRobotError
-from des_robot.tolerance import (
+from des_robot.experiments.tolerance import (
     STRATEGIES,
     InfeasibleRequest,
     Move,
@@ -21,7 +22,6 @@ from des_robot.tolerance import (
     plan,
     rotate,
 )
-from des_robot.tolerance.cli import main, register
 
 P = SonarParams()
 

@@ -14,11 +14,12 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from des_robot.cli_run import run_scenario
+from des_robot.experiments.run import run_scenario
+from des_robot.core.sensors import ClientKind, ClientSpec
+from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.geometry import Pose, World
-from des_robot.runtime import ClientDef, Simulation, Timing, read_trace
-from des_robot.scenario import load_scenario, prepare
-from des_robot.sensors import ClientKind, ClientSpec
+from des_robot.runtime import ClientDef, Simulation, Timing
+from des_robot.trace import read_trace
 
 ROOT = Path(__file__).resolve().parent.parent
 EXPERIMENTS = {name: load_scenario(ROOT / "sim" / f"{name}.py")
@@ -243,7 +244,7 @@ def test_same_seed_gives_a_byte_identical_trace(tmp_path, name, world):
 
 
 TIE_SCENARIO = '''
-from des_robot.scenario import Scenario, custom
+from des_robot import Scenario, custom
 
 
 def twin(ctx):

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from des_robot.automaton import Automaton
+    from des_robot.core.automaton import Automaton
 
 __all__ = ["Diagram", "EdgeSpec", "NodeSpec", "describe"]
 

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from des_robot.diagram.describe import describe
 
 if TYPE_CHECKING:
-    from des_robot.automaton import Automaton
+    from des_robot.core.automaton import Automaton
 
 __all__ = ["render_svg", "to_dot"]
 

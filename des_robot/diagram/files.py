@@ -40,10 +40,11 @@ def write(obj: Any, out_dir: str | Path, fmt: str) -> Path | None:
     RuntimeError
         If an image format is asked for and ``dot`` is missing.
     """
-    from des_robot.automaton import Automaton
+    from des_robot.core.automaton import Automaton
+    from des_robot.core.table import DecisionTable
     from des_robot.diagram.dot import to_dot
     from des_robot.diagram.mermaid import to_mermaid
-    from des_robot.table import DecisionTable
+    from des_robot.diagram.tables import table_markdown
 
     if fmt not in FORMATS:
         raise ValueError(f"format {fmt!r} must be one of {list(FORMATS)!r}")
@@ -52,7 +53,7 @@ def write(obj: Any, out_dir: str | Path, fmt: str) -> Path | None:
     if isinstance(obj, DecisionTable):
         if fmt != "md":
             return None
-        text = f"# {obj.description or obj.name}\n\n{obj.to_markdown()}"
+        text = f"# {obj.description or obj.name}\n\n{table_markdown(obj)}"
     elif isinstance(obj, Automaton):
         if fmt == "md":
             text = f"# {obj.description or obj.name}\n\n```mermaid\n{to_mermaid(obj)}```\n"

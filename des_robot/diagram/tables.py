@@ -6,14 +6,14 @@ import html
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from des_robot.table import DecisionTable
+    from des_robot.core.table import DecisionTable
 
 __all__ = ["table_html", "table_markdown"]
 
 
 def _grid(t: DecisionTable) -> tuple[list[str], list[list[str]]]:
     """Header and body cells; the ``layout`` column's values become output columns."""
-    from des_robot.table import cell_text
+    from des_robot.core.table import cell_text
 
     if t.layout is None:
         header = [*t.columns, "output"]

@@ -1,8 +1,13 @@
-"""Geometry and physics: worlds, robot kinematics, contact times and the sonar ring (no SimPy)."""
+"""Geometry and physics: worlds, robot kinematics, contact times and the sonar ring (no SimPy).
 
-from des_robot.geometry.cone import cone_distances
+Worlds are shapely polygons indexed once (``world``, read from JSON by ``world_io``); the
+robot's body and its two motion primitives are closed-form (``kinematics``); ``contact`` and
+``sweep`` give exact first-contact times of a moving footprint; the ``sonar`` folder holds the
+ring, its cone model and kernels. Nothing here knows about SimPy, clients or the server.
+"""
+
+from des_robot.errors import InvalidWorld
 from des_robot.geometry.contact import first_contact, random_free_poses, swept
-from des_robot.geometry.firing import FiringSchedule
 from des_robot.geometry.kinematics import (
     LABMATE,
     Body,
@@ -12,16 +17,19 @@ from des_robot.geometry.kinematics import (
     footprints,
     pose_at,
 )
-from des_robot.geometry.sonar import Scan, SonarRing
-from des_robot.geometry.sonar_noise import (
+from des_robot.geometry.sonar import (
     Dropout,
+    FiringSchedule,
     NoiseModel,
     ProportionalGaussian,
+    Scan,
+    SonarRing,
     SpecularMiss,
+    cone_distances,
     noisy_ranges,
+    ranges_reference,
 )
-from des_robot.geometry.sonar_reference import ranges_reference
-from des_robot.geometry.world import InvalidWorld, Obstacle, World
+from des_robot.geometry.world import Obstacle, World
 from des_robot.geometry.world_io import known_worlds, load_world, world_from_dict
 
 __all__ = [

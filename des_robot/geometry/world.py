@@ -16,16 +16,10 @@ from numpy.typing import NDArray
 from shapely import Polygon, STRtree
 from shapely.geometry.base import BaseGeometry
 
-from des_robot.errors import _ProblemList
+from des_robot.errors import InvalidWorld
 from des_robot.geometry.kinematics import Pose
 
-__all__ = ["InvalidWorld", "Obstacle", "World"]
-
-
-class InvalidWorld(_ProblemList, ValueError):
-    """A world (file or objects) that breaks one or more rules; ``problems`` lists them all."""
-
-    heading = "invalid world"
+__all__ = ["Obstacle", "World"]
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ a missing heading is 0). ``units`` (optional, default ``"m"``) is one of ``"m"``
 ``"mm"``, ``"in"``, ``"ft"``; lengths are converted to metres on loading. ``name`` defaults to the
 file's stem, and an optional ``"description"`` string is allowed. Unknown keys are errors (they
 are usually typos). Every problem in a file is collected into one
-:class:`~des_robot.geometry.world.InvalidWorld` (a ``ValueError``) naming each offending item,
+:class:`~des_robot.errors.InvalidWorld` (a ``ValueError``) naming each offending item,
 e.g. ``obstacle 'table-3' is invalid: Self-intersection[2.5 1]``.
 """
 
@@ -99,7 +99,7 @@ def world_from_dict(data: Any, *, name: str | None = None, source: str = "") -> 
     >>> world_from_dict({"name": "bad", "boundary": [[0, 0], [1, 1]]})
     Traceback (most recent call last):
     ...
-    des_robot.geometry.world.InvalidWorld: invalid world in 'bad': boundary has 2 points; \
+    des_robot.errors.InvalidWorld: invalid world in 'bad': boundary has 2 points; \
 a polygon needs at least 3
     """
     if not isinstance(data, dict):

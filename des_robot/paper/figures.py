@@ -8,9 +8,9 @@ from typing import Any
 
 import numpy as np
 
-from des_robot.model import Model
-from des_robot.report.figures import new_figure
-from des_robot.table import Command, NoCommand, OneOf
+from des_robot.core.model import Model
+from des_robot.core.table import Command, NoCommand, OneOf
+from des_robot.trace.figures import new_figure
 
 __all__ = ["plot_reaction_cases", "plot_sensor_groups", "plot_tolerance_curves"]
 
@@ -117,7 +117,7 @@ def plot_reaction_cases(model: Model, table_name: str, path: Path, *, mirror: bo
 
 def plot_tolerance_curves(path: Path) -> Path:
     """Section 4: the tolerance one sensor gives with distance, and what each strategy gains."""
-    from des_robot.tolerance import SonarParams, min_width, region_width, ring, sideways
+    from des_robot.experiments.tolerance import SonarParams, min_width, region_width, ring, sideways
 
     p = SonarParams()
     ys = np.linspace(p.y_min, 6.0, 200)

@@ -9,7 +9,6 @@ from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, 
 from des_robot.runtime.params import Timing
 from des_robot.runtime.server import Server
 from des_robot.runtime.system import ClientDef, Simulation
-from des_robot.runtime.trace import Trace, read_trace
 
 __all__ = [
     "LABMATE_BINDINGS",
@@ -30,9 +29,7 @@ __all__ = [
     "SimulatedLabmate",
     "Simulation",
     "Timing",
-    "Trace",
     "collision_avoidance",
     "goal_directed",
     "navigator",
-    "read_trace",
 ]

@@ -9,10 +9,10 @@ from typing import Any
 import numpy as np
 import simpy
 
-from des_robot.commands import Command
+from des_robot.core.commands import Command
+from des_robot.core.table import DecisionTable, OneOf
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position
-from des_robot.table import DecisionTable, OneOf
 
 __all__ = ["MIRROR", "collision_avoidance", "goal_directed", "navigator"]
 

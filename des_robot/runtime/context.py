@@ -10,8 +10,9 @@ from typing import Any
 import numpy as np
 import simpy
 
-from des_robot.commands import Command, CommandSet
-from des_robot.interpretation import Bands, BandTracker
+from des_robot.core.commands import Command, CommandSet
+from des_robot.core.interpretation import Bands, BandTracker
+from des_robot.core.sensors import LogicalSensor
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.messages import (
     Broadcast,
@@ -22,8 +23,7 @@ from des_robot.runtime.messages import (
     Signature,
     command_msg,
 )
-from des_robot.runtime.trace import Trace
-from des_robot.sensors import LogicalSensor
+from des_robot.trace.records import Trace
 
 __all__ = ["ClientContext", "SensorBus"]
 

@@ -7,12 +7,12 @@ from typing import Any
 
 import simpy
 
-from des_robot.automaton import Automaton
-from des_robot.commands import Command
+from des_robot.core.automaton import Automaton
+from des_robot.core.commands import Command
 from des_robot.runtime.driver import Driver
 from des_robot.runtime.messages import CommandMsg
 from des_robot.runtime.params import Timing
-from des_robot.runtime.trace import Trace
+from des_robot.trace.records import Trace
 
 __all__ = ["LABMATE_BINDINGS", "Controller"]
 
@@ -59,7 +59,7 @@ class Controller:
         missing = sorted(set(bindings) - set(automaton.events))
         if missing:
             raise ValueError(f"controller bindings name events the automaton lacks: {missing!r}")
-        from des_robot.rules import nondeterminism
+        from des_robot.core.rules import nondeterminism
 
         ambiguous = nondeterminism(automaton)
         if ambiguous is not None:  # the controller must know the one next state

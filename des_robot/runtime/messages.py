@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, TypeVar
 
-from des_robot.commands import Command
-from des_robot.sensors import ClientKind
+from des_robot.core.commands import Command
+from des_robot.core.sensors import ClientKind
 
 __all__ = ["Broadcast", "CommandMsg", "Notice", "Position", "Reject", "Signature"]
 

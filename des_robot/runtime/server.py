@@ -24,13 +24,13 @@ from typing import Any
 
 import simpy
 
+from des_robot.core.sensors import check_priority
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.controller import Controller
 from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject
 from des_robot.runtime.messages import broadcast as make_broadcast
 from des_robot.runtime.params import Timing
-from des_robot.runtime.trace import Trace
-from des_robot.sensors import check_priority
+from des_robot.trace.records import Trace
 
 __all__ = ["PriorityFunction", "Server"]
 

@@ -16,19 +16,19 @@ from typing import Any, cast
 import numpy as np
 import simpy
 
-from des_robot.commands import Command
+from des_robot.core.commands import Command
+from des_robot.core.model import Model
+from des_robot.core.sensors import ClientSpec
 from des_robot.errors import DesRobotError, SimulationError
 from des_robot.geometry import FiringSchedule, Pose, SonarRing, World
-from des_robot.geometry.sonar_noise import NoiseModel
-from des_robot.model import Model
+from des_robot.geometry.sonar.noise import NoiseModel
 from des_robot.runtime.context import ClientContext, SensorBus
 from des_robot.runtime.controller import Controller
 from des_robot.runtime.driver import Segment, SimulatedLabmate
 from des_robot.runtime.messages import Broadcast, Signature
 from des_robot.runtime.params import Timing
 from des_robot.runtime.server import PriorityFunction, Server
-from des_robot.runtime.trace import Trace
-from des_robot.sensors import ClientSpec
+from des_robot.trace.records import Trace
 
 __all__ = ["ClientDef", "Simulation"]
 
@@ -78,7 +78,7 @@ class Simulation:
         Commands arriving during a decision: kept for the next window or cleared (see
         :data:`des_robot.runtime.server.STALE_POLICIES`).
     noise : sequence of NoiseModel
-        Sonar noise models (:mod:`des_robot.geometry.sonar_noise`), applied in order to each
+        Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), applied in order to each
         firing with the run's seeded generator.
     """
 

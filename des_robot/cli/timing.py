@@ -1,0 +1,175 @@
+"""The ``des-robot timing`` subcommand: sweep a scenario's timing study over a grid."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import sys
+from collections.abc import Callable, Iterator
+from concurrent.futures import Executor
+from pathlib import Path
+from typing import Any
+
+from des_robot.cli.common import EXIT_OK
+from des_robot.cli.common import error as _error
+from des_robot.errors import DesRobotError, ModelLoadError
+
+__all__ = ["register"]
+
+EPILOG = """\
+examples:
+  des-robot timing sim/timing.py --vary sensors=8,12,24,48 --vary processors=1,2,4 \\
+      --replications 3 --until 300 --out out/timing
+  des-robot timing sim/timing.py --vary sensors=8,48 --vary scheme=distributed \\
+      --replications 2 --until 60 --dask tcp://127.0.0.1:8786
+
+--vary takes sensors (a multiple of 4), processors (0 = one per process), scheme,
+world, read_time, interpret_time (seconds per transducer) or any Timing parameter
+(e.g. decision_time). Run the same command again after an interruption: the runs
+already in DIR/results.jsonl are skipped.
+"""
+
+
+def _progress(enabled: bool) -> tuple[Callable[[int, int], None], Callable[[], None]]:
+    """A rich progress bar with an ETA on a terminal; no-ops otherwise."""
+    if not enabled:
+        return (lambda done, total: None), (lambda: None)
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    bar = Progress(TextColumn("runs"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                   TextColumn("ETA"), TimeRemainingColumn(), transient=True,
+                   console=Console(stderr=True))
+    task = bar.add_task("sweep", total=None)
+    bar.start()
+    return (lambda done, total: bar.update(task, completed=done, total=total)), bar.stop
+
+
+def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
+    """The study and the grid the arguments describe (raises ValueError/ModelLoadError)."""
+    from des_robot.experiments.timing.grid import Grid, parse_vary
+    from des_robot.experiments.timing.runner import load_study, study_world
+    from des_robot.experiments.timing.sensing import ring_layout
+
+    study = load_study(args.scenario)
+    axes = parse_vary(args.vary or [], schemes=list(study.schemes))
+    if args.world is not None:
+        if "world" in axes:
+            raise ValueError("give the world either with --world or with --vary world=..., "
+                             "not both")
+        axes["world"] = [args.world]
+    axes.setdefault("scheme", list(study.schemes))
+    if "sensors" not in axes:
+        n = int(study.model.parameters.get("n_sensors", 24))
+        ring_layout(n)
+        axes["sensors"] = [n]
+    axes.setdefault("processors", [int(study.scenario.timing.get("processors", 0))])
+    for name in axes.get("world", []):
+        study_world(study, name)
+    replications = _number("--replications", args.replications, int, minimum=1)
+    workers = None if args.workers is None else _number("--workers", args.workers, int,
+                                                        minimum=1)
+    if workers is not None and args.dask:
+        raise ValueError("give either --workers (local processes) or --dask ADDRESS, not both")
+    until = (study.scenario.until if args.until is None
+             else _number("--until", args.until, float, minimum=0.0, strict=True))
+    args.workers = workers
+    return study, Grid(Path(args.scenario), axes, int(replications), float(until))
+
+
+def _number(option: str, text: str, kind: type, *, minimum: float,
+            strict: bool = False) -> float:
+    """``text`` as an int or float no smaller than ``minimum`` (ValueError naming ``option``)."""
+    try:
+        value = kind(text)
+    except ValueError:
+        what = "a whole number" if kind is int else "a number"
+        raise ValueError(f"{option}: {text!r} is not {what}") from None
+    if value != value or value in (float("inf"), float("-inf")) or value < minimum or (
+            strict and value == minimum):
+        sign = ">" if strict else ">="
+        raise ValueError(f"{option} must be {sign} {minimum:g}, got {text}")
+    return float(value) if kind is float else int(value)
+
+
+@contextlib.contextmanager
+def _maybe_dask(address: str | None) -> Iterator[Executor | None]:
+    if address is None:
+        yield None
+        return
+    from des_robot.experiments.timing.sweep import dask_executor
+
+    with dask_executor(address) as ex:
+        yield ex
+
+
+def _cmd_timing(args: argparse.Namespace) -> int:
+    from des_robot.experiments.timing.sweep import ExecutorUnavailable, SweepError, sweep
+
+    try:
+        study, grid = _grid(args)
+    except ModelLoadError as exc:
+        return _error(str(exc))
+    except (ValueError, TypeError) as exc:
+        return _error(exc)
+    out = Path(args.out) if args.out else Path("out") / f"timing-{Path(args.scenario).stem}"
+    tick, stop = _progress(sys.stderr.isatty())
+    try:
+        with _maybe_dask(args.dask) as ex:
+            result = sweep(grid, out, executor=ex, workers=args.workers, progress=tick)
+    except ExecutorUnavailable as exc:
+        stop()
+        return _error(str(exc))
+    except SweepError as exc:
+        stop()
+        return _error(f"{exc}; the {exc.done} finished runs are in {out}/results.jsonl, run "
+                      f"the same command again to resume", 1)
+    except KeyboardInterrupt:
+        stop()
+        return _error(f"interrupted; finished runs are in {out}/results.jsonl, run the same "
+                      f"command again to resume", 130)
+    except DesRobotError as exc:
+        stop()
+        return _error(str(exc))
+    stop()
+    from des_robot.experiments.timing.report import write_report
+
+    paths = write_report(study, grid, result.rows, out)
+    print(f"{result.ran} runs made, {result.skipped} already in {result.path}")
+    print((out / "summary.md").read_text(encoding="utf-8"))
+    print(f"outputs in {out}/: " + " ".join(p.name for p in [result.path, *paths]))
+    return EXIT_OK
+
+
+def register(sub: Any) -> None:
+    """Add ``timing`` to the top-level parser."""
+    p = sub.add_parser(
+        "timing", help="sweep response time and reaction latency, centralized vs distributed",
+        description="Run SCENARIO.py's timing study over a grid of parameters (one seed per "
+                    "replication: seed = replication index), on local processes or a Dask "
+                    "cluster, appending each finished run to DIR/results.jsonl, then write "
+                    "DIR/summary.md, DIR/summary.json, DIR/response_time.png and "
+                    "DIR/reaction_latency.png. Exit 0: done; 1: a run failed (finished "
+                    "runs are kept); 2: the input could not be used.",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("scenario", help="path of a scenario file (e.g. sim/timing.py)")
+    p.add_argument("--vary", action="append", metavar="NAME=V1,V2,...",
+                   help="a parameter and its values; repeat for a grid")
+    p.add_argument("--replications", default="3", metavar="N",
+                   help="runs per grid point, seeds 0..N-1 (default 3)")
+    p.add_argument("--until", metavar="S", help="simulated seconds per run (default: the "
+                                               "scenario's)")
+    p.add_argument("--world", help="world name or .json path (default: the scenario's)")
+    p.add_argument("--workers", metavar="K", help="local worker processes (default: all CPUs)")
+    p.add_argument("--dask", metavar="ADDRESS",
+                   help="run on the Dask scheduler at ADDRESS (e.g. tcp://host:8786)")
+    p.add_argument("--out", metavar="DIR", help="output directory (default: out/timing-<scenario>)")
+    p.set_defaults(func=_cmd_timing)
+

@@ -1,0 +1,418 @@
+"""Decision tables over finite domains: the paper's F: E -> A (and T: R -> E) as lookup tables."""
+
+from __future__ import annotations
+
+import itertools
+import random
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Final, TypeAlias
+
+import networkx as nx
+
+from des_robot.core.commands import Command, CommandSet
+from des_robot.errors import DeclarationError, InvalidModel
+
+__all__ = [
+    "ANY",
+    "CHOICE_POLICIES",
+    "NO_COMMAND",
+    "DecisionTable",
+    "NoCommand",
+    "OneOf",
+    "Row",
+]
+
+
+class _DontCare:
+    """The don't-care input value: matches every value of its column."""
+
+    _instance: _DontCare | None = None
+
+    def __new__(cls) -> _DontCare:
+        if cls._instance is None:
+            cls._instance = super().__new__(cls)
+        return cls._instance
+
+    def __repr__(self) -> str:
+        return "ANY"
+
+    def __str__(self) -> str:
+        return "*"
+
+
+ANY: Final = _DontCare()
+"""Don't-care: a row with ``ANY`` in a column matches every value of that column."""
+
+
+class NoCommand:
+    """The paper's dash: the table issues no command for this combination."""
+
+    _instance: NoCommand | None = None
+
+    def __new__(cls) -> NoCommand:
+        """Return the one shared instance."""
+        if cls._instance is None:
+            cls._instance = super().__new__(cls)
+        return cls._instance
+
+    def __repr__(self) -> str:
+        return "NO_COMMAND"
+
+    def __str__(self) -> str:
+        return "—"
+
+
+NO_COMMAND: Final = NoCommand()
+"""The "no command" output (printed as a dash, as in the paper's Table 1)."""
+
+
+@dataclass(frozen=True)
+class OneOf:
+    """A set of alternative commands (the paper's ``TURN-L/R``), resolved by a choice policy."""
+
+    options: tuple[Command, ...]
+
+    def __str__(self) -> str:
+        return " / ".join(str(o) for o in self.options)
+
+
+Output: TypeAlias = Command | NoCommand | OneOf
+CHOICE_POLICIES: Final = ("random", "first")
+"""How :meth:`DecisionTable.decide` resolves a :class:`OneOf`.
+
+``"random"``: uniformly with the generator passed in (seed it for reproducible runs);
+``"first"``: always the first alternative as declared.
+"""
+
+
+@dataclass(frozen=True)
+class Row:
+    """One row: a value (or ``ANY``, or a set of values) per input column, and an output."""
+
+    values: tuple[Any, ...]
+    output: Output
+
+    def matches(self, combo: Sequence[str]) -> bool:
+        """Whether the row covers one full combination of input values."""
+        return all(v is ANY or (c in v if isinstance(v, frozenset) else c == v)
+                   for v, c in zip(self.values, combo, strict=True))
+
+
+def _cell(value: Any) -> str:
+    if isinstance(value, frozenset):
+        return "{" + ",".join(sorted(value)) + "}"
+    return str(value)
+
+
+class DecisionTable:
+    """A lookup table from finite input values to a command, checked at declaration.
+
+    Rows are matched first to last; :meth:`validate` reports gaps, conflicting overlaps
+    and shadowed rows. After construction a lookup is one dictionary access.
+
+    Parameters
+    ----------
+    name : str
+        Name of the table.
+    inputs : mapping column -> sequence of values
+        The input columns and their finite domains, in order.
+    rows : iterable of (values, output)
+        ``values`` is a tuple (one entry per column, ``ANY`` for don't-care, a set for
+        any-of) or a mapping column -> value (missing columns are don't-care). ``output``
+        is a :class:`Command`, ``NO_COMMAND``, a :class:`OneOf`, or a string naming a
+        command of ``commands`` (``"STOP"``, ``"TURN-LEFT|TURN-RIGHT"`` for alternatives,
+        ``"-"`` for no command).
+    commands : CommandSet, optional
+        The commands outputs may name; outputs naming anything else are refused.
+    choice : {"random", "first"}
+        Policy for alternatives, see :data:`CHOICE_POLICIES`.
+    layout : str, optional
+        A column whose values become output columns when rendered (the paper's Table 1
+        puts FORWARD and BACKWARD side by side).
+    description : str
+        One line for documentation.
+
+    Examples
+    --------
+    >>> t = DecisionTable("t", inputs={"d": ("c", "f")},
+    ...                   rows=[(("c",), Command("STOP")), (("f",), NO_COMMAND)])
+    >>> t.lookup(d="c")
+    Command(name='STOP', arg=None, si=None)
+    >>> t.validate()
+    """
+
+    def __init__(
+        self,
+        name: str,
+        *,
+        inputs: Mapping[str, Sequence[str]],
+        rows: Iterable[tuple[Any, Any]],
+        commands: CommandSet | None = None,
+        choice: str = "random",
+        layout: str | None = None,
+        description: str = "",
+    ) -> None:
+        self.name = name
+        """Name of the table."""
+        self.description = description
+        """One-line description."""
+        self.commands = commands
+        """The commands outputs may name, or ``None``."""
+        problems: list[str] = []
+        self.columns: tuple[str, ...] = tuple(inputs)
+        """Input column names, in order."""
+        self.domains: dict[str, tuple[str, ...]] = {}
+        """Each column's finite domain."""
+        for col, dom in inputs.items():
+            dom_t = tuple(dom)
+            if not dom_t or isinstance(dom, str):
+                problems.append(f"column {col!r} needs a non-empty sequence of values, "
+                                f"got {dom!r}")
+            elif len(set(dom_t)) != len(dom_t):
+                problems.append(f"column {col!r} repeats values: {dom_t!r}")
+            self.domains[col] = dom_t
+        if choice not in CHOICE_POLICIES:
+            problems.append(f"choice {choice!r} must be one of {list(CHOICE_POLICIES)!r}")
+        self.choice = choice
+        """Policy for alternatives."""
+        if layout is not None and layout not in self.domains:
+            problems.append(f"layout column {layout!r} is not an input column")
+        self.layout = layout
+        """Column rendered as side-by-side output columns, or ``None``."""
+        self.rows: tuple[Row, ...] = tuple(self._rows(rows, problems))
+        """The rows, in matching order."""
+        if problems:
+            raise DeclarationError(problems, subject=name)
+        self._compiled: dict[tuple[str, ...], int] = {}
+        for combo in self.combinations():
+            for i, row in enumerate(self.rows):
+                if row.matches(combo):
+                    self._compiled[combo] = i
+                    break
+
+    # -- declaration -------------------------------------------------------------------
+    def _rows(self, rows: Iterable[tuple[Any, Any]], problems: list[str]) -> list[Row]:
+        out = []
+        for n, item in enumerate(rows, start=1):
+            if not (isinstance(item, tuple) and len(item) == 2):
+                problems.append(f"row {n}: must be (values, output), got {item!r}")
+                continue
+            raw, output = item
+            if isinstance(raw, Mapping):
+                unknown = sorted(set(raw) - set(self.columns))
+                if unknown:
+                    problems.append(f"row {n}: unknown columns {unknown!r}")
+                raw = tuple(raw.get(c, ANY) for c in self.columns)
+            if not isinstance(raw, tuple) or len(raw) != len(self.columns):
+                problems.append(f"row {n}: needs {len(self.columns)} values "
+                                f"{list(self.columns)!r}, got {raw!r}")
+                continue
+            values = []
+            for col, v in zip(self.columns, raw, strict=True):
+                if isinstance(v, (set, frozenset, list)):
+                    v = frozenset(v)
+                    bad = sorted(set(v) - set(self.domains[col]))
+                else:
+                    bad = [] if v is ANY or v in self.domains[col] else [v]
+                if bad:
+                    problems.append(f"row {n}: {col}={bad[0]!r} is outside the domain "
+                                    f"{list(self.domains[col])!r}")
+                values.append(v)
+            out_value = self._output(output, n, problems)
+            if out_value is not None:
+                out.append(Row(tuple(values), out_value))
+        return out
+
+    def _output(self, output: Any, n: int, problems: list[str]) -> Output | None:
+        if isinstance(output, str):
+            text = output.strip()
+            if text in ("-", "—", ""):
+                return NO_COMMAND
+            names = [p.strip() for p in text.split("|")]
+            if self.commands is None:
+                problems.append(f"row {n}: output {output!r} names a command but the table "
+                                f"has no commands= to resolve it")
+                return None
+            made = []
+            for part in names:
+                cname, _, arg = part.partition(" ")
+                if cname not in self.commands:
+                    problems.append(f"row {n}: output command {cname!r} is not declared; "
+                                    f"must be one of {sorted(self.commands)!r}")
+                    return None
+                try:
+                    made.append(self.commands[cname](float(arg) if arg else None))
+                except (TypeError, ValueError) as exc:
+                    problems.append(f"row {n}: {exc}")
+                    return None
+            return made[0] if len(made) == 1 else OneOf(tuple(made))
+        if isinstance(output, (NoCommand, Command, OneOf)):
+            named = output.options if isinstance(output, OneOf) else (
+                (output,) if isinstance(output, Command) else ())
+            if self.commands is not None:
+                for c in named:
+                    if c.name not in self.commands:
+                        problems.append(f"row {n}: output command {c.name!r} is not declared; "
+                                        f"must be one of {sorted(self.commands)!r}")
+                        return None
+            return output
+        problems.append(f"row {n}: output must be a Command, NO_COMMAND, OneOf or a command "
+                        f"name, got {output!r}")
+        return None
+
+    @classmethod
+    def wide(cls, name: str, *, inputs: Mapping[str, Sequence[str]], split: str,
+             values: Sequence[str], rows: Iterable[Sequence[Any]], **kwargs: Any
+             ) -> DecisionTable:
+        """Declare a table the way papers print them: one output column per value of ``split``.
+
+        Each row gives the input values (for the columns of ``inputs``) followed by one
+        output per entry of ``values``; the table gets ``split`` as its first input column.
+        """
+        long_rows: list[tuple[Any, Any]] = []
+        k = len(inputs)
+        for r in rows:
+            r = tuple(r)
+            if len(r) != k + len(values):
+                raise DeclarationError([f"wide row {r!r} needs {k} inputs and {len(values)} "
+                                        f"outputs"], subject=name)
+            for v, out in zip(values, r[k:], strict=True):
+                long_rows.append(((v, *r[:k]), out))
+        return cls(name, inputs={split: tuple(values), **inputs}, rows=long_rows,
+                   layout=split, **kwargs)
+
+    # -- lookup ------------------------------------------------------------------------
+    def combinations(self) -> Iterable[tuple[str, ...]]:
+        """Every combination of input values, in domain order."""
+        return itertools.product(*(self.domains[c] for c in self.columns))
+
+    def _key(self, values: Mapping[str, str]) -> tuple[str, ...]:
+        missing = [c for c in self.columns if c not in values]
+        if missing:
+            raise ValueError(f"{self.name}: missing input values for {missing!r}")
+        key = tuple(values[c] for c in self.columns)
+        for c, v in zip(self.columns, key, strict=True):
+            if v not in self.domains[c]:
+                raise ValueError(f"{self.name}: {c}={v!r} is outside the domain "
+                                 f"{list(self.domains[c])!r}")
+        return key
+
+    def row_for(self, values: Mapping[str, str] | None = None, **kw: str) -> int | None:
+        """Index of the row that answers this combination (first match), or ``None``."""
+        return self._compiled.get(self._key({**(values or {}), **kw}))
+
+    def lookup(self, values: Mapping[str, str] | None = None, **kw: str) -> Output:
+        """The output for one full combination of input values.
+
+        Raises
+        ------
+        ValueError
+            If a value is missing or outside its domain.
+        LookupError
+            If no row covers the combination (the table is not total).
+        """
+        key = self._key({**(values or {}), **kw})
+        try:
+            return self.rows[self._compiled[key]].output
+        except KeyError:
+            raise LookupError(f"{self.name}: no row covers "
+                              f"{dict(zip(self.columns, key, strict=True))!r}") from None
+
+    def decide(self, values: Mapping[str, str] | None = None, *,
+               rng: random.Random | None = None, **kw: str) -> Command | None:
+        """The command to issue (``None`` for no command), alternatives resolved by policy.
+
+        With ``choice="random"`` an ``rng`` (a seeded :class:`random.Random`) is required so
+        that runs are reproducible.
+        """
+        out = self.lookup(values, **kw)
+        if isinstance(out, NoCommand):
+            return None
+        if isinstance(out, OneOf):
+            if self.choice == "first":
+                return out.options[0]
+            if rng is None:
+                raise ValueError(f"{self.name}: choice='random' needs a seeded rng")
+            return out.options[rng.randrange(len(out.options))]
+        return out
+
+    # -- checks ------------------------------------------------------------------------
+    def missing(self) -> list[dict[str, str]]:
+        """Combinations no row covers."""
+        return [dict(zip(self.columns, c, strict=True)) for c in self.combinations()
+                if c not in self._compiled]
+
+    def conflicts(self) -> list[tuple[int, int]]:
+        """Pairs of rows (1-based) that share a combination but give different outputs."""
+        pairs: set[tuple[int, int]] = set()
+        for combo in self.combinations():
+            hits = [i for i, r in enumerate(self.rows) if r.matches(combo)]
+            for a, b in itertools.combinations(hits, 2):
+                if self.rows[a].output != self.rows[b].output:
+                    pairs.add((a + 1, b + 1))
+        return sorted(pairs)
+
+    def shadowed(self) -> list[int]:
+        """Rows (1-based) never used: every combination they cover is taken by earlier rows."""
+        used = set(self._compiled.values())
+        return [i + 1 for i in range(len(self.rows)) if i not in used]
+
+    def problems(self) -> dict[str, str]:
+        """Check name -> problem, for each check that fails."""
+        out = {}
+        miss = self.missing()
+        if miss:
+            shown = ", ".join("(" + ", ".join(f"{k}={v}" for k, v in m.items()) + ")"
+                              for m in miss[:8])
+            more = f" and {len(miss) - 8} more" if len(miss) > 8 else ""
+            out["total"] = f"Combinations no row covers ({len(miss)}): {shown}{more}"
+        conf = self.conflicts()
+        if conf:
+            out["conflicts"] = f"Overlapping rows with different outputs: {conf!r}"
+        shad = self.shadowed()
+        if shad:
+            out["shadowed"] = f"Rows shadowed by earlier rows: {shad!r}"
+        return out
+
+    def validate(self) -> None:
+        """Raise :class:`InvalidModel` listing every gap, conflict and shadowed row."""
+        found = self.problems()
+        if found:
+            raise InvalidModel([f"[{k}] {v}" for k, v in found.items()], subject=self.name)
+
+    # -- views -------------------------------------------------------------------------
+    def to_graph(self) -> nx.DiGraph:
+        """The table as a decision tree: one level per column, leaves are outputs."""
+        g = nx.DiGraph(name=self.name)
+        g.add_node((), label=self.columns[0] if self.columns else "")
+        for combo in self.combinations():
+            for depth in range(1, len(combo) + 1):
+                node, parent = combo[:depth], combo[:depth - 1]
+                label = self.columns[depth] if depth < len(combo) else ""
+                g.add_node(node, label=label)
+                g.add_edge(parent, node, value=combo[depth - 1])
+            idx = self._compiled.get(combo)
+            g.nodes[combo]["output"] = None if idx is None else str(self.rows[idx].output)
+        return g
+
+    # Jupyter representations: the one place where the core imports the diagram layer,
+    # lazily (an exception the import contracts in pyproject.toml name)
+    def _repr_markdown_(self) -> str:
+        from des_robot.diagram.tables import table_markdown
+
+        return table_markdown(self)
+
+    def _repr_html_(self) -> str:
+        from des_robot.diagram.tables import table_html
+
+        return table_html(self)
+
+    def __repr__(self) -> str:
+        cols = ", ".join(f"{c} in {{{','.join(d)}}}" for c, d in self.domains.items())
+        return f"DecisionTable({self.name!r}, {cols}, {len(self.rows)} rows)"
+
+
+def cell_text(value: Any) -> str:
+    """How one input cell prints in rendered tables."""
+    return _cell(value)

@@ -1,0 +1,49 @@
+"""The experimental frame: scenarios, client recipes, the one simulation builder, runs, studies.
+
+A scenario file names a model, a world, a start (and goal) and the clients as recipes
+(``scenario``, ``recipes``); :func:`build_simulation` (``build``) is the one place a run is
+wired; :func:`run_scenario` (``run``) runs a scenario to its files. The studies built on runs
+live in their own folders: ``timing`` (centralized against distributed control, sweeps over
+executors), ``tolerance`` (the paper's Section 4 analysis and planner, pure functions),
+``requests`` (logical-sensor requests in simulation, experiment 4) and ``mapping``
+(monitoring and map building, experiment 3).
+"""
+
+from des_robot.lazy import attach
+
+_LAZY = {
+    "build_simulation": "des_robot.experiments.build",
+    "ClientRecipe": "des_robot.experiments.recipes",
+    "Frame": "des_robot.experiments.recipes",
+    "collision_avoidance": "des_robot.experiments.recipes",
+    "custom": "des_robot.experiments.recipes",
+    "goal_directed": "des_robot.experiments.recipes",
+    "navigator": "des_robot.experiments.recipes",
+    "RunResult": "des_robot.experiments.run",
+    "run_scenario": "des_robot.experiments.run",
+    "Prepared": "des_robot.experiments.scenario",
+    "Scenario": "des_robot.experiments.scenario",
+    "load_scenario": "des_robot.experiments.scenario",
+    "prepare": "des_robot.experiments.scenario",
+}
+"""Public names, imported on first use (PEP 562): the pure studies (``tolerance``) then
+load without SimPy."""
+
+
+__getattr__, __dir__ = attach('des_robot.experiments', _LAZY, globals())
+
+__all__ = [
+    "ClientRecipe",
+    "Frame",
+    "Prepared",
+    "RunResult",
+    "Scenario",
+    "build_simulation",
+    "collision_avoidance",
+    "custom",
+    "goal_directed",
+    "load_scenario",
+    "navigator",
+    "prepare",
+    "run_scenario",
+]

@@ -1,0 +1,129 @@
+"""Experiment 3's clients: a map builder on dumb sensors, a monitor on intelligent sensors.
+
+The paper's Section 5.1 uses the sensors at three levels at once: commanding sensors for
+collision avoidance, dumb sensors "to provide feedback information for a general navigator"
+and map construction, and intelligent sensors "providing information to a monitoring
+process". These two clients are the last two; neither moves the robot.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Generator, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import simpy
+
+from des_robot.experiments.mapping.grid import OccupancyGrid
+from des_robot.geometry import FiringSchedule, Pose, SonarRing
+from des_robot.runtime.context import ClientContext
+from des_robot.runtime.messages import Position
+
+__all__ = ["SIDES", "firing_poses", "map_builder", "monitor"]
+
+Process = Generator[simpy.Event, Any, None]
+
+SIDES: Mapping[str, str] = {"LS-FRWD": "ahead", "LS-BKWD": "behind", "LS-LEFT": "on the left",
+                            "LS-RIGHT": "on the right"}
+"""Where each of the paper's logical sensors looks, for the monitor's messages."""
+
+_SPEED = {"FORWARD": 1.0, "BACKWARD": -1.0, "IDLE": 0.0}
+
+
+def firing_poses(pos: Position, v: float, t_scan: float, schedule: FiringSchedule
+                 ) -> list[Pose]:
+    """Where the robot was at each group's firing of the scan completed at ``t_scan``.
+
+    ``pos`` is a position taken after the scan while the robot moved straight at ``v``
+    (m/s, signed) since before the scan began: each firing pose lies ``v (t - t_fire)``
+    behind it along the heading.
+    """
+    c, s = np.cos(pos.heading), np.sin(pos.heading)
+    start = t_scan - schedule.cycle
+    out = []
+    for k in range(schedule.n_groups):
+        back = v * (pos.t - (start + k * schedule.t_m))
+        out.append(Pose(pos.x - back * c, pos.y - back * s, pos.heading))
+    return out
+
+
+def map_builder(ctx: ClientContext, grid: OccupancyGrid, *, ring: SonarRing,
+                schedule: FiringSchedule, v_r: float, batch: int = 8,
+                margin: float = 0.01) -> Process:
+    """A general controller that builds ``grid`` from the raw ring (dumb sensors).
+
+    After every scan it asks for the position (GET-POSITION, through the server like any
+    command) and works out where each firing group was, from the robot's straight motion
+    (its speed ``v_r`` and the broadcast state). Scans taken while the robot turned, or
+    while a command changed its motion, are skipped: their poses are not known well
+    enough. Each used scan is a ``map_scan`` trace record (firing poses and ranges), and
+    every ``batch`` scans are integrated into the grid.
+    """
+    pending: list[tuple[list[Pose], np.ndarray]] = []
+    groups = [tuple(int(i) for i in g) for g in schedule.groups]
+    ctx.trace.emit(ctx.env.now, "map_start", client=ctx.name, **grid.settings())
+    while True:
+        yield ctx.next_scan()
+        t_scan = ctx.env.now
+        ranges = ctx.ring()
+        quiet_since = t_scan - schedule.cycle - margin
+        state = ctx.state
+        if state not in _SPEED or _changed(ctx, quiet_since):
+            continue
+        pos: Position | None = yield from ctx.ask("GET-POSITION")
+        if pos is None or ctx.state != state or _changed(ctx, quiet_since):
+            continue
+        # integrate exactly what the trace keeps (poses to 1e-9, ranges to the mm), so that
+        # the map rebuilt from the trace is this very map
+        poses = [Pose(*(round(v, 9) for v in (p.x, p.y, p.heading)))
+                 for p in firing_poses(pos, _SPEED[state] * v_r, t_scan, schedule)]
+        ranges = np.round(ranges, 3)
+        ctx.trace.emit(ctx.env.now, "map_scan", scan=t_scan,
+                       poses=[[p.x, p.y, p.heading] for p in poses], ranges=ranges.tolist())
+        pending.append((poses, ranges))
+        if len(pending) >= batch:
+            integrate(grid, ring, groups, pending)
+            pending = []
+
+
+def _changed(ctx: ClientContext, since: float) -> bool:
+    """Whether any other client's command (or the robot's DONE/BUMP) was broadcast since."""
+    return any(t >= since for sender, t in ctx.heard.items() if sender != ctx.name)
+
+
+def integrate(grid: OccupancyGrid, ring: SonarRing, groups: Sequence[Sequence[int]],
+              scans: Sequence[tuple[Sequence[Pose], np.ndarray]]) -> None:
+    """Add scans (one pose per firing group, and the ring's ranges) to ``grid``."""
+    apexes, axes, ys = [], [], []
+    for poses, ranges in scans:
+        for pose, group in zip(poses, groups, strict=True):
+            xy, a = ring.apexes(pose)
+            idx = list(group)
+            apexes.append(xy[idx])
+            axes.append(a[idx])
+            ys.append(np.asarray(ranges, float)[idx])
+    if apexes:
+        grid.integrate(np.vstack(apexes), np.concatenate(axes), np.concatenate(ys),
+                       y_max=ring.y_max)
+
+
+def monitor(ctx: ClientContext, *, sensors: Mapping[str, str] = SIDES) -> Process:
+    """A monitoring process that listens to intelligent sensors only and never commands.
+
+    After every scan it takes each logical sensor's event (close/far through T, with the
+    interpretation's hysteresis) and, when it changes, writes a ``monitor`` trace record
+    such as "obstacle close on the left" (the paper's example output device is a speaker).
+    """
+    close = ctx.close_label
+    last: dict[str, str] = {}
+    while True:
+        yield ctx.next_scan()
+        for name, where in sensors.items():
+            event = ctx.event(name)
+            was = last.get(name)
+            if event != was and (was is not None or event == close):
+                text = (f"obstacle close {where}" if event == close else
+                        f"clear {where} again")
+                ctx.trace.emit(ctx.env.now, "monitor", client=ctx.name, sensor=name,
+                               event=event, was=was, message=text)
+            last[name] = event

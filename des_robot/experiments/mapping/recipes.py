@@ -1,0 +1,41 @@
+"""Scenario glue for experiment 3: the map builder and the monitor as client recipes."""
+
+from __future__ import annotations
+
+import functools
+from typing import Any
+
+from des_robot.core.sensors import ClientKind
+from des_robot.experiments.mapping.clients import SIDES, map_builder, monitor
+from des_robot.experiments.mapping.grid import OccupancyGrid
+from des_robot.experiments.recipes import ClientRecipe
+
+__all__ = ["map_recipe", "monitor_recipe"]
+
+
+def map_recipe(*, cell: float = 0.1, max_range: float = 3.0, name: str = "map-builder",
+               priority: int = 10, **grid: float) -> ClientRecipe:
+    """The map builder over the world's bounding box, ``cell`` metres a cell.
+
+    It only ever sends GET-POSITION, at the lowest priority (10) by default, so it never
+    wins a selection window against a command that moves the robot.
+    """
+    def make(frame: Any) -> Any:
+        sim = frame.sim
+        g = OccupancyGrid.covering(frame.world.bounds, cell=cell, theta=sim.ring.theta,
+                                   max_range=max_range, **grid)
+        return functools.partial(map_builder, grid=g, ring=sim.ring, schedule=sim.schedule,
+                                 v_r=sim.timing.v_r)
+
+    return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
+
+
+def monitor_recipe(*, name: str = "monitor", priority: int = 10) -> ClientRecipe:
+    """The monitoring process: intelligent sensors in, ``monitor`` records out, no commands."""
+    def make(frame: Any) -> Any:
+        unknown = sorted(set(SIDES) - set(frame.model.sensors))
+        if unknown:
+            raise ValueError(f"client {name!r}: the model has no logical sensors {unknown!r}")
+        return monitor
+
+    return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)

@@ -1,0 +1,280 @@
+"""The logical-sensor request as a client: read, plan, move through the server, fuse, report.
+
+A request runs like any client of the paper's server (Section 3.2): its moves are commands
+sent with its own priority, so collision avoidance still wins; its readings come from the
+ring as a dumb sensor's raw data. Trace records (see ``docs/experiments34.md``):
+
+- ``request``: the request arrives (sensor, tolerance or deadline, strategies);
+- ``plan``: the planner's choice for the first reading (strategy, predicted time, tolerance,
+  probability, steps, and the robot actions they compile to);
+- ``plan_step``: each robot action as it was carried out (commands, status, reading);
+- ``measure``: the answer (estimated point, region) beside the truth from the world geometry
+  (the nearest point in the cone the answer is about) and the true error;
+- ``request_retry`` / ``request_failed``: a step lost to another client, or no plan.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Generator, Sequence
+from typing import Any
+
+import simpy
+
+from des_robot.experiments.requests.compile import Action, command_for, compile_plan
+from des_robot.experiments.requests.frames import Frame
+from des_robot.experiments.requests.fusion import Claim, Reading, fuse
+from des_robot.experiments.requests.motion import duration, execute, moved, rest, where
+from des_robot.experiments.requests.rig import Rig
+from des_robot.experiments.requests.spec import Request, plan_request
+from des_robot.experiments.tolerance import (
+    InfeasibleRequest,
+    Move,
+    Plan,
+    Read,
+    Step,
+    Turn,
+    measurement_time,
+)
+from des_robot.geometry import Pose
+from des_robot.runtime.context import ClientContext
+from des_robot.runtime.messages import Position
+
+__all__ = ["measure", "request_client"]
+
+Gen = Generator[simpy.Event, Any, Any]
+_STEP_TRIES = 3
+
+
+class _Lost(Exception):
+    """An attempt ended without an answer; ``retry`` says whether starting again makes sense."""
+
+    def __init__(self, reason: str, *, retry: bool, cause: str = "lost") -> None:
+        super().__init__(reason)
+        self.retry = retry
+        self.cause = cause
+
+
+def _step_dict(step: Step) -> dict[str, Any]:
+    if isinstance(step, Read):
+        return {"step": "read", "sensor": step.sensor}
+    if isinstance(step, Move):
+        return {"step": "move", "kind": step.kind, "amount": step.amount}
+    assert isinstance(step, Turn)
+    return {"step": "turn", "angle": step.angle}
+
+
+def _transducers(ctx: ClientContext, req: Request, n: int) -> tuple[int, ...]:
+    if isinstance(req.sensor, int):
+        if req.sensor >= n:
+            raise ValueError(f"{req.describe()}: transducer {req.sensor} is not on the ring "
+                             f"(0..{n - 1})")
+        return (req.sensor,)
+    if req.sensor not in ctx.sensors:
+        raise ValueError(f"{req.describe()}: unknown logical sensor {req.sensor!r}; must be "
+                         f"one of {sorted(ctx.sensors)!r}")
+    return ctx.sensors[req.sensor].sensors
+
+
+def _read(ctx: ClientContext, rig: Rig, transducers: Sequence[int], after: float) -> Gen:
+    """Wait for a firing of each transducer at or after ``after``; ``{k: (y, fired)}``."""
+    env = ctx.env
+    echo = max(rig.next_echo(k, after) for k in transducers)
+    if echo > env.now:
+        yield env.timeout(echo - env.now + 1e-6)
+    ranges = ctx.ring()
+    return {k: (float(ranges[k]), rig.last_firing(k, env.now)) for k in transducers}
+
+
+def _truth(rig: Rig, fired: float, k: int) -> tuple[float, float] | None:
+    return None if rig.oracle is None else rig.oracle.point(fired, k)
+
+
+def _motion(ctx: ClientContext, rig: Rig, req: Request, act: Action, before: Position) -> Gen:
+    """Carry out a turn or a drive; returns ``(commands, status)`` or raises :class:`_Lost`."""
+    cmd = command_for(act, ctx.commands)
+    if cmd is None:
+        return [], "skipped: below the robot's resolution"
+    sent = []
+    for _ in range(_STEP_TRIES):
+        sent.append(str(cmd))
+        status, detail = yield from execute(ctx, cmd, duration(cmd, rig.params.v_r,
+                                                              rig.params.w_r))
+        if status == "done":
+            return sent, "done"
+        if status == "cleared" and detail.startswith("query "):
+            continue  # a query won the window: nothing moved, send it again
+        if status in ("cleared", "refused", "unknown"):
+            ok = yield from rest(ctx)
+            now = (yield from where(ctx))[0] if ok else None
+            if now is not None and not moved(before, now) and status != "refused":
+                continue  # lost, but the robot is where the plan left it: send it again
+        raise _Lost(f"{req.describe()}: step {act.describe()} ({cmd}) {status}: {detail}",
+                    retry=status != "fault", cause="fault" if status == "fault" else "lost")
+    raise _Lost(f"{req.describe()}: step {act.describe()} ({cmd}) lost {_STEP_TRIES} times",
+                retry=True)
+
+
+def _attempt(ctx: ClientContext, req: Request, rig: Rig, attempt: int, t_request: float
+             ) -> Gen:
+    env, ring, trace = ctx.env, rig.ring, ctx.trace
+    t_start = env.now
+    if not (yield from rest(ctx)):
+        fault = ctx.state == "FAULT"
+        raise _Lost(f"{req.describe()}: the robot is not at rest (state {ctx.state})",
+                    retry=not fault, cause="fault" if fault else "lost")
+    group = _transducers(ctx, req, ring.n)
+    first = yield from _read(ctx, rig, group, env.now)
+    k = min(group, key=lambda i: (first[i][0], i))
+    y0, fired0 = first[k]
+    pose, why = yield from where(ctx)
+    if pose is None:
+        raise _Lost(f"{req.describe()}: no position: {why}", retry=True)
+    if ctx.state != "IDLE":
+        raise _Lost(f"{req.describe()}: the robot started moving (state {ctx.state}) during "
+                    "the first reading", retry=True)
+    readings = [Reading(Frame.of(ring, _pose(pose), k), y0, k, fired0)]
+    truths = [_truth(rig, fired0, k)]
+    if y0 >= ring.y_max:
+        raise _Lost(f"{req.describe()}: transducer {k} has no echo within y_max = "
+                    f"{ring.y_max:g} m", retry=False, cause="no echo")
+    offset = float(ring.angles[k])
+
+    def overhead(p: Plan) -> float:
+        return rig.overhead(p, compile_plan(p, offset))
+
+    # time gone beyond the first reading's t_m (its firing slot, the position query)
+    spent = env.now - t_request - measurement_time(rig.params)
+    try:
+        the_plan = plan_request(rig.params, req, y0, n_sensors=ring.n,
+                                spent=max(spent, 0.0) if req.deadline is not None else 0.0,
+                                overhead=overhead if req.deadline is not None else None)
+    except InfeasibleRequest as exc:
+        raise _Lost(f"{req.describe()}: {exc}", retry=False, cause="infeasible") from None
+    actions = compile_plan(the_plan, offset)
+    expected = spent + the_plan.time + overhead(the_plan)
+    trace.emit(env.now, "plan", request=req.label or req.describe(), attempt=attempt,
+               transducer=k, y=y0, strategy=the_plan.strategy, time=the_plan.time,
+               tolerance=the_plan.tolerance, probability=the_plan.probability,
+               expected_time=expected, steps=[_step_dict(s) for s in the_plan.steps],
+               actions=[a.describe() for a in actions])
+    if actions:
+        yield ctx.decide()  # deciding the first move (the plan's t_d)
+    for n, act in enumerate(actions):
+        began = env.now
+        if act.kind == "read":
+            kk = (k + int(act.amount)) % ring.n
+            got = yield from _read(ctx, rig, (kk,), env.now)
+            yield from _still(ctx, pose, f"{req.describe()} was reading")
+            y, fired = got[kk]
+            readings.append(Reading(Frame.of(ring, _pose(pose), kk), y, kk, fired))
+            truths.append(_truth(rig, fired, kk))
+            trace.emit(env.now, "plan_step", request=req.label or req.describe(),
+                       attempt=attempt, index=n, steps=list(act.steps), action="read",
+                       started=began, transducer=kk, range=y, fired=fired, commands=[],
+                       status="done")
+            if n < len(actions) - 1:
+                yield ctx.decide()
+            continue
+        sent, status = yield from _motion(ctx, rig, req, act, pose)
+        trace.emit(env.now, "plan_step", request=req.label or req.describe(), attempt=attempt,
+                   index=n, steps=list(act.steps), action=act.kind, started=began,
+                   amount=act.amount, commands=sent, status=status)
+        if sent:
+            pose, why = yield from where(ctx)
+            if pose is None:
+                raise _Lost(f"{req.describe()}: no position after {act.describe()}: {why}",
+                            retry=True)
+    claim = fuse(the_plan.strategy, readings, rig.params, slack=rig.slack)
+    return _record(ctx, req, the_plan, claim, readings, truths, attempt, t_start, t_request,
+                   expected)
+
+
+def _pose(pos: Position) -> Pose:
+    return Pose(pos.x, pos.y, pos.heading)
+
+
+def _still(ctx: ClientContext, pose: Position, what: str) -> Gen:
+    """Raise :class:`_Lost` if another client moved the robot since ``pose`` was taken.
+
+    Cheap when nothing was broadcast since; otherwise one GET-POSITION settles it.
+    """
+    if not any(t > pose.t for sender, t in ctx.heard.items() if sender != ctx.name):
+        return
+    now, why = yield from where(ctx)
+    if now is None or moved(pose, now):
+        raise _Lost(f"the robot moved while {what}: {why or 'another client moved it'}",
+                    retry=True)
+
+
+def _dist(a: tuple[float, float] | None, b: tuple[float, float]) -> float | None:
+    return None if a is None else math.hypot(a[0] - b[0], a[1] - b[1])
+
+
+def _record(ctx: ClientContext, req: Request, the_plan: Plan, claim: Claim,
+            readings: list[Reading], truths: list[tuple[float, float] | None], attempt: int,
+            t_start: float, t_request: float, expected: float) -> dict[str, Any]:
+    env = ctx.env
+    estimate = claim.estimate()
+    truth = truths[claim.source]
+    within = None if truth is None else claim.contains(truth)
+    error = _dist(truth, estimate)
+    elapsed = env.now - t_request
+    met: bool | None = None
+    if truth is not None and error is not None:
+        close = req.tolerance is None or error <= req.tolerance / 2 + 1e-9
+        quick = req.deadline is None or elapsed <= req.deadline + 1e-9
+        met = bool(within) and close and quick
+    return ctx.trace.emit(
+        env.now, "measure", request=req.label or req.describe(), attempt=attempt,
+        strategy=the_plan.strategy, outcome=claim.outcome, label=claim.label,
+        estimate=list(estimate), region=claim.as_dict(),
+        truth=None if truth is None else list(truth), error=error, within=within,
+        requested_tolerance=req.tolerance, deadline=req.deadline,
+        promised_tolerance=the_plan.tolerance, promised_probability=the_plan.probability,
+        predicted_time=the_plan.time, expected_time=expected, plan_time=env.now - t_start,
+        time=elapsed, met=met,
+        first_truth=None if truths[0] is None else list(truths[0]),
+        first_error=_dist(truths[0], estimate),
+        readings=[[r.transducer, r.y, r.fired] for r in readings])
+
+
+def measure(ctx: ClientContext, req: Request, rig: Rig) -> Gen:
+    """Carry out one request; return its ``measure`` record, or ``None`` if it failed.
+
+    Use as ``record = yield from measure(ctx, request, rig)``. A step lost to another client
+    (cleared, interrupted, refused) after the robot moved starts the request again from a
+    new reading, up to ``request.retries`` times; a request that cannot be planned, or a
+    fault, fails at once. Each retry and the final failure are trace records.
+    """
+    t_request = ctx.env.now
+    ctx.trace.emit(t_request, "request", **req.as_dict())
+    for attempt in range(req.retries + 1):
+        try:
+            record = yield from _attempt(ctx, req, rig, attempt, t_request)
+            return record
+        except _Lost as lost:
+            if lost.retry and attempt < req.retries:
+                ctx.trace.emit(ctx.env.now, "request_retry", request=req.label or req.describe(),
+                               attempt=attempt, reason=str(lost))
+                continue
+            ctx.trace.emit(ctx.env.now, "request_failed", request=req.label or req.describe(),
+                           attempt=attempt, cause=lost.cause, reason=str(lost))
+            return None
+    return None  # pragma: no cover - the loop always returns
+
+
+def request_client(ctx: ClientContext, requests: Sequence[Request], rig: Rig, *,
+                   pause: float = 0.5, on_done: Callable[[float], None] | None = None
+                   ) -> Generator[simpy.Event, Any, None]:
+    """A client that carries out ``requests`` one after another, ``pause`` seconds apart.
+
+    ``on_done(t)`` is called when the last one has been answered or has failed (for
+    example ``Simulation.goal_reached``, to end a run whose goal is the requests).
+    """
+    for i, req in enumerate(requests):
+        if i:
+            yield ctx.env.timeout(pause)
+        yield from measure(ctx, req, rig)
+    if on_done is not None:
+        on_done(ctx.env.now)

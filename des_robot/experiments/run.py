@@ -1,0 +1,70 @@
+"""One scenario run to its outputs: ``trace.jsonl``, ``server.log``, ``summary.json``, plots.
+
+:func:`run_scenario` is what ``des-robot run`` and ``des-robot paper`` call; it streams the
+trace while the run goes, so a run that fails keeps every record up to the failure.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.trace.records import Trace
+from des_robot.trace.summary import server_log, summarize
+from des_robot.trace.trajectory import plot_trajectory
+
+__all__ = ["RunResult", "run_scenario"]
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """What a run produced: its summary, the wall time, extra report files, the folder."""
+
+    summary: dict[str, Any]
+    wall_seconds: float
+    extra: list[str]
+    out: Path
+
+
+def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
+                 seed: int | None = None, until: float | None = None,
+                 progress: Callable[[float, float], None] | None = None,
+                 plots: bool = True) -> RunResult:
+    """Run a scenario file and write ``trace.jsonl``, ``server.log``, ``summary.json`` and plots.
+
+    Returns a :class:`RunResult`. The trace is streamed while the run goes, so a failing run keeps
+    every record up to the failure. ``progress(now, horizon)``, if given, is called as the
+    simulated clock advances (about every 5 simulated seconds).
+    """
+    sc = load_scenario(path)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    trace = Trace(out / "trace.jsonl")
+    try:
+        prep = prepare(sc, world=world, seed=seed, trace=trace)
+    except BaseException:
+        trace.close()
+        raise
+    horizon = sc.until if until is None else until
+    tick = None if progress is None else (lambda now: progress(now, horizon))
+    wall = time.perf_counter()
+    try:
+        prep.sim.run(horizon, progress=tick)
+    finally:
+        (out / "server.log").write_text(server_log(trace.records), encoding="utf-8")
+    wall = time.perf_counter() - wall
+    summary = summarize(trace.records, world=prep.world)
+    summary = {"scenario": sc.name, **summary, "until": horizon}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    if plots:
+        title = f"{sc.name} in {prep.world.name} (seed {summary['seed']})"
+        plot_trajectory(prep.world, trace.records,
+                        [out / "trajectory.png", out / "trajectory.svg"], title=title,
+                        goal=prep.goal)
+    extra = [str(p) for report in sc.reports for p in report(prep, out)]
+    return RunResult(summary, wall, extra, out)

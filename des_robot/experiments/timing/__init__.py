@@ -1,0 +1,34 @@
+"""Timing analysis: centralized vs distributed control, response time and reaction latency.
+
+The two control schemes of the paper's Sections 1 and 5 run in the same simulation
+(:mod:`~des_robot.experiments.timing.models`); their response time, reaction latency and server load
+are computed from the trace (:mod:`~des_robot.experiments.timing.metrics`,
+:mod:`~des_robot.experiments.timing.onsets`) beside an analytic worst-case reaction bound
+(:mod:`~des_robot.experiments.timing.bound`); sweeps over the number of sensors and processors run on
+local processes or a Dask cluster (:func:`des_robot.experiments.timing.sweep.sweep`). See
+``docs/timing.md``.
+"""
+
+from des_robot.experiments.timing.bound import Bound, reaction_bound
+from des_robot.experiments.timing.grid import Grid, parse_vary
+from des_robot.experiments.timing.models import SCHEMES, Scheme, centralized, distributed
+from des_robot.experiments.timing.runner import RunSpec, run
+from des_robot.experiments.timing.sensing import SensorCosts, with_sensors
+from des_robot.experiments.timing.sweep import SweepError, SweepResult
+
+__all__ = [
+    "SCHEMES",
+    "Bound",
+    "Grid",
+    "RunSpec",
+    "Scheme",
+    "SensorCosts",
+    "SweepError",
+    "SweepResult",
+    "centralized",
+    "distributed",
+    "parse_vary",
+    "reaction_bound",
+    "run",
+    "with_sensors",
+]

@@ -1,0 +1,46 @@
+"""The stated assumptions of a timing sweep, written beside its table and its plots."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from des_robot.experiments.timing.grid import Grid
+from des_robot.experiments.timing.runner import Study
+from des_robot.runtime.params import Timing
+from des_robot.runtime.system import ring_for
+
+__all__ = ["assumptions"]
+
+
+def assumptions(study: Study, grid: Grid) -> list[str]:
+    """Short sentences stating what the sweep's numbers assume (one per line).
+
+    The values are those of the study's scenario and sensor costs, with the sweep's own
+    varied parameters left to the axes.
+    """
+    sc = study.scenario
+    t = Timing().with_(**dict(sc.timing))
+    ring = ring_for(study.model)
+    t_m = t.t_m(ring.y_max)
+    c = study.costs
+    axes: dict[str, list[Any]] = grid.axes
+    worlds = ", ".join(axes.get("world", [sc.world]))
+    return [
+        f"{sc.name}: world {worlds}, {grid.until:g} simulated s per run, "
+        f"{grid.replications} replication(s), seed = replication index; sonar without noise.",
+        f"Sonar: {t.n_groups} firing groups of t_m = 2 y_max / v_s = {t_m * 1000:.1f} ms, "
+        f"cycle {t.n_groups * t_m * 1000:.1f} ms, whatever the number N of transducers; "
+        f"four logical sensors of N/4.",
+        f"Per transducer: read {c.read * 1000:g} ms (I/O, no processor), interpret "
+        f"{c.interpret * 1000:g} ms (on a processor); decision t_d {t.decision_time * 1000:g} "
+        f"ms per decision (on a processor).",
+        f"Messages {t.message_latency * 1000:g} ms, server window {t.server_window * 1000:g} "
+        f"ms + {t.server_latency * 1000:g} ms to select, stop before a change of direction "
+        f"{t.stop_time * 1000:g} ms, robot {t.v_r:g} m/s.",
+        "Processors: a shared first-come-first-served pool (0 = one per process); the "
+        "centralized scheme is one process, the distributed one six (4 logical sensors, "
+        "decider, navigator).",
+        "Response time: between consecutive executed commands; reaction latency: from the "
+        "true distance ahead falling below the close-entry threshold to the broadcast of "
+        "the avoiding command.",
+    ]

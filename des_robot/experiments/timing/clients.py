@@ -1,0 +1,208 @@
+"""The two control schemes' clients: one central controller, or logical sensors in parallel.
+
+Both schemes use the same decision (the paper's Table 1, with the turns mirrored as the
+runtime's collision avoidance does) and the same navigation rule, so that they differ only in
+how the work is spread over processes:
+
+- :func:`central_controller` is the paper's conventional strategy (Section 5): one process
+  that reads every transducer one after another, interprets each reading, decides and issues
+  one command per pass.
+- :func:`parallel_avoidance` is the commanding sensor of the distributed scheme: four logical
+  sensor processes run in parallel, each reading and interpreting its own transducers and
+  telling the result to the avoidance decider (they "communicate with each other"), which
+  sends what Table 1 answers; :func:`feedback_navigator` is the general controller beside it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Generator, Mapping
+from typing import Any, cast
+
+import simpy
+
+from des_robot.core.commands import Command
+from des_robot.core.interpretation import Bands
+from des_robot.core.sensors import LogicalSensor
+from des_robot.core.table import DecisionTable, OneOf
+from des_robot.experiments.timing.sensing import SensorCosts, fresh_pass, read_serially
+from des_robot.runtime.clients import MIRROR
+from des_robot.runtime.context import ClientContext
+
+__all__ = ["AT_REST", "central_controller", "feedback_navigator", "navigation_command",
+           "parallel_avoidance"]
+
+Process = Generator[simpy.Event, Any, None]
+Sticky = tuple[int, Command] | None
+
+AT_REST = "IDLE"
+"""The state in which the navigation rule starts the robot (GO-FRWD)."""
+
+
+def navigation_command(ctx: ClientContext) -> Command:
+    """The navigation rule of both schemes: GO-FRWD at rest, else ask for feedback.
+
+    The position query is the general controller's feedback (paper, Section 3.2); it is
+    accepted in every state and changes nothing, so issuing it every cycle never undoes a
+    manoeuvre, whatever the state is by the time it is executed.
+    """
+    if ctx.state == AT_REST:
+        return ctx.commands.make("GO-FRWD", 0)
+    return ctx.commands.make("GET-POSITION")
+
+
+def reaction(ctx: ClientContext, table: DecisionTable, state: str, events: Mapping[str, str],
+             sticky: Sticky, *, mirror: bool, angle: float | None
+             ) -> tuple[Command | None, Sticky]:
+    """Table 1's answer for ``state`` and ``events``, as the runtime's collision avoidance gives it.
+
+    An alternative (TURN-L/R) is drawn with the client's seeded generator and kept while the
+    same row answers; ``mirror`` swaps the turns, ``angle`` (degrees) replaces their angle.
+    Returns the command (or ``None``) and the choice to keep.
+    """
+    values = {"state": state, **events}
+    row = table.row_for(values)
+    out = table.lookup(values)
+    if isinstance(out, OneOf) and sticky is not None and sticky[0] == row:
+        cmd: Command | None = sticky[1]
+    else:
+        cmd = table.decide(values, rng=ctx.rng)
+        sticky = (row, cmd) if isinstance(out, OneOf) and cmd is not None and \
+            row is not None else None
+    if cmd is not None and cmd.name in MIRROR and (mirror or angle is not None):
+        name = MIRROR[cmd.name] if mirror else cmd.name
+        cmd = ctx.commands.make(name, cmd.arg if angle is None else angle)
+    return cmd, sticky
+
+
+def central_controller(ctx: ClientContext, *, table: DecisionTable,
+                       inputs: Mapping[str, LogicalSensor], bands: Mapping[str, Bands],
+                       costs: SensorCosts, t_m: float, mirror: bool = True,
+                       angle: float | None = None) -> Process:
+    """The central controller: read all, interpret all, decide, command; one after another.
+
+    Each pass waits for an echo newer than the previous pass's start, reads every transducer
+    of the ring in turn (``costs.read`` each, no processor), then holds a processor for
+    ``N * costs.interpret`` plus its decision time ``t_d`` while it interprets the readings
+    through T (per logical sensor, with hysteresis) and decides: Table 1's reaction in
+    FORWARD or BACKWARD, else the navigation rule (:func:`navigation_command`). It sends
+    the command and waits for the server's answer before the next pass, so it issues exactly
+    one command per pass. ``inputs`` maps Table 1's input columns to logical sensors,
+    ``bands`` the same columns to their interpretations.
+    """
+    states = table.domains.get("state", ())
+    trackers = {col: bands[col].tracker() for col in inputs}
+    everyone = range(len(ctx.bus.current()))
+    work = len(everyone) * costs.interpret + ctx.decision_time
+    sticky: Sticky = None
+    start = 0.0
+    while True:
+        start = yield from fresh_pass(ctx, t_m, start)
+        values = yield from read_serially(ctx, everyone, costs.read)
+        yield ctx.decide(work)
+        events = {col: trackers[col].update(ls.read(values)) for col, ls in inputs.items()}
+        state = ctx.state
+        cmd = None
+        if state in states:
+            cmd, sticky = reaction(ctx, table, state, events, sticky, mirror=mirror,
+                                   angle=angle)
+        if cmd is None:
+            cmd = navigation_command(ctx)
+        yield from ctx.outcome(ctx.send(cmd))
+
+
+class Board:
+    """Where the logical sensors post their latest events for the avoidance decider."""
+
+    def __init__(self, env: simpy.Environment, latency: float) -> None:
+        self.env = env
+        self.latency = latency
+        self.labels: dict[str, str] = {}
+        """Latest event per input column, as the decider knows it."""
+        self._posted: simpy.Event = env.event()
+
+    def post(self, column: str, label: str) -> None:
+        """Tell the decider ``label`` for ``column``; it arrives one message latency later."""
+        ev = self.env.timeout(self.latency, (column, label))
+        ev.callbacks.append(self._arrive)
+
+    def _arrive(self, event: simpy.Event) -> None:
+        column, label = cast("tuple[str, str]", event.value)
+        self.labels[column] = label
+        done, self._posted = self._posted, self.env.event()
+        done.succeed(column)
+
+    def posted(self) -> simpy.Event:
+        """An event for the next post to arrive."""
+        return self._posted
+
+
+def logical_sensor(ctx: ClientContext, board: Board, column: str, sensor: LogicalSensor,
+                   bands: Bands, costs: SensorCosts, t_m: float) -> Process:
+    """One logical sensor of the distributed scheme: its own transducers only, in a loop.
+
+    Each pass waits for an echo newer than the previous pass's start, reads the sensor's
+    transducers in turn, interprets them on a processor (``k * costs.interpret``) and posts
+    the event to the board.
+    """
+    tracker = bands.tracker()
+    work = len(sensor.sensors) * costs.interpret
+    start = 0.0
+    while True:
+        start = yield from fresh_pass(ctx, t_m, start)
+        values = yield from read_serially(ctx, sensor.sensors, costs.read)
+        yield ctx.decide(work)
+        board.post(column, tracker.update(sensor.read(values)))
+
+
+def parallel_avoidance(ctx: ClientContext, *, table: DecisionTable,
+                       inputs: Mapping[str, LogicalSensor], bands: Mapping[str, Bands],
+                       costs: SensorCosts, t_m: float, latency: float, mirror: bool = True,
+                       angle: float | None = None) -> Process:
+    """The distributed scheme's commanding sensor: four logical sensors and a decider.
+
+    It starts one :func:`logical_sensor` process per input column of Table 1; they post
+    their events to a board with the message latency. The decider itself, in FORWARD or
+    BACKWARD, whenever the state or the events differ from what it last decided on, takes its
+    decision time (on a processor) and sends Table 1's answer, if any, then waits for the
+    server's answer; it looks at the board again at once after each decision, and otherwise
+    waits for the next post or broadcast.
+    """
+    env = ctx.env
+    board = Board(env, latency)
+    for col, ls in inputs.items():
+        env.process(logical_sensor(ctx, board, col, ls, bands[col], costs, t_m))
+    states = table.domains.get("state", ())
+    sticky: Sticky = None
+    last: tuple[str, tuple[str, ...]] | None = None
+    while True:
+        state = ctx.state
+        if state not in states:
+            last = None
+        events = dict(board.labels)
+        key = (state, tuple(events.get(c, "") for c in inputs))
+        if state not in states or len(events) < len(inputs) or key == last:
+            # nothing new to decide on (news that came while deciding is looked at above)
+            yield env.any_of([board.posted(), ctx.next_broadcast()])
+            continue
+        last = key
+        yield ctx.decide()
+        cmd, sticky = reaction(ctx, table, state, events, sticky, mirror=mirror, angle=angle)
+        if cmd is None or ctx.state != state:  # nothing to do, or the news overtook us
+            continue
+        yield from ctx.outcome(ctx.send(cmd))
+        last = None
+
+
+def feedback_navigator(ctx: ClientContext) -> Process:
+    """The distributed scheme's general controller: the navigation rule, one command a cycle.
+
+    It takes its decision time (on a processor), sends :func:`navigation_command` and waits
+    for the answer, over and over.
+    """
+    env = ctx.env
+    while True:
+        t0 = env.now
+        yield ctx.decide()
+        yield from ctx.outcome(ctx.send(navigation_command(ctx)))
+        if env.now == t0:  # no time passed (zero latencies): never loop on the spot
+            yield ctx.next_broadcast()

@@ -1,0 +1,140 @@
+"""The two control schemes as scenario recipes: centralized and distributed.
+
+A :class:`Scheme` names the clients of one control strategy (as
+:class:`~des_robot.experiments.scenario.ClientRecipe` objects, built for given sensor costs) and the role
+each client plays, which the metrics need to tell an avoiding command from a navigating one.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+from des_robot.core.interpretation import Bands
+from des_robot.core.sensors import ClientKind, LogicalSensor
+from des_robot.core.table import DecisionTable
+from des_robot.experiments.recipes import ClientRecipe, Frame
+from des_robot.experiments.timing.clients import (
+    central_controller,
+    feedback_navigator,
+    parallel_avoidance,
+)
+from des_robot.experiments.timing.sensing import SensorCosts, interpretation_for
+from des_robot.runtime.clients import TABLE1_INPUTS
+from des_robot.runtime.system import ClientProcess
+
+__all__ = ["ROLES", "SCHEMES", "Scheme", "centralized", "distributed"]
+
+ROLES = ("avoidance", "navigation", "central")
+"""What a client does: avoids obstacles, navigates, or both (the central controller)."""
+
+
+@dataclass(frozen=True)
+class Scheme:
+    """A control strategy: its clients for given sensor costs, and their roles.
+
+    Parameters
+    ----------
+    name : str
+        As given to ``--vary scheme=...``.
+    clients : callable
+        ``clients(costs) -> list of ClientRecipe``.
+    roles : mapping
+        Client name -> one of :data:`ROLES`.
+    bound : str or None
+        Which analytic reaction bound applies (``"centralized"`` or ``"distributed"``, see
+        :mod:`des_robot.experiments.timing.bound`), or ``None`` for none.
+    """
+
+    name: str
+    clients: Callable[[SensorCosts], list[ClientRecipe]]
+    roles: Mapping[str, str] = field(default_factory=dict)
+    bound: str | None = None
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        bad = sorted(k for k, v in self.roles.items() if v not in ROLES)
+        if bad:
+            raise ValueError(f"scheme {self.name!r}: roles of {bad!r} must be one of "
+                             f"{list(ROLES)!r}")
+        if self.bound not in (None, "centralized", "distributed"):
+            raise ValueError(f"scheme {self.name!r}: bound {self.bound!r} must be one of "
+                             f"['centralized', 'distributed'] or None")
+
+
+def _inputs(frame: Frame, table: str, who: str
+            ) -> tuple[DecisionTable, dict[str, LogicalSensor], dict[str, Bands]]:
+    """Table 1, its input columns' logical sensors and their interpretations."""
+    model = frame.model
+    if table not in model.tables:
+        raise ValueError(f"client {who!r}: the model has no table {table!r}; it has "
+                         f"{sorted(model.tables)!r}")
+    missing = sorted(ls for ls in TABLE1_INPUTS.values() if ls not in model.sensors)
+    if missing:
+        raise ValueError(f"client {who!r}: the model lacks the logical sensors {missing!r}")
+    inputs = {col: model.sensors[ls] for col, ls in TABLE1_INPUTS.items()}
+    bands = {col: interpretation_for(model, ls) for col, ls in TABLE1_INPUTS.items()}
+    return model.tables[table], inputs, bands
+
+
+def centralized(costs: SensorCosts | None = None, *, name: str = "central",
+                priority: int = 1, table: str = "table1", mirror: bool = True,
+                angle: float | None = None) -> ClientRecipe:
+    """The conventional scheme's one client (see :func:`~.clients.central_controller`).
+
+    Examples
+    --------
+    >>> centralized().name
+    'central'
+    """
+    c = costs or SensorCosts()
+
+    def make(frame: Frame) -> ClientProcess:
+        tab, inputs, bands = _inputs(frame, table, name)
+        return functools.partial(central_controller, table=tab, inputs=inputs,
+                                 bands=bands, costs=c, t_m=frame.sim.schedule.t_m,
+                                 mirror=mirror, angle=angle)
+
+    return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
+
+
+def distributed(costs: SensorCosts | None = None, *, avoidance: str = "collision-avoidance",
+                navigator: str = "navigator", table: str = "table1", mirror: bool = True,
+                angle: float | None = None) -> list[ClientRecipe]:
+    """The distributed scheme's clients: parallel collision avoidance and the navigator.
+
+    Their priorities are the model's (1 and 9 for the LABMATE).
+
+    Examples
+    --------
+    >>> [r.name for r in distributed()]
+    ['collision-avoidance', 'navigator']
+    """
+    c = costs or SensorCosts()
+
+    def make_avoidance(frame: Frame) -> ClientProcess:
+        tab, inputs, bands = _inputs(frame, table, avoidance)
+        return functools.partial(parallel_avoidance, table=tab, inputs=inputs,
+                                 bands=bands, costs=c, t_m=frame.sim.schedule.t_m,
+                                 latency=frame.sim.timing.message_latency, mirror=mirror,
+                                 angle=angle)
+
+    def make_navigator(frame: Frame) -> ClientProcess:
+        return feedback_navigator
+
+    return [ClientRecipe(avoidance, ClientKind.COMMANDING_SENSOR, make_avoidance),
+            ClientRecipe(navigator, ClientKind.GENERAL_CONTROLLER, make_navigator)]
+
+
+SCHEMES: dict[str, Scheme] = {
+    "centralized": Scheme(
+        "centralized", lambda costs: [centralized(costs)], {"central": "central"},
+        bound="centralized",
+        description="one controller reads, interprets and decides for all N sensors"),
+    "distributed": Scheme(
+        "distributed", distributed,
+        {"collision-avoidance": "avoidance", "navigator": "navigation"}, bound="distributed",
+        description="four logical sensors of N/4 in parallel, a decider and a navigator"),
+}
+"""The built-in schemes, by name."""

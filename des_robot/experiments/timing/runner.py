@@ -1,0 +1,209 @@
+"""One run of the timing study: a scheme, N sensors, K processors and a seed, to its metrics.
+
+:func:`run` is what a sweep sends to its workers: it takes a picklable :class:`RunSpec`,
+builds the simulation from the scenario file (the model variant with N transducers, the
+scheme's clients), runs it, and returns the metrics computed from the trace as a JSON-able
+dict. A worker loads each scenario, model and world once.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from des_robot.core.loader import load_file, load_model
+from des_robot.core.model import Model
+from des_robot.errors import ModelLoadError
+from des_robot.experiments.build import build_simulation
+from des_robot.experiments.scenario import Scenario, scenario_poses, scenario_world
+from des_robot.experiments.timing.bound import reaction_bound
+from des_robot.experiments.timing.metrics import (
+    avoiding,
+    decisions,
+    reaction_latencies,
+    response_times,
+    server_metrics,
+)
+from des_robot.experiments.timing.models import SCHEMES, Scheme
+from des_robot.experiments.timing.onsets import close_onsets
+from des_robot.experiments.timing.sensing import (
+    SensorCosts,
+    close_entry,
+    interpretation_for,
+    with_sensors,
+)
+from des_robot.experiments.timing.stats import describe
+from des_robot.geometry import World
+from des_robot.runtime.clients import TABLE1_INPUTS
+from des_robot.runtime.params import Timing
+from des_robot.runtime.system import Simulation, ring_for
+from des_robot.trace.records import Trace
+
+__all__ = ["AHEAD", "RunSpec", "Study", "build", "load_study", "run", "study_world"]
+
+AHEAD = {"FORWARD": TABLE1_INPUTS["d_frwd"], "BACKWARD": TABLE1_INPUTS["d_bkwd"]}
+"""The logical sensor facing the direction of travel in each state Table 1 reacts in."""
+
+
+@dataclass(frozen=True)
+class Study:
+    """A scenario file's timing study: the scenario, its model, schemes and sensor costs.
+
+    A scenario file may define, besides ``scenario``, ``costs = SensorCosts(...)`` and
+    ``schemes = {name: Scheme(...)}``; the built-in :data:`~.models.SCHEMES` and default
+    :class:`~.sensing.SensorCosts` are used otherwise.
+    """
+
+    scenario: Scenario
+    model: Model
+    schemes: dict[str, Scheme]
+    costs: SensorCosts
+    path: Path
+
+
+_STUDIES: dict[str, Study] = {}
+_WORLDS: dict[tuple[str, str], World] = {}
+
+
+def load_study(path: str | Path) -> Study:
+    """Load (once per process) the study a scenario file defines.
+
+    Raises
+    ------
+    ModelLoadError
+        If the file cannot be loaded, defines no ``scenario``, or its ``costs`` or
+        ``schemes`` have the wrong type.
+    """
+    key = str(Path(path).resolve())
+    hit = _STUDIES.get(key)
+    if hit is not None:
+        return hit
+    module = load_file(path)
+    sc = getattr(module, "scenario", None)
+    if not isinstance(sc, Scenario):
+        raise ModelLoadError(f"{path}: defines no `scenario = Scenario(...)`")
+    sc = dataclasses.replace(sc, source=Path(key))
+    costs = getattr(module, "costs", SensorCosts())
+    if not isinstance(costs, SensorCosts):
+        raise ModelLoadError(f"{path}: `costs` must be a SensorCosts, got {costs!r}")
+    schemes = getattr(module, "schemes", SCHEMES)
+    if not (isinstance(schemes, dict) and schemes
+            and all(isinstance(s, Scheme) for s in schemes.values())):
+        raise ModelLoadError(f"{path}: `schemes` must be a non-empty dict of Scheme objects")
+    model = load_model(Path(key).parent / sc.model)
+    study = Study(sc, model, dict(schemes), costs, Path(key))
+    _STUDIES[key] = study
+    return study
+
+
+def study_world(study: Study, name: str | None) -> World:
+    """The world ``name`` (or the scenario's), looked up as ``prepare`` does, loaded once."""
+    name = name or study.scenario.world
+    key = (str(study.path), name)
+    hit = _WORLDS.get(key)
+    if hit is not None:
+        return hit
+    w = scenario_world(study.scenario, name if name != study.scenario.world else None)
+    _WORLDS[key] = w
+    return w
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a sweep; ``replication`` is also the seed."""
+
+    scenario: str
+    scheme: str
+    sensors: int
+    processors: int
+    replication: int
+    until: float
+    world: str | None = None
+    read_time: float | None = None
+    """Per-transducer read time (s); ``None``: the study's costs."""
+    interpret_time: float | None = None
+    """Per-transducer interpretation time (s); ``None``: the study's costs."""
+    timing: tuple[tuple[str, float], ...] = field(default=())
+    """Overrides of :class:`~des_robot.runtime.params.Timing`."""
+
+    def params(self) -> dict[str, Any]:
+        """The grid point: every parameter but the replication."""
+        out: dict[str, Any] = {"scheme": self.scheme, "sensors": self.sensors,
+                               "processors": self.processors}
+        if self.world is not None:
+            out["world"] = self.world
+        if self.read_time is not None:
+            out["read_time"] = self.read_time
+        if self.interpret_time is not None:
+            out["interpret_time"] = self.interpret_time
+        out.update(dict(self.timing))
+        return out
+
+    def key(self, name: str) -> str:
+        """A stable identity of this run within a study named ``name`` (for resuming)."""
+        return json.dumps({"scenario": name, **self.params(), "until": self.until,
+                           "replication": self.replication}, sort_keys=True)
+
+
+def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, SensorCosts]:
+    """The simulation of one run, ready to run, and what its metrics need."""
+    study = load_study(spec.scenario)
+    sc = study.scenario
+    scheme = study.schemes.get(spec.scheme)
+    if scheme is None:
+        raise ValueError(f"unknown scheme {spec.scheme!r}; must be one of "
+                         f"{sorted(study.schemes)!r}")
+    model = with_sensors(study.model, spec.sensors)
+    world = study_world(study, spec.world)
+    start, goal = scenario_poses(sc, world)
+    changes = {**sc.timing, **dict(spec.timing), "processors": spec.processors}
+    if "n_groups" in changes:  # a count, though a sweep carries it as a number
+        changes["n_groups"] = int(changes["n_groups"])
+    timing = Timing().with_(**changes)
+    costs = dataclasses.replace(
+        study.costs, **{k: v for k, v in (("read", spec.read_time),
+                                          ("interpret", spec.interpret_time)) if v is not None})
+    sim = build_simulation(model, world, start, scheme.clients(costs), goal=goal,
+                           timing=timing, seed=spec.replication, trace=Trace(),
+                           noise=sc.noise, stale=sc.stale, record_scans=False)
+    return sim, study, model, world, scheme, costs
+
+
+def run(spec: RunSpec) -> dict[str, Any]:
+    """Run one grid point with one seed and return its metrics (a JSON-able dict)."""
+    sim, study, model, world, scheme, costs = build(spec)
+    wall = time.perf_counter()
+    sim.run(spec.until)
+    wall = time.perf_counter() - wall
+    records = sim.trace.records
+    horizon = float(records[-1]["t"])
+    decs = decisions(records)
+    table = model.tables.get("table1")
+    table_states = tuple(table.domains.get("state", ())) if table is not None else ()
+    ring = ring_for(model)
+    ahead = {s: model.sensors[ls].sensors for s, ls in AHEAD.items() if ls in model.sensors}
+    threshold = close_entry(interpretation_for(model, AHEAD["FORWARD"]))
+    onsets = close_onsets(records, world, ring, ahead, threshold, horizon=horizon)
+    reaction = reaction_latencies(onsets, avoiding(decs, scheme.roles, table_states), horizon)
+    bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max)
+             if scheme.bound is not None else None)
+    return {
+        "key": spec.key(study.scenario.name),
+        "params": spec.params(),
+        "replication": spec.replication,
+        "seed": spec.replication,
+        "until": spec.until,
+        "horizon": horizon,
+        "response_time": describe(response_times(decs)),
+        "reaction_latency": reaction,
+        "bound": bound.as_dict() if bound is not None else None,
+        "server": server_metrics(records, decs, sim.timing, horizon),
+        "collisions": sum(1 for r in records if r["kind"] == "collision"),
+        "costs": dataclasses.asdict(costs),
+        "timing": sim.timing.as_dict(),
+        "wall_seconds": round(wall, 6),
+    }

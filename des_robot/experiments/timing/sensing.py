@@ -1,0 +1,209 @@
+"""Sensing costs and rings of N transducers: the per-sensor read and interpretation times.
+
+The timing study varies the number of transducers ``N``. :func:`with_sensors` builds the
+model variant with ``N`` transducers grouped into the model's four logical sensors (front,
+left, back, right) of ``N / 4`` each; :class:`SensorCosts` holds what one transducer costs a
+client that reads it as a dumb sensor and interprets its reading.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Generator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import simpy
+
+from des_robot.core.interpretation import Bands
+from des_robot.core.model import Model
+from des_robot.core.sensors import LogicalSensor
+from des_robot.runtime.context import ClientContext
+
+__all__ = ["SensorCosts", "close_entry", "interpretation_for", "ring_layout", "with_sensors"]
+
+_EPS = 1e-9  # past an echo time, so that the bus counts the echo as come back
+
+
+@dataclass(frozen=True)
+class SensorCosts:
+    """What one transducer costs the client that uses it as a dumb sensor (seconds).
+
+    The paper gives no figures; the defaults are ours (see ``docs/timing.md``).
+
+    Examples
+    --------
+    >>> SensorCosts().per_sensor
+    0.005
+    >>> SensorCosts(read=-1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: sensor costs must be finite numbers >= 0: ['read']
+    """
+
+    read: float = 0.002
+    """Fetching one raw reading (I/O: it does not hold a processor)."""
+    interpret: float = 0.003
+    """Interpreting one reading through T (computing: it holds a processor)."""
+
+    def __post_init__(self) -> None:
+        bad = [f.name for f in dataclasses.fields(self)
+               if isinstance(getattr(self, f.name), bool)
+               or not isinstance(getattr(self, f.name), (int, float))
+               or not math.isfinite(getattr(self, f.name)) or getattr(self, f.name) < 0]
+        if bad:
+            raise ValueError(f"sensor costs must be finite numbers >= 0: {bad!r}")
+
+    @property
+    def per_sensor(self) -> float:
+        """Read plus interpretation time of one transducer."""
+        return self.read + self.interpret
+
+
+SECTORS = ("front", "left", "back", "right")
+"""The four sides of the ring, counter-clockwise from the heading."""
+
+
+def ring_layout(n: int) -> tuple[float, tuple[tuple[int, ...], ...]]:
+    """The first transducer's angle and the four sides' transducers for a ring of ``n``.
+
+    Each side gets ``n / 4`` transducers, symmetric about its axis: with an even number per
+    side the first transducer sits half a spacing off the heading (7.5 degrees for 24, as on
+    the LABMATE), with an odd number one transducer points straight along each axis. Each
+    side lists its transducers clockwise to counter-clockwise.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a positive multiple of 4.
+
+    Examples
+    --------
+    >>> first, sides = ring_layout(24)
+    >>> round(math.degrees(first), 6), sides[0]
+    (7.5, (21, 22, 23, 0, 1, 2))
+    >>> ring_layout(12)[1][1]
+    (2, 3, 4)
+    """
+    if isinstance(n, bool) or not isinstance(n, int) or n < 4 or n % 4:
+        raise ValueError(f"the number of sensors must be a positive multiple of 4 (four "
+                         f"logical sensors of N/4 each), got {n!r}")
+    k = n // 4
+    first = math.pi / n if k % 2 == 0 else 0.0
+    angles = first + 2 * math.pi * np.arange(n) / n
+    quarter = math.pi / 2
+    sides: list[list[tuple[float, int]]] = [[] for _ in SECTORS]
+    for i, a in enumerate(angles):
+        side = round(float(a) / quarter) % 4
+        offset = (a - side * quarter + math.pi) % (2 * math.pi) - math.pi
+        sides[side].append((offset, i))
+    return first, tuple(tuple(i for _, i in sorted(s)) for s in sides)
+
+
+def _side_of(sensor: LogicalSensor, n: int, first: float) -> int:
+    """Which side a logical sensor of the original ring looks to (circular mean direction)."""
+    a = first + 2 * math.pi * np.asarray(sensor.sensors) / n
+    mean = math.atan2(float(np.sin(a).sum()), float(np.cos(a).sum()))
+    return round(mean / (math.pi / 2)) % 4
+
+
+def with_sensors(model: Model, n: int) -> Model:
+    """The model with a ring of ``n`` transducers and its four logical sensors of ``n / 4``.
+
+    Each of the model's logical sensors keeps its name and fusion and gets the transducers of
+    the side it looks to (from its transducers' mean direction on the original ring). The
+    ring's other parameters (cone, range, mount radius) are kept.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a positive multiple of 4, or the model's logical sensors are not one
+        per side.
+
+    Examples
+    --------
+    >>> from des_robot.core.loader import load_model
+    >>> m = with_sensors(load_model("models/labmate.py"), 48)
+    >>> m.parameters["n_sensors"], len(m.sensors["LS-LEFT"].sensors)
+    (48, 12)
+    """
+    first, sides = ring_layout(n)
+    p = model.parameters
+    n0 = int(p.get("n_sensors", 24))
+    first0 = float(p.get("first_angle", 0.0))
+    by_side: dict[int, str] = {}
+    for name, ls in model.sensors.items():
+        side = _side_of(ls, n0, first0)
+        if side in by_side:
+            raise ValueError(f"model {model.name!r}: logical sensors {by_side[side]!r} and "
+                             f"{name!r} both look {SECTORS[side]}; with_sensors needs one per "
+                             f"side")
+        by_side[side] = name
+    if len(by_side) != 4:
+        raise ValueError(f"model {model.name!r}: with_sensors needs four logical sensors, one "
+                         f"per side, got {sorted(model.sensors)!r}")
+    sensors = {name: dataclasses.replace(model.sensors[name], sensors=sides[side])
+               for side, name in sorted(by_side.items())}
+    return dataclasses.replace(model, sensors=sensors,
+                               parameters={**p, "n_sensors": n, "first_angle": first})
+
+
+def interpretation_for(model: Model, sensor: str) -> Bands:
+    """The interpretation T of one logical sensor, as the runtime picks it.
+
+    A band set named after the sensor wins; otherwise the first one not named after any
+    logical sensor (the model's default).
+    """
+    interp = model.interpretations
+    if sensor in interp:
+        return interp[sensor]
+    default = next((b for k, b in interp.items() if k not in model.sensors), None)
+    if default is None:
+        raise ValueError(f"model {model.name!r}: no interpretation for {sensor!r}")
+    return default
+
+
+def close_entry(bands: Bands) -> float:
+    """The reading below which T says the lowest band whatever its history (m).
+
+    That is the lowest band's upper end minus the hysteresis: 0.55 m for the LABMATE's
+    close/far bands (close below 0.6 m, 0.05 m hysteresis).
+    """
+    return bands.bands[0].high - bands.hysteresis
+
+
+def next_echo(t: float, t_m: float) -> float:
+    """The first echo time after ``t``: echoes come back at whole multiples of ``t_m``."""
+    return (math.floor(t / t_m + 1e-9) + 1) * t_m
+
+
+def fresh_pass(ctx: ClientContext, t_m: float, last_start: float
+               ) -> Generator[simpy.Event, Any, float]:
+    """Wait, if need be, until an echo has come back since ``last_start``; return the time.
+
+    A pass that started at or after an echo would read nothing new before the next one.
+    """
+    env = ctx.env
+    nxt = next_echo(last_start, t_m) + _EPS
+    if env.now < nxt:
+        yield env.timeout(nxt - env.now)
+    return float(env.now)
+
+
+def read_serially(ctx: ClientContext, indices: Sequence[int], read_time: float
+                  ) -> Generator[simpy.Event, Any, np.ndarray]:
+    """Read transducers one after another as dumb sensors, ``read_time`` each.
+
+    Returns the whole ring's array with each listed transducer's reading as it was when its
+    read completed (the others as they were when the pass started).
+    """
+    values = ctx.bus.current().copy()
+    if read_time <= 0:
+        return values
+    env = ctx.env
+    for j in indices:
+        yield env.timeout(read_time)
+        values[j] = ctx.bus.current()[j]
+    return values

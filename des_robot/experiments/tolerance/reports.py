@@ -1,0 +1,261 @@
+"""Reports of the tolerance CLI: each turns parsed arguments into table rows and JSON data."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from des_robot.experiments.tolerance.formulas import (
+    approach,
+    approach_regions,
+    half_width,
+    measurement_time,
+    x_min,
+)
+from des_robot.experiments.tolerance.params import SonarParams
+from des_robot.experiments.tolerance.planner import plan
+from des_robot.experiments.tolerance.plans import STRATEGIES, Move, Read, Step, Turn
+from des_robot.experiments.tolerance.regions import Region
+from des_robot.experiments.tolerance.ring import ring
+from des_robot.experiments.tolerance.rotation import (
+    Rotation,
+    max_rotation,
+    rotate,
+    rotation_regions,
+)
+from des_robot.experiments.tolerance.sideways import Sideways, sideways, sideways_regions
+
+__all__ = [
+    "Handler",
+    "Row",
+    "approach_report",
+    "plan_report",
+    "region_report",
+    "ring_report",
+    "rotate_report",
+    "sideways_report",
+]
+
+_INCH = 0.0254
+Row = tuple[str, float | str, str]
+"""One table row: quantity, value, unit."""
+Handler = Callable[[argparse.Namespace], tuple[list[Row], dict[str, Any]]]
+"""A report: parsed arguments to table rows and a JSON-ready dict (SI units)."""
+
+
+def _length(args: argparse.Namespace, value: float) -> float:
+    """A length given on the command line, in metres."""
+    return value * _INCH if args.unit == "in" else value
+
+
+def _params(args: argparse.Namespace) -> SonarParams:
+    lengths = {
+        name: _length(args, value)
+        for name, value in (("y_min", args.y_min), ("y_max", args.y_max), ("r", args.radius))
+        if value is not None
+    }
+    return SonarParams(
+        theta=math.radians(args.theta),
+        v_r=args.v_r,
+        w_r=args.w_r,
+        t_d=args.t_d,
+        temperature_c=args.temperature,
+        **lengths,
+    )
+
+
+def _m(args: argparse.Namespace, label: str, metres: float) -> Row:
+    return (label, metres / _INCH if args.unit == "in" else metres, args.unit)
+
+
+def _regions_rows(args: argparse.Namespace, regions: Sequence[Region]) -> list[Row]:
+    rows: list[Row] = []
+    scale = 1 / _INCH if args.unit == "in" else 1.0
+    for reg in regions:
+        spans = ", ".join(f"[{lo * scale:.4f}, {hi * scale:.4f}]" for lo, hi in reg.intervals)
+        rows += [
+            ("region", reg.label, ""),
+            ("  lateral intervals", spans, args.unit),
+            _m(args, f"  at depth ({reg.frame} pose)", reg.depth),
+            _m(args, "  width", reg.width),
+            ("  probability", reg.probability, ""),
+        ]
+    return rows
+
+
+def _regions_json(regions: Sequence[Region]) -> list[dict[str, Any]]:
+    return [
+        {
+            "label": reg.label,
+            "intervals_m": [list(i) for i in reg.intervals],
+            "width_m": reg.width,
+            "depth_m": reg.depth,
+            "frame": reg.frame,
+            "probability": reg.probability,
+        }
+        for reg in regions
+    ]
+
+
+def region_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
+    """Rows and JSON data for one reading's region."""
+    p, y = _params(args), _length(args, args.y)
+    z = half_width(p, y)
+    rows = [
+        _m(args, "reading y", y),
+        _m(args, "half-width z = y tan(theta)", z),
+        _m(args, "width 2z", 2 * z),
+        _m(args, "x_min = y_min tan(theta)", x_min(p)),
+        ("t_m = 2 y_max / v_s", measurement_time(p), "s"),
+    ]
+    data = {"y_m": y, "z_m": z, "width_m": 2 * z, "x_min_m": x_min(p), "t_m_s": measurement_time(p)}
+    return rows, data
+
+
+def approach_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
+    """Rows and JSON data for an approach."""
+    p, y, dy = _params(args), _length(args, args.y), _length(args, args.dy)
+    a = approach(p, y, dy)
+    y_new = a.y_new if args.y_new is None else _length(args, args.y_new)
+    regions = approach_regions(p, y, dy, y_new)
+    rows = [
+        _m(args, "expected reading y - dy", a.y_new),
+        _m(args, "shrink dx = dy tan(theta)", a.shrink),
+        _m(args, "width 2 (y - dy) tan(theta)", a.width),
+        _m(args, "edge tolerance 2 dx", a.edge_tolerance),
+        ("move time dy / v_r + t_d", a.move_time, "s"),
+        ("time with reading", a.time, "s"),
+    ]
+    data = {
+        "y_m": y,
+        "dy_m": dy,
+        "y_new_m": a.y_new,
+        "shrink_m": a.shrink,
+        "width_m": a.width,
+        "edge_tolerance_m": a.edge_tolerance,
+        "move_time_s": a.move_time,
+        "time_s": a.time,
+        "regions": _regions_json(regions),
+    }
+    return rows + _regions_rows(args, regions), data
+
+
+def _second_reading(args: argparse.Namespace, result: Sideways | Rotation,
+                    labels: tuple[str, str], move_label: str, head: list[Row],
+                    data: dict[str, Any],
+                    regions: Sequence[Region]) -> tuple[list[Row], dict[str, Any]]:
+    """Rows and JSON shared by the strategies that read again after a move."""
+    rows = [
+        *head,
+        _m(args, labels[0], result.overlap),
+        _m(args, labels[1], result.union),
+        ("probability in overlap", result.probability, ""),
+        (move_label, result.move_time, "s"),
+        ("time with reading", result.time, "s"),
+    ]
+    data = {**data, "overlap_m": result.overlap, "union_m": result.union,
+            "probability": result.probability, "move_time_s": result.move_time,
+            "time_s": result.time, "regions": _regions_json(regions)}
+    return rows + _regions_rows(args, regions), data
+
+
+def sideways_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
+    """Rows and JSON data for a sideways move."""
+    p, y, dx = _params(args), _length(args, args.y), _length(args, args.dx)
+    s = sideways(p, y, dx)
+    y_new = None if args.y_new is None else _length(args, args.y_new)
+    regions = sideways_regions(p, y, dx, y_new)
+    return _second_reading(args, s, ("overlap 2z - |dx|", "union 2z + |dx|"),
+                           "move time pi/w_r + |dx|/v_r + t_d", [], {"y_m": y, "dx_m": dx},
+                           regions)
+
+
+def rotate_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
+    """Rows and JSON data for a rotation."""
+    p, y, phi = _params(args), _length(args, args.y), math.radians(args.phi)
+    rot = rotate(p, y, phi)
+    y_new = None if args.y_new is None else _length(args, args.y_new)
+    regions = rotation_regions(p, y, phi, y_new)
+    limit = max_rotation(p, y)
+    head: list[Row] = [_m(args, "overlap starts at d_o", rot.d_o),
+                       ("limit on |phi| for this y", math.degrees(limit), "deg")]
+    data = {"y_m": y, "phi_rad": phi, "d_o_m": rot.d_o, "phi_max_rad": limit}
+    return _second_reading(args, rot, ("overlap", "union"), "move time |phi|/w_r + t_d",
+                           head, data, regions)
+
+
+def ring_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
+    """Rows and JSON data for a neighbour on the ring."""
+    p, y = _params(args), _length(args, args.y)
+    g = ring(p, y, args.sensors)
+    rows = [
+        ("phi = 360 / N", math.degrees(g.phi), "deg"),
+        ("limit 2 theta", math.degrees(2 * p.theta), "deg"),
+        _m(args, "overlap starts at d_o", g.d_o),
+        _m(args, "one sensor: width 2z", g.width_single),
+        _m(args, "two neighbours: overlap", g.overlap),
+        ("probability in overlap", g.probability, ""),
+        ("time 2 t_m + t_d", g.time, "s"),
+    ]
+    data = {
+        "y_m": y,
+        "n_sensors": g.n_sensors,
+        "phi_rad": g.phi,
+        "d_o_m": g.d_o,
+        "width_single_m": g.width_single,
+        "overlap_m": g.overlap,
+        "probability": g.probability,
+        "time_s": g.time,
+    }
+    return rows, data
+
+
+def _step_text(args: argparse.Namespace, step: Step) -> str:
+    if isinstance(step, Read):
+        return "read sensor" if step.sensor == 0 else f"read neighbour sensor +{step.sensor}"
+    if isinstance(step, Turn):
+        side = "left" if step.angle > 0 else "right"
+        return f"turn {side} {abs(math.degrees(step.angle)):.3f} deg"
+    assert isinstance(step, Move)
+    return f"go {step.kind} {_m(args, '', step.amount)[1]:.4f} {args.unit}"
+
+
+def _step_json(step: Step) -> dict[str, Any]:
+    if isinstance(step, Read):
+        return {"step": "read", "sensor": step.sensor}
+    if isinstance(step, Turn):
+        return {"step": "turn", "angle_rad": step.angle}
+    return {"step": "move", "kind": step.kind, "amount_m": step.amount}
+
+
+def plan_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
+    """Rows and JSON data for the planner's choice."""
+    p, y = _params(args), _length(args, args.y)
+    strategies = STRATEGIES if args.strategies is None else tuple(args.strategies.split(","))
+    tol = None if args.tolerance is None else _length(args, args.tolerance)
+    best = plan(
+        p,
+        y,
+        tolerance=tol,
+        deadline=args.deadline,
+        strategies=strategies,
+        min_probability=args.min_probability,
+        n_sensors=args.sensors,
+    )
+    rows: list[Row] = [
+        ("strategy", best.strategy, ""),
+        ("time", best.time, "s"),
+        _m(args, "tolerance (full width)", best.tolerance),
+        ("probability", best.probability, ""),
+    ]
+    rows += [(f"step {i}", _step_text(args, s), "") for i, s in enumerate(best.steps, 1)]
+    data = {
+        "strategy": best.strategy,
+        "time_s": best.time,
+        "tolerance_m": best.tolerance,
+        "probability": best.probability,
+        "steps": [_step_json(s) for s in best.steps],
+    }
+    return rows, data

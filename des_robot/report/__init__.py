@@ -1,1 +1,0 @@
-"""Reports computed from traces: summaries, the server log, trajectory plots."""

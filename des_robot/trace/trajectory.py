@@ -1,0 +1,105 @@
+"""Trajectory plots: the world, the path coloured by the client moving the robot, events."""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+from des_robot.geometry import World
+from des_robot.trace.figures import new_figure, save_figure
+
+__all__ = ["path_segments", "plot_trajectory"]
+
+COLOURS = {"collision-avoidance": "#d62728", "goal-directed": "#1f77b4", "navigator": "#2ca02c"}
+OTHER = ("#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf")
+
+
+def path_segments(records: Iterable[dict[str, Any]]) -> list[tuple[float, float, float, float,
+                                                                   str | None]]:
+    """Straight pieces ``(x0, y0, x1, y1, client)`` of the path, from ``motion`` records.
+
+    Between two motion records the robot translates along a line or turns in place, so
+    joining the successive positions is the exact path.
+    """
+    moves = [r for r in records if r["kind"] == "motion" or (r["kind"] == "end" and "x" in r)]
+    out = []
+    for a, b in itertools.pairwise(moves):
+        if (a["x"], a["y"]) != (b["x"], b["y"]):
+            out.append((a["x"], a["y"], b["x"], b["y"], a.get("client")))
+    return out
+
+
+def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iterable[Path],
+                    *, title: str = "", goal: tuple[float, float] | None = None) -> list[Path]:
+    """Draw the run into each of ``paths`` (PNG, SVG, ... by suffix) and return them."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Polygon as MplPolygon
+
+    fig = new_figure(9, 9 * _aspect(world))
+    ax = fig.add_subplot()
+    bx, by = world.boundary.exterior.xy
+    ax.fill(bx, by, color="#f7f7f2", zorder=0)
+    ax.plot(bx, by, color="black", lw=1.5, zorder=2)
+    for hole in world.boundary.interiors:
+        hx, hy = hole.xy
+        ax.fill(hx, hy, color="#bbbbbb", zorder=1)
+    for ob in world.obstacles:
+        ax.add_patch(MplPolygon(list(ob.polygon.exterior.coords), closed=True,
+                                facecolor="#bbbbbb", edgecolor="#555555", lw=0.8, zorder=1))
+    colours: dict[str | None, str] = {}
+    extra = iter(OTHER)
+    for x0, y0, x1, y1, client in path_segments(records):
+        if client not in colours:
+            colours[client] = COLOURS.get(client or "", next(extra, "#333333"))
+        ax.plot([x0, x1], [y0, y1], color=colours[client], lw=2.0, solid_capstyle="round",
+                zorder=3)
+    takeovers = _takeovers(records)
+    if takeovers:
+        ax.scatter([p[0] for p in takeovers], [p[1] for p in takeovers], marker="o",
+                   s=16, facecolors="none", edgecolors="#d62728", linewidths=0.8, alpha=0.7,
+                   zorder=4)
+    hits = [r for r in records if r["kind"] == "collision"]
+    if hits:
+        ax.scatter([r["x"] for r in hits], [r["y"] for r in hits], marker="X", s=120,
+                   color="black", zorder=5)
+    start = next((r for r in records if r["kind"] == "start"), None)
+    if start is not None:
+        ax.scatter([start["x"]], [start["y"]], marker="s", s=90, color="#ff7f0e", zorder=5)
+    if goal is not None:
+        ax.scatter([goal[0]], [goal[1]], marker="*", s=260, color="#ffbf00",
+                   edgecolors="black", zorder=5)
+    handles = [Line2D([0], [0], color=c, lw=2, label=str(k or "?")) for k, c in colours.items()]
+    handles += [Line2D([0], [0], marker="o", ls="", markerfacecolor="none",
+                       markeredgecolor="#d62728", label="collision avoidance takes over")]
+    handles += [Line2D([0], [0], marker="s", ls="", color="#ff7f0e", label="start")]
+    if goal is not None:
+        handles.append(Line2D([0], [0], marker="*", ls="", color="#ffbf00", markersize=12,
+                              label="goal"))
+    if hits:
+        handles.append(Line2D([0], [0], marker="X", ls="", color="black", label="collision"))
+    ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    fig.tight_layout()
+    return save_figure(fig, paths)
+
+
+def _aspect(world: World) -> float:
+    x0, y0, x1, y1 = world.boundary.bounds
+    return max(0.35, min(1.6, (y1 - y0) / max(x1 - x0, 1e-9)))
+
+
+def _takeovers(records: Sequence[dict[str, Any]]) -> list[tuple[float, float]]:
+    """Positions where collision avoidance's command starts moving the robot."""
+    out = []
+    prev = None
+    for r in records:
+        if r["kind"] == "motion" and (r.get("v") or r.get("w")):
+            if r.get("client") == "collision-avoidance" and prev != "collision-avoidance":
+                out.append((r["x"], r["y"]))
+            prev = r.get("client")
+    return out
