@@ -8,14 +8,14 @@ BIN    := $(VENV)/bin
 OUT    ?= out
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test setup graphviz lint bench clean
+.PHONY: demo test test-slow setup graphviz lint bench clean
 
 setup: $(STAMP) graphviz
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	@$(BIN)/python -m pip install --quiet --upgrade pip
-	@$(BIN)/python -m pip install --quiet -e '.[plot,test,dask,dev]'
+	@$(BIN)/python -m pip install --quiet -e '.[test,dask,dev]'
 	@touch $(STAMP)
 
 graphviz:
@@ -40,12 +40,17 @@ demo: setup
 	@echo "Trajectories:           $(OUT)/paper/experiment{1,2}-{lab,hallway}/trajectory.png"
 	@echo "Server timeline:        $(OUT)/server-timeline.png"
 
+# the default suite over every core (pytest-xdist); the slow tests are a separate target
 test: setup
-	@$(BIN)/python -m pytest -q
+	@$(BIN)/python -m pytest -q -n auto
+
+test-slow: setup
+	@$(BIN)/python -m pytest -q -n auto -m slow
 
 lint: setup
 	@$(BIN)/ruff check .
 	@$(BIN)/mypy
+	@$(BIN)/lint-imports
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done

@@ -2,7 +2,8 @@
 
 from des_robot.diagram.describe import Diagram, EdgeSpec, NodeSpec, describe
 from des_robot.diagram.dot import render_svg, to_dot
-from des_robot.diagram.files import FORMATS, have_dot, write
+from des_robot.diagram.engine import have_dot
+from des_robot.diagram.files import FORMATS, write
 from des_robot.diagram.mermaid import to_mermaid
 from des_robot.diagram.tables import table_html, table_markdown
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from des_robot.diagram.describe import describe
+from des_robot.diagram.engine import have_dot, pipe
 
 if TYPE_CHECKING:
     from des_robot.core.automaton import Automaton
@@ -66,8 +67,6 @@ def to_dot(aut: Automaton) -> str:
 
 def render_svg(aut: Automaton) -> str | None:
     """SVG text of the diagram, or ``None`` when Graphviz's ``dot`` program is missing."""
-    from des_robot.diagram.files import have_dot, pipe
-
     if not have_dot():
         return None
     return pipe(to_dot(aut), "svg").decode()

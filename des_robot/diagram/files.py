@@ -1,10 +1,16 @@
-"""Writing diagrams and tables to files; the only place the ``graphviz`` package is imported."""
+"""Writing diagrams and tables to files, in every format of :data:`FORMATS`."""
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 from typing import Any
+
+from des_robot.core.automaton import Automaton
+from des_robot.core.table import DecisionTable
+from des_robot.diagram.dot import to_dot
+from des_robot.diagram.engine import have_dot, pipe
+from des_robot.diagram.mermaid import to_mermaid
+from des_robot.diagram.tables import table_markdown
 
 __all__ = ["FORMATS", "have_dot", "pipe", "write"]
 
@@ -14,18 +20,6 @@ FORMATS = ("svg", "png", "pdf", "dot", "mermaid", "md")
 BINARY = ("svg", "png", "pdf")
 SUFFIX = {"svg": ".svg", "png": ".png", "pdf": ".pdf", "dot": ".dot", "mermaid": ".mmd",
           "md": ".md"}
-
-
-def have_dot() -> bool:
-    """Whether Graphviz's ``dot`` program is on the PATH."""
-    return shutil.which("dot") is not None
-
-
-def pipe(dot_source: str, fmt: str) -> bytes:
-    """Run ``dot`` on ``dot_source`` and return the rendered bytes."""
-    import graphviz  # heavy and optional: imported only when drawing
-
-    return bytes(graphviz.Source(dot_source).pipe(format=fmt))
 
 
 def write(obj: Any, out_dir: str | Path, fmt: str) -> Path | None:
@@ -40,12 +34,6 @@ def write(obj: Any, out_dir: str | Path, fmt: str) -> Path | None:
     RuntimeError
         If an image format is asked for and ``dot`` is missing.
     """
-    from des_robot.core.automaton import Automaton
-    from des_robot.core.table import DecisionTable
-    from des_robot.diagram.dot import to_dot
-    from des_robot.diagram.mermaid import to_mermaid
-    from des_robot.diagram.tables import table_markdown
-
     if fmt not in FORMATS:
         raise ValueError(f"format {fmt!r} must be one of {list(FORMATS)!r}")
     out = Path(out_dir)
