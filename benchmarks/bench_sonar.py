@@ -2,10 +2,11 @@
 
 Run from the repository root: ``python benchmarks/bench_sonar.py [--poses 200] [--seed 1]``.
 For each world, every pose is scanned ``--repeat`` times with the kernel in use (compiled with
-Numba where installed, see ``des_robot.geometry.sonar.cone_jit``), the same with the vectorised numpy
-kernel, and ``--repeat-reference`` times with the shapely reference (timing a block amortises
-the timer); the figure per pose is the block time over the repeats, and the medians over poses
-are printed, with the ratios to the reference and the largest disagreement with it.
+Numba where installed, see ``des_robot.geometry.sonar.cone_jit``), the same with the
+vectorised numpy kernel, and ``--repeat-reference`` times with the shapely reference
+(timing a block amortises the timer); the figure per pose is the block time over the
+repeats, and the medians over poses are printed, with the ratios to the reference and the
+largest disagreement with it.
 """
 
 from __future__ import annotations

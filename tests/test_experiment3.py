@@ -13,7 +13,6 @@ import pytest
 import shapely
 
 from des_robot.cli import main
-from des_robot.experiments.run import run_scenario
 from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.experiments.mapping import (
     OccupancyGrid,
@@ -24,6 +23,7 @@ from des_robot.experiments.mapping import (
     monitor,
 )
 from des_robot.experiments.mapping.reports import grid_from_records, monitor_log
+from des_robot.experiments.run import run_scenario
 from des_robot.geometry import FiringSchedule, Obstacle, Pose, World
 from des_robot.runtime import ClientDef, Position, Simulation
 from des_robot.runtime import clients as builtin

@@ -14,8 +14,8 @@ import pytest
 from helpers import assert_one_line_error
 
 from des_robot.cli import main
-from des_robot.experiments.run import run_scenario
 from des_robot.errors import SimulationError
+from des_robot.experiments.run import run_scenario
 from des_robot.trace import read_trace
 
 ROOT = Path(__file__).resolve().parent.parent

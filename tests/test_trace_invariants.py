@@ -14,8 +14,8 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from des_robot.experiments.run import run_scenario
 from des_robot.core.sensors import ClientKind, ClientSpec
+from des_robot.experiments.run import run_scenario
 from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.geometry import Pose, World
 from des_robot.runtime import ClientDef, Simulation, Timing

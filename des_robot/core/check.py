@@ -30,7 +30,8 @@ class CheckResult:
     detail : str
         Why it failed (empty when it passed).
     witness : object
-        The counterexample (a :class:`~des_robot.analysis.queries.Path`, a list of rows, ...) or None.
+        The counterexample (a :class:`~des_robot.analysis.queries.Path`, a list of rows,
+        ...) or None.
     """
 
     subject: str

@@ -1,5 +1,7 @@
-"""Graphviz's ``dot`` program: whether it is there, and running it; the only place the
-``graphviz`` package is imported (lazily: it is optional)."""
+"""Graphviz's ``dot`` program: whether it is there, and running it.
+
+The only place the ``graphviz`` package is imported (lazily: it is optional).
+"""
 
 from __future__ import annotations
 

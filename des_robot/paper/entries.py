@@ -43,6 +43,7 @@ class Entry:
 
 
 def model_entries(out: Path) -> list[Entry]:
+    """Figures 13-16, Table 1 and the tolerance figure, from the LABMATE model."""
     model = load_model(input_file("models", "labmate.py"))
     entries = []
     fmt = "svg" if have_dot() else "dot"
@@ -92,6 +93,7 @@ def model_entries(out: Path) -> list[Entry]:
 
 
 def run_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[Entry]:
+    """Figures 17-19: experiments 1 and 2 in the lab and in the hallway."""
     runs = [("Figure 17: experiment 1 in the lab", "experiment1", "lab"),
             ("Figure 18: experiment 1 in the hallway", "experiment1", "hallway"),
             ("Figure 19: experiment 2 in the lab", "experiment2", "lab"),

@@ -3,8 +3,8 @@
 :class:`OccupancyGrid` turns readings and their tolerance regions into a log-odds map;
 :func:`map_builder` is the general controller that feeds it from the raw ring (dumb
 sensors), :func:`monitor` the monitoring process on intelligent sensors; :func:`accuracy`
-scores a map against the world. Scenario recipes are in :mod:`des_robot.experiments.mapping.recipes`,
-the outputs (``map.png``, ``map.json``, ``monitor.log``) in :mod:`des_robot.experiments.mapping.reports`.
+scores a map against the world. Scenario recipes are in :mod:`.recipes`, the outputs
+(``map.png``, ``map.json``, ``monitor.log``) in :mod:`.reports`.
 """
 
 from des_robot.experiments.mapping.accuracy import accuracy, dilate, truth

@@ -6,7 +6,8 @@ segments of the lab) each operation costs more in numpy's per-call overhead than
 arithmetic. Here the same geometry runs as one compiled loop: per cone, the apex and edge
 normals are built from the pose, each segment is clipped to the wedge by Liang-Barsky against
 the two edge half-planes, and the squared distance is minimised over the clipped interval at
-the clamped vertex of the convex quadratic (the derivation is in :mod:`des_robot.geometry.sonar.cone`).
+the clamped vertex of the convex quadratic (the derivation is in
+:mod:`des_robot.geometry.sonar.cone`).
 The arithmetic is plain IEEE double (no ``fastmath``), in the world frame with differences
 taken directly, so it agrees with the numpy kernel and the shapely reference to rounding
 (about 1e-14 m; tested).
