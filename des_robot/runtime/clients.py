@@ -14,9 +14,12 @@ from des_robot.core.table import DecisionTable, OneOf
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position
 
-__all__ = ["MIRROR", "collision_avoidance", "goal_directed", "navigator"]
+__all__ = ["MIRROR", "Sticky", "collision_avoidance", "goal_directed", "navigator",
+           "table1_reaction", "turn_as"]
 
 Process = Generator[simpy.Event, Any, None]
+Sticky = tuple[int, Command] | None
+"""The row of the last alternative (TURN-L/R) taken and the choice made, or ``None``."""
 
 MIRROR = {"TURN-LEFT": "TURN-RIGHT", "TURN-RIGHT": "TURN-LEFT"}
 """Swap of the turn commands (see ``collision_avoidance(mirror=...)``)."""
@@ -26,6 +29,41 @@ TABLE1_INPUTS = {"d_right": "LS-RIGHT", "d_left": "LS-LEFT", "d_frwd": "LS-FRWD"
 """Which logical sensor feeds each input column of the paper's Table 1."""
 
 TURNING = ("RIGHT", "LEFT")
+
+
+def turn_as(ctx: ClientContext, cmd: Command, *, mirror: bool = False,
+            angle: float | None = None) -> Command:
+    """``cmd``, with TURN-LEFT and TURN-RIGHT swapped if ``mirror`` and turned by ``angle``.
+
+    ``angle`` (degrees) replaces a turn's own angle; other commands pass unchanged.
+    """
+    if cmd.name in MIRROR and (mirror or angle is not None):
+        name = MIRROR[cmd.name] if mirror else cmd.name
+        cmd = ctx.commands.make(name, cmd.arg if angle is None else angle)
+    return cmd
+
+
+def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
+                    events: Mapping[str, str], sticky: Sticky, *, mirror: bool = False,
+                    angle: float | None = None) -> tuple[Command | None, Sticky]:
+    """What ``table`` answers for ``state`` and the logical sensors' ``events``.
+
+    An alternative (TURN-L/R) is drawn with the client's seeded generator, then kept while
+    the same row answers (``sticky``); the turn is then mirrored or given ``angle`` by
+    :func:`turn_as`. Returns the command (``None`` for none) and the choice to keep.
+    """
+    values = {"state": state, **events}
+    row = table.row_for(values)
+    out = table.lookup(values)
+    if isinstance(out, OneOf) and sticky is not None and sticky[0] == row:
+        cmd: Command | None = sticky[1]  # keep turning the way we chose
+    else:
+        cmd = table.decide(values, rng=ctx.rng)
+        sticky = (row, cmd) if isinstance(out, OneOf) and cmd is not None and \
+            row is not None else None
+    if cmd is not None:
+        cmd = turn_as(ctx, cmd, mirror=mirror, angle=angle)
+    return cmd, sticky
 
 
 def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
@@ -48,7 +86,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     """
     states = table.domains.get("state", ())
     stuck = False
-    sticky: tuple[int, Command] | None = None  # (row, choice) of the last alternative taken
+    sticky: Sticky = None
     while True:
         yield ctx.next_scan()
         state = ctx.state
@@ -60,20 +98,10 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
             ctx.trace.emit(ctx.env.now, "deadlock", client=ctx.name, state=state)
         stuck = all_close
         yield ctx.decide()
-        values = {"state": state, **events}
-        row = table.row_for(values)
-        out = table.lookup(values)
-        if isinstance(out, OneOf) and sticky is not None and sticky[0] == row:
-            cmd: Command | None = sticky[1]  # keep turning the way we chose
-        else:
-            cmd = table.decide(values, rng=ctx.rng)
-            sticky = (row, cmd) if isinstance(out, OneOf) and cmd is not None and \
-                row is not None else None
+        cmd, sticky = table1_reaction(ctx, table, state, events, sticky, mirror=mirror,
+                                      angle=angle)
         if cmd is None or ctx.state != state:  # nothing to do, or the news overtook us
             continue
-        if cmd.name in MIRROR and (mirror or angle is not None):
-            name = MIRROR[cmd.name] if mirror else cmd.name
-            cmd = ctx.commands.make(name, cmd.arg if angle is None else angle)
         # one reaction at a time: scans that arrive before the server has answered describe
         # the robot before the reaction, so they would only repeat it
         yield from ctx.outcome(ctx.send(cmd))

@@ -23,16 +23,15 @@ import simpy
 from des_robot.core.commands import Command
 from des_robot.core.interpretation import Bands
 from des_robot.core.sensors import LogicalSensor
-from des_robot.core.table import DecisionTable, OneOf
+from des_robot.core.table import DecisionTable
 from des_robot.experiments.timing.sensing import SensorCosts, fresh_pass, read_serially
-from des_robot.runtime.clients import MIRROR
+from des_robot.runtime.clients import Sticky, table1_reaction
 from des_robot.runtime.context import ClientContext
 
 __all__ = ["AT_REST", "central_controller", "feedback_navigator", "navigation_command",
            "parallel_avoidance"]
 
 Process = Generator[simpy.Event, Any, None]
-Sticky = tuple[int, Command] | None
 
 AT_REST = "IDLE"
 """The state in which the navigation rule starts the robot (GO-FRWD)."""
@@ -48,30 +47,6 @@ def navigation_command(ctx: ClientContext) -> Command:
     if ctx.state == AT_REST:
         return ctx.commands.make("GO-FRWD", 0)
     return ctx.commands.make("GET-POSITION")
-
-
-def reaction(ctx: ClientContext, table: DecisionTable, state: str, events: Mapping[str, str],
-             sticky: Sticky, *, mirror: bool, angle: float | None
-             ) -> tuple[Command | None, Sticky]:
-    """Table 1's answer for ``state`` and ``events``, as the runtime's collision avoidance gives it.
-
-    An alternative (TURN-L/R) is drawn with the client's seeded generator and kept while the
-    same row answers; ``mirror`` swaps the turns, ``angle`` (degrees) replaces their angle.
-    Returns the command (or ``None``) and the choice to keep.
-    """
-    values = {"state": state, **events}
-    row = table.row_for(values)
-    out = table.lookup(values)
-    if isinstance(out, OneOf) and sticky is not None and sticky[0] == row:
-        cmd: Command | None = sticky[1]
-    else:
-        cmd = table.decide(values, rng=ctx.rng)
-        sticky = (row, cmd) if isinstance(out, OneOf) and cmd is not None and \
-            row is not None else None
-    if cmd is not None and cmd.name in MIRROR and (mirror or angle is not None):
-        name = MIRROR[cmd.name] if mirror else cmd.name
-        cmd = ctx.commands.make(name, cmd.arg if angle is None else angle)
-    return cmd, sticky
 
 
 def central_controller(ctx: ClientContext, *, table: DecisionTable,
@@ -103,8 +78,8 @@ def central_controller(ctx: ClientContext, *, table: DecisionTable,
         state = ctx.state
         cmd = None
         if state in states:
-            cmd, sticky = reaction(ctx, table, state, events, sticky, mirror=mirror,
-                                   angle=angle)
+            cmd, sticky = table1_reaction(ctx, table, state, events, sticky, mirror=mirror,
+                                          angle=angle)
         if cmd is None:
             cmd = navigation_command(ctx)
         yield from ctx.outcome(ctx.send(cmd))
@@ -186,7 +161,8 @@ def parallel_avoidance(ctx: ClientContext, *, table: DecisionTable,
             continue
         last = key
         yield ctx.decide()
-        cmd, sticky = reaction(ctx, table, state, events, sticky, mirror=mirror, angle=angle)
+        cmd, sticky = table1_reaction(ctx, table, state, events, sticky, mirror=mirror,
+                                      angle=angle)
         if cmd is None or ctx.state != state:  # nothing to do, or the news overtook us
             continue
         yield from ctx.outcome(ctx.send(cmd))

@@ -1,8 +1,9 @@
 """The two control schemes as scenario recipes: centralized and distributed.
 
 A :class:`Scheme` names the clients of one control strategy (as
-:class:`~des_robot.experiments.scenario.ClientRecipe` objects, built for given sensor costs) and the role
-each client plays, which the metrics need to tell an avoiding command from a navigating one.
+:class:`~des_robot.experiments.recipes.ClientRecipe` objects, built for given sensor costs)
+and the role each client plays, which the metrics need to tell an avoiding command from a
+navigating one.
 """
 
 from __future__ import annotations
