@@ -5,6 +5,7 @@ import pytest
 
 from des_robot.cli import main
 from des_robot.paper import build
+from des_robot.paper.inputs import input_file, inputs_root
 
 
 @pytest.fixture(scope="module")
@@ -14,6 +15,7 @@ def report(tmp_path_factory):
     return out, index.read_text(), (out / "index.md").read_text()
 
 
+@pytest.mark.slow  # builds the whole paper (about 30 s)
 def test_every_entry_names_its_section_and_its_images_exist(report):
     out, html_text, md = report
     titles = re.findall(r"^## (.+)$", md, flags=re.M)
@@ -30,6 +32,7 @@ def test_every_entry_names_its_section_and_its_images_exist(report):
     assert all(f'src="{img}"' in html_text for img in images)
 
 
+@pytest.mark.slow  # builds the whole paper (about 30 s)
 def test_the_report_carries_measured_numbers_not_placeholders(report):
     _, _, md = report
     assert md.count("| pass |") == 8
@@ -40,6 +43,7 @@ def test_the_report_carries_measured_numbers_not_placeholders(report):
     assert "TURN-LEFT 45 / TURN-RIGHT 45" in md  # Table 1 rendered from the model
 
 
+@pytest.mark.slow  # builds the whole paper (about 30 s)
 def test_missing_parts_are_flagged_not_faked(report):
     _, _, md = report
     for line in re.findall(r"\*\*Not available yet:\*\* (.+)", md):
@@ -66,6 +70,7 @@ def test_cli_runs_the_build_and_reports_where(tmp_path, capsys, monkeypatch):
     assert f"report: {tmp_path / 'index.html'}" in capsys.readouterr().out
 
 
+@pytest.mark.slow  # builds the whole paper (about 30 s)
 def test_timing_comparison_is_in_the_report(report):
     out, _, md = report
     block = md.split("## Timing: distributed against centralized control")[1]
@@ -73,3 +78,13 @@ def test_timing_comparison_is_in_the_report(report):
     assert "| centralized | 48 | 1 |" in block
     assert "| distributed | 48 | 4 |" in block
     assert (out / "timing" / "results.jsonl").read_text().count("\n") == 24
+
+
+def test_the_papers_inputs_are_found_and_load():
+    from des_robot.core.loader import load_model
+    from des_robot.experiments.scenario import load_scenario
+
+    root = inputs_root()
+    assert load_model(input_file("models", "labmate.py")).name
+    for name in ("experiment1", "experiment2", "experiment3", "experiment4", "timing"):
+        assert load_scenario(root / "sim" / f"{name}.py").name == name

@@ -70,6 +70,7 @@ def _check(specs: list[RunSpec]) -> dict[str, int]:
     return answered
 
 
+@pytest.mark.slow  # 96 runs of the timing study (about 10 s on two cores)
 def test_no_simulated_reaction_exceeds_the_bound():
     specs = [RunSpec(SCENARIO, scheme, n, k, seed, 90.0, world=world)
              for scheme, world, n, k, seed in itertools.product(
