@@ -9,6 +9,8 @@ from collections import deque
 
 import pytest
 import shapely
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.errors import SimulationError
@@ -17,7 +19,7 @@ from des_robot.runtime import ClientDef, Simulation, Timing
 from des_robot.runtime.context import _made_key
 from des_robot.runtime.messages import Broadcast, CommandMsg, broadcast, command_msg
 from des_robot.trace import Trace
-from des_robot.trace.records import _ROUNDED, _clean, _dumps, _round, _rounded
+from des_robot.trace.records import _clean, _dumps, _line, _plain, _round
 
 ROOM = World("room", shapely.box(0.0, 0.0, 20.0, 20.0))
 CENTRE = Pose(10.0, 10.0, 0.0)
@@ -53,16 +55,18 @@ def competing(model, *, trace=None, **timing):
 @pytest.mark.parametrize("value", [0.0, -0.0, 1e-10, -1e-10, 0.1 + 0.2, 2.5e-9, 1e300, -7.0,
                                    math.pi, math.nan, math.inf, -math.inf])
 def test_cached_rounding_is_the_rounding(value):
-    _ROUNDED.clear()
-    first, again = _rounded(value), _rounded(value)
+    tr = Trace()
+    first, again = tr._rounded(value), tr._rounded(value)
     expected = _round(value)
     for got in (first, again):
         assert repr(got) == repr(expected)  # also the sign of zero and None
+    assert repr(tr.emit(value, "k", v=value)["v"]) == repr(expected)
 
 
 def test_zero_and_minus_zero_share_a_cache_entry_and_both_round_to_plus_zero():
-    _ROUNDED.clear()
-    assert repr(_rounded(-0.0)) == repr(_rounded(0.0)) == "0.0"
+    tr = Trace()
+    assert repr(tr._rounded(-0.0)) == repr(tr._rounded(0.0)) == "0.0"
+    assert len(tr._memo) == 1
 
 
 def test_the_prebuilt_encoder_writes_what_json_dumps_writes():
@@ -71,6 +75,90 @@ def test_the_prebuilt_encoder_writes_what_json_dumps_writes():
              "s": "é\n\"", "b": True, 3: "int key"}]
     for rec in recs:
         assert _dumps(rec) == json.dumps(rec, separators=(",", ":"))
+
+
+FLOATS = st.one_of(
+    st.floats(allow_nan=False, allow_infinity=False),
+    st.floats(min_value=-1e-3, max_value=1e-3),  # around and below 1e-4: repr's exponents
+    st.floats(min_value=1e15, max_value=1e17) | st.floats(min_value=-1e17, max_value=-1e15),
+    st.sampled_from([0.0, -0.0, 5e-324, 1e-9, 2.5e-9, 1e-4, 9.999999999999999e-05, 1e16,
+                     9999999999999998.0, 1e300, -1.7976931348623157e308, 0.1 + 0.2]),
+    st.floats(allow_nan=False, allow_infinity=False).map(lambda x: round(x, 9)),
+)
+LEAVES = st.one_of(
+    st.none(), st.booleans(), FLOATS,
+    st.integers(min_value=-(2 ** 70), max_value=2 ** 70),  # past orjson's 64 bits too
+    st.text(),  # any code point: non-ASCII, control characters, DEL, lone surrogates
+    st.text(alphabet=st.characters(min_codepoint=32, max_codepoint=126)),  # printable ASCII
+    st.text(alphabet="0123456789.e+-E\"\\\x7f\x00"),
+)
+RECORDS = st.recursive(
+    LEAVES, lambda inner: st.lists(inner, max_size=5) | st.tuples(inner, inner)
+    | st.dictionaries(st.text(max_size=6), inner, max_size=5), max_leaves=30)
+
+
+ASCII = st.text(alphabet=st.characters(min_codepoint=32, max_codepoint=126), max_size=8)
+TYPICAL = st.recursive(  # what the simulator writes: ASCII names, rounded moderate floats
+    st.one_of(st.none(), st.booleans(), st.integers(min_value=-(2 ** 63), max_value=2 ** 64 - 1),
+              ASCII, st.floats(min_value=-1e6, max_value=1e6).map(lambda x: round(x, 9))),
+    lambda inner: st.lists(inner, max_size=5) | st.dictionaries(ASCII, inner, max_size=4),
+    max_leaves=20)
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.dictionaries(ASCII, TYPICAL, max_size=8))
+def test_the_encoder_writes_what_json_dumps_writes_on_typical_records(rec):
+    expected = json.dumps(rec, separators=(",", ":"))
+    assert _plain(rec)
+    assert _dumps(rec) == expected
+    assert _line(rec) == expected + "\n"
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.dictionaries(st.text(max_size=6), RECORDS, max_size=8))
+@example({"t": 1e-05, "kind": "x", "big": 1e16, "s": "\u00e9\x7f", "n": 2 ** 64})
+@example({"v": [0.00009999, 1e22, -0.0, "e-", "0.0000"], "k": {"é": None}})
+def test_the_encoder_writes_what_json_dumps_writes_on_random_records(rec):
+    expected = json.dumps(rec, separators=(",", ":"))
+    assert _dumps(rec) == expected
+    if _plain(rec):
+        assert _line(rec) == expected + "\n"
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.dictionaries(st.text(max_size=6).map("f_".__add__),  # not t or kind
+                       st.one_of(LEAVES, st.lists(LEAVES, max_size=4)), max_size=6))
+def test_a_written_trace_is_json_dumps_of_its_records(tmp_path_factory, fields):
+    path = tmp_path_factory.mktemp("trace") / "t.jsonl"
+    tr = Trace(path)
+    try:
+        rec = tr.emit(0.5, "kind", **fields)
+        tr.write_raw(1.0, "scan", "ranges", [0.5, 1e-9, 2.0])
+    finally:
+        tr.close()
+    assert path.read_text(encoding="utf-8") == \
+        "".join(json.dumps(r, separators=(",", ":")) + "\n" for r in tr.records)
+    assert tr.records[0] is rec
+
+
+def test_only_exact_json_types_are_plain():
+    import enum
+    import uuid
+
+    class E(enum.Enum):
+        A = 1
+
+    class S(str):
+        pass
+
+    assert _plain({"a": [1, 2.5, None, True, "x", (1, {"b": []})]})
+    for value in (E.A, uuid.uuid4(), S("x"), Flo(1.0), {1: 2}, object(), [[[]]] * 0 + [E.A]):
+        assert not _plain({"v": value})
+    loop: list = []
+    loop.append(loop)
+    assert not _plain(loop)
+    with pytest.raises(TypeError, match="not JSON serializable"):
+        _dumps({"e": E.A})  # orjson would write 1: json.dumps refuses, so does the encoder
 
 
 def test_the_encoder_fails_as_json_dumps_fails():

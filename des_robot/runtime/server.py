@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import random
 from collections.abc import Callable, Mapping
-from typing import Any
+from typing import Any, cast
 
 import simpy
 
@@ -245,13 +245,13 @@ class Server:
 
     def _step_executed(self, event: simpy.Event) -> None:
         try:
-            if not event._ok:  # the controller failed: so does the decision (as a process)
-                event._defused = True
-                cause = event._value
-                exc = type(cause)(*cause.args)
-                exc.__cause__ = cause
+            value: Any = event.value  # the process has ended: its value is there
+            if not event.ok:  # the controller failed: so does the decision (as a process)
+                event.defused = True
+                exc = type(value)(*value.args)
+                exc.__cause__ = value
                 raise exc
-            self._executed(event._value)
+            self._executed(value)
         except BaseException as exc:
             self._fail(exc)
 
@@ -289,10 +289,9 @@ class Server:
         The run fails with a copy of the exception, just as when a SimPy process fails.
         """
         self._busy = True  # for good: no later command opens a window
-        failed = self.env.event()
-        failed._ok = False
-        failed._value = exc
-        self.env.schedule(failed)
+        # fail() schedules the failed event now; SimPy raises its value when it is processed
+        # (it takes any BaseException, though it is annotated with Exception)
+        self.env.event().fail(cast(Exception, exc))
 
     def _answer(self, msg: CommandMsg, kind: str, payload: Any) -> None:
         if kind == "reject":

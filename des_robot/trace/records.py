@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
+
+import orjson
 
 __all__ = ["Trace", "read_trace"]
 
@@ -18,50 +20,65 @@ def _round(value: float) -> float | None:
     return r if -math.inf < r < math.inf else None  # NaN and infinities become null
 
 
-_ROUNDED: dict[float, float | None] = {}
-"""``_round`` of recent floats: the same few values (speeds, arguments, instants shared by
-several records) recur, and a look-up is cheaper than ``round``. Equal floats round alike
-(0.0 and -0.0 both to 0.0), so the cache returns exactly what ``_round`` would."""
-_ROUNDED_MAX = 1 << 15
 _MISS: Any = object()
+_MEMO_MAX = 1 << 15
+"""How many rounded floats a :class:`Trace` remembers before it starts afresh."""
+
+_SEPARATORS = (",", ":")
+_LEAVES = frozenset({str, int, float, bool, type(None)})
+"""The types a record may hold, exactly (no subclasses), besides lists, tuples and dicts."""
+_MAX_DEPTH = 64
 
 
-def _rounded(value: float) -> float | None:
-    """``_round(value)`` for a float that is exactly a ``float`` (not a subclass)."""
-    r = _ROUNDED.get(value, _MISS)
-    if r is _MISS:
-        if len(_ROUNDED) >= _ROUNDED_MAX:
-            _ROUNDED.clear()
-        r = _ROUNDED[value] = _round(value)
-    return r
+def _plain(value: Any, depth: int = 0) -> bool:
+    """Whether ``value`` is made only of exact JSON types.
 
-
-def _make_encoder() -> Callable[[Any], str]:
-    """``json.dumps(rec, separators=(",", ":"))``, without building an encoder per call.
-
-    The C encoder is made once; if a record cannot be encoded (or the C encoder is not
-    there), ``json.dumps`` itself runs, so errors are the ones it raises.
+    That is: dicts with ``str`` keys, lists, tuples and :data:`_LEAVES`, all of exactly
+    those types, nested at most :data:`_MAX_DEPTH` deep. For such a value :func:`_line`
+    can use orjson; anything else (an enum, a UUID, a subclass, a cycle...) is left to
+    ``json.dumps``, which orjson would encode otherwise.
     """
-    c_make = getattr(json.encoder, "c_make_encoder", None)
-    if c_make is None:  # pragma: no cover - CPython has it
-        return lambda rec: json.dumps(rec, separators=(",", ":"))
-    base = json.JSONEncoder(separators=(",", ":"))
-    try:  # the arguments json.JSONEncoder.iterencode passes (CPython's private API)
-        encode = c_make(None, base.default, json.encoder.encode_basestring_ascii, None,
-                        base.key_separator, base.item_separator, False, False, True)
-    except TypeError:  # pragma: no cover - another signature: the public path
-        return base.encode
-
-    def dumps(rec: Any) -> str:
-        try:
-            return "".join(encode(rec, 0))
-        except Exception:
-            return json.dumps(rec, separators=(",", ":"))
-
-    return dumps
+    tp = type(value)
+    if tp in _LEAVES:
+        return True
+    if depth >= _MAX_DEPTH:
+        return False
+    if tp is list or tp is tuple:
+        return _LEAVES.issuperset(map(type, value)) or \
+            all(_plain(v, depth + 1) for v in value)
+    if tp is dict:
+        return all(type(k) is str for k in value) and \
+            (_LEAVES.issuperset(map(type, value.values())) or
+             all(_plain(v, depth + 1) for v in value.values()))
+    return False
 
 
-_dumps = _make_encoder()
+def _line(rec: Any) -> str:
+    r"""``json.dumps(rec, separators=(",", ":")) + "\n"`` for a record that is :func:`_plain`.
+
+    orjson writes what ``json.dumps`` writes for such a record (keys in order, the same
+    escapes for control characters, ``"`` and ``\``, and floats as ``repr`` writes them in
+    fixed notation) except for non-ASCII text and DEL, which ``json.dumps`` escapes, and
+    floats that ``repr`` writes with an exponent (below 1e-4 or from 1e16 in magnitude),
+    which orjson writes with an exponent ``e-``/``e+`` or in fixed notation starting
+    ``0.0000``. Output with any of those (even inside a string) is made by ``json.dumps``
+    instead, as is any record orjson refuses (an integer beyond 64 bits, a lone surrogate).
+    """
+    try:
+        out = orjson.dumps(rec, option=orjson.OPT_APPEND_NEWLINE)
+    except orjson.JSONEncodeError:
+        return json.dumps(rec, separators=_SEPARATORS) + "\n"
+    if b"e-" in out or b"e+" in out or b"0.0000" in out or b"\x7f" in out or \
+            not out.isascii():
+        return json.dumps(rec, separators=_SEPARATORS) + "\n"
+    return out.decode("ascii")
+
+
+def _dumps(rec: Any) -> str:
+    """``json.dumps(rec, separators=(",", ":"))``, exactly, for any ``rec`` (errors too)."""
+    if _plain(rec):
+        return _line(rec)[:-1]
+    return json.dumps(rec, separators=_SEPARATORS)
 
 
 def _clean(value: Any) -> Any:
@@ -96,29 +113,49 @@ class Trace:
             self._fh = open(self.path, "w", encoding="utf-8")  # noqa: SIM115 - closed in close()
         self.counts: dict[str, int] = {}
         """Number of records per kind."""
+        self._memo: dict[float, float | None] = {}
+        """``_round`` of recent floats: the same few values (speeds, arguments, instants
+        shared by several records) recur, and a look-up is cheaper than ``round``. Equal
+        floats round alike (0.0 and -0.0 both to 0.0), so it holds what ``_round`` gives."""
+
+    def _rounded(self, value: float) -> float | None:
+        """``_round(value)`` for a float that is exactly a ``float`` (not a subclass)."""
+        memo = self._memo
+        r = memo.get(value, _MISS)
+        if r is _MISS:
+            if len(memo) >= _MEMO_MAX:
+                memo.clear()
+            r = memo[value] = _round(value)
+        return r
 
     def emit(self, t: float, kind: str, **fields: Any) -> dict[str, Any]:
         """Record one happening and return the record."""
         t = float(t)
-        rec: dict[str, Any] = {"t": _rounded(t), "kind": kind}
+        memo = self._memo
+        r = memo.get(t, _MISS)
+        rec: dict[str, Any] = {"t": self._rounded(t) if r is _MISS else r, "kind": kind}
+        plain = True  # every value is exactly a str, int, float, bool or None (see _plain)
         for key, value in fields.items():  # flat fast path; nested values go through _clean
             tp = type(value)
             if tp is float:
-                rec[key] = _rounded(value)
-            elif tp is str or value is None or tp is int:
+                r = memo.get(value, _MISS)
+                rec[key] = self._rounded(value) if r is _MISS else r
+            elif tp is str or value is None or tp is int or tp is bool:
                 rec[key] = value
             elif isinstance(value, float):
                 rec[key] = _round(value)
             elif isinstance(value, (str, int)):
                 rec[key] = value
+                plain = False
             else:
                 rec[key] = _clean(value)
+                plain = False
         counts = self.counts
         counts[kind] = counts.get(kind, 0) + 1
         if self.keep:
             self.records.append(rec)
         if self._fh is not None:
-            self._fh.write(_dumps(rec) + "\n")
+            self._fh.write(_line(rec) if plain and type(kind) is str else _dumps(rec) + "\n")
         return rec
 
     @property
