@@ -10,6 +10,7 @@ ignored imports of the contract (the Jupyter representations) are drawn dashed.
 
 from __future__ import annotations
 
+import itertools
 import sys
 import tomllib
 from pathlib import Path
@@ -60,7 +61,7 @@ def dot(layers: list[list[str]], ignored: set[tuple[str, str]]) -> str:
     for n, layer in enumerate(layers):
         names = " ".join(f'"{m}"' for m in layer)
         lines.append(f"  {{ rank=same; {names} }}  // layer {len(layers) - n}")
-    for upper, lower in zip(layers, layers[1:]):  # invisible: keeps the layers in order
+    for upper, lower in itertools.pairwise(layers):  # invisible: keeps the layers in order
         lines.append(f'  "{upper[0]}" -> "{lower[0]}" [style=invis];')
     for (a, b), pairs in sorted(found.items()):
         lazy = all(any(src.startswith(i) and dst.startswith(j) for i, j in ignored)
