@@ -463,7 +463,8 @@ def test_bad_requests_are_refused_by_the_cli_in_one_line(tmp_path, capsys, monke
     code = main(["run", str(path), "--out", str(tmp_path / "out")])
     err = capsys.readouterr().err
     assert code == 2
-    assert err.startswith("error: tolerance 0.02 m is below the physical limit 2*x_min")
+    # the scenario file is named first, then the reason
+    assert err.startswith(f"error: {path}: tolerance 0.02 m is below the physical limit 2*x_min")
     assert err.count("\n") == 1
     path = write_scenario(tmp_path, "Request('LS-NOWHERE', tolerance=0.3)")
     assert main(["run", str(path), "--out", str(tmp_path / "out2")]) == 2

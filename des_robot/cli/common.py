@@ -1,15 +1,156 @@
-"""What every subcommand shares: exit codes, the one-line error, tables, the progress bar."""
+"""What every subcommand shares: exit codes, the error boundary, tables, the progress bar.
+
+Every subcommand runs inside :func:`guarded`, the one error boundary of the command line:
+whatever escapes a subcommand (an error of des-robot's own, an OSError on an input or output,
+an exception or ``sys.exit`` in user code, Ctrl-C) ends as exactly one ``error:`` line on
+stderr and a documented exit code, never a traceback. ``--debug`` (or ``DES_ROBOT_DEBUG=1``)
+prints the traceback as well.
+"""
 
 from __future__ import annotations
 
+import argparse
+import math
+import os
 import sys
+import traceback
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from typing import Any
+from pathlib import Path
+from typing import Any, NoReturn
 
-__all__ = ["EXIT_BAD_INPUT", "EXIT_FAILED", "EXIT_OK", "error", "format_table", "progress_bar"]
+__all__ = [
+    "EXIT_BAD_INPUT",
+    "EXIT_FAILED",
+    "EXIT_INTERRUPTED",
+    "EXIT_OK",
+    "Parser",
+    "UsageError",
+    "check_common_options",
+    "debug_wanted",
+    "error",
+    "format_table",
+    "guarded",
+    "progress_bar",
+]
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_INTERRUPTED = 130
+"""Ctrl-C (128 + SIGINT), as shells report it."""
+
+DEBUG_ENV = "DES_ROBOT_DEBUG"
+"""Environment variable that, set to ``1``, shows tracebacks as ``--debug`` does."""
+
+_PACKAGE_DIR = Path(__file__).resolve().parent.parent
+
+
+class UsageError(Exception):
+    """A command line argparse refused (an unknown option, a value of the wrong type)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose errors raise :class:`UsageError` instead of printing usage.
+
+    Sub-parsers made with ``add_subparsers().add_parser`` are of the same class, so every
+    subcommand's argument errors reach the boundary as one line naming the option.
+    """
+
+    def error(self, message: str) -> NoReturn:
+        """Raise :class:`UsageError` naming the subcommand (argparse would print usage)."""
+        raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
+
+
+def debug_wanted(argv: list[str]) -> bool:
+    """Remove every ``--debug`` before ``--`` from ``argv``; whether tracebacks are wanted.
+
+    ``--debug`` may stand anywhere on the command line; ``DES_ROBOT_DEBUG=1`` asks the same.
+    """
+    end = argv.index("--") if "--" in argv else len(argv)
+    found = "--debug" in argv[:end]
+    argv[:end] = [a for a in argv[:end] if a != "--debug"]
+    env = os.environ.get(DEBUG_ENV, "").strip().lower() not in ("", "0", "no", "off", "false")
+    return found or env
+
+
+def check_common_options(args: argparse.Namespace) -> None:
+    """Refuse values of the options several subcommands share (``--seed``, ``--until``).
+
+    Raises
+    ------
+    UsageError
+        Naming the option: a negative seed, a simulated time that is not a positive number.
+    """
+    seed = getattr(args, "seed", None)
+    if isinstance(seed, int) and seed < 0:
+        raise UsageError(f"--seed must be a whole number >= 0, got {seed}")
+    until = getattr(args, "until", None)
+    if isinstance(until, float) and not (math.isfinite(until) and until > 0):
+        raise UsageError(f"--until must be a positive number of seconds, got {until:g}")
+
+
+def _user_frame(exc: BaseException) -> str:
+    """``file:line`` of the last frame outside des-robot and Python's own libraries, or ``""``."""
+    lib_dirs = {Path(p).resolve() for p in (sys.prefix, sys.base_prefix, sys.exec_prefix)}
+    where = ""
+    for frame in traceback.extract_tb(exc.__traceback__):
+        path = Path(frame.filename).resolve()
+        if (_PACKAGE_DIR in path.parents or frame.filename.startswith("<")
+                or any(d in path.parents for d in lib_dirs)):
+            continue
+        where = f"{frame.filename}:{frame.lineno}"
+    return where
+
+
+def _os_message(exc: OSError) -> str:
+    """An OSError as ``path: reason`` (both paths for a rename or a copy)."""
+    reason = exc.strerror or str(exc)
+    if exc.filename is None:
+        return f"{type(exc).__name__}: {reason}"
+    names = f"{exc.filename}" + (f" -> {exc.filename2}" if exc.filename2 is not None else "")
+    return f"{names}: {reason.lower() if reason[:1].isupper() else reason}"
+
+
+def guarded(func: Callable[[argparse.Namespace], int], args: argparse.Namespace, *,
+            debug: bool = False) -> int:
+    """Run one subcommand inside the error boundary; return its exit code.
+
+    A subcommand's own return value passes through (0 ok, 1 a failed check or run, 2 bad
+    input it reported itself). Whatever it raises is answered with exactly one ``error:``
+    line: an error of des-robot's own or an OSError on an input or output gives exit 2 naming
+    the file; ``sys.exit`` or another exception from user code gives exit 2 naming the
+    file and line where it came from; Ctrl-C gives exit 130. With ``debug`` the traceback
+    is printed first.
+    """
+    from des_robot.errors import DesRobotError
+
+    try:
+        return func(args)
+    except BrokenPipeError:  # pragma: no cover - e.g. piped into head
+        return EXIT_OK
+    except KeyboardInterrupt:
+        _trace(debug)
+        return error("interrupted (Ctrl-C)", EXIT_INTERRUPTED)
+    except (DesRobotError, UsageError) as exc:
+        _trace(debug)
+        return error(exc)
+    except OSError as exc:
+        _trace(debug)
+        return error(_os_message(exc))
+    except SystemExit as exc:
+        _trace(debug)
+        where = _user_frame(exc)
+        return error(f"{where + ': ' if where else ''}sys.exit({exc.code!r}) was called while "
+                     f"des-robot ran user code; a model or scenario must not exit")
+    except BaseException as exc:  # noqa: BLE001 - the boundary: nothing passes as a traceback
+        _trace(debug)
+        where = _user_frame(exc)
+        hint = "" if debug else f" (run with --debug or {DEBUG_ENV}=1 for the traceback)"
+        return error(f"{where + ': ' if where else ''}{type(exc).__name__}: {exc}{hint}")
+
+
+def _trace(debug: bool) -> None:
+    if debug:
+        traceback.print_exc(file=sys.stderr)
 
 
 def format_table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:

@@ -8,8 +8,15 @@ from collections.abc import Sequence
 
 from des_robot import __version__
 from des_robot.cli import check, paper, render, run, timing, tolerance
-from des_robot.cli.common import EXIT_BAD_INPUT, EXIT_OK, error
-from des_robot.errors import DeclarationError
+from des_robot.cli.common import (
+    EXIT_BAD_INPUT,
+    Parser,
+    UsageError,
+    check_common_options,
+    debug_wanted,
+    error,
+    guarded,
+)
 
 __all__ = ["build_parser", "main"]
 
@@ -19,7 +26,7 @@ SUBCOMMANDS = (check, render, run, paper, timing, tolerance)
 
 def build_parser() -> argparse.ArgumentParser:
     """The top-level argument parser."""
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="des-robot",
         description="Discrete-event-systems modeling for sensor-based robot control: declare a "
                     "robot's behaviour in a Python model file, then check, draw, simulate and "
@@ -28,6 +35,9 @@ def build_parser() -> argparse.ArgumentParser:
                "  des-robot render models/labmate.py --out out",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"des-robot {__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="on an error, print the traceback too (anywhere on the command "
+                             "line; or set DES_ROBOT_DEBUG=1)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in SUBCOMMANDS:
         module.register(sub)
@@ -35,21 +45,28 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; return the exit code."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Run the CLI; return the exit code.
+
+    Exit codes: 0 done; 1 a check failed or a run stopped on a client's failure; 2 the input
+    could not be used (one ``error:`` line names the file, line or option); 130 Ctrl-C.
+    ``--help`` and ``--version`` raise :class:`SystemExit` with code 0, as argparse does.
+    """
+    words = list(sys.argv[1:] if argv is None else argv)
+    debug = debug_wanted(words)
+    try:
+        parser = build_parser()
+        args = parser.parse_args(words)
+        check_common_options(args)
+    except UsageError as exc:
+        return error(exc)
+    except KeyboardInterrupt:
+        return error("interrupted (Ctrl-C)", 130)
     if getattr(args, "func", None) is None:
         parser.print_help()
         return EXIT_BAD_INPUT
     if getattr(args, "format", "absent") is None:
         args.format = ["svg,dot,mermaid,md"]
-    try:
-        code: int = args.func(args)
-    except DeclarationError as exc:
-        return error(exc)
-    except BrokenPipeError:  # pragma: no cover - e.g. piped into head
-        return EXIT_OK
-    return code
+    return guarded(args.func, args, debug=debug)
 
 
 if __name__ == "__main__":  # pragma: no cover

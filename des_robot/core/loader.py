@@ -32,6 +32,11 @@ def load_file(path: str | Path) -> ModuleType:
         raise ModelLoadError(f"{p}: no such file")
     if p.is_dir() or p.suffix != ".py":
         raise ModelLoadError(f"{p}: not a Python model file (expected a .py file)")
+    try:
+        with p.open("rb") as f:
+            f.read(1)
+    except OSError as exc:
+        raise ModelLoadError(f"{p}: cannot be read: {exc.strerror or exc}") from None
     name = f"des_robot_user_{next(_COUNTER)}_{p.stem}"
     spec = importlib.util.spec_from_file_location(name, p)
     if spec is None or spec.loader is None:  # pragma: no cover - guarded by the checks above
@@ -40,18 +45,32 @@ def load_file(path: str | Path) -> ModuleType:
     sys.modules[name] = module
     try:
         spec.loader.exec_module(module)
-    except SyntaxError as exc:
+    except KeyboardInterrupt:
         sys.modules.pop(name, None)
-        raise ModelLoadError(f"{p}:{exc.lineno}: syntax error: {exc.msg}") from None
-    except DesRobotError as exc:
+        raise
+    except BaseException as exc:  # noqa: BLE001 - whatever user code raises, even SystemExit
         sys.modules.pop(name, None)
-        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
-        raise ModelLoadError(f"{p}:{_user_line(exc, p)}: {text}") from None
-    except (ValueError, TypeError, NameError, ImportError, KeyError, AttributeError) as exc:
-        sys.modules.pop(name, None)
-        raise ModelLoadError(f"{p}:{_user_line(exc, p)}: {type(exc).__name__}: {exc}"
-                             ) from None
+        raise ModelLoadError(_import_failure(exc, p)) from None
     return module
+
+
+def _import_failure(exc: BaseException, p: Path) -> str:
+    """One line saying why importing ``p`` failed, with the file and line."""
+    if isinstance(exc, SyntaxError) and (exc.filename is None
+                                         or Path(exc.filename).resolve() == p.resolve()):
+        return f"{p}:{exc.lineno}: syntax error: {exc.msg}"
+    if isinstance(exc, UnicodeDecodeError):
+        return f"{p}: not UTF-8 text: {exc.reason} at byte {exc.start}"
+    where = f"{p}:{_user_line(exc, p)}"
+    if isinstance(exc, SystemExit):
+        return (f"{where}: called sys.exit({exc.code!r}) while being imported; a model or "
+                f"scenario file must define objects, not exit")
+    if isinstance(exc, DesRobotError):
+        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+        return f"{where}: {text}"
+    if isinstance(exc, RecursionError):
+        return f"{where}: RecursionError: {exc}"
+    return f"{where}: {type(exc).__name__}: {exc}"
 
 
 def _user_line(exc: BaseException, path: Path) -> str:

@@ -110,5 +110,17 @@ def goal_directed(*, reach: float = 0.5, period: float = 1.0, name: str = "goal-
 def custom(name: str, process: ClientProcess, *, priority: int,
            kind: ClientKind = ClientKind.GENERAL_CONTROLLER,
            decision_time: float | None = None) -> ClientRecipe:
-    """A client of your own: ``process(ctx)`` is a generator that yields SimPy events."""
+    """A client of your own: ``process(ctx)`` is a generator that yields SimPy events.
+
+    Raises
+    ------
+    TypeError
+        If ``name`` is not a string or ``process`` is not callable (refused here, in the
+        scenario file, rather than when the run starts).
+    """
+    if not isinstance(name, str) or not name:
+        raise TypeError(f"custom client: name must be a non-empty string, got {name!r}")
+    if not callable(process):
+        raise TypeError(f"custom client {name!r}: process must be a generator function "
+                        f"process(ctx), got {process!r} ({type(process).__name__})")
     return ClientRecipe(name, kind, lambda frame: process, priority, decision_time)

@@ -7,6 +7,7 @@ redefines the robot.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -15,7 +16,7 @@ from typing import Any
 
 from des_robot.core.loader import load_file, load_model
 from des_robot.core.model import Model
-from des_robot.errors import ModelLoadError
+from des_robot.errors import DeclarationError, DesRobotError, ModelLoadError, _ProblemList
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.geometry import Pose, World, footprint, load_world
@@ -77,6 +78,62 @@ class Scenario:
     """Extra outputs: ``f(prepared, out_dir) -> paths`` called after a run (maps, tables)."""
     source: Path | None = None
 
+    def __post_init__(self) -> None:
+        """Refuse, at declaration, fields that could only fail later and far from the file.
+
+        Raises
+        ------
+        DeclarationError
+            Listing every problem: a client entry that is not a recipe (naming its index),
+            two clients of one name, a seed, horizon, timing or report of the wrong kind.
+        """
+        problems: list[str] = []
+        if not isinstance(self.name, str) or not self.name:
+            problems.append(f"name must be a non-empty string, got {self.name!r}")
+        if not isinstance(self.model, (str, Path)):
+            problems.append(f"model must be the path of a model file, got {self.model!r}")
+        if not isinstance(self.world, (str, Path)):
+            problems.append(f"world must be a world name or a .json path, got {self.world!r}")
+        problems += _client_problems(self.clients)
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            problems.append(f"seed must be a whole number >= 0, got {self.seed!r}")
+        if (isinstance(self.until, bool) or not isinstance(self.until, (int, float))
+                or not math.isfinite(self.until) or self.until <= 0):
+            problems.append(f"until must be a positive number of seconds, got {self.until!r}")
+        if not isinstance(self.timing, Mapping):
+            problems.append(f"timing must be a mapping of Timing parameters, got "
+                            f"{self.timing!r}")
+        if isinstance(self.reports, (str, bytes)) or not isinstance(self.reports, Sequence):
+            problems.append(f"reports must be a list of functions, got {self.reports!r}")
+        else:
+            problems += [f"reports[{i}] is {r!r}, not a function" for i, r in
+                         enumerate(self.reports) if not callable(r)]
+        if problems:
+            name = self.name if isinstance(self.name, str) else ""
+            raise DeclarationError(problems, subject=f"scenario {name}" if name else "scenario")
+
+
+def _client_problems(clients: Any) -> list[str]:
+    """What is wrong with a scenario's ``clients`` (each entry named by its index)."""
+    if isinstance(clients, (str, bytes)) or not isinstance(clients, Sequence):
+        return [f"clients must be a list of client recipes (navigator(), "
+                f"collision_avoidance(), custom(...)), got {clients!r}"]
+    problems: list[str] = []
+    seen: set[str] = set()
+    for i, c in enumerate(clients):
+        if not isinstance(c, ClientRecipe):
+            hint = f"; write {c}() to use the stock recipe" if isinstance(c, str) else ""
+            problems.append(f"clients[{i}] is {c!r} ({type(c).__name__}), not a client recipe "
+                            f"such as navigator() or custom(name, process, priority=...){hint}")
+        elif not callable(c.make):
+            problems.append(f"clients[{i}] ({c.name!r}) has a factory that is not callable: "
+                            f"{c.make!r}")
+        elif c.name in seen:
+            problems.append(f"two clients are named {c.name!r} (clients[{i}])")
+        else:
+            seen.add(c.name)
+    return problems
+
 
 def load_scenario(path: str | Path) -> Scenario:
     """Load the ``scenario`` a file defines.
@@ -90,7 +147,7 @@ def load_scenario(path: str | Path) -> Scenario:
     sc = getattr(module, "scenario", None)
     if not isinstance(sc, Scenario):
         raise ModelLoadError(f"{path}: defines no `scenario = Scenario(...)`")
-    return Scenario(**{**sc.__dict__, "source": Path(path).resolve()})
+    return dataclasses.replace(sc, source=Path(path).resolve())
 
 
 def _pose(world: World, value: str | tuple[float, ...], what: str) -> Pose:
@@ -155,13 +212,37 @@ def scenario_poses(sc: Scenario, w: World) -> tuple[Pose, tuple[float, float] | 
 
 def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
             trace: Any = None, timing: Mapping[str, Any] | None = None) -> Prepared:
-    """Load the model and world, check the poses, and build the simulation (not run)."""
+    """Load the model and world, check the poses, and build the simulation (not run).
+
+    Raises
+    ------
+    ModelLoadError
+        If the model file cannot be loaded (naming the model file and line), or if the
+        scenario cannot be made a run: an unknown world, a pose outside free space, a
+        client that cannot be built; the message names the scenario file.
+    """
     base = sc.source.parent if sc.source is not None else Path.cwd()
     model = load_model(base / sc.model)
-    w = scenario_world(sc, world)
-    start, goal = scenario_poses(sc, w)
-    t = Timing().with_(**{**sc.timing, **(timing or {})})
-    sim = build_simulation(model, w, start, sc.clients, goal=goal, timing=t,
-                           seed=sc.seed if seed is None else seed, trace=trace,
-                           noise=sc.noise, stale=sc.stale)
+    try:
+        w = scenario_world(sc, world)
+        start, goal = scenario_poses(sc, w)
+        t = Timing().with_(**{**sc.timing, **(timing or {})})
+        sim = build_simulation(model, w, start, sc.clients, goal=goal, timing=t,
+                               seed=sc.seed if seed is None else seed, trace=trace,
+                               noise=sc.noise, stale=sc.stale)
+    except ModelLoadError:
+        raise
+    except (DesRobotError, ValueError, TypeError) as exc:
+        if sc.source is None:
+            raise
+        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+        raise ModelLoadError(f"{_shown(sc.source)}: {text}") from exc
     return Prepared(sc, model, w, start, goal, sim)
+
+
+def _shown(path: Path) -> str:
+    """``path`` relative to the current directory when it is below it (as the user typed)."""
+    try:
+        return str(path.relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
