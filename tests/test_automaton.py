@@ -104,3 +104,18 @@ def test_duplicate_transition_is_one_transition():
     a = door(transitions=[("CLOSED", "open", "OPEN"), ("CLOSED", "open", "OPEN"),
                           ("OPEN", "close", "CLOSED")])
     assert a.graph.number_of_edges() == 2
+
+
+def test_any_state_data_key_is_an_attribute_of_the_graph_node():
+    data = {"self": 1, "node_for_adding": 2, 3: "three", "label": "x"}
+    a = door(states={"CLOSED": {"initial": True, "marked": True, "data": data}, "OPEN": {}})
+    node = a.graph.nodes["CLOSED"]
+    assert {k: node[k] for k in data} == data
+    assert node["initial"] is True
+
+
+def test_state_data_naming_a_flag_or_not_a_mapping_is_refused_in_one_message():
+    with pytest.raises(DeclarationError, match=r"state 'OPEN': data keys \['marked'\]"):
+        door(states={"CLOSED": {"initial": True}, "OPEN": {"data": {"marked": 1}}})
+    with pytest.raises(DeclarationError, match=r"state 'OPEN': data must be a mapping"):
+        door(states={"CLOSED": {"initial": True}, "OPEN": {"data": 5}})

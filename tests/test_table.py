@@ -136,3 +136,26 @@ def test_to_graph_is_a_decision_tree():
     leaves = {n: g.nodes[n]["output"] for n in g if g.out_degree(n) == 0}
     assert leaves == {("c", "c"): "STOP", ("c", "f"): "LEFT", ("f", "c"): "GO 0",
                       ("f", "f"): "GO 0"}
+
+
+def test_a_table_above_the_size_limit_is_refused_with_its_size():
+    from des_robot.core.table import MAX_COMBINATIONS
+
+    cols = {f"c{i}": ("0", "1") for i in range(32)}
+    with pytest.raises(DeclarationError, match=r"4,294,967,296 input combinations") as info:
+        DecisionTable("big", inputs=cols, rows=[({}, NO_COMMAND)])
+    assert f"{MAX_COMBINATIONS:,}" in str(info.value)
+    # at the limit itself the table builds and answers
+    cols = {f"c{i}": ("0", "1") for i in range(16)}
+    t = DecisionTable("edge", inputs=cols, rows=[({"c0": "1"}, Command("STOP")),
+                                                ({}, NO_COMMAND)])
+    assert t.lookup({c: "1" for c in cols}) == Command("STOP")
+    assert t.lookup({c: "0" for c in cols}) is NO_COMMAND
+
+
+def test_the_lookup_index_is_built_on_first_use_only():
+    cols = {f"c{i}": ("0", "1") for i in range(16)}
+    t = DecisionTable("lazy", inputs=cols, rows=[({}, NO_COMMAND)])
+    assert t._index is None  # declaring a table visits no combination
+    t.lookup({c: "0" for c in cols})
+    assert t._index is not None and len(t._index) == 1 << 16

@@ -107,7 +107,11 @@ def _os_message(exc: OSError) -> str:
     if exc.filename is None:
         return f"{type(exc).__name__}: {reason}"
     names = f"{exc.filename}" + (f" -> {exc.filename2}" if exc.filename2 is not None else "")
-    return f"{names}: {reason.lower() if reason[:1].isupper() else reason}"
+    if isinstance(exc, FileExistsError):
+        return f"{names}: exists and is not a folder"
+    if isinstance(exc, NotADirectoryError):
+        return f"{names}: a part of this path is a file, not a folder"
+    return f"{names}: {reason[:1].lower() + reason[1:]}"
 
 
 def guarded(func: Callable[[argparse.Namespace], int], args: argparse.Namespace, *,

@@ -21,7 +21,7 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
     try:
         index = paper.build(args.out, seed=args.seed, progress=say)
-    except (DesRobotError, ValueError, OSError) as exc:
+    except (DesRobotError, ValueError) as exc:  # OSErrors: the boundary in cli.common
         return error(exc)
     print(f"report: {index} (and {index.with_suffix('.md')})")
     return EXIT_OK

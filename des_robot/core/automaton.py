@@ -172,6 +172,14 @@ class Automaton:
                 wrong = [f for f in flags if not isinstance(getattr(s, f), bool)]
                 if wrong:
                     problems.append(f"state {s.name!r}: {wrong!r} must be True or False")
+                if not isinstance(s.data, Mapping):
+                    problems.append(f"state {s.name!r}: data must be a mapping, got {s.data!r}")
+                else:
+                    clash = sorted(str(k) for k in s.data if k in flags)
+                    if clash:
+                        problems.append(f"state {s.name!r}: data keys {clash!r} are the "
+                                        f"state's own flags; give them as State options, or "
+                                        f"name the data otherwise")
         for e in event_list:
             if not isinstance(e, Event) or not isinstance(e.name, str) or not e.name:
                 problems.append(f"an event must be an Event or a non-empty str, got {e!r}")
@@ -234,8 +242,11 @@ class Automaton:
 
         g = nx.MultiDiGraph(name=name)
         for s in self._states.values():
-            g.add_node(s.name, initial=s.initial, marked=s.marked, fault=s.fault,
-                       terminal=s.terminal, **dict(s.data))
+            # the data goes in as a dict, not as keywords: any key (``self``, a number, ...)
+            # is an attribute, none can collide with add_node's own parameters
+            g.add_node(s.name)
+            g.nodes[s.name].update({**dict(s.data), "initial": s.initial, "marked": s.marked,
+                                    "fault": s.fault, "terminal": s.terminal})
         delta: dict[tuple[str, str], list[str]] = {}
         for src, ev, dst in trans_list:
             targets = delta.setdefault((src, ev), [])

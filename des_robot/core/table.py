@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 import random
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -16,6 +17,7 @@ from des_robot.errors import DeclarationError, InvalidModel
 __all__ = [
     "ANY",
     "CHOICE_POLICIES",
+    "MAX_COMBINATIONS",
     "NO_COMMAND",
     "DecisionTable",
     "NoCommand",
@@ -77,6 +79,14 @@ class OneOf:
         return " / ".join(str(o) for o in self.options)
 
 
+MAX_COMBINATIONS: Final = 1 << 16
+"""The most input combinations a :class:`DecisionTable` may have (65,536, e.g. 16 binary columns).
+
+A table's checks (total, conflicts, shadowed) and its lookup index visit every combination,
+so a table above this size is refused at declaration with a message giving its size, rather
+than filling the memory (32 binary columns are four thousand million combinations).
+"""
+
 Output: TypeAlias = Command | NoCommand | OneOf
 CHOICE_POLICIES: Final = ("random", "first")
 """How :meth:`DecisionTable.decide` resolves a :class:`OneOf`.
@@ -109,7 +119,9 @@ class DecisionTable:
     """A lookup table from finite input values to a command, checked at declaration.
 
     Rows are matched first to last; :meth:`validate` reports gaps, conflicting overlaps
-    and shadowed rows. After construction a lookup is one dictionary access.
+    and shadowed rows. The lookup index is built on first use; after that a lookup is one
+    dictionary access. A table may have at most :data:`MAX_COMBINATIONS` input
+    combinations.
 
     Parameters
     ----------
@@ -172,6 +184,15 @@ class DecisionTable:
             elif len(set(dom_t)) != len(dom_t):
                 problems.append(f"column {col!r} repeats values: {dom_t!r}")
             self.domains[col] = dom_t
+        size = math.prod(len(d) for d in self.domains.values())
+        if size > MAX_COMBINATIONS:
+            sizes = [len(d) for d in self.domains.values()]
+            shape = (" x ".join(map(str, sizes)) if len(sizes) <= 8 else
+                     f"domains of {min(sizes)} to {max(sizes)} values" if min(sizes) < max(sizes)
+                     else f"each of {sizes[0]} values")
+            problems.append(f"{len(self.columns)} columns give {size:,} input combinations "
+                            f"({shape}), more than the {MAX_COMBINATIONS:,} a decision table "
+                            f"may have; split it into smaller tables or merge values")
         if choice not in CHOICE_POLICIES:
             problems.append(f"choice {choice!r} must be one of {list(CHOICE_POLICIES)!r}")
         self.choice = choice
@@ -184,12 +205,20 @@ class DecisionTable:
         """The rows, in matching order."""
         if problems:
             raise DeclarationError(problems, subject=name)
-        self._compiled: dict[tuple[str, ...], int] = {}
-        for combo in self.combinations():
-            for i, row in enumerate(self.rows):
-                if row.matches(combo):
-                    self._compiled[combo] = i
-                    break
+        self._index: dict[tuple[str, ...], int] | None = None
+
+    @property
+    def _compiled(self) -> dict[tuple[str, ...], int]:
+        """Combination -> index of the row that answers it, built on first use."""
+        if self._index is None:
+            index: dict[tuple[str, ...], int] = {}
+            for combo in self.combinations():
+                for i, row in enumerate(self.rows):
+                    if row.matches(combo):
+                        index[combo] = i
+                        break
+            self._index = index
+        return self._index
 
     # -- declaration -------------------------------------------------------------------
     def _rows(self, rows: Iterable[tuple[Any, Any]], problems: list[str]) -> list[Row]:
