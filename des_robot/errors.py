@@ -12,6 +12,7 @@ __all__ = [
     "InvalidModel",
     "ModelLoadError",
     "SimulationError",
+    "SweepRefused",
 ]
 
 
@@ -92,6 +93,13 @@ class SweepError(DesRobotError):
         self.done = done
         """Runs of the grid in the results file when the sweep stopped."""
         super().__init__(message)
+
+
+class SweepRefused(DesRobotError):
+    """A sweep's output folder cannot be used (another configuration's rows, another sweep).
+
+    Raised before any run: nothing was run and nothing in the folder changed.
+    """
 
 
 class ExecutorUnavailable(SweepError):

@@ -149,13 +149,14 @@ def test_a_table_above_the_size_limit_is_refused_with_its_size():
     cols = {f"c{i}": ("0", "1") for i in range(16)}
     t = DecisionTable("edge", inputs=cols, rows=[({"c0": "1"}, Command("STOP")),
                                                 ({}, NO_COMMAND)])
-    assert t.lookup({c: "1" for c in cols}) == Command("STOP")
-    assert t.lookup({c: "0" for c in cols}) is NO_COMMAND
+    assert t.lookup(dict.fromkeys(cols, "1")) == Command("STOP")
+    assert t.lookup(dict.fromkeys(cols, "0")) is NO_COMMAND
 
 
 def test_the_lookup_index_is_built_on_first_use_only():
     cols = {f"c{i}": ("0", "1") for i in range(16)}
     t = DecisionTable("lazy", inputs=cols, rows=[({}, NO_COMMAND)])
     assert t._index is None  # declaring a table visits no combination
-    t.lookup({c: "0" for c in cols})
-    assert t._index is not None and len(t._index) == 1 << 16
+    t.lookup(dict.fromkeys(cols, "0"))
+    assert t._index is not None
+    assert len(t._index) == 1 << 16

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -230,3 +231,145 @@ def test_missing_dask_is_one_clear_error(monkeypatch):
                                                   r"install it with pip install"), \
             dask_executor("tcp://127.0.0.1:8786"):
         pass
+
+
+# -- never mixing data: the configuration digest, the lock, the workers' lifetime --------------
+
+
+def test_a_folder_of_another_configuration_is_refused_and_force_starts_afresh(study, tmp_path):
+    from des_robot.experiments.timing.sweep import SweepRefused, configuration
+
+    out = tmp_path / "out"
+    g = grid(study, sensors=(8,), reps=1, until=5.0)
+    first = configuration(g)
+    sweep(g, out, workers=1)
+    assert {r["config"] for r in read_results(out / RESULTS)} == {first}
+    assert all(f'"config": "{first}"' in k for k in keys(out / RESULTS))
+    # ten times the sensor costs: the same grid point, another configuration
+    study.write_text(FLAKY.replace("read=0.001, interpret=0.001", "read=0.01, interpret=0.01"),
+                     encoding="utf-8")
+    assert configuration(g) != first
+    refused = rf"{re.escape(str(out))}: holds results of another configuration \(digest {first}"
+    with pytest.raises(SweepRefused, match=refused):
+        sweep(g, out, workers=1)
+    assert len(read_results(out / RESULTS)) == 1  # nothing was touched
+    again = sweep(g, out, workers=1, force=True)
+    assert (again.ran, again.skipped) == (1, 0)
+    assert {r["config"] for r in read_results(out / RESULTS)} == {configuration(g)}
+
+
+def test_a_model_or_world_edit_changes_the_configuration(tmp_path):
+    from des_robot.experiments.timing.sweep import configuration
+
+    (tmp_path / "worlds").mkdir()
+    world = json.loads(LAB.read_text(encoding="utf-8"))
+    (tmp_path / "worlds" / "w.json").write_text(json.dumps(world), encoding="utf-8")
+    model = tmp_path / "m.py"
+    model.write_text(MODEL.read_text(encoding="utf-8"), encoding="utf-8")
+    path = tmp_path / "s.py"
+    path.write_text(FLAKY.replace(repr(str(MODEL)), "'m.py'").replace(repr(str(LAB)), "'w'"),
+                    encoding="utf-8")
+    g = grid(path, sensors=(8,), reps=1)
+    base = configuration(g)
+    model.write_text(model.read_text(encoding="utf-8") + "\n# edited\n", encoding="utf-8")
+    assert configuration(g) != base
+    after_model = configuration(g)
+    world["obstacles"] = world["obstacles"][:-1]
+    (tmp_path / "worlds" / "w.json").write_text(json.dumps(world), encoding="utf-8")
+    from des_robot.experiments.timing import runner
+    runner._WORLDS.clear()  # the world is loaded once per process; a new sweep reloads it
+    assert configuration(g) != after_model
+
+
+LOCKER = """
+import fcntl, os, sys, time
+fd = os.open(sys.argv[1], os.O_RDWR | os.O_CREAT)
+fcntl.flock(fd, fcntl.LOCK_EX)
+os.write(fd, b"4242\\n")
+print("locked", flush=True)
+time.sleep(60)
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="flock is POSIX")
+def test_a_second_sweep_into_a_locked_folder_stops_in_one_line(study, tmp_path, capsys):
+    import subprocess
+
+    from des_robot.cli import main
+
+    out = tmp_path / "out"
+    out.mkdir()
+    holder = subprocess.Popen([sys.executable, "-c", LOCKER, str(out / ".sweep.lock")],
+                              stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout is not None
+        assert holder.stdout.readline().strip() == "locked"
+        code = main(["timing", str(study), "--vary", "scheme=flaky", "--vary", "sensors=8",
+                     "--replications", "1", "--until", "5", "--workers", "1", "--out",
+                     str(out)])
+        err = capsys.readouterr().err
+        assert code == 2
+        assert err.count("\n") == 1
+        assert err.startswith(f"error: {out}: another sweep "
+                                                       f"(process 4242) is writing")
+        assert not (out / RESULTS).exists()
+    finally:
+        holder.kill()
+        holder.wait()
+        holder.stdout.close()
+    # the holder gone, its lock is gone with it
+    assert sweep(grid(study, sensors=(8,), reps=1, until=5.0), out, workers=1).ran == 1
+
+
+def _children(pid: int) -> list[int]:
+    """Every descendant of ``pid`` (read from /proc)."""
+    out = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            stat = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(stat[1]) == pid:
+            out += [int(entry.name), *_children(int(entry.name))]
+    return out
+
+
+def _running(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_workers_exit_when_the_sweep_process_is_killed_alone(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import time
+
+    scenario = ROOT / "sim" / "timing.py"
+    sweeper = subprocess.Popen(
+        [sys.executable, "-m", "des_robot.cli.main", "timing", str(scenario), "--vary",
+         "sensors=8,12,16,24", "--replications", "2", "--until", "5000", "--workers", "2",
+         "--out", str(tmp_path / "out")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 90
+        kids: list[int] = []
+        while time.monotonic() < deadline and len(kids) < 3:  # forkserver and two workers
+            time.sleep(0.5)
+            kids = _children(sweeper.pid)
+        assert len(kids) >= 3, kids
+    finally:
+        os.kill(sweeper.pid, signal.SIGKILL)  # the parent alone: no signal to its children
+        sweeper.wait()
+    deadline = time.monotonic() + 15
+    while time.monotonic() < deadline and any(_running(k) for k in kids):
+        time.sleep(0.25)
+    alive = [k for k in kids if _running(k)]
+    for k in alive:  # do not leave them behind if the test fails
+        os.kill(k, signal.SIGKILL)
+    assert alive == []

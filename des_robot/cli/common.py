@@ -145,7 +145,7 @@ def guarded(func: Callable[[argparse.Namespace], int], args: argparse.Namespace,
         where = _user_frame(exc)
         return error(f"{where + ': ' if where else ''}sys.exit({exc.code!r}) was called while "
                      f"des-robot ran user code; a model or scenario must not exit")
-    except BaseException as exc:  # noqa: BLE001 - the boundary: nothing passes as a traceback
+    except BaseException as exc:
         _trace(debug)
         where = _user_frame(exc)
         hint = "" if debug else f" (run with --debug or {DEBUG_ENV}=1 for the traceback)"

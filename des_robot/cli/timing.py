@@ -26,7 +26,9 @@ examples:
 --vary takes sensors (a multiple of 4), processors (0 = one per process), scheme,
 world, read_time, interpret_time (seconds per transducer) or any Timing parameter
 (e.g. decision_time). Run the same command again after an interruption: the runs
-already in DIR/results.jsonl are skipped.
+already in DIR/results.jsonl are skipped. A DIR holding runs made with other scenario,
+model or world files (or another des-robot version) is refused; --force starts it
+afresh. Two sweeps cannot write into one DIR at once.
 """
 
 
@@ -111,7 +113,12 @@ def _maybe_dask(address: str | None) -> Iterator[Executor | None]:
 
 
 def _cmd_timing(args: argparse.Namespace) -> int:
-    from des_robot.experiments.timing.sweep import ExecutorUnavailable, SweepError, sweep
+    from des_robot.experiments.timing.sweep import (
+        ExecutorUnavailable,
+        SweepError,
+        SweepRefused,
+        sweep,
+    )
 
     try:
         study, grid = _grid(args)
@@ -123,7 +130,11 @@ def _cmd_timing(args: argparse.Namespace) -> int:
     tick, stop = _progress(sys.stderr.isatty())
     try:
         with _maybe_dask(args.dask) as ex:
-            result = sweep(grid, out, executor=ex, workers=args.workers, progress=tick)
+            result = sweep(grid, out, executor=ex, workers=args.workers, progress=tick,
+                           force=args.force)
+    except SweepRefused as exc:
+        stop()
+        return _error(str(exc))
     except ExecutorUnavailable as exc:
         stop()
         return _error(str(exc))
@@ -171,5 +182,8 @@ def register(sub: Any) -> None:
     p.add_argument("--dask", metavar="ADDRESS",
                    help="run on the Dask scheduler at ADDRESS (e.g. tcp://host:8786)")
     p.add_argument("--out", metavar="DIR", help="output directory (default: out/timing-<scenario>)")
+    p.add_argument("--force", action="store_true",
+                   help="start DIR afresh, deleting its results.jsonl (which is refused "
+                        "when it holds runs of another scenario, model, world or version)")
     p.set_defaults(func=_cmd_timing)
 

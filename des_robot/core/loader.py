@@ -48,7 +48,7 @@ def load_file(path: str | Path) -> ModuleType:
     except KeyboardInterrupt:
         sys.modules.pop(name, None)
         raise
-    except BaseException as exc:  # noqa: BLE001 - whatever user code raises, even SystemExit
+    except BaseException as exc:
         sys.modules.pop(name, None)
         raise ModelLoadError(_import_failure(exc, p)) from None
     return module

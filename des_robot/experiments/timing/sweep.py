@@ -4,13 +4,23 @@ Every finished run is appended to ``results.jsonl`` at once, so an interrupted s
 nothing: run the same sweep again and the runs already in the file are skipped. Runs go
 through any :class:`concurrent.futures.Executor`: local processes by default, a Dask
 cluster's executor (``distributed.Client(address).get_executor()``) when asked.
+
+A sweep never mixes data. Each row carries the :func:`configuration` digest of everything
+that shapes a run besides the grid point (the scenario and model files' contents, the worlds'
+contents, the sensor costs and schemes, the des-robot version), and its key includes it. A
+folder holding rows of another configuration is refused (``force=True`` starts it afresh). A
+lock file (``.sweep.lock``, held with ``flock`` while the sweep runs) refuses a second sweep
+into the same folder, and the local worker processes exit when the sweep's process dies.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import multiprocessing
 import os
+import threading
+import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from contextlib import contextmanager
@@ -19,14 +29,18 @@ from multiprocessing.context import BaseContext
 from pathlib import Path
 from typing import Any
 
-from des_robot.errors import ExecutorUnavailable, SweepError
+from des_robot.errors import ExecutorUnavailable, SweepError, SweepRefused
 from des_robot.experiments.timing.grid import Grid
-from des_robot.experiments.timing.runner import RunSpec, load_study, run
+from des_robot.experiments.timing.runner import RunSpec, Study, load_study, run, study_world
 
-__all__ = ["ExecutorUnavailable", "SweepError", "SweepResult", "dask_executor", "read_results",
-           "sweep"]
+__all__ = ["ExecutorUnavailable", "SweepError", "SweepRefused", "SweepResult", "configuration",
+           "dask_executor", "read_results", "sweep"]
 
 RESULTS = "results.jsonl"
+LOCK = ".sweep.lock"
+"""The lock file in a sweep's folder, held while a sweep writes there."""
+PARENT_POLL = 0.5
+"""Seconds between a local worker's checks that the sweep's process is still alive."""
 DASK_TIMEOUT = 10.0
 """Seconds to wait for a Dask scheduler to answer."""
 
@@ -77,6 +91,73 @@ class _Appender:
         self._fh.close()
 
 
+def configuration(grid: Grid, study: Study | None = None) -> str:
+    """The digest of everything that shapes the grid's runs besides each run's own key.
+
+    That is the scenario file's and the model file's bytes, the contents of every world the
+    grid runs in (its walls, obstacles and poses), the study's sensor costs and scheme
+    names, and the des-robot version. Two sweeps whose digests differ may not share a
+    results file.
+    """
+    from des_robot import __version__
+
+    study = study or load_study(grid.scenario)
+    sha = hashlib.sha256()
+
+    def part(label: str, data: bytes) -> None:
+        sha.update(f"{label}:{len(data)}:".encode())
+        sha.update(data)
+
+    part("version", __version__.encode())
+    part("scenario", study.path.read_bytes())
+    part("model", (study.path.parent / study.scenario.model).read_bytes())
+    for name in grid.axes.get("world", [None]):
+        w = study_world(study, name)
+        part("world", w.name.encode())
+        part("segments", w.segments.tobytes())
+        part("owners", w.segment_owner.tobytes())
+        part("obstacles", repr([(o.name, o.kind) for o in w.obstacles]).encode())
+        part("poses", repr(sorted((k, repr(v)) for k, v in w.poses.items())).encode())
+    part("costs", repr(study.costs).encode())
+    part("schemes", repr(sorted(study.schemes)).encode())
+    return sha.hexdigest()[:16]
+
+
+def _run_key(config: str, spec: RunSpec, name: str) -> str:
+    """The results key of one run: the configuration digest and the run's own key."""
+    return json.dumps({"config": config, **json.loads(spec.key(name))}, sort_keys=True)
+
+
+class _FolderLock:
+    """An exclusive, non-blocking ``flock`` on ``folder/.sweep.lock``.
+
+    The lock goes with the descriptor: it is released on :meth:`release`, and by the
+    system when the process dies.
+    """
+
+    def __init__(self, folder: Path) -> None:
+        folder.mkdir(parents=True, exist_ok=True)
+        self.path = folder / LOCK
+        self._fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - Windows: no lock
+            return
+        try:
+            fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(self._fd, 32, 0).decode(errors="replace").strip() or "?"
+            os.close(self._fd)
+            raise SweepRefused(f"{folder}: another sweep (process {holder}) is writing into "
+                               f"this folder; wait for it to end or give another --out"
+                               ) from None
+        os.ftruncate(self._fd, 0)
+        os.pwrite(self._fd, f"{os.getpid()}\n".encode(), 0)
+
+    def release(self) -> None:
+        os.close(self._fd)  # closing the descriptor releases the flock
+
+
 def _describe(spec: RunSpec) -> str:
     point = ", ".join(f"{k}={v}" for k, v in spec.params().items())
     return f"{point}, replication {spec.replication}"
@@ -84,7 +165,8 @@ def _describe(spec: RunSpec) -> str:
 
 def sweep(grid: Grid, out: str | Path, *, executor: Executor | None = None,
           workers: int | None = None, progress: Callable[[int, int], None] | None = None,
-          runner: Callable[[RunSpec], dict[str, Any]] = run) -> SweepResult:
+          runner: Callable[[RunSpec], dict[str, Any]] = run,
+          force: bool = False) -> SweepResult:
     """Run every run of ``grid`` not yet in ``out/results.jsonl``, appending each as it ends.
 
     Parameters
@@ -103,18 +185,46 @@ def sweep(grid: Grid, out: str | Path, *, executor: Executor | None = None,
     runner : callable
         The function that makes one run (picklable; the default is
         :func:`des_robot.experiments.timing.runner.run`).
+    force : bool
+        Delete the folder's results file first (whatever configuration made it).
 
     Raises
     ------
+    SweepRefused
+        Before any run, if ``out/results.jsonl`` holds rows of another configuration (see
+        :func:`configuration`) and ``force`` is false, or if another sweep holds the
+        folder's lock.
     SweepError
         When a run raises: the runs not yet started are cancelled, the ones under way are
         waited for and kept, and the error names the failed run.
     """
-    path = Path(out) / RESULTS
-    name = load_study(grid.scenario).scenario.name
+    folder = Path(out)
+    lock = _FolderLock(folder)
+    try:
+        return _sweep(grid, folder, executor, workers, progress, runner, force)
+    finally:
+        lock.release()
+
+
+def _sweep(grid: Grid, folder: Path, executor: Executor | None, workers: int | None,
+           progress: Callable[[int, int], None] | None,
+           runner: Callable[[RunSpec], dict[str, Any]], force: bool) -> SweepResult:
+    path = folder / RESULTS
+    study = load_study(grid.scenario)
+    name = study.scenario.name
+    config = configuration(grid, study)
+    if force and path.exists():
+        path.unlink()
+    rows_there = read_results(path)
+    foreign = sorted({str(r.get("config")) for r in rows_there} - {config})
+    if foreign:
+        raise SweepRefused(
+            f"{folder}: holds results of another configuration (digest {foreign[0]}, now "
+            f"{config}: the scenario, model or world files, or the des-robot version, "
+            f"differ); give another --out, or --force to start afresh")
     specs = grid.specs()
-    wanted = {s.key(name): s for s in specs}
-    have = {r["key"]: r for r in read_results(path) if r["key"] in wanted}
+    wanted = {_run_key(config, s, name): s for s in specs}
+    have = {r["key"]: r for r in rows_there if r["key"] in wanted}
     todo = [s for k, s in wanted.items() if k not in have]
     total, done = len(wanted), len(have)
     if progress is not None:
@@ -140,7 +250,8 @@ def sweep(grid: Grid, out: str | Path, *, executor: Executor | None = None,
                                 for other in pending:  # the ones not started yet
                                     other.cancel()
                             continue
-                        row = fut.result()
+                        row = {**fut.result(), "key": _run_key(config, spec, name),
+                               "config": config}
                         appender.write(row)
                         have[row["key"]] = row
                         ran += 1
@@ -197,13 +308,41 @@ def _executor(given: Executor | None, workers: int | None, jobs: int) -> Iterato
     else:  # pragma: no cover - Windows
         context = multiprocessing.get_context("spawn")
     with _single_threaded_children():
-        ex = ProcessPoolExecutor(n, mp_context=context)
+        ex = ProcessPoolExecutor(n, mp_context=context, initializer=_watch_parent,
+                                 initargs=(os.getpid(),))
         try:
             yield ex
         except BaseException:
             ex.shutdown(wait=False, cancel_futures=True)
             raise
         ex.shutdown(wait=True)
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` exists (a zombie counts until its parent reaps it)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # pragma: no cover - exists, owned by another user
+        return True
+    return True
+
+
+def _watch_parent(pid: int) -> None:
+    """In a local worker: exit at once when process ``pid`` (the sweep's) is gone.
+
+    A worker of a ``ProcessPoolExecutor`` waits on its task queue, whose pipe it holds both
+    ends of, so it would never learn that the sweep died; this daemon thread checks every
+    :data:`PARENT_POLL` seconds instead.
+    """
+
+    def watch() -> None:
+        while _alive(pid) and os.getppid() != 1:
+            time.sleep(PARENT_POLL)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="des-robot-parent-watch", daemon=True).start()
 
 
 @contextmanager
