@@ -23,7 +23,10 @@ def save_figure(fig: Any, paths: Iterable[str | Path]) -> list[Path]:
     """Write ``fig`` to each path, the format from the suffix.
 
     SVGs carry no date and a fixed salt for their element ids (matplotlib draws a random one
-    per process otherwise), so that the same run gives the same bytes.
+    per process otherwise), so that the same run gives the same bytes. The salt is not enough
+    on its own: before matplotlib 3.9 the id of a clip path that is not a rectangle hashed the
+    clip object's ``id()``, which differs from one process to the next, so the package asks
+    for matplotlib >= 3.9, which numbers clip paths in drawing order.
     """
     from matplotlib import rc_context
 
