@@ -11,6 +11,10 @@ from des_robot.core.model import Model
 
 pytest_plugins = ["pytester"]
 
+# the bad-input corpus is bad on purpose (files that exit, raise or do not parse at import):
+# tests/test_cli_common.py runs it through the command line; pytest must not import it
+collect_ignore = ["bad_inputs"]
+
 ROOT = Path(__file__).resolve().parent.parent
 
 

@@ -91,14 +91,21 @@ def check_common_options(args: argparse.Namespace) -> None:
 def _user_frame(exc: BaseException) -> str:
     """``file:line`` of the last frame outside des-robot and Python's own libraries, or ``""``."""
     lib_dirs = {Path(p).resolve() for p in (sys.prefix, sys.base_prefix, sys.exec_prefix)}
-    where = ""
-    for frame in traceback.extract_tb(exc.__traceback__):
-        path = Path(frame.filename).resolve()
-        if (_PACKAGE_DIR in path.parents or frame.filename.startswith("<")
-                or any(d in path.parents for d in lib_dirs)):
-            continue
-        where = f"{frame.filename}:{frame.lineno}"
-    return where
+    seen: set[int] = set()
+    link: BaseException | None = exc
+    while link is not None and id(link) not in seen:  # this one, then what it was raised from
+        seen.add(id(link))
+        where = ""
+        for frame in traceback.extract_tb(link.__traceback__):
+            path = Path(frame.filename).resolve()
+            if (_PACKAGE_DIR in path.parents or frame.filename.startswith("<")
+                    or any(d in path.parents for d in lib_dirs)):
+                continue
+            where = f"{frame.filename}:{frame.lineno}"
+        if where:
+            return where
+        link = link.__cause__ or link.__context__
+    return ""
 
 
 def _os_message(exc: OSError) -> str:
@@ -127,34 +134,43 @@ def guarded(func: Callable[[argparse.Namespace], int], args: argparse.Namespace,
     """
     from des_robot.errors import DesRobotError
 
+    _debug["on"] = debug
     try:
         return func(args)
     except BrokenPipeError:  # pragma: no cover - e.g. piped into head
         return EXIT_OK
     except KeyboardInterrupt:
-        _trace(debug)
         return error("interrupted (Ctrl-C)", EXIT_INTERRUPTED)
     except (DesRobotError, UsageError) as exc:
-        _trace(debug)
         return error(exc)
     except OSError as exc:
-        _trace(debug)
         return error(_os_message(exc))
     except SystemExit as exc:
-        _trace(debug)
         where = _user_frame(exc)
         return error(f"{where + ': ' if where else ''}sys.exit({exc.code!r}) was called while "
                      f"des-robot ran user code; a model or scenario must not exit")
     except BaseException as exc:
-        _trace(debug)
         where = _user_frame(exc)
         hint = "" if debug else f" (run with --debug or {DEBUG_ENV}=1 for the traceback)"
         return error(f"{where + ': ' if where else ''}{type(exc).__name__}: {exc}{hint}")
+    finally:
+        _debug["on"] = False
+
+
+_debug = {"on": False}
+"""Whether :func:`guarded` runs with ``--debug``: :func:`error` then prints tracebacks too."""
 
 
 def _trace(debug: bool) -> None:
-    if debug:
-        traceback.print_exc(file=sys.stderr)
+    """With ``debug``, print the exception being handled, and what it hid with ``from None``."""
+    exc = sys.exc_info()[1]
+    if not debug or exc is None:
+        return
+    hidden = exc.__context__ if exc.__suppress_context__ else None
+    if hidden is not None:
+        traceback.print_exception(hidden, file=sys.stderr)
+        print("\nwhich des-robot reported as:\n", file=sys.stderr)
+    traceback.print_exception(exc, file=sys.stderr)
 
 
 def format_table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
@@ -176,6 +192,8 @@ def error(problem: str | BaseException, code: int = EXIT_BAD_INPUT) -> int:
     Every subcommand reports bad input this way; an error that lists several problems is
     printed on one line.
     """
+    if _debug["on"]:
+        _trace(True)
     one = getattr(problem, "one_line", None)
     text = one() if callable(one) else str(problem)
     print(f"error: {text}".replace("\n", " "), file=sys.stderr)

@@ -1,0 +1,2 @@
+# A model file whose import raises MemoryError.
+raise MemoryError("no room for the model")

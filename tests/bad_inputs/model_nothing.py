@@ -1,0 +1,2 @@
+# A model file that declares nothing to check.
+X = 1

@@ -1,0 +1,5 @@
+# clients given as one string.
+from des_robot import Scenario, collision_avoidance, custom, navigator
+
+scenario = Scenario(name="bad", model="../../models/labmate.py",
+                    world="../../sim/worlds/lab.json", clients="navigator")

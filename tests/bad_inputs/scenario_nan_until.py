@@ -1,0 +1,6 @@
+# A horizon that is not a number.
+from des_robot import Scenario, collision_avoidance, custom, navigator
+
+scenario = Scenario(name="bad", model="../../models/labmate.py",
+                    world="../../sim/worlds/lab.json", clients=[navigator()],
+                    until=float("nan"))

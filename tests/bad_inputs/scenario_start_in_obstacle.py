@@ -1,0 +1,5 @@
+# A start outside the world.
+from des_robot import Scenario, collision_avoidance, custom, navigator
+
+scenario = Scenario(name="bad", model="../../models/labmate.py",
+                    world="../../sim/worlds/lab.json", clients=[navigator()], start=(99, 99))
