@@ -169,3 +169,30 @@ def test_a_client_that_exits_during_the_run_is_named(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1
     assert err.startswith(f"error: {scenario}:5: sys.exit(0) was called")
+
+
+def test_ctrl_c_during_a_run_is_one_line_and_exit_130(tmp_path):
+    import signal
+    import time
+
+    entry = Path(sys.executable).with_name("des-robot")
+    if not entry.exists() or sys.platform == "win32":
+        pytest.skip("needs the des-robot script and POSIX signals")
+    with subprocess.Popen([str(entry), "run", str(ROOT / "sim" / "experiment1.py"), "--until",
+                           "1e7", "--out", str(tmp_path / "o")], stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True,
+                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL)
+                          ) as proc:
+        deadline = time.monotonic() + 60
+        trace = tmp_path / "o" / "trace.jsonl"
+        while time.monotonic() < deadline and not (trace.exists() and trace.stat().st_size):
+            time.sleep(0.2)  # the run is under way once records arrive
+        time.sleep(0.5)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in out + err
+    lines = err.splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("error: ")
+    assert "interrupt" in lines[0].lower() or "sigint" in lines[0].lower()
