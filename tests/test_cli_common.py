@@ -196,3 +196,42 @@ def test_ctrl_c_during_a_run_is_one_line_and_exit_130(tmp_path):
     assert len(lines) == 1, err
     assert lines[0].startswith("error: ")
     assert "interrupt" in lines[0].lower() or "sigint" in lines[0].lower()
+
+
+def test_an_unreadable_model_or_world_file_is_named(tmp_path, capsys, monkeypatch):
+    # as root every file is readable, so the refusal of the system is played by Path.open
+    import builtins
+
+    model = tmp_path / "locked.py"
+    model.write_text("X = 1\n", encoding="utf-8")
+    world = tmp_path / "locked.json"
+    world.write_text((ROOT / "sim" / "worlds" / "lab.json").read_text(encoding="utf-8"),
+                     encoding="utf-8")
+    real_path_open, real_open = Path.open, builtins.open
+
+    def refuse(target: Any) -> None:
+        if Path(target).name.startswith("locked."):
+            raise PermissionError(13, "Permission denied", str(target))
+
+    def path_open(self: Path, *args: Any, **kwargs: Any) -> Any:
+        refuse(self)
+        return real_path_open(self, *args, **kwargs)
+
+    def plain_open(file: Any, *args: Any, **kwargs: Any) -> Any:
+        if isinstance(file, (str, Path)):
+            refuse(file)
+        return real_open(file, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "open", path_open)
+    monkeypatch.setattr(builtins, "open", plain_open)
+    assert main(["check", str(model)]) == 2
+    err = capsys.readouterr().err
+    assert err == f"error: {model}: cannot be read: Permission denied\n"
+    code = main(["run", str(ROOT / "sim" / "experiment1.py"), "--world", str(world),
+                 "--until", "1", "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1
+    assert err.startswith("error: ")
+    assert str(world) in err
+    assert "permission denied" in err.lower()
