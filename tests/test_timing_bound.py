@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -19,8 +20,11 @@ COSTS = SensorCosts(read=0.002, interpret=0.003)
 Y_MAX = 10.7
 
 
-def bound(scheme: str, n: int, k: int, **timing: float) -> float:
-    return reaction_bound(scheme, n, Timing(processors=k, **timing), COSTS, y_max=Y_MAX).total
+PARALLEL = SensorCosts(read=0.002, interpret=0.003, io="parallel")
+
+
+def bound(scheme: str, n: int, k: int, costs: SensorCosts = COSTS, **timing: float) -> float:
+    return reaction_bound(scheme, n, Timing(processors=k, **timing), costs, y_max=Y_MAX).total
 
 
 def test_the_terms_add_up_and_name_the_sonar_cycle():
@@ -38,9 +42,19 @@ def test_the_centralized_bound_grows_with_the_serial_work_on_all_n_sensors():
         bound("centralized", 48, 0)  # one process: more processors change nothing
 
 
+def test_the_centralized_bound_reads_the_ring_in_one_read_time_with_parallel_io():
+    step = bound("centralized", 28, 1, PARALLEL) - bound("centralized", 24, 1, PARALLEL)
+    assert step == pytest.approx(4 * 2 * PARALLEL.interpret)
+
+
 def test_the_distributed_bound_grows_with_n_over_4_and_shrinks_with_processors():
+    # serial I/O: a logical sensor's pass may wait for the three others' reads on the link,
+    # so each of the two passes reads as long as the whole ring: 4 r + i per 4 transducers
     step = bound("distributed", 28, 0) - bound("distributed", 24, 0)
-    assert step == pytest.approx(2 * COSTS.per_sensor)
+    assert step == pytest.approx(2 * (4 * COSTS.read + COSTS.interpret))
+    # parallel I/O: only the interpretation of one more transducer per pass
+    step = bound("distributed", 28, 0, PARALLEL) - bound("distributed", 24, 0, PARALLEL)
+    assert step == pytest.approx(2 * PARALLEL.interpret)
     ks = [bound("distributed", 48, k) for k in (1, 2, 4, 6)]
     assert ks == sorted(ks, reverse=True)
     assert ks[-1] == bound("distributed", 48, 0)  # six processes on six processors: no wait
@@ -70,12 +84,12 @@ def _check(specs: list[RunSpec]) -> dict[str, int]:
     return answered
 
 
-@pytest.mark.slow  # 96 runs of the timing study (about 10 s on two cores)
+@pytest.mark.slow  # 192 runs of the timing study (about 20 s on two cores)
 def test_no_simulated_reaction_exceeds_the_bound():
-    specs = [RunSpec(SCENARIO, scheme, n, k, seed, 90.0, world=world)
-             for scheme, world, n, k, seed in itertools.product(
+    specs = [RunSpec(SCENARIO, scheme, n, k, seed, 90.0, world=world, io=io)
+             for scheme, world, n, k, seed, io in itertools.product(
                  ("centralized", "distributed"), ("lab", "hallway"), (8, 24, 48), (1, 4),
-                 (0, 1))]
+                 (0, 1), ("serial", "parallel"))]
     answered = _check(specs)
     assert min(answered.values()) > 100  # the test is not vacuous
 
@@ -86,4 +100,5 @@ def test_no_simulated_reaction_exceeds_the_bound_in_long_runs():
              for scheme, world, n, k, seed in itertools.product(
                  ("centralized", "distributed"), ("lab", "hallway"), (4, 8, 12, 24, 48),
                  (0, 1, 2, 4), range(4))]
+    specs += [dataclasses.replace(s, io="parallel") for s in specs]
     _check(specs)

@@ -188,8 +188,15 @@ def test_the_summary_has_a_row_per_scheme_and_point_with_confidence_intervals(tm
         assert rt["worst"] == max(values)
         assert e["bound_holds"] is True
     md = summary_markdown(entries, g.axes)
-    assert md.count("\n") == 2 + len(entries)
-    assert md.splitlines()[0].startswith("| scheme | sensors | response mean")
+    # the confidence level and the replications first, a blank line, then the table
+    note, blank, *table = md.splitlines()
+    assert "95 % confidence interval" in note
+    assert "over 2 replications" in note
+    assert blank == ""
+    assert len(table) == 2 + len(entries)
+    assert table[0].startswith("| scheme | sensors | response mean")
+    assert all(row.endswith(f"| {e['collisions']} ({e['runs_with_collisions']}) |")
+               for row, e in zip(table[2:], entries, strict=True))
 
 
 # -- Dask ----------------------------------------------------------------------------------------

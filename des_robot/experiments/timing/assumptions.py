@@ -25,12 +25,18 @@ def assumptions(study: Study, grid: Grid) -> list[str]:
     c = study.costs
     axes: dict[str, list[Any]] = grid.axes
     worlds = ", ".join(axes.get("world", [sc.world]))
+    io = axes.get("io", [c.io])
+    links = {"serial": "one serial link shared by every reader of the run",
+             "parallel": "one link per transducer, a pass reads all its transducers at once"}
+    io_text = "; ".join(f"{m}: {links[m]}" for m in io)
     return [
         f"{sc.name}: world {worlds}, {grid.until:g} simulated s per run, "
         f"{grid.replications} replication(s), seed = replication index; sonar without noise.",
         f"Sonar: {t.n_groups} firing groups of t_m = 2 y_max / v_s = {t_m * 1000:.1f} ms, "
         f"cycle {t.n_groups * t_m * 1000:.1f} ms, whatever the number N of transducers; "
         f"four logical sensors of N/4.",
+        f"I/O, the same for both schemes ({io_text}); both read in the ring's firing order "
+        f"after a fresh echo.",
         f"Per transducer: read {c.read * 1000:g} ms (I/O, no processor), interpret "
         f"{c.interpret * 1000:g} ms (on a processor); decision t_d {t.decision_time * 1000:g} "
         f"ms per decision (on a processor).",

@@ -67,7 +67,9 @@ def reaction_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts
     timing : Timing
         The run's time constants (its ``processors`` included).
     costs : SensorCosts
-        Per-transducer read and interpretation times.
+        Per-transducer read and interpretation times, and how the transducers are read
+        (``io``): over one serial link, where a logical sensor's pass may wait for the other
+        three's, or in parallel, where a pass reads all its transducers in one read time.
     y_max : float
         The sonar's range (m), which sets a firing's time t_m = 2 y_max / v_s.
 
@@ -76,6 +78,9 @@ def reaction_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts
     >>> b = reaction_bound("centralized", 24, Timing(), SensorCosts(), y_max=10.7)
     >>> round(b.total, 3), round(b.terms["read all"], 3)
     (1.031, 0.048)
+    >>> p = reaction_bound("centralized", 24, Timing(), SensorCosts(io="parallel"), y_max=10.7)
+    >>> round(p.terms["read all"], 3)
+    0.002
     """
     if scheme not in CPU_USERS:
         raise ValueError(f"scheme {scheme!r} has no bound; must be one of {sorted(CPU_USERS)!r}")
@@ -83,7 +88,9 @@ def reaction_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts
     c, w, lat = timing.message_latency, timing.server_window, timing.server_latency
     t_d, stop, start = timing.decision_time, timing.stop_time, timing.start_time
     k = sensors if scheme == "centralized" else sensors // 4
-    read, interp = k * costs.read, k * costs.interpret
+    read, interp = costs.read_span(k), k * costs.interpret
+    # on the serial link a logical sensor's pass may find the three others' passes ahead
+    link = 3 * read if scheme == "distributed" and costs.io == "serial" else 0.0
     wait = cpu_wait(CPU_USERS[scheme], int(timing.processors), max(interp, t_d))
     # the own decision: from the command's arrival to its broadcast (a stop first, if any)
     own = w + lat + 2 * c + stop + start
@@ -97,7 +104,7 @@ def reaction_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts
         terms["send"] = c
         terms["server"] = own
     else:
-        group = read + wait + interp
+        group = link + read + wait + interp
         terms["pass under way"] = group
         terms["own pass"] = group
         terms["post"] = c

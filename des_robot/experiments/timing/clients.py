@@ -15,7 +15,7 @@ how the work is spread over processes:
 
 from __future__ import annotations
 
-from collections.abc import Generator, Mapping
+from collections.abc import Generator, Mapping, Sequence
 from typing import Any, cast
 
 import simpy
@@ -24,7 +24,12 @@ from des_robot.core.commands import Command
 from des_robot.core.interpretation import Bands
 from des_robot.core.sensors import LogicalSensor
 from des_robot.core.table import DecisionTable
-from des_robot.experiments.timing.sensing import SensorCosts, fresh_pass, read_serially
+from des_robot.experiments.timing.sensing import (
+    SensorCosts,
+    firing_order,
+    fresh_pass,
+    read_serially,
+)
 from des_robot.runtime.clients import Sticky, table1_reaction
 from des_robot.runtime.context import ClientContext
 
@@ -52,11 +57,14 @@ def navigation_command(ctx: ClientContext) -> Command:
 def central_controller(ctx: ClientContext, *, table: DecisionTable,
                        inputs: Mapping[str, LogicalSensor], bands: Mapping[str, Bands],
                        costs: SensorCosts, t_m: float, mirror: bool = True,
-                       angle: float | None = None) -> Process:
+                       angle: float | None = None,
+                       groups: Sequence[Sequence[int]] = ()) -> Process:
     """The central controller: read all, interpret all, decide, command; one after another.
 
     Each pass waits for an echo newer than the previous pass's start, reads every transducer
-    of the ring in turn (``costs.read`` each, no processor), then holds a processor for
+    of the ring in the order the ring fires them (``groups``, the firing schedule's groups;
+    ``costs.read`` each over the run's one link with ``costs.io == "serial"``, all at once
+    with ``"parallel"``; no processor), then holds a processor for
     ``N * costs.interpret`` plus its decision time ``t_d`` while it interprets the readings
     through T (per logical sensor, with hysteresis) and decides: Table 1's reaction in
     FORWARD or BACKWARD, else the navigation rule (:func:`navigation_command`). It sends
@@ -66,13 +74,13 @@ def central_controller(ctx: ClientContext, *, table: DecisionTable,
     """
     states = table.domains.get("state", ())
     trackers = {col: bands[col].tracker() for col in inputs}
-    everyone = range(len(ctx.bus.current()))
+    everyone = firing_order(range(len(ctx.bus.current())), groups)
     work = len(everyone) * costs.interpret + ctx.decision_time
     sticky: Sticky = None
     start = 0.0
     while True:
         start = yield from fresh_pass(ctx, t_m, start)
-        values = yield from read_serially(ctx, everyone, costs.read)
+        values = yield from read_serially(ctx, everyone, costs.read, costs.io)
         yield ctx.decide(work)
         events = {col: trackers[col].update(ls.read(values)) for col, ls in inputs.items()}
         state = ctx.state
@@ -112,19 +120,23 @@ class Board:
 
 
 def logical_sensor(ctx: ClientContext, board: Board, column: str, sensor: LogicalSensor,
-                   bands: Bands, costs: SensorCosts, t_m: float) -> Process:
+                   bands: Bands, costs: SensorCosts, t_m: float,
+                   groups: Sequence[Sequence[int]] = ()) -> Process:
     """One logical sensor of the distributed scheme: its own transducers only, in a loop.
 
     Each pass waits for an echo newer than the previous pass's start, reads the sensor's
-    transducers in turn, interprets them on a processor (``k * costs.interpret``) and posts
+    transducers as the central controller reads the ring (in firing order, over the run's
+    one link shared with the other logical sensors with ``costs.io == "serial"``, all at
+    once with ``"parallel"``), interprets them on a processor (``k * costs.interpret``) and posts
     the event to the board.
     """
     tracker = bands.tracker()
     work = len(sensor.sensors) * costs.interpret
+    mine = firing_order(sensor.sensors, groups)
     start = 0.0
     while True:
         start = yield from fresh_pass(ctx, t_m, start)
-        values = yield from read_serially(ctx, sensor.sensors, costs.read)
+        values = yield from read_serially(ctx, mine, costs.read, costs.io)
         yield ctx.decide(work)
         board.post(column, tracker.update(sensor.read(values)))
 
@@ -132,7 +144,8 @@ def logical_sensor(ctx: ClientContext, board: Board, column: str, sensor: Logica
 def parallel_avoidance(ctx: ClientContext, *, table: DecisionTable,
                        inputs: Mapping[str, LogicalSensor], bands: Mapping[str, Bands],
                        costs: SensorCosts, t_m: float, latency: float, mirror: bool = True,
-                       angle: float | None = None) -> Process:
+                       angle: float | None = None,
+                       groups: Sequence[Sequence[int]] = ()) -> Process:
     """The distributed scheme's commanding sensor: four logical sensors and a decider.
 
     It starts one :func:`logical_sensor` process per input column of Table 1; they post
@@ -145,7 +158,7 @@ def parallel_avoidance(ctx: ClientContext, *, table: DecisionTable,
     env = ctx.env
     board = Board(env, latency)
     for col, ls in inputs.items():
-        env.process(logical_sensor(ctx, board, col, ls, bands[col], costs, t_m))
+        env.process(logical_sensor(ctx, board, col, ls, bands[col], costs, t_m, groups))
     states = table.domains.get("state", ())
     sticky: Sticky = None
     last: tuple[str, tuple[str, ...]] | None = None

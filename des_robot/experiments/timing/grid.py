@@ -10,13 +10,13 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.experiments.timing.runner import RunSpec
-from des_robot.experiments.timing.sensing import ring_layout
+from des_robot.experiments.timing.sensing import IO_MODES, ring_layout
 from des_robot.runtime.params import Timing
 
 __all__ = ["VARIABLES", "Grid", "parse_vary"]
 
 _TIMING = tuple(f.name for f in fields(Timing) if f.name != "processors")
-VARIABLES = ("sensors", "processors", "scheme", "world", "read_time", "interpret_time",
+VARIABLES = ("sensors", "processors", "scheme", "io", "world", "read_time", "interpret_time",
              *_TIMING)
 """Names ``--vary`` accepts: the study's axes and every :class:`Timing` parameter."""
 
@@ -88,6 +88,12 @@ def parse_vary(items: Iterable[str], *, schemes: Sequence[str]) -> dict[str, lis
                 raise ValueError(f"--vary scheme: unknown scheme {bad[0]!r}; must be one of "
                                  f"{sorted(schemes)!r}")
             values = raw
+        elif name == "io":
+            bad = [v for v in raw if v not in IO_MODES]
+            if bad:
+                raise ValueError(f"--vary io: unknown I/O mode {bad[0]!r}; must be one of "
+                                 f"{list(IO_MODES)!r}")
+            values = raw
         elif name == "world":
             values = raw
         else:
@@ -139,6 +145,7 @@ class Grid:
             for rep in range(self.replications):
                 out.append(RunSpec(str(self.scenario), p["scheme"], int(p["sensors"]),
                                    int(p["processors"]), rep, float(self.until),
-                                   world=p.get("world"), read_time=p.get("read_time"),
+                                   world=p.get("world"), io=p.get("io"),
+                                   read_time=p.get("read_time"),
                                    interpret_time=p.get("interpret_time"), timing=timing))
         return out

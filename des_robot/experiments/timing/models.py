@@ -95,7 +95,7 @@ def centralized(costs: SensorCosts | None = None, *, name: str = "central",
         tab, inputs, bands = _inputs(frame, table, name)
         return functools.partial(central_controller, table=tab, inputs=inputs,
                                  bands=bands, costs=c, t_m=frame.sim.schedule.t_m,
-                                 mirror=mirror, angle=angle)
+                                 mirror=mirror, angle=angle, groups=frame.sim.schedule.groups)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
 
@@ -119,7 +119,7 @@ def distributed(costs: SensorCosts | None = None, *, avoidance: str = "collision
         return functools.partial(parallel_avoidance, table=tab, inputs=inputs,
                                  bands=bands, costs=c, t_m=frame.sim.schedule.t_m,
                                  latency=frame.sim.timing.message_latency, mirror=mirror,
-                                 angle=angle)
+                                 angle=angle, groups=frame.sim.schedule.groups)
 
     def make_navigator(frame: Frame) -> ClientProcess:
         return feedback_navigator

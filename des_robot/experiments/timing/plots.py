@@ -2,7 +2,9 @@
 
 One panel per combination of the other varied parameters (e.g. per number of processors),
 one line per scheme with 95 % confidence intervals over the replications as error bars;
-the assumptions are written below the panels. matplotlib is imported only here.
+grid points where some run collided are ringed and labelled with how many runs of how many;
+the confidence level and the assumptions are written below the panels. matplotlib is
+imported only here.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from des_robot.experiments.timing.stats import CONFIDENCE
 from des_robot.trace.figures import new_figure
 
 __all__ = ["plot_metric", "x_axis"]
@@ -34,7 +37,7 @@ def x_axis(axes: dict[str, list[Any]]) -> str:
     >>> x_axis({"scheme": ["a", "b"], "processors": [1, 2], "sensors": [24]})
     'processors'
     """
-    numeric = [k for k, v in axes.items() if k not in ("scheme", "world") and len(v) > 1]
+    numeric = [k for k, v in axes.items() if k not in ("scheme", "world", "io") and len(v) > 1]
     if "sensors" in numeric:
         return "sensors"
     return numeric[0] if numeric else "sensors"
@@ -46,9 +49,15 @@ def plot_metric(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]], m
 
     Solid lines are the mean over replications of each run's mean, with 95 % confidence
     intervals; dashed lines each run's 95th percentile (averaged); for the reaction latency,
-    dotted lines are the worst run's maximum and dash-dotted ones the analytic bound.
+    dotted lines are the worst run's maximum and dash-dotted ones the analytic bound. A grid
+    point where some run collided is ringed in black and labelled ``runs collided / runs``.
     """
     x = x_axis(axes)
+    reps = sorted({int(e["replications"]) for e in entries})
+    notes = [f"Error bars: {CONFIDENCE * 100:g} % confidence intervals of the mean over "
+             f"{'-'.join(str(r) for r in (reps[:1] + reps[-1:] if len(reps) > 1 else reps))} "
+             f"replications (Student's t, two-sided). Ringed points: some run there collided "
+             f"(label: runs that collided / runs).", *notes]
     schemes = list(axes.get("scheme", []))
     panel_keys = [k for k, v in axes.items() if k not in (x, "scheme") and len(v) > 1]
     panels = [dict(zip(panel_keys, c, strict=True))
@@ -78,6 +87,16 @@ def plot_metric(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]], m
             err = [s["mean"]["ci95"] or 0.0 for s in stats]
             ax.errorbar(xs, _nan(mean), yerr=err, color=colour, marker="o", capsize=3,
                         label=f"{scheme}: mean")
+            hit = [(px, m, e) for px, m, (_, e) in zip(xs, mean, pts, strict=True)
+                   if e.get("runs_with_collisions") and m is not None]
+            if hit:
+                ax.scatter([h[0] for h in hit], [h[1] for h in hit], s=140,
+                           facecolors="none", edgecolors="black", linewidths=1.4, zorder=5,
+                           label=f"{scheme}: collided")
+                for px, m, e in hit:
+                    ax.annotate(f"{e['runs_with_collisions']}/{e['replications']}", (px, m),
+                                textcoords="offset points", xytext=(6, -12), fontsize=7,
+                                color=colour)
             ax.plot(xs, _nan([s["p95"]["mean"] for s in stats]), color=colour, ls="--",
                     alpha=0.7, label=f"{scheme}: p95")
             if metric == "reaction_latency":
@@ -95,8 +114,14 @@ def plot_metric(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]], m
         if n == 0:
             ax.set_ylabel(f"{metric.replace('_', ' ')} (s)")
         ax.set_ylim(bottom=0)
-    handles, labels = share.get_legend_handles_labels() if share is not None else ([], [])
-    kinds = ("mean", "p95", "worst max", "bound")
+    handles: list[Any] = []
+    labels: list[str] = []
+    for ax in fig.axes:  # a kind of line may be drawn in some panels only (collisions)
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    kinds = ("mean", "p95", "worst max", "bound", "collided")
     # column by column: one row per scheme, one column per kind of line
     ranked = sorted(zip(labels, handles, strict=True), key=lambda lh: (
         kinds.index(lh[0].split(": ")[1]), schemes.index(lh[0].split(": ")[0])))

@@ -123,6 +123,9 @@ class RunSpec:
     replication: int
     until: float
     world: str | None = None
+    io: str | None = None
+    """How transducers are read (``serial`` or ``parallel``), for both schemes alike;
+    ``None``: the study's costs."""
     read_time: float | None = None
     """Per-transducer read time (s); ``None``: the study's costs."""
     interpret_time: float | None = None
@@ -136,6 +139,8 @@ class RunSpec:
                                "processors": self.processors}
         if self.world is not None:
             out["world"] = self.world
+        if self.io is not None:
+            out["io"] = self.io
         if self.read_time is not None:
             out["read_time"] = self.read_time
         if self.interpret_time is not None:
@@ -164,9 +169,10 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
     if "n_groups" in changes:  # a count, though a sweep carries it as a number
         changes["n_groups"] = int(changes["n_groups"])
     timing = Timing().with_(**changes)
-    costs = dataclasses.replace(
-        study.costs, **{k: v for k, v in (("read", spec.read_time),
-                                          ("interpret", spec.interpret_time)) if v is not None})
+    costs = SensorCosts(
+        read=study.costs.read if spec.read_time is None else spec.read_time,
+        interpret=study.costs.interpret if spec.interpret_time is None else spec.interpret_time,
+        io=study.costs.io if spec.io is None else spec.io)
     sim = build_simulation(model, world, start, scheme.clients(costs), goal=goal,
                            timing=timing, seed=spec.replication, trace=Trace(),
                            noise=sc.noise, stale=sc.stale, record_scans=False)

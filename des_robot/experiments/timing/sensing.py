@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import weakref
 from collections.abc import Generator, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -22,7 +23,13 @@ from des_robot.core.model import Model
 from des_robot.core.sensors import LogicalSensor
 from des_robot.runtime.context import ClientContext
 
-__all__ = ["SensorCosts", "close_entry", "interpretation_for", "ring_layout", "with_sensors"]
+__all__ = ["IO_MODES", "SensorCosts", "close_entry", "firing_order", "interpretation_for",
+           "io_channel", "ring_layout", "with_sensors"]
+
+IO_MODES = ("serial", "parallel")
+"""How transducers are read, the same for every scheme of a run: ``serial``, one link that
+every reader of the run shares, one transducer at a time; ``parallel``, every transducer on
+its own link, so that a pass reads any number of transducers in one read time."""
 
 _EPS = 1e-9  # past an echo time, so that the bus counts the echo as come back
 
@@ -41,18 +48,26 @@ class SensorCosts:
     Traceback (most recent call last):
     ...
     ValueError: sensor costs must be finite numbers >= 0: ['read']
+    >>> SensorCosts(io="bus")
+    Traceback (most recent call last):
+    ...
+    ValueError: sensor costs: io must be one of ('serial', 'parallel'), got 'bus'
     """
 
     read: float = 0.002
     """Fetching one raw reading (I/O: it does not hold a processor)."""
     interpret: float = 0.003
     """Interpreting one reading through T (computing: it holds a processor)."""
+    io: str = "serial"
+    """How the transducers are read, one of :data:`IO_MODES`; the same for both schemes."""
 
     def __post_init__(self) -> None:
-        bad = [f.name for f in dataclasses.fields(self)
-               if isinstance(getattr(self, f.name), bool)
+        if self.io not in IO_MODES:
+            raise ValueError(f"sensor costs: io must be one of {IO_MODES!r}, got {self.io!r}")
+        bad = [f.name for f in dataclasses.fields(self) if f.name != "io"
+               and (isinstance(getattr(self, f.name), bool)
                or not isinstance(getattr(self, f.name), (int, float))
-               or not math.isfinite(getattr(self, f.name)) or getattr(self, f.name) < 0]
+               or not math.isfinite(getattr(self, f.name)) or getattr(self, f.name) < 0)]
         if bad:
             raise ValueError(f"sensor costs must be finite numbers >= 0: {bad!r}")
 
@@ -60,6 +75,18 @@ class SensorCosts:
     def per_sensor(self) -> float:
         """Read plus interpretation time of one transducer."""
         return self.read + self.interpret
+
+    def read_span(self, n: int) -> float:
+        """Time to read ``n`` transducers once the link is free (s).
+
+        Examples
+        --------
+        >>> SensorCosts().read_span(12), SensorCosts(io="parallel").read_span(12)
+        (0.024, 0.002)
+        """
+        if n <= 0:
+            return 0.0
+        return n * self.read if self.io == "serial" else self.read
 
 
 SECTORS = ("front", "left", "back", "right")
@@ -192,18 +219,56 @@ def fresh_pass(ctx: ClientContext, t_m: float, last_start: float
     return float(env.now)
 
 
-def read_serially(ctx: ClientContext, indices: Sequence[int], read_time: float
-                  ) -> Generator[simpy.Event, Any, np.ndarray]:
-    """Read transducers one after another as dumb sensors, ``read_time`` each.
+def firing_order(indices: Sequence[int], groups: Sequence[Sequence[int]]) -> tuple[int, ...]:
+    """``indices`` in the order the ring fires them: by firing group, then by index.
 
-    Returns the whole ring's array with each listed transducer's reading as it was when its
-    read completed (the others as they were when the pass started).
+    Both schemes read their transducers in this order, so that a transducer is read the same
+    way (at the same place after its group's echo) whichever process reads it.
+
+    Examples
+    --------
+    >>> firing_order([21, 22, 23, 0, 1, 2], [range(g, 24, 4) for g in range(4)])
+    (0, 1, 21, 2, 22, 23)
+    """
+    slot = {j: s for s, group in enumerate(groups) for j in group}
+    return tuple(sorted(indices, key=lambda j: (slot.get(j, len(groups)), j)))
+
+
+_CHANNELS: weakref.WeakKeyDictionary[simpy.Environment, simpy.Resource] = \
+    weakref.WeakKeyDictionary()
+
+
+def io_channel(env: simpy.Environment) -> simpy.Resource:
+    """The one serial link of a run, shared by every process that reads transducers in it."""
+    link = _CHANNELS.get(env)
+    if link is None:
+        link = _CHANNELS[env] = simpy.Resource(env, capacity=1)
+    return link
+
+
+def read_serially(ctx: ClientContext, indices: Sequence[int], read_time: float,
+                  io: str = "serial") -> Generator[simpy.Event, Any, np.ndarray]:
+    """Read transducers as dumb sensors, ``read_time`` each, over the run's link(s).
+
+    With ``io="serial"`` the pass waits for the run's one link (:func:`io_channel`, first
+    come first served), holds it and reads the transducers one after another; with
+    ``"parallel"`` every transducer has its own link and all are read at once, in
+    ``read_time``. Returns the whole ring's array with each listed transducer's reading as
+    it was when its read completed (the others as they were when the pass started).
     """
     values = ctx.bus.current().copy()
-    if read_time <= 0:
+    if read_time <= 0 or not indices:
         return values
     env = ctx.env
-    for j in indices:
+    if io == "parallel":
         yield env.timeout(read_time)
-        values[j] = ctx.bus.current()[j]
+        now = ctx.bus.current()
+        for j in indices:
+            values[j] = now[j]
+        return values
+    with io_channel(env).request() as req:
+        yield req
+        for j in indices:
+            yield env.timeout(read_time)
+            values[j] = ctx.bus.current()[j]
     return values

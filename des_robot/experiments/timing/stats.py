@@ -7,7 +7,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["describe", "mean_ci", "t_quantile"]
+__all__ = ["CONFIDENCE", "describe", "mean_ci", "t_quantile"]
+
+CONFIDENCE = 0.95
+"""The level of every confidence interval of the timing study (two-sided, Student's t)."""
 
 # two-sided 95 % quantiles of Student's t, by degrees of freedom
 _T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,

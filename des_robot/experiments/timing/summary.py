@@ -8,9 +8,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from des_robot.experiments.timing.stats import mean_ci
+from des_robot.experiments.timing.stats import CONFIDENCE, mean_ci
 
-__all__ = ["summarize", "summary_markdown", "write_summary"]
+__all__ = ["ci_note", "summarize", "summary_markdown", "write_summary"]
 
 STATS = ("mean", "p95", "max")
 
@@ -70,10 +70,25 @@ def summarize(rows: Sequence[dict[str, Any]], axes: dict[str, list[Any]]
             "cleared": mean_ci([r["server"]["cleared"] for r in runs])[0],
             "selected_share": {k: round(v, 6) for k, v in sorted(shares.items())},
             "collisions": sum(r["collisions"] for r in runs),
+            "runs_with_collisions": sum(1 for r in runs if r["collisions"]),
         }
         out.append(entry)
     out.sort(key=lambda e: order.get(repr([e["params"].get(k) for k in names]), len(order)))
     return out
+
+
+def ci_note(entries: Sequence[dict[str, Any]]) -> str:
+    """One sentence stating the confidence level and over how many replications.
+
+    Examples
+    --------
+    >>> ci_note([{"replications": 5}, {"replications": 5}])[:55]
+    'a ± b: the mean over 5 replications and the half-width '
+    """
+    reps = sorted({int(e["replications"]) for e in entries})
+    over = (f"{reps[0]}" if len(reps) == 1 else f"{reps[0]}-{reps[-1]}") if reps else "0"
+    return (f"a ± b: the mean over {over} replications and the half-width of its "
+            f"{CONFIDENCE * 100:g} % confidence interval (Student's t, two-sided).")
 
 
 def _cell(stat: dict[str, Any]) -> str:
@@ -89,8 +104,11 @@ def summary_markdown(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any
     names = ["scheme", *(k for k in axes if k != "scheme" and len(axes[k]) > 1)]
     head = [*names, "response mean", "response p95", "response max", "reaction mean",
             "reaction p95", "reaction max", "worst / bound", "reactions", "util.",
-            "collisions"]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+            "collisions (runs)"]
+    lines = [ci_note(entries) + " Times in seconds; \"worst / bound\": the longest wait of "
+             "any close onset against the analytic bound; collisions: in all replications, "
+             "and in how many runs.", "",
+             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for e in entries:
         p = e["params"]
         rt, rl = e["response_time"], e["reaction_latency"]
@@ -98,7 +116,8 @@ def summary_markdown(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any
         util = "-" if e["utilisation"] is None else f"{e['utilisation']:.2f}"
         cells = [*(str(p.get(k, "")) for k in names), _cell(rt["mean"]), _cell(rt["p95"]),
                  _cell(rt["max"]), _cell(rl["mean"]), _cell(rl["p95"]), _cell(rl["max"]),
-                 worst, str(e["reactions"]), util, str(e["collisions"])]
+                 worst, str(e["reactions"]), util,
+                 f"{e['collisions']} ({e.get('runs_with_collisions', 0)})"]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
