@@ -76,6 +76,19 @@ def test_cli_case_analysis_regions(capsys):
     (region,) = json.loads(out)["regions"]
     assert region["width_m"] == pytest.approx(0.3)
     assert region["intervals_m"][0][0] == pytest.approx(-Y * TAN)
+    assert region["probability_assumes"].startswith("a static scene")
+
+
+def test_cli_names_the_scene_assumption_beside_each_probability(capsys):
+    code, out, _ = run(capsys, "sideways", "2", "0.2", "--y-new", "2", "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert "union of the two footprints" in data["probability_assumes"]
+    assert all("union" in r["probability_assumes"] for r in data["regions"])
+    _, table, _ = run(capsys, "ring", "2")
+    lines = table.splitlines()
+    at = next(i for i, line in enumerate(lines) if line.startswith("probability in overlap"))
+    assert "uniform over the union" in lines[at + 1]
 
 
 @pytest.mark.parametrize(

@@ -48,9 +48,11 @@ from des_robot.experiments.tolerance.rotation import (
     rotation_footprints,
     rotation_regions,
 )
+from des_robot.experiments.tolerance.scenes import SCENES, SceneResult, scene_frequency
 from des_robot.experiments.tolerance.sideways import Sideways, sideways, sideways_regions
 
 __all__ = [
+    "SCENES",
     "STRATEGIES",
     "Approach",
     "InfeasibleRequest",
@@ -60,6 +62,7 @@ __all__ = [
     "Region",
     "Ring",
     "Rotation",
+    "SceneResult",
     "Sideways",
     "SonarParams",
     "Step",
@@ -82,6 +85,7 @@ __all__ = [
     "rotate",
     "rotation_footprints",
     "rotation_regions",
+    "scene_frequency",
     "sideways",
     "sideways_regions",
     "speed_of_sound",

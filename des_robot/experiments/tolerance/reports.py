@@ -39,6 +39,21 @@ __all__ = [
 ]
 
 _INCH = 0.0254
+UNION_ASSUMED = "echo point uniform over the union of the two footprints"
+"""The scene assumption behind every overlap probability (see ``scenes`` for others)."""
+CERTAIN_ASSUMED = "a static scene and noise-free readings (the geometry alone)"
+"""The assumption behind a region of probability 1."""
+
+
+def assumed(probability: float) -> str:
+    """The scene assumption a region's probability rests on.
+
+    Examples
+    --------
+    >>> assumed(1.0)
+    'a static scene and noise-free readings (the geometry alone)'
+    """
+    return CERTAIN_ASSUMED if probability >= 1.0 else UNION_ASSUMED
 Row = tuple[str, float | str, str]
 """One table row: quantity, value, unit."""
 Handler = Callable[[argparse.Namespace], tuple[list[Row], dict[str, Any]]]
@@ -81,6 +96,7 @@ def _regions_rows(args: argparse.Namespace, regions: Sequence[Region]) -> list[R
             _m(args, f"  at depth ({reg.frame} pose)", reg.depth),
             _m(args, "  width", reg.width),
             ("  probability", reg.probability, ""),
+            ("  assumes", assumed(reg.probability), ""),
         ]
     return rows
 
@@ -94,6 +110,7 @@ def _regions_json(regions: Sequence[Region]) -> list[dict[str, Any]]:
             "depth_m": reg.depth,
             "frame": reg.frame,
             "probability": reg.probability,
+            "probability_assumes": assumed(reg.probability),
         }
         for reg in regions
     ]
@@ -152,11 +169,13 @@ def _second_reading(args: argparse.Namespace, result: Sideways | Rotation,
         _m(args, labels[0], result.overlap),
         _m(args, labels[1], result.union),
         ("probability in overlap", result.probability, ""),
+        ("  assumes", UNION_ASSUMED, ""),
         (move_label, result.move_time, "s"),
         ("time with reading", result.time, "s"),
     ]
     data = {**data, "overlap_m": result.overlap, "union_m": result.union,
-            "probability": result.probability, "move_time_s": result.move_time,
+            "probability": result.probability, "probability_assumes": UNION_ASSUMED,
+            "move_time_s": result.move_time,
             "time_s": result.time, "regions": _regions_json(regions)}
     return rows + _regions_rows(args, regions), data
 
@@ -197,6 +216,7 @@ def ring_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
         _m(args, "one sensor: width 2z", g.width_single),
         _m(args, "two neighbours: overlap", g.overlap),
         ("probability in overlap", g.probability, ""),
+        ("  assumes", UNION_ASSUMED, ""),
         ("time 2 t_m + t_d", g.time, "s"),
     ]
     data = {
@@ -207,6 +227,7 @@ def ring_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
         "width_single_m": g.width_single,
         "overlap_m": g.overlap,
         "probability": g.probability,
+        "probability_assumes": UNION_ASSUMED,
         "time_s": g.time,
     }
     return rows, data
