@@ -99,3 +99,59 @@ def test_import_does_not_pull_heavy_optional_packages():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "[]"
+
+
+# -- Figure 13 as the paper draws it: the queries in a note ---------------------------------------
+
+
+def test_the_queries_are_the_events_that_never_change_the_state(labmate):
+    from des_robot.diagram import query_events
+
+    assert set(query_events(labmate.automaton)) == {"READ-SONAR", "GET-POSITION"}
+    a = Automaton("a", states={"A": {"initial": True}, "B": {}}, events=["s", "go"],
+                  transitions=[("A", "s", "A"), ("B", "s", "B"), ("A", "go", "B"),
+                               ("B", "go", "B")])  # go loops in B but moves A: no query
+    assert query_events(a) == ("s",)
+
+
+def test_folded_queries_become_a_note_not_edges(labmate):
+    aut = labmate.automaton
+    full, folded = describe(aut), describe(aut, fold_queries=True)
+    assert full.notes == ()
+    in_full = {ev for e in full.edges for ev in e.events}
+    in_folded = {ev for e in folded.edges for ev in e.events}
+    assert in_full - in_folded == {"READ-SONAR", "GET-POSITION"}
+    (note,) = folded.notes
+    assert note.startswith("READ-SONAR, GET-POSITION: accepted in every state")
+    # the other self-loops (repeating a motion keeps the state) stay edges
+    assert any(e.source == e.target == "FORWARD" and e.events == ("GO-FRWD",)
+               for e in folded.edges)
+    dot = to_dot(aut, fold_queries=True)
+    assert "READ-SONAR" not in "".join(line for line in dot.splitlines() if "->" in line)
+    assert '[shape=note' in dot
+    assert "note right of IDLE : READ-SONAR, GET-POSITION" in to_mermaid(aut, fold_queries=True)
+
+
+def test_a_query_accepted_in_some_states_names_them():
+    a = Automaton("a", states={"A": {"initial": True}, "B": {}}, events=["ask", "go"],
+                  transitions=[("A", "ask", "A"), ("A", "go", "B")])
+    assert describe(a, fold_queries=True).notes == (
+        "ask: accepted in A, the state unchanged (self-loops not drawn)",)
+
+
+def test_render_draws_figure_13_as_the_paper_and_everything_with_full(tmp_path, capsys):
+    from pathlib import Path
+
+    from des_robot.cli import main
+
+    model = str(Path(__file__).resolve().parent.parent / "models" / "labmate.py")
+    assert main(["render", model, "--out", str(tmp_path / "paper"), "--format", "dot"]) == 0
+    assert main(["render", model, "--out", str(tmp_path / "full"), "--format", "dot",
+                 "--full"]) == 0
+    capsys.readouterr()
+    paper = (tmp_path / "paper" / "labmate.dot").read_text()
+    full = (tmp_path / "full" / "labmate.dot").read_text()
+    assert '"IDLE" -> "IDLE" [label="STOP\\nREAD-SONAR\\nGET-POSITION"]' in full
+    assert '"IDLE" -> "IDLE" [label="STOP"]' in paper
+    assert "shape=note" in paper
+    assert "shape=note" not in full

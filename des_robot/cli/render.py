@@ -45,7 +45,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
     written = []
     for obj in objs:
         for fmt in formats:
-            path = write(obj, args.out, fmt)
+            path = write(obj, args.out, fmt, fold_queries=not args.full)
             if path is not None:
                 written.append(path)
                 print(path)
@@ -68,4 +68,7 @@ def register(sub: Any) -> None:
     p.add_argument("--format", action="append", default=None, metavar="FMT",
                    help="svg, png, pdf, dot, mermaid or md; repeat or comma-separate "
                         "(default: svg,dot,mermaid,md)")
+    p.add_argument("--full", action="store_true",
+                   help="draw every transition, the queries' self-loops too (default: as the "
+                        "paper's Figure 13, events that never change the state in a note)")
     p.set_defaults(func=_cmd_render)

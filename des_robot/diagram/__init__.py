@@ -1,6 +1,6 @@
 """Diagrams of models: a small description, then DOT, Mermaid and table text, then files."""
 
-from des_robot.diagram.describe import Diagram, EdgeSpec, NodeSpec, describe
+from des_robot.diagram.describe import Diagram, EdgeSpec, NodeSpec, describe, query_events
 from des_robot.diagram.dot import render_svg, to_dot
 from des_robot.diagram.engine import have_dot
 from des_robot.diagram.files import FORMATS, write
@@ -14,6 +14,7 @@ __all__ = [
     "NodeSpec",
     "describe",
     "have_dot",
+    "query_events",
     "render_svg",
     "table_html",
     "table_markdown",

@@ -20,12 +20,13 @@ def _q(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
-def to_dot(aut: Automaton) -> str:
+def to_dot(aut: Automaton, *, fold_queries: bool = False) -> str:
     """The DOT source of ``aut``'s state diagram.
 
     The initial state gets an arrow from a point, marked states are double circles, fault
     states are filled red, uncontrollable events are dashed, and parallel transitions are
-    merged into one edge labelled with every event.
+    merged into one edge labelled with every event. With ``fold_queries`` the events that
+    never change the state are drawn as a note instead of self-loops (the paper's Figure 13).
 
     Examples
     --------
@@ -39,7 +40,7 @@ def to_dot(aut: Automaton) -> str:
       "A" -> "A" [label="e"];
     }
     """
-    d = describe(aut)
+    d = describe(aut, fold_queries=fold_queries)
     lines = [
         f"digraph {_q(d.name)} {{",
         f"  label={_q(d.title)}; labelloc=t; fontname=Helvetica;",
@@ -61,12 +62,15 @@ def to_dot(aut: Automaton) -> str:
         if not e.controllable:
             attrs.append("style=dashed")
         lines.append(f"  {_q(e.source)} -> {_q(e.target)} [{', '.join(attrs)}];")
+    for i, note in enumerate(d.notes):
+        lines.append(f'  "__note{i}__" [shape=note, fixedsize=false, fontsize=9, '
+                     f'label={_q(note)}];')
     lines.append("}")
     return "\n".join(lines) + "\n"
 
 
-def render_svg(aut: Automaton) -> str | None:
+def render_svg(aut: Automaton, *, fold_queries: bool = False) -> str | None:
     """SVG text of the diagram, or ``None`` when Graphviz's ``dot`` program is missing."""
     if not have_dot():
         return None
-    return pipe(to_dot(aut), "svg").decode()
+    return pipe(to_dot(aut, fold_queries=fold_queries), "svg").decode()

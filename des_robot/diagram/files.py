@@ -22,10 +22,13 @@ SUFFIX = {"svg": ".svg", "png": ".png", "pdf": ".pdf", "dot": ".dot", "mermaid":
           "md": ".md"}
 
 
-def write(obj: Any, out_dir: str | Path, fmt: str) -> Path | None:
+def write(obj: Any, out_dir: str | Path, fmt: str, *, fold_queries: bool = False
+          ) -> Path | None:
     """Write one object (automaton or decision table) in one format; return the path.
 
     Returns ``None`` when the format does not apply to the object (a table has no SVG).
+    With ``fold_queries`` an automaton's events that never change the state are drawn as a
+    note, not as self-loops (as the paper draws its Figure 13).
 
     Raises
     ------
@@ -44,11 +47,12 @@ def write(obj: Any, out_dir: str | Path, fmt: str) -> Path | None:
         text = f"# {obj.description or obj.name}\n\n{table_markdown(obj)}"
     elif isinstance(obj, Automaton):
         if fmt == "md":
-            text = f"# {obj.description or obj.name}\n\n```mermaid\n{to_mermaid(obj)}```\n"
+            text = (f"# {obj.description or obj.name}\n\n```mermaid\n"
+                    f"{to_mermaid(obj, fold_queries=fold_queries)}```\n")
         elif fmt == "mermaid":
-            text = to_mermaid(obj)
+            text = to_mermaid(obj, fold_queries=fold_queries)
         else:
-            text = to_dot(obj)
+            text = to_dot(obj, fold_queries=fold_queries)
     else:
         return None
     out.mkdir(parents=True, exist_ok=True)

@@ -17,11 +17,12 @@ def _id(name: str) -> str:
     return re.sub(r"\W", "_", name)
 
 
-def to_mermaid(aut: Automaton) -> str:
+def to_mermaid(aut: Automaton, *, fold_queries: bool = False) -> str:
     """The Mermaid source of ``aut``'s state diagram.
 
     Marked and fault states get classes; uncontrollable events are suffixed with ``(u)``
-    since Mermaid state diagrams have no dashed transitions.
+    since Mermaid state diagrams have no dashed transitions. With ``fold_queries`` the
+    events that never change the state become a note beside the first state.
 
     Examples
     --------
@@ -35,7 +36,7 @@ def to_mermaid(aut: Automaton) -> str:
         A --> B_1 : e
     <BLANKLINE>
     """
-    d = describe(aut)
+    d = describe(aut, fold_queries=fold_queries)
     lines = ["stateDiagram-v2"]
     lines += [f'    state "{n.name}" as {_id(n.name)}' for n in d.nodes if _id(n.name) != n.name]
     lines += [f"    [*] --> {_id(n.name)}" for n in d.nodes if n.initial]
@@ -43,6 +44,9 @@ def to_mermaid(aut: Automaton) -> str:
         suffix = "" if e.controllable else " (u)"
         label = ", ".join(f"{ev}{suffix}" for ev in e.events)
         lines.append(f"    {_id(e.source)} --> {_id(e.target)} : {label}")
+    if d.notes and d.nodes:
+        lines += [f"    note right of {_id(d.nodes[0].name)} : {n.replace(':', ' -')}"
+                  for n in d.notes]
     marked = [_id(n.name) for n in d.nodes if n.marked]
     fault = [_id(n.name) for n in d.nodes if n.fault]
     if marked:
