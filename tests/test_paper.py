@@ -73,11 +73,32 @@ def test_cli_runs_the_build_and_reports_where(tmp_path, capsys, monkeypatch):
 @pytest.mark.slow  # builds the whole paper (about 30 s)
 def test_timing_comparison_is_in_the_report(report):
     out, _, md = report
-    block = md.split("## Timing: distributed against centralized control")[1]
-    assert "Not available yet" not in block
-    assert "| centralized | 48 | 1 |" in block
-    assert "| distributed | 48 | 4 |" in block
-    assert (out / "timing" / "results.jsonl").read_text().count("\n") == 24
+    equal = md.split("## Timing on equal hardware: distributed against centralized control")[1]
+    equal = equal.split("\n## ")[0]
+    assert "Not available yet" not in equal
+    assert "5 replications" in equal
+    assert "95 % confidence interval" in equal
+    for scheme in ("centralized", "distributed"):
+        for io in ("serial", "parallel"):
+            assert f"| {scheme} | 8 | {io} |" in equal
+    more = md.split("## Timing with more processors for the distributed scheme")[1]
+    more = more.split("\n## ")[0]
+    assert "| distributed, 4 processors | 48 | parallel |" in more
+    assert "| centralized, 1 processor | 48 | parallel |" in more
+    # 3 sensor counts x 2 I/O modes x 5 replications, for 2 schemes, then the distributed one
+    assert (out / "timing" / "results.jsonl").read_text().count("\n") == 60
+    assert (out / "timing-processors" / "results.jsonl").read_text().count("\n") == 30
+
+
+@pytest.mark.slow  # builds the whole paper (about 30 s)
+def test_figures_3_to_10_and_the_scene_models_are_in_the_report(report):
+    _, _, md = report
+    titles = re.findall(r"^## (.+)$", md, flags=re.M)
+    for n in range(3, 11):
+        assert any(t.startswith(f"Figure {n}:") for t in titles), n
+    assert "The sideways probability under other scene models" in titles
+    # Figure 13 as the paper draws it: the queries are a note, not edges
+    assert "named in a note" in md
 
 
 def test_the_papers_inputs_are_found_and_load():

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from des_robot.core.loader import load_model
 from des_robot.diagram import have_dot, table_markdown, write
@@ -13,6 +14,7 @@ from des_robot.experiments.run import run_scenario
 from des_robot.experiments.timing.grid import Grid, parse_vary
 from des_robot.experiments.timing.report import write_report
 from des_robot.experiments.timing.runner import load_study
+from des_robot.experiments.timing.summary import summarize
 from des_robot.experiments.timing.sweep import sweep
 from des_robot.experiments.tolerance import (
     SonarParams,
@@ -20,35 +22,25 @@ from des_robot.experiments.tolerance import (
     min_width,
     overlap_start,
 )
+from des_robot.paper.entry import Entry
 from des_robot.paper.figures import (
     plot_reaction_cases,
     plot_sensor_groups,
     plot_tolerance_curves,
 )
+from des_robot.paper.geometry_figures import geometry_entries
 from des_robot.paper.inputs import input_file
 
 __all__ = ["Entry", "model_entries", "optional_entries", "run_entries"]
 
 
-@dataclass
-class Entry:
-    """One item of the report: what the paper shows, and ours."""
-
-    title: str
-    section: str
-    text: str = ""
-    images: list[str] = field(default_factory=list)
-    markdown: str = ""
-    missing: str = ""
-
-
 def model_entries(out: Path) -> list[Entry]:
-    """Figures 13-16, Table 1 and the tolerance figure, from the LABMATE model."""
+    """Figures 3-10, 13-16, Table 1 and the tolerance figures, from the LABMATE model."""
     model = load_model(input_file("models", "labmate.py"))
-    entries = []
+    entries = geometry_entries(out, model)  # Figures 3-10 and the scene models
     fmt = "svg" if have_dot() else "dot"
-    diagram = write(model.automaton, out, fmt)
-    write(model.automaton, out, "mermaid")
+    diagram = write(model.automaton, out, fmt, fold_queries=True)
+    write(model.automaton, out, "mermaid", fold_queries=True)
     results = model.run_checks()
     rows = "\n".join(f"| {r.subject} | {r.check} | {'pass' if r.passed else 'FAIL: ' + r.detail} |"
                      for r in results)
@@ -56,7 +48,10 @@ def model_entries(out: Path) -> list[Entry]:
         "Figure 13: commands and states", "Section 5.1",
         "The LABMATE's state diagram as `models/labmate.py` declares it; the same automaton "
         "object is enforced by the simulated low-level controller. A change of direction "
-        "passes IDLE; BUMP (dashed: uncontrollable) leads to FAULT, which only RESET leaves.",
+        "passes IDLE; BUMP (dashed: uncontrollable) leads to FAULT, which only RESET leaves. "
+        "As in the paper, the queries (READ-SONAR, GET-POSITION), accepted in every state "
+        "without changing it, are named in a note instead of drawn as self-loops; "
+        "`des-robot render --full` draws every transition.",
         images=[diagram.name] if fmt == "svg" and diagram is not None else [],
         markdown=("" if fmt == "svg" else "(Graphviz's dot is missing: the DOT text is in "
                   "labmate.dot)\n\n")
@@ -87,7 +82,13 @@ def model_entries(out: Path) -> list[Entry]:
         f"tolerance 2 y_min tan(theta) = {min_width(p) * 100:.1f} cm; one measurement takes "
         f"t_m = 2 y_max / v_s = {measurement_time(p) * 1e3:.1f} ms; neighbours on a 24-sonar "
         f"ring start to overlap at {overlap_start(p, 2 * 3.141592653589793 / 24):.2f} m. The "
-        f"printed formulas that disagree with the geometry are corrected in docs/tolerance.md.",
+        f"widths are certain in a static scene without noise; the overlaps' probabilities "
+        f"assume the echoing point uniform over the union of the two footprints (see the "
+        f"scene-model entry). The 20 cm sideways overlap 2 y tan(theta) - 0.2 and the 0.5 m "
+        f"approach 2 (y - 0.5) tan(theta) differ by only 2 (0.1 - 0.5 tan(theta)) = "
+        f"{2 * (0.1 - 0.5 * math.tan(p.theta)) * 1000:.1f} mm, so their lines lie on top of "
+        f"each other (drawn wide and dashed). The printed formulas that disagree with the "
+        f"geometry are corrected in docs/tolerance.md.",
         images=[plot_tolerance_curves(out / "tolerance.png").name]))
     return entries
 
@@ -136,27 +137,126 @@ def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> l
         entries.append(Entry(title, section, "Ours: the paper's text of this experiment is "
                              "lost.", images=images or [f"{name}/trajectory.png"],
                              markdown="\n".join(t.read_text(encoding="utf-8") for t in tables)))
-    progress("timing comparison (a small sweep)")
-    entries.append(_timing_entry(out / "timing"))
+    progress("timing comparison (two small sweeps)")
+    entries += _timing_entry(out / "timing")
     return entries
 
 
-def _timing_entry(folder: Path) -> Entry:
-    """A small sweep of the timing study: 2 replications of 120 s over sensors and processors."""
+TIMING_REPLICATIONS = 5
+"""Replications of every grid point of the report's timing sweeps (seeds 0-4)."""
+TIMING_UNTIL = 60.0
+"""Simulated seconds per run of the report's timing sweeps."""
+
+
+def _timing_sweep(folder: Path, vary: list[str]
+                  ) -> tuple[Grid, list[dict[str, Any]], list[dict[str, Any]]]:
+    """One of the report's timing sweeps, its summary and plots written in ``folder``.
+
+    Returns the grid, the runs' rows and the summary's entries.
+    """
     path = input_file("sim", "timing.py")
     study = load_study(path)
-    axes = parse_vary(["sensors=8,24,48", "processors=1,4", "scheme=centralized,distributed"],
-                      schemes=list(study.schemes))
-    grid = Grid(path, axes, 2, 120.0)
+    grid = Grid(path, parse_vary(vary, schemes=list(study.schemes)), TIMING_REPLICATIONS,
+                TIMING_UNTIL)
     result = sweep(grid, folder)
     write_report(study, grid, result.rows, folder)
-    return Entry(
-        "Timing: distributed against centralized control", "Sections 1 and 5",
-        "The paper's central claim, measured: response time (between consecutive executed "
-        "commands) and reaction latency (from an obstacle entering the close band to the "
-        "avoiding command) as sensors are added, for one central controller and for the "
-        "distributed scheme, on 1 and 4 processors (a small sweep: 2 replications of 120 s; "
-        "docs/timing.md has the full one and the assumptions). `worst / bound` compares the "
-        "longest simulated reaction with the analytic worst case.",
-        images=["timing/response_time.png", "timing/reaction_latency.png"],
-        markdown=(folder / "summary.md").read_text(encoding="utf-8"))
+    return grid, result.rows, summarize(result.rows, grid.axes)
+
+
+def _pick(entries: list[dict[str, Any]], **params: Any) -> dict[str, Any] | None:
+    return next((e for e in entries
+                 if all(e["params"].get(k) == v for k, v in params.items())), None)
+
+
+def _versus(entries: list[dict[str, Any]], metric: str, stat: str, n: int, *,
+            labels: dict[tuple[str, int], str] | None = None, **fixed: Any) -> str:
+    """``centralized a ± b s, distributed c ± d s (verdict)`` at ``n`` transducers."""
+    names = list(labels.values()) if labels else ["centralized", "distributed"]
+    c = _pick(entries, scheme=names[0], sensors=n, **fixed)
+    d = _pick(entries, scheme=names[1], sensors=n, **fixed)
+    if c is None or d is None:
+        return "not measured"
+    a, b = c[metric][stat], d[metric][stat]
+    if a["mean"] is None or b["mean"] is None:
+        return "not measured"
+    ha, hb = a["ci95"] or 0.0, b["ci95"] or 0.0
+    if b["mean"] + hb < a["mean"] - ha:
+        verdict = "distributed lower, the intervals apart"
+    elif a["mean"] + ha < b["mean"] - hb:
+        verdict = "distributed higher, the intervals apart"
+    else:
+        verdict = "the intervals overlap"
+    return (f"centralized {a['mean']:.3f} ± {ha:.3f} s, distributed {b['mean']:.3f} ± "
+            f"{hb:.3f} s ({verdict})")
+
+
+def _timing_entry(folder: Path) -> list[Entry]:
+    """The timing study in two sweeps: equal hardware first, then more processors.
+
+    The second sweep runs the distributed scheme only: the central controller is one
+    process, so 4 processors change nothing for it, and its rows are the first sweep's.
+    """
+    grid, equal_rows, equal = _timing_sweep(folder, [
+        "sensors=8,24,48", "processors=1", "io=serial,parallel",
+        "scheme=centralized,distributed"])
+    more_folder = folder.parent / f"{folder.name}-processors"
+    more_grid, more_rows, _ = _timing_sweep(more_folder, [
+        "sensors=8,24,48", "processors=4", "io=serial,parallel", "scheme=distributed"])
+    # one table and plot: the central controller (on its one processor) beside the
+    # distributed scheme on 4, each labelled with its processors
+    labels = {("centralized", 1): "centralized, 1 processor",
+              ("distributed", 4): "distributed, 4 processors"}
+    rows = [{**r, "params": {**r["params"], "scheme": labels[key], "processors": 4}}
+            for r in (*equal_rows, *more_rows)
+            if (key := (r["params"]["scheme"], r["params"]["processors"])) in labels]
+    combined = Grid(more_grid.scenario, {**more_grid.axes, "scheme": list(labels.values())},
+                    more_grid.replications, more_grid.until)
+    write_report(load_study(grid.scenario), combined, rows, more_folder)
+    more = summarize(rows, combined.axes)
+    n = max(grid.axes["sensors"])
+    collided = sum(e["runs_with_collisions"] for e in equal)
+    runs = sum(e["replications"] for e in equal)
+    lines = []
+    for io in ("serial", "parallel"):
+        lines.append(
+            f"With {io} I/O at {n} transducers: response time (mean) "
+            f"{_versus(equal, 'response_time', 'mean', n, io=io)}; reaction latency (mean) "
+            f"{_versus(equal, 'reaction_latency', 'mean', n, io=io)}, its worst run's "
+            f"maximum {_versus(equal, 'reaction_latency', 'max', n, io=io)}.")
+    second = [f"With {io} I/O at {n} transducers: reaction latency (mean) "
+              f"{_versus(more, 'reaction_latency', 'mean', n, io=io, labels=labels)}."
+              for io in ("serial", "parallel")]
+    more_collided = sum(e["runs_with_collisions"] for e in more)
+    caveat = (f" {collided} of the {runs} runs collided (ringed in the plots; the "
+              f"collisions column): 8 transducers leave gaps between the cones."
+              if collided else f" None of the {runs} runs collided.")
+    common = (f"{TIMING_REPLICATIONS} replications (seeds 0-{TIMING_REPLICATIONS - 1}) of "
+              f"{TIMING_UNTIL:g} s in the lab per grid point; ± is the half-width of a 95 % "
+              f"confidence interval (Student's t). Both schemes read the same transducers "
+              f"the same way: in the ring's firing order, after a fresh echo, over one "
+              f"serial link that every reader shares or over parallel links, the one I/O "
+              f"parameter of the run (docs/timing.md has a larger sweep).")
+    claim = ("The paper's claim (Section 1): a central controller \"may become a bottleneck "
+             "when the number of sensors increases which may lead to longer response time\" "
+             "(the time between two consecutive commands), while \"the response time for "
+             "avoiding obstacles is critical\". ")
+    return [
+        Entry("Timing on equal hardware: distributed against centralized control",
+              "Sections 1 and 5",
+              claim + "Headline, on equal hardware: both schemes on one processor, with "
+              "serial and with parallel I/O. " + " ".join(lines) + " " + common + caveat
+              + " `worst / bound` compares the longest simulated wait with the analytic "
+              "worst case.",
+              images=[f"{folder.name}/response_time.png",
+                      f"{folder.name}/reaction_latency.png"],
+              markdown=(folder / "summary.md").read_text(encoding="utf-8")),
+        Entry("Timing with more processors for the distributed scheme", "Sections 1 and 5",
+              "The second result: the distributed scheme on a pool of 4 processors, which "
+              "only it can use (six processes), beside the central controller, which is one "
+              "process and runs as on one processor (its rows are the first sweep's). "
+              + " ".join(second) + " " + common
+              + (f" {more_collided} runs collided." if more_collided else ""),
+              images=[f"{more_folder.name}/response_time.png",
+                      f"{more_folder.name}/reaction_latency.png"],
+              markdown=(more_folder / "summary.md").read_text(encoding="utf-8")),
+    ]

@@ -125,11 +125,14 @@ def plot_tolerance_curves(path: Path) -> Path:
     ax = fig.add_subplot()
     ax.plot(ys, [region_width(p, y) for y in ys], label="one reading: 2 y tan(theta)")
     wide = ys[2 * ys * math.tan(p.theta) > 0.2]  # the cones overlap only beyond this
-    ax.plot(wide, [sideways(p, y, 0.2).overlap for y in wide],
-            label="after moving 20 cm sideways: overlap of the two cones")
+    # the two curves below differ by 2 (0.1 - 0.5 tan(theta)), a few millimetres: the first
+    # is drawn wide and pale under the second, dashed, so that both stay visible
+    ax.plot(wide, [sideways(p, y, 0.2).overlap for y in wide], lw=6, alpha=0.35,
+            label="after moving 20 cm sideways: overlap of the two cones (wide)")
     near = ys[ys > p.y_min + 0.5]
-    ax.plot(near, [region_width(p, y - 0.5) for y in near],
-            label="after approaching 0.5 m: 2 (y - 0.5) tan(theta)")
+    ax.plot(near, [region_width(p, y - 0.5) for y in near], ls="--", lw=1.6,
+            label="after approaching 0.5 m: 2 (y - 0.5) tan(theta) (dashed; within "
+                  f"{abs(2 * (0.1 - 0.5 * math.tan(p.theta))) * 1000:.0f} mm of the one above)")
     ring_y = ys[ys > 1.0]
     ax.plot(ring_y, [ring(p, y, 24).overlap for y in ring_y],
             label="two neighbours on a 24-sonar ring, overlap")

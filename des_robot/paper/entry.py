@@ -1,0 +1,19 @@
+"""One item of the report: what the paper shows, and ours."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+__all__ = ["Entry"]
+
+
+@dataclass
+class Entry:
+    """One item of the report: what the paper shows, and ours."""
+
+    title: str
+    section: str
+    text: str = ""
+    images: list[str] = field(default_factory=list)
+    markdown: str = ""
+    missing: str = ""
