@@ -50,7 +50,8 @@ def plot_metric(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]], m
     Solid lines are the mean over replications of each run's mean, with 95 % confidence
     intervals; dashed lines each run's 95th percentile (averaged); for the reaction latency,
     dotted lines are the worst run's maximum and dash-dotted ones the analytic bound. A grid
-    point where some run collided is ringed in black and labelled ``runs collided / runs``.
+    point where some run collided is ringed in the scheme's colour and labelled
+    ``runs collided / runs``.
     """
     x = x_axis(axes)
     reps = sorted({int(e["replications"]) for e in entries})
@@ -90,13 +91,15 @@ def plot_metric(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]], m
             hit = [(px, m, e) for px, m, (_, e) in zip(xs, mean, pts, strict=True)
                    if e.get("runs_with_collisions") and m is not None]
             if hit:
-                ax.scatter([h[0] for h in hit], [h[1] for h in hit], s=140,
-                           facecolors="none", edgecolors="black", linewidths=1.4, zorder=5,
+                # one ring size and label row per scheme, so that two rings on one point
+                # stay apart
+                ax.scatter([h[0] for h in hit], [h[1] for h in hit], s=130 + 90 * i,
+                           facecolors="none", edgecolors=colour, linewidths=1.4, zorder=5,
                            label=f"{scheme}: collided")
                 for px, m, e in hit:
-                    ax.annotate(f"{e['runs_with_collisions']}/{e['replications']}", (px, m),
-                                textcoords="offset points", xytext=(6, -12), fontsize=7,
-                                color=colour)
+                    ax.annotate(f"{e['runs_with_collisions']}/{e['replications']} collided",
+                                (px, m), textcoords="offset points", xytext=(8, -14 - 9 * i),
+                                fontsize=6.5, color=colour)
             ax.plot(xs, _nan([s["p95"]["mean"] for s in stats]), color=colour, ls="--",
                     alpha=0.7, label=f"{scheme}: p95")
             if metric == "reaction_latency":
