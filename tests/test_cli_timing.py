@@ -94,6 +94,8 @@ def test_a_failing_run_exits_1_keeping_the_finished_runs(tmp_path, capsys):
     (["--vary", "processors=1.5"], r"'1.5' is not a whole number"),
     (["--vary", "scheme=hybrid"], r"unknown scheme 'hybrid'; must be one of "
                                   r"\['centralized', 'distributed'\]"),
+    (["--vary", "io=usb"], r"--vary io: unknown I/O mode 'usb'; must be one of "
+                           r"\['serial', 'parallel'\]"),
     (["--replications", "0"], r"--replications must be >= 1, got 0"),
     (["--replications", "three"], r"--replications: 'three' is not a whole number"),
     (["--until", "-5"], r"--until must be > 0, got -5"),

@@ -19,14 +19,16 @@ __all__ = ["register"]
 EPILOG = """\
 examples:
   des-robot timing sim/timing.py --vary sensors=8,12,24,48 --vary processors=1,2,4 \\
-      --replications 3 --until 300 --out out/timing
+      --vary io=serial,parallel --replications 5 --until 300 --out out/timing
   des-robot timing sim/timing.py --vary sensors=8,48 --vary scheme=distributed \\
       --replications 2 --until 60 --dask tcp://127.0.0.1:8786
 
 --vary takes sensors (a multiple of 4), processors (0 = one per process), scheme,
-world, read_time, interpret_time (seconds per transducer) or any Timing parameter
-(e.g. decision_time). Run the same command again after an interruption: the runs
-already in DIR/results.jsonl are skipped.
+io (serial: one link shared by every reader; parallel: one per transducer; the same
+for both schemes), world, read_time, interpret_time (seconds per transducer) or any
+Timing parameter (e.g. decision_time). Intervals are 95 % (Student's t). Run the
+same command again after an interruption: the runs already in DIR/results.jsonl are
+skipped.
 """
 
 

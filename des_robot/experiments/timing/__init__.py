@@ -13,10 +13,11 @@ from des_robot.experiments.timing.bound import Bound, reaction_bound
 from des_robot.experiments.timing.grid import Grid, parse_vary
 from des_robot.experiments.timing.models import SCHEMES, Scheme, centralized, distributed
 from des_robot.experiments.timing.runner import RunSpec, run
-from des_robot.experiments.timing.sensing import SensorCosts, with_sensors
+from des_robot.experiments.timing.sensing import IO_MODES, SensorCosts, with_sensors
 from des_robot.experiments.timing.sweep import SweepError, SweepResult
 
 __all__ = [
+    "IO_MODES",
     "SCHEMES",
     "Bound",
     "Grid",
