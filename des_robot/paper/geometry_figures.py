@@ -263,7 +263,7 @@ def plot_same_reading(p: SonarParams, path: Path, y: float = Y, dx: float = DX) 
                   if k == 0 else None)
         ax.plot(*zip(*points, strict=True), marker="*", color=EDGE, ms=10, ls="",
                 label="measured point(s)")
-        _finish(ax, fig, f"y' = y = {y:g} m: {name}", path)
+        _finish(ax, fig, f"y' = y = {y:g} m:\n{name}", path)
     fig.suptitle("P assumes the echoing point uniform over the union of the two footprints "
                  "(see the scene-model entry)", fontsize=8)
     fig.tight_layout()
@@ -292,7 +292,7 @@ def plot_different_readings(p: SonarParams, path: Path, y: float = Y, dx: float 
                   f"{'edge' if y2 > y else 'object'} here: width {reg.width:.3f} m "
                   f"(certain)" if k == 0 else None, lw=6, alpha=0.5)
         where = "the left dx strip" if y2 > y else "the right dx strip, at depth y'"
-        _finish(ax, fig, f"y' = {y2:g} m {'>' if y2 > y else '<'} y = {y:g} m: {where}",
+        _finish(ax, fig, f"y' = {y2:g} m {'>' if y2 > y else '<'} y = {y:g} m:\n{where}",
                 path)
     fig.tight_layout()
     fig.savefig(path)
