@@ -189,11 +189,17 @@ def test_the_summary_has_a_row_per_scheme_and_point_with_confidence_intervals(tm
         assert e["bound_holds"] is True
     md = summary_markdown(entries, g.axes)
     # the confidence level and the replications first, a blank line, then the table
-    note, blank, *table = md.splitlines()
+    note, blank, *rest = md.splitlines()
     assert "95 % confidence interval" in note
     assert "over 2 replications" in note
     assert blank == ""
+    table = rest[:rest.index("")]
     assert len(table) == 2 + len(entries)
+    # then the paper's claim and one verdict per number of processors (here one: 2)
+    claim, verdicts = rest[len(table) + 1], rest[len(table) + 3:]
+    assert claim.startswith("The paper's claim (Section 1)")
+    assert len(verdicts) == 1
+    assert verdicts[0].startswith("- 2 processors, which only the distributed scheme can use")
     assert table[0].startswith("| scheme | sensors | response mean")
     assert all(row.endswith(f"| {e['collisions']} ({e['runs_with_collisions']}) |")
                for row, e in zip(table[2:], entries, strict=True))

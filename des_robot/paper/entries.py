@@ -11,6 +11,7 @@ from typing import Any
 from des_robot.core.loader import load_model
 from des_robot.diagram import have_dot, table_markdown, write
 from des_robot.experiments.run import run_scenario
+from des_robot.experiments.timing.claim import claim_lines, compare
 from des_robot.experiments.timing.grid import Grid, parse_vary
 from des_robot.experiments.timing.report import write_report
 from des_robot.experiments.timing.runner import load_study
@@ -163,33 +164,6 @@ def _timing_sweep(folder: Path, vary: list[str]
     return grid, result.rows, summarize(result.rows, grid.axes)
 
 
-def _pick(entries: list[dict[str, Any]], **params: Any) -> dict[str, Any] | None:
-    return next((e for e in entries
-                 if all(e["params"].get(k) == v for k, v in params.items())), None)
-
-
-def _versus(entries: list[dict[str, Any]], metric: str, stat: str, n: int, *,
-            labels: dict[tuple[str, int], str] | None = None, **fixed: Any) -> str:
-    """``centralized a ± b s, distributed c ± d s (verdict)`` at ``n`` transducers."""
-    names = list(labels.values()) if labels else ["centralized", "distributed"]
-    c = _pick(entries, scheme=names[0], sensors=n, **fixed)
-    d = _pick(entries, scheme=names[1], sensors=n, **fixed)
-    if c is None or d is None:
-        return "not measured"
-    a, b = c[metric][stat], d[metric][stat]
-    if a["mean"] is None or b["mean"] is None:
-        return "not measured"
-    ha, hb = a["ci95"] or 0.0, b["ci95"] or 0.0
-    if b["mean"] + hb < a["mean"] - ha:
-        verdict = "distributed lower, the intervals apart"
-    elif a["mean"] + ha < b["mean"] - hb:
-        verdict = "distributed higher, the intervals apart"
-    else:
-        verdict = "the intervals overlap"
-    return (f"centralized {a['mean']:.3f} ± {ha:.3f} s, distributed {b['mean']:.3f} ± "
-            f"{hb:.3f} s ({verdict})")
-
-
 def _timing_entry(folder: Path) -> list[Entry]:
     """The timing study in two sweeps: equal hardware first, then more processors.
 
@@ -209,6 +183,7 @@ def _timing_entry(folder: Path) -> list[Entry]:
     rows = [{**r, "params": {**r["params"], "scheme": labels[key], "processors": 4}}
             for r in (*equal_rows, *more_rows)
             if (key := (r["params"]["scheme"], r["params"]["processors"])) in labels]
+    names = (labels[("centralized", 1)], labels[("distributed", 4)])
     combined = Grid(more_grid.scenario, {**more_grid.axes, "scheme": list(labels.values())},
                     more_grid.replications, more_grid.until)
     write_report(load_study(grid.scenario), combined, rows, more_folder)
@@ -216,15 +191,10 @@ def _timing_entry(folder: Path) -> list[Entry]:
     n = max(grid.axes["sensors"])
     collided = sum(e["runs_with_collisions"] for e in equal)
     runs = sum(e["replications"] for e in equal)
-    lines = []
-    for io in ("serial", "parallel"):
-        lines.append(
-            f"With {io} I/O at {n} transducers: response time (mean) "
-            f"{_versus(equal, 'response_time', 'mean', n, io=io)}; reaction latency (mean) "
-            f"{_versus(equal, 'reaction_latency', 'mean', n, io=io)}, its worst run's "
-            f"maximum {_versus(equal, 'reaction_latency', 'max', n, io=io)}.")
+    worst = [f"{io} I/O {compare(equal, 'reaction_latency', 'max', n, io=io)}"
+             for io in ("serial", "parallel")]
     second = [f"With {io} I/O at {n} transducers: reaction latency (mean) "
-              f"{_versus(more, 'reaction_latency', 'mean', n, io=io, labels=labels)}."
+              f"{compare(more, 'reaction_latency', 'mean', n, io=io, names=names)}."
               for io in ("serial", "parallel")]
     more_collided = sum(e["runs_with_collisions"] for e in more)
     caveat = (f" {collided} of the {runs} runs collided (ringed in the plots; the "
@@ -236,15 +206,17 @@ def _timing_entry(folder: Path) -> list[Entry]:
               f"the same way: in the ring's firing order, after a fresh echo, over one "
               f"serial link that every reader shares or over parallel links, the one I/O "
               f"parameter of the run (docs/timing.md has a larger sweep).")
-    claim = ("The paper's claim (Section 1): a central controller \"may become a bottleneck "
-             "when the number of sensors increases which may lead to longer response time\" "
-             "(the time between two consecutive commands), while \"the response time for "
-             "avoiding obstacles is critical\". ")
+    verdicts = " ".join(claim_lines(equal, grid.axes))
     return [
         Entry("Timing on equal hardware: distributed against centralized control",
               "Sections 1 and 5",
-              claim + "Headline, on equal hardware: both schemes on one processor, with "
-              "serial and with parallel I/O. " + " ".join(lines) + " " + common + caveat
+              "The paper's claim that a central controller becomes a bottleneck as sensors "
+              "are added, while the response to obstacles must stay fast, tested on equal "
+              "hardware: both schemes on one processor, with serial and with parallel I/O "
+              "(the claim, as tested, is stated under the table). " + verdicts
+              + f" Each run's longest reaction at N = {n}, mean over the runs: "
+              + "; ".join(worst) + ". "
+              + common + caveat
               + " `worst / bound` compares the longest simulated wait with the analytic "
               "worst case.",
               images=[f"{folder.name}/response_time.png",

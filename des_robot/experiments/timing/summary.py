@@ -8,6 +8,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from des_robot.experiments.timing.claim import CLAIM, claim_lines
 from des_robot.experiments.timing.stats import CONFIDENCE, mean_ci
 
 __all__ = ["ci_note", "summarize", "summary_markdown", "write_summary"]
@@ -100,7 +101,12 @@ def _cell(stat: dict[str, Any]) -> str:
 
 
 def summary_markdown(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]]) -> str:
-    """The summary as a Markdown table (times in seconds)."""
+    """The summary as a Markdown table (times in seconds).
+
+    When the sweep compares the two built-in schemes over several numbers of sensors, the
+    table is followed by the paper's claim and whether it holds at each combination of the
+    other parameters (:func:`~des_robot.experiments.timing.claim.claim_lines`).
+    """
     names = ["scheme", *(k for k in axes if k != "scheme" and len(axes[k]) > 1)]
     head = [*names, "response mean", "response p95", "response max", "reaction mean",
             "reaction p95", "reaction max", "worst / bound", "reactions", "util.",
@@ -119,6 +125,9 @@ def summary_markdown(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any
                  worst, str(e["reactions"]), util,
                  f"{e['collisions']} ({e.get('runs_with_collisions', 0)})"]
         lines.append("| " + " | ".join(cells) + " |")
+    verdicts = claim_lines(entries, axes)
+    if verdicts:
+        lines += ["", CLAIM, "", *(f"- {v}" for v in verdicts)]
     return "\n".join(lines) + "\n"
 
 
