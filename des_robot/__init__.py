@@ -23,6 +23,7 @@ from des_robot.core.check import Check, CheckResult, assert_check
 from des_robot.core.commands import Arg, Command, CommandSet, CommandSpec
 from des_robot.core.interpretation import Band, Bands, BandTracker
 from des_robot.core.model import Model
+from des_robot.core.robot import Body, Bumpers, Drive, Feed, Robot, SonarRing
 from des_robot.core.sensors import (
     ClientKind,
     ClientSpec,
@@ -75,6 +76,8 @@ __all__ = [
     "Band",
     "BandTracker",
     "Bands",
+    "Body",
+    "Bumpers",
     "Check",
     "CheckFailed",
     "CheckResult",
@@ -89,8 +92,10 @@ __all__ = [
     "DecisionTable",
     "DeclarationError",
     "DesRobotError",
+    "Drive",
     "DumbSensor",
     "Event",
+    "Feed",
     "IntelligentSensor",
     "InvalidModel",
     "InvalidWorld",
@@ -101,10 +106,12 @@ __all__ = [
     "OneOf",
     "Path",
     "Pose",
+    "Robot",
     "Row",
     "Scenario",
     "Simulation",
     "SimulationError",
+    "SonarRing",
     "State",
     "Step",
     "Timing",

@@ -10,14 +10,20 @@ from des_robot import (
     Arg,
     Automaton,
     Bands,
+    Body,
+    Bumpers,
     ClientKind,
     ClientSpec,
     CommandSet,
     CommandSpec,
     DecisionTable,
+    Drive,
     Event,
+    Feed,
     LogicalSensor,
     Model,
+    Robot,
+    SonarRing,
     checks,
 )
 
@@ -119,6 +125,36 @@ Y_MIN, Y_MAX = 0.15, 10.7  # metres
 CLOSE_FAR = Bands("close-far", [("c", Y_MIN, 0.6), ("f", 0.6, Y_MAX)],
                   range=(Y_MIN, Y_MAX), hysteresis=0.05)
 
+# -- the robot itself ---------------------------------------------------------------------
+# Body: Transitions Research Corporation's LABMATE, a square platform of about 30 in
+# (0.762 m) on a side (paper Section 5, Figures 11-12; the size is the manufacturer's).
+# Drive: it translates or turns in place and "has to stop first before changing direction"
+# (Section 5.1); the paper gives no speeds, so 0.3 m/s, 45 deg/s and the 0.3 s stop are ours
+# (docs/simulation.md). Sonar: 24 transducers (Section 5), cone half-angle 11 degrees
+# (Section 4, Figure 4), Polaroid range 6 in to 35 ft (0.15-10.7 m); mounted 0.38 m from the
+# centre, at the platform's edge; fired in four groups of six, 60 degrees apart, against
+# crosstalk; t_m = 2 y_max / v_s (Section 3.4) with v_s = 343 m/s (dry air at 20 deg C).
+ROBOT = Robot(
+    "labmate",
+    body=Body.rectangle(0.762, 0.762),
+    drive=Drive("synchro", speed=0.3, turn_rate=math.radians(45.0), stop_time=0.3),
+    sonar=SonarRing(count=N_SONARS, first_angle=math.radians(FIRST_ANGLE_DEG),
+                    mount_radius=0.38, cone_half_angle=math.radians(11.0),
+                    range_min=Y_MIN, range_max=Y_MAX, firing_groups=4,
+                    speed_of_sound=343.0),
+    bumpers=Bumpers(sides=("front", "back"), event="BUMP"),
+    bindings={"GO-FRWD": "forward", "GO-BKWD": "backward", "TURN-LEFT": "turn-left",
+              "TURN-RIGHT": "turn-right", "STOP": "stop", "RESET": "reset",
+              "READ-SONAR": "read-sonar", "GET-POSITION": "get-position"},
+    done_event="DONE",
+)
+
+# -- wiring: which logical sensor, read through T, feeds each column of Table 1 ---------------
+WIRING = {"table1": {"d_right": Feed("LS-RIGHT", "close-far"),
+                     "d_left": Feed("LS-LEFT", "close-far"),
+                     "d_frwd": Feed("LS-FRWD", "close-far"),
+                     "d_bkwd": Feed("LS-BKWD", "close-far")}}
+
 # -- clients and their priorities (paper Section 5.3-5.4; 1 is the highest) ---------------
 CLIENTS = {
     "collision-avoidance": ClientSpec("collision-avoidance", ClientKind.COMMANDING_SENSOR, 1),
@@ -135,13 +171,9 @@ model = Model(
     interpretations={"close-far": CLOSE_FAR},
     sensors=SENSORS,
     clients=CLIENTS,
-    parameters={
-        "n_sensors": N_SONARS,
-        "first_angle": math.radians(FIRST_ANGLE_DEG),
-        "theta": math.radians(11.0),
-        "y_min": Y_MIN,
-        "y_max": Y_MAX,
-    },
+    robot=ROBOT,
+    wiring=WIRING,
+    reactions={"collision-avoidance": "table1"},
     checks=[
         checks.passes_through(fsm, MOTION, MOTION, via={"IDLE"},
                               name="every direction change passes IDLE"),

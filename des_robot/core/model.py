@@ -10,11 +10,27 @@ from des_robot.core.automaton import Automaton
 from des_robot.core.check import Check, CheckResult, valid
 from des_robot.core.commands import CommandSet
 from des_robot.core.interpretation import Bands
+from des_robot.core.robot import Feed, Robot
 from des_robot.core.sensors import ClientSpec, LogicalSensor
 from des_robot.core.table import Command, DecisionTable, OneOf
 from des_robot.errors import DeclarationError
 
-__all__ = ["Model"]
+__all__ = ["Model", "ring_parameters"]
+
+_RING_KEYS = ("n_sensors", "first_angle", "theta", "y_min", "y_max", "mount_radius")
+
+
+def ring_parameters(robot: Robot) -> dict[str, Any]:
+    """The ring's figures under the keys of :attr:`Model.parameters` (for older readers)."""
+    s = robot.sonar
+    if s is None:
+        return {}
+    out: dict[str, Any] = {"n_sensors": s.count, "theta": s.cone_half_angle,
+                           "y_min": s.range_min, "y_max": s.range_max,
+                           "mount_radius": s.mount_radius}
+    if s.angles is None and s.spacing is None:
+        out["first_angle"] = s.first_angle
+    return out
 
 
 @dataclass(frozen=True)
@@ -40,7 +56,17 @@ class Model:
     checks : iterable of Check
         Properties the model must satisfy, besides every object's own validation.
     parameters : mapping
-        Free-form physical parameters (speeds, sizes) for the runtime.
+        Free-form figures for your own clients. With a ``robot`` that has a sonar ring, the
+        ring's figures are added under ``n_sensors``, ``first_angle``, ``theta``, ``y_min``,
+        ``y_max`` and ``mount_radius`` (and may not be given here too).
+    robot : Robot, optional
+        The robot itself: body, drive, sonar ring, bumpers and command bindings
+        (:mod:`des_robot.core.robot`). The simulator, plots and analyses read it.
+    wiring : mapping table -> (mapping input -> Feed or sensor name)
+        Which logical sensor, through which interpretation, feeds each input of a table;
+        every input but ``state`` of a wired table must be fed.
+    reactions : mapping client -> table
+        The table each reaction client (``collision_avoidance``) uses.
     """
 
     name: str
@@ -52,10 +78,19 @@ class Model:
     clients: Mapping[str, ClientSpec] = field(default_factory=dict)
     checks: tuple[Check, ...] = ()
     parameters: Mapping[str, Any] = field(default_factory=dict)
+    robot: Robot | None = None
+    wiring: Mapping[str, Mapping[str, Feed | str]] = field(default_factory=dict)
+    reactions: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "checks", tuple(self.checks))
-        problems = []
+        problems: list[str] = []
+        if self.robot is not None:
+            if not isinstance(self.robot, Robot):
+                problems.append(f"robot must be a Robot, got {self.robot!r}")
+            else:
+                problems += self._robot_problems(self.robot)
+        problems += self._wiring_problems()
         if not isinstance(self.automaton, Automaton):
             problems.append(f"automaton must be an Automaton, got {self.automaton!r}")
         else:
@@ -83,6 +118,101 @@ class Model:
                                     f"0..{n_sensors - 1}")
         if problems:
             raise DeclarationError(problems, subject=self.name)
+
+    def _robot_problems(self, robot: Robot) -> list[str]:
+        problems = []
+        for cmd in robot.bindings:
+            if cmd not in self.commands:
+                problems.append(f"robot.bindings[{cmd!r}] names no command of the model; "
+                                f"commands: {list(self.commands)!r}")
+        events = set(self.automaton.events) if isinstance(self.automaton, Automaton) else set()
+        if robot.bumpers.sides and robot.bumpers.event not in events:
+            problems.append(f"robot.bumpers.event {robot.bumpers.event!r} is not an event of "
+                            f"the automaton")
+        if robot.done_event is not None and robot.done_event not in events:
+            problems.append(f"robot.done_event {robot.done_event!r} is not an event of the "
+                            f"automaton")
+        ring = ring_parameters(robot)
+        twice = sorted(k for k in _RING_KEYS if k in self.parameters
+                       and self.parameters[k] != ring.get(k))
+        if ring and twice:
+            problems.append(f"parameters {twice!r} repeat the robot's sonar ring; declare "
+                            f"them once, in robot.sonar")
+        elif ring:
+            object.__setattr__(self, "parameters", {**self.parameters, **ring})
+        return problems
+
+    def _wiring_problems(self) -> list[str]:
+        problems = []
+        wiring: dict[str, dict[str, Feed]] = {}
+        fed: dict[str, str | None] = {}
+        for tname, inputs in self.wiring.items():
+            table = self.tables.get(tname)
+            if table is None:
+                problems.append(f"wiring[{tname!r}]: no such table; tables: "
+                                f"{sorted(self.tables)!r}")
+                continue
+            feeds = {k: Feed(v) if isinstance(v, str) else v for k, v in inputs.items()}
+            wiring[tname] = feeds
+            for col in table.columns:
+                if col != "state" and col not in feeds:
+                    problems.append(f"wiring[{tname!r}]: table input {col!r} is bound to no "
+                                    f"sensor")
+            for col, feed in feeds.items():
+                where = f"wiring[{tname!r}][{col!r}]"
+                if not isinstance(feed, Feed):
+                    problems.append(f"{where} must be a Feed or a logical sensor name, got "
+                                    f"{feed!r}")
+                    continue
+                if col not in table.columns or col == "state":
+                    problems.append(f"{where}: {col!r} is not an input of table {tname!r}; "
+                                    f"inputs: {[c for c in table.columns if c != 'state']!r}")
+                if feed.sensor not in self.sensors:
+                    problems.append(f"{where}: logical sensor {feed.sensor!r} is not declared; "
+                                    f"sensors: {sorted(self.sensors)!r}")
+                    continue
+                bands = self.bands_for(feed)
+                if bands is None:
+                    problems.append(f"{where}: no interpretation "
+                                    f"{feed.interpretation or feed.sensor!r} for "
+                                    f"{feed.sensor!r}; interpretations: "
+                                    f"{sorted(self.interpretations)!r}")
+                    continue
+                if col in table.domains:
+                    labels = {b.label for b in bands.bands}
+                    lack = [v for v in table.domains[col] if v not in labels]
+                    if lack:
+                        problems.append(f"{where}: interpretation {bands.name!r} never gives "
+                                        f"{lack!r}")
+                if feed.sensor in fed and fed[feed.sensor] != feed.interpretation:
+                    problems.append(f"{where}: logical sensor {feed.sensor!r} is read through "
+                                    f"two interpretations; one per sensor")
+                fed[feed.sensor] = feed.interpretation
+        object.__setattr__(self, "wiring", wiring)
+        for client, tname in self.reactions.items():
+            if tname not in self.tables:
+                problems.append(f"reactions[{client!r}]: no table {tname!r}; tables: "
+                                f"{sorted(self.tables)!r}")
+            elif tname not in wiring:
+                problems.append(f"reactions[{client!r}]: table {tname!r} has no wiring (which "
+                                f"sensor feeds each input)")
+        return problems
+
+    def bands_for(self, feed: Feed | str) -> Bands | None:
+        """The interpretation that reads ``feed``: its own, the sensor's, else the default."""
+        if isinstance(feed, str):
+            feed = Feed(feed)
+        interp = self.interpretations
+        if feed.interpretation is not None:
+            return interp.get(feed.interpretation)
+        if feed.sensor in interp:
+            return interp[feed.sensor]
+        return next((b for k, b in interp.items() if k not in self.sensors), None)
+
+    def inputs_of(self, table: str) -> dict[str, str]:
+        """Table input -> logical sensor, as the model wires ``table`` (empty if it does not)."""
+        return {col: f.sensor for col, f in self.wiring.get(table, {}).items()
+                if isinstance(f, Feed)}
 
     def all_checks(self) -> list[Check]:
         """Every object's validation, then the declared checks, in a stable order."""

@@ -43,7 +43,7 @@ def build_simulation(model: Model, world: World, start: Pose,
     goal : (x, y), optional
         For clients that need one (the goal-directed client).
     timing : Timing, optional
-        Time constants (the defaults if omitted).
+        Time constants (the model's robot's if omitted, :meth:`Timing.for_robot`).
     seed, trace, noise, stale, record_scans, priorities
         As for :class:`~des_robot.runtime.system.Simulation`.
 
@@ -52,8 +52,8 @@ def build_simulation(model: Model, world: World, start: Pose,
     Simulation
         Ready to :meth:`~des_robot.runtime.system.Simulation.run`.
     """
-    sim = Simulation(model, world, start, [], timing=timing or Timing(), seed=seed,
-                     trace=trace, priorities=priorities, noise=noise,
+    sim = Simulation(model, world, start, [], timing=timing or Timing.for_robot(model.robot),
+                     seed=seed, trace=trace, priorities=priorities, noise=noise,
                      record_scans=record_scans, stale=stale)
     # load (or, on a machine's first run, compile) the sonar kernel now: a one-time cost of
     # the set-up, not of the run (des_robot.geometry.sonar.cone_jit)

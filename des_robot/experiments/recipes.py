@@ -12,8 +12,10 @@ import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from des_robot.core.commands import Command
 from des_robot.core.model import Model
 from des_robot.core.sensors import ClientKind, ClientSpec
+from des_robot.core.table import OneOf
 from des_robot.geometry import World
 from des_robot.runtime import clients as builtin
 from des_robot.runtime.system import ClientProcess, Simulation
@@ -25,6 +27,7 @@ __all__ = [
     "custom",
     "goal_directed",
     "navigator",
+    "reaction_table",
 ]
 
 
@@ -63,21 +66,83 @@ class ClientRecipe:
         return ClientSpec(self.name, self.kind, self.fallback_priority)
 
 
-def collision_avoidance(*, table: str = "table1", mirror: bool = True,
+def reaction_table(model: Model, client: str, table: str | None = None) -> str:
+    """The table a reaction client uses, checked to be usable as the paper's Table 1 is.
+
+    ``table`` if given, else the one the model's ``reactions`` names for ``client``, else the
+    model's only wired table. The table must be wired (every input but ``state`` fed by a
+    logical sensor), have a ``state`` input whose values are states of the automaton (the
+    states it reacts in), and output only commands the robot binds to a drive action.
+
+    Raises
+    ------
+    ValueError
+        Naming the client, the table and what is missing.
+    """
+    if table is None:
+        table = model.reactions.get(client)
+    if table is None:
+        wired = list(model.wiring)
+        if len(wired) != 1:
+            raise ValueError(f"client {client!r}: the model names no table for it (declare "
+                             f"Model(reactions={{{client!r}: TABLE}})); wired tables: "
+                             f"{sorted(wired)!r}")
+        table = wired[0]
+    if table not in model.tables:
+        raise ValueError(f"client {client!r}: the model has no table {table!r}; it has "
+                         f"{sorted(model.tables)!r}")
+    tab = model.tables[table]
+    problems = []
+    if table not in model.wiring:
+        problems.append("no wiring (Model(wiring=...): which logical sensor feeds each "
+                        f"input of {list(tab.columns)!r})")
+    states = tab.domains.get("state")
+    if states is None:
+        problems.append("no 'state' input (the broadcast state the table reacts in)")
+    else:
+        unknown = sorted(set(states) - set(model.automaton.states))
+        if unknown:
+            problems.append(f"its 'state' values {unknown!r} are not states of the automaton")
+    bound = model.robot.bindings if model.robot is not None else {}
+    outputs = sorted({c.name for row in tab.rows for c in _commands(row.output)})
+    unbound = [c for c in outputs if c not in bound]
+    if unbound:
+        problems.append(f"its commands {unbound!r} are bound to no drive action "
+                        f"(Robot.bindings)")
+    if problems:
+        raise ValueError(f"client {client!r}, table {table!r}: " + "; ".join(problems))
+    return table
+
+
+def _commands(out: object) -> tuple[Command, ...]:
+    if isinstance(out, OneOf):
+        return tuple(out.options)
+    return (out,) if isinstance(out, Command) else ()
+
+
+def collision_avoidance(*, table: str | None = None, mirror: bool = True,
                         angle: float | None = None, name: str = "collision-avoidance",
                         priority: int | None = None) -> ClientRecipe:
-    """The commanding sensor: Table 1 (F) over the four logical sensors through T.
+    """The commanding sensor: a reaction table (F) over the logical sensors through T.
 
-    Its priority is ``priority``, else the model's declared one, else 1: the paper's
-    Section 5.3 reserves 1 for collision avoidance.
+    The table is ``table``, else the one the model's ``reactions`` names for this client;
+    the model's ``wiring`` says which logical sensor feeds each of its inputs. Both are
+    checked when the run is built (:func:`reaction_table`). ``mirror`` swaps the commands
+    the robot binds to ``turn-left`` and ``turn-right``. Its priority is ``priority``, else
+    the model's declared one, else 1: the paper's Section 5.3 reserves 1 for collision
+    avoidance.
     """
 
     def make(frame: Frame) -> ClientProcess:
-        if table not in frame.model.tables:
-            raise ValueError(f"client {name!r}: the model has no table {table!r}; it has "
-                             f"{sorted(frame.model.tables)!r}")
-        return functools.partial(builtin.collision_avoidance, table=frame.model.tables[table],
-                                 mirror=mirror, angle=angle)
+        model = frame.model
+        tname = reaction_table(model, name, table)
+        bound = model.robot.bindings if model.robot is not None else {}
+        left = [c for c, a in bound.items() if a == "turn-left"]
+        right = [c for c, a in bound.items() if a == "turn-right"]
+        swap = {left[0]: right[0], right[0]: left[0]} if left and right else {}
+        return functools.partial(builtin.collision_avoidance, table=model.tables[tname],
+                                 inputs=model.inputs_of(tname), mirror=mirror, angle=angle,
+                                 swap=swap)
 
     return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1)
 

@@ -18,7 +18,8 @@ from des_robot.core.model import Model
 from des_robot.errors import ModelLoadError
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.recipes import ClientRecipe
-from des_robot.geometry import Pose, World, footprint, load_world
+from des_robot.geometry import Body, Pose, World, footprint, load_world
+from des_robot.geometry.robot import body_for
 from des_robot.runtime.params import Timing
 from des_robot.runtime.system import Simulation
 
@@ -136,12 +137,17 @@ def scenario_world(sc: Scenario, name: str | None = None) -> World:
     return load_world(text, dirs)
 
 
-def scenario_poses(sc: Scenario, w: World) -> tuple[Pose, tuple[float, float] | None]:
-    """The scenario's start pose and goal in ``w``, refused when not in free space."""
+def scenario_poses(sc: Scenario, w: World, body: Body | None = None
+                   ) -> tuple[Pose, tuple[float, float] | None]:
+    """The scenario's start pose and goal in ``w``, refused when not in free space.
+
+    ``body`` is the robot's footprint (the model's, :func:`~des_robot.geometry.robot.body_for`;
+    the default geometry body if omitted).
+    """
     import shapely
 
     start = _pose(w, sc.start, "start")
-    if not w.contains_free(footprint(start)):
+    if not w.contains_free(footprint(start) if body is None else footprint(start, body)):
         raise ValueError(f"the robot starts inside an obstacle or outside world {w.name!r} "
                          f"at ({start.x:g}, {start.y:g})")
     if sc.goal is None:
@@ -159,8 +165,8 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
     base = sc.source.parent if sc.source is not None else Path.cwd()
     model = load_model(base / sc.model)
     w = scenario_world(sc, world)
-    start, goal = scenario_poses(sc, w)
-    t = Timing().with_(**{**sc.timing, **(timing or {})})
+    start, goal = scenario_poses(sc, w, body_for(model))
+    t = Timing.for_robot(model.robot, **{**sc.timing, **(timing or {})})
     sim = build_simulation(model, w, start, sc.clients, goal=goal, timing=t,
                            seed=sc.seed if seed is None else seed, trace=trace,
                            noise=sc.noise, stale=sc.stale)

@@ -75,37 +75,71 @@ class Pose:
 
 @dataclass(frozen=True)
 class Body:
-    """Rectangular robot body centred on the pose: ``length`` along the heading, ``width`` across.
+    """Robot body in its own frame (x forward, y left), centred on the pose.
+
+    By default a rectangle, ``length`` along the heading and ``width`` across. With
+    ``outline``, any convex polygon (counter-clockwise, the centre inside) instead; ``length``
+    and ``width`` are then its extents. The contact and sweep code needs convexity: a
+    translation sweeps the hull of the two end footprints, a rotation the corners' sectors.
 
     Raises
     ------
     ValueError
-        If a side is not positive.
+        If a side is not positive, or the outline is not convex round the centre.
 
     Examples
     --------
     >>> round(Body().radius, 4)
     0.5388
+    >>> Body.polygon([(0.2, 0.0), (-0.1, 0.1), (-0.1, -0.1)]).corners().shape
+    (3, 2)
     """
 
     length: float = 0.762
     """Extent along the heading (m); the LABMATE is 30 in = 0.762 m."""
     width: float = 0.762
     """Extent across the heading (m)."""
+    outline: tuple[tuple[float, float], ...] = ()
+    """The corners counter-clockwise (m), or empty for the ``length`` x ``width`` rectangle."""
 
     def __post_init__(self) -> None:
         _finite("Body", length=self.length, width=self.width)
         for key in ("length", "width"):
             if getattr(self, key) <= 0:
                 raise ValueError(f"Body.{key} must be > 0, got {getattr(self, key)!r}")
+        if self.outline:
+            pts = np.asarray(self.outline, dtype=float)
+            if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3 or \
+                    not np.isfinite(pts).all():
+                raise ValueError(f"Body.outline must be at least 3 finite (x, y) points, got "
+                                 f"{self.outline!r}")
+            nxt = np.roll(pts, -1, axis=0)
+            # every edge must have the centre and the next corner on its left
+            centre = (nxt[:, 0] - pts[:, 0]) * -pts[:, 1] - (nxt[:, 1] - pts[:, 1]) * -pts[:, 0]
+            d1, d2 = nxt - pts, np.roll(pts, -2, axis=0) - nxt
+            turn = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+            if (centre <= 0).any() or (turn <= 0).any():
+                raise ValueError("Body.outline must be convex, counter-clockwise and contain "
+                                 "the centre (0, 0)")
+
+    @classmethod
+    def polygon(cls, points: Sequence[Sequence[float]]) -> Body:
+        """A body of any convex outline (counter-clockwise round the centre)."""
+        pts = tuple((float(x), float(y)) for x, y in points)
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        return cls(max(xs) - min(xs), max(ys) - min(ys), pts)
 
     @property
     def radius(self) -> float:
         """Distance from the centre to a corner (m): the radius swept by a rotation in place."""
+        if self.outline:
+            return float(max(math.hypot(x, y) for x, y in self.outline))
         return math.hypot(self.length / 2, self.width / 2)
 
     def corners(self) -> NDArray[np.float64]:
-        """Corners in the body frame, counter-clockwise from front-right, shape (4, 2)."""
+        """Corners in the body frame, counter-clockwise from front-right, shape (k, 2)."""
+        if self.outline:
+            return np.array(self.outline, dtype=float)
         a, b = self.length / 2, self.width / 2
         return np.array([[a, -b], [a, b], [-a, b], [-a, -b]])
 

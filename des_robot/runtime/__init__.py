@@ -3,7 +3,7 @@
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.clients import collision_avoidance, goal_directed, navigator
 from des_robot.runtime.context import ClientContext, SensorBus
-from des_robot.runtime.controller import LABMATE_BINDINGS, Controller
+from des_robot.runtime.controller import Controller
 from des_robot.runtime.driver import Driver, Segment, SimulatedLabmate
 from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject, Signature
 from des_robot.runtime.params import Timing
@@ -11,7 +11,6 @@ from des_robot.runtime.server import Server
 from des_robot.runtime.system import ClientDef, Simulation
 
 __all__ = [
-    "LABMATE_BINDINGS",
     "Broadcast",
     "Channel",
     "ClientContext",

@@ -24,28 +24,26 @@ Sticky = tuple[int, Command] | None
 MIRROR = {"TURN-LEFT": "TURN-RIGHT", "TURN-RIGHT": "TURN-LEFT"}
 """Swap of the turn commands (see ``collision_avoidance(mirror=...)``)."""
 
-TABLE1_INPUTS = {"d_right": "LS-RIGHT", "d_left": "LS-LEFT", "d_frwd": "LS-FRWD",
-                 "d_bkwd": "LS-BKWD"}
-"""Which logical sensor feeds each input column of the paper's Table 1."""
-
 TURNING = ("RIGHT", "LEFT")
 
 
 def turn_as(ctx: ClientContext, cmd: Command, *, mirror: bool = False,
-            angle: float | None = None) -> Command:
-    """``cmd``, with TURN-LEFT and TURN-RIGHT swapped if ``mirror`` and turned by ``angle``.
+            angle: float | None = None, swap: Mapping[str, str] = MIRROR) -> Command:
+    """``cmd``, with the turns swapped if ``mirror`` and turned by ``angle``.
 
+    ``swap`` maps each turn command to its opposite (TURN-LEFT and TURN-RIGHT by default);
     ``angle`` (degrees) replaces a turn's own angle; other commands pass unchanged.
     """
-    if cmd.name in MIRROR and (mirror or angle is not None):
-        name = MIRROR[cmd.name] if mirror else cmd.name
+    if cmd.name in swap and (mirror or angle is not None):
+        name = swap[cmd.name] if mirror else cmd.name
         cmd = ctx.commands.make(name, cmd.arg if angle is None else angle)
     return cmd
 
 
 def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
                     events: Mapping[str, str], sticky: Sticky, *, mirror: bool = False,
-                    angle: float | None = None) -> tuple[Command | None, Sticky]:
+                    angle: float | None = None, swap: Mapping[str, str] = MIRROR
+                    ) -> tuple[Command | None, Sticky]:
     """What ``table`` answers for ``state`` and the logical sensors' ``events``.
 
     An alternative (TURN-L/R) is drawn with the client's seeded generator, then kept while
@@ -62,14 +60,19 @@ def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
         sticky = (row, cmd) if isinstance(out, OneOf) and cmd is not None and \
             row is not None else None
     if cmd is not None:
-        cmd = turn_as(ctx, cmd, mirror=mirror, angle=angle)
+        cmd = turn_as(ctx, cmd, mirror=mirror, angle=angle, swap=swap)
     return cmd, sticky
 
 
 def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
-                        inputs: Mapping[str, str] = TABLE1_INPUTS,
-                        mirror: bool = False, angle: float | None = None) -> Process:
+                        inputs: Mapping[str, str], mirror: bool = False,
+                        angle: float | None = None, swap: Mapping[str, str] = MIRROR
+                        ) -> Process:
     """The commanding sensor of the paper's Section 5.2.
+
+    ``inputs`` maps each input of ``table`` but ``state`` to the logical sensor that feeds
+    it (the model's wiring, :meth:`~des_robot.core.model.Model.inputs_of`); ``swap`` maps
+    each turn command to its opposite.
 
     After every complete scan it reads the four logical sensors as intelligent sensors
     (close/far through T), takes ``t_d`` to decide, and sends what the reaction table F gives
@@ -99,7 +102,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
         stuck = all_close
         yield ctx.decide()
         cmd, sticky = table1_reaction(ctx, table, state, events, sticky, mirror=mirror,
-                                      angle=angle)
+                                      angle=angle, swap=swap)
         if cmd is None or ctx.state != state:  # nothing to do, or the news overtook us
             continue
         # one reaction at a time: scans that arrive before the server has answered describe
@@ -116,9 +119,9 @@ def navigator(ctx: ClientContext, *, period: float = 1.0, command: str = "GO-FRW
     never interrupts a turn or a fault: a GO-FRWD in RIGHT or LEFT would stop the turn.
     """
     while True:
-        if ctx.state == "IDLE":
+        if ctx.state == ctx.rest:
             yield ctx.decide()
-            if ctx.state == "IDLE":
+            if ctx.state == ctx.rest:
                 yield from ctx.outcome(ctx.send(command, 0), timeout=period)
         yield from ctx.pause(period)
 

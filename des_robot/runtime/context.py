@@ -100,7 +100,7 @@ class ClientContext:
                  bus: SensorBus, sensors: dict[str, LogicalSensor],
                  interpretation: Bands | Mapping[str, Bands] | None, decision_time: float,
                  rng: random.Random,
-                 trace: Trace, seq: Callable[[], int]) -> None:
+                 trace: Trace, seq: Callable[[], int], *, initial: str = "IDLE") -> None:
         self.env = env
         self.signature = signature
         self.name = signature.name
@@ -112,8 +112,10 @@ class ClientContext:
         self.rng = rng
         """This client's own seeded generator."""
         self.trace = trace
-        self.state = "IDLE"
-        """The system state as last broadcast."""
+        self.state = initial
+        """The system state as last broadcast (the automaton's initial state before any)."""
+        self.rest = initial
+        """The state in which the robot is at rest and waits for a motion (the initial one)."""
         self.last_broadcast: Broadcast | None = None
         self.heard: dict[str, float] = {}
         """Per sender, when its last executed command was broadcast."""
@@ -272,7 +274,7 @@ class ClientContext:
             yield env.any_of([env.timeout(deadline - env.now), bc])
             msg = bc.value if bc.triggered else None
             if wake_at_rest and msg is not None and msg.sender != self.name \
-                    and msg.state == "IDLE":
+                    and msg.state == self.rest:
                 return
 
     def outcome(self, msg: CommandMsg, *, timeout: float = 2.0

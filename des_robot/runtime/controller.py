@@ -14,19 +14,7 @@ from des_robot.runtime.messages import CommandMsg
 from des_robot.runtime.params import Timing
 from des_robot.trace.records import Trace
 
-__all__ = ["LABMATE_BINDINGS", "Controller"]
-
-LABMATE_BINDINGS: dict[str, tuple[str, int]] = {
-    "GO-FRWD": ("go", +1),
-    "GO-BKWD": ("go", -1),
-    "TURN-LEFT": ("turn", +1),
-    "TURN-RIGHT": ("turn", -1),
-    "STOP": ("stop", 0),
-    "RESET": ("reset", 0),
-    "READ-SONAR": ("sonar", 0),
-    "GET-POSITION": ("position", 0),
-}
-"""How each LABMATE command drives the robot: (driver action, direction)."""
+__all__ = ["Controller"]
 
 
 class Controller:
@@ -50,12 +38,13 @@ class Controller:
     trace : Trace
         Where state changes and refusals are recorded.
     bindings : mapping
-        Command name -> (driver action, direction); see :data:`LABMATE_BINDINGS`.
+        Command name -> (driver action, direction), as the model's robot declares them
+        (:meth:`des_robot.core.robot.Robot.actions`).
     """
 
     def __init__(self, env: simpy.Environment, automaton: Automaton, driver: Driver,
                  timing: Timing, trace: Trace,
-                 bindings: Mapping[str, tuple[str, int]] = LABMATE_BINDINGS) -> None:
+                 bindings: Mapping[str, tuple[str, int]]) -> None:
         missing = sorted(set(bindings) - set(automaton.events))
         if missing:
             raise ValueError(f"controller bindings name events the automaton lacks: {missing!r}")

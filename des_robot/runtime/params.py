@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, fields, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from des_robot.core.robot import Robot
 
 __all__ = ["Timing"]
 
@@ -59,6 +62,24 @@ class Timing:
         if positive:
             raise ValueError(f"timing parameters must be > 0 (and whole for counts): "
                              f"{positive!r}")
+
+    @classmethod
+    def for_robot(cls, robot: Robot | None, **changes: Any) -> Timing:
+        """The time constants with the robot's own figures (drive, ring), then ``changes``.
+
+        A run reads the robot's speed, turn rate, stop and start times, firing groups and
+        speed of sound from the model; the defaults above stand only where a model declares
+        no robot (or no ring).
+        """
+        base = cls()
+        if robot is not None and robot.drive is not None:
+            d = robot.drive
+            base = replace(base, v_r=d.speed, w_r=d.turn_rate, stop_time=d.stop_time,
+                           start_time=d.start_time)
+        if robot is not None and robot.sonar is not None:
+            base = replace(base, v_s=robot.sonar.speed_of_sound,
+                           n_groups=robot.sonar.firing_groups)
+        return base.with_(**changes)
 
     def t_m(self, y_max: float) -> float:
         """Time of one sonar firing, 2 y_max / v_s (paper Section 3.4)."""

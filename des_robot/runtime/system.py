@@ -18,9 +18,11 @@ import simpy
 
 from des_robot.core.commands import Command
 from des_robot.core.model import Model
+from des_robot.core.robot import Feed
 from des_robot.core.sensors import ClientSpec
 from des_robot.errors import DesRobotError, SimulationError
-from des_robot.geometry import FiringSchedule, Pose, SonarRing, World
+from des_robot.geometry import FiringSchedule, Pose, World
+from des_robot.geometry.robot import body_for, ring_for, robot_of
 from des_robot.geometry.sonar.noise import NoiseModel
 from des_robot.runtime.context import ClientContext, SensorBus
 from des_robot.runtime.controller import Controller
@@ -30,7 +32,7 @@ from des_robot.runtime.params import Timing
 from des_robot.runtime.server import PriorityFunction, Server
 from des_robot.trace.records import Trace
 
-__all__ = ["ClientDef", "Simulation"]
+__all__ = ["ClientDef", "Simulation", "ring_for"]
 
 ClientProcess = Callable[[ClientContext], Generator[simpy.Event, Any, None]]
 _PACKAGE = str(Path(__file__).resolve().parent.parent)
@@ -46,28 +48,22 @@ class ClientDef:
     decision_time: float | None = None
 
 
-def ring_for(model: Model) -> SonarRing:
-    """The sonar ring a model's parameters describe (LABMATE defaults otherwise)."""
-    p = model.parameters
-    kw = {k: p[k] for k in ("theta", "y_min", "y_max", "first_angle", "mount_radius") if k in p}
-    return SonarRing(n=int(p.get("n_sensors", 24)), **kw)
-
-
 class Simulation:
     """One run of a model in a world, with its clients, under one seed.
 
     Parameters
     ----------
     model : Model
-        The robot model; its automaton is enforced by the controller.
+        The robot model; its automaton is enforced by the controller, and its robot
+        (:class:`~des_robot.core.robot.Robot`) gives the body, ring, speeds and bindings.
     world : World
         Where the robot is.
     start : Pose
         Where it starts.
     clients : iterable of ClientDef
         The clients to run.
-    timing : Timing
-        Time constants.
+    timing : Timing, optional
+        Time constants (default: :meth:`Timing.for_robot` of the model's robot).
     seed : int
         Seeds tie-breaks at the server and every client's own generator.
     trace : Trace, optional
@@ -89,7 +85,8 @@ class Simulation:
                  record_scans: bool = True, stale: str = "keep") -> None:
         self.model = model
         self.world = world
-        self.timing = timing or Timing()
+        self.robot = robot = robot_of(model)
+        self.timing = timing or Timing.for_robot(robot)
         self.seed = seed
         self.trace = trace or Trace()
         self.env = env = simpy.Environment()
@@ -97,11 +94,11 @@ class Simulation:
         self.schedule = FiringSchedule.for_ring(self.ring, n_groups=self.timing.n_groups,
                                                 v_s=self.timing.v_s)
         self.driver = SimulatedLabmate(env, world, start, self.ring, v_r=self.timing.v_r,
-                                       w_r=self.timing.w_r)
+                                       w_r=self.timing.w_r, body=body_for(robot))
         # a scan asks for the poses of its firings up to one cycle back
         self.driver.keep_history = max(2.0, 2.0 * self.schedule.cycle)
         self.controller = Controller(env, model.automaton, self.driver, self.timing,
-                                     self.trace)
+                                     self.trace, robot.actions())
         self.server = Server(env, self.controller, self.timing, random.Random(seed),
                              self.trace, priorities, stale=stale)
         self.bus = SensorBus(env, self.ring.n, self.ring.y_max, self._readings)
@@ -135,12 +132,16 @@ class Simulation:
         if spec.name in self.contexts:
             raise ValueError(f"two clients are named {spec.name!r}")
         interp = dict(self.model.interpretations)  # per logical sensor, else the default
+        for feeds in self.model.wiring.values():  # the wiring names a sensor's own T
+            for feed in feeds.values():
+                if isinstance(feed, Feed) and feed.interpretation is not None:
+                    interp.setdefault(feed.sensor, interp[feed.interpretation])
         ctx = ClientContext(self.env, Signature(spec.name, spec.kind, spec.priority),
                             self.model.commands, self.bus, dict(self.model.sensors), interp,
                             self.timing.decision_time if cdef.decision_time is None
                             else cdef.decision_time,
                             random.Random(f"{self.seed}:{spec.name}"), self.trace,
-                            lambda: next(self._seq))
+                            lambda: next(self._seq), initial=self.model.automaton.initial)
         ctx.outbox = self.server.connect(spec.name, ctx.deliver)
         ctx.cpu = self.cpu
         self.contexts[spec.name] = ctx
@@ -222,13 +223,16 @@ class Simulation:
                                         self.env.now))
 
     def _on_done(self) -> None:
-        if self.controller.event("DONE"):
-            self._broadcast_event("DONE")
+        done = self.robot.done_event
+        if done is not None and self.controller.event(done):
+            self._broadcast_event(done)
 
     def _on_contact(self, side: str, pose: Pose) -> None:
         self.trace.emit(self.env.now, "collision", x=pose.x, y=pose.y, side=side)
-        self.controller.emergency(f"{side}-bumper", Command("STOP"), "BUMP")
-        self._broadcast_event("BUMP")
+        bumpers = self.robot.bumpers
+        if side in bumpers.sides:
+            self.controller.emergency(f"{side}-bumper", Command("STOP"), bumpers.event)
+            self._broadcast_event(bumpers.event)
 
     def _on_segment(self, seg: Segment) -> None:
         m = seg.motion

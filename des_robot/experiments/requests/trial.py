@@ -56,7 +56,7 @@ def run_request(model: Model, world: World, start: Pose, request: Request, *, se
     if avoidance:
         recipes.insert(0, collision_avoidance(table=table, mirror=True))
     sim = build_simulation(model, world, start, recipes,
-                           timing=Timing().with_(**dict(timing or {})), seed=seed,
+                           timing=Timing.for_robot(model.robot, **dict(timing or {})), seed=seed,
                            noise=noise, record_scans=False)
     sim.run(until)
     records = sim.trace.records

@@ -6,8 +6,8 @@ from typing import Any
 
 from des_robot.experiments.timing.grid import Grid
 from des_robot.experiments.timing.runner import Study
+from des_robot.geometry.robot import ring_for
 from des_robot.runtime.params import Timing
-from des_robot.runtime.system import ring_for
 
 __all__ = ["assumptions"]
 
@@ -19,7 +19,7 @@ def assumptions(study: Study, grid: Grid) -> list[str]:
     varied parameters left to the axes.
     """
     sc = study.scenario
-    t = Timing().with_(**dict(sc.timing))
+    t = Timing.for_robot(study.model.robot, **dict(sc.timing))
     ring = ring_for(study.model)
     t_m = t.t_m(ring.y_max)
     c = study.costs

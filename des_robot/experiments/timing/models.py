@@ -21,8 +21,7 @@ from des_robot.experiments.timing.clients import (
     feedback_navigator,
     parallel_avoidance,
 )
-from des_robot.experiments.timing.sensing import SensorCosts, interpretation_for
-from des_robot.runtime.clients import TABLE1_INPUTS
+from des_robot.experiments.timing.sensing import SensorCosts
 from des_robot.runtime.system import ClientProcess
 
 __all__ = ["ROLES", "SCHEMES", "Scheme", "centralized", "distributed"]
@@ -71,11 +70,17 @@ def _inputs(frame: Frame, table: str, who: str
     if table not in model.tables:
         raise ValueError(f"client {who!r}: the model has no table {table!r}; it has "
                          f"{sorted(model.tables)!r}")
-    missing = sorted(ls for ls in TABLE1_INPUTS.values() if ls not in model.sensors)
-    if missing:
-        raise ValueError(f"client {who!r}: the model lacks the logical sensors {missing!r}")
-    inputs = {col: model.sensors[ls] for col, ls in TABLE1_INPUTS.items()}
-    bands = {col: interpretation_for(model, ls) for col, ls in TABLE1_INPUTS.items()}
+    wired = model.inputs_of(table)
+    if not wired:
+        raise ValueError(f"client {who!r}: table {table!r} has no wiring in the model (which "
+                         f"logical sensor feeds each input: Model(wiring=...))")
+    inputs = {col: model.sensors[ls] for col, ls in wired.items()}
+    bands = {}
+    for col in wired:
+        b = model.bands_for(model.wiring[table][col])
+        if b is None:  # pragma: no cover - the model refuses such wiring when declared
+            raise ValueError(f"client {who!r}: no interpretation for input {col!r}")
+        bands[col] = b
     return model.tables[table], inputs, bands
 
 

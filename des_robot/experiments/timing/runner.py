@@ -32,21 +32,24 @@ from des_robot.experiments.timing.models import SCHEMES, Scheme
 from des_robot.experiments.timing.onsets import close_onsets
 from des_robot.experiments.timing.sensing import (
     SensorCosts,
+    ahead_sensor,
     close_entry,
     interpretation_for,
     with_sensors,
 )
 from des_robot.experiments.timing.stats import describe
 from des_robot.geometry import World
-from des_robot.runtime.clients import TABLE1_INPUTS
+from des_robot.geometry.robot import body_for, ring_for
 from des_robot.runtime.params import Timing
-from des_robot.runtime.system import Simulation, ring_for
+from des_robot.runtime.system import Simulation
 from des_robot.trace.records import Trace
 
-__all__ = ["AHEAD", "RunSpec", "Study", "build", "load_study", "run", "study_world"]
+__all__ = ["RunSpec", "Study", "ahead", "build", "load_study", "run", "study_world"]
 
-AHEAD = {"FORWARD": TABLE1_INPUTS["d_frwd"], "BACKWARD": TABLE1_INPUTS["d_bkwd"]}
-"""The logical sensor facing the direction of travel in each state Table 1 reacts in."""
+
+def ahead(model: Model) -> dict[str, str]:
+    """The logical sensor facing the direction of travel in each state Table 1 reacts in."""
+    return {"FORWARD": ahead_sensor(model), "BACKWARD": ahead_sensor(model, backward=True)}
 
 
 @dataclass(frozen=True)
@@ -159,11 +162,11 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
                          f"{sorted(study.schemes)!r}")
     model = with_sensors(study.model, spec.sensors)
     world = study_world(study, spec.world)
-    start, goal = scenario_poses(sc, world)
+    start, goal = scenario_poses(sc, world, body_for(model))
     changes = {**sc.timing, **dict(spec.timing), "processors": spec.processors}
     if "n_groups" in changes:  # a count, though a sweep carries it as a number
         changes["n_groups"] = int(changes["n_groups"])
-    timing = Timing().with_(**changes)
+    timing = Timing.for_robot(model.robot, **changes)
     costs = dataclasses.replace(
         study.costs, **{k: v for k, v in (("read", spec.read_time),
                                           ("interpret", spec.interpret_time)) if v is not None})
@@ -185,9 +188,10 @@ def run(spec: RunSpec) -> dict[str, Any]:
     table = model.tables.get("table1")
     table_states = tuple(table.domains.get("state", ())) if table is not None else ()
     ring = ring_for(model)
-    ahead = {s: model.sensors[ls].sensors for s, ls in AHEAD.items() if ls in model.sensors}
-    threshold = close_entry(interpretation_for(model, AHEAD["FORWARD"]))
-    onsets = close_onsets(records, world, ring, ahead, threshold, horizon=horizon)
+    facing = ahead(model)
+    looks = {s: model.sensors[ls].sensors for s, ls in facing.items()}
+    threshold = close_entry(interpretation_for(model, facing["FORWARD"]))
+    onsets = close_onsets(records, world, ring, looks, threshold, horizon=horizon)
     reaction = reaction_latencies(onsets, avoiding(decs, scheme.roles, table_states), horizon)
     bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max)
              if scheme.bound is not None else None)

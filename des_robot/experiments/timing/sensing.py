@@ -22,7 +22,8 @@ from des_robot.core.model import Model
 from des_robot.core.sensors import LogicalSensor
 from des_robot.runtime.context import ClientContext
 
-__all__ = ["SensorCosts", "close_entry", "interpretation_for", "ring_layout", "with_sensors"]
+__all__ = ["SensorCosts", "ahead_sensor", "close_entry", "interpretation_for", "ring_layout",
+           "with_sensors"]
 
 _EPS = 1e-9  # past an echo time, so that the bus counts the echo as come back
 
@@ -130,9 +131,15 @@ def with_sensors(model: Model, n: int) -> Model:
     (48, 12)
     """
     first, sides = ring_layout(n)
-    p = model.parameters
-    n0 = int(p.get("n_sensors", 24))
-    first0 = float(p.get("first_angle", 0.0))
+    robot = model.robot
+    ring0 = robot.sonar if robot is not None else None
+    if robot is None or ring0 is None:
+        raise ValueError(f"model {model.name!r}: with_sensors needs the robot's sonar ring "
+                         f"(Robot.sonar)")
+    if not ring0.even:
+        raise ValueError(f"model {model.name!r}: with_sensors needs an evenly spaced ring; "
+                         f"the robot's SonarRing gives angles or spacing")
+    n0, first0 = ring0.count, ring0.first_angle
     by_side: dict[int, str] = {}
     for name, ls in model.sensors.items():
         side = _side_of(ls, n0, first0)
@@ -146,8 +153,37 @@ def with_sensors(model: Model, n: int) -> Model:
                          f"per side, got {sorted(model.sensors)!r}")
     sensors = {name: dataclasses.replace(model.sensors[name], sensors=sides[side])
                for side, name in sorted(by_side.items())}
-    return dataclasses.replace(model, sensors=sensors,
-                               parameters={**p, "n_sensors": n, "first_angle": first})
+    groups = ring0.firing_groups if n % ring0.firing_groups == 0 else 1
+    sonar = dataclasses.replace(ring0, count=n, first_angle=first, firing_groups=groups)
+    params = {k: v for k, v in model.parameters.items() if k not in ("n_sensors", "first_angle")}
+    return dataclasses.replace(model, sensors=sensors, parameters=params,
+                               robot=dataclasses.replace(robot, sonar=sonar))
+
+
+def ahead_sensor(model: Model, backward: bool = False) -> str:
+    """The logical sensor looking along the heading (or against it, with ``backward``).
+
+    It is the one whose transducers' mean direction is nearest the heading (or its
+    opposite), from the robot's ring.
+
+    Raises
+    ------
+    ValueError
+        If the model has no robot ring or no logical sensors.
+    """
+    robot = model.robot
+    if robot is None or robot.sonar is None or not model.sensors:
+        raise ValueError(f"model {model.name!r}: the timing study needs the robot's sonar "
+                         f"ring (Robot.sonar) and logical sensors")
+    axes = np.asarray(robot.sonar.axes)
+    target = math.pi if backward else 0.0
+
+    def off(ls: LogicalSensor) -> float:
+        a = axes[list(ls.sensors)]
+        mean = math.atan2(float(np.sin(a).sum()), float(np.cos(a).sum()))
+        return abs((mean - target + math.pi) % (2 * math.pi) - math.pi)
+
+    return min(model.sensors, key=lambda name: off(model.sensors[name]))
 
 
 def interpretation_for(model: Model, sensor: str) -> Bands:

@@ -138,6 +138,9 @@ class SonarRing:
         Distance of each transducer from the robot's centre (m), >= 0.
     first_angle : float
         Angle of transducer 0 from the heading (rad).
+    axes : sequence of float, optional
+        Every transducer's axis from the heading (rad), for a ring that is not evenly
+        spaced (``first_angle`` is then ignored).
 
     Raises
     ------
@@ -163,6 +166,8 @@ class SonarRing:
     """Distance of the transducers from the robot's centre (m)."""
     first_angle: float = 0.0
     """Angle of transducer 0 relative to the heading (rad)."""
+    axes: tuple[float, ...] | None = None
+    """Every transducer's axis (rad) when not evenly spaced, else ``None``."""
     _robot_rows: _F = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -178,6 +183,12 @@ class SonarRing:
                              f"y_min={self.y_min!r}, y_max={self.y_max!r}")
         if not 0 <= self.mount_radius < math.inf:
             raise ValueError(f"SonarRing.mount_radius must be >= 0, got {self.mount_radius!r}")
+        if self.axes is not None:
+            axes = tuple(float(a) for a in self.axes)
+            if len(axes) != self.n or not all(math.isfinite(a) for a in axes):
+                raise ValueError(f"SonarRing.axes must be {self.n} finite angles, got "
+                                 f"{self.axes!r}")
+            object.__setattr__(self, "axes", axes)
         a = self.angles
         apex = self.mount_radius * np.column_stack((np.cos(a), np.sin(a)))
         # Cone rows for the robot at the origin with heading 0, mapped to each pose in _nearest.
@@ -191,6 +202,8 @@ class SonarRing:
     @property
     def angles(self) -> _F:
         """Axis angle of each transducer relative to the heading (rad), shape (n,)."""
+        if self.axes is not None:
+            return np.array(self.axes, dtype=float)
         return self.first_angle + 2 * math.pi * np.arange(self.n) / self.n
 
     def apexes(self, pose: Pose) -> tuple[_F, _F]:

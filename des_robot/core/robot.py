@@ -1,0 +1,483 @@
+"""The robot itself, declared in the model file: body, drive, sonar ring, bumpers, bindings.
+
+Every figure is SI (metres, seconds, radians). Each declaration checks itself where it is
+written and raises one :class:`~des_robot.errors.DeclarationError` that names every bad field;
+a field that is not one of the declaration's own (a misspelling, usually) is an error too.
+The core is pure Python: the body is a plain tuple of ``(x, y)`` points, and the geometry and
+runtime layers turn these declarations into their own objects.
+
+Examples
+--------
+>>> robot = Robot(
+...     "cube",
+...     body=Body.rectangle(0.4, 0.3),
+...     drive=Drive("differential", speed=0.2, turn_rate=1.0, stop_time=0.1, track=0.25),
+...     sonar=SonarRing(count=8, mount_radius=0.2),
+...     bindings={"GO": "forward", "HALT": "stop"},
+... )
+>>> robot.sonar.axes[2]
+1.5707963267948966
+>>> SonarRing(count=8, mount_radus=0.2)
+Traceback (most recent call last):
+...
+des_robot.errors.DeclarationError: invalid declaration in 'SonarRing': unknown field \
+'mount_radus' (did you mean 'mount_radius'?)
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, fields
+from typing import Any, TypeVar
+
+from des_robot.errors import DeclarationError
+
+__all__ = [
+    "ACTIONS",
+    "DRIVE_KINDS",
+    "Body",
+    "Bumpers",
+    "Drive",
+    "Feed",
+    "Robot",
+    "SonarRing",
+]
+
+ACTIONS: dict[str, tuple[str, int]] = {
+    "forward": ("go", +1),
+    "backward": ("go", -1),
+    "turn-left": ("turn", +1),
+    "turn-right": ("turn", -1),
+    "stop": ("stop", 0),
+    "reset": ("reset", 0),
+    "read-sonar": ("sonar", 0),
+    "get-position": ("position", 0),
+}
+"""The drive actions a command can be bound to, with the low-level (action, direction)."""
+
+DRIVE_KINDS = ("synchro", "differential")
+"""Drives the simulator knows: both translate along the heading or turn in place."""
+
+_T = TypeVar("_T")
+
+
+def _declaration(cls: type[_T]) -> type[_T]:
+    """Make unknown keyword fields a :class:`DeclarationError` that suggests the right name."""
+    init = cls.__init__
+    names = [f.name for f in fields(cls)]  # type: ignore[arg-type]
+
+    @functools.wraps(init)
+    def checked(self: Any, *args: Any, **kwargs: Any) -> None:
+        unknown = [k for k in kwargs if k not in names]
+        if unknown:
+            problems = []
+            for k in unknown:
+                near = difflib.get_close_matches(k, names, n=1)
+                hint = f" (did you mean {near[0]!r}?)" if near else f"; fields: {names!r}"
+                problems.append(f"unknown field {k!r}{hint}")
+            raise DeclarationError(problems, subject=cls.__name__)
+        init(self, *args, **kwargs)
+
+    cls.__init__ = checked  # type: ignore[method-assign]
+    return cls
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and \
+        math.isfinite(value)
+
+
+def _need(problems: list[str], owner: str, name: str, value: Any,
+          test: Callable[[float], bool], rule: str) -> None:
+    """Append a problem unless ``value`` is a finite number passing ``test``."""
+    if not _number(value):
+        problems.append(f"{owner}.{name} must be a finite number, got {value!r}")
+    elif not test(value):
+        problems.append(f"{owner}.{name} must be {rule}, got {value!r}")
+
+
+@_declaration
+@dataclass(frozen=True)
+class Body:
+    """The robot's outline in its own frame: x forward, y to the left, metres.
+
+    A convex polygon, counter-clockwise, with the robot's centre (the point it turns about)
+    strictly inside. The simulator sweeps it for contact and the plots draw it.
+
+    Parameters
+    ----------
+    polygon : sequence of (x, y)
+        At least three points.
+
+    Examples
+    --------
+    >>> Body.rectangle(0.762, 0.762).polygon[0]
+    (0.381, -0.381)
+    >>> round(Body.regular(0.2, 8).radius, 6)
+    0.2
+    """
+
+    polygon: tuple[tuple[float, float], ...]
+    """The corners, counter-clockwise (m)."""
+
+    def __post_init__(self) -> None:
+        pts = self.polygon
+        problems: list[str] = []
+        if isinstance(pts, str | bytes) or not isinstance(pts, Sequence) or len(pts) < 3:
+            raise DeclarationError([f"Body.polygon must be a sequence of at least 3 (x, y) "
+                                    f"points, got {pts!r}"], subject="Body")
+        bad = [i for i, p in enumerate(pts) if not (isinstance(p, Sequence) and len(p) == 2
+                                                   and all(map(_number, p)))]
+        if bad:
+            raise DeclarationError([f"Body.polygon[{i}] must be an (x, y) pair of finite "
+                                    f"numbers, got {pts[i]!r}" for i in bad], subject="Body")
+        clean = tuple((float(x), float(y)) for x, y in pts)
+        object.__setattr__(self, "polygon", clean)
+        n = len(clean)
+        turns = []
+        for i in range(n):
+            (ax, ay), (bx, by), (cx, cy) = clean[i], clean[(i + 1) % n], clean[(i + 2) % n]
+            turns.append((bx - ax) * (cy - by) - (by - ay) * (cx - bx))
+        if any(t <= 0 for t in turns):
+            problems.append("Body.polygon must be convex and counter-clockwise (no three "
+                            "points in a line)")
+        else:
+            for i in range(n):
+                (ax, ay), (bx, by) = clean[i], clean[(i + 1) % n]
+                if (bx - ax) * (0 - ay) - (by - ay) * (0 - ax) <= 0:
+                    problems.append("Body.polygon must contain the robot's centre (0, 0) "
+                                    "strictly inside")
+                    break
+        if problems:
+            raise DeclarationError(problems, subject="Body")
+
+    @classmethod
+    def rectangle(cls, length: float, width: float) -> Body:
+        """A ``length`` (along the heading) by ``width`` rectangle centred on the robot."""
+        problems: list[str] = []
+        for name, v in (("length", length), ("width", width)):
+            _need(problems, "Body.rectangle", name, v, lambda x: x > 0, "> 0")
+        if problems:
+            raise DeclarationError(problems, subject="Body")
+        a, b = length / 2, width / 2
+        return cls(((a, -b), (a, b), (-a, b), (-a, -b)))
+
+    @classmethod
+    def regular(cls, radius: float, sides: int = 16) -> Body:
+        """A regular polygon of ``sides`` corners on a circle of ``radius``, one straight ahead.
+
+        A round robot is this with enough sides; the corners lie on the circle, so the
+        polygon is inside it by at most ``radius * (1 - cos(pi / sides))``.
+        """
+        problems: list[str] = []
+        _need(problems, "Body.regular", "radius", radius, lambda x: x > 0, "> 0")
+        if isinstance(sides, bool) or not isinstance(sides, int) or sides < 3:
+            problems.append(f"Body.regular.sides must be a whole number >= 3, got {sides!r}")
+        if problems:
+            raise DeclarationError(problems, subject="Body")
+        return cls(tuple((radius * math.cos(2 * math.pi * k / sides),
+                          radius * math.sin(2 * math.pi * k / sides)) for k in range(sides)))
+
+    @property
+    def radius(self) -> float:
+        """Distance from the centre to the farthest corner (m), what a turn in place sweeps."""
+        return max(math.hypot(x, y) for x, y in self.polygon)
+
+
+@_declaration
+@dataclass(frozen=True)
+class Drive:
+    """How the robot moves: it translates along its heading or turns in place, never both.
+
+    Parameters
+    ----------
+    kind : {"synchro", "differential"}
+        The LABMATE's synchro drive steers all wheels together; a differential drive turns
+        by driving its two wheels apart, so its turn rate is bounded by ``2 speed / track``.
+    speed : float
+        Linear speed (m/s), > 0.
+    turn_rate : float
+        Angular speed of a turn in place (rad/s), > 0.
+    stop_time : float
+        Seconds to come to rest before a change of direction, >= 0.
+    start_time : float
+        Dead time before a new motion starts moving (s), >= 0.
+    track : float, optional
+        Distance between the wheels (m), > 0; required for a differential drive.
+
+    Speeds are reached at once: accelerations are not modelled, the dead times
+    ``stop_time`` and ``start_time`` stand for them.
+    """
+
+    kind: str
+    """``"synchro"`` or ``"differential"``."""
+    speed: float
+    """Linear speed (m/s)."""
+    turn_rate: float
+    """Angular speed when turning in place (rad/s)."""
+    stop_time: float = 0.0
+    """Seconds to come to rest before a change of direction."""
+    start_time: float = 0.0
+    """Seconds before a new motion starts moving."""
+    track: float | None = None
+    """Wheel separation of a differential drive (m)."""
+
+    def __post_init__(self) -> None:
+        problems: list[str] = []
+        if self.kind not in DRIVE_KINDS:
+            problems.append(f"Drive.kind must be one of {list(DRIVE_KINDS)!r}, got "
+                            f"{self.kind!r}")
+        _need(problems, "Drive", "speed", self.speed, lambda x: x > 0, "> 0 m/s")
+        _need(problems, "Drive", "turn_rate", self.turn_rate, lambda x: x > 0, "> 0 rad/s")
+        _need(problems, "Drive", "stop_time", self.stop_time, lambda x: x >= 0, ">= 0 s")
+        _need(problems, "Drive", "start_time", self.start_time, lambda x: x >= 0, ">= 0 s")
+        if self.track is not None:
+            _need(problems, "Drive", "track", self.track, lambda x: x > 0, "> 0 m")
+        if self.kind == "differential" and not problems:
+            if self.track is None:
+                problems.append("Drive.track (the wheel separation, m) is required for a "
+                                "differential drive")
+            elif self.turn_rate > 2 * self.speed / self.track + 1e-12:
+                problems.append(f"Drive.turn_rate {self.turn_rate!r} rad/s exceeds what the "
+                                f"wheels allow, 2 speed / track = "
+                                f"{2 * self.speed / self.track:.4g} rad/s")
+        if problems:
+            raise DeclarationError(problems, subject="Drive")
+
+
+@_declaration
+@dataclass(frozen=True)
+class SonarRing:
+    """The range sensors: ``count`` transducers on a circle, each pointing radially outward.
+
+    Transducer ``i`` points at ``angles[i]`` from the heading, counter-clockwise: either the
+    ``angles`` given, or ``first_angle + i * spacing`` (``spacing`` defaults to an even ring,
+    ``2 pi / count``). Each returns the distance to the nearest obstacle in its cone of
+    half-angle ``cone_half_angle``, clipped to ``[range_min, range_max]``. The ring fires in
+    ``firing_groups`` interleaved groups one after another (group ``g`` holds transducers
+    ``g, g + firing_groups, ...``), each listening ``2 range_max / speed_of_sound``.
+
+    Parameters
+    ----------
+    count : int
+        Number of transducers, >= 1.
+    first_angle : float
+        Axis of transducer 0 from the heading (rad).
+    spacing : float, optional
+        Angle between successive transducers (rad).
+    angles : sequence of float, optional
+        Every transducer's axis (rad); excludes ``first_angle`` and ``spacing``.
+    mount_radius : float
+        Distance of the transducers from the robot's centre (m), >= 0.
+    cone_half_angle : float
+        Half-angle of the beam (rad), in (0, 90) degrees.
+    range_min, range_max : float
+        Shortest and longest measurable distances (m), ``0 <= range_min < range_max``.
+    firing_groups : int
+        Groups fired one after another; must divide ``count``.
+    speed_of_sound : float
+        m/s, > 0.
+    """
+
+    count: int
+    """Number of transducers."""
+    first_angle: float = 0.0
+    """Axis of transducer 0 from the heading (rad)."""
+    spacing: float | None = None
+    """Angle between successive transducers (rad); ``None`` for an even ring."""
+    angles: tuple[float, ...] | None = None
+    """Every transducer's axis (rad), when not evenly spaced."""
+    mount_radius: float = 0.0
+    """Distance of the transducers from the centre (m)."""
+    cone_half_angle: float = math.radians(11.0)
+    """Beam half-angle (rad)."""
+    range_min: float = 0.15
+    """Shortest measurable distance (m)."""
+    range_max: float = 10.7
+    """Longest measurable distance (m)."""
+    firing_groups: int = 1
+    """Groups fired one after another."""
+    speed_of_sound: float = 343.0
+    """Speed of sound (m/s)."""
+
+    def __post_init__(self) -> None:
+        problems: list[str] = []
+        n = self.count
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            problems.append(f"SonarRing.count must be a whole number >= 1, got {n!r}")
+            n = 0
+        if self.angles is not None:
+            if self.spacing is not None or self.first_angle != 0.0:
+                problems.append("SonarRing: give either angles or first_angle/spacing, not "
+                                "both")
+            a = self.angles
+            if isinstance(a, str | bytes) or not isinstance(a, Sequence) or \
+                    not all(map(_number, a)):
+                problems.append(f"SonarRing.angles must be a sequence of finite numbers, got "
+                                f"{a!r}")
+            else:
+                object.__setattr__(self, "angles", tuple(float(x) for x in a))
+                if n and len(a) != n:
+                    problems.append(f"SonarRing.angles has {len(a)} angles for count={n}")
+        else:
+            _need(problems, "SonarRing", "first_angle", self.first_angle, lambda x: True, "")
+            if self.spacing is not None:
+                _need(problems, "SonarRing", "spacing", self.spacing, lambda x: x > 0,
+                      "> 0 rad")
+        _need(problems, "SonarRing", "mount_radius", self.mount_radius, lambda x: x >= 0,
+              ">= 0 m")
+        _need(problems, "SonarRing", "cone_half_angle", self.cone_half_angle,
+              lambda x: 0 < x < math.pi / 2, "in (0, pi/2) rad")
+        _need(problems, "SonarRing", "range_min", self.range_min, lambda x: x >= 0, ">= 0 m")
+        _need(problems, "SonarRing", "range_max", self.range_max, lambda x: x > 0, "> 0 m")
+        if _number(self.range_min) and _number(self.range_max) and \
+                self.range_min >= self.range_max:
+            problems.append(f"SonarRing.range_min must be < range_max, got "
+                            f"{self.range_min!r} >= {self.range_max!r}")
+        g = self.firing_groups
+        if isinstance(g, bool) or not isinstance(g, int) or g < 1:
+            problems.append(f"SonarRing.firing_groups must be a whole number >= 1, got {g!r}")
+        elif n and n % g:
+            problems.append(f"SonarRing.firing_groups {g} does not divide count={n}")
+        _need(problems, "SonarRing", "speed_of_sound", self.speed_of_sound, lambda x: x > 0,
+              "> 0 m/s")
+        if problems:
+            raise DeclarationError(problems, subject="SonarRing")
+
+    @property
+    def even(self) -> bool:
+        """Whether the transducers are evenly spaced round the whole circle."""
+        return self.angles is None and self.spacing is None
+
+    @property
+    def axes(self) -> tuple[float, ...]:
+        """Every transducer's axis from the heading (rad)."""
+        if self.angles is not None:
+            return self.angles
+        step = 2 * math.pi / self.count if self.spacing is None else self.spacing
+        return tuple(self.first_angle + step * i for i in range(self.count))
+
+
+@_declaration
+@dataclass(frozen=True)
+class Bumpers:
+    """Contact switches: touching an obstacle stops the robot and steps the ``event``.
+
+    Parameters
+    ----------
+    sides : sequence of {"front", "back"}
+        Where the robot has bumpers; a contact on a side with none still stops the robot
+        (it is stuck) but no event is stepped.
+    event : str
+        The uncontrollable event of the automaton a bumper hit steps (``BUMP``).
+    """
+
+    sides: tuple[str, ...] = ("front", "back")
+    """Sides with a bumper."""
+    event: str = "BUMP"
+    """Event stepped on a hit."""
+
+    def __post_init__(self) -> None:
+        problems: list[str] = []
+        sides = self.sides
+        if isinstance(sides, str) or not isinstance(sides, Sequence):
+            problems.append(f"Bumpers.sides must be a sequence of 'front'/'back', got "
+                            f"{sides!r}")
+        else:
+            object.__setattr__(self, "sides", tuple(sides))
+            bad = [s for s in sides if s not in ("front", "back")]
+            if bad:
+                problems.append(f"Bumpers.sides must be among ['front', 'back'], got {bad!r}")
+        if not isinstance(self.event, str) or not self.event:
+            problems.append(f"Bumpers.event must be an event name, got {self.event!r}")
+        if problems:
+            raise DeclarationError(problems, subject="Bumpers")
+
+
+@_declaration
+@dataclass(frozen=True)
+class Feed:
+    """What feeds one input of a table: a logical sensor read through an interpretation.
+
+    Parameters
+    ----------
+    sensor : str
+        A logical sensor of the model.
+    interpretation : str, optional
+        A band set of the model (T); by default the one named after the sensor, else the
+        model's default.
+    """
+
+    sensor: str
+    """Logical sensor name."""
+    interpretation: str | None = None
+    """Interpretation (band set) name."""
+
+
+@_declaration
+@dataclass(frozen=True)
+class Robot:
+    """The whole robot: body, drive, range sensors, bumpers and what each command does.
+
+    Parameters
+    ----------
+    name : str
+        The robot's name.
+    body : Body
+        The outline.
+    drive : Drive
+        How it moves.
+    sonar : SonarRing, optional
+        The range sensors (sonars or infrared rangers: the same cone model).
+    bumpers : Bumpers
+        Contact switches.
+    bindings : mapping command -> action
+        Each command's drive action, one of :data:`ACTIONS` (``"forward"``, ``"turn-left"``,
+        ...); a command with no binding changes the automaton's state only.
+    done_event : str, optional
+        The uncontrollable event stepped when a bounded motion finishes (``DONE``).
+    """
+
+    name: str
+    body: Body | None = None
+    drive: Drive | None = None
+    sonar: SonarRing | None = None
+    bumpers: Bumpers = field(default_factory=Bumpers)
+    bindings: Mapping[str, str] = field(default_factory=dict)
+    done_event: str | None = "DONE"
+
+    def __post_init__(self) -> None:
+        problems: list[str] = []
+        if not isinstance(self.name, str) or not self.name:
+            problems.append(f"Robot.name must be a non-empty string, got {self.name!r}")
+        if self.body is None:
+            problems.append("Robot.body is missing (a Body: the outline the simulator sweeps "
+                            "and the plots draw)")
+        elif not isinstance(self.body, Body):
+            problems.append(f"Robot.body must be a Body, got {self.body!r}")
+        if self.drive is None:
+            problems.append("Robot.drive is missing (a Drive: speeds and stop time)")
+        elif not isinstance(self.drive, Drive):
+            problems.append(f"Robot.drive must be a Drive, got {self.drive!r}")
+        if self.sonar is not None and not isinstance(self.sonar, SonarRing):
+            problems.append(f"Robot.sonar must be a SonarRing, got {self.sonar!r}")
+        if not isinstance(self.bumpers, Bumpers):
+            problems.append(f"Robot.bumpers must be Bumpers, got {self.bumpers!r}")
+        if not isinstance(self.bindings, Mapping):
+            problems.append(f"Robot.bindings must map command names to actions, got "
+                            f"{self.bindings!r}")
+        else:
+            object.__setattr__(self, "bindings", dict(self.bindings))
+            for cmd, action in self.bindings.items():
+                if action not in ACTIONS:
+                    problems.append(f"Robot.bindings[{cmd!r}]: action {action!r} must be one "
+                                    f"of {list(ACTIONS)!r}")
+        if problems:
+            raise DeclarationError(problems, subject=str(self.name))
+
+    def actions(self) -> dict[str, tuple[str, int]]:
+        """Command name -> the controller's (action, direction)."""
+        return {cmd: ACTIONS[a] for cmd, a in self.bindings.items()}
