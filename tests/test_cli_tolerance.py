@@ -23,7 +23,8 @@ def test_cli_region_table(capsys):
     assert err == ""
     assert "width 2z" in out
     assert "0.777521" in out
-    assert "0.0623517" in out
+    # t_m = 2 y_max / v_s with the LABMATE model's 343 m/s (the simulated ring's)
+    assert "0.0623907" in out
 
 
 def test_cli_region_json_is_si(capsys):
@@ -31,7 +32,9 @@ def test_cli_region_json_is_si(capsys):
     assert code == 0
     data = json.loads(out)
     assert data["width_m"] == pytest.approx(WIDTH_1)
-    assert data["t_m_s"] == pytest.approx(T_M)
+    assert data["t_m_s"] == pytest.approx(2 * 10.7 / 343.0)
+    code, out, _ = run(capsys, "region", "2.0", "--json", "--temperature", "20")
+    assert json.loads(out)["t_m_s"] == pytest.approx(T_M)
 
 
 def test_cli_accepts_inches(capsys):
@@ -48,10 +51,16 @@ def test_cli_accepts_inches(capsys):
     [
         (("approach", "2", "0.5"), "width_m", 2 * 1.5 * TAN),
         (("sideways", "2", "0.1"), "overlap_m", WIDTH_1 - 0.1),
-        (("rotate", "2", "5"), "d_o_m", 0.0869051),
-        (("ring", "2", "--sensors", "24"), "d_o_m", 0.6296370),
-        (("plan", "2", "--tolerance", "0.3"), "time_s", 4.269093),
-        (("plan", "2", "--deadline", "3"), "tolerance_m", 0.448012),
+        # the overlap distance d_o grows with the ring radius: the LABMATE model's 0.38 m
+        # gives 0.38 / 0.3 times what a 0.3 m ring gives
+        (("rotate", "2", "5"), "d_o_m", 0.0869051 * 0.38 / 0.3),
+        (("rotate", "2", "5", "--radius", "0.3"), "d_o_m", 0.0869051),
+        (("ring", "2", "--sensors", "24"), "d_o_m", 0.6296370 * 0.38 / 0.3),
+        (("ring", "2", "--sensors", "24", "--radius", "0.3"), "d_o_m", 0.6296370),
+        (("plan", "2", "--tolerance", "0.3", "--radius", "0.3", "--w-r", "0.5",
+          "--temperature", "20"), "time_s", 4.269093),
+        (("plan", "2", "--deadline", "3", "--radius", "0.3", "--w-r", "0.5",
+          "--temperature", "20"), "tolerance_m", 0.448012),
     ],
 )
 def test_cli_subcommands_json(capsys, argv, key, value):

@@ -31,13 +31,30 @@ def _table(rows: Sequence[Row]) -> str:
     return "\n".join(f"{q:<{wq}}  {v:>{wv}}  {u}".rstrip() for q, v, u in cells)
 
 
+def _robot(path: str | None) -> Any:
+    """The robot of the model file ``path`` (the LABMATE's model when ``None``)."""
+    from des_robot.core.loader import load_model
+
+    if path is None:
+        from des_robot.paper.inputs import input_file
+
+        path = str(input_file("models", "labmate.py"))
+    model = load_model(path)
+    if model.robot is None:
+        raise ValueError(f"{path}: the model declares no robot (Model(robot=Robot(...))); the "
+                         f"tolerance analysis reads its sonar ring and drive")
+    return model.robot
+
+
 def _runner(handler: Handler) -> Callable[[argparse.Namespace], int]:
     def run(args: argparse.Namespace) -> int:
-        try:
-            rows, data = handler(args)
-        except ValueError as exc:
-            from des_robot.cli.common import error
+        from des_robot.cli.common import error
+        from des_robot.errors import DesRobotError
 
+        try:
+            args.robot = _robot(args.model)
+            rows, data = handler(args)
+        except (ValueError, DesRobotError) as exc:
             return error(exc)
         print(json.dumps(data, indent=2) if args.json else _table(rows))
         return 0
@@ -47,21 +64,24 @@ def _runner(handler: Handler) -> Callable[[argparse.Namespace], int]:
 
 def _common() -> argparse.ArgumentParser:
     parent = argparse.ArgumentParser(add_help=False)
-    g = parent.add_argument_group("sensor and robot (lengths in --unit, default metres)")
+    g = parent.add_argument_group(
+        "sensor and robot: the model's robot, changed by these options (lengths in --unit)")
+    g.add_argument("--model", metavar="MODEL.py",
+                   help="model file whose robot (sonar ring, drive) is analysed (the LABMATE)")
     g.add_argument("--unit", choices=("m", "in"), default="m", help="unit of lengths in and out")
-    g.add_argument("--theta", type=float, default=11.0, help="cone half-angle, deg (11)")
-    g.add_argument("--y-min", type=float, help="minimum range (0.15 m)")
-    g.add_argument("--y-max", type=float, help="maximum range (10.7 m)")
+    g.add_argument("--theta", type=float, help="cone half-angle, deg (the model's; 11)")
+    g.add_argument("--y-min", type=float, help="minimum range (the model's; 0.15 m)")
+    g.add_argument("--y-max", type=float, help="maximum range (the model's; 10.7 m)")
     g.add_argument(
         "--temperature",
         type=float,
-        default=DEFAULT_TEMPERATURE_C,
-        help="air temperature, deg C, sets the speed of sound (20)",
+        help=f"air temperature, deg C, sets the speed of sound (default: the model's "
+             f"speed of sound; {DEFAULT_TEMPERATURE_C:g} deg C gives 343.2 m/s)",
     )
-    g.add_argument("--v-r", type=float, default=0.3, help="robot speed, m/s (0.3)")
-    g.add_argument("--w-r", type=float, default=0.5, help="robot turn rate, rad/s (0.5)")
-    g.add_argument("--t-d", type=float, default=0.05, help="decision time, s (0.05)")
-    g.add_argument("--radius", type=float, help="sonar ring radius (0.3 m)")
+    g.add_argument("--v-r", type=float, help="robot speed, m/s (the model's; 0.3)")
+    g.add_argument("--w-r", type=float, help="robot turn rate, rad/s (the model's; 0.785)")
+    g.add_argument("--t-d", type=float, help="decision time, s (0.05)")
+    g.add_argument("--radius", type=float, help="sonar ring radius (the model's; 0.38 m)")
     g.add_argument("--json", action="store_true", help="print JSON (always SI units)")
     return parent
 
@@ -149,7 +169,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     half-width z = y tan(theta)   0.388761  m
     width 2z                      0.777521  m
     x_min = y_min tan(theta)      0.029157  m
-    t_m = 2 y_max / v_s          0.0623517  s
+    t_m = 2 y_max / v_s          0.0623907  s
     0
     """
     parser = argparse.ArgumentParser(prog="des-robot")

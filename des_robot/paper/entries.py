@@ -80,7 +80,8 @@ def model_entries(out: Path) -> list[Entry]:
                                     mirror=False).name,
                 plot_reaction_cases(model, "table1", out / "figure15-16-mirrored.png",
                                     mirror=True).name]))
-    p = SonarParams()
+    assert model.robot is not None
+    p = SonarParams.for_robot(model.robot)
     entries.append(Entry(
         "Tolerance of a sonar reading", "Sections 3.4 and 4",
         f"Region width 2 y tan(theta) and what moving or combining sensors gains. Best "
@@ -88,7 +89,7 @@ def model_entries(out: Path) -> list[Entry]:
         f"t_m = 2 y_max / v_s = {measurement_time(p) * 1e3:.1f} ms; neighbours on a 24-sonar "
         f"ring start to overlap at {overlap_start(p, 2 * 3.141592653589793 / 24):.2f} m. The "
         f"printed formulas that disagree with the geometry are corrected in docs/tolerance.md.",
-        images=[plot_tolerance_curves(out / "tolerance.png").name]))
+        images=[plot_tolerance_curves(out / "tolerance.png", p).name]))
     return entries
 
 

@@ -20,21 +20,25 @@ GROUP_COLOURS = {"LS-FRWD": "#1f77b4", "LS-LEFT": "#2ca02c", "LS-BKWD": "#9467bd
 
 def plot_sensor_groups(model: Model, path: Path) -> Path:
     """Figure 14: the ring's transducers, their cones, and the four logical sensors."""
-    from matplotlib.patches import Rectangle, Wedge
+    from matplotlib.patches import Polygon, Wedge
 
-    p = model.parameters
-    n = int(p.get("n_sensors", 24))
-    theta = math.degrees(float(p.get("theta", math.radians(11.0))))
-    first = float(p.get("first_angle", 0.0))
+    from des_robot.geometry.robot import robot_of
+
+    robot = robot_of(model)
+    ring = robot.sonar
+    if ring is None or robot.body is None:
+        raise ValueError(f"model {model.name!r}: the figure needs the robot's body and ring")
+    n, theta, r = ring.count, math.degrees(ring.cone_half_angle), ring.mount_radius
     owner = {i: name for name, s in model.sensors.items() for i in s.sensors}
     fig = new_figure(6.5, 6.5)
     ax = fig.add_subplot()
-    ax.add_patch(Rectangle((-0.38, -0.38), 0.76, 0.76, facecolor="#eeeeee", edgecolor="black"))
+    ax.add_patch(Polygon(robot.body.polygon, closed=True, facecolor="#eeeeee",
+                         edgecolor="black"))
     ax.annotate("", xy=(0.3, 0), xytext=(-0.1, 0), arrowprops={"arrowstyle": "->", "lw": 2})
-    for i in range(n):
-        a = math.degrees(first + 2 * math.pi * i / n)
+    for i, axis in enumerate(ring.axes):
+        a = math.degrees(axis)
         colour = GROUP_COLOURS.get(owner.get(i, ""), "#999999")
-        x, y = 0.38 * math.cos(math.radians(a)), 0.38 * math.sin(math.radians(a))
+        x, y = r * math.cos(math.radians(a)), r * math.sin(math.radians(a))
         ax.add_patch(Wedge((x, y), 1.4, a - theta, a + theta, alpha=0.25, color=colour))
         ax.text(x * 1.15 + 1.5 * math.cos(math.radians(a)) * 0.0, y * 1.15, str(i),
                 ha="center", va="center", fontsize=7)
@@ -115,11 +119,15 @@ def plot_reaction_cases(model: Model, table_name: str, path: Path, *, mirror: bo
     return path
 
 
-def plot_tolerance_curves(path: Path) -> Path:
-    """Section 4: the tolerance one sensor gives with distance, and what each strategy gains."""
+def plot_tolerance_curves(path: Path, params: Any = None) -> Path:
+    """Section 4: the tolerance one sensor gives with distance, and what each strategy gains.
+
+    ``params`` are the :class:`~des_robot.experiments.tolerance.SonarParams` of the robot
+    (the defaults if omitted).
+    """
     from des_robot.experiments.tolerance import SonarParams, min_width, region_width, ring, sideways
 
-    p = SonarParams()
+    p = params if params is not None else SonarParams()
     ys = np.linspace(p.y_min, 6.0, 200)
     fig = new_figure(7.5, 4.5)
     ax = fig.add_subplot()

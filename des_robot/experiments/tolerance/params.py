@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import InitVar, dataclass, field
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from des_robot.core.robot import Robot
 
 __all__ = ["DEFAULT_TEMPERATURE_C", "SonarParams", "speed_of_sound"]
 
@@ -123,6 +127,30 @@ class SonarParams:
     def theta_deg(self) -> float:
         """Cone half-angle in degrees."""
         return math.degrees(self.theta)
+
+    @classmethod
+    def for_robot(cls, robot: Robot, **changes: Any) -> SonarParams:
+        """The parameters of a declared robot's ring and drive, then ``changes``.
+
+        The cone, range, speed of sound and mount radius come from ``robot.sonar``, the
+        speeds from ``robot.drive``; ``t_d`` stays the default unless changed.
+
+        Raises
+        ------
+        ValueError
+            If the robot has no sonar ring or no drive (naming the missing part), or a
+            value is out of range.
+        """
+        missing = [f"Robot.{n}" for n in ("sonar", "drive") if getattr(robot, n) is None]
+        if missing:
+            raise ValueError(f"robot {robot.name!r}: the tolerance analysis needs "
+                             f"{' and '.join(missing)}")
+        s, d = robot.sonar, robot.drive
+        assert s is not None and d is not None
+        values: dict[str, Any] = {"theta": s.cone_half_angle, "y_min": s.range_min,
+                                  "y_max": s.range_max, "v_s": s.speed_of_sound,
+                                  "v_r": d.speed, "w_r": d.turn_rate, "r": s.mount_radius}
+        return cls(**{**values, **changes})
 
 
 def _problems(p: SonarParams) -> list[str]:

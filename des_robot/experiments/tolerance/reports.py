@@ -14,7 +14,7 @@ from des_robot.experiments.tolerance.formulas import (
     measurement_time,
     x_min,
 )
-from des_robot.experiments.tolerance.params import SonarParams
+from des_robot.experiments.tolerance.params import SonarParams, speed_of_sound
 from des_robot.experiments.tolerance.planner import plan
 from des_robot.experiments.tolerance.plans import STRATEGIES, Move, Read, Step, Turn
 from des_robot.experiments.tolerance.regions import Region
@@ -51,19 +51,22 @@ def _length(args: argparse.Namespace, value: float) -> float:
 
 
 def _params(args: argparse.Namespace) -> SonarParams:
-    lengths = {
+    """The model's robot's parameters (``args.robot``), with the options given changed."""
+    changes: dict[str, float] = {
         name: _length(args, value)
         for name, value in (("y_min", args.y_min), ("y_max", args.y_max), ("r", args.radius))
         if value is not None
     }
-    return SonarParams(
-        theta=math.radians(args.theta),
-        v_r=args.v_r,
-        w_r=args.w_r,
-        t_d=args.t_d,
-        temperature_c=args.temperature,
-        **lengths,
-    )
+    changes.update({name: value for name, value in (("v_r", args.v_r), ("w_r", args.w_r),
+                                                    ("t_d", args.t_d)) if value is not None})
+    if args.theta is not None:
+        changes["theta"] = math.radians(args.theta)
+    if args.temperature is not None:
+        changes["v_s"] = speed_of_sound(args.temperature)
+    robot = getattr(args, "robot", None)
+    if robot is None:
+        return SonarParams(**changes)
+    return SonarParams.for_robot(robot, **changes)
 
 
 def _m(args: argparse.Namespace, label: str, metres: float) -> Row:
