@@ -141,12 +141,11 @@ class SonarParams:
             If the robot has no sonar ring or no drive (naming the missing part), or a
             value is out of range.
         """
-        missing = [f"Robot.{n}" for n in ("sonar", "drive") if getattr(robot, n) is None]
-        if missing:
+        s, d = robot.sonar, robot.drive
+        if s is None or d is None:
+            missing = [f"Robot.{n}" for n, v in (("sonar", s), ("drive", d)) if v is None]
             raise ValueError(f"robot {robot.name!r}: the tolerance analysis needs "
                              f"{' and '.join(missing)}")
-        s, d = robot.sonar, robot.drive
-        assert s is not None and d is not None
         values: dict[str, Any] = {"theta": s.cone_half_angle, "y_min": s.range_min,
                                   "y_max": s.range_max, "v_s": s.speed_of_sound,
                                   "v_r": d.speed, "w_r": d.turn_rate, "r": s.mount_radius}
