@@ -140,20 +140,39 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
         left = [c for c, a in bound.items() if a == "turn-left"]
         right = [c for c, a in bound.items() if a == "turn-right"]
         swap = {left[0]: right[0], right[0]: left[0]} if left and right else {}
+        close = {}
+        for col, feed in model.wiring[tname].items():
+            bands = model.bands_for(feed)
+            if bands is not None:
+                close[col] = bands.bands[0].label
         return functools.partial(builtin.collision_avoidance, table=model.tables[tname],
                                  inputs=model.inputs_of(tname), mirror=mirror, angle=angle,
-                                 swap=swap)
+                                 swap=swap, close=close)
 
     return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1)
 
 
 def navigator(*, period: float | None = None, name: str = "navigator",
-              priority: int | None = None) -> ClientRecipe:
-    """The simple navigator: always GO-FRWD."""
+              priority: int | None = None, command: str | None = None) -> ClientRecipe:
+    """The simple navigator: always drives forward.
+
+    It sends ``command``, else the command the model's robot binds to ``forward``
+    (GO-FRWD on the LABMATE).
+    """
 
     def make(frame: Frame) -> ClientProcess:
         p = frame.sim.timing.navigator_period if period is None else period
-        return functools.partial(builtin.navigator, period=p)
+        cmd = command
+        if cmd is None:
+            robot = frame.model.robot
+            bound = [c for c, a in (robot.bindings if robot else {}).items() if a == "forward"]
+            if not bound:
+                raise ValueError(f"client {name!r}: the robot binds no command to 'forward' "
+                                 f"(Robot.bindings); give navigator(command=...)")
+            cmd = bound[0]
+        if cmd not in frame.model.commands:
+            raise ValueError(f"client {name!r}: command {cmd!r} is not a command of the model")
+        return functools.partial(builtin.navigator, period=p, command=cmd)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
 

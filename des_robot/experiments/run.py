@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.geometry.robot import body_for
 from des_robot.trace.records import Trace
 from des_robot.trace.summary import server_log, summarize
 from des_robot.trace.trajectory import plot_trajectory
@@ -65,6 +66,6 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
         title = f"{sc.name} in {prep.world.name} (seed {summary['seed']})"
         plot_trajectory(prep.world, trace.records,
                         [out / "trajectory.png", out / "trajectory.svg"], title=title,
-                        goal=prep.goal)
+                        goal=prep.goal, body=body_for(prep.model))
     extra = [str(p) for report in sc.reports for p in report(prep, out)]
     return RunResult(summary, wall, extra, out)

@@ -66,13 +66,14 @@ def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
 
 def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                         inputs: Mapping[str, str], mirror: bool = False,
-                        angle: float | None = None, swap: Mapping[str, str] = MIRROR
-                        ) -> Process:
+                        angle: float | None = None, swap: Mapping[str, str] = MIRROR,
+                        close: Mapping[str, str] | None = None) -> Process:
     """The commanding sensor of the paper's Section 5.2.
 
     ``inputs`` maps each input of ``table`` but ``state`` to the logical sensor that feeds
     it (the model's wiring, :meth:`~des_robot.core.model.Model.inputs_of`); ``swap`` maps
-    each turn command to its opposite.
+    each turn command to its opposite; ``close`` maps each input to the label of its
+    interpretation's lowest band (``"c"`` for all when omitted), for the deadlock record.
 
     After every complete scan it reads the four logical sensors as intelligent sensors
     (close/far through T), takes ``t_d`` to decide, and sends what the reaction table F gives
@@ -96,7 +97,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
         if state not in states:
             continue
         events = ctx.events(inputs)
-        all_close = all(v == "c" for v in events.values())
+        all_close = all(v == (close[k] if close else "c") for k, v in events.items())
         if all_close and not stuck:  # the paper's deadlock: close on every side
             ctx.trace.emit(ctx.env.now, "deadlock", client=ctx.name, state=state)
         stuck = all_close

@@ -7,7 +7,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from des_robot.geometry import World
+from des_robot.geometry import Body, Pose, World, footprint
 from des_robot.trace.figures import new_figure, save_figure
 
 __all__ = ["path_segments", "plot_trajectory"]
@@ -32,8 +32,14 @@ def path_segments(records: Iterable[dict[str, Any]]) -> list[tuple[float, float,
 
 
 def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iterable[Path],
-                    *, title: str = "", goal: tuple[float, float] | None = None) -> list[Path]:
-    """Draw the run into each of ``paths`` (PNG, SVG, ... by suffix) and return them."""
+                    *, title: str = "", goal: tuple[float, float] | None = None,
+                    body: Body | None = None) -> list[Path]:
+    """Draw the run into each of ``paths`` (PNG, SVG, ... by suffix) and return them.
+
+    With ``body`` (the model's robot, :func:`~des_robot.geometry.robot.body_for`) the
+    robot's footprint is drawn at the start, at the end and where collision avoidance
+    takes over.
+    """
     from matplotlib.lines import Line2D
     from matplotlib.patches import Polygon as MplPolygon
 
@@ -56,6 +62,13 @@ def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iter
         ax.plot([x0, x1], [y0, y1], color=colours[client], lw=2.0, solid_capstyle="round",
                 zorder=3)
     takeovers = _takeovers(records)
+    if body is not None:
+        for n, (pose, colour) in enumerate(_footprint_poses(records, takeovers)):
+            outline = list(footprint(pose, body).exterior.coords)
+            ends = n < 2  # start and end stand out; takeovers stay faint, there are many
+            ax.add_patch(MplPolygon(outline, closed=True, facecolor="none", edgecolor=colour,
+                                    lw=1.4 if ends else 0.5, alpha=0.9 if ends else 0.3,
+                                    zorder=4))
     if takeovers:
         ax.scatter([p[0] for p in takeovers], [p[1] for p in takeovers], marker="o",
                    s=16, facecolors="none", edgecolors="#d62728", linewidths=0.8, alpha=0.7,
@@ -93,13 +106,26 @@ def _aspect(world: World) -> float:
     return max(0.35, min(1.6, (y1 - y0) / max(x1 - x0, 1e-9)))
 
 
-def _takeovers(records: Sequence[dict[str, Any]]) -> list[tuple[float, float]]:
-    """Positions where collision avoidance's command starts moving the robot."""
+def _takeovers(records: Sequence[dict[str, Any]]) -> list[tuple[float, float, float]]:
+    """Poses ``(x, y, heading)`` where collision avoidance's command starts moving the robot."""
     out = []
     prev = None
     for r in records:
         if r["kind"] == "motion" and (r.get("v") or r.get("w")):
             if r.get("client") == "collision-avoidance" and prev != "collision-avoidance":
-                out.append((r["x"], r["y"]))
+                out.append((r["x"], r["y"], float(r.get("heading", 0.0))))
             prev = r.get("client")
+    return out
+
+
+def _footprint_poses(records: Sequence[dict[str, Any]],
+                     takeovers: Sequence[tuple[float, float, float]]
+                     ) -> list[tuple[Pose, str]]:
+    """Where to draw the footprint, with its colour: start and end, then the takeovers."""
+    out = []
+    for kind, colour in (("start", "#ff7f0e"), ("end", "#333333")):
+        r = next((r for r in records if r["kind"] == kind and "x" in r), None)
+        if r is not None:
+            out.append((Pose(r["x"], r["y"], float(r.get("heading", 0.0))), colour))
+    out += [(Pose(x, y, h), "#d62728") for x, y, h in takeovers]
     return out
