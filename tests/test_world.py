@@ -21,6 +21,7 @@ from des_robot.geometry import (
     random_free_poses,
     world_from_dict,
 )
+from des_robot.geometry.world_io import MAX_NUMBER, find_worlds
 
 WORLDS = Path(__file__).resolve().parent.parent / "sim" / "worlds"
 SQUARE = [[0, 0], [10, 0], [10, 8], [0, 8]]
@@ -234,12 +235,12 @@ def test_every_problem_is_collected_into_one_error():
         "obstacle 'bowtie' is invalid: Self-intersection[2.5 1]",
         "obstacle 'far' lies outside the boundary",
         "obstacle 'edge' extends outside the boundary",
-        "obstacle 'line' has 2 points; a polygon needs at least 3",
-        "obstacle 'words' has points that are not [x, y] number pairs: [[1, 'a']]",
+        "obstacles[3].polygon: has 2 points; a polygon needs at least 3",
+        "obstacles[4].polygon[0][1]: must be a finite number, got 'a'",
         "obstacle name 'twin' is used 2 times",
-        "obstacle 'twin' has unknown keys ['color']",
-        "obstacle 7 must be an object with a string 'name'",
-        "pose 'goal' must be [x, y] or [x, y, heading_deg], got 'there'",
+        "obstacles[6] ('twin'): unknown keys ['color']",
+        "obstacles[7]: must be an object with a string 'name'",
+        "poses.goal: must be [x, y] or [x, y, heading_deg] of finite numbers, got 'there'",
         "pose 'start' at (5.5, 5.5) is not in free space",
     ]
     for item in expected:
@@ -251,15 +252,15 @@ def test_every_problem_is_collected_into_one_error():
 @pytest.mark.parametrize(
     ("data", "message"),
     [
-        ({"boundary": [[0, 0], [1, 0]]}, "boundary has 2 points; a polygon needs at least 3"),
-        ({"boundary": "square"}, "boundary must be a list of [x, y] points, got str"),
-        ({"boundary": [[0, 0], [1, 0], [1, True]]}, "boundary has points that are not [x, y]"),
-        ({"boundary": SQUARE, "units": "yd"}, "units must be one of ['cm', 'ft', 'in', 'm', 'mm']"),
-        ({"boundary": SQUARE, "obstacles": {}}, "obstacles must be a list, got dict"),
-        ({"boundary": SQUARE, "poses": []}, "poses must be an object, got list"),
+        ({"boundary": [[0, 0], [1, 0]]}, "boundary: has 2 points; a polygon needs at least 3"),
+        ({"boundary": "square"}, "boundary: must be a list of [x, y] points, got str"),
+        ({"boundary": [[0, 0], [1, 0], [1, True]]}, "boundary[2][1]: must be a finite number, got True"),
+        ({"boundary": SQUARE, "units": "yd"}, "units: must be one of ['cm', 'ft', 'in', 'm', 'mm']"),
+        ({"boundary": SQUARE, "obstacles": {}}, "obstacles: must be a list, got dict"),
+        ({"boundary": SQUARE, "poses": []}, "poses: must be an object, got list"),
         ({"boundary": [[0, 0], [2, 2], [2, 0], [0, 2]]}, "boundary is invalid: Self-intersection"),
-        ({"name": 3, "boundary": SQUARE}, "name must be a non-empty string, got 3"),
-        ({"boundary": [[0, 0], [1, 0], [1, float("nan")]]}, "boundary has points that are not"),
+        ({"name": 3, "boundary": SQUARE}, "name: must be a non-empty string, got 3"),
+        ({"boundary": [[0, 0], [1, 0], [1, float("nan")]]}, "boundary[2][1]: must be a finite number, nan is not finite"),
     ],
 )
 def test_single_problems(data, message):
@@ -300,7 +301,8 @@ def test_worlds_folder_next_to_a_scenario_is_searched(tmp_path):
 def test_unknown_name_lists_known_worlds(tmp_path):
     write(tmp_path, "alpha", {"boundary": SQUARE})
     write(tmp_path, "beta", {"boundary": SQUARE})
-    known = r"unknown world 'gamma'; known worlds: \['alpha', 'beta'\]"
+    # the shipped worlds are searched after the given folder, and listed too
+    known = r"unknown world 'gamma'; known worlds: \['alpha', 'beta', 'doorway', 'hallway'"
     with pytest.raises(ValueError, match=known):
         load_world("gamma", tmp_path)
 
@@ -320,3 +322,75 @@ def test_errors_from_a_file_name_the_file(tmp_path):
     message = r"invalid world in '.*w\.json': obstacle 'x' lies outside"
     with pytest.raises(InvalidWorld, match=message):
         load_world(path)
+
+
+# --- what a world file may not hold: huge or non-finite numbers, deep nesting, bad bytes ------
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ('{"boundary": [[0, 0], [1' + "0" * 400 + ', 0], [10, 8], [0, 8]]}', "has 401 digits"),
+        ('{"boundary": [[0, 0], [NaN, 0], [10, 8], [0, 8]]}', "NaN is not a number"),
+        ('{"boundary": [[0, 0], [Infinity, 0], [10, 8], [0, 8]]}', "Infinity is not a number"),
+        ('{"boundary": [[0, 0], [1e400, 0], [10, 8], [0, 8]]}', "1e400 is too large"),
+        ('{"boundary": [[0, 0], [1e7, 0], [1e7, 8], [0, 8]]}',
+         r"boundary\[1\]\[0\]: must be a finite number, 10000000.0 exceeds 1e\+06"),
+        ('{"boundary": ' + "[" * 50000 + "]" * 50000 + "}", "nested 50001 deep"),
+    ],
+)
+def test_unsafe_numbers_and_nesting_are_refused(tmp_path, text, message):
+    path = tmp_path / "w.json"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(InvalidWorld, match=message) as info:
+        load_world(path)
+    assert str(path) in info.value.one_line()
+
+
+def test_bytes_that_are_not_utf8_name_the_file(tmp_path):
+    path = tmp_path / "latin.json"
+    path.write_bytes(b'{"name": "caf\xe9", "boundary": [[0, 0], [1, 0], [1, 1]]}')
+    with pytest.raises(InvalidWorld, match=r"latin\.json.*not UTF-8 text: byte 0xe9 at offset 13"):
+        load_world(path)
+
+
+def test_errors_name_the_json_path(tmp_path):
+    obstacles = [{"name": f"o{i}", "polygon": box(1 + i, 1, 1.5 + i, 1.5)} for i in range(3)]
+    obstacles.append({"name": "o3", "polygon": [[6, 6], [7, 6], [7, "seven"]]})
+    with pytest.raises(InvalidWorld, match=r"obstacles\[3\]\.polygon\[2\]\[1\]: must be a finite"):
+        world_from_dict({"boundary": SQUARE, "obstacles": obstacles})
+
+
+def test_shipped_worlds_load_by_name_from_any_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert {"lab", "hallway", "doorway"} <= set(known_worlds())
+    assert load_world("lab").name == "lab"
+    found = {name: origin for name, _, origin in find_worlds()}
+    assert found["lab"] == "package"
+
+
+def test_search_order_scenario_then_cwd_then_package(tmp_path, monkeypatch):
+    (tmp_path / "exp").mkdir()
+    (tmp_path / "here").mkdir()
+    write(tmp_path / "exp", "lab", {"boundary": box(0, 0, 3, 3)})
+    write(tmp_path / "here", "lab", {"boundary": box(0, 0, 4, 4)})
+    monkeypatch.chdir(tmp_path / "here")
+    assert load_world("lab", scenario=tmp_path / "exp" / "s.py").bounds == (0, 0, 3, 3)
+    assert load_world("lab").bounds == (0, 0, 4, 4)
+    (tmp_path / "here" / "lab.json").unlink()
+    assert load_world("lab").bounds == (0.0, 0.0, 10.0, 8.0)  # the shipped lab
+
+
+def test_schema_matches_the_loader_and_the_shipped_worlds():
+    from des_robot.geometry.world_io import _OBSTACLE_KEYS, _TOP_KEYS, UNITS, schema
+
+    s = schema()
+    assert set(s["properties"]) == _TOP_KEYS
+    assert set(s["properties"]["obstacles"]["items"]["properties"]) == _OBSTACLE_KEYS
+    assert set(s["properties"]["units"]["enum"]) == set(UNITS)
+    assert s["$defs"]["number"]["maximum"] == MAX_NUMBER
+    for path in WORLDS.glob("*.json"):  # every shipped world uses only what the schema names
+        data = json.loads(path.read_text(encoding="utf-8"))
+        assert set(data) <= set(s["properties"])
+        for ob in data.get("obstacles", []):
+            assert set(ob) <= set(s["properties"]["obstacles"]["items"]["properties"])

@@ -46,8 +46,8 @@ class Scenario:
     clients : sequence of ClientRecipe
         The clients.
     world : str
-        World name (looked up in ``worlds/`` beside the scenario, then ``sim/worlds``) or
-        path of a world file.
+        World name (looked up beside the scenario and in its ``worlds/``, then in the
+        current folder, then among the shipped worlds) or path of a world file.
     start, goal : str or tuple, optional
         A pose name of the world, or ``(x, y[, heading_deg])``.
     until : float
@@ -124,17 +124,16 @@ def scenario_world(sc: Scenario, name: str | None = None) -> World:
     """The world of a scenario, or ``name`` given on the command line instead.
 
     A path is relative to the scenario file when the scenario names it, to the current
-    directory when given on the command line; a bare name is looked up in ``worlds/`` beside
-    the scenario, then in ``sim/worlds`` of the current directory.
+    directory when given on the command line; a bare name is looked up in the scenario's
+    folder and its ``worlds/``, then in the current folder, then among the shipped worlds
+    (:func:`~des_robot.geometry.world_io.world_dirs`).
     """
     base = sc.source.parent if sc.source is not None else Path.cwd()
     text = name or sc.world
     if text.endswith(".json") or "/" in text or "\\" in text:
         path = Path(text)
         return load_world(path if path.is_absolute() or name is not None else base / path)
-    dirs = list(dict.fromkeys([(base / "worlds").resolve(),
-                               (Path.cwd() / "sim" / "worlds").resolve()]))
-    return load_world(text, dirs)
+    return load_world(text, scenario=sc.source)
 
 
 def scenario_poses(sc: Scenario, w: World, body: Body | None = None

@@ -19,8 +19,16 @@ a missing heading is 0). ``units`` (optional, default ``"m"``) is one of ``"m"``
 ``"mm"``, ``"in"``, ``"ft"``; lengths are converted to metres on loading. ``name`` defaults to the
 file's stem, and an optional ``"description"`` string is allowed. Unknown keys are errors (they
 are usually typos). Every problem in a file is collected into one
-:class:`~des_robot.errors.InvalidWorld` (a ``ValueError``) naming each offending item,
-e.g. ``obstacle 'table-3' is invalid: Self-intersection[2.5 1]``.
+:class:`~des_robot.errors.InvalidWorld` (a ``ValueError``) naming the JSON path of each
+offending value, e.g. ``obstacles[3].polygon[2]: must be an [x, y] pair of numbers``, or the
+item, e.g. ``obstacle 'table-3' is invalid: Self-intersection[2.5 1]``. Numbers must be
+finite and at most :data:`MAX_NUMBER` in size, the document at most :data:`MAX_DEPTH` deep,
+and the file UTF-8. The format's JSON Schema is ``world.schema.json`` in this folder
+(:func:`schema`), described in ``docs/worlds.md``.
+
+A bare name is looked up as ``NAME.json``, first in the scenario's folder and its
+``worlds/``, then in the current folder (and its ``worlds/`` and ``sim/worlds/``), then among
+the worlds shipped with the package (:func:`shipped_worlds`).
 """
 
 from __future__ import annotations
@@ -28,6 +36,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Sequence
+from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
@@ -36,10 +45,27 @@ from shapely import Polygon
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import InvalidWorld, Obstacle, World, _check_geometry
 
-__all__ = ["UNITS", "known_worlds", "load_world", "world_from_dict"]
+__all__ = [
+    "MAX_DEPTH",
+    "MAX_NUMBER",
+    "UNITS",
+    "find_worlds",
+    "known_worlds",
+    "load_world",
+    "schema",
+    "shipped_worlds",
+    "world_dirs",
+    "world_from_dict",
+]
 
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "ft": 0.3048}
 """Length units a world file may use, with their size in metres."""
+
+MAX_NUMBER = 1e6
+"""The largest coordinate a world file may give, in its own units (a million)."""
+
+MAX_DEPTH = 32
+"""The deepest nesting of arrays and objects a world file may have (it needs four)."""
 
 _TOP_KEYS = {"name", "units", "boundary", "obstacles", "poses", "description"}
 _OBSTACLE_KEYS = {"name", "kind", "polygon"}
@@ -47,24 +73,45 @@ _OBSTACLE_KEYS = {"name", "kind", "polygon"}
 
 def _number(value: Any) -> bool:
     return (isinstance(value, int | float) and not isinstance(value, bool)
-            and math.isfinite(value))
+            and math.isfinite(value) and abs(value) <= MAX_NUMBER)
+
+
+def _what_number(value: Any) -> str:
+    """Why a value is not a usable number (for messages)."""
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        if isinstance(value, float) and not math.isfinite(value):
+            return f"{value!r} is not finite"
+        return f"{_short(value)} exceeds {MAX_NUMBER:g} in size"
+    return f"got {_short(value)}"
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _points(value: Any, what: str, scale: float, problems: list[str]) -> list[tuple[float, float]]:
     if not isinstance(value, list):
-        problems.append(f"{what} must be a list of [x, y] points, got {type(value).__name__}")
+        problems.append(f"{what}: must be a list of [x, y] points, got {type(value).__name__}")
         return []
-    bad = [i for i, p in enumerate(value)
-           if not (isinstance(p, list) and len(p) == 2 and all(map(_number, p)))]
+    bad = False
+    for i, p in enumerate(value):
+        if not (isinstance(p, list) and len(p) == 2):
+            problems.append(f"{what}[{i}]: must be an [x, y] pair of numbers, got {_short(p)}")
+            bad = True
+            continue
+        for j, v in enumerate(p):
+            if not _number(v):
+                problems.append(f"{what}[{i}][{j}]: must be a finite number, "
+                                f"{_what_number(v)}")
+                bad = True
     if bad:
-        problems.append(f"{what} has points that are not [x, y] number pairs: "
-                        f"{[value[i] for i in bad[:3]]} (at index {bad[:3]})")
         return []
     pts = [(p[0] * scale, p[1] * scale) for p in value]
     if len(pts) > 1 and pts[0] == pts[-1]:
         pts.pop()
     if len(pts) < 3:
-        problems.append(f"{what} has {len(pts)} points; a polygon needs at least 3")
+        problems.append(f"{what}: has {len(pts)} points; a polygon needs at least 3")
         return []
     return pts
 
@@ -88,7 +135,7 @@ def world_from_dict(data: Any, *, name: str | None = None, source: str = "") -> 
     Raises
     ------
     InvalidWorld
-        Listing every problem found.
+        Listing every problem found, each with its JSON path.
 
     Examples
     --------
@@ -99,7 +146,7 @@ def world_from_dict(data: Any, *, name: str | None = None, source: str = "") -> 
     >>> world_from_dict({"name": "bad", "boundary": [[0, 0], [1, 1]]})
     Traceback (most recent call last):
     ...
-    des_robot.errors.InvalidWorld: invalid world in 'bad': boundary has 2 points; \
+    des_robot.errors.InvalidWorld: invalid world in 'bad': boundary: has 2 points; \
 a polygon needs at least 3
     """
     if not isinstance(data, dict):
@@ -107,14 +154,16 @@ a polygon needs at least 3
     problems: list[str] = []
     wname = data.get("name", name)
     if not isinstance(wname, str) or not wname:
-        problems.append(f"name must be a non-empty string, got {wname!r}")
+        problems.append(f"name: must be a non-empty string, got {_short(wname)}")
         wname = name or "?"
     subject = source or wname
     if extra := sorted(set(data) - _TOP_KEYS):
         problems.append(f"unknown keys {extra}; allowed: {sorted(_TOP_KEYS)}")
+    if "description" in data and not isinstance(data["description"], str):
+        problems.append("description: must be a string")
     units = data.get("units", "m")
-    if units not in UNITS:
-        problems.append(f"units must be one of {sorted(UNITS)}, got {units!r}")
+    if not isinstance(units, str) or units not in UNITS:
+        problems.append(f"units: must be one of {sorted(UNITS)}, got {_short(units)}")
         units = "m"
     scale = UNITS[units]
     boundary = _points(data.get("boundary"), "boundary", scale, problems)
@@ -129,21 +178,22 @@ a polygon needs at least 3
 
 def _parse_obstacles(value: Any, scale: float, problems: list[str]) -> list[Obstacle]:
     if not isinstance(value, list):
-        problems.append(f"obstacles must be a list, got {type(value).__name__}")
+        problems.append(f"obstacles: must be a list, got {type(value).__name__}")
         return []
     result = []
     for i, item in enumerate(value):
+        where = f"obstacles[{i}]"
         if not isinstance(item, dict) or not isinstance(item.get("name"), str):
-            problems.append(f"obstacle {i} must be an object with a string 'name'")
+            problems.append(f"{where}: must be an object with a string 'name'")
             continue
-        label = f"obstacle {item['name']!r}"
         if extra := sorted(set(item) - _OBSTACLE_KEYS):
-            problems.append(f"{label} has unknown keys {extra}; allowed: {sorted(_OBSTACLE_KEYS)}")
+            problems.append(f"{where} ({item['name']!r}): unknown keys {extra}; allowed: "
+                            f"{sorted(_OBSTACLE_KEYS)}")
         kind = item.get("kind", "")
         if not isinstance(kind, str):
-            problems.append(f"{label}: kind must be a string, got {kind!r}")
+            problems.append(f"{where}.kind: must be a string, got {_short(kind)}")
             kind = ""
-        pts = _points(item.get("polygon"), label, scale, problems)
+        pts = _points(item.get("polygon"), f"{where}.polygon", scale, problems)
         if pts:
             result.append(Obstacle(item["name"], Polygon(pts), kind))
     return result
@@ -151,7 +201,7 @@ def _parse_obstacles(value: Any, scale: float, problems: list[str]) -> list[Obst
 
 def _parse_poses(value: Any, scale: float, problems: list[str]) -> dict[str, Pose]:
     if not isinstance(value, dict):
-        problems.append(f"poses must be an object, got {type(value).__name__}")
+        problems.append(f"poses: must be an object, got {type(value).__name__}")
         return {}
     result = {}
     for key, p in value.items():
@@ -159,20 +209,76 @@ def _parse_poses(value: Any, scale: float, problems: list[str]) -> dict[str, Pos
             heading = math.radians(p[2]) if len(p) == 3 else 0.0
             result[key] = Pose(p[0] * scale, p[1] * scale, heading)
         else:
-            problems.append(f"pose {key!r} must be [x, y] or [x, y, heading_deg], got {p!r}")
+            problems.append(f"poses.{key}: must be [x, y] or [x, y, heading_deg] of finite "
+                            f"numbers, got {_short(p)}")
     return result
 
 
-def _search_dirs(search_path: Any, scenario: str | Path | None) -> list[Path]:
-    if search_path is None:
-        dirs = [Path.cwd() / "sim" / "worlds"]
-    elif isinstance(search_path, str | Path):
-        dirs = [Path(search_path)]
-    else:
-        dirs = [Path(p) for p in search_path]
+def schema() -> dict[str, Any]:
+    """The JSON Schema of the world format (``world.schema.json`` beside this module)."""
+    text = (Path(__file__).parent / "world.schema.json").read_text(encoding="utf-8")
+    result: dict[str, Any] = json.loads(text)
+    return result
+
+
+def shipped_worlds() -> Path:
+    """The folder of the worlds shipped with des-robot.
+
+    An installed package carries them as package data (``des_robot/geometry/worlds/``, put
+    there by the wheel build from the repository's ``sim/worlds``); a checkout or an
+    editable install reads ``sim/worlds`` itself.
+    """
+    packaged = Path(str(files("des_robot.geometry"))) / "worlds"
+    if packaged.is_dir():
+        return packaged
+    return Path(__file__).resolve().parents[2] / "sim" / "worlds"
+
+
+def world_dirs(search_path: str | Path | Sequence[str | Path] | None = None, *,
+               scenario: str | Path | None = None) -> list[tuple[Path, str]]:
+    """The folders searched for a bare world name, in order, each with where it comes from.
+
+    The scenario's folder and its ``worlds/`` (with ``scenario``); then ``search_path``, or
+    by default the current folder, its ``worlds/`` and its ``sim/worlds/``; then the
+    package's :func:`shipped_worlds`. A folder appears once, at its first place.
+    """
+    dirs: list[tuple[Path, str]] = []
     if scenario is not None:
-        dirs.append(Path(scenario).parent / "worlds")
-    return dirs
+        base = Path(scenario).resolve().parent
+        dirs += [(base, "scenario folder"), (base / "worlds", "scenario folder")]
+    if search_path is None:
+        cwd = Path.cwd()
+        dirs += [(cwd, "current folder"), (cwd / "worlds", "current folder"),
+                 (cwd / "sim" / "worlds", "current folder")]
+    elif isinstance(search_path, str | Path):
+        dirs.append((Path(search_path), "search path"))
+    else:
+        dirs += [(Path(p), "search path") for p in search_path]
+    dirs.append((shipped_worlds(), "package"))
+    seen: set[Path] = set()
+    out = []
+    for d, origin in dirs:
+        key = d.resolve()
+        if key not in seen:
+            seen.add(key)
+            out.append((d, origin))
+    return out
+
+
+def find_worlds(search_path: str | Path | Sequence[str | Path] | None = None, *,
+                scenario: str | Path | None = None) -> list[tuple[str, Path, str]]:
+    """Every world name found, with the file a bare name loads and where it comes from.
+
+    A name found in two folders loads from the first (see :func:`world_dirs`); the later
+    ones are not listed. Sorted by name.
+    """
+    found: dict[str, tuple[Path, str]] = {}
+    for d, origin in world_dirs(search_path, scenario=scenario):
+        if d.is_dir():
+            for p in sorted(d.glob("*.json")):
+                if p.stem not in found and not p.name.endswith(".schema.json"):
+                    found[p.stem] = (p, origin)
+    return [(name, path, origin) for name, (path, origin) in sorted(found.items())]
 
 
 def known_worlds(
@@ -181,8 +287,7 @@ def known_worlds(
     scenario: str | Path | None = None,
 ) -> list[str]:
     """Return the sorted names of the worlds (``NAME.json`` files) found in the search path."""
-    return sorted({p.stem for d in _search_dirs(search_path, scenario) if d.is_dir()
-                   for p in d.glob("*.json")})
+    return [name for name, _, _ in find_worlds(search_path, scenario=scenario)]
 
 
 def load_world(
@@ -191,16 +296,17 @@ def load_world(
     *,
     scenario: str | Path | None = None,
 ) -> World:
-    """Load a world from a ``.json`` path or by bare name from the search path.
+    """Load a world from a ``.json`` path or by bare name (see :func:`world_dirs`).
 
     Parameters
     ----------
     name_or_path : str or Path
         A path to a ``.json`` file, or a bare name looked up as ``NAME.json``.
     search_path : path or sequence of paths, optional
-        Folders to search for a bare name (default: ``sim/worlds`` under the current directory).
+        Folders to search for a bare name instead of the current folder's; the shipped
+        worlds are searched after them.
     scenario : path, optional
-        A scenario file; the ``worlds/`` folder next to it is searched after ``search_path``.
+        A scenario file; its folder and the ``worlds/`` folder next to it come first.
 
     Returns
     -------
@@ -211,11 +317,12 @@ def load_world(
     ValueError
         If the file does not exist or the name is unknown (listing the known names).
     InvalidWorld
-        If the file is not valid JSON or not a valid world, listing every problem.
+        If the file is not UTF-8, not valid JSON, too deep, or not a valid world, listing
+        every problem.
 
     Examples
     --------
-    >>> load_world("lab", "sim/worlds").name
+    >>> load_world("lab").name
     'lab'
     """
     text = str(name_or_path)
@@ -224,15 +331,69 @@ def load_world(
         if not path.is_file():
             raise ValueError(f"world file {text!r} does not exist")
     else:
-        dirs = _search_dirs(search_path, scenario)
-        found = [d / f"{text}.json" for d in dirs if (d / f"{text}.json").is_file()]
+        dirs = world_dirs(search_path, scenario=scenario)
+        found = [d / f"{text}.json" for d, _ in dirs if (d / f"{text}.json").is_file()]
         if not found:
             raise ValueError(f"unknown world {text!r}; known worlds: "
                              f"{known_worlds(search_path, scenario=scenario)} "
-                             f"(searched {[str(d) for d in dirs]})")
+                             f"(searched {[str(d) for d, _ in dirs]})")
         path = found[0]
+    return world_from_dict(_read_json(path), name=path.stem, source=str(path))
+
+
+def _read_json(path: Path) -> Any:
+    """The decoded document of a world file, refusing what the loader cannot take safely."""
+    raw = path.read_bytes()
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InvalidWorld([f"not UTF-8 text: byte 0x{raw[exc.start]:02x} at offset "
+                            f"{exc.start}"], subject=str(path)) from None
+    depth = _depth(text)
+    if depth > MAX_DEPTH:
+        raise InvalidWorld([f"nested {depth} deep; a world file may nest at most "
+                            f"{MAX_DEPTH} deep"], subject=str(path))
+
+    def constant(name: str) -> float:
+        raise ValueError(f"{name} is not a number a world may hold (finite numbers only)")
+
+    def integer(digits: str) -> int:
+        if len(digits.lstrip("-")) > 15:
+            raise ValueError(f"the integer {digits[:20]}... has {len(digits.lstrip('-'))} "
+                             f"digits; coordinates are at most {MAX_NUMBER:g}")
+        return int(digits)
+
+    def real(digits: str) -> float:
+        value = float(digits)
+        if not math.isfinite(value):
+            raise ValueError(f"{digits[:20]} is too large to be a finite number")
+        return value
+
+    try:
+        return json.loads(text, parse_constant=constant, parse_int=integer, parse_float=real)
     except json.JSONDecodeError as exc:
         raise InvalidWorld([f"not valid JSON: {exc}"], subject=str(path)) from None
-    return world_from_dict(data, name=path.stem, source=str(path))
+    except ValueError as exc:
+        raise InvalidWorld([f"not valid: {exc}"], subject=str(path)) from None
+
+
+def _depth(text: str) -> int:
+    """The deepest nesting of ``[`` and ``{`` in a JSON text (outside strings)."""
+    depth = deepest = 0
+    in_string = escaped = False
+    for ch in text:
+        if in_string:
+            if escaped:
+                escaped = False
+            elif ch == "\\":
+                escaped = True
+            elif ch == '"':
+                in_string = False
+        elif ch == '"':
+            in_string = True
+        elif ch in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch in "]}":
+            depth -= 1
+    return deepest
