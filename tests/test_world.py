@@ -254,13 +254,16 @@ def test_every_problem_is_collected_into_one_error():
     [
         ({"boundary": [[0, 0], [1, 0]]}, "boundary: has 2 points; a polygon needs at least 3"),
         ({"boundary": "square"}, "boundary: must be a list of [x, y] points, got str"),
-        ({"boundary": [[0, 0], [1, 0], [1, True]]}, "boundary[2][1]: must be a finite number, got True"),
-        ({"boundary": SQUARE, "units": "yd"}, "units: must be one of ['cm', 'ft', 'in', 'm', 'mm']"),
+        ({"boundary": [[0, 0], [1, 0], [1, True]]},
+         "boundary[2][1]: must be a finite number, got True"),
+        ({"boundary": SQUARE, "units": "yd"},
+         "units: must be one of ['cm', 'ft', 'in', 'm', 'mm']"),
         ({"boundary": SQUARE, "obstacles": {}}, "obstacles: must be a list, got dict"),
         ({"boundary": SQUARE, "poses": []}, "poses: must be an object, got list"),
         ({"boundary": [[0, 0], [2, 2], [2, 0], [0, 2]]}, "boundary is invalid: Self-intersection"),
         ({"name": 3, "boundary": SQUARE}, "name: must be a non-empty string, got 3"),
-        ({"boundary": [[0, 0], [1, 0], [1, float("nan")]]}, "boundary[2][1]: must be a finite number, nan is not finite"),
+        ({"boundary": [[0, 0], [1, 0], [1, float("nan")]]},
+         "boundary[2][1]: must be a finite number, nan is not finite"),
     ],
 )
 def test_single_problems(data, message):
