@@ -3,20 +3,55 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error, format_table
 from des_robot.core.loader import load_checks
 from des_robot.errors import ModelLoadError
 
-__all__ = ["register"]
+__all__ = ["model_files", "register"]
+
+_NOT_MODELS = ("__init__.py", "conftest.py", "setup.py")
+
+
+def model_files(path: str) -> list[Path]:
+    """The model files ``path`` names: itself, or every ``.py`` file under a folder.
+
+    In a folder, ``__init__.py``, ``conftest.py``, ``setup.py``, files whose name starts with
+    ``_`` or ``test_`` and hidden folders are skipped; the rest are sorted by path.
+
+    Raises
+    ------
+    ModelLoadError
+        If a folder holds no Python file.
+    """
+    p = Path(path)
+    if not p.is_dir():
+        return [p]
+    files = sorted(f for f in p.rglob("*.py")
+                   if f.name not in _NOT_MODELS and not f.name.startswith(("_", "test_"))
+                   and not any(part.startswith(".") for part in f.relative_to(p).parts))
+    if not files:
+        raise ModelLoadError(f"{path}: a folder with no model file (*.py) in it")
+    return files
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
     try:
-        found = load_checks(args.model)
+        paths = model_files(args.model)
+        found = []
+        for path in paths:
+            try:
+                found += load_checks(path)
+            except ModelLoadError as exc:
+                # a folder may hold helpers that declare nothing; a broken file is an error
+                if len(paths) == 1 or "nothing to check" not in str(exc):
+                    raise
     except ModelLoadError as exc:
         return error(str(exc))
+    if not found:
+        return error(f"{args.model}: nothing to check in any of its {len(paths)} files")
     results = []
     for check in found:
         try:
@@ -35,10 +70,10 @@ def register(sub: Any) -> None:
     """Add ``check`` to the top-level parser."""
     p = sub.add_parser(
         "check", help="validate a model file and run the checks it declares",
-        description="Load MODEL.py by path, run every validation rule and declared check, and "
-                    "print one line per check. Exit 0: all pass; 1: a check failed; 2: the "
-                    "input could not be used.",
-        epilog="example:\n  des-robot check models/labmate.py",
+        description="Load MODEL.py by path (or every model file of a folder), run every "
+                    "validation rule and declared check, and print one line per check. Exit "
+                    "0: all pass; 1: a check failed; 2: the input could not be used.",
+        epilog="examples:\n  des-robot check models/labmate.py\n  des-robot check models/",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("model", help="path of a Python model file")
+    p.add_argument("model", help="path of a Python model file, or a folder of them")
     p.set_defaults(func=_cmd_check)

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
+from des_robot.cli.check import model_files
 from des_robot.cli.common import EXIT_OK, error
 from des_robot.core.loader import load_file
 from des_robot.core.model import collect
@@ -33,7 +35,11 @@ def _cmd_render(args: argparse.Namespace) -> int:
     if bad:
         return error(f"--format {bad[0]!r} must be one of {list(FORMATS)!r}")
     try:
-        objs = _render_targets(args.model)
+        paths = model_files(args.model)
+        # one folder per model file when rendering a folder: two files may name a table alike
+        targets = [(args.out if len(paths) == 1 and path == Path(args.model)
+                    else Path(args.out) / path.stem, _render_targets(str(path)))
+                   for path in paths]
     except ModelLoadError as exc:
         return error(str(exc))
     images = [f for f in formats if f in ("svg", "png", "pdf")]
@@ -43,12 +49,13 @@ def _cmd_render(args: argparse.Namespace) -> int:
               file=sys.stderr)
         formats = [f for f in formats if f not in images]
     written = []
-    for obj in objs:
-        for fmt in formats:
-            path = write(obj, args.out, fmt)
-            if path is not None:
-                written.append(path)
-                print(path)
+    for out, objs in targets:
+        for obj in objs:
+            for fmt in formats:
+                path = write(obj, out, fmt)
+                if path is not None:
+                    written.append(path)
+                    print(path)
     if not written:
         return error(f"no file written: none of {formats} applies to {args.model}")
     return EXIT_OK
@@ -63,7 +70,8 @@ def register(sub: Any) -> None:
         epilog="examples:\n  des-robot render models/labmate.py --out out\n"
                "  des-robot render models/labmate.py --out out --format dot --format md",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("model", help="path of a Python model file")
+    p.add_argument("model", help="path of a Python model file, or a folder of them (each "
+                                 "drawn into a sub-folder of --out named after the file)")
     p.add_argument("--out", default="out", help="output directory (default: out)")
     p.add_argument("--format", action="append", default=None, metavar="FMT",
                    help="svg, png, pdf, dot, mermaid or md; repeat or comma-separate "

@@ -132,6 +132,10 @@ class DecisionTable:
         puts FORWARD and BACKWARD side by side).
     description : str
         One line for documentation.
+    first_match : bool
+        Declare first-match semantics: rows are exceptions before defaults, so overlaps
+        are intended and :meth:`validate` reports only gaps and rows that can never match
+        (every combination they cover taken by earlier rows), not conflicts.
 
     Examples
     --------
@@ -152,8 +156,11 @@ class DecisionTable:
         choice: str = "random",
         layout: str | None = None,
         description: str = "",
+        first_match: bool = False,
     ) -> None:
         self.name = name
+        self.first_match = bool(first_match)
+        """Whether overlapping rows are intended (the first that matches wins)."""
         """Name of the table."""
         self.description = description
         """One-line description."""
@@ -367,12 +374,13 @@ class DecisionTable:
                               for m in miss[:8])
             more = f" and {len(miss) - 8} more" if len(miss) > 8 else ""
             out["total"] = f"Combinations no row covers ({len(miss)}): {shown}{more}"
-        conf = self.conflicts()
+        conf = [] if self.first_match else self.conflicts()
         if conf:
             out["conflicts"] = f"Overlapping rows with different outputs: {conf!r}"
         shad = self.shadowed()
         if shad:
-            out["shadowed"] = f"Rows shadowed by earlier rows: {shad!r}"
+            out["shadowed"] = (f"Rows that can never match (first match): {shad!r}"
+                               if self.first_match else f"Rows shadowed by earlier rows: {shad!r}")
         return out
 
     def validate(self) -> None:
