@@ -67,7 +67,11 @@ def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
         axes["world"] = [args.world]
     axes.setdefault("scheme", list(study.schemes))
     if "sensors" not in axes:
-        n = int(study.model.parameters.get("n_sensors", 24))
+        robot = study.model.robot
+        if robot is None or robot.sonar is None:
+            raise ValueError(f"{args.scenario}: the timing study needs the model's robot and "
+                             f"its sonar ring (Model(robot=Robot(sonar=SonarRing(...))))")
+        n = robot.sonar.count
         ring_layout(n)
         axes["sensors"] = [n]
     axes.setdefault("processors", [int(study.scenario.timing.get("processors", 0))])
@@ -81,7 +85,11 @@ def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
     until = (study.scenario.until if args.until is None
              else _number("--until", args.until, float, minimum=0.0, strict=True))
     args.workers = workers
-    return study, Grid(Path(args.scenario), axes, int(replications), float(until))
+    grid = Grid(Path(args.scenario), axes, int(replications), float(until))
+    from des_robot.experiments.timing.runner import check_study
+
+    check_study(grid.specs()[0])  # what the study lacks is bad input, before any run
+    return study, grid
 
 
 def _number(option: str, text: str, kind: type, *, minimum: float,
@@ -117,7 +125,7 @@ def _cmd_timing(args: argparse.Namespace) -> int:
         study, grid = _grid(args)
     except ModelLoadError as exc:
         return _error(str(exc))
-    except (ValueError, TypeError) as exc:
+    except (ValueError, TypeError, DesRobotError) as exc:
         return _error(exc)
     out = Path(args.out) if args.out else Path("out") / f"timing-{Path(args.scenario).stem}"
     tick, stop = _progress(sys.stderr.isatty())

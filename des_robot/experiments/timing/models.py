@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from des_robot.core.interpretation import Bands
 from des_robot.core.sensors import ClientKind, LogicalSensor
 from des_robot.core.table import DecisionTable
-from des_robot.experiments.recipes import ClientRecipe, Frame
+from des_robot.experiments.recipes import ClientRecipe, Frame, reaction_table
 from des_robot.experiments.timing.clients import (
     central_controller,
     feedback_navigator,
@@ -63,13 +63,17 @@ class Scheme:
                              f"['centralized', 'distributed'] or None")
 
 
-def _inputs(frame: Frame, table: str, who: str
+def _inputs(frame: Frame, table: str | None, who: str
             ) -> tuple[DecisionTable, dict[str, LogicalSensor], dict[str, Bands]]:
-    """Table 1, its input columns' logical sensors and their interpretations."""
+    """The reaction table, its input columns' logical sensors and their interpretations.
+
+    ``table`` if given, else the table the model's ``reactions`` give the
+    ``collision-avoidance`` client, else the model's only wired table.
+    """
     model = frame.model
-    if table not in model.tables:
-        raise ValueError(f"client {who!r}: the model has no table {table!r}; it has "
-                         f"{sorted(model.tables)!r}")
+    if table is None:
+        table = model.reactions.get("collision-avoidance")
+    table = reaction_table(model, who, table)
     wired = model.inputs_of(table)
     if not wired:
         raise ValueError(f"client {who!r}: table {table!r} has no wiring in the model (which "
@@ -85,7 +89,7 @@ def _inputs(frame: Frame, table: str, who: str
 
 
 def centralized(costs: SensorCosts | None = None, *, name: str = "central",
-                priority: int = 1, table: str = "table1", mirror: bool = True,
+                priority: int = 1, table: str | None = None, mirror: bool = True,
                 angle: float | None = None) -> ClientRecipe:
     """The conventional scheme's one client (see :func:`~.clients.central_controller`).
 
@@ -106,7 +110,7 @@ def centralized(costs: SensorCosts | None = None, *, name: str = "central",
 
 
 def distributed(costs: SensorCosts | None = None, *, avoidance: str = "collision-avoidance",
-                navigator: str = "navigator", table: str = "table1", mirror: bool = True,
+                navigator: str = "navigator", table: str | None = None, mirror: bool = True,
                 angle: float | None = None) -> list[ClientRecipe]:
     """The distributed scheme's clients: parallel collision avoidance and the navigator.
 

@@ -44,7 +44,8 @@ from des_robot.runtime.params import Timing
 from des_robot.runtime.system import Simulation
 from des_robot.trace.records import Trace
 
-__all__ = ["RunSpec", "Study", "ahead", "build", "load_study", "run", "study_world"]
+__all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "load_study", "run",
+           "study_world"]
 
 
 def ahead(model: Model) -> dict[str, str]:
@@ -174,6 +175,26 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
                            timing=timing, seed=spec.replication, trace=Trace(),
                            noise=sc.noise, stale=sc.stale, record_scans=False)
     return sim, study, model, world, scheme, costs
+
+
+def check_study(spec: RunSpec) -> None:
+    """Build (not run) one run of a study, so that what it lacks is said before any runs.
+
+    The study needs the model's robot with an evenly spaced sonar ring, four logical
+    sensors (one per side), a wired reaction table, and every scheme's clients buildable.
+
+    Raises
+    ------
+    ValueError or DesRobotError
+        Naming the part that is missing or wrong; a configuration error, never a run's
+        failure.
+    """
+    sim, study, model, *_ = build(spec)
+    ahead(model)
+    for name in study.schemes:
+        if name != spec.scheme:
+            build(dataclasses.replace(spec, scheme=name))
+    del sim
 
 
 def run(spec: RunSpec) -> dict[str, Any]:
