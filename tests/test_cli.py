@@ -2,6 +2,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+from helpers import assert_one_line_error
 
 from des_robot.cli import main
 
@@ -146,3 +147,28 @@ def test_help_has_examples(capsys):
         assert info.value.code == 0
         assert f"des-robot {sub} models/labmate.py" in capsys.readouterr().out
     assert main([]) == 2
+
+
+def test_check_and_render_accept_a_folder(tmp_path, capsys):
+    code, out, err = run(capsys, "check", str(ROOT / "models"))
+    assert code == 0, err
+    assert "every direction change passes IDLE" in out  # the LABMATE
+    assert "every change of motion passes REST" in out  # and the scout
+    code, out, err = run(capsys, "render", str(ROOT / "models"), "--out", str(tmp_path),
+                         "--format", "dot")
+    assert code == 0, err
+    assert (tmp_path / "labmate" / "labmate.dot").is_file()
+    assert (tmp_path / "scout" / "scout.dot").is_file()
+
+
+def test_a_folder_with_a_broken_model_is_one_line(tmp_path, capsys):
+    (tmp_path / "ok.py").write_text(HEADER + GOOD_AUT)
+    (tmp_path / "broken.py").write_text("x = (\n")
+    code, _, err = run(capsys, "check", str(tmp_path))
+    assert code == 2
+    assert_one_line_error(err, r"broken\.py:\d+: syntax error")
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    code, _, err = run(capsys, "check", str(empty))
+    assert code == 2
+    assert_one_line_error(err, r"a folder with no model file")

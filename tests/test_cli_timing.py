@@ -150,3 +150,40 @@ def test_the_progress_bar_counts_runs_on_a_terminal(capsys):
     quiet_tick(1, 2)
     quiet_stop()
     assert capsys.readouterr().out == ""
+
+
+def _study(tmp_path, model: Path) -> Path:
+    scenario = tmp_path / "study.py"
+    scenario.write_text(
+        "from des_robot import Scenario\n"
+        "from des_robot.experiments.timing import SCHEMES, SensorCosts, distributed\n"
+        "costs = SensorCosts(read=0.002, interpret=0.003)\n"
+        "schemes = SCHEMES\n"
+        f"scenario = Scenario(name='study', model={str(model)!r}, world='lab',\n"
+        "                    clients=distributed(costs), until=5.0)\n", encoding="utf-8")
+    return scenario
+
+
+def test_a_model_lacking_what_the_study_needs_is_bad_input(tmp_path, capsys):
+    # the scout's ring is two fans, not the even ring the study re-spaces: exit 2, no resume
+    scenario = _study(tmp_path, ROOT / "models" / "scout.py")
+    code, _, err = timing(capsys, scenario, "--replications", "1", "--out", tmp_path / "o")
+    assert code == 2
+    assert_one_line_error(err, r"model 'scout': with_sensors needs an evenly spaced ring")
+    assert "resume" not in err
+    assert not (tmp_path / "o" / "results.jsonl").exists()
+
+
+def test_the_study_runs_on_another_robot(tmp_path, capsys):
+    import re
+
+    docs = (ROOT / "docs" / "robots.md").read_text(encoding="utf-8")
+    model = tmp_path / "rover.py"
+    model.write_text(re.findall(r"```python\n(.*?)```", docs, re.S)[0], encoding="utf-8")
+    code, _, err = timing(capsys, _study(tmp_path, model), "--replications", "1",
+                            "--workers", "1", "--until", "5", "--out", tmp_path / "o")
+    assert code == 0, err
+    rows = [json.loads(line) for line in
+            (tmp_path / "o" / "results.jsonl").read_text(encoding="utf-8").splitlines()]
+    assert {r["params"]["scheme"] for r in rows} == {"centralized", "distributed"}
+    assert {r["params"]["sensors"] for r in rows} == {8}

@@ -136,3 +136,19 @@ def test_to_graph_is_a_decision_tree():
     leaves = {n: g.nodes[n]["output"] for n in g if g.out_degree(n) == 0}
     assert leaves == {("c", "c"): "STOP", ("c", "f"): "LEFT", ("f", "c"): "GO 0",
                       ("f", "f"): "GO 0"}
+
+
+def test_first_match_reports_only_rows_that_never_match():
+    rows = [(("c", "c"), "STOP"), ((ANY, ANY), "-")]  # an exception before the default
+    plain = DecisionTable("t", inputs={"a": ("c", "f"), "b": ("c", "f")}, rows=rows,
+                          commands=CMDS)
+    assert "conflicts" in plain.problems()
+    first = DecisionTable("t", inputs={"a": ("c", "f"), "b": ("c", "f")}, rows=rows,
+                          commands=CMDS, first_match=True)
+    assert first.problems() == {}
+    first.validate()
+    assert str(first.lookup(a="c", b="c")) == "STOP"
+    assert first.lookup(a="f", b="c") == NO_COMMAND
+    backwards = DecisionTable("t", inputs={"a": ("c", "f"), "b": ("c", "f")},
+                              rows=rows[::-1], commands=CMDS, first_match=True)
+    assert backwards.problems() == {"shadowed": "Rows that can never match (first match): [2]"}

@@ -100,7 +100,8 @@ class ClientContext:
                  bus: SensorBus, sensors: dict[str, LogicalSensor],
                  interpretation: Bands | Mapping[str, Bands] | None, decision_time: float,
                  rng: random.Random,
-                 trace: Trace, seq: Callable[[], int], *, initial: str = "IDLE") -> None:
+                 trace: Trace, seq: Callable[[], int], *, initial: str = "IDLE",
+                 actions: Mapping[str, str] | None = None) -> None:
         self.env = env
         self.signature = signature
         self.name = signature.name
@@ -116,6 +117,8 @@ class ClientContext:
         """The system state as last broadcast (the automaton's initial state before any)."""
         self.rest = initial
         """The state in which the robot is at rest and waits for a motion (the initial one)."""
+        self.actions = dict(actions or {})
+        """Command name -> drive action, as the model's robot binds them."""
         self.last_broadcast: Broadcast | None = None
         self.heard: dict[str, float] = {}
         """Per sender, when its last executed command was broadcast."""
@@ -259,6 +262,20 @@ class ClientContext:
         if bands is None:
             raise ValueError(f"client {self.name!r}: no interpretation")
         return bands.labels[0]
+
+    def bound(self, action: str) -> str:
+        """The command the robot binds to ``action`` (``"forward"``, ``"get-position"``, ...).
+
+        Raises
+        ------
+        ValueError
+            If the robot binds no command to it.
+        """
+        for cmd, act in self.actions.items():
+            if act == action:
+                return cmd
+        raise ValueError(f"client {self.name!r}: the robot binds no command to {action!r} "
+                         f"(Robot.bindings)")
 
     def pause(self, seconds: float, *, wake_at_rest: bool = True
               ) -> Generator[simpy.Event, Any, None]:

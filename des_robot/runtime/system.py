@@ -141,7 +141,8 @@ class Simulation:
                             self.timing.decision_time if cdef.decision_time is None
                             else cdef.decision_time,
                             random.Random(f"{self.seed}:{spec.name}"), self.trace,
-                            lambda: next(self._seq), initial=self.model.automaton.initial)
+                            lambda: next(self._seq), initial=self.model.automaton.initial,
+                            actions=self.robot.bindings)
         ctx.outbox = self.server.connect(spec.name, ctx.deliver)
         ctx.cpu = self.cpu
         self.contexts[spec.name] = ctx

@@ -28,25 +28,23 @@ from des_robot.experiments.timing.sensing import SensorCosts, fresh_pass, read_s
 from des_robot.runtime.clients import Sticky, table1_reaction
 from des_robot.runtime.context import ClientContext
 
-__all__ = ["AT_REST", "central_controller", "feedback_navigator", "navigation_command",
+__all__ = ["central_controller", "feedback_navigator", "navigation_command",
            "parallel_avoidance"]
 
 Process = Generator[simpy.Event, Any, None]
 
-AT_REST = "IDLE"
-"""The state in which the navigation rule starts the robot (GO-FRWD)."""
-
-
 def navigation_command(ctx: ClientContext) -> Command:
-    """The navigation rule of both schemes: GO-FRWD at rest, else ask for feedback.
+    """The navigation rule of both schemes: forward at rest, else ask for feedback.
 
-    The position query is the general controller's feedback (paper, Section 3.2); it is
+    At rest (the automaton's initial state) it is the command the robot binds to
+    ``forward`` (GO-FRWD 0 on the LABMATE), else the one bound to ``get-position``. The
+    position query is the general controller's feedback (paper, Section 3.2); it is
     accepted in every state and changes nothing, so issuing it every cycle never undoes a
     manoeuvre, whatever the state is by the time it is executed.
     """
-    if ctx.state == AT_REST:
-        return ctx.commands.make("GO-FRWD", 0)
-    return ctx.commands.make("GET-POSITION")
+    if ctx.state == ctx.rest:
+        return ctx.commands.make(ctx.bound("forward"), 0)
+    return ctx.commands.make(ctx.bound("get-position"))
 
 
 def central_controller(ctx: ClientContext, *, table: DecisionTable,

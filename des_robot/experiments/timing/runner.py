@@ -49,8 +49,29 @@ __all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "load_study", "r
 
 
 def ahead(model: Model) -> dict[str, str]:
-    """The logical sensor facing the direction of travel in each state Table 1 reacts in."""
-    return {"FORWARD": ahead_sensor(model), "BACKWARD": ahead_sensor(model, backward=True)}
+    """The logical sensor facing the direction of travel, by motion state.
+
+    The motion states are those the commands bound to ``forward`` and ``backward`` lead to
+    from the initial state (FORWARD and BACKWARD on the LABMATE).
+
+    Raises
+    ------
+    ValueError
+        If the robot binds no command to ``forward`` (the study drives forward).
+    """
+    robot = model.robot
+    bound = robot.bindings if robot is not None else {}
+    aut = model.automaton
+    out: dict[str, str] = {}
+    for action, backward in (("forward", False), ("backward", True)):
+        cmd = next((c for c, a in bound.items() if a == action), None)
+        state = aut.next_state(aut.initial, cmd) if cmd is not None else None
+        if state is not None:
+            out[state] = ahead_sensor(model, backward=backward)
+        elif not backward:
+            raise ValueError(f"model {model.name!r}: the timing study needs a command bound "
+                             f"to 'forward' that the automaton accepts at rest")
+    return out
 
 
 @dataclass(frozen=True)
@@ -191,6 +212,11 @@ def check_study(spec: RunSpec) -> None:
     """
     sim, study, model, *_ = build(spec)
     ahead(model)
+    bound = set(model.robot.bindings.values()) if model.robot is not None else set()
+    lacking = [a for a in ("forward", "get-position") if a not in bound]
+    if lacking:  # the navigation rule of both schemes: forward at rest, else feedback
+        raise ValueError(f"model {model.name!r}: the timing study's navigation needs commands "
+                         f"bound to {lacking!r} (Robot.bindings)")
     for name in study.schemes:
         if name != spec.scheme:
             build(dataclasses.replace(spec, scheme=name))
@@ -206,12 +232,14 @@ def run(spec: RunSpec) -> dict[str, Any]:
     records = sim.trace.records
     horizon = float(records[-1]["t"])
     decs = decisions(records)
-    table = model.tables.get("table1")
+    wired = list(model.wiring)
+    table = model.tables.get(model.reactions.get("collision-avoidance",
+                                                 wired[0] if wired else "table1"))
     table_states = tuple(table.domains.get("state", ())) if table is not None else ()
     ring = ring_for(model)
     facing = ahead(model)
     looks = {s: model.sensors[ls].sensors for s, ls in facing.items()}
-    threshold = close_entry(interpretation_for(model, facing["FORWARD"]))
+    threshold = close_entry(interpretation_for(model, next(iter(facing.values()))))
     onsets = close_onsets(records, world, ring, looks, threshold, horizon=horizon)
     reaction = reaction_latencies(onsets, avoiding(decs, scheme.roles, table_states), horizon)
     bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max)
