@@ -88,3 +88,20 @@ def test_the_papers_inputs_are_found_and_load():
     assert load_model(input_file("models", "labmate.py")).name
     for name in ("experiment1", "experiment2", "experiment3", "experiment4", "timing"):
         assert load_scenario(root / "sim" / f"{name}.py").name == name
+
+
+def test_another_robot_section_is_made_from_the_scouts_model(tmp_path):
+    from des_robot.paper.another_robot import another_robot_entries
+
+    entries = another_robot_entries(tmp_path, 0)
+    assert [e.title for e in entries][:2] == ["The same tool, another robot: the scout",
+                                              "The scout's reaction table (avoid)"]
+    assert all(not e.missing for e in entries)
+    assert "16 sonars in two fans" in entries[0].text
+    assert "rest state called REST" in entries[0].text
+    for e in entries:
+        for image in e.images:
+            assert (tmp_path / image).is_file()
+    runs = [e for e in entries if e.title.startswith("The scout in the")]
+    assert len(runs) == 2
+    assert all(" 0 collisions" in e.text for e in runs)

@@ -13,6 +13,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+from des_robot.paper.another_robot import another_robot_entries
 from des_robot.paper.entries import Entry, model_entries, optional_entries, run_entries
 from des_robot.paper.page import to_html, to_markdown
 
@@ -30,6 +31,7 @@ def build(out: str | Path, *, seed: int = 0,
     entries += model_entries(folder)
     entries += run_entries(folder, seed, progress)
     entries += optional_entries(folder, seed, progress)
+    entries += another_robot_entries(folder, seed, progress)
     elapsed = time.perf_counter() - start
     (folder / "index.md").write_text(to_markdown(entries, elapsed), encoding="utf-8")
     index = folder / "index.html"

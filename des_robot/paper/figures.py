@@ -30,6 +30,9 @@ def plot_sensor_groups(model: Model, path: Path) -> Path:
         raise ValueError(f"model {model.name!r}: the figure needs the robot's body and ring")
     n, theta, r = ring.count, math.degrees(ring.cone_half_angle), ring.mount_radius
     owner = {i: name for name, s in model.sensors.items() for i in s.sensors}
+    palette = iter(("#ff7f0e", "#17becf", "#bcbd22", "#e377c2", "#8c564b", "#7f7f7f"))
+    colours = {name: GROUP_COLOURS.get(name) or next(palette, "#999999")
+               for name in model.sensors}
     fig = new_figure(6.5, 6.5)
     ax = fig.add_subplot()
     ax.add_patch(Polygon(robot.body.polygon, closed=True, facecolor="#eeeeee",
@@ -37,21 +40,21 @@ def plot_sensor_groups(model: Model, path: Path) -> Path:
     ax.annotate("", xy=(0.3, 0), xytext=(-0.1, 0), arrowprops={"arrowstyle": "->", "lw": 2})
     for i, axis in enumerate(ring.axes):
         a = math.degrees(axis)
-        colour = GROUP_COLOURS.get(owner.get(i, ""), "#999999")
+        colour = colours.get(owner.get(i, ""), "#999999")
         x, y = r * math.cos(math.radians(a)), r * math.sin(math.radians(a))
         ax.add_patch(Wedge((x, y), 1.4, a - theta, a + theta, alpha=0.25, color=colour))
         ax.text(x * 1.15 + 1.5 * math.cos(math.radians(a)) * 0.0, y * 1.15, str(i),
                 ha="center", va="center", fontsize=7)
-    for name, colour in GROUP_COLOURS.items():
-        if name in model.sensors:
-            ax.plot([], [], color=colour, lw=6, alpha=0.5,
-                    label=f"{name}: {list(model.sensors[name].sensors)}")
+    for name, colour in colours.items():
+        ax.plot([], [], color=colour, lw=6, alpha=0.5,
+                label=f"{name}: {list(model.sensors[name].sensors)}")
     ax.legend(loc="lower center", bbox_to_anchor=(0.5, -0.2), fontsize=8, ncol=2)
     ax.set_xlim(-2, 2)
     ax.set_ylim(-2, 2)
     ax.set_aspect("equal")
     ax.set_axis_off()
-    ax.set_title(f"{n} sonars, cone half-angle {theta:g} degrees, grouped into four logical "
+    ax.set_title(f"{n} sonars, cone half-angle {theta:g} degrees, grouped into "
+                 f"{len(model.sensors)} logical "
                  f"sensors\n(the arrow is the heading)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
