@@ -109,6 +109,7 @@ def room_run(labmate, until=40.0, seed=0):
     ca = labmate.clients["collision-avoidance"]
     sim.add_client(ClientDef(ca, functools.partial(builtin.collision_avoidance,
                                                    table=labmate.tables["table1"],
+                                                   inputs=labmate.inputs_of("table1"),
                                                    mirror=True)))
     sim.add_client(ClientDef(labmate.clients["navigator"], builtin.navigator))
     low = functools.partial(ClientSpec, kind=ClientKind.GENERAL_CONTROLLER, priority=10)
