@@ -177,6 +177,11 @@ def navigator(*, period: float | None = None, name: str = "navigator",
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
 
 
+GOAL_COMMANDS = {"GET-POSITION": "get-position", "GO-FRWD": "forward",
+                 "TURN-LEFT": "turn-left", "TURN-RIGHT": "turn-right", "STOP": "stop"}
+"""The commands the goal-directed client sends, and the action each must be bound to."""
+
+
 def goal_directed(*, reach: float = 0.5, period: float = 1.0, name: str = "goal-directed",
                   priority: int | None = None) -> ClientRecipe:
     """The goal-directed client of experiment 2 (needs the scenario's goal)."""
@@ -184,6 +189,13 @@ def goal_directed(*, reach: float = 0.5, period: float = 1.0, name: str = "goal-
     def make(frame: Frame) -> ClientProcess:
         if frame.goal is None:
             raise ValueError(f"client {name!r} needs a goal: give the scenario goal=")
+        # the client speaks the LABMATE's commands: say so before the run, not in it
+        bound = frame.model.robot.bindings if frame.model.robot is not None else {}
+        lacking = [c for c, a in GOAL_COMMANDS.items() if bound.get(c) != a]
+        if lacking:
+            raise ValueError(f"client {name!r}: it sends {lacking!r}, which the model does "
+                             f"not bind as {[GOAL_COMMANDS[c] for c in lacking]!r} "
+                             f"(Robot.bindings)")
         return functools.partial(builtin.goal_directed, goal=frame.goal, reach=reach,
                                  period=period, angles=frame.sim.ring.angles,
                                  on_goal=frame.sim.goal_reached)
