@@ -277,8 +277,9 @@ def test_the_goal_directed_client_refuses_a_robot_without_its_commands(tmp_path,
         "from des_robot import Scenario, collision_avoidance, goal_directed, navigator\n"
         f"scenario = Scenario(name='go', model={str(ROOT / 'models' / 'scout.py')!r},\n"
         "                    world='lab', goal='goal',\n"
-        "                    clients=[collision_avoidance(mirror=False), goal_directed(priority=5),\n"
-        "                             navigator()], until=10.0)\n", encoding="utf-8")
+        "                    clients=[collision_avoidance(mirror=False),\n"
+        "                             goal_directed(priority=5), navigator()], until=10.0)\n",
+        encoding="utf-8")
     code, _, err = run(capsys, "run", tmp_path / "go.py", "--out", tmp_path / "out")
     assert code == 2
     assert_one_line_error(err, r"client 'goal-directed': it sends \['GET-POSITION', 'GO-FRWD'")
