@@ -3,6 +3,7 @@ scenario sim/scout.py free of collisions over ten seeds in every shipped world."
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -62,3 +63,17 @@ def test_scout_wanders_without_collisions_over_ten_seeds(world, until):
         assert any(r["kind"] == "motion" and r.get("client") == "collision-avoidance"
                    for r in records), (world, seed)
     assert min(moved) > 20
+
+
+def test_the_summary_measures_the_scouts_own_body(tmp_path):
+    from des_robot.experiments.run import run_scenario
+    from des_robot.trace.summary import min_clearance
+
+    result = run_scenario(SCENARIO, tmp_path, seed=0, until=60.0)
+    prep = prepare(load_scenario(SCENARIO))
+    lines = (tmp_path / "trace.jsonl").read_text(encoding="utf-8").splitlines()
+    records = [json.loads(line) for line in lines]
+    own = min_clearance(prep.world, records, body_for(prep.model))
+    assert result.summary["min_clearance"] == pytest.approx(own, abs=1e-6)
+    # the 0.76 m LABMATE square along the same path would come much closer
+    assert min_clearance(prep.world, records) < own - 0.1

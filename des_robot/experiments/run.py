@@ -59,7 +59,9 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
     finally:
         (out / "server.log").write_text(server_log(trace.records), encoding="utf-8")
     wall = time.perf_counter() - wall
-    summary = summarize(trace.records, world=prep.world)
+    aut = prep.model.automaton
+    summary = summarize(trace.records, world=prep.world, body=body_for(prep.model),
+                        fault_states=tuple(n for n, st in aut.states.items() if st.fault))
     summary = {"scenario": sc.name, **summary, "until": horizon}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     if plots:

@@ -7,7 +7,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from des_robot.geometry import Motion, Pose, World, swept
+from des_robot.geometry import Body, Motion, Pose, World, footprint, swept
 
 __all__ = ["min_clearance", "server_log", "summarize"]
 
@@ -36,8 +36,14 @@ def server_log(records: Sequence[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def min_clearance(world: World, records: Sequence[dict[str, Any]]) -> float:
-    """Smallest distance between the robot's swept footprint and any obstacle over the run."""
+def min_clearance(world: World, records: Sequence[dict[str, Any]],
+                  body: Body | None = None) -> float:
+    """Smallest distance between the robot's swept footprint and any obstacle over the run.
+
+    ``body`` is the robot's :class:`~des_robot.geometry.Body` (the model's; the default
+    geometry body when omitted).
+    """
+    shape = body if body is not None else Body()
     moves = [r for r in records if r["kind"] == "motion"]
     end = next((r["t"] for r in reversed(records) if r["kind"] == "end"), None)
     best = math.inf
@@ -46,18 +52,20 @@ def min_clearance(world: World, records: Sequence[dict[str, Any]]) -> float:
         pose = Pose(r["x"], r["y"], r["heading"])
         dur = max(0.0, t1 - r["t"])
         if (r["v"] == 0 and r["w"] == 0) or dur == 0:
-            from des_robot.geometry import footprint
-
-            region = footprint(pose)
+            region = footprint(pose, shape)
         else:
-            region = swept(pose, Motion(v=r["v"], w=r["w"]), dur)
+            region = swept(pose, Motion(v=r["v"], w=r["w"]), dur, body=shape)
         best = min(best, world.clearance(region))
     return best
 
 
-def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None
-              ) -> dict[str, Any]:
-    """The summary of one run: time, distance, commands per client, selections, faults..."""
+def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None,
+              body: Body | None = None, fault_states: Sequence[str] = ("FAULT",)) -> dict[str, Any]:
+    """The summary of one run: time, distance, commands per client, selections, faults...
+
+    ``body`` is the robot's footprint for the clearance, ``fault_states`` the automaton's
+    fault states (entries into them are counted as faults).
+    """
     start = next(r for r in records if r["kind"] == "start")
     end = next((r for r in reversed(records) if r["kind"] == "end"), records[-1])
     moves = [r for r in records if r["kind"] == "motion"]
@@ -73,7 +81,7 @@ def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None
         elif r["kind"] == "select":
             selected[r["client"]] = selected.get(r["client"], 0) + 1
     goal = next((r for r in records if r["kind"] == "goal"), None)
-    faults = sum(1 for r in records if r["kind"] == "state" and r["to"] == "FAULT")
+    faults = sum(1 for r in records if r["kind"] == "state" and r["to"] in fault_states)
     out: dict[str, Any] = {
         "seed": start["seed"],
         "world": start["world"],
@@ -92,5 +100,5 @@ def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None
         "final_state": end.get("state"),
     }
     if world is not None:
-        out["min_clearance"] = round(min_clearance(world, records), 6)
+        out["min_clearance"] = round(min_clearance(world, records, body), 6)
     return out
