@@ -90,6 +90,7 @@ def test_the_papers_inputs_are_found_and_load():
         assert load_scenario(root / "sim" / f"{name}.py").name == name
 
 
+@pytest.mark.slow  # two 600 s runs of the scout (8-20 s, with the machine loaded)
 def test_another_robot_section_is_made_from_the_scouts_model(tmp_path):
     from des_robot.paper.another_robot import another_robot_entries
 
