@@ -160,3 +160,19 @@ def test_the_lookup_index_is_built_on_first_use_only():
     t.lookup(dict.fromkeys(cols, "0"))
     assert t._index is not None
     assert len(t._index) == 1 << 16
+
+
+def test_first_match_reports_only_rows_that_never_match():
+    rows = [(("c", "c"), "STOP"), ((ANY, ANY), "-")]  # an exception before the default
+    plain = DecisionTable("t", inputs={"a": ("c", "f"), "b": ("c", "f")}, rows=rows,
+                          commands=CMDS)
+    assert "conflicts" in plain.problems()
+    first = DecisionTable("t", inputs={"a": ("c", "f"), "b": ("c", "f")}, rows=rows,
+                          commands=CMDS, first_match=True)
+    assert first.problems() == {}
+    first.validate()
+    assert str(first.lookup(a="c", b="c")) == "STOP"
+    assert first.lookup(a="f", b="c") == NO_COMMAND
+    backwards = DecisionTable("t", inputs={"a": ("c", "f"), "b": ("c", "f")},
+                              rows=rows[::-1], commands=CMDS, first_match=True)
+    assert backwards.problems() == {"shadowed": "Rows that can never match (first match): [2]"}

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.geometry.robot import body_for
 from des_robot.trace.records import Trace
 from des_robot.trace.summary import server_log, summarize
 from des_robot.trace.trajectory import plot_trajectory
@@ -58,13 +59,15 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
     finally:
         (out / "server.log").write_text(server_log(trace.records), encoding="utf-8")
     wall = time.perf_counter() - wall
-    summary = summarize(trace.records, world=prep.world)
+    aut = prep.model.automaton
+    summary = summarize(trace.records, world=prep.world, body=body_for(prep.model),
+                        fault_states=tuple(n for n, st in aut.states.items() if st.fault))
     summary = {"scenario": sc.name, **summary, "until": horizon}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     if plots:
         title = f"{sc.name} in {prep.world.name} (seed {summary['seed']})"
         plot_trajectory(prep.world, trace.records,
                         [out / "trajectory.png", out / "trajectory.svg"], title=title,
-                        goal=prep.goal)
+                        goal=prep.goal, body=body_for(prep.model))
     extra = [str(p) for report in sc.reports for p in report(prep, out)]
     return RunResult(summary, wall, extra, out)

@@ -19,7 +19,8 @@ from des_robot.core.model import Model
 from des_robot.errors import DeclarationError, DesRobotError, ModelLoadError, _ProblemList
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.recipes import ClientRecipe
-from des_robot.geometry import Pose, World, footprint, load_world
+from des_robot.geometry import Body, Pose, World, footprint, load_world
+from des_robot.geometry.robot import body_for
 from des_robot.runtime.params import Timing
 from des_robot.runtime.system import Simulation
 
@@ -46,8 +47,8 @@ class Scenario:
     clients : sequence of ClientRecipe
         The clients.
     world : str
-        World name (looked up in ``worlds/`` beside the scenario, then ``sim/worlds``) or
-        path of a world file.
+        World name (looked up beside the scenario and in its ``worlds/``, then in the
+        current folder, then among the shipped worlds) or path of a world file.
     start, goal : str or tuple, optional
         A pose name of the world, or ``(x, y[, heading_deg])``.
     until : float
@@ -180,25 +181,29 @@ def scenario_world(sc: Scenario, name: str | None = None) -> World:
     """The world of a scenario, or ``name`` given on the command line instead.
 
     A path is relative to the scenario file when the scenario names it, to the current
-    directory when given on the command line; a bare name is looked up in ``worlds/`` beside
-    the scenario, then in ``sim/worlds`` of the current directory.
+    directory when given on the command line; a bare name is looked up in the scenario's
+    folder and its ``worlds/``, then in the current folder, then among the shipped worlds
+    (:func:`~des_robot.geometry.world_io.world_dirs`).
     """
     base = sc.source.parent if sc.source is not None else Path.cwd()
     text = name or sc.world
     if text.endswith(".json") or "/" in text or "\\" in text:
         path = Path(text)
         return load_world(path if path.is_absolute() or name is not None else base / path)
-    dirs = list(dict.fromkeys([(base / "worlds").resolve(),
-                               (Path.cwd() / "sim" / "worlds").resolve()]))
-    return load_world(text, dirs)
+    return load_world(text, scenario=sc.source)
 
 
-def scenario_poses(sc: Scenario, w: World) -> tuple[Pose, tuple[float, float] | None]:
-    """The scenario's start pose and goal in ``w``, refused when not in free space."""
+def scenario_poses(sc: Scenario, w: World, body: Body | None = None
+                   ) -> tuple[Pose, tuple[float, float] | None]:
+    """The scenario's start pose and goal in ``w``, refused when not in free space.
+
+    ``body`` is the robot's footprint (the model's, :func:`~des_robot.geometry.robot.body_for`;
+    the default geometry body if omitted).
+    """
     import shapely
 
     start = _pose(w, sc.start, "start")
-    if not w.contains_free(footprint(start)):
+    if not w.contains_free(footprint(start) if body is None else footprint(start, body)):
         raise ValueError(f"the robot starts inside an obstacle or outside world {w.name!r} "
                          f"at ({start.x:g}, {start.y:g})")
     if sc.goal is None:
@@ -225,8 +230,8 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
     model = load_model(base / sc.model)
     try:
         w = scenario_world(sc, world)
-        start, goal = scenario_poses(sc, w)
-        t = Timing().with_(**{**sc.timing, **(timing or {})})
+        start, goal = scenario_poses(sc, w, body_for(model))
+        t = Timing.for_robot(model.robot, **{**sc.timing, **(timing or {})})
         sim = build_simulation(model, w, start, sc.clients, goal=goal, timing=t,
                                seed=sc.seed if seed is None else seed, trace=trace,
                                noise=sc.noise, stale=sc.stale)

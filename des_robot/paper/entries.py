@@ -76,7 +76,8 @@ def model_entries(out: Path) -> list[Entry]:
                                     mirror=False).name,
                 plot_reaction_cases(model, "table1", out / "figure15-16-mirrored.png",
                                     mirror=True).name]))
-    p = SonarParams()
+    assert model.robot is not None
+    p = SonarParams.for_robot(model.robot)
     entries.append(Entry(
         "Tolerance of a sonar reading", "Sections 3.4 and 4",
         f"Region width 2 y tan(theta) and what moving or combining sensors gains. Best "
@@ -90,7 +91,7 @@ def model_entries(out: Path) -> list[Entry]:
         f"{2 * (0.1 - 0.5 * math.tan(p.theta)) * 1000:.1f} mm, so their lines lie on top of "
         f"each other (drawn wide and dashed). The printed formulas that disagree with the "
         f"geometry are corrected in docs/tolerance.md.",
-        images=[plot_tolerance_curves(out / "tolerance.png").name]))
+        images=[plot_tolerance_curves(out / "tolerance.png", p).name]))
     return entries
 
 

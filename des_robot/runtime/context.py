@@ -100,7 +100,8 @@ class ClientContext:
                  bus: SensorBus, sensors: dict[str, LogicalSensor],
                  interpretation: Bands | Mapping[str, Bands] | None, decision_time: float,
                  rng: random.Random,
-                 trace: Trace, seq: Callable[[], int]) -> None:
+                 trace: Trace, seq: Callable[[], int], *, initial: str = "IDLE",
+                 actions: Mapping[str, str] | None = None) -> None:
         self.env = env
         self.signature = signature
         self.name = signature.name
@@ -112,8 +113,12 @@ class ClientContext:
         self.rng = rng
         """This client's own seeded generator."""
         self.trace = trace
-        self.state = "IDLE"
-        """The system state as last broadcast."""
+        self.state = initial
+        """The system state as last broadcast (the automaton's initial state before any)."""
+        self.rest = initial
+        """The state in which the robot is at rest and waits for a motion (the initial one)."""
+        self.actions = dict(actions or {})
+        """Command name -> drive action, as the model's robot binds them."""
         self.last_broadcast: Broadcast | None = None
         self.heard: dict[str, float] = {}
         """Per sender, when its last executed command was broadcast."""
@@ -258,6 +263,20 @@ class ClientContext:
             raise ValueError(f"client {self.name!r}: no interpretation")
         return bands.labels[0]
 
+    def bound(self, action: str) -> str:
+        """The command the robot binds to ``action`` (``"forward"``, ``"get-position"``, ...).
+
+        Raises
+        ------
+        ValueError
+            If the robot binds no command to it.
+        """
+        for cmd, act in self.actions.items():
+            if act == action:
+                return cmd
+        raise ValueError(f"client {self.name!r}: the robot binds no command to {action!r} "
+                         f"(Robot.bindings)")
+
     def pause(self, seconds: float, *, wake_at_rest: bool = True
               ) -> Generator[simpy.Event, Any, None]:
         """Wait ``seconds``, or less if another client's command leaves the robot at rest.
@@ -272,7 +291,7 @@ class ClientContext:
             yield env.any_of([env.timeout(deadline - env.now), bc])
             msg = bc.value if bc.triggered else None
             if wake_at_rest and msg is not None and msg.sender != self.name \
-                    and msg.state == "IDLE":
+                    and msg.state == self.rest:
                 return
 
     def outcome(self, msg: CommandMsg, *, timeout: float = 2.0

@@ -32,21 +32,46 @@ from des_robot.experiments.timing.models import SCHEMES, Scheme
 from des_robot.experiments.timing.onsets import close_onsets
 from des_robot.experiments.timing.sensing import (
     SensorCosts,
+    ahead_sensor,
     close_entry,
     interpretation_for,
     with_sensors,
 )
 from des_robot.experiments.timing.stats import describe
 from des_robot.geometry import World
-from des_robot.runtime.clients import TABLE1_INPUTS
+from des_robot.geometry.robot import body_for, ring_for
 from des_robot.runtime.params import Timing
-from des_robot.runtime.system import Simulation, ring_for
+from des_robot.runtime.system import Simulation
 from des_robot.trace.records import Trace
 
-__all__ = ["AHEAD", "RunSpec", "Study", "build", "load_study", "run", "study_world"]
+__all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "load_study", "run",
+           "study_world"]
 
-AHEAD = {"FORWARD": TABLE1_INPUTS["d_frwd"], "BACKWARD": TABLE1_INPUTS["d_bkwd"]}
-"""The logical sensor facing the direction of travel in each state Table 1 reacts in."""
+
+def ahead(model: Model) -> dict[str, str]:
+    """The logical sensor facing the direction of travel, by motion state.
+
+    The motion states are those the commands bound to ``forward`` and ``backward`` lead to
+    from the initial state (FORWARD and BACKWARD on the LABMATE).
+
+    Raises
+    ------
+    ValueError
+        If the robot binds no command to ``forward`` (the study drives forward).
+    """
+    robot = model.robot
+    bound = robot.bindings if robot is not None else {}
+    aut = model.automaton
+    out: dict[str, str] = {}
+    for action, backward in (("forward", False), ("backward", True)):
+        cmd = next((c for c, a in bound.items() if a == action), None)
+        state = aut.next_state(aut.initial, cmd) if cmd is not None else None
+        if state is not None:
+            out[state] = ahead_sensor(model, backward=backward)
+        elif not backward:
+            raise ValueError(f"model {model.name!r}: the timing study needs a command bound "
+                             f"to 'forward' that the automaton accepts at rest")
+    return out
 
 
 @dataclass(frozen=True)
@@ -164,19 +189,44 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
                          f"{sorted(study.schemes)!r}")
     model = with_sensors(study.model, spec.sensors)
     world = study_world(study, spec.world)
-    start, goal = scenario_poses(sc, world)
+    start, goal = scenario_poses(sc, world, body_for(model))
     changes = {**sc.timing, **dict(spec.timing), "processors": spec.processors}
     if "n_groups" in changes:  # a count, though a sweep carries it as a number
         changes["n_groups"] = int(changes["n_groups"])
-    timing = Timing().with_(**changes)
-    costs = SensorCosts(
-        read=study.costs.read if spec.read_time is None else spec.read_time,
-        interpret=study.costs.interpret if spec.interpret_time is None else spec.interpret_time,
-        io=study.costs.io if spec.io is None else spec.io)
+    timing = Timing.for_robot(model.robot, **changes)
+    costs = dataclasses.replace(
+        study.costs, **{k: v for k, v in (("read", spec.read_time),
+                                          ("interpret", spec.interpret_time),
+                                          ("io", spec.io)) if v is not None})
     sim = build_simulation(model, world, start, scheme.clients(costs), goal=goal,
                            timing=timing, seed=spec.replication, trace=Trace(),
                            noise=sc.noise, stale=sc.stale, record_scans=False)
     return sim, study, model, world, scheme, costs
+
+
+def check_study(spec: RunSpec) -> None:
+    """Build (not run) one run of a study, so that what it lacks is said before any runs.
+
+    The study needs the model's robot with an evenly spaced sonar ring, four logical
+    sensors (one per side), a wired reaction table, and every scheme's clients buildable.
+
+    Raises
+    ------
+    ValueError or DesRobotError
+        Naming the part that is missing or wrong; a configuration error, never a run's
+        failure.
+    """
+    sim, study, model, *_ = build(spec)
+    ahead(model)
+    bound = set(model.robot.bindings.values()) if model.robot is not None else set()
+    lacking = [a for a in ("forward", "get-position") if a not in bound]
+    if lacking:  # the navigation rule of both schemes: forward at rest, else feedback
+        raise ValueError(f"model {model.name!r}: the timing study's navigation needs commands "
+                         f"bound to {lacking!r} (Robot.bindings)")
+    for name in study.schemes:
+        if name != spec.scheme:
+            build(dataclasses.replace(spec, scheme=name))
+    del sim
 
 
 def run(spec: RunSpec) -> dict[str, Any]:
@@ -188,12 +238,15 @@ def run(spec: RunSpec) -> dict[str, Any]:
     records = sim.trace.records
     horizon = float(records[-1]["t"])
     decs = decisions(records)
-    table = model.tables.get("table1")
+    wired = list(model.wiring)
+    table = model.tables.get(model.reactions.get("collision-avoidance",
+                                                 wired[0] if wired else "table1"))
     table_states = tuple(table.domains.get("state", ())) if table is not None else ()
     ring = ring_for(model)
-    ahead = {s: model.sensors[ls].sensors for s, ls in AHEAD.items() if ls in model.sensors}
-    threshold = close_entry(interpretation_for(model, AHEAD["FORWARD"]))
-    onsets = close_onsets(records, world, ring, ahead, threshold, horizon=horizon)
+    facing = ahead(model)
+    looks = {s: model.sensors[ls].sensors for s, ls in facing.items()}
+    threshold = close_entry(interpretation_for(model, next(iter(facing.values()))))
+    onsets = close_onsets(records, world, ring, looks, threshold, horizon=horizon)
     reaction = reaction_latencies(onsets, avoiding(decs, scheme.roles, table_states), horizon)
     bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max)
              if scheme.bound is not None else None)
