@@ -195,9 +195,10 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
         changes["n_groups"] = int(changes["n_groups"])
     timing = Timing.for_robot(model.robot, **changes)
     costs = dataclasses.replace(
-        study.costs, **{k: v for k, v in (("read", spec.read_time),
-                                          ("interpret", spec.interpret_time),
-                                          ("io", spec.io)) if v is not None})
+        study.costs,
+        read=study.costs.read if spec.read_time is None else spec.read_time,
+        interpret=study.costs.interpret if spec.interpret_time is None else spec.interpret_time,
+        io=study.costs.io if spec.io is None else spec.io)
     sim = build_simulation(model, world, start, scheme.clients(costs), goal=goal,
                            timing=timing, seed=spec.replication, trace=Trace(),
                            noise=sc.noise, stale=sc.stale, record_scans=False)
