@@ -39,6 +39,7 @@ from des_robot.errors import (
     InvalidModel,
     InvalidWorld,
     ModelLoadError,
+    RunStopped,
     SimulationError,
 )
 from des_robot.lazy import attach
@@ -56,6 +57,7 @@ _LAZY = {
     "ClientDef": "des_robot.runtime.system",
     "Simulation": "des_robot.runtime.system",
     "Timing": "des_robot.runtime.params",
+    "FaultOptions": "des_robot.runtime.faults",
     "Trace": "des_robot.trace.records",
     "read_trace": "des_robot.trace.records",
     "Pose": "des_robot.geometry.kinematics",
@@ -91,6 +93,7 @@ __all__ = [
     "DesRobotError",
     "DumbSensor",
     "Event",
+    "FaultOptions",
     "IntelligentSensor",
     "InvalidModel",
     "InvalidWorld",
@@ -102,6 +105,7 @@ __all__ = [
     "Path",
     "Pose",
     "Row",
+    "RunStopped",
     "Scenario",
     "Simulation",
     "SimulationError",

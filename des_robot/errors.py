@@ -11,6 +11,7 @@ __all__ = [
     "DesRobotError",
     "InvalidModel",
     "ModelLoadError",
+    "RunStopped",
     "SimulationError",
 ]
 
@@ -112,3 +113,19 @@ class InfeasibleRequest(DesRobotError, ValueError):
         ``None``."""
         super().__init__(message)
 
+
+
+class RunStopped(SimulationError):
+    """A run stopped from outside its events; its trace ends with an ``end`` record.
+
+    ``reason`` is one of :data:`des_robot.runtime.watchdog.REASONS` (``"watchdog"``,
+    ``"stall"``, ``"wall-limit"``, ``"SIGINT"``, ``"SIGTERM"``).
+    """
+
+    def __init__(self, message: str, *, reason: str, client: str | None = None,
+                 t: float | None = None) -> None:
+        self.reason = reason
+        """Why the run was stopped."""
+        self.client = client
+        """The client that kept the run where it was, when one is known."""
+        super().__init__(message, t=t)

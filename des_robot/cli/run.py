@@ -7,25 +7,55 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from des_robot.cli.common import EXIT_OK, error, progress_bar
-from des_robot.errors import DesRobotError, SimulationError
+from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error, progress_bar
+from des_robot.errors import DesRobotError, RunStopped, SimulationError
 
-__all__ = ["register"]
+__all__ = ["EXIT_STOPPED", "register"]
+
+EXIT_STOPPED = {"SIGINT": 130, "SIGTERM": 143, "wall-limit": 124, "watchdog": EXIT_FAILED,
+                "stall": EXIT_FAILED}
+"""Exit code of a run stopped from outside, by reason: 128 + the signal's number for SIGINT
+and SIGTERM (as a shell reports them), 124 for the wall-clock limit (as ``timeout(1)``), 1
+for the watchdog and a stall (a client that keeps the run where it is has failed)."""
+
+STALL = 10.0
+"""Default ``--stall``: wall-clock seconds without simulated time advancing."""
+
+
+def _positive(text: str) -> float:
+    """An argparse type: a finite number of seconds > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not (value > 0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"{text!r} must be a number of seconds > 0")
+    return value
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     # imported here, as in every subcommand that simulates: `des-robot check` and `--help`
     # start without SimPy, numpy and shapely
     from des_robot.experiments.run import run_scenario
+    from des_robot.runtime.watchdog import StopRun, stop_on_signals
 
     out = args.out
     if out is None:
         stem = Path(args.scenario).stem
         out = Path("out") / (f"{stem}-{args.world}" if args.world else stem)
+    stall = None if args.stall == 0 else args.stall
     try:
-        with progress_bar("simulating", enabled=sys.stderr.isatty()) as bar:
+        with stop_on_signals(), \
+                progress_bar("simulating", enabled=sys.stderr.isatty()) as bar:
             result = run_scenario(args.scenario, out, world=args.world, seed=args.seed,
-                                  until=args.until, progress=bar)
+                                  until=args.until, progress=bar, wall_limit=args.wall_limit,
+                                  stall=stall)
+    except RunStopped as exc:
+        return error(f"run stopped at t={exc.t:.3f} s: {exc} (trace.jsonl, server.log and "
+                     f"summary.json in {out})", EXIT_STOPPED.get(exc.reason, EXIT_FAILED))
+    except StopRun as exc:  # before the run started, or after it ended (plots, reports)
+        return error(f"{exc} (outside the run; outputs so far in {out})",
+                     EXIT_STOPPED.get(exc.reason, EXIT_FAILED))
     except SimulationError as exc:
         when = f"t={exc.t:.3f} s" if exc.t is not None else "an unknown time"
         return error(f"run stopped at {when}: {exc} (trace kept in {out})", 1)
@@ -52,7 +82,10 @@ def register(sub: Any) -> None:
         description="Run SCENARIO.py (a file defining scenario = Scenario(...)) and write "
                     "trace.jsonl, server.log, summary.json, trajectory.png and trajectory.svg "
                     "into --out. Exit 0: the run finished; 1: a client failed (the trace is "
-                    "kept up to the failure); 2: the input could not be used.",
+                    "kept up to the failure) or kept the run where it was (watchdog, "
+                    "--stall); 2: the input could not be used; 124: --wall-limit reached; "
+                    "130: SIGINT (Ctrl-C); 143: SIGTERM. A stopped run's trace ends with an "
+                    "end record giving the reason, and its summary is written.",
         epilog="examples:\n  des-robot run sim/experiment1.py\n"
                "  des-robot run sim/experiment1.py --world hallway --seed 3 --until 300 "
                "--out out/e1-hall",
@@ -62,4 +95,11 @@ def register(sub: Any) -> None:
     p.add_argument("--seed", type=int, help="seed (default: the scenario's)")
     p.add_argument("--until", type=float, help="simulated seconds (default: the scenario's)")
     p.add_argument("--out", help="output directory (default: out/<scenario>[-<world>])")
+    p.add_argument("--wall-limit", type=_positive, metavar="SECONDS",
+                   help="stop the run after this many wall-clock seconds (exit 124)")
+    p.add_argument("--stall", type=lambda t: 0.0 if t in ("0", "off") else _positive(t),
+                   default=STALL, metavar="SECONDS",
+                   help=f"stop the run when simulated time has not advanced for this many "
+                        f"wall-clock seconds, naming the client on the stack (default "
+                        f"{STALL:g}; 0 or off: never)")
     p.set_defaults(func=_cmd_run)

@@ -15,6 +15,7 @@ from typing import Any
 from des_robot.core.model import Model
 from des_robot.experiments.recipes import ClientRecipe, Frame
 from des_robot.geometry import Pose, World
+from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.params import Timing
 from des_robot.runtime.server import PriorityFunction
 from des_robot.runtime.system import ClientDef, Simulation
@@ -27,7 +28,8 @@ def build_simulation(model: Model, world: World, start: Pose,
                      goal: tuple[float, float] | None = None, timing: Timing | None = None,
                      seed: int = 0, trace: Any = None, noise: Sequence[Any] = (),
                      stale: str = "keep", record_scans: bool = True,
-                     priorities: Mapping[str, PriorityFunction] | None = None) -> Simulation:
+                     priorities: Mapping[str, PriorityFunction] | None = None,
+                     faults: FaultOptions | None = None) -> Simulation:
     """Build (not run) the simulation of ``model`` in ``world`` with the recipes' clients.
 
     Parameters
@@ -44,7 +46,7 @@ def build_simulation(model: Model, world: World, start: Pose,
         For clients that need one (the goal-directed client).
     timing : Timing, optional
         Time constants (the defaults if omitted).
-    seed, trace, noise, stale, record_scans, priorities
+    seed, trace, noise, stale, record_scans, priorities, faults
         As for :class:`~des_robot.runtime.system.Simulation`.
 
     Returns
@@ -54,7 +56,7 @@ def build_simulation(model: Model, world: World, start: Pose,
     """
     sim = Simulation(model, world, start, [], timing=timing or Timing(), seed=seed,
                      trace=trace, priorities=priorities, noise=noise,
-                     record_scans=record_scans, stale=stale)
+                     record_scans=record_scans, stale=stale, faults=faults)
     # load (or, on a machine's first run, compile) the sonar kernel now: a one-time cost of
     # the set-up, not of the run (des_robot.geometry.sonar.cone_jit)
     sim.ring.ranges(world, start)

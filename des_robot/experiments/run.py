@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from des_robot.errors import RunStopped
 from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.trace.records import Trace
 from des_robot.trace.summary import server_log, summarize
@@ -34,12 +35,21 @@ class RunResult:
 def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
                  seed: int | None = None, until: float | None = None,
                  progress: Callable[[float, float], None] | None = None,
-                 plots: bool = True) -> RunResult:
+                 plots: bool = True, wall_limit: float | None = None,
+                 stall: float | None = None) -> RunResult:
     """Run a scenario file and write ``trace.jsonl``, ``server.log``, ``summary.json`` and plots.
 
     Returns a :class:`RunResult`. The trace is streamed while the run goes, so a failing run keeps
     every record up to the failure. ``progress(now, horizon)``, if given, is called as the
-    simulated clock advances (about every 5 simulated seconds).
+    simulated clock advances (about every 5 simulated seconds). ``wall_limit`` and ``stall``
+    are wall-clock seconds for :meth:`~des_robot.runtime.system.Simulation.run`.
+
+    Raises
+    ------
+    RunStopped
+        When the run was stopped from outside (watchdog, wall clock, SIGINT, SIGTERM):
+        ``trace.jsonl`` ends with an ``end`` record giving the reason, and ``server.log``
+        and ``summary.json`` (with ``"stopped"``: the reason) are written; no plots.
     """
     sc = load_scenario(path)
     out = Path(out)
@@ -54,13 +64,14 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
     tick = None if progress is None else (lambda now: progress(now, horizon))
     wall = time.perf_counter()
     try:
-        prep.sim.run(horizon, progress=tick)
+        prep.sim.run(horizon, progress=tick, wall_limit=wall_limit, stall=stall)
+    except RunStopped as exc:
+        _write_summary(out, sc.name, trace, prep.world, horizon, stopped=exc.reason)
+        raise
     finally:
         (out / "server.log").write_text(server_log(trace.records), encoding="utf-8")
     wall = time.perf_counter() - wall
-    summary = summarize(trace.records, world=prep.world)
-    summary = {"scenario": sc.name, **summary, "until": horizon}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    summary = _write_summary(out, sc.name, trace, prep.world, horizon)
     if plots:
         title = f"{sc.name} in {prep.world.name} (seed {summary['seed']})"
         plot_trajectory(prep.world, trace.records,
@@ -68,3 +79,13 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
                         goal=prep.goal)
     extra = [str(p) for report in sc.reports for p in report(prep, out)]
     return RunResult(summary, wall, extra, out)
+
+
+def _write_summary(out: Path, name: str, trace: Trace, world: Any, horizon: float, *,
+                   stopped: str | None = None) -> dict[str, Any]:
+    """Compute ``summary.json`` from the records, write it and return it."""
+    summary = {"scenario": name, **summarize(trace.records, world=world), "until": horizon}
+    if stopped is not None:
+        summary["stopped"] = stopped
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    return summary

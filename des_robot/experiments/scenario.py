@@ -19,6 +19,7 @@ from des_robot.errors import ModelLoadError
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.geometry import Pose, World, footprint, load_world
+from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.params import Timing
 from des_robot.runtime.system import Simulation
 
@@ -71,6 +72,9 @@ class Scenario:
     description: str = ""
     stale: str = "keep"
     """Commands arriving during a server decision: ``"keep"`` or ``"clear"``."""
+    faults: FaultOptions | None = None
+    """The server's fault tolerance and the message faults
+    (:class:`~des_robot.runtime.faults.FaultOptions`; none: the paper's server)."""
     noise: Sequence[Any] = ()
     """Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), seeded by the run."""
     reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()
@@ -163,5 +167,5 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
     t = Timing().with_(**{**sc.timing, **(timing or {})})
     sim = build_simulation(model, w, start, sc.clients, goal=goal, timing=t,
                            seed=sc.seed if seed is None else seed, trace=trace,
-                           noise=sc.noise, stale=sc.stale)
+                           noise=sc.noise, stale=sc.stale, faults=sc.faults)
     return Prepared(sc, model, w, start, goal, sim)

@@ -5,6 +5,7 @@ from des_robot.runtime.clients import collision_avoidance, goal_directed, naviga
 from des_robot.runtime.context import ClientContext, SensorBus
 from des_robot.runtime.controller import LABMATE_BINDINGS, Controller
 from des_robot.runtime.driver import Driver, Segment, SimulatedLabmate
+from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject, Signature
 from des_robot.runtime.params import Timing
 from des_robot.runtime.server import Server
@@ -19,6 +20,7 @@ __all__ = [
     "CommandMsg",
     "Controller",
     "Driver",
+    "FaultOptions",
     "Notice",
     "Position",
     "Reject",

@@ -17,6 +17,7 @@ from des_robot.runtime.channel import Channel
 from des_robot.runtime.messages import (
     Broadcast,
     CommandMsg,
+    LockMsg,
     Notice,
     Position,
     Reject,
@@ -142,6 +143,8 @@ class ClientContext:
         self._made_for: CommandSet | None = None
         self.cpu: simpy.Resource | None = None
         """The shared processors, when the run models them (else ``None``)."""
+        self.locks: frozenset[str] = frozenset()
+        """The locks the server declares (``FaultOptions.locks``)."""
 
     # -- sensing ---------------------------------------------------------------------
     def read(self, sensor: str) -> float:
@@ -249,6 +252,22 @@ class ClientContext:
         self.outbox.send(msg)
         self.sent += 1
         return msg
+
+    def lock(self, name: str, *, held: bool = True) -> None:
+        """Take (or, with ``held=False``, release) the server's declared lock ``name``.
+
+        The message travels to the server like a command; from its arrival on, every
+        command of a priority below the lock's is masked until this client releases it.
+        """
+        if name not in self.locks:
+            raise ValueError(f"client {self.name!r}: unknown lock {name!r}; the server "
+                             f"declares {sorted(self.locks)!r}")
+        assert self.outbox is not None, "client is not connected to a server"
+        self.outbox.send(LockMsg(self.signature, name, held, self.env.now))
+
+    def unlock(self, name: str) -> None:
+        """Release the lock ``name`` (see :meth:`lock`)."""
+        self.lock(name, held=False)
 
     @property
     def close_label(self) -> str:

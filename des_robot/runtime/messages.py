@@ -8,7 +8,7 @@ from typing import Any, TypeVar
 from des_robot.core.commands import Command
 from des_robot.core.sensors import ClientKind
 
-__all__ = ["Broadcast", "CommandMsg", "Notice", "Position", "Reject", "Signature"]
+__all__ = ["Broadcast", "CommandMsg", "LockMsg", "Notice", "Position", "Reject", "Signature"]
 
 _T = TypeVar("_T")
 
@@ -31,6 +31,16 @@ class CommandMsg:
     sent: float
     seq: int
     """Per-run sequence number: a stable identity for ties and for the trace."""
+
+
+@dataclass(frozen=True)
+class LockMsg:
+    """A client takes (``held=True``) or releases a declared lock of the server."""
+
+    sender: Signature
+    lock: str
+    held: bool
+    sent: float
 
 
 @dataclass(frozen=True)

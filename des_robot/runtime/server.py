@@ -14,10 +14,17 @@ W is ``Timing.server_window``, L ``Timing.server_latency``, c ``Timing.message_l
 While a decision is under way the server is busy; commands that arrive meanwhile wait, and
 the next window opens when the current decision is broadcast (or at once, if any wait). With
 ``stale="clear"`` they are cleared instead, with a notice, when the decision is broadcast.
+
+The fault-tolerance options of :class:`~des_robot.runtime.faults.FaultOptions` (all off by
+default) each live in a small step of their own: :meth:`Server._screen` drops stale and
+masked commands when a window closes, :meth:`Server._control` takes and releases locks,
+:meth:`Server.isolate` cuts a failed client off, and :meth:`Server._add_faults` makes a
+client's channels lose and delay messages.
 """
 
 from __future__ import annotations
 
+import functools
 import random
 from collections.abc import Callable, Mapping
 from typing import Any, cast
@@ -27,7 +34,8 @@ import simpy
 from des_robot.core.sensors import check_priority
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.controller import Controller
-from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject
+from des_robot.runtime.faults import FaultOptions
+from des_robot.runtime.messages import Broadcast, CommandMsg, LockMsg, Notice, Position, Reject
 from des_robot.runtime.messages import broadcast as make_broadcast
 from des_robot.runtime.params import Timing
 from des_robot.trace.records import Trace
@@ -59,12 +67,20 @@ class Server:
         Where commands, selections, notices and broadcasts are recorded.
     priorities : mapping client -> PriorityFunction, optional
         Dynamic priorities; other clients keep the priority of their signature.
+    stale : {"keep", "clear"}
+        See :data:`STALE_POLICIES`.
+    faults : FaultOptions, optional
+        Stale commands, locks, isolation of failed clients and message faults (all off by
+        default).
+    seed : int or str
+        Seeds each channel's own generator for message faults (with the channel's name).
     """
 
     def __init__(self, env: simpy.Environment, controller: Controller, timing: Timing,
                  rng: random.Random, trace: Trace,
                  priorities: Mapping[str, PriorityFunction] | None = None,
-                 stale: str = "keep") -> None:
+                 stale: str = "keep", *, faults: FaultOptions | None = None,
+                 seed: int | str = 0) -> None:
         if stale not in STALE_POLICIES:
             raise ValueError(f"stale {stale!r} must be one of {list(STALE_POLICIES)!r}")
         self.stale = stale
@@ -95,16 +111,44 @@ class Server:
         self._accepted = False
         self._next: Callable[[], None] = self._close
         """The step of the decision that the pending timeout resumes."""
+        self.faults = faults or FaultOptions()
+        """The fault-tolerance options (:class:`~des_robot.runtime.faults.FaultOptions`)."""
+        self.seed = seed
+        self.isolated: set[str] = set()
+        """Clients cut off after they failed (``on_client_error="isolate"``)."""
+        self.held: dict[str, str] = {}
+        """Locks held now: lock name -> the client holding it."""
+        self._screening = self.faults.max_age is not None or bool(self.faults.locks)
+        self._links: list[Channel] = []
+        """Every client's channels, both ways, when messages may be lost or delayed."""
 
     # -- clients -----------------------------------------------------------------------
     def connect(self, name: str, sink: Callable[[Any], None]) -> Channel:
         """Register a client's inbox; return the channel the client sends its commands on."""
         self.inboxes[name] = Channel(self.env, self.timing.message_latency, sink,
                                      name=f"server->{name}")
-        return Channel(self.env, self.timing.message_latency, self._receive,
-                       name=f"{name}->server")
+        outbox = Channel(self.env, self.timing.message_latency, self._receive,
+                         name=f"{name}->server")
+        if self.faults.message_faults:
+            self._add_faults(self.inboxes[name], outbox)
+        return outbox
+
+    def _add_faults(self, *channels: Channel) -> None:
+        """Give each channel its loss and jitter, with a generator seeded by its name."""
+        for ch in channels:
+            loss, jitter = self.faults.channel(ch.name)
+            ch.add_faults(loss, jitter, random.Random(f"{self.seed}:{ch.name}"),
+                          functools.partial(self._lost, ch.name))
+            self._links.append(ch)
+
+    def _lost(self, channel: str, msg: Any) -> None:
+        seq = getattr(msg, "seq", None)
+        self.trace.emit(self.env.now, "lost", channel=channel, message=type(msg).__name__,
+                        seq=seq)
 
     def _receive(self, msg: CommandMsg) -> None:
+        if (self.isolated or type(msg) is not CommandMsg) and not self._admit(msg):
+            return
         self.pending.append(msg)
         if not self._busy:
             self._busy = True
@@ -132,6 +176,10 @@ class Server:
                        state=message.state, sender=message.sender)
         else:
             trace.count("broadcast")
+        if self._links:  # each link loses and delays on its own
+            for inbox in self.inboxes.values():
+                inbox.send(message)
+            return
         # one delivery event for all clients: the same latency on every link
         ev = self.env.timeout(self.timing.message_latency, message)
         ev.callbacks.append(self._deliver_all)
@@ -194,6 +242,12 @@ class Server:
 
     def _close(self) -> None:
         window, self.pending = self.pending, []
+        if self._screening:
+            window = self._screen(window)
+            if not window:  # nothing left to decide on
+                self.busy_time += self.env.now - self._start
+                self._busy = False
+                return
         self._window = window
         if len(window) > self.max_queue:
             self.max_queue = len(window)
@@ -301,3 +355,79 @@ class Server:
             self._tell(msg.sender.name, Position(p.x, p.y, p.heading, read_at))
         else:
             self._tell(msg.sender.name, payload)
+
+    # -- fault tolerance (FaultOptions) ----------------------------------------------------
+    def _admit(self, msg: Any) -> bool:
+        """Whether a message that is not a plain command of a live client joins the window.
+
+        Lock messages are taken here; anything from an isolated client is dropped.
+        """
+        sender = getattr(msg, "sender", None)
+        if sender is not None and sender.name in self.isolated:
+            return False
+        if isinstance(msg, LockMsg):
+            self._control(msg)
+            return False
+        return True
+
+    def _control(self, msg: LockMsg) -> None:
+        """Take or release a declared lock."""
+        name, client = msg.lock, msg.sender.name
+        holder = self.held.get(name)
+        if msg.held and holder is None:
+            self.held[name] = client
+        elif not msg.held and holder == client:
+            del self.held[name]
+        else:
+            return  # already held (by this client or another), or not held by it
+        self.trace.emit(self.env.now, "lock", client=client, lock=name, held=msg.held,
+                        priority=self.faults.locks[name])
+
+    def _mask(self, msg: CommandMsg) -> str | None:
+        """The held lock that masks ``msg`` (its sender's priority is below it), if any."""
+        for name, holder in self.held.items():
+            if holder != msg.sender.name and msg.sender.priority > self.faults.locks[name]:
+                return name
+        return None
+
+    def _screen(self, window: list[CommandMsg]) -> list[CommandMsg]:
+        """Drop the window's stale commands and those a held lock masks, telling each sender.
+
+        A command is stale when it was sent more than ``max_age`` seconds before the window
+        closes; the sender gets a :class:`Reject` with the reason, so that it need not wait
+        for an answer that will not come.
+        """
+        now = self.env.now
+        max_age = self.faults.max_age
+        kept = []
+        for m in window:
+            age = now - m.sent
+            lock = self._mask(m) if self.held else None
+            c = m.command
+            if max_age is not None and age > max_age:
+                self.trace.emit(now, "stale", client=m.sender.name, command=c.name, arg=c.arg,
+                                seq=m.seq, age=age)
+                reason = f"stale: sent {age:.3f} s ago, more than max_age {max_age:g} s"
+            elif lock is not None:
+                self.trace.emit(now, "masked", client=m.sender.name, command=c.name,
+                                arg=c.arg, seq=m.seq, lock=lock)
+                reason = f"masked by lock {lock!r} held by {self.held[lock]!r}"
+            else:
+                kept.append(m)
+                continue
+            self._tell(m.sender.name, Reject(c, self.controller.state, reason))
+        return kept
+
+    def isolate(self, name: str) -> None:
+        """Cut client ``name`` off.
+
+        Its queued and later commands are dropped, its locks released, and nothing more is
+        delivered to it.
+        """
+        self.isolated.add(name)
+        self.pending = [m for m in self.pending if m.sender.name != name]
+        self.inboxes.pop(name, None)
+        for lock in [k for k, v in self.held.items() if v == name]:
+            del self.held[lock]
+            self.trace.emit(self.env.now, "lock", client=name, lock=lock, held=False,
+                            priority=self.faults.locks[lock])

@@ -11,6 +11,7 @@ import traceback
 from collections.abc import Callable, Generator, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from types import FrameType
 from typing import Any, cast
 
 import numpy as np
@@ -19,15 +20,17 @@ import simpy
 from des_robot.core.commands import Command
 from des_robot.core.model import Model
 from des_robot.core.sensors import ClientSpec
-from des_robot.errors import DesRobotError, SimulationError
+from des_robot.errors import DesRobotError, RunStopped, SimulationError
 from des_robot.geometry import FiringSchedule, Pose, SonarRing, World
 from des_robot.geometry.sonar.noise import NoiseModel
 from des_robot.runtime.context import ClientContext, SensorBus
 from des_robot.runtime.controller import Controller
 from des_robot.runtime.driver import Segment, SimulatedLabmate
+from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.messages import Broadcast, Signature
 from des_robot.runtime.params import Timing
 from des_robot.runtime.server import PriorityFunction, Server
+from des_robot.runtime.watchdog import StopRun, wall_clock
 from des_robot.trace.records import Trace
 
 __all__ = ["ClientDef", "Simulation"]
@@ -80,13 +83,17 @@ class Simulation:
     noise : sequence of NoiseModel
         Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), applied in order to each
         firing with the run's seeded generator.
+    faults : FaultOptions, optional
+        The server's fault tolerance, message faults and the watchdog (all off by default
+        but the watchdog; see :mod:`des_robot.runtime.faults`).
     """
 
     def __init__(self, model: Model, world: World, start: Pose, clients: Iterable[ClientDef],
                  *, timing: Timing | None = None, seed: int = 0, trace: Trace | None = None,
                  priorities: Mapping[str, PriorityFunction] | None = None,
                  noise: Sequence[NoiseModel] = (),
-                 record_scans: bool = True, stale: str = "keep") -> None:
+                 record_scans: bool = True, stale: str = "keep",
+                 faults: FaultOptions | None = None) -> None:
         self.model = model
         self.world = world
         self.timing = timing or Timing()
@@ -102,8 +109,9 @@ class Simulation:
         self.driver.keep_history = max(2.0, 2.0 * self.schedule.cycle)
         self.controller = Controller(env, model.automaton, self.driver, self.timing,
                                      self.trace)
+        self.faults = faults or FaultOptions()
         self.server = Server(env, self.controller, self.timing, random.Random(seed),
-                             self.trace, priorities, stale=stale)
+                             self.trace, priorities, stale=stale, faults=self.faults, seed=seed)
         self.bus = SensorBus(env, self.ring.n, self.ring.y_max, self._readings)
         self.noise = tuple(noise)
         for nm in self.noise:
@@ -143,6 +151,7 @@ class Simulation:
                             lambda: next(self._seq))
         ctx.outbox = self.server.connect(spec.name, ctx.deliver)
         ctx.cpu = self.cpu
+        ctx.locks = frozenset(self.faults.locks)
         self.contexts[spec.name] = ctx
         try:
             gen = cdef.process(ctx)
@@ -159,18 +168,28 @@ class Simulation:
 
     def _guard(self, name: str, gen: Generator[simpy.Event, Any, None]
                ) -> Generator[simpy.Event, Any, None]:
-        """Drive a client's generator, naming the client and its line when it misbehaves."""
+        """Drive a client's generator, naming the client and its line when it misbehaves.
+
+        It is also the watchdog of the client: resumed ``faults.watchdog_events`` times in
+        a row at one instant, the client stops the run (or is isolated).
+        """
         value: Any = None
         error: BaseException | None = None
+        env = self.env
+        limit = self.faults.watchdog_events
+        last, same = -1.0, 0
         while True:
             try:
                 event = gen.send(value) if error is None else gen.throw(error)
             except StopIteration:
                 return
             except Exception as exc:
-                raise SimulationError(f"client {name!r} raised {type(exc).__name__}: "
-                                      f"{_one_line(exc)} ({_user_frame(exc)})",
-                                      t=self.env.now) from None
+                message = (f"client {name!r} raised {type(exc).__name__}: "
+                           f"{_one_line(exc)} ({_user_frame(exc)})")
+                if self.faults.on_client_error == "isolate":
+                    self._isolate(name, message, type(exc).__name__)
+                    return
+                raise SimulationError(message, t=self.env.now) from None
             if not isinstance(event, simpy.Event):
                 frame = gen.gi_frame
                 where = f"{frame.f_code.co_filename}:{frame.f_lineno}" if frame else "?"
@@ -184,6 +203,45 @@ class Simulation:
                 raise
             except BaseException as exc:  # a failed event or an interrupt: hand it on
                 error = exc
+            if env.now != last:
+                last, same = env.now, 0
+            else:
+                same += 1
+                if same >= limit:
+                    self._watchdog(name, gen, limit)
+                    return
+
+    def _watchdog(self, name: str, gen: Generator[simpy.Event, Any, None], limit: int
+                  ) -> None:
+        """Client ``name`` keeps simulated time where it is: isolate it or stop the run."""
+        frame = getattr(gen, "gi_frame", None)
+        where = f"{frame.f_code.co_filename}:{frame.f_lineno}" if frame else "?"
+        message = (f"watchdog: client {name!r} was resumed {limit} times at t="
+                   f"{self.env.now:.3f} s without simulated time advancing ({where})")
+        if self.faults.on_client_error == "isolate":
+            gen.close()
+            self._isolate(name, message, "watchdog")
+            return
+        raise StopRun("watchdog", message, name)
+
+    def _isolate(self, name: str, message: str, error: str) -> None:
+        """Cut a failed client off (``on_client_error="isolate"``); the others go on."""
+        self.trace.emit(self.env.now, "client_failed", client=name, error=error,
+                        message=message)
+        self.server.isolate(name)
+
+    def _locate(self, frame: FrameType | None) -> tuple[str | None, str]:
+        """The client whose guard is on the stack of ``frame`` and the user line running."""
+        client = None
+        code = Simulation._guard.__code__
+        f = frame
+        while f is not None:
+            if f.f_code is code:
+                client = f.f_locals.get("name")
+                break
+            f = f.f_back
+        pick = _user_of(traceback.extract_stack(frame)) if frame is not None else None
+        return client, (f"{pick.filename}:{pick.lineno}" if pick is not None else "?")
 
     def _readings(self, firings: list[tuple[float, Sequence[int]]], values: np.ndarray
                   ) -> None:
@@ -247,48 +305,76 @@ class Simulation:
                 self._stop.succeed()
 
     def run(self, until: float, *, progress: Callable[[float], None] | None = None,
-            chunk: float = 5.0) -> None:
+            chunk: float = 5.0, wall_limit: float | None = None,
+            stall: float | None = None) -> None:
         """Run to simulated time ``until`` (or the goal), calling ``progress(t)`` per chunk.
+
+        ``wall_limit`` and ``stall`` (wall-clock seconds) arm the wall-clock watch of
+        :func:`des_robot.runtime.watchdog.wall_clock` (main thread, POSIX only).
 
         Raises
         ------
         SimulationError
             When a client raises; the trace keeps every record up to that moment.
+        RunStopped
+            When the run was stopped from outside its events: the watchdog, the wall-clock
+            watch, SIGINT (``KeyboardInterrupt``) or a :class:`StopRun` raised by a signal
+            handler. The trace then ends with an ``end`` record giving the ``reason``.
         """
         try:
-            if not until > 0 or not math.isfinite(until):
-                raise ValueError(f"until must be a positive number of seconds, got {until!r}")
-            t = self.env.now
-            while t < until and not self._stop.triggered:
-                t = min(until, t + chunk)
-                step = self.env.timeout(t - self.env.now)
-                try:
-                    self.env.run(until=self.env.any_of([self._stop, step]))
-                except DesRobotError as exc:
-                    # SimPy re-raises a copy built from the arguments; the original (with
-                    # its attributes, e.g. the time) is the copy's cause.
-                    cause = exc.__cause__
-                    raise (cause if isinstance(cause, type(exc)) else exc) from None
-                except Exception as exc:
-                    # a process that is not a client's own generator (one a client started
-                    # with env.process, say) failed in user code: name that code, as for a
-                    # client. An error raised by des_robot itself (a check of a value a user
-                    # function returned, say) already says what is wrong: it goes on as is.
-                    cause = exc.__cause__ if isinstance(exc.__cause__, type(exc)) else exc
-                    where = _user_summary(cause, fallback=False)
-                    if where is None:
-                        raise
-                    raise SimulationError(
-                        f"a process raised {type(cause).__name__}: {_one_line(cause)} "
-                        f"(in {where.name}, {where.filename}:{where.lineno})",
-                        t=self.env.now) from None
-                if progress is not None:
-                    progress(self.env.now)
-            p = self.driver.get_position()
-            self.trace.emit(self.env.now, "end", state=self.controller.state, x=p.x, y=p.y,
-                            heading=p.heading)
+            with wall_clock(self.env, limit=wall_limit, stall=stall, locate=self._locate):
+                self._run(until, progress, chunk)
+        except (StopRun, KeyboardInterrupt) as exc:
+            raise self._stopped(exc) from None
         finally:
             self.trace.close()
+
+    def _stopped(self, exc: BaseException) -> RunStopped:
+        """Write the ``end`` record of a run stopped from outside; the error to raise."""
+        cause = exc.__cause__ if isinstance(exc.__cause__, StopRun) else exc
+        if isinstance(cause, StopRun):
+            reason, message, client = cause.reason, cause.message, cause.client
+        else:
+            reason, message, client = "SIGINT", "interrupted (SIGINT)", None
+        extra = {} if client is None else {"client": client}
+        p = self.driver.get_position()
+        self.trace.emit(self.env.now, "end", state=self.controller.state, x=p.x, y=p.y,
+                        heading=p.heading, reason=reason, **extra)
+        return RunStopped(message, reason=reason, client=client, t=self.env.now)
+
+    def _run(self, until: float, progress: Callable[[float], None] | None,
+             chunk: float) -> None:
+        if not until > 0 or not math.isfinite(until):
+            raise ValueError(f"until must be a positive number of seconds, got {until!r}")
+        t = self.env.now
+        while t < until and not self._stop.triggered:
+            t = min(until, t + chunk)
+            step = self.env.timeout(t - self.env.now)
+            try:
+                self.env.run(until=self.env.any_of([self._stop, step]))
+            except DesRobotError as exc:
+                # SimPy re-raises a copy built from the arguments; the original (with
+                # its attributes, e.g. the time) is the copy's cause.
+                cause = exc.__cause__
+                raise (cause if isinstance(cause, type(exc)) else exc) from None
+            except Exception as exc:
+                # a process that is not a client's own generator (one a client started
+                # with env.process, say) failed in user code: name that code, as for a
+                # client. An error raised by des_robot itself (a check of a value a user
+                # function returned, say) already says what is wrong: it goes on as is.
+                cause = exc.__cause__ if isinstance(exc.__cause__, type(exc)) else exc
+                where = _user_summary(cause, fallback=False)
+                if where is None:
+                    raise
+                raise SimulationError(
+                    f"a process raised {type(cause).__name__}: {_one_line(cause)} "
+                    f"(in {where.name}, {where.filename}:{where.lineno})",
+                    t=self.env.now) from None
+            if progress is not None:
+                progress(self.env.now)
+        p = self.driver.get_position()
+        self.trace.emit(self.env.now, "end", state=self.controller.state, x=p.x, y=p.y,
+                        heading=p.heading)
 
 
 def _one_line(exc: BaseException) -> str:
@@ -313,7 +399,12 @@ def _user_frame(exc: BaseException) -> str:
 def _user_summary(exc: BaseException, *, fallback: bool = True
                   ) -> traceback.FrameSummary | None:
     """The innermost frame outside SimPy and des_robot, else (with ``fallback``) the last."""
-    frames = traceback.extract_tb(exc.__traceback__)
+    return _user_of(traceback.extract_tb(exc.__traceback__), fallback=fallback)
+
+
+def _user_of(frames: traceback.StackSummary, *, fallback: bool = True
+             ) -> traceback.FrameSummary | None:
+    """Of ``frames``, the innermost outside SimPy and des_robot (else, the last)."""
     pick = None
     for f in frames:
         path = str(Path(f.filename).resolve())

@@ -99,10 +99,30 @@ class Trace:
     """Collects trace records in memory and, if given a path, streams them to a file.
 
     Each record is a dict with ``t`` (simulated seconds) and ``kind`` first. The file is
-    flushed on :meth:`close`, so a run that fails keeps every record written before.
+    flushed whenever a record reaches ``flush_every`` simulated seconds past the last flush,
+    at every ``end`` record and on :meth:`close`: a run that fails keeps every record
+    written before, and a run killed from outside (SIGKILL) loses at most the records of
+    its last ``flush_every`` simulated seconds.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        The JSON Lines file to stream to (none: in memory only).
+    keep : bool
+        Whether to keep the records in :attr:`records` too.
+    flush_every : float
+        Simulated seconds between flushes of the file (``math.inf``: only at ``end`` and
+        :meth:`close`).
     """
 
-    def __init__(self, path: str | Path | None = None, *, keep: bool = True) -> None:
+    def __init__(self, path: str | Path | None = None, *, keep: bool = True,
+                 flush_every: float = 1.0) -> None:
+        if not flush_every > 0:
+            raise ValueError(f"flush_every must be > 0 simulated seconds, got {flush_every!r}")
+        self.flush_every = float(flush_every)
+        """Simulated seconds between flushes of the file."""
+        self._flush_at = self.flush_every
+        """The simulated time from which the next record flushes the file."""
         self.records: list[dict[str, Any]] = []
         """The records, in order (if ``keep``)."""
         self.keep = keep
@@ -154,9 +174,19 @@ class Trace:
         counts[kind] = counts.get(kind, 0) + 1
         if self.keep:
             self.records.append(rec)
-        if self._fh is not None:
-            self._fh.write(_line(rec) if plain and type(kind) is str else _dumps(rec) + "\n")
+        fh = self._fh
+        if fh is not None:
+            fh.write(_line(rec) if plain and type(kind) is str else _dumps(rec) + "\n")
+            if t >= self._flush_at or kind == "end":
+                self.flush(t)
         return rec
+
+    def flush(self, t: float | None = None) -> None:
+        """Write what is buffered to the file now (``t``: the simulated time it is done at)."""
+        if self._fh is not None:
+            self._fh.flush()
+            if t is not None:
+                self._flush_at = t + self.flush_every
 
     @property
     def recording(self) -> bool:
@@ -181,6 +211,8 @@ class Trace:
             self.records.append(rec)
         if self._fh is not None:
             self._fh.write(_dumps(rec) + "\n")
+            if t >= self._flush_at:
+                self.flush(float(t))
 
     def of(self, kind: str) -> list[dict[str, Any]]:
         """The kept records of one kind."""
