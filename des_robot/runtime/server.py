@@ -143,7 +143,7 @@ class Server:
 
     def _lost(self, channel: str, msg: Any) -> None:
         seq = getattr(msg, "seq", None)
-        self.trace.emit(self.env.now, "lost", channel=channel, message=type(msg).__name__,
+        self.trace.emit(self.env.now, "dropped", channel=channel, message=type(msg).__name__,
                         seq=seq)
 
     def _receive(self, msg: CommandMsg) -> None:

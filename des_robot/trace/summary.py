@@ -9,7 +9,11 @@ from typing import Any
 
 from des_robot.geometry import Motion, Pose, World, swept
 
-__all__ = ["min_clearance", "server_log", "summarize"]
+__all__ = ["client_diagnostics", "min_clearance", "server_log", "summarize"]
+
+DIAGNOSTICS = ("sent", "won", "lost", "stale", "masked", "refused", "dropped")
+"""The per-client counters of :func:`client_diagnostics`, besides ``last_seen`` and
+``failed``."""
 
 
 def _arg(value: Any) -> str:
@@ -33,7 +37,69 @@ def server_log(records: Sequence[dict[str, Any]]) -> str:
             what = (f"EMERGENCY {r['command']} from {r['source']}" if r["kind"] == "emergency"
                     else f"COLLISION at ({r['x']:.3f}, {r['y']:.3f}), {r['side']}")
             lines.append(f"{r['t']:>10.3f}  {what}")
+        elif r["kind"] in _FAULT_LINES:
+            lines.append(f"{r['t']:>10.3f}  {_FAULT_LINES[r['kind']](r)}")
+    lines += ["", "clients (sent, won, lost in a window, stale, masked by a lock, refused, "
+                  "dropped on the way; last command seen)"]
+    for name, d in client_diagnostics(records).items():
+        counts = "  ".join(f"{k} {d[k]}" for k in DIAGNOSTICS)
+        seen = "never" if d["last_seen"] is None else f"{d['last_seen']:.3f}"
+        failed = "" if d["failed"] is None else f"  FAILED at {d['failed']:.3f}"
+        lines.append(f"  {name:<20} {counts}  last seen {seen}{failed}")
     return "\n".join(lines) + "\n"
+
+
+_FAULT_LINES = {
+    "stale": lambda r: f"STALE {r['command']}{_arg(r['arg'])} from {r['client']} "
+                       f"(age {r['age']:.3f} s)",
+    "masked": lambda r: f"MASKED {r['command']}{_arg(r['arg'])} from {r['client']} "
+                        f"(lock {r['lock']})",
+    "lock": lambda r: f"LOCK {r['lock']} {'taken' if r['held'] else 'released'} by "
+                      f"{r['client']}",
+    "client_failed": lambda r: f"CLIENT FAILED {r['client']}: isolated",
+}
+
+
+def client_diagnostics(records: Sequence[dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Per client, as a multiplexer's diagnostics list its inputs (ROS ``twist_mux``).
+
+    ``sent`` commands, ``won`` selections, ``lost`` (notices: another command was executed
+    instead), ``stale`` and ``masked`` (dropped by the server's fault options), ``refused``
+    (by the controller, or by the server for staleness or a lock), ``dropped`` (commands
+    lost on the way to the server), ``last_seen`` (time of its last command) and
+    ``failed`` (time it was isolated, or ``None``). Clients are sorted by name.
+    """
+    out: dict[str, dict[str, Any]] = {}
+
+    def of(name: str) -> dict[str, Any]:
+        d = out.get(name)
+        if d is None:
+            d = out[name] = {**dict.fromkeys(DIAGNOSTICS, 0), "last_seen": None,
+                             "failed": None}
+        return d
+
+    for r in records:
+        kind = r["kind"]
+        if kind == "command":
+            d = of(r["client"])
+            d["sent"] += 1
+            d["last_seen"] = r["t"]
+        elif kind == "select":
+            of(r["client"])["won"] += 1
+        elif kind == "notice":
+            of(r["client"])["lost"] += 1
+        elif kind in ("stale", "masked"):
+            d = of(r["client"])
+            d[kind] += 1
+            d["refused"] += 1
+        elif kind == "reject":
+            of(r["client"])["refused"] += 1
+        elif kind == "dropped" and r["channel"].endswith("->server") \
+                and r["message"] == "CommandMsg":
+            of(r["channel"][:-len("->server")])["dropped"] += 1
+        elif kind == "client_failed":
+            of(r["client"])["failed"] = r["t"]
+    return dict(sorted(out.items()))
 
 
 def min_clearance(world: World, records: Sequence[dict[str, Any]]) -> float:
@@ -90,6 +156,7 @@ def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None
         "goal_reached": goal is not None,
         "goal_time": goal["t"] if goal is not None else None,
         "final_state": end.get("state"),
+        "clients": client_diagnostics(records),
     }
     if world is not None:
         out["min_clearance"] = round(min_clearance(world, records), 6)
