@@ -419,3 +419,20 @@ def test_fault_options_are_checked():
                             ({"watchdog_events": 0}, "watchdog_events must be")]:
         with pytest.raises(ValueError, match=message):
             FaultOptions(**kwargs)
+
+
+def test_the_state_is_re_broadcast_every_state_every_seconds(labmate):
+    seen: list = []
+
+    def listener(ctx):
+        while True:
+            msg = yield ctx.next_broadcast()
+            seen.append((ctx.env.now, msg.sender, msg.command.name, msg.state))
+
+    sim = simulate(labmate, [client("a", 5, sends([(0.7, "GO-FRWD", 0)])),
+                             client("b", 6, listener)],
+                   until=1.8, faults=FaultOptions(state_every=0.5))
+    beats = [(r["t"], r["state"]) for r in of(sim, "broadcast") if r["sender"] == "server"]
+    assert beats == [(0.5, "IDLE"), (1.0, "FORWARD"), (1.5, "FORWARD")]
+    assert (1.005, "server", "STATE", "FORWARD") in seen
+    assert (0.742, "a", "GO-FRWD", "FORWARD") in seen  # 0.7 + c + W + L + 2c + c

@@ -64,6 +64,10 @@ class FaultOptions:
     watchdog_events : int
         A client resumed this many times in a row without simulated time advancing stops
         the run (or, with ``on_client_error="isolate"``, is isolated).
+    state_every : float, optional
+        Seconds between re-broadcasts of the current state (a ``broadcast`` of the command
+        ``STATE`` from ``server``), so that a client that missed a broadcast on a lossy
+        link learns the state again. ``None``: only the paper's broadcasts.
     """
 
     max_age: float | None = None
@@ -73,6 +77,7 @@ class FaultOptions:
     jitter: float = 0.0
     channels: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     watchdog_events: int = WATCHDOG_EVENTS
+    state_every: float | None = None
 
     def __post_init__(self) -> None:
         if self.max_age is not None and not _seconds(self.max_age, "max_age") > 0:
@@ -92,6 +97,10 @@ class FaultOptions:
                 raise ValueError(f"channel {name!r}: give (loss, jitter), got {pair!r}")
             _probability(pair[0], f"loss of channel {name!r}")
             _seconds(pair[1], f"jitter of channel {name!r}")
+        if self.state_every is not None and not _seconds(self.state_every,
+                                                         "state_every") > 0:
+            raise ValueError(f"state_every must be > 0 seconds or None, got "
+                             f"{self.state_every!r}")
         if isinstance(self.watchdog_events, bool) or not isinstance(self.watchdog_events, int) \
                 or self.watchdog_events < 1:
             raise ValueError(f"watchdog_events must be an int >= 1, got "

@@ -26,11 +26,12 @@ from __future__ import annotations
 
 import functools
 import random
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Generator, Mapping
 from typing import Any, cast
 
 import simpy
 
+from des_robot.core.commands import Command
 from des_robot.core.sensors import check_priority
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.controller import Controller
@@ -121,6 +122,8 @@ class Server:
         self._screening = self.faults.max_age is not None or bool(self.faults.locks)
         self._links: list[Channel] = []
         """Every client's channels, both ways, when messages may be lost or delayed."""
+        if self.faults.state_every is not None:
+            env.process(self._heartbeat(self.faults.state_every))
 
     # -- clients -----------------------------------------------------------------------
     def connect(self, name: str, sink: Callable[[Any], None]) -> Channel:
@@ -417,6 +420,14 @@ class Server:
                 continue
             self._tell(m.sender.name, Reject(c, self.controller.state, reason))
         return kept
+
+    def _heartbeat(self, period: float) -> Generator[simpy.Event, Any, None]:
+        """Re-broadcast the current state every ``period`` seconds (``state_every``)."""
+        state = Command("STATE")
+        while True:
+            yield self.env.timeout(period)
+            self.broadcast(make_broadcast(state, "server", self.controller.state,
+                                          self.env.now))
 
     def isolate(self, name: str) -> None:
         """Cut client ``name`` off.
