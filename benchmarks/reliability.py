@@ -8,11 +8,14 @@ hallway]``. It prints the Markdown tables of ``docs/reliability.md``:
 (b) The same, with the navigator raising at a random time (drawn per seed, uniform in
     [10, 590] s of the 600 s run) and the server told to isolate a client that raises
     (``FaultOptions(on_client_error="isolate")``): does collision avoidance keep the robot
-    safe, and what is lost?
+    safe, and what is lost? And the counter-test: collision avoidance failing instead.
 (c) The same as (a) with every client link losing messages (probability ``--loss``, 10 %)
     and delaying them by U(0, ``--jitter``) more (0-20 ms): collisions and what degrades;
-    with the jitter alone; and with the server re-broadcasting the state every
-    ``--state-every`` seconds (``FaultOptions(state_every=...)``, 0.5 s).
+    with the jitter alone; with the server re-broadcasting the state every
+    ``--state-every`` seconds (``FaultOptions(state_every=...)``, 0.5 s); with that and
+    collision avoidance waiting at most ``--reply-timeout`` (0.25 s, not 2 s) for the
+    server's answer; and with the faults on the navigator's two links only, without and
+    with the re-broadcast.
 (d) A loss sweep (0 to 40 %, same jitter) in the first world, without and with the
     re-broadcast, to see where it breaks.
 
@@ -37,6 +40,7 @@ sys.path.insert(0, str(ROOT))
 
 import simpy  # noqa: E402
 
+from des_robot.experiments import recipes  # noqa: E402
 from des_robot.experiments.recipes import ClientRecipe, Frame  # noqa: E402
 from des_robot.experiments.scenario import Scenario, load_scenario, prepare  # noqa: E402
 from des_robot.runtime import FaultOptions  # noqa: E402
@@ -136,6 +140,7 @@ def main() -> int:
     parser.add_argument("--loss", type=float, default=0.1)
     parser.add_argument("--jitter", type=float, default=0.02)
     parser.add_argument("--state-every", type=float, default=0.5)
+    parser.add_argument("--reply-timeout", type=float, default=0.25)
     parser.add_argument("--no-sweep", action="store_true", help="skip the loss sweep (d)")
     args = parser.parse_args()
     base = load_scenario(EXPERIMENT1)
@@ -156,6 +161,15 @@ def main() -> int:
                               f"{r['min_clearance']:.3f}", f"{r['distance']:.1f}",
                               f"{r['distance_after']:.2f}", r["final_state"]])
         rows.append(summary_row(f"{world}: navigator fails, isolated", fails))
+        avoid_fails = []
+        for s in seeds:  # the counter-test: the safety client itself fails
+            at = fail_time(s, base.until)
+            clients = [failing(c, at) if c.name == "collision-avoidance" else c
+                       for c in base.clients]
+            avoid_fails.append(run(dataclasses.replace(
+                base, clients=clients, faults=FaultOptions(on_client_error="isolate")),
+                world, s))
+        rows.append(summary_row(f"{world}: collision avoidance fails, isolated", avoid_fails))
         jittery = dataclasses.replace(base, faults=FaultOptions(jitter=args.jitter))
         rows.append(summary_row(f"{world}: 0-{args.jitter * 1e3:g} ms jitter",
                                 [run(jittery, world, s) for s in seeds]))
@@ -168,6 +182,23 @@ def main() -> int:
             loss=args.loss, jitter=args.jitter, state_every=args.state_every))
         rows.append(summary_row(f"{world}: the same, state re-broadcast every "
                                 f"{args.state_every:g} s", [run(beat, world, s) for s in seeds]))
+        quick = dataclasses.replace(beat, clients=[
+            recipes.collision_avoidance(reply_timeout=args.reply_timeout)
+            if c.name == "collision-avoidance" else c for c in base.clients])
+        rows.append(summary_row(f"{world}: the same, and avoidance waits at most "
+                                f"{args.reply_timeout:g} s for an answer",
+                                [run(quick, world, s) for s in seeds]))
+        pair = (args.loss, args.jitter)
+        nav = dataclasses.replace(base, faults=FaultOptions(channels={
+            "navigator->server": pair, "server->navigator": pair}))
+        rows.append(summary_row(f"{world}: {args.loss:.0%} loss, 0-{args.jitter * 1e3:g} ms "
+                                f"jitter on the navigator's links only",
+                                [run(nav, world, s) for s in seeds]))
+        nav_beat = dataclasses.replace(nav, faults=dataclasses.replace(
+            nav.faults, state_every=args.state_every))
+        rows.append(summary_row(f"{world}: the same, state re-broadcast every "
+                                f"{args.state_every:g} s",
+                                [run(nav_beat, world, s) for s in seeds]))
         for s, r in zip(seeds, lost, strict=True):
             loss_rows.append([world, s, r["collisions"], f"{r['min_clearance']:.3f}",
                               f"{r['distance']:.1f}", r["selections"], r["avoid_sent"],

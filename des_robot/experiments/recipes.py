@@ -65,11 +65,13 @@ class ClientRecipe:
 
 def collision_avoidance(*, table: str = "table1", mirror: bool = True,
                         angle: float | None = None, name: str = "collision-avoidance",
-                        priority: int | None = None) -> ClientRecipe:
+                        priority: int | None = None,
+                        reply_timeout: float = 2.0) -> ClientRecipe:
     """The commanding sensor: Table 1 (F) over the four logical sensors through T.
 
     Its priority is ``priority``, else the model's declared one, else 1: the paper's
-    Section 5.3 reserves 1 for collision avoidance.
+    Section 5.3 reserves 1 for collision avoidance. ``reply_timeout`` is how long it waits
+    for the server's answer to a command before reacting again.
     """
 
     def make(frame: Frame) -> ClientProcess:
@@ -77,7 +79,7 @@ def collision_avoidance(*, table: str = "table1", mirror: bool = True,
             raise ValueError(f"client {name!r}: the model has no table {table!r}; it has "
                              f"{sorted(frame.model.tables)!r}")
         return functools.partial(builtin.collision_avoidance, table=frame.model.tables[table],
-                                 mirror=mirror, angle=angle)
+                                 mirror=mirror, angle=angle, reply_timeout=reply_timeout)
 
     return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1)
 

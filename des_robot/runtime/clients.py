@@ -68,7 +68,8 @@ def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
 
 def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                         inputs: Mapping[str, str] = TABLE1_INPUTS,
-                        mirror: bool = False, angle: float | None = None) -> Process:
+                        mirror: bool = False, angle: float | None = None,
+                        reply_timeout: float = 2.0) -> Process:
     """The commanding sensor of the paper's Section 5.2.
 
     After every complete scan it reads the four logical sensors as intelligent sensors
@@ -82,7 +83,9 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     ``docs/model.md``); the swap turns away from it. ``angle`` (degrees) replaces the
     table's turning angle. Alternatives (TURN-L/R) are drawn with the client's seeded
     generator and then kept while the same row keeps answering, so that a blocked front is
-    turned away from in one direction instead of left, right, left.
+    turned away from in one direction instead of left, right, left. It waits at most
+    ``reply_timeout`` seconds for the server's answer (on a lossy link the command or its
+    answer may never come; see ``docs/reliability.md``).
     """
     states = table.domains.get("state", ())
     stuck = False
@@ -104,7 +107,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
             continue
         # one reaction at a time: scans that arrive before the server has answered describe
         # the robot before the reaction, so they would only repeat it
-        yield from ctx.outcome(ctx.send(cmd))
+        yield from ctx.outcome(ctx.send(cmd), timeout=reply_timeout)
 
 
 def navigator(ctx: ClientContext, *, period: float = 1.0, command: str = "GO-FRWD") -> Process:

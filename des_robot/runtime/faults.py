@@ -65,9 +65,9 @@ class FaultOptions:
         A client resumed this many times in a row without simulated time advancing stops
         the run (or, with ``on_client_error="isolate"``, is isolated).
     state_every : float, optional
-        Seconds between re-broadcasts of the current state (a ``broadcast`` of the command
-        ``STATE`` from ``server``), so that a client that missed a broadcast on a lossy
-        link learns the state again. ``None``: only the paper's broadcasts.
+        Seconds between re-broadcasts of the last broadcast state (a ``broadcast`` of the
+        command ``STATE`` from ``server``), so that a client that missed a broadcast on a
+        lossy link learns the state again. ``None``: only the paper's broadcasts.
     """
 
     max_age: float | None = None

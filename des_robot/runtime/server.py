@@ -122,6 +122,8 @@ class Server:
         self._screening = self.faults.max_age is not None or bool(self.faults.locks)
         self._links: list[Channel] = []
         """Every client's channels, both ways, when messages may be lost or delayed."""
+        self.last_state = controller.state
+        """The state of the last broadcast (what the clients were last told)."""
         if self.faults.state_every is not None:
             env.process(self._heartbeat(self.faults.state_every))
 
@@ -173,6 +175,7 @@ class Server:
     def broadcast(self, message: Broadcast) -> None:
         """Send ``message`` to every client and record it."""
         c = message.command
+        self.last_state = message.state
         trace = self.trace
         if trace.recording:
             trace.emit(self.env.now, "broadcast", command=c.name, arg=c.arg,
@@ -422,12 +425,17 @@ class Server:
         return kept
 
     def _heartbeat(self, period: float) -> Generator[simpy.Event, Any, None]:
-        """Re-broadcast the current state every ``period`` seconds (``state_every``)."""
+        """Re-broadcast the last broadcast state every ``period`` seconds (``state_every``).
+
+        The state the clients were last told, not the controller's state of the moment: in
+        the middle of a decision the controller passes through states (IDLE while the robot
+        stops before a turn) that the paper's server never broadcasts, and a client told
+        of them would act on them (the navigator would send GO-FRWD into the turn).
+        """
         state = Command("STATE")
         while True:
             yield self.env.timeout(period)
-            self.broadcast(make_broadcast(state, "server", self.controller.state,
-                                          self.env.now))
+            self.broadcast(make_broadcast(state, "server", self.last_state, self.env.now))
 
     def isolate(self, name: str) -> None:
         """Cut client ``name`` off.
