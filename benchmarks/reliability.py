@@ -16,8 +16,9 @@ hallway]``. It prints the Markdown tables of ``docs/reliability.md``:
     collision avoidance waiting at most ``--reply-timeout`` (0.25 s, not 2 s) for the
     server's answer; and with the faults on the navigator's two links only, without and
     with the re-broadcast.
-(d) A loss sweep (0 to 40 %, same jitter) in the first world, without and with the
-    re-broadcast, to see where it breaks.
+(d) A loss sweep (0 to 40 %, same jitter) in the first world, as the paper's clients are
+    and with both mends of (c) (the re-broadcast and the short reply timeout), to see where
+    it breaks.
 
 Every run is seeded: the same command prints the same tables.
 """
@@ -103,10 +104,15 @@ def run(sc: Scenario, world: str, seed: int) -> dict[str, Any]:
     after = 0.0 if failed is None else distance_after(recs, failed)
     dropped = [r for r in recs if r["kind"] == "dropped"]
     avoid = s["clients"].get("collision-avoidance", {})
+    hit = next((r["t"] for r in recs if r["kind"] == "collision"), None)
+    before = sorted({f"{r['channel']} {r['message']}" for r in dropped
+                     if "collision-avoidance" in r["channel"] and hit is not None
+                     and hit - 3.0 <= r["t"] <= hit})
     return {**s, "failed_at": failed, "distance_after": after,
             "dropped_commands": sum(1 for r in dropped if r["message"] == "CommandMsg"),
             "dropped_broadcasts": sum(1 for r in dropped if r["message"] == "Broadcast"),
-            "avoid_sent": avoid.get("sent", 0), "avoid_dropped": avoid.get("dropped", 0)}
+            "avoid_sent": avoid.get("sent", 0), "avoid_dropped": avoid.get("dropped", 0),
+            "first_collision": hit, "dropped_before": before}
 
 
 def median(values: Sequence[float]) -> float:
@@ -157,7 +163,7 @@ def main() -> int:
                                      faults=FaultOptions(on_client_error="isolate"))
             r = run(sc, world, s)
             fails.append(r)
-            fail_rows.append([world, s, f"{at:.1f}", r["failed_at"], r["collisions"],
+            fail_rows.append([world, s, r["failed_at"], r["collisions"],
                               f"{r['min_clearance']:.3f}", f"{r['distance']:.1f}",
                               f"{r['distance_after']:.2f}", r["final_state"]])
         rows.append(summary_row(f"{world}: navigator fails, isolated", fails))
@@ -200,29 +206,38 @@ def main() -> int:
                                 f"{args.state_every:g} s",
                                 [run(nav_beat, world, s) for s in seeds]))
         for s, r in zip(seeds, lost, strict=True):
+            hit = r["first_collision"]
             loss_rows.append([world, s, r["collisions"], f"{r['min_clearance']:.3f}",
                               f"{r['distance']:.1f}", r["selections"], r["avoid_sent"],
-                              r["avoid_dropped"], r["dropped_broadcasts"]])
+                              r["avoid_dropped"], r["dropped_broadcasts"],
+                              "-" if hit is None else f"{hit:.1f}",
+                              ", ".join(r["dropped_before"]) or "-"])
     print(f"## Summary over seeds 0-{args.seeds - 1}\n")
     print(table(["runs", "n", *SUMMARY[2:]], rows))
     print("\n## (b) navigator fails at a random time, isolated\n")
-    print(table(["world", "seed", "fails at (s)", "client_failed at", "collisions",
+    print(table(["world", "seed", "fails (client_failed) at (s)", "collisions",
                  "min clearance (m)", "distance (m)", "distance after the failure (m)",
                  "final state"], fail_rows))
     print(f"\n## (c) {args.loss:.0%} loss and 0-{args.jitter * 1e3:g} ms jitter on every "
           f"client link\n")
     print(table(["world", "seed", "collisions", "min clearance (m)", "distance (m)",
                  "selections", "avoidance commands sent", "of them dropped",
-                 "broadcasts dropped"], loss_rows))
+                 "broadcasts dropped", "first collision (s)",
+                 "dropped on avoidance links in the 3 s before it"], loss_rows))
     if not args.no_sweep:
         world = args.worlds[0]
         sweep = []
-        for every in (None, args.state_every):
-            for loss in (0.0, 0.1, 0.2, 0.3, 0.4):
+        mended = [recipes.collision_avoidance(reply_timeout=args.reply_timeout)
+                  if c.name == "collision-avoidance" else c for c in base.clients]
+        for mend in (False, True):
+            for loss in (0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4):
                 sc = dataclasses.replace(base, faults=FaultOptions(
-                    loss=loss, jitter=args.jitter, state_every=every))
+                    loss=loss, jitter=args.jitter,
+                    state_every=args.state_every if mend else None),
+                    clients=mended if mend else base.clients)
                 label = f"{world}: {loss:.0%} loss" + (
-                    "" if every is None else f", state every {every:g} s")
+                    f", state every {args.state_every:g} s, reply timeout "
+                    f"{args.reply_timeout:g} s" if mend else "")
                 sweep.append(summary_row(label, [run(sc, world, s) for s in seeds]))
         print(f"\n## (d) loss sweep in {world}, 0-{args.jitter * 1e3:g} ms jitter\n")
         print(table(["runs", "n", *SUMMARY[2:]], sweep))
