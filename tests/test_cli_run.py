@@ -132,11 +132,15 @@ def test_summary_fields_agree_with_the_trace(hallway_run):
 def test_server_log_has_one_line_per_decision(hallway_run):
     _, out = hallway_run
     records = list(read_trace(out / "trace.jsonl"))
-    lines = (out / "server.log").read_text(encoding="utf-8").splitlines()
+    text = (out / "server.log").read_text(encoding="utf-8")
+    lines, diagnostics = text.split("\n\n")  # the decisions, then the per-client lines
+    lines = lines.splitlines()
     assert lines[0].split() == ["time", "(s)", "selected", "sender", "prio", "losers"]
     decisions = [r for r in records if r["kind"] in ("select", "reject", "emergency",
                                                      "collision")]
     assert len(lines) == 1 + len(decisions)
+    clients = [x.split()[0] for x in diagnostics.splitlines()[1:]]
+    assert clients == ["collision-avoidance", "navigator"]
     for line, r in zip(lines[1:], decisions, strict=True):
         assert line.split()[0] == f"{r['t']:.3f}"
         if r["kind"] == "select":

@@ -8,6 +8,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -125,6 +126,11 @@ def test_the_watchdog_limit_is_an_option_and_isolates_when_asked(tmp_path):
     assert summary(out)["clients"]["spin"]["failed"] == 1.0
 
 
+MAIN_THREAD = pytest.mark.skipif(threading.current_thread() is not threading.main_thread(),
+                                 reason="the wall-clock watch needs SIGALRM: main thread only")
+
+
+@MAIN_THREAD
 def test_a_client_that_never_yields_is_named_by_the_stall_watch(capsys, tmp_path):
     path = scenario(tmp_path, BUSY, "navigator(), custom('busy', busy, priority=4)")
     out = tmp_path / "o"
@@ -141,6 +147,7 @@ def test_a_client_that_never_yields_is_named_by_the_stall_watch(capsys, tmp_path
     assert summary(out)["stopped"] == "stall"
 
 
+@MAIN_THREAD
 def test_the_wall_limit_stops_a_run_with_exit_124(capsys, tmp_path):
     path = scenario(tmp_path, BUSY, "navigator(), custom('busy', busy, priority=4)")
     out = tmp_path / "o"
