@@ -72,13 +72,13 @@ class Scenario:
     description: str = ""
     stale: str = "keep"
     """Commands arriving during a server decision: ``"keep"`` or ``"clear"``."""
-    faults: FaultOptions | None = None
-    """The server's fault tolerance and the message faults
-    (:class:`~des_robot.runtime.faults.FaultOptions`; none: the paper's server)."""
     noise: Sequence[Any] = ()
     """Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), seeded by the run."""
     reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()
     """Extra outputs: ``f(prepared, out_dir) -> paths`` called after a run (maps, tables)."""
+    faults: FaultOptions | None = None
+    """The server's fault tolerance and the message faults
+    (:class:`~des_robot.runtime.faults.FaultOptions`; none: the paper's server)."""
     source: Path | None = None
 
 
