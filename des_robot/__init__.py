@@ -40,6 +40,7 @@ from des_robot.errors import (
     InvalidModel,
     InvalidWorld,
     ModelLoadError,
+    RunStopped,
     SimulationError,
 )
 from des_robot.lazy import attach
@@ -57,6 +58,7 @@ _LAZY = {
     "ClientDef": "des_robot.runtime.system",
     "Simulation": "des_robot.runtime.system",
     "Timing": "des_robot.runtime.params",
+    "FaultOptions": "des_robot.runtime.faults",
     "Trace": "des_robot.trace.records",
     "read_trace": "des_robot.trace.records",
     "Pose": "des_robot.geometry.kinematics",
@@ -95,6 +97,7 @@ __all__ = [
     "Drive",
     "DumbSensor",
     "Event",
+    "FaultOptions",
     "Feed",
     "IntelligentSensor",
     "InvalidModel",
@@ -108,6 +111,7 @@ __all__ = [
     "Pose",
     "Robot",
     "Row",
+    "RunStopped",
     "Scenario",
     "Simulation",
     "SimulationError",

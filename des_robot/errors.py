@@ -11,7 +11,9 @@ __all__ = [
     "DesRobotError",
     "InvalidModel",
     "ModelLoadError",
+    "RunStopped",
     "SimulationError",
+    "StopRun",
     "SweepRefused",
 ]
 
@@ -120,3 +122,45 @@ class InfeasibleRequest(DesRobotError, ValueError):
         ``None``."""
         super().__init__(message)
 
+
+class RunStopped(SimulationError):
+    """A run stopped from outside its events; its trace ends with an ``end`` record.
+
+    ``reason`` is one of :data:`des_robot.runtime.watchdog.REASONS` (``"watchdog"``,
+    ``"stall"``, ``"wall-limit"``, ``"SIGINT"``, ``"SIGTERM"``).
+    """
+
+    def __init__(self, message: str, *, reason: str, client: str | None = None,
+                 t: float | None = None) -> None:
+        self.reason = reason
+        """Why the run was stopped."""
+        self.client = client
+        """The client that kept the run where it was, when one is known."""
+        super().__init__(message, t=t)
+
+
+class StopRun(BaseException):
+    """Raised inside the simulation loop to stop the run; not an error of the user's code.
+
+    It derives from ``BaseException``, as ``KeyboardInterrupt`` does, so that a client's
+    ``except Exception`` does not swallow it. SimPy re-raises a failed process's exception
+    as a copy made from its ``args``, so every attribute is one of them.
+
+    Parameters
+    ----------
+    reason : str
+        One of :data:`des_robot.runtime.watchdog.REASONS`.
+    message : str
+        What happened, in one line.
+    client : str, optional
+        The client that kept the run where it was, when one is known.
+    """
+
+    def __init__(self, reason: str, message: str, client: str | None = None) -> None:
+        super().__init__(reason, message, client)
+        self.reason = reason
+        self.message = message
+        self.client = client
+
+    def __str__(self) -> str:
+        return self.message

@@ -122,7 +122,8 @@ def _commands(out: object) -> tuple[Command, ...]:
 
 def collision_avoidance(*, table: str | None = None, mirror: bool = True,
                         angle: float | None = None, name: str = "collision-avoidance",
-                        priority: int | None = None) -> ClientRecipe:
+                        priority: int | None = None,
+                        reply_timeout: float = 2.0) -> ClientRecipe:
     """The commanding sensor: a reaction table (F) over the logical sensors through T.
 
     The table is ``table``, else the one the model's ``reactions`` names for this client;
@@ -130,7 +131,8 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
     checked when the run is built (:func:`reaction_table`). ``mirror`` swaps the commands
     the robot binds to ``turn-left`` and ``turn-right``. Its priority is ``priority``, else
     the model's declared one, else 1: the paper's Section 5.3 reserves 1 for collision
-    avoidance.
+    avoidance. ``reply_timeout`` is how long it waits for the server's answer to a command
+    before reacting again.
     """
 
     def make(frame: Frame) -> ClientProcess:
@@ -147,7 +149,8 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
                 close[col] = bands.bands[0].label
         return functools.partial(builtin.collision_avoidance, table=model.tables[tname],
                                  inputs=model.inputs_of(tname), mirror=mirror, angle=angle,
-                                 swap=swap, close=close)
+                                 swap=swap, close=close,
+                                 reply_timeout=reply_timeout)
 
     return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1)
 

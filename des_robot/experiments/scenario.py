@@ -21,6 +21,7 @@ from des_robot.experiments.build import build_simulation
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.geometry import Body, Pose, World, footprint, load_world
 from des_robot.geometry.robot import body_for
+from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.params import Timing
 from des_robot.runtime.system import Simulation
 
@@ -77,6 +78,9 @@ class Scenario:
     """Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), seeded by the run."""
     reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()
     """Extra outputs: ``f(prepared, out_dir) -> paths`` called after a run (maps, tables)."""
+    faults: FaultOptions | None = None
+    """The server's fault tolerance and the message faults
+    (:class:`~des_robot.runtime.faults.FaultOptions`; none: the paper's server)."""
     source: Path | None = None
 
     def __post_init__(self) -> None:
@@ -234,7 +238,7 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
         t = Timing.for_robot(model.robot, **{**sc.timing, **(timing or {})})
         sim = build_simulation(model, w, start, sc.clients, goal=goal, timing=t,
                                seed=sc.seed if seed is None else seed, trace=trace,
-                               noise=sc.noise, stale=sc.stale)
+                               noise=sc.noise, stale=sc.stale, faults=sc.faults)
     except ModelLoadError:
         raise
     except (DesRobotError, ValueError, TypeError) as exc:
