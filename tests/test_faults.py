@@ -161,10 +161,10 @@ def test_the_wall_limit_stops_a_run_with_exit_124(capsys, tmp_path):
 
 @pytest.mark.parametrize("value", ["0", "-1", "abc", "inf"])
 def test_a_bad_wall_limit_is_refused(capsys, tmp_path, value):
-    with pytest.raises(SystemExit) as info:
-        main(["run", str(tmp_path / "x.py"), "--wall-limit", value])
-    assert info.value.code == 2
-    assert "--wall-limit" in capsys.readouterr().err
+    assert main(["run", str(tmp_path / "x.py"), "--wall-limit", value]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and len(err.splitlines()) == 1
+    assert "--wall-limit" in err
 
 
 def test_the_library_raises_run_stopped_with_the_reason(tmp_path):
