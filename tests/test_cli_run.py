@@ -134,11 +134,13 @@ def test_server_log_has_one_line_per_decision(hallway_run):
     records = list(read_trace(out / "trace.jsonl"))
     lines = (out / "server.log").read_text(encoding="utf-8").splitlines()
     assert lines[0].split() == ["time", "(s)", "selected", "sender", "prio", "losers"]
-    decisions = [r for r in records if r["kind"] in ("select", "reject", "emergency",
-                                                     "collision")]
+    decisions = [r for r in records if r["kind"] in ("select", "held", "reject", "emergency",
+                                                     "collision", "stuck")]
     assert len(lines) == 1 + len(decisions)
     for line, r in zip(lines[1:], decisions, strict=True):
         assert line.split()[0] == f"{r['t']:.3f}"
+        if r["kind"] == "held":  # the running command, and the commands it held off
+            assert line.split()[1:3] == ["(running)", r["command"]]
         if r["kind"] == "select":
             assert line.split()[1:4] == [r["command"], f"{r['arg']:g}", r["client"]] \
                 if r["arg"] is not None else line.split()[1:3] == [r["command"], r["client"]]

@@ -142,7 +142,7 @@ def test_a_run_is_the_same_with_either_kernel(world):
         return prep.sim.trace.records
 
     compiled = records()
-    assert sum(r["kind"] == "scan" for r in compiled) > 400
+    assert sum(r["kind"] == "scan" for r in compiled) > 250  # the goal is reached at ~73 s
     assert compiled == _numpy(records)
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -294,7 +295,7 @@ def test_collision_avoidance_wins_and_the_request_retries_then_fails(labmate):
     assert len(retries) == 2
     assert t.record is None
     assert t.cause == "lost"
-    assert "interrupted: TURN-LEFT 45 from collision-avoidance" in retries[0]["reason"]
+    assert re.search(r"interrupted: TURN-LEFT \d+ from collision-avoidance", retries[0]["reason"])
     assert "interrupted" in t.failure
     assert "collision-avoidance" in t.failure
     # with a standoff the same request is refused up front, naming the limit
@@ -320,13 +321,18 @@ def test_a_query_that_wins_the_window_only_delays_the_step(labmate):
 
 
 def test_a_navigator_that_restarts_the_robot_is_detected(labmate):
-    """The simple navigator sends GO-FRWD whenever the robot is at rest, so it drives off
-    while the request waits for a reading; the request notices and starts again."""
+    """The simple navigator sends GO-FRWD every 0.1 s: the server holds it off while the
+    request's own motions run (priority 3 against 9), but while the request waits for a
+    reading the robot is at rest, so it drives off; the request notices and starts again."""
     from des_robot.runtime import clients as builtin
 
-    nav = ClientDef(labmate.clients["navigator"], builtin.navigator)
+    nav = ClientDef(labmate.clients["navigator"],
+                    functools.partial(builtin.navigator, period=0.1))
     records = simulate(labmate, tip_world(3.1, 4.5), facing_north(3.0, 1.5),
                        [Request(0, tolerance=0.5, standoff=0.7)], clients=[nav], until=30)
+    held = [r for r in records if r["kind"] == "held"]
+    assert held
+    assert all(r["client"] == "ls-request" for r in held)
     retries = [r for r in records if r["kind"] == "request_retry"]
     assert retries
     assert "the robot moved while transducer 0 within 0.5 m was reading" in retries[0]["reason"]

@@ -7,6 +7,7 @@ import pytest
 from helpers import SELECT_DELAY, T, client, of, sends, simulate
 
 from des_robot.runtime import Broadcast, Notice, Position
+from des_robot.trace.summary import server_log
 
 
 def test_one_command_follows_the_server_timeline(labmate):
@@ -127,3 +128,69 @@ def test_commands_arriving_during_a_decision_are_kept_or_cleared(labmate, stale)
 def test_an_unknown_stale_policy_is_refused(labmate):
     with pytest.raises(ValueError, match=r"stale 'drop' must be one of \['keep', 'clear'\]"):
         simulate(labmate, [], stale="drop")
+
+
+# -- a running motion's priority is held (hold="motion") ---------------------------------------
+#
+# "avoid" (priority 1) starts a 90-degree turn at 0.1 s: it runs for 2 s (45 deg/s). "nav"
+# (priority 9) sends GO-FRWD 0 at 1.0 s, while the turn runs.
+
+def _turn_then_go(labmate, hold, *, nav_priority=9, nav_command=("GO-FRWD", 0)):
+    log: dict = {}
+    sim = simulate(labmate, [client("avoid", 1, sends([(0.1, "TURN-LEFT", 90)])),
+                             client("nav", nav_priority,
+                                    sends([(1.0, *nav_command)], log))],
+                   until=4.0, hold=hold)
+    return sim, log
+
+
+def test_a_lower_priority_command_is_held_off_while_a_higher_one_runs(labmate):
+    sim, log = _turn_then_go(labmate, "motion")
+    (held,) = of(sim, "held")
+    assert (held["client"], held["priority"], held["command"]) == ("avoid", 1, "TURN-LEFT")
+    assert held["losers"] == [{"client": "nav", "priority": 9, "command": "GO-FRWD",
+                               "arg": 0.0}]
+    (notice,) = of(sim, "notice")
+    assert (notice["client"], notice["command"]) == ("nav", "TURN-LEFT")
+    (msg,) = log["nav"]
+    assert isinstance(msg, Notice)
+    assert msg.executed.sender.name == "avoid"
+    # the turn ran to its end: DONE after 90 degrees, and the GO-FRWD never reached the robot
+    causes = [(r["to"], r["cause"]) for r in of(sim, "state")]
+    assert causes == [("LEFT", "TURN-LEFT"), ("IDLE", "DONE")]
+    assert sim.driver.get_position().heading == pytest.approx(1.5707963, abs=1e-6)
+    assert sim.server.held_off == 1
+    assert "(running) TURN-LEFT 90" in server_log(sim.trace.records)
+
+
+def test_without_the_hold_a_later_lower_priority_command_cuts_the_turn_short(labmate):
+    sim, _ = _turn_then_go(labmate, "none")
+    assert of(sim, "held") == []
+    causes = [(r["to"], r["cause"]) for r in of(sim, "state")]
+    assert causes == [("LEFT", "TURN-LEFT"), ("IDLE", "GO-FRWD"), ("FORWARD", "GO-FRWD")]
+    assert sim.driver.get_position().heading < 1.0  # stopped about half way
+
+
+def test_equal_priorities_and_queries_pass_the_hold(labmate):
+    sim, _ = _turn_then_go(labmate, "motion", nav_priority=1)  # same priority: it replaces
+    assert of(sim, "held") == []
+    assert ("FORWARD", "GO-FRWD") in [(r["to"], r["cause"]) for r in of(sim, "state")]
+    sim, _log = _turn_then_go(labmate, "motion", nav_command=("GET-POSITION", None))
+    assert of(sim, "held") == []
+    assert isinstance(sim.contexts["nav"].position, Position)  # answered during the turn
+    assert [r["cause"] for r in of(sim, "state")] == ["TURN-LEFT", "DONE"]
+
+
+def test_the_hold_ends_with_the_motion(labmate):
+    # the turn ends at about 2.1 s; a GO-FRWD at 2.5 s is executed
+    sim = simulate(labmate, [client("avoid", 1, sends([(0.1, "TURN-LEFT", 90)])),
+                             client("nav", 9, sends([(2.5, "GO-FRWD", 0)]))], until=3.0)
+    assert of(sim, "held") == []
+    assert sim.controller.state == "FORWARD"
+    assert sim.server.held() is not None
+    assert sim.server.held()[1] == 9
+
+
+def test_an_unknown_hold_policy_is_refused(labmate):
+    with pytest.raises(ValueError, match=r"hold 'lock' must be one of \['motion', 'none'\]"):
+        simulate(labmate, [], hold="lock")

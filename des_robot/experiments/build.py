@@ -26,7 +26,7 @@ def build_simulation(model: Model, world: World, start: Pose,
                      clients: Iterable[ClientRecipe], *,
                      goal: tuple[float, float] | None = None, timing: Timing | None = None,
                      seed: int = 0, trace: Any = None, noise: Sequence[Any] = (),
-                     stale: str = "keep", record_scans: bool = True,
+                     stale: str = "keep", hold: str = "motion", record_scans: bool = True,
                      priorities: Mapping[str, PriorityFunction] | None = None) -> Simulation:
     """Build (not run) the simulation of ``model`` in ``world`` with the recipes' clients.
 
@@ -44,7 +44,7 @@ def build_simulation(model: Model, world: World, start: Pose,
         For clients that need one (the goal-directed client).
     timing : Timing, optional
         Time constants (the defaults if omitted).
-    seed, trace, noise, stale, record_scans, priorities
+    seed, trace, noise, stale, hold, record_scans, priorities
         As for :class:`~des_robot.runtime.system.Simulation`.
 
     Returns
@@ -54,7 +54,7 @@ def build_simulation(model: Model, world: World, start: Pose,
     """
     sim = Simulation(model, world, start, [], timing=timing or Timing(), seed=seed,
                      trace=trace, priorities=priorities, noise=noise,
-                     record_scans=record_scans, stale=stale)
+                     record_scans=record_scans, stale=stale, hold=hold)
     # load (or, on a machine's first run, compile) the sonar kernel now: a one-time cost of
     # the set-up, not of the run (des_robot.geometry.sonar.cone_jit)
     sim.ring.ranges(world, start)

@@ -71,6 +71,8 @@ class Scenario:
     description: str = ""
     stale: str = "keep"
     """Commands arriving during a server decision: ``"keep"`` or ``"clear"``."""
+    hold: str = "motion"
+    """Whether a running motion's priority is held against lower ones: ``"motion"``/``"none"``."""
     noise: Sequence[Any] = ()
     """Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), seeded by the run."""
     reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()
@@ -163,5 +165,5 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
     t = Timing().with_(**{**sc.timing, **(timing or {})})
     sim = build_simulation(model, w, start, sc.clients, goal=goal, timing=t,
                            seed=sc.seed if seed is None else seed, trace=trace,
-                           noise=sc.noise, stale=sc.stale)
+                           noise=sc.noise, stale=sc.stale, hold=sc.hold)
     return Prepared(sc, model, w, start, goal, sim)

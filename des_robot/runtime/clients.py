@@ -24,12 +24,12 @@ Sticky = tuple[int, Command] | None
 MIRROR = {"TURN-LEFT": "TURN-RIGHT", "TURN-RIGHT": "TURN-LEFT"}
 """Swap of the turn commands (see ``collision_avoidance(mirror=...)``)."""
 
+STRAIGHT = ("GO-FRWD", "GO-BKWD")
+"""The straight motions, whose argument 0 means "until another command"."""
+
 TABLE1_INPUTS = {"d_right": "LS-RIGHT", "d_left": "LS-LEFT", "d_frwd": "LS-FRWD",
                  "d_bkwd": "LS-BKWD"}
 """Which logical sensor feeds each input column of the paper's Table 1."""
-
-TURNING = ("RIGHT", "LEFT")
-
 
 def turn_as(ctx: ClientContext, cmd: Command, *, mirror: bool = False,
             angle: float | None = None) -> Command:
@@ -45,12 +45,15 @@ def turn_as(ctx: ClientContext, cmd: Command, *, mirror: bool = False,
 
 def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
                     events: Mapping[str, str], sticky: Sticky, *, mirror: bool = False,
-                    angle: float | None = None) -> tuple[Command | None, Sticky]:
+                    angle: float | None = None,
+                    prefer: Callable[[OneOf], Command | None] | None = None
+                    ) -> tuple[Command | None, Sticky]:
     """What ``table`` answers for ``state`` and the logical sensors' ``events``.
 
-    An alternative (TURN-L/R) is drawn with the client's seeded generator, then kept while
-    the same row answers (``sticky``); the turn is then mirrored or given ``angle`` by
-    :func:`turn_as`. Returns the command (``None`` for none) and the choice to keep.
+    An alternative (TURN-L/R) is resolved by ``prefer`` when it names one, else drawn with
+    the client's seeded generator, then kept while the same row answers (``sticky``); the
+    turn is then mirrored or given ``angle`` by :func:`turn_as`. Returns the command
+    (``None`` for none) and the choice to keep.
     """
     values = {"state": state, **events}
     row = table.row_for(values)
@@ -58,7 +61,8 @@ def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
     if isinstance(out, OneOf) and sticky is not None and sticky[0] == row:
         cmd: Command | None = sticky[1]  # keep turning the way we chose
     else:
-        cmd = table.decide(values, rng=ctx.rng)
+        chosen = prefer(out) if prefer is not None and isinstance(out, OneOf) else None
+        cmd = chosen if chosen is not None else table.decide(values, rng=ctx.rng)
         sticky = (row, cmd) if isinstance(out, OneOf) and cmd is not None and \
             row is not None else None
     if cmd is not None:
@@ -68,10 +72,16 @@ def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
 
 def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                         inputs: Mapping[str, str] = TABLE1_INPUTS,
-                        mirror: bool = False, angle: float | None = None) -> Process:
+                        mirror: bool = False, angle: float | None = None,
+                        straight: float | None = None,
+                        ahead: Mapping[str, str] | None = None,
+                        open_side: float | None = None,
+                        ahead_angle: float | None = None) -> Process:
     """The commanding sensor of the paper's Section 5.2.
 
-    After every complete scan it reads the four logical sensors as intelligent sensors
+    After every complete scan, and whenever a broadcast changes the state (the state is an
+    input of the table too: a robot set going towards an obstacle close ahead is answered at
+    once, not a scan later), it reads the four logical sensors as intelligent sensors
     (close/far through T), takes ``t_d`` to decide, and sends what the reaction table F gives
     for the broadcast state, if anything, then waits for the server to execute or clear it
     before reacting again. States outside the table's ``state`` column (IDLE,
@@ -83,13 +93,54 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     table's turning angle. Alternatives (TURN-L/R) are drawn with the client's seeded
     generator and then kept while the same row keeps answering, so that a blocked front is
     turned away from in one direction instead of left, right, left.
+
+    ``straight`` (the command's unit, inches for the LABMATE) bounds the table's GO-FRWD and
+    GO-BKWD, which it gives without a distance ("until another command"): a bounded
+    reaction ends, so the priority the server holds for it is released and the other
+    clients take over again; an unbounded one would keep them out until the next reaction.
+
+    ``ahead`` maps a state to the input that looks where the robot goes in it (``d_frwd``
+    in FORWARD, ``d_bkwd`` in BACKWARD). When given, a row whose ``ahead`` input reads far
+    (the sides are being balanced, nothing is in the way) is answered once, when the
+    readings enter it, and not again until they leave it: a balancing turn takes effect by
+    moving, and answering the same side reading again before the robot has moved turns it
+    on the spot until it faces the other wall. Rows with something ahead are answered
+    after every scan, as long as they last. ``None`` answers every row after every scan.
+
+    ``open_side`` (metres) resolves TURN-L/R towards the more open side: the side whose
+    transducers read farther on average (the dumb-sensor view of the two logical sensors),
+    when the two averages differ by more than ``open_side``; otherwise the seeded draw
+    chooses. Both sides read far whenever the table offers the choice, so the close/far
+    events cannot tell them apart; the raw readings can (the open leg at a corner).
+
+    ``ahead_angle`` (degrees), with ``ahead``, replaces the turning angle of rows with
+    something close ahead; ``angle`` then applies to the balancing rows only.
     """
+
+    def prefer(alts: OneOf) -> Command | None:
+        if open_side is None:
+            return None
+        ring = ctx.bus.current()
+        left, right = (float(np.mean(ring[list(ctx.sensors[inputs[k]].sensors)]))
+                       for k in ("d_left", "d_right"))
+        if abs(left - right) <= open_side:
+            return None
+        want = "TURN-LEFT" if left > right else "TURN-RIGHT"
+        return next((o for o in alts.options if turn_as(ctx, o, mirror=mirror).name == want),
+                    None)
+
     states = table.domains.get("state", ())
     stuck = False
     sticky: Sticky = None
+    answered: tuple[str, int | None] | None = None  # the balancing row last answered
+    seen = ctx.state  # the state of the last look
     while True:
-        yield ctx.next_scan()
+        scan, news = ctx.next_scan(), ctx.next_broadcast()
+        yield ctx.env.any_of([scan, news])
         state = ctx.state
+        if not scan.triggered and state == seen:
+            continue  # news that changed nothing: wait for the readings
+        seen = state
         if state not in states:
             continue
         events = ctx.events(inputs)
@@ -97,76 +148,66 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
         if all_close and not stuck:  # the paper's deadlock: close on every side
             ctx.trace.emit(ctx.env.now, "deadlock", client=ctx.name, state=state)
         stuck = all_close
+        turn = angle
+        if ahead is not None:
+            key = (state, table.row_for({"state": state, **events}))
+            if events.get(ahead.get(state, ""), "c") == ctx.close_label:
+                answered = None  # something ahead: answer every scan
+                turn = angle if ahead_angle is None else ahead_angle
+            elif key == answered:
+                continue  # answered already; the robot has to move first
+            else:
+                answered = key
         yield ctx.decide()
         cmd, sticky = table1_reaction(ctx, table, state, events, sticky, mirror=mirror,
-                                      angle=angle)
+                                      angle=turn, prefer=prefer)
         if cmd is None or ctx.state != state:  # nothing to do, or the news overtook us
             continue
+        if straight is not None and cmd.name in STRAIGHT and not cmd.arg:
+            cmd = ctx.commands.make(cmd.name, straight)
         # one reaction at a time: scans that arrive before the server has answered describe
         # the robot before the reaction, so they would only repeat it
         yield from ctx.outcome(ctx.send(cmd))
 
 
 def navigator(ctx: ClientContext, *, period: float = 1.0, command: str = "GO-FRWD") -> Process:
-    """The simple navigator: always asks to go forward.
+    """The simple navigator of experiment 1: it "always sends the command GO-FRWD".
 
-    Whenever the broadcast state says the robot is at rest (IDLE), it takes its decision
-    time and, if the robot is still at rest, sends ``GO-FRWD 0``; it looks again every
-    ``period`` seconds and whenever another client's command leaves the robot at rest. It
-    never interrupts a turn or a fault: a GO-FRWD in RIGHT or LEFT would stop the turn.
+    Every ``period`` seconds, whatever the broadcast state, it takes its decision time and
+    sends ``GO-FRWD 0`` (keep moving forward). It never looks at the state or the sensors:
+    that a GO-FRWD does not cut a turn of collision avoidance short is the server's doing
+    (the running motion's priority is held, :mod:`des_robot.runtime.server`), and that it
+    is refused in FAULT the controller's.
     """
+    due = ctx.env.now
     while True:
-        if ctx.state == "IDLE":
-            yield ctx.decide()
-            if ctx.state == "IDLE":
-                yield from ctx.outcome(ctx.send(command, 0), timeout=period)
-        yield from ctx.pause(period)
-
-
-def free_direction(ranges: np.ndarray, angles: np.ndarray, desired: float, *,
-                   clear: float, side: float = 1.0) -> float | None:
-    """The transducer direction nearest ``desired`` that reads ``clear`` metres free.
-
-    Both neighbouring beams must read at least ``side`` metres too, which widens the tested
-    corridor so that a gap the beam fits through but the robot does not is not taken.
-    Angles are relative to the heading (rad); returns ``None`` when no direction is clear.
-    """
-    ok = (ranges >= clear) & (np.roll(ranges, 1) >= side) & (np.roll(ranges, -1) >= side)
-    if not ok.any():
-        return None
-    diff = (angles - desired + math.pi) % (2 * math.pi) - math.pi
-    diff = np.where(ok, np.abs(diff), np.inf)
-    return float((angles[int(diff.argmin())] + math.pi) % (2 * math.pi) - math.pi)
+        yield ctx.decide()
+        ctx.send(command, 0)
+        due += period
+        if due > ctx.env.now:
+            yield ctx.env.timeout(due - ctx.env.now)
+        else:  # a decision longer than the period: the next one at once
+            due = ctx.env.now
 
 
 def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float = 0.5,
-                  heading_tolerance: float = math.radians(40.0), period: float = 1.0,
-                  hold_off: float = 1.0, clear: float = 2.0,
-                  yield_to: tuple[str, ...] = ("collision-avoidance",),
-                  angles: np.ndarray | None = None,
+                  tolerance: float = math.radians(20.0), period: float = 4.0,
                   on_goal: Callable[[float], None] | None = None) -> Process:
-    """The goal-directed client of experiment 2: steers towards ``goal``.
+    """The goal-directed client of experiment 2: updates the direction towards ``goal``.
 
-    Every ``period`` seconds, and when another client's command leaves the robot at rest,
-    it asks for the position with GET-POSITION (through the server, like any command).
-    Within ``reach`` metres of the goal it sends STOP, calls ``on_goal(t)`` and ends.
-    Otherwise, as a general controller with the ring as dumb-sensor feedback, it picks the
-    clear direction nearest the goal's bearing (:func:`free_direction`; clear means at least
-    ``clear`` metres, or the goal's distance if nearer) and sends a turn towards it when
-    that exceeds ``heading_tolerance``, else GO-FRWD. It leaves the robot alone while a turn
-    is in progress and for ``hold_off`` seconds after a command of a client in ``yield_to``
-    was executed, so an avoiding manoeuvre is not undone at once (paper, Section 5.4).
-    ``angles`` are the transducer axes relative to the heading (rad).
+    Every ``period`` seconds it asks for the position with GET-POSITION (through the
+    server, like any command). Within ``reach`` metres of the goal it sends STOP, calls
+    ``on_goal(t)`` and ends. Otherwise, when the goal's bearing is more than ``tolerance``
+    (rad) off the heading, it sends the turn that points the robot at the goal. That is all
+    it does: it never reads the sonar and never sends GO-FRWD (the navigator moves the
+    robot). Avoiding the obstacles on the way is left to collision avoidance, whose higher
+    priority the server holds while its reaction runs (the paper's "burden" lifted).
     """
     gx, gy = goal
-    axes = np.asarray(angles if angles is not None else
-                      2 * math.pi * np.arange(len(ctx.ring())) / len(ctx.ring()))
-    if ctx.bus.scans == 0:
-        yield ctx.next_scan()  # no feedback before the ring has fired once
     while True:
         pos: Position | None = yield from ctx.ask("GET-POSITION")
         if pos is None:  # cleared in favour of another command: try again shortly
-            yield from ctx.pause(period / 4)
+            yield ctx.env.timeout(period / 4)
             continue
         dist = math.hypot(gx - pos.x, gy - pos.y)
         if dist <= reach:
@@ -177,12 +218,7 @@ def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float
         bearing = math.atan2(gy - pos.y, gx - pos.x) - pos.heading
         bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
         yield ctx.decide()
-        avoided = max((ctx.heard.get(n, -math.inf) for n in yield_to), default=-math.inf)
-        if ctx.state not in TURNING and ctx.env.now - avoided >= hold_off:
-            way = free_direction(ctx.ring(), axes, bearing, clear=min(clear, dist))
-            if way is not None and abs(way) > heading_tolerance:
-                name = "TURN-LEFT" if way > 0 else "TURN-RIGHT"
-                ctx.send(ctx.commands.make(name, round(math.degrees(abs(way)), 3)))
-            elif way is not None and ctx.state != "FORWARD":
-                ctx.send("GO-FRWD", 0)
-        yield from ctx.pause(period)
+        if abs(bearing) > tolerance:
+            name = "TURN-LEFT" if bearing > 0 else "TURN-RIGHT"
+            ctx.send(ctx.commands.make(name, round(math.degrees(abs(bearing)), 3)))
+        yield ctx.env.timeout(period)

@@ -114,8 +114,11 @@ class SimulatedLabmate:
         """Start translating; ``distance`` 0 means until the next command."""
         if distance < 0:
             raise ValueError(f"distance must be >= 0, got {distance}")
+        motion = Motion.translate(direction * self.v_r)
+        if distance == 0 and self._remaining == math.inf and self.segment.motion == motion:
+            return  # already moving this way until the next command: nothing changes
         dur = math.inf if distance == 0 else distance / self.v_r
-        self._start(Motion.translate(direction * self.v_r), dur)
+        self._start(motion, dur)
 
     def turn(self, angle: float, direction: int) -> None:
         """Start rotating in place by ``angle`` radians (> 0), left for +1."""

@@ -14,6 +14,13 @@ W is ``Timing.server_window``, L ``Timing.server_latency``, c ``Timing.message_l
 While a decision is under way the server is busy; commands that arrive meanwhile wait, and
 the next window opens when the current decision is broadcast (or at once, if any wait). With
 ``stale="clear"`` they are cleared instead, with a notice, when the decision is broadcast.
+
+With ``hold="motion"`` (the default) the priority of the command that set the robot moving
+is held while that motion runs, as a multiplexer holds its lock: until the motion ends (the
+robot comes to rest or faults) or a command of the same or a higher priority replaces it,
+commands of a lower priority are cleared with a notice (a ``held`` record) instead of
+competing. Queries (commands that leave every state as it is, such as GET-POSITION) are
+never held off. ``hold="none"`` lets any later command through, whatever runs.
 """
 
 from __future__ import annotations
@@ -38,6 +45,9 @@ STALE_POLICIES = ("keep", "clear")
 """Commands that arrive while a decision is under way: ``"keep"`` them for the next window
 (the default), or ``"clear"`` them with a notice once the decision is broadcast, since they
 were decided on before the state changed (the paper's reason for clearing the losers)."""
+
+HOLD_POLICIES = ("motion", "none")
+"""``"motion"``: a running motion's priority is held until it ends; ``"none"``: no hold."""
 
 PriorityFunction = Callable[[CommandMsg, str], int]
 """``f(message, state) -> priority`` for clients whose priority depends on the system state."""
@@ -64,9 +74,21 @@ class Server:
     def __init__(self, env: simpy.Environment, controller: Controller, timing: Timing,
                  rng: random.Random, trace: Trace,
                  priorities: Mapping[str, PriorityFunction] | None = None,
-                 stale: str = "keep") -> None:
+                 stale: str = "keep", hold: str = "motion") -> None:
         if stale not in STALE_POLICIES:
             raise ValueError(f"stale {stale!r} must be one of {list(STALE_POLICIES)!r}")
+        if hold not in HOLD_POLICIES:
+            raise ValueError(f"hold {hold!r} must be one of {list(HOLD_POLICIES)!r}")
+        self.hold = hold
+        """Whether a running motion's priority is held (see :data:`HOLD_POLICIES`)."""
+        self.held_off = 0
+        """Commands cleared because a higher-priority motion was running (``hold``)."""
+        self._held: tuple[CommandMsg, int] | None = None
+        """The command that set the current motion going, and the priority it holds."""
+        aut = controller.aut
+        self._queries = frozenset(e for e in aut.events
+                                  if all(aut.next_state(s, e) == s for s in aut.states))
+        """Commands that leave every state as it is: never held off."""
         self.stale = stale
         """What happens to commands that arrive while a decision is under way."""
         self.env = env
@@ -194,10 +216,51 @@ class Server:
 
     def _close(self) -> None:
         window, self.pending = self.pending, []
+        if self._held is not None:
+            window = self._hold_off(window)
+            if not window:  # everything was held off: nothing to execute
+                self._end_decision()
+                return
         self._window = window
         if len(window) > self.max_queue:
             self.max_queue = len(window)
         self._after(self.timing.server_latency, self._select_now)
+
+    def held(self) -> tuple[CommandMsg, int] | None:
+        """The running motion's command and the priority it holds, or ``None`` (no hold)."""
+        held = self._held
+        if held is not None and self.controller.mover != held[0].sender.name:
+            # the motion ended (rest, fault) or another client's command moves the robot
+            self._held = held = None
+        return held
+
+    def _hold_off(self, window: list[CommandMsg]) -> list[CommandMsg]:
+        """Clear the window's commands of a lower priority than the running motion's."""
+        held = self.held()
+        if held is None:
+            return window
+        msg, prio = held
+        keep: list[CommandMsg] = []
+        out: list[tuple[CommandMsg, int]] = []
+        for m in window:
+            p = self.priority(m)
+            if p > prio and m.command.name not in self._queries:
+                out.append((m, p))
+            else:
+                keep.append(m)
+        if out:
+            command = msg.command
+            self.trace.emit(self.env.now, "held", client=msg.sender.name, priority=prio,
+                            command=command.name, arg=command.arg,
+                            losers=[{"client": m.sender.name, "priority": p,
+                                     "command": m.command.name, "arg": m.command.arg}
+                                    for m, p in out])
+            for m, _ in out:
+                self.trace.emit(self.env.now, "notice", client=m.sender.name,
+                                command=command.name, arg=command.arg)
+                self._tell(m.sender.name, Notice(msg, m))
+            self.held_off += len(out)
+        return keep
 
     def _select_now(self) -> None:
         window = self._window
@@ -264,6 +327,9 @@ class Server:
         for kind, payload in self._replies:
             self._answer(winner, kind, payload)
         if self._accepted:
+            if self.hold == "motion" and self.controller.mover == winner.sender.name \
+                    and winner.command.name not in self._queries:
+                self._held = (winner, self.priority(winner))
             self.broadcast(make_broadcast(winner.command, winner.sender.name,
                                           self.controller.state, self.env.now))
         if self.stale == "clear" and self.pending:
@@ -275,9 +341,13 @@ class Server:
                 self._tell(m.sender.name, Notice(winner, m))
             self.cleared_stale += len(self.pending)
             self.pending = []
-        self.busy_time += self.env.now - self._start
         self._window = []
         self._replies = []
+        self._end_decision()
+
+    def _end_decision(self) -> None:
+        """The decision is over: open the next window at once if commands waited."""
+        self.busy_time += self.env.now - self._start
         if self.pending:  # commands waited: the next window opens at once
             self._open()
         else:

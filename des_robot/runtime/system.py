@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import collections
 import functools
 import inspect
 import itertools
@@ -30,7 +31,7 @@ from des_robot.runtime.params import Timing
 from des_robot.runtime.server import PriorityFunction, Server
 from des_robot.trace.records import Trace
 
-__all__ = ["ClientDef", "Simulation"]
+__all__ = ["ClientDef", "Simulation", "StuckRule"]
 
 ClientProcess = Callable[[ClientContext], Generator[simpy.Event, Any, None]]
 _PACKAGE = str(Path(__file__).resolve().parent.parent)
@@ -44,6 +45,24 @@ class ClientDef:
     spec: ClientSpec
     process: ClientProcess
     decision_time: float | None = None
+
+
+@dataclass(frozen=True)
+class StuckRule:
+    """When the robot counts as stuck: its centre stays in a small box for too long.
+
+    The centre is sampled every ``sample`` seconds; once the samples of the last ``window``
+    seconds all fit in a box whose diagonal is below ``diagonal`` metres, a ``stuck`` record
+    is written (once per episode, with the box), and a ``unstuck`` record when the robot
+    leaves it again. Nothing is judged before ``after + window`` seconds, so the first
+    ``after`` seconds (getting going) never count. A robot that wanders but never gets
+    anywhere (a limit cycle) is caught this way, whatever distance it covers.
+    """
+
+    window: float = 120.0
+    diagonal: float = 2.0
+    after: float = 60.0
+    sample: float = 1.0
 
 
 def ring_for(model: Model) -> SonarRing:
@@ -77,6 +96,11 @@ class Simulation:
     stale : {"keep", "clear"}
         Commands arriving during a decision: kept for the next window or cleared (see
         :data:`des_robot.runtime.server.STALE_POLICIES`).
+    hold : {"motion", "none"}
+        Whether a running motion's priority is held against lower-priority commands (see
+        :data:`des_robot.runtime.server.HOLD_POLICIES`).
+    stuck : StuckRule or None
+        When to write ``stuck`` records (``None``: never watch).
     noise : sequence of NoiseModel
         Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), applied in order to each
         firing with the run's seeded generator.
@@ -86,7 +110,8 @@ class Simulation:
                  *, timing: Timing | None = None, seed: int = 0, trace: Trace | None = None,
                  priorities: Mapping[str, PriorityFunction] | None = None,
                  noise: Sequence[NoiseModel] = (),
-                 record_scans: bool = True, stale: str = "keep") -> None:
+                 record_scans: bool = True, stale: str = "keep", hold: str = "motion",
+                 stuck: StuckRule | None = StuckRule()) -> None:
         self.model = model
         self.world = world
         self.timing = timing or Timing()
@@ -103,7 +128,7 @@ class Simulation:
         self.controller = Controller(env, model.automaton, self.driver, self.timing,
                                      self.trace)
         self.server = Server(env, self.controller, self.timing, random.Random(seed),
-                             self.trace, priorities, stale=stale)
+                             self.trace, priorities, stale=stale, hold=hold)
         self.bus = SensorBus(env, self.ring.n, self.ring.y_max, self._readings)
         self.noise = tuple(noise)
         for nm in self.noise:
@@ -125,6 +150,9 @@ class Simulation:
                         heading=start.heading, model=model.name)
         self._on_segment(self.driver.segment)
         env.process(self._sonar())
+        self.stuck = stuck
+        if stuck is not None:
+            env.process(self._watch(stuck))
         for cdef in clients:
             self.add_client(cdef)
 
@@ -216,6 +244,32 @@ class Simulation:
                 self.trace.write_raw(self.env.now, "scan", "ranges",
                                      np.round(values, 3).tolist())
             self.bus.publish()
+
+    def _watch(self, rule: StuckRule) -> Generator[simpy.Event, Any, None]:
+        """Sample the centre and write ``stuck``/``unstuck`` records (see :class:`StuckRule`)."""
+        keep = max(1, round(rule.window / rule.sample) + 1)
+        samples: collections.deque[tuple[float, float, float]] = collections.deque(maxlen=keep)
+        stuck_since: float | None = None
+        while True:
+            yield self.env.timeout(rule.sample)
+            now = self.env.now
+            if now < rule.after:
+                continue
+            p = self.driver.get_position()
+            samples.append((now, p.x, p.y))
+            if now - samples[0][0] < rule.window - 1e-9:
+                continue
+            xs = [s[1] for s in samples]
+            ys = [s[2] for s in samples]
+            diag = math.hypot(max(xs) - min(xs), max(ys) - min(ys))
+            if diag < rule.diagonal and stuck_since is None:
+                stuck_since = samples[0][0]
+                self.trace.emit(now, "stuck", since=stuck_since, window=rule.window,
+                                diagonal=round(diag, 6), box=[min(xs), min(ys), max(xs),
+                                                              max(ys)])
+            elif diag >= rule.diagonal and stuck_since is not None:
+                self.trace.emit(now, "unstuck", since=stuck_since, x=p.x, y=p.y)
+                stuck_since = None
 
     def _broadcast_event(self, name: str) -> None:
         self.server.broadcast(Broadcast(Command(name), "robot", self.controller.state,

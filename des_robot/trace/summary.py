@@ -9,7 +9,21 @@ from typing import Any
 
 from des_robot.geometry import Motion, Pose, World, swept
 
-__all__ = ["min_clearance", "server_log", "summarize"]
+__all__ = [
+    "CELL",
+    "cells_visited",
+    "centre_offsets",
+    "min_clearance",
+    "path_points",
+    "server_log",
+    "stuck_episodes",
+    "summarize",
+]
+
+CELL = 0.5
+"""Side (m) of the square cells that ``cells_visited`` counts."""
+PATH_STEP = 0.05
+"""Spacing (m) of the points :func:`path_points` puts along each straight stretch."""
 
 
 def _arg(value: Any) -> str:
@@ -26,6 +40,15 @@ def server_log(records: Sequence[dict[str, Any]]) -> str:
             cmd = f"{r['command']}{_arg(r['arg'])}"
             lines.append(f"{r['t']:>10.3f}  {cmd:<18} {r['client']:<20} {r['priority']:>4}  "
                          f"{losers}")
+        elif r["kind"] == "held":
+            losers = ", ".join(f"{x['command']}{_arg(x['arg'])} ({x['client']}, {x['priority']})"
+                               for x in r["losers"])
+            cmd = f"{r['command']}{_arg(r['arg'])}"
+            lines.append(f"{r['t']:>10.3f}  {'(running) ' + cmd:<18} {r['client']:<20} "
+                         f"{r['priority']:>4}  {losers}")
+        elif r["kind"] == "stuck":
+            lines.append(f"{r['t']:>10.3f}  STUCK since {r['since']:.3f} s in a box of "
+                         f"{r['diagonal']:.2f} m diagonal")
         elif r["kind"] == "reject":
             lines.append(f"{r['t']:>10.3f}  REFUSED {r['command']} from {r['client']}: "
                          f"{r['reason']}")
@@ -53,6 +76,91 @@ def min_clearance(world: World, records: Sequence[dict[str, Any]]) -> float:
             region = swept(pose, Motion(v=r["v"], w=r["w"]), dur)
         best = min(best, world.clearance(region))
     return best
+
+
+def _stretches(records: Sequence[dict[str, Any]]
+               ) -> list[tuple[dict[str, Any], float]]:
+    """Each motion record with how long it lasted (until the next one, or the run's end)."""
+    moves = [r for r in records if r["kind"] == "motion"]
+    end = next((r["t"] for r in reversed(records) if r["kind"] in ("end", "goal")), None)
+    out = []
+    for i, r in enumerate(moves):
+        t1 = moves[i + 1]["t"] if i + 1 < len(moves) else (end if end is not None else r["t"])
+        out.append((r, max(0.0, t1 - r["t"])))
+    return out
+
+
+def path_points(records: Sequence[dict[str, Any]], *, step: float = PATH_STEP,
+                straight_only: bool = False) -> list[tuple[float, float, float]]:
+    """Points ``(x, y, heading)`` of the centre's path, ``step`` metres apart on translations.
+
+    Turns in place add their start point only. With ``straight_only`` only the points of
+    translations are given.
+    """
+    pts: list[tuple[float, float, float]] = []
+    for r, dur in _stretches(records):
+        x, y, h, v = r["x"], r["y"], r["heading"], r["v"]
+        if v == 0 or r["w"] != 0:
+            if not straight_only:
+                pts.append((x, y, h))
+            continue
+        length = abs(v) * dur
+        n = max(1, int(length / step))
+        c, s_ = math.cos(h) * math.copysign(1.0, v), math.sin(h) * math.copysign(1.0, v)
+        pts += [(x + c * length * k / n, y + s_ * length * k / n, h) for k in range(n + 1)]
+    return pts
+
+
+def cells_visited(records: Sequence[dict[str, Any]], *, cell: float = CELL) -> int:
+    """How many distinct ``cell``-metre squares the robot's centre passed through."""
+    return len({(math.floor(x / cell), math.floor(y / cell)) for x, y, _ in
+                path_points(records, step=cell / 5)})
+
+
+def stuck_episodes(records: Sequence[dict[str, Any]]) -> list[tuple[float, float]]:
+    """``(since, until)`` of each ``stuck`` episode (``until`` the run's end if never left)."""
+    end = next((r["t"] for r in reversed(records) if r["kind"] in ("end", "goal")),
+               records[-1]["t"] if records else 0.0)
+    out: list[tuple[float, float]] = []
+    since: float | None = None
+    for r in records:
+        if r["kind"] == "stuck":
+            since = r["since"]
+        elif r["kind"] == "unstuck" and since is not None:
+            out.append((since, r["t"]))
+            since = None
+    if since is not None:
+        out.append((since, end))
+    return out
+
+
+def centre_offsets(world: World, records: Sequence[dict[str, Any]], *,
+                   reach: float = 2.0, step: float = 0.25) -> list[float]:
+    """Distances (m) from the middle of the free span across the robot, on straight runs.
+
+    At points ``step`` metres apart on every translation, the free span through the centre
+    perpendicular to the heading is measured; where both of its ends lie within ``reach``
+    metres (a passage, not open floor) the offset is half the difference of the two sides.
+    """
+    import shapely
+
+    out: list[float] = []
+    for x, y, h in path_points(records, step=step, straight_only=True):
+        nx, ny = -math.sin(h), math.cos(h)
+        line = shapely.LineString([(x - nx * reach, y - ny * reach),
+                                   (x + nx * reach, y + ny * reach)])
+        span = line.intersection(world.free)
+        centre = shapely.Point(x, y)
+        parts = getattr(span, "geoms", [span])
+        piece = next((g for g in parts if g.distance(centre) < 1e-9), None)
+        if piece is None or piece.is_empty:
+            continue
+        ends = list(piece.coords)
+        d = sorted(((px - x) * nx + (py - y) * ny) for px, py in (ends[0], ends[-1]))
+        left, right = d[1], -d[0]
+        if left < reach - 1e-9 and right < reach - 1e-9:
+            out.append(abs(left - right) / 2)
+    return out
 
 
 def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None
@@ -90,7 +198,20 @@ def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None
         "goal_reached": goal is not None,
         "goal_time": goal["t"] if goal is not None else None,
         "final_state": end.get("state"),
+        "contested": sum(1 for r in records if r["kind"] == "select" and r["losers"]),
+        "held_windows": sum(1 for r in records if r["kind"] == "held"),
+        "held_off": sum(len(r["losers"]) for r in records if r["kind"] == "held"),
+        "cells_visited": cells_visited(records),
     }
+    xs = [p[0] for p in path_points(records)]
+    ys = [p[1] for p in path_points(records)]
+    out["extent"] = {"x": [round(min(xs), 3), round(max(xs), 3)],
+                     "y": [round(min(ys), 3), round(max(ys), 3)]} if xs else None
+    episodes = stuck_episodes(records)
+    out["stuck"] = len(episodes)
+    out["stuck_time"] = round(sum(b - a for a, b in episodes), 3)
     if world is not None:
         out["min_clearance"] = round(min_clearance(world, records), 6)
+        offsets = centre_offsets(world, records)
+        out["centre_offset"] = round(sum(offsets) / len(offsets), 4) if offsets else None
     return out
