@@ -77,3 +77,45 @@ def test_sonar_noise_is_seeded_and_changes_readings(labmate):
     assert not any(10.7 in scan for scan in clean)
     with pytest.raises(TypeError, match="has no apply"):
         Simulation(labmate, world, world.pose("start"), [], noise=[object()])
+
+
+# -- the stuck watcher --------------------------------------------------------------------------
+
+def test_a_robot_that_stays_in_a_small_box_is_recorded_stuck_once(labmate):
+    from des_robot.runtime.system import StuckRule
+    from des_robot.trace.summary import stuck_episodes, summarize
+
+    def shuttle(ctx):  # back and forth by half a metre: a limit cycle that covers distance
+        while True:
+            for cmd in ("GO-FRWD", "GO-BKWD"):
+                msg = ctx.send(cmd, 20)
+                yield from ctx.outcome(msg)
+                yield ctx.env.timeout(2.0)
+
+    rule = StuckRule(window=10.0, diagonal=2.0, after=5.0, sample=0.5)
+    sim = simulate(labmate, [client("shuttle", 5, shuttle)], until=40.0, stuck=rule)
+    (rec,) = sim.trace.of("stuck")
+    assert rec["t"] == pytest.approx(15.0)  # after + window: the first moment it can tell
+    assert rec["since"] == pytest.approx(5.0)
+    assert 0.4 < rec["diagonal"] < 2.0
+    summary = summarize(sim.trace.records)
+    assert summary["distance"] > 5.0  # the distance alone would not show it
+    assert summary["stuck"] == 1
+    assert stuck_episodes(sim.trace.records) == [(pytest.approx(5.0), pytest.approx(40.0))]
+
+
+def test_a_travelling_robot_is_not_stuck_and_leaving_the_box_is_recorded(labmate):
+    from des_robot.runtime.system import StuckRule
+
+    rule = StuckRule(window=10.0, diagonal=2.0, after=0.0, sample=0.5)
+    # at rest for 12 s (stuck at 10.5 s), then 0.3 m/s: 2 m from the resting point ~6.7 s later
+    sim = simulate(labmate, [client("a", 5, sends([(12.0, "GO-FRWD", 0)]))], until=28.0,
+                   stuck=rule)
+    (stuck,) = sim.trace.of("stuck")
+    (unstuck,) = sim.trace.of("unstuck")
+    assert stuck["t"] == pytest.approx(10.5)  # samples from 0.5 s: a full window at 10.5 s
+    assert 18.0 < unstuck["t"] < 19.5
+    sim = simulate(labmate, [client("a", 5, sends([(0.0, "GO-FRWD", 0)]))], until=28.0,
+                   stuck=rule)
+    assert sim.trace.of("stuck") == []
+    assert simulate(labmate, [], until=5.0, stuck=None).trace.of("stuck") == []
