@@ -16,9 +16,9 @@ from typing import Any
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.trace.records import Trace
-from des_robot.trace.summary import summarize
+from des_robot.trace.summary import centre_offsets, summarize
 
-__all__ = ["FIGURES", "Variant", "run_seeds", "spread"]
+__all__ = ["ABLATIONS", "FIGURES", "Variant", "ablation", "run_many", "run_seeds", "spread"]
 
 FIGURES = ("collisions", "goal_reached", "goal_time", "cells_visited", "y_max", "contested",
            "held_windows", "stuck", "stuck_time", "centre_offset", "distance")
@@ -34,6 +34,62 @@ class Variant:
     """Replacement clients (``None``: the scenario's own)."""
     hold: str | None = None
     """Replacement hold policy (``None``: the scenario's own)."""
+
+
+ABLATIONS = ("paper", "equal-priorities", "no-hold", "no-avoidance", "printed-table")
+"""The named variants of :func:`ablation`."""
+
+
+def ablation(name: str, experiment: str) -> Variant:
+    """A named variant of experiment 1 or 2 (``experiment1``/``experiment2``).
+
+    ``paper``: the scenario as it is (priorities 1, 5, 9, the running motion's priority
+    held). ``equal-priorities``: every client at priority 5, so that the server picks by
+    the seeded draw and holds nothing against anyone. ``no-hold``: the paper's order, but a
+    later lower-priority command replaces a running one (``hold="none"``).
+    ``no-avoidance``: without the collision-avoidance client. ``printed-table``: Table 1's
+    turns as printed (towards the close side) instead of mirrored.
+    """
+    from des_robot.experiments.recipes import collision_avoidance, goal_directed, navigator
+
+    goal = experiment == "experiment2"
+    nav = navigator(period=0.9)
+    if name == "paper":
+        return Variant(name)
+    if name == "equal-priorities":
+        return Variant(name, [collision_avoidance(priority=5),
+                              *([goal_directed(priority=5)] if goal else []),
+                              navigator(period=0.9, priority=5)])
+    if name == "no-hold":
+        return Variant(name, hold="none")
+    if name == "no-avoidance":
+        return Variant(name, [*([goal_directed()] if goal else []), nav])
+    if name == "printed-table":
+        return Variant(name, [collision_avoidance(mirror=False),
+                              *([goal_directed()] if goal else []), nav])
+    raise ValueError(f"unknown ablation {name!r}; must be one of {list(ABLATIONS)!r}")
+
+
+def _one(job: tuple[str, str, int, str | None, float | None]) -> dict[str, Any]:
+    path, world, seed, name, until = job
+    variant = None if name is None else ablation(name, Path(path).stem)
+    return run_seeds(path, world, [seed], variant=variant, until=until)[0]
+
+
+def run_many(jobs: Sequence[tuple[str | Path, str, int, str | None]], *,
+             until: float | None = None, workers: int = 1) -> list[dict[str, Any]]:
+    """Rows of figures for ``(scenario path, world, seed, ablation name or None)`` jobs.
+
+    With ``workers`` > 1 the runs go to that many processes; each run is seeded, so the
+    rows are the same either way, in the order of ``jobs``.
+    """
+    plain = [(str(p), w, s, n, until) for p, w, s, n in jobs]
+    if workers <= 1 or len(plain) < 2:
+        return [_one(j) for j in plain]
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(_one, plain, chunksize=max(1, len(plain) // (4 * workers))))
 
 
 def figures(summary: Mapping[str, Any]) -> dict[str, Any]:
@@ -64,7 +120,10 @@ def run_seeds(path: str | Path, world: str, seeds: Iterable[int], *,
         trace = Trace()
         prep = prepare(sc, world=world, seed=seed, trace=trace)
         prep.sim.run(sc.until if until is None else until)
-        rows.append({"seed": seed, **figures(summarize(trace.records, world=prep.world))})
+        summary = summarize(trace.records)  # without the world: no clearance (slow, unused)
+        offsets = centre_offsets(prep.world, trace.records)
+        summary["centre_offset"] = round(sum(offsets) / len(offsets), 4) if offsets else None
+        rows.append({"seed": seed, **figures(summary)})
     return rows
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from des_robot.paper.entries import Entry, model_entries, optional_entries, run_entries
 from des_robot.paper.page import to_html, to_markdown
+from des_robot.paper.seeds import seed_entries
 
 __all__ = ["Entry", "build"]
 
@@ -29,6 +30,7 @@ def build(out: str | Path, *, seed: int = 0,
     progress("model, figures 13-16, tolerance")
     entries += model_entries(folder)
     entries += run_entries(folder, seed, progress)
+    entries += seed_entries(progress)
     entries += optional_entries(folder, seed, progress)
     elapsed = time.perf_counter() - start
     (folder / "index.md").write_text(to_markdown(entries, elapsed), encoding="utf-8")

@@ -111,7 +111,9 @@ def run_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[E
             title, "Section 5.4",
             f"{s['simulated_time']:.0f} simulated seconds, {s['distance']:.1f} m travelled, "
             f"{s['selections']} selections ({json.dumps(s['commands_selected'])}), "
-            f"{s['collisions']} collisions, smallest clearance {s['min_clearance']:.2f} m."
+            f"{s['collisions']} collisions, smallest clearance {s['min_clearance']:.2f} m, "
+            f"{s['cells_visited']} cells of 0.5 m visited, {s['contested']} contested and "
+            f"{s['held_windows']} held windows, {s['stuck']} stuck episodes."
             f"{goal} The path is coloured by the client whose command was moving the robot; "
             f"circles mark where collision avoidance took over. The server's printout "
             f"begins:",
