@@ -30,7 +30,7 @@ def build(out: str | Path, *, seed: int = 0,
     progress("model, figures 13-16, tolerance")
     entries += model_entries(folder)
     entries += run_entries(folder, seed, progress)
-    entries += seed_entries(progress)
+    entries += seed_entries(progress, trajectory_seed=seed)
     entries += optional_entries(folder, seed, progress)
     elapsed = time.perf_counter() - start
     (folder / "index.md").write_text(to_markdown(entries, elapsed), encoding="utf-8")

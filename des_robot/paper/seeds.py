@@ -81,10 +81,13 @@ def _say(counts: dict[str, Any], world: str) -> str:
 
 
 def seed_entries(progress: Callable[[str], None] = lambda step: None, *,
-                 seeds: Sequence[int] = SEEDS, workers: int | None = None) -> list[Entry]:
+                 seeds: Sequence[int] = SEEDS, workers: int | None = None,
+                 trajectory_seed: int = 0) -> list[Entry]:
     """The results over ``seeds`` and the ablations, as report entries.
 
-    The runs go to ``workers`` processes (default: up to two, as the CPUs allow).
+    The runs go to ``workers`` processes (default: up to two, as the CPUs allow). The
+    trajectories shown are those :func:`~des_robot.paper.entries.run_entries` drew, of
+    ``trajectory_seed``.
     """
     if workers is None:
         workers = min(2, os.cpu_count() or 1)
@@ -111,15 +114,17 @@ def seed_entries(progress: Callable[[str], None] = lambda step: None, *,
         stuck = sum(r["stuck"] > 0 for r in rows)
         failed = []
         if c["collided"]:
-            failed.append(f"{c['collided']} runs collided")
+            failed.append(f"{c['collided']} of {c['n']} runs collided")
         if name == "experiment2" and c["reached"] < c["n"]:
-            failed.append(f"{c['n'] - c['reached']} runs did not reach the goal in 600 s")
+            failed.append(f"{c['n'] - c['reached']} of {c['n']} runs did not reach the goal "
+                          f"in 600 s")
         if stuck:
-            failed.append(f"{stuck} runs were stuck (a stuck record) at some point")
+            failed.append(f"{stuck} of {c['n']} runs were stuck (a stuck record) at some "
+                          f"point")
         entries.append(Entry(
             f"{fig} over {len(rows)} seeds: {name} in the {world}", "Section 5.4",
             f"The figures of {name} in the {world} over {span}, 600 simulated s each (a run "
-            f"ends early at the goal); the trajectory is seed 0's. "
+            f"ends early at the goal); the trajectory is seed {trajectory_seed}'s. "
             + ("What failed: " + "; ".join(failed) + "." if failed else
                "No run collided or got stuck" + (" and every run reached the goal."
                                                   if name == "experiment2" else "."))
