@@ -163,7 +163,8 @@ def test_the_wall_limit_stops_a_run_with_exit_124(capsys, tmp_path):
 def test_a_bad_wall_limit_is_refused(capsys, tmp_path, value):
     assert main(["run", str(tmp_path / "x.py"), "--wall-limit", value]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("error: ") and len(err.splitlines()) == 1
+    assert err.startswith("error: ")
+    assert len(err.splitlines()) == 1
     assert "--wall-limit" in err
 
 

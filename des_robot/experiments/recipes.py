@@ -9,6 +9,7 @@ process function of your own.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -29,6 +30,21 @@ __all__ = [
     "navigator",
     "reaction_table",
 ]
+
+BALANCE_TURN = 20.0
+"""Degrees of collision avoidance's turns when nothing is close ahead (balancing a side)."""
+AHEAD_TURN = 30.0
+"""Degrees of collision avoidance's turns when something is close ahead."""
+STRAIGHT_IN = 20.0
+"""Inches of collision avoidance's straight reactions (GO-BKWD, GO-FRWD): about 0.5 m."""
+AHEAD = {"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"}
+"""The Table 1 input that looks where the robot goes, per state."""
+OPEN_SIDE = 0.3
+"""Metres by which one side must read farther for TURN-L/R to turn towards it."""
+GOAL_PERIOD = 12.0
+"""Seconds between the goal-directed client's updates of the direction."""
+GOAL_TOLERANCE_DEG = 20.0
+"""Degrees off the goal's bearing the goal-directed client lets pass without a turn."""
 
 
 @dataclass(frozen=True)
@@ -121,7 +137,11 @@ def _commands(out: object) -> tuple[Command, ...]:
 
 
 def collision_avoidance(*, table: str | None = None, mirror: bool = True,
-                        angle: float | None = None, name: str = "collision-avoidance",
+                        angle: float | None = BALANCE_TURN,
+                        straight: float | None = STRAIGHT_IN,
+                        balance_once: bool = True, open_side: float | None = OPEN_SIDE,
+                        ahead_angle: float | None = AHEAD_TURN,
+                        name: str = "collision-avoidance",
                         priority: int | None = None,
                         reply_timeout: float = 2.0) -> ClientRecipe:
     """The commanding sensor: a reaction table (F) over the logical sensors through T.
@@ -129,15 +149,25 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
     The table is ``table``, else the one the model's ``reactions`` names for this client;
     the model's ``wiring`` says which logical sensor feeds each of its inputs. Both are
     checked when the run is built (:func:`reaction_table`). ``mirror`` swaps the commands
-    the robot binds to ``turn-left`` and ``turn-right``. Its priority is ``priority``, else
-    the model's declared one, else 1: the paper's Section 5.3 reserves 1 for collision
-    avoidance. ``reply_timeout`` is how long it waits for the server's answer to a command
-    before reacting again.
+    the robot binds to ``turn-left`` and ``turn-right``: it turns away from the close side
+    (the printed Table 1 turns towards it). ``angle`` replaces the table's turning angle
+    (degrees) in the balancing rows (nothing close ahead), which ``balance_once`` answers
+    once per entry, and ``ahead_angle`` in the rows with something close ahead; ``None``
+    keeps the table's own angle. ``open_side`` resolves TURN-L/R towards the more open side
+    (metres; ``None``: the seeded draw), and ``straight`` bounds GO-FRWD and GO-BKWD
+    (inches; ``None`` leaves them unbounded). See
+    :func:`des_robot.runtime.clients.collision_avoidance`; ``docs/simulation.md`` says how
+    the figures were chosen. ``reply_timeout`` is how long it waits for the server's answer
+    to a command before reacting again.
+
+    Its priority is ``priority``, else the model's declared one, else 1: the paper's
+    Section 5.3 reserves 1 for collision avoidance.
     """
 
     def make(frame: Frame) -> ClientProcess:
         model = frame.model
         tname = reaction_table(model, name, table)
+        tab = model.tables[tname]
         bound = model.robot.bindings if model.robot is not None else {}
         left = [c for c, a in bound.items() if a == "turn-left"]
         right = [c for c, a in bound.items() if a == "turn-right"]
@@ -147,20 +177,25 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
             bands = model.bands_for(feed)
             if bands is not None:
                 close[col] = bands.bands[0].label
-        return functools.partial(builtin.collision_avoidance, table=model.tables[tname],
-                                 inputs=model.inputs_of(tname), mirror=mirror, angle=angle,
-                                 swap=swap, close=close,
-                                 reply_timeout=reply_timeout)
+        inputs = model.inputs_of(tname)
+        states = tab.domains.get("state", ())
+        # Table 1's look-ahead inputs, where the table has them
+        ahead = {s: i for s, i in AHEAD.items() if s in states and i in inputs}
+        return functools.partial(builtin.collision_avoidance, table=tab, inputs=inputs,
+                                 mirror=mirror, angle=angle, swap=swap, close=close,
+                                 reply_timeout=reply_timeout, straight=straight,
+                                 ahead=ahead if balance_once and ahead else None,
+                                 open_side=open_side, ahead_angle=ahead_angle)
 
     return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1)
 
 
 def navigator(*, period: float | None = None, name: str = "navigator",
               priority: int | None = None, command: str | None = None) -> ClientRecipe:
-    """The simple navigator: always drives forward.
+    """The simple navigator: sends a forward command every ``period`` s, whatever the state.
 
-    It sends ``command``, else the command the model's robot binds to ``forward``
-    (GO-FRWD on the LABMATE).
+    ``period`` is ``Timing.navigator_period`` if omitted. It sends ``command``, else the
+    command the model's robot binds to ``forward`` (GO-FRWD on the LABMATE).
     """
 
     def make(frame: Frame) -> ClientProcess:
@@ -180,14 +215,19 @@ def navigator(*, period: float | None = None, name: str = "navigator",
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
 
 
-GOAL_COMMANDS = {"GET-POSITION": "get-position", "GO-FRWD": "forward",
-                 "TURN-LEFT": "turn-left", "TURN-RIGHT": "turn-right", "STOP": "stop"}
+GOAL_COMMANDS = {"GET-POSITION": "get-position", "TURN-LEFT": "turn-left",
+                 "TURN-RIGHT": "turn-right", "STOP": "stop"}
 """The commands the goal-directed client sends, and the action each must be bound to."""
 
 
-def goal_directed(*, reach: float = 0.5, period: float = 1.0, name: str = "goal-directed",
+def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
+                  tolerance: float = GOAL_TOLERANCE_DEG, name: str = "goal-directed",
                   priority: int | None = None) -> ClientRecipe:
-    """The goal-directed client of experiment 2 (needs the scenario's goal)."""
+    """The goal-directed client of experiment 2 (needs the scenario's goal).
+
+    Every ``period`` seconds it turns the robot towards the goal when the bearing is more
+    than ``tolerance`` degrees off; it never reads the sonar.
+    """
 
     def make(frame: Frame) -> ClientProcess:
         if frame.goal is None:
@@ -200,7 +240,7 @@ def goal_directed(*, reach: float = 0.5, period: float = 1.0, name: str = "goal-
                              f"not bind as {[GOAL_COMMANDS[c] for c in lacking]!r} "
                              f"(Robot.bindings)")
         return functools.partial(builtin.goal_directed, goal=frame.goal, reach=reach,
-                                 period=period, angles=frame.sim.ring.angles,
+                                 period=period, tolerance=math.radians(tolerance),
                                  on_goal=frame.sim.goal_reached)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)

@@ -74,6 +74,8 @@ class Scenario:
     description: str = ""
     stale: str = "keep"
     """Commands arriving during a server decision: ``"keep"`` or ``"clear"``."""
+    hold: str = "motion"
+    """Whether a running motion's priority is held against lower ones: ``"motion"``/``"none"``."""
     noise: Sequence[Any] = ()
     """Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), seeded by the run."""
     reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()
@@ -238,7 +240,8 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
         t = Timing.for_robot(model.robot, **{**sc.timing, **(timing or {})})
         sim = build_simulation(model, w, start, sc.clients, goal=goal, timing=t,
                                seed=sc.seed if seed is None else seed, trace=trace,
-                               noise=sc.noise, stale=sc.stale, faults=sc.faults)
+                               noise=sc.noise, stale=sc.stale, faults=sc.faults,
+                               hold=sc.hold)
     except ModelLoadError:
         raise
     except (DesRobotError, ValueError, TypeError) as exc:

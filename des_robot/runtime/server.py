@@ -20,6 +20,13 @@ default) each live in a small step of their own: :meth:`Server._screen` drops st
 masked commands when a window closes, :meth:`Server._control` takes and releases locks,
 :meth:`Server.isolate` cuts a failed client off, and :meth:`Server._add_faults` makes a
 client's channels lose and delay messages.
+
+With ``hold="motion"`` (the default) the priority of the command that set the robot moving
+is held while that motion runs, as a multiplexer holds its lock: until the motion ends (the
+robot comes to rest or faults) or a command of the same or a higher priority replaces it,
+commands of a lower priority are cleared with a notice (a ``held`` record) instead of
+competing. Queries (commands that leave every state as it is, such as GET-POSITION) are
+never held off. ``hold="none"`` lets any later command through, whatever runs.
 """
 
 from __future__ import annotations
@@ -47,6 +54,9 @@ STALE_POLICIES = ("keep", "clear")
 """Commands that arrive while a decision is under way: ``"keep"`` them for the next window
 (the default), or ``"clear"`` them with a notice once the decision is broadcast, since they
 were decided on before the state changed (the paper's reason for clearing the losers)."""
+
+HOLD_POLICIES = ("motion", "none")
+"""``"motion"``: a running motion's priority is held until it ends; ``"none"``: no hold."""
 
 PriorityFunction = Callable[[CommandMsg, str], int]
 """``f(message, state) -> priority`` for clients whose priority depends on the system state."""
@@ -80,10 +90,22 @@ class Server:
     def __init__(self, env: simpy.Environment, controller: Controller, timing: Timing,
                  rng: random.Random, trace: Trace,
                  priorities: Mapping[str, PriorityFunction] | None = None,
-                 stale: str = "keep", *, faults: FaultOptions | None = None,
-                 seed: int | str = 0) -> None:
+                 stale: str = "keep", hold: str = "motion", *,
+                 faults: FaultOptions | None = None, seed: int | str = 0) -> None:
         if stale not in STALE_POLICIES:
             raise ValueError(f"stale {stale!r} must be one of {list(STALE_POLICIES)!r}")
+        if hold not in HOLD_POLICIES:
+            raise ValueError(f"hold {hold!r} must be one of {list(HOLD_POLICIES)!r}")
+        self.hold = hold
+        """Whether a running motion's priority is held (see :data:`HOLD_POLICIES`)."""
+        self.held_off = 0
+        """Commands cleared because a higher-priority motion was running (``hold``)."""
+        self._held: tuple[CommandMsg, int] | None = None
+        """The command that set the current motion going, and the priority it holds."""
+        aut = controller.aut
+        self._queries = frozenset(e for e in aut.events
+                                  if all(aut.next_state(s, e) == s for s in aut.states))
+        """Commands that leave every state as it is: never held off."""
         self.stale = stale
         """What happens to commands that arrive while a decision is under way."""
         self.env = env
@@ -117,7 +139,7 @@ class Server:
         self.seed = seed
         self.isolated: set[str] = set()
         """Clients cut off after they failed (``on_client_error="isolate"``)."""
-        self.held: dict[str, str] = {}
+        self.locks_held: dict[str, str] = {}
         """Locks held now: lock name -> the client holding it."""
         self._screening = self.faults.max_age is not None or bool(self.faults.locks)
         self._links: list[Channel] = []
@@ -251,13 +273,53 @@ class Server:
         if self._screening:
             window = self._screen(window)
             if not window:  # nothing left to decide on
-                self.busy_time += self.env.now - self._start
-                self._busy = False
+                self._end_decision()
+                return
+        if self._held is not None:
+            window = self._hold_off(window)
+            if not window:  # everything was held off: nothing to execute
+                self._end_decision()
                 return
         self._window = window
         if len(window) > self.max_queue:
             self.max_queue = len(window)
         self._after(self.timing.server_latency, self._select_now)
+
+    def held(self) -> tuple[CommandMsg, int] | None:
+        """The running motion's command and the priority it holds, or ``None`` (no hold)."""
+        held = self._held
+        if held is not None and self.controller.mover != held[0].sender.name:
+            # the motion ended (rest, fault) or another client's command moves the robot
+            self._held = held = None
+        return held
+
+    def _hold_off(self, window: list[CommandMsg]) -> list[CommandMsg]:
+        """Clear the window's commands of a lower priority than the running motion's."""
+        held = self.held()
+        if held is None:
+            return window
+        msg, prio = held
+        keep: list[CommandMsg] = []
+        out: list[tuple[CommandMsg, int]] = []
+        for m in window:
+            p = self.priority(m)
+            if p > prio and m.command.name not in self._queries:
+                out.append((m, p))
+            else:
+                keep.append(m)
+        if out:
+            command = msg.command
+            self.trace.emit(self.env.now, "held", client=msg.sender.name, priority=prio,
+                            command=command.name, arg=command.arg,
+                            losers=[{"client": m.sender.name, "priority": p,
+                                     "command": m.command.name, "arg": m.command.arg}
+                                    for m, p in out])
+            for m, _ in out:
+                self.trace.emit(self.env.now, "notice", client=m.sender.name,
+                                command=command.name, arg=command.arg)
+                self._tell(m.sender.name, Notice(msg, m))
+            self.held_off += len(out)
+        return keep
 
     def _select_now(self) -> None:
         window = self._window
@@ -324,6 +386,9 @@ class Server:
         for kind, payload in self._replies:
             self._answer(winner, kind, payload)
         if self._accepted:
+            if self.hold == "motion" and self.controller.mover == winner.sender.name \
+                    and winner.command.name not in self._queries:
+                self._held = (winner, self.priority(winner))
             self.broadcast(make_broadcast(winner.command, winner.sender.name,
                                           self.controller.state, self.env.now))
         if self.stale == "clear" and self.pending:
@@ -335,9 +400,13 @@ class Server:
                 self._tell(m.sender.name, Notice(winner, m))
             self.cleared_stale += len(self.pending)
             self.pending = []
-        self.busy_time += self.env.now - self._start
         self._window = []
         self._replies = []
+        self._end_decision()
+
+    def _end_decision(self) -> None:
+        """The decision is over: open the next window at once if commands waited."""
+        self.busy_time += self.env.now - self._start
         if self.pending:  # commands waited: the next window opens at once
             self._open()
         else:
@@ -379,11 +448,11 @@ class Server:
     def _control(self, msg: LockMsg) -> None:
         """Take or release a declared lock."""
         name, client = msg.lock, msg.sender.name
-        holder = self.held.get(name)
+        holder = self.locks_held.get(name)
         if msg.held and holder is None:
-            self.held[name] = client
+            self.locks_held[name] = client
         elif not msg.held and holder == client:
-            del self.held[name]
+            del self.locks_held[name]
         else:
             return  # already held (by this client or another), or not held by it
         self.trace.emit(self.env.now, "lock", client=client, lock=name, held=msg.held,
@@ -391,7 +460,7 @@ class Server:
 
     def _mask(self, msg: CommandMsg) -> str | None:
         """The held lock that masks ``msg`` (its sender's priority is below it), if any."""
-        for name, holder in self.held.items():
+        for name, holder in self.locks_held.items():
             if holder != msg.sender.name and msg.sender.priority > self.faults.locks[name]:
                 return name
         return None
@@ -408,7 +477,7 @@ class Server:
         kept = []
         for m in window:
             age = now - m.sent
-            lock = self._mask(m) if self.held else None
+            lock = self._mask(m) if self.locks_held else None
             c = m.command
             if max_age is not None and age > max_age:
                 self.trace.emit(now, "stale", client=m.sender.name, command=c.name, arg=c.arg,
@@ -417,7 +486,7 @@ class Server:
             elif lock is not None:
                 self.trace.emit(now, "masked", client=m.sender.name, command=c.name,
                                 arg=c.arg, seq=m.seq, lock=lock)
-                reason = f"masked by lock {lock!r} held by {self.held[lock]!r}"
+                reason = f"masked by lock {lock!r} held by {self.locks_held[lock]!r}"
             else:
                 kept.append(m)
                 continue
@@ -446,7 +515,7 @@ class Server:
         self.isolated.add(name)
         self.pending = [m for m in self.pending if m.sender.name != name]
         self.inboxes.pop(name, None)
-        for lock in [k for k, v in self.held.items() if v == name]:
-            del self.held[lock]
+        for lock in [k for k, v in self.locks_held.items() if v == name]:
+            del self.locks_held[lock]
             self.trace.emit(self.env.now, "lock", client=name, lock=lock, held=False,
                             priority=self.faults.locks[lock])
