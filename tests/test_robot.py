@@ -282,4 +282,4 @@ def test_the_goal_directed_client_refuses_a_robot_without_its_commands(tmp_path,
         encoding="utf-8")
     code, _, err = run(capsys, "run", tmp_path / "go.py", "--out", tmp_path / "out")
     assert code == 2
-    assert_one_line_error(err, r"client 'goal-directed': it sends \['GET-POSITION', 'GO-FRWD'")
+    assert_one_line_error(err, r"client 'goal-directed': it sends \['GET-POSITION', 'TURN-LEFT'")
