@@ -9,9 +9,11 @@ __all__ = [
     "CheckFailed",
     "DeclarationError",
     "DesRobotError",
+    "GenFormatError",
     "InvalidModel",
     "ModelLoadError",
     "SimulationError",
+    "SupervisoryError",
 ]
 
 
@@ -112,3 +114,15 @@ class InfeasibleRequest(DesRobotError, ValueError):
         ``None``."""
         super().__init__(message)
 
+
+
+class SupervisoryError(DesRobotError, ValueError):
+    """Automata that cannot be composed, compared or synthesised together.
+
+    For example two automata that disagree on an event's controllability, or a
+    specification over an event its plant lacks; the message names the automata and events.
+    """
+
+
+class GenFormatError(SupervisoryError):
+    """A libFAUDES ``.gen`` text that cannot be read; the message names the file and line."""
