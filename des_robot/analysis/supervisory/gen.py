@@ -175,9 +175,12 @@ def parse_gen(text: str, where: str = "<text>") -> Arrays:
     i = 0
     while i < len(toks):
         tok, pos = toks[i]
-        explicit = None
-        if i + 1 < len(toks) and re.fullmatch(r"#\d+", toks[i + 1][0]):
-            explicit = int(toks[i + 1][0][1:])
+        explicit, step = None, 1
+        m_idx = re.fullmatch(r"([^\s\"]+)#(\d+)", tok)
+        if m_idx:  # libFAUDES writes "name#index" when the indices are not consecutive
+            tok, explicit = m_idx.group(1), int(m_idx.group(2))
+        elif i + 1 < len(toks) and re.fullmatch(r"#\d+", toks[i + 1][0]):
+            explicit, step = int(toks[i + 1][0][1:]), 2
         key = tok if tok.startswith('"') else (int(tok) if tok.isdigit() else tok)
         s = _unquote(tok) if not isinstance(key, int) else str(key)
         if s in sindex or (isinstance(key, int) and key in by_number):
@@ -187,9 +190,8 @@ def parse_gen(text: str, where: str = "<text>") -> Arrays:
             by_number[key] = len(state_names)
         if explicit is not None:
             by_number[explicit] = len(state_names)
-            i += 1
         state_names.append(s)
-        i += 1
+        i += step
 
     def state(tok: str, pos: int, what: str) -> int:
         if tok.isdigit():
