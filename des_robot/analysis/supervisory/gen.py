@@ -172,6 +172,7 @@ def parse_gen(text: str, where: str = "<text>") -> Arrays:
     sindex: dict[str, int] = {}
     by_number: dict[int, int] = {}
     toks = _expand(r, r.body("States"), "States")
+    next_index = 1  # libFAUDES numbers states 1, 2, ... in the order declared
     i = 0
     while i < len(toks):
         tok, pos = toks[i]
@@ -181,23 +182,22 @@ def parse_gen(text: str, where: str = "<text>") -> Arrays:
             tok, explicit = m_idx.group(1), int(m_idx.group(2))
         elif i + 1 < len(toks) and re.fullmatch(r"#\d+", toks[i + 1][0]):
             explicit, step = int(toks[i + 1][0][1:]), 2
-        key = tok if tok.startswith('"') else (int(tok) if tok.isdigit() else tok)
-        s = _unquote(tok) if not isinstance(key, int) else str(key)
-        if s in sindex or (isinstance(key, int) and key in by_number):
+        if tok.isdigit():
+            explicit, s = int(tok), tok
+        else:
+            s = _unquote(tok)
+        number = next_index if explicit is None else explicit
+        if s in sindex or number in by_number:
             raise r.fail(f"state {s!r} is declared twice", pos)
-        sindex[s] = len(state_names)
-        if isinstance(key, int):
-            by_number[key] = len(state_names)
-        if explicit is not None:
-            by_number[explicit] = len(state_names)
+        sindex[s] = by_number[number] = len(state_names)
+        next_index = number + 1
         state_names.append(s)
         i += step
 
     def state(tok: str, pos: int, what: str) -> int:
-        if tok.isdigit():
-            if int(tok) in by_number:
-                return by_number[int(tok)]
-        elif _unquote(tok) in sindex:
+        if tok.isdigit() and int(tok) in by_number:
+            return by_number[int(tok)]
+        if _unquote(tok) in sindex:
             return sindex[_unquote(tok)]
         raise r.fail(f"{what} names undeclared state {_unquote(tok)!r}", pos)
 
