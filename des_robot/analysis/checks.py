@@ -11,15 +11,19 @@ from collections.abc import Iterable
 from typing import Any
 
 from des_robot.analysis import queries
+from des_robot.analysis import supervisory as sv
 from des_robot.core.check import Check, CheckResult, assert_check, valid
 
 __all__ = [
     "Check",
     "CheckResult",
     "assert_check",
+    "controllable",
     "enabled_everywhere",
+    "equivalent",
     "leads_to",
     "left_only_by",
+    "nonblocking",
     "passes_through",
     "reachable",
     "valid",
@@ -87,3 +91,56 @@ def enabled_everywhere(aut: Any, events: Iterable[str], *, name: str | None = No
         return None if not bad else (f"not accepted: {bad!r}", bad)
 
     return Check(name or f"{'/'.join(evs)} accepted in every state", aut, run)
+
+
+# -- supervisory control ---------------------------------------------------------------------
+def _word(w: Iterable[str] | None) -> str:
+    w = list(w or ())
+    return " ".join(w) if w else "(empty string)"
+
+
+def controllable(plant: Any, spec: Any, *, name: str | None = None) -> Check:
+    """Check that ``spec`` is controllable with respect to ``plant``.
+
+    Fails with the shortest string after which the plant can do an uncontrollable event the
+    spec disables (the witness is that string, the event appended).
+    """
+
+    def run() -> tuple[str, Any] | None:
+        v = sv.is_controllable(plant, spec)
+        if v:
+            return None
+        w = (*(v.witness or ()), v.event or "")
+        return (f"after {_word(v.witness)} the plant can do the uncontrollable {v.event}, "
+                f"which {spec.name} disables", w)
+
+    return Check(name or f"{spec.name} is controllable for {plant.name}", spec, run)
+
+
+def nonblocking(aut: Any, *, name: str | None = None) -> Check:
+    """Check that every reachable state of ``aut`` can still reach a marked state.
+
+    Fails with the shortest string to a state from which no marked state is reachable.
+    """
+
+    def run() -> tuple[str, Any] | None:
+        v = sv.is_nonblocking(aut)
+        if v:
+            return None
+        return f"after {_word(v.witness)} no marked state can be reached", v.witness
+
+    return Check(name or "nonblocking", aut, run)
+
+
+def equivalent(a: Any, b: Any, *, closed: bool = False, name: str | None = None) -> Check:
+    """Check that ``a`` and ``b`` have the same marked language (``closed``: closed language).
+
+    Fails with a shortest string in one language and not in the other.
+    """
+
+    def run() -> tuple[str, Any] | None:
+        v = sv.language_equal(a, b, closed=closed)
+        return None if v else (v.reason, v.witness)
+
+    which = "closed" if closed else "marked"
+    return Check(name or f"same {which} language as {b.name}", a, run)

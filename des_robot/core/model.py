@@ -100,7 +100,7 @@ def collect(namespace: Mapping[str, Any]) -> tuple[list[Model], list[Any], list[
     models = [v for v in namespace.values() if isinstance(v, Model)]
     owned = {id(x) for m in models for x in (m.automaton, *m.tables.values())}
     loose = [v for v in namespace.values() if isinstance(v, (Automaton, DecisionTable))
-             and id(v) not in owned]
+             and id(v) not in owned and not getattr(v, "derived", False)]
     owned_checks = {id(c) for m in models for c in m.checks}
     checks: list[Check] = []
     for v in namespace.values():

@@ -264,6 +264,10 @@ class ArrayAutomaton(Automaton):
     ``validate()``), but builds its name tables and networkx graph on first use.
     """
 
+    derived = True
+    """A computed automaton: ``des-robot check`` does not run the structural rules on it
+    (a product may have blocking states); ``validate()`` still does, when called."""
+
     def __init__(self, arrays: Arrays, *, description: str = "") -> None:
         # deliberately not Automaton.__init__: that builds the graph eagerly
         self.arrays = arrays
