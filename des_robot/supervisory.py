@@ -5,7 +5,10 @@ A thin alias module; everything is defined in the analysis layer.
 
 from des_robot.analysis.supervisory import (
     ArrayAutomaton,
+    Supervisor,
+    Tracker,
     Verdict,
+    Violation,
     accessible,
     coaccessible,
     deterministic,
@@ -17,6 +20,7 @@ from des_robot.analysis.supervisory import (
     language_equal,
     language_included,
     minimize,
+    monitor,
     parallel,
     product,
     project,
@@ -28,7 +32,10 @@ from des_robot.analysis.supervisory import (
 
 __all__ = [
     "ArrayAutomaton",
+    "Supervisor",
+    "Tracker",
     "Verdict",
+    "Violation",
     "accessible",
     "coaccessible",
     "deterministic",
@@ -40,6 +47,7 @@ __all__ = [
     "language_equal",
     "language_included",
     "minimize",
+    "monitor",
     "parallel",
     "product",
     "project",

@@ -155,3 +155,56 @@ model = Model(
         checks.reachable(fsm, "FAULT"),
     ],
 )
+
+
+# =============================================================================================
+# -- supervisors (issue 12): specifications on the LABMATE, synthesised with supcon -----------
+# Kept in this block at the end of the file. Each specification is an automaton over the
+# plant's events; the supervisor is the supremal controllable and nonblocking sublanguage of
+# the plant's behaviour within it (BUMP and DONE cannot be disabled). See docs/supervisory.md.
+import dataclasses  # noqa: E402
+
+from des_robot.supervisory import Supervisor  # noqa: E402
+
+_EVENTS = list(labmate.events.values())
+_OTHERS = [e.name for e in _EVENTS]
+
+
+def _spec(name, states, moves, description):
+    """A specification: ``moves[state] = {event: target}``; other events loop in place."""
+    transitions = []
+    for s in states:
+        for e in _OTHERS:
+            target = moves.get(s, {}).get(e, s)
+            if target is not None:
+                transitions.append((s, e, target))
+    return Automaton(name, description=description,
+                     states={s: {"initial": i == 0, "marked": True}
+                             for i, s in enumerate(states)},
+                     events=_EVENTS, transitions=transitions)
+
+
+# after a bump, no backward motion until a RESET and then a forward move
+no_back_after_bump = _spec(
+    "no-back-after-bump", ("CLEAR", "BUMPED", "RESET"),
+    {"CLEAR": {"BUMP": "BUMPED"},
+     "BUMPED": {"GO-BKWD": None, "RESET": "RESET"},
+     "RESET": {"GO-BKWD": None, "GO-FRWD": "CLEAR", "BUMP": "BUMPED"}},
+    "after BUMP, no GO-BKWD until RESET and then GO-FRWD")
+
+# at most two turn commands in a row without a forward move: the robot cannot spin in place
+TURNS = ("TURN-RIGHT", "TURN-LEFT")
+no_spin = _spec(
+    "at-most-two-turns", ("T0", "T1", "T2"),
+    {"T0": {**{t: "T1" for t in TURNS}},
+     "T1": {**{t: "T2" for t in TURNS}, "GO-FRWD": "T0"},
+     "T2": {**{t: None for t in TURNS}, "GO-FRWD": "T0"}},
+    "at most two turns in a row without a GO-FRWD")
+
+SUPERVISORS = {
+    "no-back-after-bump": Supervisor("no-back-after-bump", labmate, no_back_after_bump,
+                                     no_back_after_bump.description),
+    "at-most-two-turns": Supervisor("at-most-two-turns", labmate, no_spin,
+                                    no_spin.description),
+}
+model = dataclasses.replace(model, supervisors=SUPERVISORS)

@@ -41,6 +41,9 @@ class Model:
         Properties the model must satisfy, besides every object's own validation.
     parameters : mapping
         Free-form physical parameters (speeds, sizes) for the runtime.
+    supervisors : mapping name -> Supervisor
+        Supervisors on this robot (:class:`des_robot.supervisory.Supervisor`): ``check``
+        runs their checks, the runtime can enforce them.
     """
 
     name: str
@@ -52,6 +55,7 @@ class Model:
     clients: Mapping[str, ClientSpec] = field(default_factory=dict)
     checks: tuple[Check, ...] = ()
     parameters: Mapping[str, Any] = field(default_factory=dict)
+    supervisors: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "checks", tuple(self.checks))
@@ -71,6 +75,10 @@ class Model:
                     if c.name not in self.commands:
                         problems.append(f"table {tname!r} row {n}: output command {c.name!r} "
                                         f"is not declared")
+        for sname, sup in self.supervisors.items():
+            if not callable(getattr(sup, "checks", None)) or not isinstance(
+                    getattr(sup, "automaton", None), Automaton):
+                problems.append(f"supervisor {sname!r} must be a Supervisor, got {sup!r}")
         for check in self.checks:
             if not isinstance(check, Check):
                 problems.append(f"checks must be Check objects, got {check!r}")
@@ -88,7 +96,10 @@ class Model:
         """Every object's validation, then the declared checks, in a stable order."""
         out = [valid(self.automaton)]
         out += [valid(t) for t in self.tables.values()]
-        return out + list(self.checks)
+        out += list(self.checks)
+        for sup in self.supervisors.values():
+            out += sup.checks()
+        return out
 
     def run_checks(self) -> list[CheckResult]:
         """Run :meth:`all_checks` and return their results."""
@@ -99,6 +110,8 @@ def collect(namespace: Mapping[str, Any]) -> tuple[list[Model], list[Any], list[
     """Find models, bare automata/tables and bare checks among a module's globals."""
     models = [v for v in namespace.values() if isinstance(v, Model)]
     owned = {id(x) for m in models for x in (m.automaton, *m.tables.values())}
+    owned |= {id(x) for m in models for s in m.supervisors.values()
+              for x in (s.spec, s.automaton)}
     loose = [v for v in namespace.values() if isinstance(v, (Automaton, DecisionTable))
              and id(v) not in owned and not getattr(v, "derived", False)]
     owned_checks = {id(c) for m in models for c in m.checks}

@@ -95,6 +95,8 @@ class Server:
         self._accepted = False
         self._next: Callable[[], None] = self._close
         """The step of the decision that the pending timeout resumes."""
+        self.supervisors: list[tuple[str, Any]] = []
+        """Supervisors enforced (see :meth:`supervise`): ``(name, tracker)`` pairs."""
 
     # -- clients -----------------------------------------------------------------------
     def connect(self, name: str, sink: Callable[[Any], None]) -> Channel:
@@ -194,6 +196,15 @@ class Server:
 
     def _close(self) -> None:
         window, self.pending = self.pending, []
+        if self.supervisors:
+            window = [m for m in window if not self._disabled(m, self._tell_disabled)]
+            if not window:  # everything disabled: the decision ends here
+                self.busy_time += self.env.now - self._start
+                if self.pending:
+                    self._open()
+                else:
+                    self._busy = False
+                return
         self._window = window
         if len(window) > self.max_queue:
             self.max_queue = len(window)
@@ -237,6 +248,10 @@ class Server:
         winner = self._winner
         replies: list[tuple[str, Any]] = []
         self._replies = replies
+        if self.supervisors and self._disabled(winner, lambda m, why: replies.append(
+                ("reject", why))):  # disabled meanwhile (an uncontrollable event)
+            self._executed(False)
+            return
         if self.controller.waits(winner):
             proc = self.env.process(self.controller.execute(winner, replies.append))
             proc.callbacks.append(self._step_executed)
@@ -256,6 +271,8 @@ class Server:
             self._fail(exc)
 
     def _executed(self, accepted: bool) -> None:
+        if accepted and self.supervisors:
+            self._observe(self._winner.command.name)
         self._accepted = accepted
         self._after(self._to_controller_latency, self._back)
 
@@ -282,6 +299,57 @@ class Server:
             self._open()
         else:
             self._busy = False
+
+    # -- supervisors -----------------------------------------------------------------------
+    def supervise(self, supervisor: Any) -> None:
+        """Enforce a :class:`~des_robot.supervisory.Supervisor` from now on.
+
+        A command it disables in its current state is refused before selection (a
+        ``disabled`` trace record, a reject to the sender) so that the best enabled command
+        wins; its state follows every executed command and every uncontrollable event the
+        controller applies (a command the automaton routes through a rest state, as a
+        change of direction, is two steps of the same event there too).
+        """
+        tracker = supervisor.tracker()
+        self.supervisors.append((supervisor.name, tracker))
+        if len(self.supervisors) > 1:
+            return
+        apply = self.controller.event
+
+        def event(name: str) -> bool:
+            ok = apply(name)
+            if ok:
+                self._observe(name)
+            return ok
+
+        self.controller.event = event  # type: ignore[method-assign]
+
+    def _disabled(self, msg: CommandMsg, tell: Callable[[CommandMsg, str], None]) -> bool:
+        name = msg.command.name
+        ctl = self.controller
+        if ctl.aut.next_state(ctl.state, name) is None:
+            return False  # the plant refuses it anyway: the controller's reject says so
+        for sname, tracker in self.supervisors:
+            if not tracker.allows(name):
+                why = f"{name} is disabled by supervisor {sname} in state {tracker.state}"
+                self.trace.emit(self.env.now, "disabled", client=msg.sender.name,
+                                command=name, supervisor=sname, state=tracker.state)
+                tell(msg, why)
+                return True
+        return False
+
+    def _tell_disabled(self, msg: CommandMsg, why: str) -> None:
+        self._tell(msg.sender.name, Reject(msg.command, self.controller.state, why))
+
+    def _observe(self, event: str) -> None:
+        state = self.controller.state
+        for sname, tracker in self.supervisors:
+            if not tracker.observe(event):  # outside its language: it cannot follow any more
+                self.trace.emit(self.env.now, "unsupervised", supervisor=sname, event=event)
+                continue
+            # the automaton may have taken two steps with this event (through IDLE)
+            if tracker.state is not None and tracker.state.split("|")[0] != state:
+                tracker.observe(event)
 
     def _fail(self, exc: BaseException) -> None:
         """A step raised: the server stops and the run fails one event later.

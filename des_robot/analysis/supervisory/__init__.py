@@ -36,12 +36,16 @@ from des_robot.analysis.supervisory.compose import Verdict
 from des_robot.analysis.supervisory.gen import parse_gen, write_gen
 from des_robot.analysis.supervisory.languages import included, minimal
 from des_robot.analysis.supervisory.subsets import determinise, projection
+from des_robot.analysis.supervisory.supervisor import Supervisor, Tracker, Violation, monitor
 from des_robot.core.automaton import Automaton, Event
 from des_robot.errors import GenFormatError, SupervisoryError
 
 __all__ = [
     "ArrayAutomaton",
+    "Supervisor",
+    "Tracker",
     "Verdict",
+    "Violation",
     "accessible",
     "coaccessible",
     "deterministic",
@@ -53,6 +57,7 @@ __all__ = [
     "language_equal",
     "language_included",
     "minimize",
+    "monitor",
     "parallel",
     "product",
     "project",

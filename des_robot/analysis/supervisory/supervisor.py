@@ -1,0 +1,175 @@
+"""Supervisors a model declares: a plant, a specification, and the synthesised automaton.
+
+A :class:`Supervisor` is synthesised once (:func:`supcon`) when declared. ``check`` runs its
+:meth:`Supervisor.checks`; the runtime follows it with a :class:`Tracker`, which says whether
+a command is enabled in the supervisor's current state and steps it on every executed
+command and uncontrollable event; :func:`monitor` runs a specification over a string of
+events and reports the first one that leaves its language.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from des_robot.analysis.supervisory import compose as _c
+from des_robot.analysis.supervisory.arrays import ArrayAutomaton, arrays_of, build
+from des_robot.core.automaton import Automaton
+from des_robot.core.check import Check
+from des_robot.errors import SupervisoryError
+
+__all__ = ["Supervisor", "Tracker", "Violation", "monitor", "trace_events"]
+
+
+@dataclass(frozen=True)
+class Supervisor:
+    """A specification on a plant and the supremal supervisor that enforces it.
+
+    Parameters
+    ----------
+    name : str
+        Name of the supervisor (used in trace records and reports).
+    plant : Automaton
+        The plant (for a robot: the model's automaton, whose uncontrollable events cannot be
+        disabled).
+    spec : Automaton
+        The specification, over events of the plant.
+    description : str
+        One line: what the specification asks, in words.
+    """
+
+    name: str
+    plant: Automaton
+    spec: Automaton
+    description: str = ""
+    automaton: ArrayAutomaton = field(init=False, repr=False)
+    """The synthesised supervisor (trim; its states are ``plant|spec`` pairs)."""
+
+    def __post_init__(self) -> None:
+        sup = _c.supcon(arrays_of(self.plant), arrays_of(self.spec), name=self.name)
+        object.__setattr__(self, "automaton", build(sup))
+
+    @property
+    def empty(self) -> bool:
+        """Whether the supervisor allows nothing (an empty marked language)."""
+        a = arrays_of(self.automaton)
+        return not bool((_c.accessible_mask(a) & a.marked).any())
+
+    def disabled(self, state: str) -> list[str]:
+        """The plant's events the supervisor disables in ``state``, in alphabet order."""
+        on = set(self.automaton.enabled(state))
+        plant_state = state.split("|")[0]
+        return [e for e in self.plant.enabled(plant_state) if e not in on]
+
+    def checks(self) -> list[Check]:
+        """Controllable, nonblocking, nonempty, and within the spec: what ``check`` runs."""
+        from des_robot.analysis import checks
+
+        sup, plant, spec = self.automaton, self.plant, self.spec
+
+        def nonempty() -> tuple[str, Any] | None:
+            return ("the supervisor is empty: no controllable, nonblocking behaviour meets "
+                    f"{spec.name!r}", None) if self.empty else None
+
+        def within() -> tuple[str, Any] | None:
+            from des_robot.analysis.supervisory import language_included, parallel
+
+            v = language_included(sup, parallel(plant, spec), closed=True)
+            return None if v else (v.reason, v.witness)
+
+        return [Check("nonempty", sup, nonempty),
+                checks.controllable(plant, sup, name="controllable for the plant"),
+                checks.nonblocking(sup),
+                Check(f"within {spec.name}", sup, within)]
+
+    def tracker(self) -> Tracker:
+        """A fresh tracker in the initial state."""
+        return Tracker(self.automaton)
+
+
+class Tracker:
+    """The current state of an automaton followed through a run.
+
+    Events outside its alphabet leave the state alone; an event of its alphabet that is not
+    enabled is a violation (the state is then ``None``, and everything is allowed).
+    """
+
+    def __init__(self, automaton: Automaton) -> None:
+        self.automaton = automaton
+        self.alphabet = frozenset(automaton.events)
+        self.state: str | None = automaton.initial
+        """The current state, or ``None`` once the run has left the automaton's language."""
+
+    def allows(self, event: str) -> bool:
+        """Whether ``event`` may happen now."""
+        if self.state is None or event not in self.alphabet:
+            return True
+        return self.automaton.next_state(self.state, event) is not None
+
+    def observe(self, event: str) -> bool:
+        """Step on ``event``; return False if it left the language."""
+        if self.state is None or event not in self.alphabet:
+            return True
+        self.state = self.automaton.next_state(self.state, event)
+        return self.state is not None
+
+
+@dataclass(frozen=True)
+class Violation:
+    """The first event of a string that leaves a specification's language."""
+
+    index: int
+    """Position of the event in the string (0-based)."""
+    event: str
+    """The event."""
+    state: str
+    """The specification's state in which it is not enabled."""
+    prefix: tuple[str, ...]
+    """The string before it (over the specification's alphabet)."""
+
+
+def monitor(spec: Automaton, events: Iterable[str]) -> Violation | None:
+    """Run ``spec`` over ``events`` (others ignored); the first violation, or ``None``."""
+    if not spec.events:
+        raise SupervisoryError(f"specification {spec.name!r} has no events")
+    t = Tracker(spec)
+    prefix: list[str] = []
+    for i, e in enumerate(events):
+        if e not in t.alphabet:
+            continue
+        before = t.state
+        if not t.observe(e):
+            return Violation(i, e, str(before), tuple(prefix))
+        prefix.append(e)
+    return None
+
+
+def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str]
+                 ) -> Iterator[tuple[int, Mapping[str, Any], str]]:
+    """The plant events a run's trace records show, in order: ``(index, record, event)``.
+
+    A ``state`` record is one step of the automaton with its cause (a command or an
+    uncontrollable event such as ``BUMP``), at the instant it happened; a direction change
+    that the automaton routes through a rest state is two such steps, as the controller
+    takes them. A ``broadcast`` record is an executed command; when no ``state`` record
+    showed it (a command that keeps the state, e.g. ``READ-SONAR``) it counts at the
+    broadcast. Only events in ``events`` are reported.
+    """
+    alphabet = set(events)
+    shown: set[str] = set()
+    for i, rec in enumerate(records):
+        kind = rec.get("kind")
+        if kind == "state":
+            cause = rec.get("cause")
+            if isinstance(cause, str) and cause in alphabet:
+                shown.add(cause)
+                yield i, rec, cause
+        elif kind == "broadcast":
+            cmd = rec.get("command")
+            if isinstance(cmd, str) and cmd in alphabet:
+                if cmd in shown:
+                    shown.discard(cmd)
+                else:
+                    yield i, rec, cmd
+            shown.clear()

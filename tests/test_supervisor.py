@@ -1,0 +1,71 @@
+"""Supervisors on the LABMATE: declared in the model, checked, enforced by the server, and
+monitored on ten seeds' traces (des_robot.analysis.supervisory.supervisor)."""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from des_robot.analysis.supervisory.supervisor import monitor, trace_events
+from des_robot.core.loader import load_model
+from des_robot.experiments.scenario import load_scenario, prepare
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _run(seed: int, supervised: bool, until: float = 200.0) -> tuple[list, object]:
+    p = prepare(load_scenario(ROOT / "sim" / "experiment2.py"), seed=seed)
+    if supervised:
+        for sup in p.model.supervisors.values():
+            p.sim.server.supervise(sup)
+    p.sim.run(until)
+    return p.sim.trace.records, p.model
+
+
+def test_labmate_supervisors_are_synthesised_and_pass_their_checks() -> None:
+    model = load_model(ROOT / "models" / "labmate.py")
+    assert set(model.supervisors) == {"no-back-after-bump", "at-most-two-turns"}
+    for sup in model.supervisors.values():
+        assert not sup.empty
+        assert all(r.passed for r in (c.run() for c in sup.checks()))
+    spin = model.supervisors["at-most-two-turns"]
+    # after TURN-RIGHT twice (one command into RIGHT, one repeat), a third turn is disabled
+    state = spin.automaton.initial
+    for e in ("TURN-RIGHT", "TURN-RIGHT"):
+        state = spin.automaton.step(state, e)
+    assert "TURN-RIGHT" in spin.disabled(state)
+    assert "BUMP" not in spin.disabled(state)  # uncontrollable: never disabled
+
+
+def test_no_supervised_trace_leaves_the_specifications_on_ten_seeds() -> None:
+    disabled = 0
+    for seed in range(10):
+        records, model = _run(seed, supervised=True)
+        events = [e for _, _, e in trace_events(records, model.automaton.events)]
+        assert len(events) > 50
+        for sup in model.supervisors.values():
+            assert monitor(sup.spec, events) is None, (seed, sup.name)
+        kinds = Counter(r["kind"] for r in records)
+        disabled += kinds["disabled"]
+        assert kinds["unsupervised"] == 0
+    assert disabled > 0  # the supervisors did refuse commands
+
+
+def test_an_unsupervised_run_leaves_the_turn_specification() -> None:
+    records, model = _run(0, supervised=False)
+    events = [e for _, _, e in trace_events(records, model.automaton.events)]
+    v = monitor(model.supervisors["at-most-two-turns"].spec, events)
+    assert v is not None
+    assert v.event in ("TURN-LEFT", "TURN-RIGHT")
+    assert v.prefix[-2:] in {(a, b) for a in ("TURN-LEFT", "TURN-RIGHT")
+                             for b in ("TURN-LEFT", "TURN-RIGHT")}
+
+
+@pytest.mark.parametrize("seed", [0])
+def test_disabled_commands_are_recorded(seed: int) -> None:
+    records, _ = _run(seed, supervised=True, until=60.0)
+    d = [r for r in records if r["kind"] == "disabled"]
+    assert d
+    assert {"client", "command", "supervisor", "state"} <= set(d[0])
