@@ -196,9 +196,9 @@ no_back_after_bump = _spec(
 TURNS = ("TURN-RIGHT", "TURN-LEFT")
 no_spin = _spec(
     "at-most-two-turns", ("T0", "T1", "T2"),
-    {"T0": {**{t: "T1" for t in TURNS}},
-     "T1": {**{t: "T2" for t in TURNS}, "GO-FRWD": "T0"},
-     "T2": {**{t: None for t in TURNS}, "GO-FRWD": "T0"}},
+    {"T0": {**dict.fromkeys(TURNS, "T1")},
+     "T1": {**dict.fromkeys(TURNS, "T2"), "GO-FRWD": "T0"},
+     "T2": {**dict.fromkeys(TURNS), "GO-FRWD": "T0"}},
     "at most two turns in a row without a GO-FRWD")
 
 SUPERVISORS = {
