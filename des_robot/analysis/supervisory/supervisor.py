@@ -15,6 +15,7 @@ from typing import Any
 
 from des_robot.analysis.supervisory import compose as _c
 from des_robot.analysis.supervisory.arrays import ArrayAutomaton, arrays_of, build
+from des_robot.analysis.supervisory.languages import included
 from des_robot.core.automaton import Automaton
 from des_robot.core.check import Check
 from des_robot.errors import SupervisoryError
@@ -64,23 +65,28 @@ class Supervisor:
 
     def checks(self) -> list[Check]:
         """Controllable, nonblocking, nonempty, and within the spec: what ``check`` runs."""
-        from des_robot.analysis import checks
-
         sup, plant, spec = self.automaton, self.plant, self.spec
 
         def nonempty() -> tuple[str, Any] | None:
             return ("the supervisor is empty: no controllable, nonblocking behaviour meets "
                     f"{spec.name!r}", None) if self.empty else None
 
-        def within() -> tuple[str, Any] | None:
-            from des_robot.analysis.supervisory import language_included, parallel
+        def controllable() -> tuple[str, Any] | None:
+            v = _c.controllability(arrays_of(plant), arrays_of(sup))
+            return None if v else (v.reason, (*(v.witness or ()), v.event))
 
-            v = language_included(sup, parallel(plant, spec), closed=True)
+        def nonblocking() -> tuple[str, Any] | None:
+            v = _c.nonblocking(arrays_of(sup))
+            return None if v else (v.reason, v.witness)
+
+        def within() -> tuple[str, Any] | None:
+            both = _c.compose([arrays_of(plant), arrays_of(spec)]).result
+            v = included(arrays_of(sup), both, closed=True)
             return None if v else (v.reason, v.witness)
 
         return [Check("nonempty", sup, nonempty),
-                checks.controllable(plant, sup, name="controllable for the plant"),
-                checks.nonblocking(sup),
+                Check("controllable for the plant", sup, controllable),
+                Check("nonblocking", sup, nonblocking),
                 Check(f"within {spec.name}", sup, within)]
 
     def tracker(self) -> Tracker:
