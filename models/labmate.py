@@ -192,14 +192,22 @@ no_back_after_bump = _spec(
      "RESET": {"GO-BKWD": None, "GO-FRWD": "CLEAR", "BUMP": "BUMPED"}},
     "after BUMP, no GO-BKWD until RESET and then GO-FRWD")
 
-# at most two turn commands in a row without a forward move: the robot cannot spin in place
+# at most two turn commands in a row without a forward move: the robot cannot spin in place.
+# A command is counted once: a change of direction steps the automaton twice (through IDLE),
+# so the specification follows the plant's state and counts the steps that end turning.
 TURNS = ("TURN-RIGHT", "TURN-LEFT")
-no_spin = _spec(
-    "at-most-two-turns", ("T0", "T1", "T2"),
-    {"T0": {**dict.fromkeys(TURNS, "T1")},
-     "T1": {**dict.fromkeys(TURNS, "T2"), "GO-FRWD": "T0"},
-     "T2": {**dict.fromkeys(TURNS), "GO-FRWD": "T0"}},
-    "at most two turns in a row without a GO-FRWD")
+_spin_states = [f"{x}/{k}" for k in range(3) for x in labmate.states]
+_spin_moves = []
+for _x, _e, _y in labmate.transitions():
+    for _k in range(3):
+        _n = (_k + 1 if _e in TURNS and _y in ("RIGHT", "LEFT")
+              else 0 if _e == "GO-FRWD" and _y == "FORWARD" else _k)
+        if _n <= 2:
+            _spin_moves.append((f"{_x}/{_k}", _e, f"{_y}/{_n}"))
+no_spin = Automaton(
+    "at-most-two-turns", description="at most two turn commands in a row without GO-FRWD",
+    states={s: {"initial": s == "IDLE/0", "marked": True} for s in _spin_states},
+    events=_EVENTS, transitions=_spin_moves)
 
 SUPERVISORS = {
     "no-back-after-bump": Supervisor("no-back-after-bump", labmate, no_back_after_bump,

@@ -10,13 +10,33 @@ import pytest
 
 from des_robot.analysis.supervisory.supervisor import monitor, trace_events
 from des_robot.core.loader import load_model
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot import Scenario, custom
+from des_robot.experiments.scenario import prepare
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
+MOVES = ("GO-FRWD", "GO-BKWD", "TURN-LEFT", "TURN-RIGHT", "TURN-LEFT", "TURN-RIGHT", "STOP")
+
+
+def restless(ctx):
+    """A client that sends random motions (and RESET after a bump): it spins, backs off
+    and bumps into walls, which is what the two specifications are about."""
+    while True:
+        if ctx.state == "FAULT":
+            cmd = "RESET"
+        else:
+            cmd = ctx.rng.choice(MOVES)
+        arg = 30 if cmd.startswith("TURN") else (12 if cmd.startswith("GO") else None)
+        yield from ctx.outcome(ctx.send(cmd, arg), timeout=1.0)
+        yield from ctx.pause(ctx.rng.uniform(0.3, 2.0), wake_at_rest=False)
+
+
 def _run(seed: int, supervised: bool, until: float = 200.0) -> tuple[list, object]:
-    p = prepare(load_scenario(ROOT / "sim" / "experiment2.py"), seed=seed)
+    sc = Scenario(name="restless", model=str(ROOT / "models" / "labmate.py"),
+                  world=str(ROOT / "sim" / "worlds" / "lab.json"),
+                  clients=[custom("restless", restless, priority=5)], until=until, seed=seed)
+    p = prepare(sc, seed=seed)
     if supervised:
         for sup in p.model.supervisors.values():
             p.sim.server.supervise(sup)
@@ -40,27 +60,30 @@ def test_labmate_supervisors_are_synthesised_and_pass_their_checks() -> None:
 
 
 def test_no_supervised_trace_leaves_the_specifications_on_ten_seeds() -> None:
-    disabled = 0
+    disabled: Counter = Counter()
     for seed in range(10):
         records, model = _run(seed, supervised=True)
         events = [e for _, _, e in trace_events(records, model.automaton.events)]
         assert len(events) > 50
         for sup in model.supervisors.values():
             assert monitor(sup.spec, events) is None, (seed, sup.name)
-        kinds = Counter(r["kind"] for r in records)
-        disabled += kinds["disabled"]
-        assert kinds["unsupervised"] == 0
-    assert disabled > 0  # the supervisors did refuse commands
+        disabled.update(r["supervisor"] for r in records if r["kind"] == "disabled")
+        assert not any(r["kind"] == "unsupervised" for r in records)
+    # both supervisors did refuse commands
+    assert disabled["no-back-after-bump"] > 0
+    assert disabled["at-most-two-turns"] > 0
 
 
-def test_an_unsupervised_run_leaves_the_turn_specification() -> None:
+def test_an_unsupervised_run_leaves_both_specifications() -> None:
     records, model = _run(0, supervised=False)
     events = [e for _, _, e in trace_events(records, model.automaton.events)]
-    v = monitor(model.supervisors["at-most-two-turns"].spec, events)
-    assert v is not None
-    assert v.event in ("TURN-LEFT", "TURN-RIGHT")
-    assert v.prefix[-2:] in {(a, b) for a in ("TURN-LEFT", "TURN-RIGHT")
-                             for b in ("TURN-LEFT", "TURN-RIGHT")}
+    spin = monitor(model.supervisors["at-most-two-turns"].spec, events)
+    assert spin is not None
+    assert spin.event in ("TURN-LEFT", "TURN-RIGHT")
+    back = monitor(model.supervisors["no-back-after-bump"].spec, events)
+    assert back is not None
+    assert back.event == "GO-BKWD"
+    assert "BUMP" in back.prefix
 
 
 @pytest.mark.parametrize("seed", [0])

@@ -7,13 +7,13 @@ import sys
 from collections.abc import Sequence
 
 from des_robot import __version__
-from des_robot.cli import check, paper, render, run, timing, tolerance
+from des_robot.cli import check, monitor, paper, render, run, timing, tolerance
 from des_robot.cli.common import EXIT_BAD_INPUT, EXIT_OK, error
 from des_robot.errors import DeclarationError
 
 __all__ = ["build_parser", "main"]
 
-SUBCOMMANDS = (check, render, run, paper, timing, tolerance)
+SUBCOMMANDS = (check, render, run, paper, timing, tolerance, monitor)
 """The subcommand modules, in the order ``--help`` lists them; each has ``register(sub)``."""
 
 

@@ -327,10 +327,12 @@ class Server:
     def _disabled(self, msg: CommandMsg, tell: Callable[[CommandMsg, str], None]) -> bool:
         name = msg.command.name
         ctl = self.controller
-        if ctl.aut.next_state(ctl.state, name) is None:
+        target = ctl.aut.next_state(ctl.state, name)
+        if target is None:
             return False  # the plant refuses it anyway: the controller's reject says so
+        steps = 2 if ctl._stops_first(name, target) else 1  # through a rest state: 2 steps
         for sname, tracker in self.supervisors:
-            if not tracker.allows(name):
+            if not tracker.allows(name, steps):
                 why = f"{name} is disabled by supervisor {sname} in state {tracker.state}"
                 self.trace.emit(self.env.now, "disabled", client=msg.sender.name,
                                 command=name, supervisor=sname, state=tracker.state)

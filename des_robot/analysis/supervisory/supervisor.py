@@ -107,11 +107,14 @@ class Tracker:
         self.state: str | None = automaton.initial
         """The current state, or ``None`` once the run has left the automaton's language."""
 
-    def allows(self, event: str) -> bool:
-        """Whether ``event`` may happen now."""
+    def allows(self, event: str, times: int = 1) -> bool:
+        """Whether ``event`` may happen now (``times`` times in a row)."""
         if self.state is None or event not in self.alphabet:
             return True
-        return self.automaton.next_state(self.state, event) is not None
+        state: str | None = self.state
+        for _ in range(times):
+            state = self.automaton.next_state(state, event) if state is not None else None
+        return state is not None
 
     def observe(self, event: str) -> bool:
         """Step on ``event``; return False if it left the language."""
@@ -174,8 +177,7 @@ def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str]
         elif kind == "broadcast":
             cmd = rec.get("command")
             if isinstance(cmd, str) and cmd in alphabet:
-                if cmd in shown:
+                if cmd in shown:  # its steps were shown (a BUMP's broadcast too, say)
                     shown.discard(cmd)
                 else:
                     yield i, rec, cmd
-            shown.clear()
