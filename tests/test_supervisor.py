@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
+from des_robot import Scenario, custom
 from des_robot.analysis.supervisory.supervisor import monitor, trace_events
 from des_robot.core.loader import load_model
-from des_robot import Scenario, custom
 from des_robot.experiments.scenario import prepare
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -23,10 +23,7 @@ def restless(ctx):
     """A client that sends random motions (and RESET after a bump): it spins, backs off
     and bumps into walls, which is what the two specifications are about."""
     while True:
-        if ctx.state == "FAULT":
-            cmd = "RESET"
-        else:
-            cmd = ctx.rng.choice(MOVES)
+        cmd = "RESET" if ctx.state == "FAULT" else ctx.rng.choice(MOVES)
         arg = 30 if cmd.startswith("TURN") else (12 if cmd.startswith("GO") else None)
         yield from ctx.outcome(ctx.send(cmd, arg), timeout=1.0)
         yield from ctx.pause(ctx.rng.uniform(0.3, 2.0), wake_at_rest=False)
