@@ -39,7 +39,7 @@ def test_check_labmate_passes_and_lists_checks(capsys):
     assert code == 0, err
     assert "every direction change passes IDLE" in out
     assert "FAULT is left only by RESET" in out
-    assert "8 of 8 checks passed" in out
+    assert "16 of 16 checks passed" in out  # 8 model checks, 4 per supervisor
 
 
 @pytest.mark.parametrize(("body", "message"), [
@@ -125,7 +125,10 @@ def test_render_writes_one_file_per_object_and_format(tmp_path, capsys):
                        "--format", "mermaid,md")
     assert code == 0
     names = sorted(Path(p).name for p in out.split())
-    assert names == ["labmate.dot", "labmate.md", "labmate.mmd", "table1.md"]
+    # the model's automaton, its table, and its two supervisors
+    assert names == sorted(["labmate.dot", "labmate.md", "labmate.mmd", "table1.md",
+                            *(f"{s}.{x}" for s in ("at-most-two-turns", "no-back-after-bump")
+                              for x in ("dot", "md", "mmd"))])
     assert all((tmp_path / n).exists() for n in names)
 
 

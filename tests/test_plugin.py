@@ -34,7 +34,7 @@ def test_labmate_checks_all_pass_through_pytest(pytester):
     models = pytester.mkdir("models")
     (models / "labmate.py").write_text(src.read_text())
     result = pytester.runpytest("models")
-    result.assert_outcomes(passed=8)
+    result.assert_outcomes(passed=16)  # 8 model checks + 4 per declared supervisor
 
 
 def test_a_broken_model_file_is_a_collection_error(pytester):
