@@ -8,32 +8,16 @@ from pathlib import Path
 
 import pytest
 
-from des_robot import Scenario, custom
 from des_robot.analysis.supervisory.supervisor import monitor, trace_events
 from des_robot.core.loader import load_model
-from des_robot.experiments.scenario import prepare
+from des_robot.experiments.scenario import load_scenario, prepare
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-MOVES = ("GO-FRWD", "GO-BKWD", "TURN-LEFT", "TURN-RIGHT", "TURN-LEFT", "TURN-RIGHT", "STOP")
-
-
-def restless(ctx):
-    """A client that sends random motions (and RESET after a bump): it spins, backs off
-    and bumps into walls, which is what the two specifications are about."""
-    while True:
-        cmd = "RESET" if ctx.state == "FAULT" else ctx.rng.choice(MOVES)
-        arg = 30 if cmd.startswith("TURN") else (12 if cmd.startswith("GO") else None)
-        yield from ctx.outcome(ctx.send(cmd, arg), timeout=1.0)
-        yield from ctx.pause(ctx.rng.uniform(0.3, 2.0), wake_at_rest=False)
-
-
 def _run(seed: int, supervised: bool, until: float = 200.0) -> tuple[list, object]:
-    sc = Scenario(name="restless", model=str(ROOT / "models" / "labmate.py"),
-                  world=str(ROOT / "sim" / "worlds" / "lab.json"),
-                  clients=[custom("restless", restless, priority=5)], until=until, seed=seed)
-    p = prepare(sc, seed=seed)
+    """A run of sim/restless.py (random motions, RESET after a bump), supervised or not."""
+    p = prepare(load_scenario(ROOT / "sim" / "restless.py"), seed=seed)
     if supervised:
         for sup in p.model.supervisors.values():
             p.sim.server.supervise(sup)

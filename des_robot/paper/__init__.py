@@ -15,6 +15,7 @@ from pathlib import Path
 
 from des_robot.paper.entries import Entry, model_entries, optional_entries, run_entries
 from des_robot.paper.page import to_html, to_markdown
+from des_robot.paper.supervisors import supervisor_entries
 
 __all__ = ["Entry", "build"]
 
@@ -30,6 +31,7 @@ def build(out: str | Path, *, seed: int = 0,
     entries += model_entries(folder)
     entries += run_entries(folder, seed, progress)
     entries += optional_entries(folder, seed, progress)
+    entries += supervisor_entries(folder, seed)
     elapsed = time.perf_counter() - start
     (folder / "index.md").write_text(to_markdown(entries, elapsed), encoding="utf-8")
     index = folder / "index.html"
