@@ -191,3 +191,13 @@ def test_gen_round_trip_keeps_everything() -> None:
     assert {e: (v.controllable, v.observable) for e, v in b.events.items()} == {
         "go": (True, True), "done": (False, True), "tick": (True, False)}
     assert sorted(b.transitions()) == sorted(a.transitions())
+
+
+def test_the_examples_of_docs_supervisory_run() -> None:
+    import doctest
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "docs" / "supervisory.md"
+    result = doctest.testfile(str(path), module_relative=False, optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 15
+    assert result.failed == 0
