@@ -201,3 +201,21 @@ def test_the_examples_of_docs_supervisory_run() -> None:
     result = doctest.testfile(str(path), module_relative=False, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 15
     assert result.failed == 0
+
+
+def test_huge_state_spaces_use_sorted_codes_with_the_same_result(monkeypatch) -> None:
+    from des_robot.analysis.supervisory import compose
+
+    fact = [machine(1), machine(2), buffer()]
+    dense = sv.parallel(*fact)
+    monkeypatch.setattr(compose, "DENSE_LIMIT", 4)  # 3 * 3 * 2 codes: beyond it
+    sparse = sv.parallel(*fact)
+    assert sorted(sparse.transitions()) == sorted(dense.transitions())
+    assert sv.supcon(sv.parallel(*fact[:2]), buffer()).arrays.n == 12
+
+
+def test_names_are_built_only_when_asked() -> None:
+    p = sv.parallel(machine(1), machine(2))
+    assert callable(p.arrays._names)  # nothing has asked for a name yet
+    assert p.initial == "I|I"
+    assert not callable(p.arrays._names)

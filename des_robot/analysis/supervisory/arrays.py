@@ -85,6 +85,10 @@ class Arrays:
         return np.array([e.controllable for e in self.events], dtype=bool)
 
     # -- states ------------------------------------------------------------------------
+    def __getstate__(self) -> dict[str, Any]:
+        self.names()  # a name-building function may not pickle: build the names
+        return self.__dict__.copy()
+
     def names(self) -> list[str]:
         """State names by index (built on first use, unique)."""
         if callable(self._names):
@@ -278,14 +282,15 @@ class ArrayAutomaton(Automaton):
         self.complete_over = None
         self.ignored = MappingProxyType({})
         self.rules_off = frozenset()
-        self.initial = arrays.names()[arrays.init]
 
     def __getattr__(self, attr: str) -> Any:
         # the lazily built tables of Automaton; called only when not yet set
-        if attr == "_states":
+        if attr == "initial":
+            value: Any = self.arrays.names()[self.arrays.init]
+        elif attr == "_states":
             a = self.arrays
             names = a.names()
-            value: Any = {s: State(s, initial=(i == a.init), marked=bool(a.marked[i]),
+            value = {s: State(s, initial=(i == a.init), marked=bool(a.marked[i]),
                                    fault=bool(a.fault[i]))
                           for i, s in enumerate(names)}
         elif attr == "_delta":
