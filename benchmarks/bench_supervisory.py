@@ -9,9 +9,12 @@ Run from the repository root: ``python benchmarks/bench_supervisory.py [--repeat
     most 2x libFAUDES's time).
 (b) The same at 100,000 plant states, once, with the peak memory of our calls (tracemalloc,
     which sees numpy's arrays; target under 2 GB).
-(c) N LABMATE plants (events renamed per robot) sharing a doorway: at most one robot in
-    FORWARD at a time, a spec of N+1 states. Composition and synthesis for N = 2..7
-    (6^7 = 279,936 plant states at N = 7), libFAUDES beside ours up to ``--faudes-max-n``.
+(c) N LABMATE plants (events renamed per robot) sharing a doorway under mutual exclusion:
+    a robot holds the doorway from its GO-FRWD until it stops, turns, backs off, finishes or
+    bumps, and no other robot may GO-FRWD meanwhile (a spec of N+1 states; a GO-FRWD that
+    the automaton routes through IDLE already holds it). Composition and synthesis for
+    N = 2..7 (6^7 = 279,936 plant states at N = 7), libFAUDES beside ours up to
+    ``--faudes-max-n`` (default 6: its SupCon at 7 takes minutes here).
 Inputs are built before the clocks start, on both sides.
 """
 
