@@ -138,7 +138,7 @@ def peak_memory(n: int, seed: int) -> None:
           f"{sup.arrays.n} states")
 
 
-def doorway(n_robots: int) -> tuple[Automaton, list[Automaton], Automaton]:
+def doorway(n_robots: int) -> tuple[list[Automaton], Automaton]:
     labmate = load_model(ROOT / "models" / "labmate.py").automaton
     plants = [sv.rename(labmate, lambda e, i=i: f"{e}.{i}", name=f"labmate{i}")
               for i in range(n_robots)]
@@ -159,12 +159,13 @@ def doorway(n_robots: int) -> tuple[Automaton, list[Automaton], Automaton]:
                 trans += [(f"busy{i}", f"{e}.{j}", f"busy{i}") for e in labmate.events
                           if e != "GO-FRWD"]
     spec = Automaton("doorway", states=states, events=events, transitions=trans)
-    return sv.parallel(*plants, name="robots"), plants, spec
+    return plants, spec
 
 
 def doorway_case(n_robots: int, faudes_max: int) -> None:
+    plants, spec = doorway(n_robots)
     t0 = time.perf_counter()
-    robots, plants, spec = doorway(n_robots)
+    robots = sv.parallel(*plants, name="robots")
     t_par = time.perf_counter() - t0
     t0 = time.perf_counter()
     sup = sv.supcon(robots, spec)
@@ -206,10 +207,14 @@ def main() -> None:
     ap.add_argument("--big", type=int, default=100_000, help="plant states of part (b)")
     ap.add_argument("--doorway-max-n", type=int, default=7)
     ap.add_argument("--faudes-max-n", type=int, default=6)
+    ap.add_argument("--only", choices=("random", "doorway"), default=None)
     args = ap.parse_args()
-    random_case(10_000, args.repeat, args.seed)
-    random_case(args.big, 1, args.seed)
-    peak_memory(args.big, args.seed)
+    if args.only != "doorway":
+        random_case(10_000, args.repeat, args.seed)
+        random_case(args.big, 1, args.seed)
+        peak_memory(args.big, args.seed)
+    if args.only == "random":
+        return
     for n in range(2, args.doorway_max_n + 1):
         doorway_case(n, args.faudes_max_n)
 
