@@ -35,7 +35,7 @@ def test_every_entry_names_its_section_and_its_images_exist(report):
 @pytest.mark.slow  # builds the whole paper (about 30 s)
 def test_the_report_carries_measured_numbers_not_placeholders(report):
     _, _, md = report
-    assert md.count("| pass |") == 8
+    assert md.count("| pass |") == 16  # 8 model checks and 4 per LABMATE supervisor
     runs = re.findall(r"(\d+) simulated seconds, ([\d.]+) m travelled", md)
     assert len(runs) == 4
     assert all(float(d) > 1.0 for _, d in runs)
