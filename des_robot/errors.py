@@ -9,11 +9,13 @@ __all__ = [
     "CheckFailed",
     "DeclarationError",
     "DesRobotError",
+    "GenFormatError",
     "InvalidModel",
     "ModelLoadError",
     "RunStopped",
     "SimulationError",
     "StopRun",
+    "SupervisoryError",
     "SweepRefused",
 ]
 
@@ -164,3 +166,15 @@ class StopRun(BaseException):
 
     def __str__(self) -> str:
         return self.message
+
+
+class SupervisoryError(DesRobotError, ValueError):
+    """Automata that cannot be composed, compared or synthesised together.
+
+    For example two automata that disagree on an event's controllability, or a
+    specification over an event its plant lacks; the message names the automata and events.
+    """
+
+
+class GenFormatError(SupervisoryError):
+    """A libFAUDES ``.gen`` text that cannot be read; the message names the file and line."""

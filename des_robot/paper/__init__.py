@@ -17,6 +17,7 @@ from des_robot.paper.another_robot import another_robot_entries
 from des_robot.paper.entries import Entry, model_entries, optional_entries, run_entries
 from des_robot.paper.page import to_html, to_markdown
 from des_robot.paper.seeds import seed_entries
+from des_robot.paper.supervisors import supervisor_entries
 
 __all__ = ["Entry", "build"]
 
@@ -34,6 +35,7 @@ def build(out: str | Path, *, seed: int = 0,
     entries += seed_entries(progress, trajectory_seed=seed)
     entries += optional_entries(folder, seed, progress)
     entries += another_robot_entries(folder, seed, progress)
+    entries += supervisor_entries(folder, seed)
     elapsed = time.perf_counter() - start
     (folder / "index.md").write_text(to_markdown(entries, elapsed), encoding="utf-8")
     index = folder / "index.html"

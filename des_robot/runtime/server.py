@@ -148,6 +148,8 @@ class Server:
         """The state of the last broadcast (what the clients were last told)."""
         if self.faults.state_every is not None:
             env.process(self._heartbeat(self.faults.state_every))
+        self.supervisors: list[tuple[str, Any]] = []
+        """Supervisors enforced (see :meth:`supervise`): ``(name, tracker)`` pairs."""
 
     # -- clients -----------------------------------------------------------------------
     def connect(self, name: str, sink: Callable[[Any], None]) -> Channel:
@@ -270,6 +272,11 @@ class Server:
 
     def _close(self) -> None:
         window, self.pending = self.pending, []
+        if self.supervisors:
+            window = [m for m in window if not self._disabled(m, self._tell_disabled)]
+            if not window:  # everything disabled: the decision ends here
+                self._end_decision()
+                return
         if self._screening:
             window = self._screen(window)
             if not window:  # nothing left to decide on
@@ -359,6 +366,10 @@ class Server:
         winner = self._winner
         replies: list[tuple[str, Any]] = []
         self._replies = replies
+        if self.supervisors and self._disabled(winner, lambda m, why: replies.append(
+                ("reject", why))):  # disabled meanwhile (an uncontrollable event)
+            self._executed(False)
+            return
         if self.controller.waits(winner):
             proc = self.env.process(self.controller.execute(winner, replies.append))
             proc.callbacks.append(self._step_executed)
@@ -378,6 +389,8 @@ class Server:
             self._fail(exc)
 
     def _executed(self, accepted: bool) -> None:
+        if accepted and self.supervisors:
+            self._observe(self._winner.command.name)
         self._accepted = accepted
         self._after(self._to_controller_latency, self._back)
 
@@ -411,6 +424,59 @@ class Server:
             self._open()
         else:
             self._busy = False
+
+    # -- supervisors -----------------------------------------------------------------------
+    def supervise(self, supervisor: Any) -> None:
+        """Enforce a :class:`~des_robot.supervisory.Supervisor` from now on.
+
+        A command it disables in its current state is refused before selection (a
+        ``disabled`` trace record, a reject to the sender) so that the best enabled command
+        wins; its state follows every executed command and every uncontrollable event the
+        controller applies (a command the automaton routes through a rest state, as a
+        change of direction, is two steps of the same event there too).
+        """
+        tracker = supervisor.tracker()
+        self.supervisors.append((supervisor.name, tracker))
+        if len(self.supervisors) > 1:
+            return
+        apply = self.controller.event
+
+        def event(name: str) -> bool:
+            ok = apply(name)
+            if ok:
+                self._observe(name)
+            return ok
+
+        self.controller.event = event  # type: ignore[method-assign]
+
+    def _disabled(self, msg: CommandMsg, tell: Callable[[CommandMsg, str], None]) -> bool:
+        name = msg.command.name
+        ctl = self.controller
+        target = ctl.aut.next_state(ctl.state, name)
+        if target is None:
+            return False  # the plant refuses it anyway: the controller's reject says so
+        steps = 2 if ctl._stops_first(name, target) else 1  # through a rest state: 2 steps
+        for sname, tracker in self.supervisors:
+            if not tracker.allows(name, steps):
+                why = f"{name} is disabled by supervisor {sname} in state {tracker.state}"
+                self.trace.emit(self.env.now, "disabled", client=msg.sender.name,
+                                command=name, supervisor=sname, state=tracker.state)
+                tell(msg, why)
+                return True
+        return False
+
+    def _tell_disabled(self, msg: CommandMsg, why: str) -> None:
+        self._tell(msg.sender.name, Reject(msg.command, self.controller.state, why))
+
+    def _observe(self, event: str) -> None:
+        state = self.controller.state
+        for sname, tracker in self.supervisors:
+            if not tracker.observe(event):  # outside its language: it cannot follow any more
+                self.trace.emit(self.env.now, "unsupervised", supervisor=sname, event=event)
+                continue
+            # the automaton may have taken two steps with this event (through IDLE)
+            if tracker.state is not None and tracker.state.split("|")[0] != state:
+                tracker.observe(event)
 
     def _fail(self, exc: BaseException) -> None:
         """A step raised: the server stops and the run fails one event later.
