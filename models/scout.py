@@ -128,7 +128,7 @@ avoid = DecisionTable.wide(
         (N, N, C, C, HR, "-"),
         (N, N, C, N, HR, "HALT"),
         (N, N, N, C, "REVERSE 0.3", "-"),
-        (N, N, N, N, "HALT", "HALT"),
+        (N, N, N, N, "SPIN-LEFT 90", "HALT"),  # hemmed in: a round robot can always spin
     ],
 )
 

@@ -12,7 +12,7 @@ scenario = Scenario(
     description="scout: collision avoidance over its own table + a navigator",
     model="../models/scout.py",
     world="lab",
-    clients=[collision_avoidance(mirror=False), navigator()],
+    clients=[collision_avoidance(mirror=False, angle=None, ahead_angle=None), navigator()],
     until=600.0,
     seed=0,
 )
