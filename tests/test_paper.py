@@ -35,9 +35,10 @@ def test_every_entry_names_its_section_and_its_images_exist(report):
 @pytest.mark.slow  # builds the whole paper (about 30 s)
 def test_the_report_carries_measured_numbers_not_placeholders(report):
     _, _, md = report
-    assert md.count("| pass |") == 16  # 8 model checks and 4 per LABMATE supervisor
+    # 8 model checks, 4 per LABMATE supervisor, and the scout's 6 ("another robot")
+    assert md.count("| pass |") == 22
     runs = re.findall(r"(\d+) simulated seconds, ([\d.]+) m travelled", md)
-    assert len(runs) == 4
+    assert len(runs) == 6  # experiments 1-2 in two worlds, and the scout in two
     assert all(float(d) > 1.0 for _, d in runs)
     assert "0 collisions" in md
     assert "TURN-LEFT 45 / TURN-RIGHT 45" in md  # Table 1 rendered from the model

@@ -63,6 +63,8 @@ class Controller:
         """The current state of the automaton."""
         self.mover: str | None = None
         """The client whose command is moving the robot (``None`` when at rest)."""
+        self.event_observers: list[Callable[[str], None]] = []
+        """Called with each uncontrollable event applied (a supervisor follows them)."""
         self.busy = False
         self.executed = 0
         """Commands executed (selected or emergency, not refused)."""
@@ -82,6 +84,8 @@ class Controller:
         if self.aut.states[target].fault or target == self.aut.initial:
             self.mover = None
         self._set(target, name)
+        for observer in self.event_observers:
+            observer(name)
         return True
 
     # -- commands ------------------------------------------------------------------------
@@ -92,7 +96,7 @@ class Controller:
         reply(("reject", reason))
         return False
 
-    def _stops_first(self, name: str, target: str) -> bool:
+    def stops_first(self, name: str, target: str) -> bool:
         """Whether the automaton sends this motion command through a rest state first."""
         action = self.bindings.get(name, ("none", 0))[0]
         return action in ("go", "turn") and target != self.state and \
@@ -104,7 +108,7 @@ class Controller:
         if target is None:
             return False
         action = self.bindings.get(msg.command.name, ("none", 0))[0]
-        return self._stops_first(msg.command.name, target) or (
+        return self.stops_first(msg.command.name, target) or (
             action in ("go", "turn") and self.timing.start_time > 0)
 
     def execute_now(self, msg: CommandMsg, reply: Callable[[tuple[str, Any]], None]) -> bool:
@@ -127,7 +131,7 @@ class Controller:
         if target is None:
             return self._refuse(msg, reply)
         self.executed += 1
-        if self._stops_first(cmd.name, target):
+        if self.stops_first(cmd.name, target):
             # the automaton stops first (e.g. FORWARD --GO-BKWD--> IDLE): stop, wait, go on
             self.driver.stop()
             self.mover = None
@@ -136,7 +140,7 @@ class Controller:
             if self.aut.states[self.state].fault:  # a bumper fired while stopping
                 return True
             target = self.aut.next_state(self.state, cmd.name)
-            if target is None:  # pragma: no cover - excluded by _stops_first
+            if target is None:  # pragma: no cover - excluded by stops_first
                 return True
         action = self.bindings.get(cmd.name, ("none", 0))[0]
         if action in ("go", "turn") and self.timing.start_time > 0:

@@ -437,17 +437,8 @@ class Server:
         """
         tracker = supervisor.tracker()
         self.supervisors.append((supervisor.name, tracker))
-        if len(self.supervisors) > 1:
-            return
-        apply = self.controller.event
-
-        def event(name: str) -> bool:
-            ok = apply(name)
-            if ok:
-                self._observe(name)
-            return ok
-
-        self.controller.event = event  # type: ignore[method-assign]
+        if len(self.supervisors) == 1:
+            self.controller.event_observers.append(self._observe)
 
     def _disabled(self, msg: CommandMsg, tell: Callable[[CommandMsg, str], None]) -> bool:
         name = msg.command.name
@@ -455,7 +446,7 @@ class Server:
         target = ctl.aut.next_state(ctl.state, name)
         if target is None:
             return False  # the plant refuses it anyway: the controller's reject says so
-        steps = 2 if ctl._stops_first(name, target) else 1  # through a rest state: 2 steps
+        steps = 2 if ctl.stops_first(name, target) else 1  # through a rest state: 2 steps
         for sname, tracker in self.supervisors:
             if not tracker.allows(name, steps):
                 why = f"{name} is disabled by supervisor {sname} in state {tracker.state}"
