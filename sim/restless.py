@@ -4,8 +4,10 @@ place and backs off right after bumps; the LABMATE's two supervisors
 (``models/labmate.py``, its last block) forbid both. Run it with and without them:
 
     des-robot run sim/restless.py
-    (with supervisors: ``des_robot.paper.supervisors`` and tests/test_supervisor.py attach
-    them with ``Simulation.server.supervise``)
+    des-robot run sim/restless.py --supervise no-back-after-bump --supervise at-most-two-turns
+    des-robot monitor out/restless/trace.jsonl --spec models/labmate.py:at-most-two-turns
+
+(a scenario may also name them itself: ``Scenario(..., supervisors=[...])``)
 """
 
 from des_robot import Scenario, custom

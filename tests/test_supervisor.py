@@ -73,3 +73,33 @@ def test_disabled_commands_are_recorded(seed: int) -> None:
     d = [r for r in records if r["kind"] == "disabled"]
     assert d
     assert {"client", "command", "supervisor", "state"} <= set(d[0])
+
+
+def test_the_run_command_enforces_the_supervisors_it_is_told_to(tmp_path, capsys) -> None:
+    from des_robot.cli.main import main
+
+    specs = ("no-back-after-bump", "at-most-two-turns")
+    free, held = tmp_path / "free", tmp_path / "held"
+    args = ["run", str(ROOT / "sim" / "restless.py"), "--seed", "0", "--until", "200"]
+    assert main([*args, "--out", str(free)]) == 0
+    assert main([*args, "--out", str(held), *(w for s in specs for w in ("--supervise", s))]) == 0
+    capsys.readouterr()
+    spec = [f"{ROOT / 'models' / 'labmate.py'}:{s}" for s in specs]
+    unsupervised = [main(["monitor", str(free / "trace.jsonl"), "--spec", s]) for s in spec]
+    supervised = [main(["monitor", str(held / "trace.jsonl"), "--spec", s]) for s in spec]
+    assert unsupervised == [1, 1]  # seed 0 leaves both specifications unsupervised
+    assert supervised == [0, 0]
+    held_records = (held / "trace.jsonl").read_text(encoding="utf-8")
+    assert '"kind":"disabled"' in held_records.replace(" ", "")
+
+
+def test_a_scenario_naming_an_undeclared_supervisor_is_refused(tmp_path, capsys) -> None:
+    from des_robot.cli.main import main
+
+    code = main(["run", str(ROOT / "sim" / "restless.py"), "--supervise", "nope",
+                 "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1
+    assert "supervisor 'nope'" in err
+    assert "restless.py" in err

@@ -49,7 +49,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                 progress_bar("simulating", enabled=sys.stderr.isatty()) as bar:
             result = run_scenario(args.scenario, out, world=args.world, seed=args.seed,
                                   until=args.until, progress=bar, wall_limit=args.wall_limit,
-                                  stall=stall)
+                                  stall=stall, supervisors=args.supervise)
     except RunStopped as exc:
         return error(f"run stopped at t={exc.t:.3f} s: {exc} (trace.jsonl, server.log and "
                      f"summary.json in {out})", EXIT_STOPPED.get(exc.reason, EXIT_FAILED))
@@ -95,6 +95,9 @@ def register(sub: Any) -> None:
     p.add_argument("--seed", type=int, help="seed (default: the scenario's)")
     p.add_argument("--until", type=float, help="simulated seconds (default: the scenario's)")
     p.add_argument("--out", help="output directory (default: out/<scenario>[-<world>])")
+    p.add_argument("--supervise", action="append", metavar="NAME",
+                   help="enforce the model's supervisor NAME in the run (repeatable; replaces "
+                        "the scenario's supervisors=)")
     p.add_argument("--wall-limit", type=_positive, metavar="SECONDS",
                    help="stop the run after this many wall-clock seconds (exit 124)")
     p.add_argument("--stall", type=lambda t: 0.0 if t in ("0", "off") else _positive(t),

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -37,13 +37,15 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
                  seed: int | None = None, until: float | None = None,
                  progress: Callable[[float, float], None] | None = None,
                  plots: bool = True, wall_limit: float | None = None,
-                 stall: float | None = None) -> RunResult:
+                 stall: float | None = None,
+                 supervisors: Sequence[str] | None = None) -> RunResult:
     """Run a scenario file and write ``trace.jsonl``, ``server.log``, ``summary.json`` and plots.
 
     Returns a :class:`RunResult`. The trace is streamed while the run goes, so a failing run keeps
     every record up to the failure. ``progress(now, horizon)``, if given, is called as the
     simulated clock advances (about every 5 simulated seconds). ``wall_limit`` and ``stall``
     are wall-clock seconds for :meth:`~des_robot.runtime.system.Simulation.run`.
+    ``supervisors`` names the model's supervisors to enforce, instead of the scenario's own.
 
     Raises
     ------
@@ -57,7 +59,7 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
     out.mkdir(parents=True, exist_ok=True)
     trace = Trace(out / "trace.jsonl")
     try:
-        prep = prepare(sc, world=world, seed=seed, trace=trace)
+        prep = prepare(sc, world=world, seed=seed, trace=trace, supervisors=supervisors)
     except BaseException:
         trace.close()
         raise

@@ -83,6 +83,9 @@ class Scenario:
     faults: FaultOptions | None = None
     """The server's fault tolerance and the message faults
     (:class:`~des_robot.runtime.faults.FaultOptions`; none: the paper's server)."""
+    supervisors: Sequence[str] = ()
+    """Names of the model's supervisors the server enforces in the run (``Model.supervisors``;
+    see ``docs/supervisory.md``)."""
     source: Path | None = None
 
     def __post_init__(self) -> None:
@@ -115,6 +118,11 @@ class Scenario:
         else:
             problems += [f"reports[{i}] is {r!r}, not a function" for i, r in
                          enumerate(self.reports) if not callable(r)]
+        sups = self.supervisors
+        if isinstance(sups, (str, bytes)) or not isinstance(sups, Sequence) \
+                or not all(isinstance(n, str) for n in sups):
+            problems.append(f"supervisors must be a list of supervisor names, got "
+                            f"{self.supervisors!r}")
         if problems:
             name = self.name if isinstance(self.name, str) else ""
             raise DeclarationError(problems, subject=f"scenario {name}" if name else "scenario")
@@ -222,8 +230,11 @@ def scenario_poses(sc: Scenario, w: World, body: Body | None = None
 
 
 def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
-            trace: Any = None, timing: Mapping[str, Any] | None = None) -> Prepared:
+            trace: Any = None, timing: Mapping[str, Any] | None = None,
+            supervisors: Sequence[str] | None = None) -> Prepared:
     """Load the model and world, check the poses, and build the simulation (not run).
+
+    ``supervisors`` (names of the model's supervisors) replaces the scenario's own list.
 
     Raises
     ------
@@ -242,6 +253,11 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
                                seed=sc.seed if seed is None else seed, trace=trace,
                                noise=sc.noise, stale=sc.stale, faults=sc.faults,
                                hold=sc.hold)
+        for name in sc.supervisors if supervisors is None else supervisors:
+            if name not in model.supervisors:
+                raise ValueError(f"supervisor {name!r}: the model declares none of that name "
+                                 f"(it declares {sorted(model.supervisors)!r})")
+            sim.server.supervise(model.supervisors[name])
     except ModelLoadError:
         raise
     except (DesRobotError, ValueError, TypeError) as exc:
