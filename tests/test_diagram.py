@@ -155,3 +155,21 @@ def test_render_draws_figure_13_as_the_paper_and_everything_with_full(tmp_path, 
     assert '"IDLE" -> "IDLE" [label="STOP"]' in paper
     assert "shape=note" in paper
     assert "shape=note" not in full
+
+
+def test_a_supervisor_is_drawn_with_the_events_it_disables(tmp_path):
+    from pathlib import Path
+
+    from des_robot.core.loader import load_model
+    from des_robot.diagram import write
+
+    model = load_model(Path(__file__).resolve().parent.parent / "models" / "labmate.py")
+    sup = model.supervisors["at-most-two-turns"]
+    text = write(sup, tmp_path, "dot").read_text(encoding="utf-8")
+    off = {st: sup.disabled(st) for st in sup.automaton.states if sup.disabled(st)}
+    assert off  # this supervisor does disable something
+    for st, evs in off.items():
+        assert f"{st}: {', '.join(evs)}" in text
+    # the plain automaton has no such note
+    assert "disabled by" not in write(sup.automaton, tmp_path / "plain", "dot").read_text(
+        encoding="utf-8")

@@ -22,7 +22,7 @@ def _render_targets(path: str) -> list[Any]:
     objs: list[Any] = []
     for m in models:
         objs += [m.automaton, *m.tables.values()]
-        objs += [s.automaton for s in m.supervisors.values()]
+        objs += list(m.supervisors.values())
     objs += loose
     if not objs:
         raise ModelLoadError(f"{path}: nothing to render (no Model, Automaton or "

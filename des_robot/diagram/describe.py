@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -86,11 +87,13 @@ def _note(aut: Automaton, queries: tuple[str, ...]) -> str:
     return "; ".join(parts) + " (self-loops not drawn)"
 
 
-def describe(aut: Automaton, *, fold_queries: bool = False) -> Diagram:
+def describe(aut: Automaton, *, fold_queries: bool = False,
+             disabled: Mapping[str, Sequence[str]] | None = None) -> Diagram:
     """Describe ``aut`` for drawing: parallel edges merged, in declaration order.
 
     With ``fold_queries`` the events that never change the state (:func:`query_events`) are
     left out of the edges and named in a note instead, as the paper draws its Figure 13.
+    ``disabled`` (state -> events, a supervisor's disablements) is drawn as a note too.
     """
     nodes = tuple(NodeSpec(s.name, s.initial, s.marked, s.fault) for s in aut.states.values())
     queries = query_events(aut) if fold_queries else ()
@@ -103,5 +106,8 @@ def describe(aut: Automaton, *, fold_queries: bool = False) -> Diagram:
         if ev not in merged[key]:
             merged[key].append(ev)
     edges = tuple(EdgeSpec(s, d, tuple(evs), c) for (s, d, c), evs in merged.items())
-    notes = (_note(aut, queries),) if queries else ()
+    notes: tuple[str, ...] = (_note(aut, queries),) if queries else ()
+    off = [f"{st}: {', '.join(evs)}" for st, evs in (disabled or {}).items() if evs]
+    if off:
+        notes += ("disabled by the supervisor in " + "; ".join(off),)
     return Diagram(aut.name, aut.description or aut.name, nodes, edges, notes)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 from des_robot.diagram.describe import describe
@@ -20,7 +21,8 @@ def _q(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
-def to_dot(aut: Automaton, *, fold_queries: bool = False) -> str:
+def to_dot(aut: Automaton, *, fold_queries: bool = False,
+           disabled: Mapping[str, Sequence[str]] | None = None) -> str:
     """The DOT source of ``aut``'s state diagram.
 
     The initial state gets an arrow from a point, marked states are double circles, fault
@@ -40,7 +42,7 @@ def to_dot(aut: Automaton, *, fold_queries: bool = False) -> str:
       "A" -> "A" [label="e"];
     }
     """
-    d = describe(aut, fold_queries=fold_queries)
+    d = describe(aut, fold_queries=fold_queries, disabled=disabled)
     lines = [
         f"digraph {_q(d.name)} {{",
         f"  label={_q(d.title)}; labelloc=t; fontname=Helvetica;",

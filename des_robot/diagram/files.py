@@ -11,6 +11,7 @@ from des_robot.diagram.dot import to_dot
 from des_robot.diagram.engine import have_dot, pipe
 from des_robot.diagram.mermaid import to_mermaid
 from des_robot.diagram.tables import table_markdown
+from des_robot.supervisory import Supervisor
 
 __all__ = ["FORMATS", "have_dot", "pipe", "write"]
 
@@ -24,7 +25,10 @@ SUFFIX = {"svg": ".svg", "png": ".png", "pdf": ".pdf", "dot": ".dot", "mermaid":
 
 def write(obj: Any, out_dir: str | Path, fmt: str, *, fold_queries: bool = False
           ) -> Path | None:
-    """Write one object (automaton or decision table) in one format; return the path.
+    """Write one object (automaton, decision table or supervisor) in one format; return the path.
+
+    A :class:`~des_robot.supervisory.Supervisor` is drawn as its synthesised automaton with
+    a note naming the events it disables in each state.
 
     Returns ``None`` when the format does not apply to the object (a table has no SVG).
     With ``fold_queries`` an automaton's events that never change the state are drawn as a
@@ -40,6 +44,10 @@ def write(obj: Any, out_dir: str | Path, fmt: str, *, fold_queries: bool = False
     if fmt not in FORMATS:
         raise ValueError(f"format {fmt!r} must be one of {list(FORMATS)!r}")
     out = Path(out_dir)
+    disabled = None
+    if isinstance(obj, Supervisor):
+        disabled = {st: obj.disabled(st) for st in obj.automaton.states}
+        obj = obj.automaton
     path = out / f"{obj.name}{SUFFIX[fmt]}"
     if isinstance(obj, DecisionTable):
         if fmt != "md":
@@ -48,11 +56,11 @@ def write(obj: Any, out_dir: str | Path, fmt: str, *, fold_queries: bool = False
     elif isinstance(obj, Automaton):
         if fmt == "md":
             text = (f"# {obj.description or obj.name}\n\n```mermaid\n"
-                    f"{to_mermaid(obj, fold_queries=fold_queries)}```\n")
+                    f"{to_mermaid(obj, fold_queries=fold_queries, disabled=disabled)}```\n")
         elif fmt == "mermaid":
-            text = to_mermaid(obj, fold_queries=fold_queries)
+            text = to_mermaid(obj, fold_queries=fold_queries, disabled=disabled)
         else:
-            text = to_dot(obj, fold_queries=fold_queries)
+            text = to_dot(obj, fold_queries=fold_queries, disabled=disabled)
     else:
         return None
     out.mkdir(parents=True, exist_ok=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 from des_robot.diagram.describe import describe
@@ -17,7 +18,8 @@ def _id(name: str) -> str:
     return re.sub(r"\W", "_", name)
 
 
-def to_mermaid(aut: Automaton, *, fold_queries: bool = False) -> str:
+def to_mermaid(aut: Automaton, *, fold_queries: bool = False,
+               disabled: Mapping[str, Sequence[str]] | None = None) -> str:
     """The Mermaid source of ``aut``'s state diagram.
 
     Marked and fault states get classes; uncontrollable events are suffixed with ``(u)``
@@ -36,7 +38,7 @@ def to_mermaid(aut: Automaton, *, fold_queries: bool = False) -> str:
         A --> B_1 : e
     <BLANKLINE>
     """
-    d = describe(aut, fold_queries=fold_queries)
+    d = describe(aut, fold_queries=fold_queries, disabled=disabled)
     lines = ["stateDiagram-v2"]
     lines += [f'    state "{n.name}" as {_id(n.name)}' for n in d.nodes if _id(n.name) != n.name]
     lines += [f"    [*] --> {_id(n.name)}" for n in d.nodes if n.initial]
