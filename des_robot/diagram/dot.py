@@ -58,6 +58,8 @@ def to_dot(aut: Automaton, *, fold_queries: bool = False,
             attrs.append("shape=doublecircle")
         if n.fault:
             attrs.append(FAULT_STYLE)
+        if len(n.name) > 10:  # a long name (a product state) grows its circle to fit
+            attrs.append("fixedsize=false")
         lines.append(f"  {_q(n.name)}" + (f" [{', '.join(attrs)}];" if attrs else ";"))
     for e in d.edges:
         attrs = [f"label={_q(e.label)}"]
