@@ -12,7 +12,7 @@ scenario = Scenario(
     description="collision avoidance + simple navigator",
     model="../models/labmate.py",
     world="lab",
-    clients=[collision_avoidance(), navigator(period=0.9)],
+    clients=[collision_avoidance(), navigator(period=0.7)],
     until=600.0,
     seed=0,
 )

@@ -12,7 +12,7 @@ scenario = Scenario(
     description="collision avoidance + goal-directed client + simple navigator",
     model="../models/labmate.py",
     world="lab",
-    clients=[collision_avoidance(), goal_directed(), navigator(period=0.9)],
+    clients=[collision_avoidance(), goal_directed(), navigator(period=0.7)],
     start="start",
     goal="goal",
     until=600.0,

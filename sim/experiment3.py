@@ -21,7 +21,7 @@ scenario = Scenario(
     description="collision avoidance + navigator, a monitor and a map builder",
     model="../models/labmate.py",
     world="lab",
-    clients=[collision_avoidance(), navigator(period=0.9), monitor_recipe(), map_recipe()],
+    clients=[collision_avoidance(), navigator(period=0.7), monitor_recipe(), map_recipe()],
     until=600.0,
     seed=0,
     reports=[map_report],

@@ -167,8 +167,10 @@ def test_map_builder_poses_are_where_the_robot_was(labmate):
 
 
 def test_the_map_builder_does_not_change_the_control(tmp_path):
-    """Experiment 3 drives exactly as experiment 1: its extra clients never win a window
-    against a motion command and only delay nothing that matters."""
+    """Experiment 3 drives as experiment 1: its extra clients never win a window against a
+    motion command and only delay nothing that matters (a map builder's GET-POSITION that
+    opens a window just before a GO-FRWD delays it by one decision, a few milliseconds: the
+    same motions, in the same order, within millimetres)."""
     runs = {}
     for name in ("experiment1", "experiment3"):
         out = tmp_path / name
@@ -176,7 +178,10 @@ def test_the_map_builder_does_not_change_the_control(tmp_path):
         recs = [json.loads(line) for line in (out / "trace.jsonl").read_text().splitlines()]
         runs[name] = [(r["x"], r["y"], r["v"], r["w"]) for r in recs if r["kind"] == "motion"]
     assert len(runs["experiment1"]) > 10
-    assert runs["experiment3"] == runs["experiment1"]
+    one, three = runs["experiment1"], runs["experiment3"]
+    assert [m[2:] for m in three] == [m[2:] for m in one]
+    gap = max(max(abs(a[0] - b[0]), abs(a[1] - b[1])) for a, b in zip(one, three, strict=True))
+    assert gap < 0.005
 
 
 @pytest.mark.parametrize("world", ["lab", "hallway"])

@@ -1,6 +1,6 @@
 """Experiments 1 and 2 over seeds 0-9 (``des_robot.experiments.seeds``): what the runs must show.
 
-The free figures (turn angles, open-side margin, periods) were tuned on seeds 100-111
+The free figures (turn angles, open-side rule, periods) were tuned on seeds 100-119
 (docs/simulation.md); seeds 0-9 were not used for tuning.
 """
 
@@ -42,19 +42,16 @@ def test_experiment1_travels_without_collision_or_getting_stuck(experiment1):
 
 def test_experiment1_server_arbitrates_every_run(experiment1):
     _, rows = experiment1
-    # a window with two commands, or a later lower-priority command held off by a running
-    # higher-priority motion: either way a winner and notified losers in server.log
-    assert min(r["contested"] + r["held_windows"] for r in rows) >= 3
-    assert sum(r["contested"] for r in rows) >= 10  # windows with two commands do happen
+    # windows with two commands or more (a winner and notified losers in server.log) in
+    # every run, and later lower-priority commands held off by a running motion
+    assert min(r["contested"] for r in rows) >= 3
+    assert min(r["held_windows"] for r in rows) >= 3
 
 
 def test_experiment2_reaches_the_goal_without_collision(experiment2):
-    world, rows = experiment2
+    _, rows = experiment2
     assert [r["collisions"] for r in rows] == [0] * 10
-    reached = sum(r["goal_reached"] for r in rows)
-    # the issue asks for 9 of 10; the hallway falls short (7 of 10: trapped before the cart,
-    # where the goal's bearing points into the wall) and this guards what holds
-    assert reached >= (9 if world == "lab" else 7)
+    assert sum(r["goal_reached"] for r in rows) >= 9
 
 
 def test_server_log_names_winners_and_notified_losers():

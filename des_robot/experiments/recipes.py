@@ -41,6 +41,8 @@ AHEAD = {"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"}
 """The Table 1 input that looks where the robot goes, per state."""
 OPEN_SIDE = 0.3
 """Metres by which one side must read farther for TURN-L/R to turn towards it."""
+OPEN_FREE = 1.6
+"""Metres a side transducer must read for a blocked front to turn towards it (the smaller turn)."""
 GOAL_PERIOD = 12.0
 """Seconds between the goal-directed client's updates of the direction."""
 GOAL_TOLERANCE_DEG = 20.0
@@ -141,6 +143,7 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
                         straight: float | None = STRAIGHT_IN,
                         balance_once: bool = True, open_side: float | None = OPEN_SIDE,
                         ahead_angle: float | None = AHEAD_TURN,
+                        open_free: float | None = OPEN_FREE,
                         name: str = "collision-avoidance",
                         priority: int | None = None,
                         reply_timeout: float = 2.0) -> ClientRecipe:
@@ -181,13 +184,41 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
         states = tab.domains.get("state", ())
         # Table 1's look-ahead inputs, where the table has them
         ahead = {s: i for s, i in AHEAD.items() if s in states and i in inputs}
+        order = _open_order(model, tname, ahead) if open_free is not None else None
         return functools.partial(builtin.collision_avoidance, table=tab, inputs=inputs,
                                  mirror=mirror, angle=angle, swap=swap, close=close,
                                  reply_timeout=reply_timeout, straight=straight,
                                  ahead=ahead if balance_once and ahead else None,
-                                 open_side=open_side, ahead_angle=ahead_angle)
+                                 open_side=open_side, ahead_angle=ahead_angle,
+                                 open_order=order, open_free=open_free)
 
     return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1)
+
+
+def _open_order(model: Model, table: str, ahead: dict[str, str]
+                ) -> dict[str, tuple[tuple[int, ...], tuple[int, ...]]] | None:
+    """Per state, the side transducers each turn brings ahead, nearest the way ahead first.
+
+    The first tuple holds those a counter-clockwise turn (turn-left) brings ahead, the
+    second those a clockwise one does; ``None`` when the table has no side inputs or the
+    robot no ring.
+    """
+    wiring = model.inputs_of(table)
+    if model.robot is None or model.robot.sonar is None or \
+            not {"d_left", "d_right"} <= set(wiring):
+        return None
+    axes = model.robot.sonar.axes
+    side = [i for k in ("d_left", "d_right") for i in model.sensors[wiring[k]].sensors]
+    out = {}
+    for state, look in ahead.items():
+        idx = model.sensors[wiring[look]].sensors
+        a = math.atan2(sum(math.sin(axes[i]) for i in idx), sum(math.cos(axes[i]) for i in idx))
+        off = {i: (axes[i] - a + math.pi) % (2 * math.pi) - math.pi for i in side}
+        ccw = sorted((i for i in side if off[i] > 0), key=lambda i: off[i])
+        cw = sorted((i for i in side if off[i] < 0), key=lambda i: -off[i])
+        if ccw and cw:
+            out[state] = (tuple(ccw), tuple(cw))
+    return out or None
 
 
 def navigator(*, period: float | None = None, name: str = "navigator",
@@ -221,7 +252,8 @@ GOAL_COMMANDS = {"GET-POSITION": "get-position", "TURN-LEFT": "turn-left",
 
 
 def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
-                  tolerance: float = GOAL_TOLERANCE_DEG, name: str = "goal-directed",
+                  tolerance: float = GOAL_TOLERANCE_DEG, step: float | None = None,
+                  name: str = "goal-directed",
                   priority: int | None = None) -> ClientRecipe:
     """The goal-directed client of experiment 2 (needs the scenario's goal).
 
@@ -241,6 +273,7 @@ def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
                              f"(Robot.bindings)")
         return functools.partial(builtin.goal_directed, goal=frame.goal, reach=reach,
                                  period=period, tolerance=math.radians(tolerance),
+                                 step=None if step is None else math.radians(step),
                                  on_goal=frame.sim.goal_reached)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)

@@ -53,13 +53,13 @@ def ablation(name: str, experiment: str) -> Variant:
     from des_robot.experiments.recipes import collision_avoidance, goal_directed, navigator
 
     goal = experiment == "experiment2"
-    nav = navigator(period=0.9)
+    nav = navigator(period=0.7)
     if name == "paper":
         return Variant(name)
     if name == "equal-priorities":
         return Variant(name, [collision_avoidance(priority=5),
                               *([goal_directed(priority=5)] if goal else []),
-                              navigator(period=0.9, priority=5)])
+                              navigator(period=0.7, priority=5)])
     if name == "no-hold":
         return Variant(name, hold="none")
     if name == "no-avoidance":

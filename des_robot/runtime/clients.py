@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Generator, Mapping
+from collections.abc import Callable, Generator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -78,7 +78,10 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                         straight: float | None = None,
                         ahead: Mapping[str, str] | None = None,
                         open_side: float | None = None,
-                        ahead_angle: float | None = None) -> Process:
+                        ahead_angle: float | None = None,
+                        open_order: Mapping[str, tuple[Sequence[int], Sequence[int]]]
+                        | None = None,
+                        open_free: float | None = None) -> Process:
     """The commanding sensor of the paper's Section 5.2.
 
     ``inputs`` maps each input of ``table`` but ``state`` to the logical sensor that feeds
@@ -122,6 +125,12 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     chooses. Both sides read far whenever the table offers the choice, so the close/far
     events cannot tell them apart; the raw readings can (the open leg at a corner).
 
+    ``open_free`` (metres), with ``open_order``, comes first: ``open_order`` maps a state
+    to the side transducers a turn-left and a turn-right bring ahead, each nearest the way
+    ahead first; the turn that brings a transducer reading at least ``open_free`` ahead
+    sooner is taken (the smaller turn that frees the way ahead). When both reach one at
+    the same step, or neither, the average rule above decides.
+
     ``ahead_angle`` (degrees), with ``ahead``, replaces the turning angle of rows with
     something close ahead; ``angle`` then applies to the balancing rows only.
     """
@@ -129,9 +138,20 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     def prefer(alts: OneOf) -> Command | None:
         # the side inputs are Table 1's d_left and d_right; a table without them is left
         # to the seeded draw
-        if open_side is None or not {"d_left", "d_right"} <= set(inputs):
+        if open_side is None:
             return None
         ring = ctx.bus.current()
+        order = open_order.get(state) if open_order is not None else None
+        if order is not None and open_free is not None:
+            # the smaller turn that brings a transducer reading open_free metres ahead
+            first = [next((k for k, i in enumerate(idx) if ring[i] >= open_free), len(idx))
+                     for idx in order]
+            if first[0] != first[1]:
+                want = ctx.bound("turn-left") if first[0] < first[1] else ctx.bound("turn-right")
+                return next((o for o in alts.options
+                             if turn_as(ctx, o, mirror=mirror).name == want), None)
+        if not {"d_left", "d_right"} <= set(inputs):
+            return None
         left, right = (float(np.mean(ring[list(ctx.sensors[inputs[k]].sensors)]))
                        for k in ("d_left", "d_right"))
         if abs(left - right) <= open_side:
@@ -221,6 +241,7 @@ def free_direction(ranges: np.ndarray, angles: np.ndarray, desired: float, *,
 
 def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float = 0.5,
                   tolerance: float = math.radians(20.0), period: float = 4.0,
+                  step: float | None = None,
                   on_goal: Callable[[float], None] | None = None) -> Process:
     """The goal-directed client of experiment 2: updates the direction towards ``goal``.
 
@@ -249,5 +270,6 @@ def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float
         yield ctx.decide()
         if abs(bearing) > tolerance:
             name = "TURN-LEFT" if bearing > 0 else "TURN-RIGHT"
-            ctx.send(ctx.commands.make(name, round(math.degrees(abs(bearing)), 3)))
+            turn = abs(bearing) if step is None else min(abs(bearing), step)
+            ctx.send(ctx.commands.make(name, round(math.degrees(turn), 3)))
         yield ctx.env.timeout(period)
