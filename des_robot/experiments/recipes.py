@@ -156,8 +156,10 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
     (the printed Table 1 turns towards it). ``angle`` replaces the table's turning angle
     (degrees) in the balancing rows (nothing close ahead), which ``balance_once`` answers
     once per entry, and ``ahead_angle`` in the rows with something close ahead; ``None``
-    keeps the table's own angle. ``open_side`` resolves TURN-L/R towards the more open side
-    (metres; ``None``: the seeded draw), and ``straight`` bounds GO-FRWD and GO-BKWD
+    keeps the table's own angle. ``open_free`` (metres) resolves TURN-L/R by the smaller
+    turn that brings a side transducer reading that far ahead; where that does not decide,
+    ``open_side`` resolves it towards the side that reads farther on average (metres;
+    ``None`` for both: the seeded draw). ``straight`` bounds GO-FRWD and GO-BKWD
     (inches; ``None`` leaves them unbounded). See
     :func:`des_robot.runtime.clients.collision_avoidance`; ``docs/simulation.md`` says how
     the figures were chosen. ``reply_timeout`` is how long it waits for the server's answer
@@ -258,7 +260,8 @@ def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
     """The goal-directed client of experiment 2 (needs the scenario's goal).
 
     Every ``period`` seconds it turns the robot towards the goal when the bearing is more
-    than ``tolerance`` degrees off; it never reads the sonar.
+    than ``tolerance`` degrees off: by the whole bearing, or by at most ``step`` degrees when
+    given; it never reads the sonar.
     """
 
     def make(frame: Frame) -> ClientProcess:

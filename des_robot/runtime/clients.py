@@ -138,9 +138,10 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     def prefer(alts: OneOf) -> Command | None:
         # the side inputs are Table 1's d_left and d_right; a table without them is left
         # to the seeded draw
-        if open_side is None:
+        if open_side is None and open_free is None:
             return None
         ring = ctx.bus.current()
+        # ``state`` is the state of the look being answered (set in the loop below)
         order = open_order.get(state) if open_order is not None else None
         if order is not None and open_free is not None:
             # the smaller turn that brings a transducer reading open_free metres ahead
@@ -150,7 +151,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                 want = ctx.bound("turn-left") if first[0] < first[1] else ctx.bound("turn-right")
                 return next((o for o in alts.options
                              if turn_as(ctx, o, mirror=mirror).name == want), None)
-        if not {"d_left", "d_right"} <= set(inputs):
+        if open_side is None or not {"d_left", "d_right"} <= set(inputs):
             return None
         left, right = (float(np.mean(ring[list(ctx.sensors[inputs[k]].sensors)]))
                        for k in ("d_left", "d_right"))
@@ -248,7 +249,8 @@ def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float
     Every ``period`` seconds it asks for the position with GET-POSITION (through the
     server, like any command). Within ``reach`` metres of the goal it sends STOP, calls
     ``on_goal(t)`` and ends. Otherwise, when the goal's bearing is more than ``tolerance``
-    (rad) off the heading, it sends the turn that points the robot at the goal. That is all
+    (rad) off the heading, it sends the turn that points the robot at the goal (at most
+    ``step`` rad of it, when given). That is all
     it does: it never reads the sonar and never sends GO-FRWD (the navigator moves the
     robot). Avoiding the obstacles on the way is left to collision avoidance, whose higher
     priority the server holds while its reaction runs (the paper's "burden" lifted).
