@@ -33,7 +33,7 @@ __all__ = [
 
 BALANCE_TURN = 20.0
 """Degrees of collision avoidance's turns when nothing is close ahead (balancing a side)."""
-AHEAD_TURN = 30.0
+AHEAD_TURN = 35.0
 """Degrees of collision avoidance's turns when something is close ahead."""
 STRAIGHT_IN = 20.0
 """Inches of collision avoidance's straight reactions (GO-BKWD, GO-FRWD): about 0.5 m."""
