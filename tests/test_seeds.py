@@ -1,6 +1,6 @@
 """Experiments 1 and 2 over seeds 0-9 (``des_robot.experiments.seeds``): what the runs must show.
 
-The free figures (turn angles, open-side rule, periods) were tuned on seeds 100-119
+The free figures (turn angles, open-side rule, periods) were tuned on seeds 100-139
 (docs/simulation.md); seeds 0-9 were not used for tuning.
 """
 
