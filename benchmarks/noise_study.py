@@ -48,5 +48,6 @@ def main(k: float = 0.01, p: float = 0.01, seeds: range = range(10)) -> None:
 
 
 if __name__ == "__main__":
-    levels = [float(a) for a in sys.argv[1:3]]
-    main(*levels[:1], *levels[1:2])
+    k = float(sys.argv[1]) if len(sys.argv) > 1 else 0.01
+    p = float(sys.argv[2]) if len(sys.argv) > 2 else 0.01
+    main(k, p)
