@@ -3,56 +3,7 @@
 A thin alias module; everything is defined in the analysis layer.
 """
 
-from des_robot.analysis.supervisory import (
-    ArrayAutomaton,
-    Supervisor,
-    Tracker,
-    Verdict,
-    Violation,
-    accessible,
-    coaccessible,
-    deterministic,
-    from_gen,
-    is_controllable,
-    is_empty,
-    is_nonblocking,
-    is_trim,
-    language_equal,
-    language_included,
-    minimize,
-    monitor,
-    parallel,
-    product,
-    project,
-    rename,
-    supcon,
-    to_gen,
-    trim,
-)
+from des_robot.analysis import supervisory as _impl
+from des_robot.analysis.supervisory import *  # noqa: F403 - the alias re-exports all of it
 
-__all__ = [
-    "ArrayAutomaton",
-    "Supervisor",
-    "Tracker",
-    "Verdict",
-    "Violation",
-    "accessible",
-    "coaccessible",
-    "deterministic",
-    "from_gen",
-    "is_controllable",
-    "is_empty",
-    "is_nonblocking",
-    "is_trim",
-    "language_equal",
-    "language_included",
-    "minimize",
-    "monitor",
-    "parallel",
-    "product",
-    "project",
-    "rename",
-    "supcon",
-    "to_gen",
-    "trim",
-]
+__all__ = list(_impl.__all__)

@@ -43,7 +43,7 @@ class Timing:
     start_time: float = 0.0
     """Seconds before a new motion starts moving (dead time after the command)."""
     navigator_period: float = 1.0
-    """How often the simple navigator looks again whether to send GO-FRWD (s)."""
+    """Seconds between the simple navigator's GO-FRWD commands (it sends one every period)."""
     processors: int = 0
     """Processors the clients share for their decisions; 0 = one each (no contention)."""
 

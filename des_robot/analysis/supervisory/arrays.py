@@ -176,12 +176,9 @@ def reach(a: Arrays, seeds: BoolArray, *, direction: str = "forward",
     indptr, nbr, evs = a.csr(direction)
     frontier = np.flatnonzero(seen)
     while frontier.size:
-        starts = indptr[frontier]
-        counts = indptr[frontier + 1] - starts
-        total = int(counts.sum())
-        if total == 0:
+        pos, _ = _out_edges(indptr, frontier)
+        if not pos.size:
             break
-        pos = np.repeat(starts - np.cumsum(counts) + counts, counts) + np.arange(total)
         nb = nbr[pos]
         if events is not None:
             nb = nb[events[evs[pos]]]
@@ -192,6 +189,15 @@ def reach(a: Arrays, seeds: BoolArray, *, direction: str = "forward",
         seen[nb] = True
         frontier = nb
     return seen
+
+
+def _out_edges(indptr: IntArray, frontier: IntArray) -> tuple[IntArray, IntArray]:
+    """Positions in the CSR arrays of every edge leaving ``frontier``, and each state's count."""
+    starts = indptr[frontier]
+    counts = indptr[frontier + 1] - starts
+    total = int(counts.sum())
+    pos = np.repeat(starts - np.cumsum(counts) + counts, counts) + np.arange(total)
+    return pos, counts
 
 
 def shortest_paths(a: Arrays) -> tuple[IntArray, IntArray, IntArray]:
@@ -208,12 +214,9 @@ def shortest_paths(a: Arrays) -> tuple[IntArray, IntArray, IntArray]:
     frontier = np.array([a.init], dtype=np.int64)
     level = 0
     while frontier.size:
-        starts = indptr[frontier]
-        counts = indptr[frontier + 1] - starts
-        total = int(counts.sum())
-        if total == 0:
+        pos, counts = _out_edges(indptr, frontier)
+        if not pos.size:
             break
-        pos = np.repeat(starts - np.cumsum(counts) + counts, counts) + np.arange(total)
         srcs = np.repeat(frontier, counts)
         nb = nbr[pos]
         ok = depth[nb] < 0

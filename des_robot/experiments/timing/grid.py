@@ -83,17 +83,9 @@ def parse_vary(items: Iterable[str], *, schemes: Sequence[str]) -> dict[str, lis
         if name in ("sensors", "processors"):
             values = [_whole(name, v) for v in raw]
         elif name == "scheme":
-            bad = [v for v in raw if v not in schemes]
-            if bad:
-                raise ValueError(f"--vary scheme: unknown scheme {bad[0]!r}; must be one of "
-                                 f"{sorted(schemes)!r}")
-            values = raw
+            values = _one_of(name, "scheme", raw, sorted(schemes))
         elif name == "io":
-            bad = [v for v in raw if v not in IO_MODES]
-            if bad:
-                raise ValueError(f"--vary io: unknown I/O mode {bad[0]!r}; must be one of "
-                                 f"{list(IO_MODES)!r}")
-            values = raw
+            values = _one_of(name, "I/O mode", raw, list(IO_MODES))
         elif name == "world":
             values = raw
         else:
@@ -149,3 +141,11 @@ class Grid:
                                    read_time=p.get("read_time"),
                                    interpret_time=p.get("interpret_time"), timing=timing))
         return out
+
+
+def _one_of(name: str, what: str, raw: list[str], allowed: list[str]) -> list[Any]:
+    """``raw`` if every value is in ``allowed``, else a ValueError naming the first that is not."""
+    bad = [v for v in raw if v not in allowed]
+    if bad:
+        raise ValueError(f"--vary {name}: unknown {what} {bad[0]!r}; must be one of {allowed!r}")
+    return list(raw)
