@@ -5,7 +5,16 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
-from des_robot.experiments.recipes import _open_order, collision_avoidance, goal_directed, navigator
+import pytest
+
+from des_robot.errors import ModelLoadError
+from des_robot.experiments.recipes import (
+    _open_order,
+    _roles,
+    collision_avoidance,
+    goal_directed,
+    navigator,
+)
 from des_robot.experiments.scenario import load_scenario, prepare
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -18,7 +27,8 @@ def _model():
 
 def test_open_order_lists_each_turns_transducers_outward_from_the_way_ahead():
     model, _ = _model()
-    order = _open_order(model, "table1", {"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"})
+    order = _open_order(model, "table1", {"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"},
+                        ("d_left", "d_right"))
     # transducer i at 7.5 + 15 i degrees: a left turn brings 3 (52.5 deg) ahead first
     assert order["FORWARD"] == ((3, 4, 5, 6, 7, 8), (20, 19, 18, 17, 16, 15))
     # backing up, a left (counter-clockwise) turn swings the rear towards the right side
@@ -36,3 +46,37 @@ def test_goal_directed_step_bounds_each_turn():
              and r["command"].startswith("TURN")]
     assert turns
     assert max(turns) <= 25.0
+
+
+def test_the_labmate_declares_which_inputs_are_the_sides_and_which_looks_ahead():
+    model, _ = _model()
+    side, ahead = _roles(model, "table1", "collision-avoidance", None, None)
+    assert side == ("d_left", "d_right")
+    assert ahead == {"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"}
+    # the recipe's arguments win over the model's declaration
+    side, ahead = _roles(model, "table1", "ca", ("d_right", "d_left"), {"FORWARD": "d_bkwd"})
+    assert side == ("d_right", "d_left")
+    assert ahead == {"FORWARD": "d_bkwd"}
+
+
+def test_misnamed_side_or_ahead_inputs_stop_the_run_before_it_starts():
+    _, sc = _model()
+    for kwargs, words in [({"sides": ("d_lft", "d_right")}, "left side 'd_lft' is not an input"),
+                          ({"ahead": {"FORWARD": "d_front"}}, "ahead input 'd_front'"),
+                          ({"ahead": {"TURNING": "d_frwd"}}, "state 'TURNING'")]:
+        bad = replace(sc, clients=[collision_avoidance(**kwargs), navigator()])
+        with pytest.raises(ModelLoadError,
+                           match="client 'collision-avoidance', table 'table1'") as err:
+            prepare(bad, world="lab", seed=0)
+        assert words in str(err.value)
+
+
+def test_a_model_that_declares_no_roles_gets_no_look_ahead_or_open_side_rule():
+    model, _ = _model()
+    bare = replace(model, parameters={})
+    side, ahead = _roles(bare, "table1", "collision-avoidance", None, None)
+    assert side is None
+    assert ahead == {}
+    wrong = replace(model, parameters={"reaction_inputs": {"table1": {"front": "d_frwd"}}})
+    with pytest.raises(ValueError, match="unknown roles \\['front'\\]"):
+        _roles(wrong, "table1", "collision-avoidance", None, None)

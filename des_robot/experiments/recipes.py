@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from des_robot.core.commands import Command
@@ -37,8 +37,11 @@ AHEAD_TURN = 35.0
 """Degrees of collision avoidance's turns when something is close ahead."""
 STRAIGHT_IN = 20.0
 """Inches of collision avoidance's straight reactions (GO-BKWD, GO-FRWD): about 0.5 m."""
-AHEAD = {"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"}
-"""The Table 1 input that looks where the robot goes, per state."""
+REACTION_INPUTS = "reaction_inputs"
+"""The key of ``Model.parameters`` under which a model names the roles of a reaction table's
+inputs: ``{table: {"left": input, "right": input, "ahead": {state: input}}}`` (the sides
+the open-side rule compares, and the input that looks where the robot goes in each state).
+"""
 OPEN_SIDE = 0.3
 """Metres by which one side must read farther for TURN-L/R to turn towards it."""
 OPEN_FREE = 1.6
@@ -144,6 +147,9 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
                         balance_once: bool = True, open_side: float | None = OPEN_SIDE,
                         ahead_angle: float | None = AHEAD_TURN,
                         open_free: float | None = OPEN_FREE,
+                        balance_by: str = "row",
+                        sides: tuple[str, str] | None = None,
+                        ahead: Mapping[str, str] | None = None,
                         name: str = "collision-avoidance",
                         priority: int | None = None,
                         reply_timeout: float = 2.0) -> ClientRecipe:
@@ -160,7 +166,18 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
     turn that brings a side transducer reading that far ahead; where that does not decide,
     ``open_side`` resolves it towards the side that reads farther on average (metres;
     ``None`` for both: the seeded draw). ``straight`` bounds GO-FRWD and GO-BKWD
-    (inches; ``None`` leaves them unbounded). See
+    (inches; ``None`` leaves them unbounded). ``balance_by="answer"`` answers a balancing
+    row once per answer (the command the table gives) rather than once per row, so that a
+    change of an input the answer does not depend on (the rear, moving forward) does not
+    turn the robot again before it has moved.
+
+    The look-ahead (balancing rows, ``ahead_angle``) and the open-side rules need to know
+    which inputs are the sides and which looks ahead: ``sides`` (the left and the right
+    input) and ``ahead`` (state -> input), else what the model declares under
+    ``Model.parameters["reaction_inputs"][table]`` (:data:`REACTION_INPUTS`). A table with
+    neither gets no look-ahead and no open-side rule (every row answered after every scan,
+    TURN-L/R by the seeded draw). Names that are not inputs of the table, or states it does
+    not react in, stop the run before it starts. See
     :func:`des_robot.runtime.clients.collision_avoidance`; ``docs/simulation.md`` says how
     the figures were chosen. ``reply_timeout`` is how long it waits for the server's answer
     to a command before reacting again.
@@ -183,34 +200,90 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
             if bands is not None:
                 close[col] = bands.bands[0].label
         inputs = model.inputs_of(tname)
-        states = tab.domains.get("state", ())
-        # Table 1's look-ahead inputs, where the table has them
-        ahead = {s: i for s, i in AHEAD.items() if s in states and i in inputs}
-        order = _open_order(model, tname, ahead) if open_free is not None else None
+        side, look = _roles(model, tname, name, sides, ahead)
+        order = (_open_order(model, tname, look, side)
+                 if open_free is not None and side is not None else None)
         return functools.partial(builtin.collision_avoidance, table=tab, inputs=inputs,
                                  mirror=mirror, angle=angle, swap=swap, close=close,
                                  reply_timeout=reply_timeout, straight=straight,
-                                 ahead=ahead if balance_once and ahead else None,
+                                 ahead=look if balance_once and look else None,
+                                 sides=side,
                                  open_side=open_side, ahead_angle=ahead_angle,
-                                 open_order=order, open_free=open_free)
+                                 open_order=order, open_free=open_free,
+                                 balance_by=balance_by)
 
     return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1)
 
 
-def _open_order(model: Model, table: str, ahead: dict[str, str]
+def _roles(model: Model, table: str, client: str, sides: tuple[str, str] | None,
+           ahead: Mapping[str, str] | None
+           ) -> tuple[tuple[str, str] | None, dict[str, str]]:
+    """The side inputs (left, right) and the look-ahead input per state of a reaction table.
+
+    From the recipe's arguments, else from the model's ``parameters["reaction_inputs"]``.
+
+    Raises
+    ------
+    ValueError
+        Naming the client, the table and the name that is not an input (or state) of it.
+    """
+    declared = model.parameters.get(REACTION_INPUTS, {})
+    if not isinstance(declared, Mapping):
+        raise ValueError(f"model {model.name!r}: parameters[{REACTION_INPUTS!r}] must map "
+                         f"a table to its roles, got {declared!r}")
+    roles = declared.get(table, {})
+    if not isinstance(roles, Mapping):
+        raise ValueError(f"model {model.name!r}: parameters[{REACTION_INPUTS!r}][{table!r}] "
+                         f"must map 'left', 'right', 'ahead' to inputs, got {roles!r}")
+    unknown_keys = sorted(set(roles) - {"left", "right", "ahead"})
+    if unknown_keys:
+        raise ValueError(f"model {model.name!r}: parameters[{REACTION_INPUTS!r}][{table!r}] "
+                         f"has unknown roles {unknown_keys!r}; the roles are 'left', "
+                         f"'right' and 'ahead'")
+    if sides is None and ("left" in roles or "right" in roles):
+        sides = (roles.get("left", ""), roles.get("right", ""))
+    if ahead is None:
+        ahead = roles.get("ahead", {})
+    if not isinstance(ahead, Mapping):
+        raise ValueError(f"client {client!r}, table {table!r}: ahead must map a state to an "
+                         f"input, got {ahead!r}")
+    inputs = set(model.inputs_of(table))
+    states = set(model.tables[table].domains.get("state", ()))
+    where = ("the recipe's arguments" if sides is not None or ahead else
+             f"the model's parameters[{REACTION_INPUTS!r}]")
+    problems = []
+    if sides is not None:
+        if len(sides) != 2:
+            problems.append(f"sides must be (left input, right input), got {sides!r}")
+        else:
+            problems += [f"{role} side {i!r} is not an input" for role, i in
+                         zip(("left", "right"), sides, strict=True) if i not in inputs]
+    for state, i in ahead.items():
+        if state not in states:
+            problems.append(f"ahead names state {state!r}, which the table does not react in "
+                            f"(its states: {sorted(states)!r})")
+        if i not in inputs:
+            problems.append(f"ahead input {i!r} (in {state}) is not an input")
+    if problems:
+        raise ValueError(f"client {client!r}, table {table!r} ({where}): "
+                         + "; ".join(problems) + f"; its inputs are {sorted(inputs)!r}")
+    return (tuple(sides) if sides is not None else None), dict(ahead)  # type: ignore[return-value]
+
+
+def _open_order(model: Model, table: str, ahead: Mapping[str, str],
+                sides: tuple[str, str]
                 ) -> dict[str, tuple[tuple[int, ...], tuple[int, ...]]] | None:
     """Per state, the side transducers each turn brings ahead, nearest the way ahead first.
 
-    The first tuple holds those a counter-clockwise turn (turn-left) brings ahead, the
-    second those a clockwise one does; ``None`` when the table has no side inputs or the
-    robot no ring.
+    ``sides`` names the table's left and right inputs. The first tuple holds those a
+    counter-clockwise turn (turn-left) brings ahead, the second those a clockwise one
+    does; ``None`` when the robot has no ring.
     """
     wiring = model.inputs_of(table)
-    if model.robot is None or model.robot.sonar is None or \
-            not {"d_left", "d_right"} <= set(wiring):
+    if model.robot is None or model.robot.sonar is None:
         return None
     axes = model.robot.sonar.axes
-    side = [i for k in ("d_left", "d_right") for i in model.sensors[wiring[k]].sensors]
+    side = [i for k in sides for i in model.sensors[wiring[k]].sensors]
     out = {}
     for state, look in ahead.items():
         idx = model.sensors[wiring[look]].sensors

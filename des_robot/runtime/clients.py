@@ -81,7 +81,9 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                         ahead_angle: float | None = None,
                         open_order: Mapping[str, tuple[Sequence[int], Sequence[int]]]
                         | None = None,
-                        open_free: float | None = None) -> Process:
+                        open_free: float | None = None,
+                        balance_by: str = "row",
+                        sides: tuple[str, str] | None = None) -> Process:
     """The commanding sensor of the paper's Section 5.2.
 
     ``inputs`` maps each input of ``table`` but ``state`` to the logical sensor that feeds
@@ -112,7 +114,11 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     clients take over again; an unbounded one would keep them out until the next reaction.
 
     ``ahead`` maps a state to the input that looks where the robot goes in it (``d_frwd``
-    in FORWARD, ``d_bkwd`` in BACKWARD). When given, a row whose ``ahead`` input reads far
+    in FORWARD, ``d_bkwd`` in BACKWARD for Table 1), and ``sides`` names the left and the
+    right input (``d_left``, ``d_right``): both come from the model (the recipe,
+    :func:`des_robot.experiments.recipes.collision_avoidance`). ``balance_by="answer"``
+    keys "answered once" by the table's answer instead of its row. When ``ahead`` is
+    given, a row whose ``ahead`` input reads far
     (the sides are being balanced, nothing is in the way) is answered once, when the
     readings enter it, and not again until they leave it: a balancing turn takes effect by
     moving, and answering the same side reading again before the robot has moved turns it
@@ -136,9 +142,8 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     """
 
     def prefer(alts: OneOf) -> Command | None:
-        # the side inputs are Table 1's d_left and d_right; a table without them is left
-        # to the seeded draw
-        if open_side is None and open_free is None:
+        # a table without side inputs is left to the seeded draw
+        if sides is None or (open_side is None and open_free is None):
             return None
         ring = ctx.bus.current()
         # ``state`` is the state of the look being answered (set in the loop below)
@@ -151,10 +156,10 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                 want = ctx.bound("turn-left") if first[0] < first[1] else ctx.bound("turn-right")
                 return next((o for o in alts.options
                              if turn_as(ctx, o, mirror=mirror).name == want), None)
-        if open_side is None or not {"d_left", "d_right"} <= set(inputs):
+        if open_side is None:
             return None
         left, right = (float(np.mean(ring[list(ctx.sensors[inputs[k]].sensors)]))
-                       for k in ("d_left", "d_right"))
+                       for k in sides)
         if abs(left - right) <= open_side:
             return None
         want = ctx.bound("turn-left") if left > right else ctx.bound("turn-right")
@@ -164,7 +169,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     states = table.domains.get("state", ())
     stuck = False
     sticky: Sticky = None
-    answered: tuple[str, int | None] | None = None  # the balancing row last answered
+    answered: tuple[str, int | str | None] | None = None  # the balancing row (or answer)
     seen = ctx.state  # the state of the last look
     while True:
         scan, news = ctx.next_scan(), ctx.next_broadcast()
@@ -182,7 +187,9 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
         stuck = all_close
         turn = angle
         if ahead is not None:
-            key = (state, table.row_for({"state": state, **events}))
+            values = {"state": state, **events}
+            key = (state, table.row_for(values) if balance_by == "row"
+                   else str(table.lookup(values)))
             look = ahead.get(state, "")
             label = close.get(look, "c") if close else "c"
             if events.get(look, label) == label:
