@@ -192,5 +192,20 @@ def test_the_hold_ends_with_the_motion(labmate):
 
 
 def test_an_unknown_hold_policy_is_refused(labmate):
-    with pytest.raises(ValueError, match=r"hold 'lock' must be one of \['motion', 'none'\]"):
+    with pytest.raises(ValueError,
+                       match=r"hold 'lock' must be one of \['motion', 'reaction', 'none'\]"):
         simulate(labmate, [], hold="lock")
+
+
+def test_the_reaction_hold_protects_only_a_commanding_sensors_motion(labmate):
+    from des_robot.core.sensors import ClientKind, ClientSpec
+    from des_robot.runtime import ClientDef
+
+    sim, _ = _turn_then_go(labmate, "reaction")  # "avoid" is a general controller here
+    assert of(sim, "held") == []
+    sensor = ClientDef(ClientSpec("avoid", ClientKind.COMMANDING_SENSOR, 1),
+                       sends([(0.1, "TURN-LEFT", 90)]))
+    sim = simulate(labmate, [sensor, client("nav", 9, sends([(1.0, "GO-FRWD", 0)]))],
+                   until=4.0, hold="reaction")
+    assert [r["client"] for r in of(sim, "held")] == ["avoid"]
+    assert [r["cause"] for r in of(sim, "state")] == ["TURN-LEFT", "DONE"]

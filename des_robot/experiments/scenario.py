@@ -75,7 +75,8 @@ class Scenario:
     stale: str = "keep"
     """Commands arriving during a server decision: ``"keep"`` or ``"clear"``."""
     hold: str = "motion"
-    """Whether a running motion's priority is held against lower ones: ``"motion"``/``"none"``."""
+    """Whether a running motion's priority is held against lower ones: ``"motion"``,
+    ``"reaction"`` (only a commanding sensor's) or ``"none"``."""
     noise: Sequence[Any] = ()
     """Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), seeded by the run."""
     reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()

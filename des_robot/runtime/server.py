@@ -26,7 +26,9 @@ is held while that motion runs, as a multiplexer holds its lock: until the motio
 robot comes to rest or faults) or a command of the same or a higher priority replaces it,
 commands of a lower priority are cleared with a notice (a ``held`` record) instead of
 competing. Queries (commands that leave every state as it is, such as GET-POSITION) are
-never held off. ``hold="none"`` lets any later command through, whatever runs.
+never held off. ``hold="reaction"`` holds only the motions of commanding sensors (collision
+avoidance's reactions), not those of the general controllers. ``hold="none"`` lets any later
+command through, whatever runs.
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ from typing import Any, cast
 import simpy
 
 from des_robot.core.commands import Command
-from des_robot.core.sensors import check_priority
+from des_robot.core.sensors import ClientKind, check_priority
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.controller import Controller
 from des_robot.runtime.faults import FaultOptions
@@ -55,8 +57,9 @@ STALE_POLICIES = ("keep", "clear")
 (the default), or ``"clear"`` them with a notice once the decision is broadcast, since they
 were decided on before the state changed (the paper's reason for clearing the losers)."""
 
-HOLD_POLICIES = ("motion", "none")
-"""``"motion"``: a running motion's priority is held until it ends; ``"none"``: no hold."""
+HOLD_POLICIES = ("motion", "reaction", "none")
+"""``"motion"``: a running motion's priority is held until it ends; ``"reaction"``: only a
+commanding sensor's running motion is held; ``"none"``: no hold."""
 
 PriorityFunction = Callable[[CommandMsg, str], int]
 """``f(message, state) -> priority`` for clients whose priority depends on the system state."""
@@ -399,8 +402,10 @@ class Server:
         for kind, payload in self._replies:
             self._answer(winner, kind, payload)
         if self._accepted:
-            if self.hold == "motion" and self.controller.mover == winner.sender.name \
-                    and winner.command.name not in self._queries:
+            if self.hold != "none" and self.controller.mover == winner.sender.name \
+                    and winner.command.name not in self._queries \
+                    and (self.hold == "motion"
+                         or winner.sender.kind is ClientKind.COMMANDING_SENSOR):
                 self._held = (winner, self.priority(winner))
             self.broadcast(make_broadcast(winner.command, winner.sender.name,
                                           self.controller.state, self.env.now))
