@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from helpers import client, sends, simulate
 
@@ -77,6 +78,31 @@ def test_sonar_noise_is_seeded_and_changes_readings(labmate):
     assert not any(10.7 in scan for scan in clean)
     with pytest.raises(TypeError, match="has no apply"):
         Simulation(labmate, world, world.pose("start"), [], noise=[object()])
+
+
+def test_elementwise_noise_reads_only_the_group_and_agrees_with_the_full_scan(labmate):
+    # a wrapper without ``elementwise`` takes the full-scan path: the same draws on the same
+    # ideal readings, so the same noisy readings (to the kernels' agreement, about 1e-14 m)
+    from des_robot.geometry import Dropout, ProportionalGaussian
+
+    class Full:
+        def __init__(self, inner):
+            self.inner = inner
+
+        def apply(self, readings, scan, ring, rng):
+            return self.inner.apply(readings, scan, ring, rng)
+
+    world = load_world("hallway", ROOT / "sim" / "worlds")
+    models = (ProportionalGaussian(0.02), Dropout(0.1))
+
+    def run(noise):
+        sim = Simulation(labmate, world, world.pose("start"), [], seed=3, noise=noise)
+        sim.run(5.0)
+        return np.array([r["ranges"] for r in sim.trace.of("scan")])
+
+    light, full = run(models), run(tuple(Full(m) for m in models))
+    assert np.allclose(light, full, atol=1e-9)
+    assert (light == 10.7).any()
 
 
 # -- the stuck watcher --------------------------------------------------------------------------

@@ -26,6 +26,7 @@ from des_robot.errors import DesRobotError, RunStopped, SimulationError
 from des_robot.geometry import FiringSchedule, Pose, World
 from des_robot.geometry.robot import body_for, ring_for, robot_of
 from des_robot.geometry.sonar.noise import NoiseModel
+from des_robot.geometry.sonar.ring import Scan
 from des_robot.runtime.context import ClientContext, SensorBus
 from des_robot.runtime.controller import Controller
 from des_robot.runtime.driver import Segment, SimulatedLabmate
@@ -142,6 +143,12 @@ class Simulation:
                 raise TypeError(f"noise model {nm!r} has no apply(readings, scan, ring, rng)")
         self.record_scans = record_scans
         self._noise_rng = np.random.default_rng(seed)
+        # a scan without geometry, for noise models that need none (``elementwise``)
+        n = self.ring.n
+        blank = np.full(n, np.nan)
+        self._light_scan = (Scan(blank, blank, np.full(n, -1), np.full((n, 2), np.nan), blank)
+                            if self.noise and all(getattr(nm, "elementwise", False)
+                                                  for nm in self.noise) else None)
         self._seq = itertools.count(1)
         self.contexts: dict[str, ClientContext] = {}
         self.cpu = (simpy.Resource(env, capacity=int(self.timing.processors))
@@ -280,6 +287,19 @@ class Simulation:
         poses = [(self.driver.pose_at_time(t), g) for t, g in firings]
         if not self.noise:
             self.ring.read_into(self.world, poses, values)
+            return
+        if self._light_scan is not None:
+            # each reading's noise depends on that reading alone: compute only the group's
+            # readings (the models still draw for every transducer, so the stream is the same)
+            for (_, group), ideal in zip(poses, self.ring.ranges_batch(self.world, poses),
+                                         strict=True):
+                idx = list(group)
+                readings = self._light_scan.incidence.copy()  # all nan
+                readings[idx] = ideal
+                for nm in self.noise:
+                    readings = nm.apply(readings, self._light_scan, self.ring,
+                                        self._noise_rng)
+                values[idx] = np.clip(readings[idx], self.ring.y_min, self.ring.y_max)
             return
         for pose, group in poses:  # the models need the whole scan (incidence angles)
             scan = self.ring.scan(self.world, pose)

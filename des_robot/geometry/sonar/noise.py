@@ -1,7 +1,10 @@
 """Seeded sonar noise models: proportional Gaussian error, dropouts and specular misses.
 
 A noise model is any object with ``apply(readings, scan, ring, rng) -> readings`` (the
-:class:`NoiseModel` protocol). Each model draws exactly ``ring.n`` numbers from ``rng`` per call,
+:class:`NoiseModel` protocol). A model whose ``elementwise`` attribute is true perturbs each
+reading from that reading alone; the simulator then computes only the firing group's ideal
+readings (the others are ``nan`` in ``readings`` and ``scan``), which is much cheaper than a
+full :class:`Scan`. Each model draws exactly ``ring.n`` numbers from ``rng`` per call,
 whatever the readings are, so the same seed gives the same readings and one model's draws never
 shift another's. :func:`noisy_ranges` scans, applies the models in order and clips the result to
 ``[y_min, y_max]``.
@@ -12,7 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -54,6 +57,8 @@ class ProportionalGaussian:
 
     k: float = 0.01
     """Relative standard deviation."""
+    elementwise: ClassVar[bool] = True
+    """Each reading's error depends on that reading alone (not on the scan's geometry)."""
 
     def __post_init__(self) -> None:
         if not 0 <= self.k < math.inf:
@@ -76,6 +81,8 @@ class Dropout:
 
     p: float = 0.01
     """Probability that a reading is lost."""
+    elementwise: ClassVar[bool] = True
+    """Each reading's loss depends on nothing else (not on the scan's geometry)."""
 
     def __post_init__(self) -> None:
         _probability("Dropout", self.p)
