@@ -1,7 +1,9 @@
 """Experiments 1 and 2 over seeds 0-9 (``des_robot.experiments.seeds``): what the runs must show.
 
-The free figures (turn angles, open-side rule, periods) were tuned on seeds 100-139
-(docs/simulation.md); seeds 0-9 were not used for tuning.
+The scenarios read the sonar with noise (1 % Gaussian, 1 % dropouts), so the seeds give
+genuinely different runs. The free figures (close band, turn angles, open-side rule, periods,
+the server's window) were tuned on seeds 100-139 under that noise (docs/simulation.md);
+seeds 0-9 were not used for tuning.
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from des_robot.experiments.scenario import load_scenario, prepare
-from des_robot.experiments.seeds import Variant, run_seeds, spread
+from des_robot.experiments.seeds import Variant, ablation, run_seeds, spread
 from des_robot.trace.summary import server_log
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -40,6 +42,14 @@ def test_experiment1_travels_without_collision_or_getting_stuck(experiment1):
         assert max(r["centre_offset"] for r in rows) <= 0.35
 
 
+def test_the_seeds_give_different_runs(experiment1):
+    # with sonar noise the ten runs are ten samples, not one run repeated
+    _, rows = experiment1
+    assert load_scenario(ROOT / "sim" / "experiment1.py").noise
+    assert len({r["distance"] for r in rows}) == 10
+    assert len({r["cells_visited"] for r in rows}) >= 4
+
+
 def test_experiment1_server_arbitrates_every_run(experiment1):
     _, rows = experiment1
     # windows with two commands or more (a winner and notified losers in server.log) in
@@ -52,6 +62,7 @@ def test_experiment2_reaches_the_goal_without_collision(experiment2):
     _, rows = experiment2
     assert [r["collisions"] for r in rows] == [0] * 10
     assert sum(r["goal_reached"] for r in rows) >= 9
+    assert len({r["goal_time"] for r in rows}) >= 3  # different runs, not one repeated
 
 
 def test_server_log_names_winners_and_notified_losers():
@@ -75,3 +86,26 @@ def test_equal_priorities_are_a_variant_of_the_same_scenario():
     assert rows[0]["held_windows"] == 0  # nothing outranks anything: nothing is held
     assert spread(rows, "distance") is not None
     assert spread([], "distance") is None
+
+
+def test_ablations_vary_the_scenarios_own_recipes():
+    from des_robot import custom
+
+    clients = load_scenario(ROOT / "sim" / "experiment2.py").clients
+    ca = clients[0]
+    printed = ablation("printed-table", clients).clients
+    assert printed[0].args == {**ca.args, "mirror": False}  # every other figure kept
+    assert printed[1:] == list(clients[1:])
+    assert [c.spec(_model()).priority for c in ablation("equal-priorities", clients).clients] \
+        == [5, 5, 5]
+    assert [c.name for c in ablation("no-avoidance", clients).clients] == [
+        "goal-directed", "navigator"]
+    assert ablation("reaction-hold", clients).hold == "reaction"
+    with pytest.raises(ValueError, match="unknown ablation 'lock'"):
+        ablation("lock", clients)
+    with pytest.raises(TypeError, match="custom recipe cannot be varied"):
+        custom("probe", lambda ctx: iter(()), priority=5).with_args(priority=3)
+
+
+def _model():
+    return prepare(load_scenario(ROOT / "sim" / "experiment2.py"), world="lab", seed=0).model

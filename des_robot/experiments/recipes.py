@@ -11,9 +11,11 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 from des_robot.core.commands import Command
+from des_robot.core.interpretation import Bands
 from des_robot.core.model import Model
 from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.core.table import OneOf
@@ -73,6 +75,23 @@ class ClientRecipe:
     decision_time: float | None = None
     fallback_priority: int | None = None
     """The priority when neither ``priority`` is given nor the model declares the client."""
+    factory: Callable[..., ClientRecipe] | None = None
+    """The stock recipe function that made this recipe (``None`` for :func:`custom`)."""
+    args: Mapping[str, Any] = field(default_factory=dict)
+    """The keyword arguments it was given."""
+
+    def with_args(self, **changes: Any) -> ClientRecipe:
+        """The same stock recipe with some of its arguments changed (the ablations' variants).
+
+        Raises
+        ------
+        TypeError
+            If the recipe was not made by a stock recipe function (a :func:`custom` one).
+        """
+        if self.factory is None:
+            raise TypeError(f"client {self.name!r}: a custom recipe cannot be varied; "
+                            f"build a new one")
+        return self.factory(**{**self.args, **changes})
 
     def spec(self, model: Model) -> ClientSpec:
         """The signature: a given priority, else the model's declared one, else the fallback."""
@@ -150,6 +169,7 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
                         balance_by: str = "row",
                         sides: tuple[str, str] | None = None,
                         ahead: Mapping[str, str] | None = None,
+                        close: float | Mapping[str, float] | None = None,
                         name: str = "collision-avoidance",
                         priority: int | None = None,
                         reply_timeout: float = 2.0) -> ClientRecipe:
@@ -170,6 +190,11 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
     row once per answer (the command the table gives) rather than once per row, so that a
     change of an input the answer does not depend on (the rear, moving forward) does not
     turn the robot again before it has moved.
+
+    ``close`` (metres) moves the upper edge of the lowest band of each input's
+    interpretation (the model's "close" below 0.6 m for the LABMATE) for this client only,
+    hysteresis kept; a mapping input -> metres moves it for those inputs only; ``None``
+    reads through the model's bands as they are.
 
     The look-ahead (balancing rows, ``ahead_angle``) and the open-side rules need to know
     which inputs are the sides and which looks ahead: ``sides`` (the left and the right
@@ -194,17 +219,25 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
         left = [c for c, a in bound.items() if a == "turn-left"]
         right = [c for c, a in bound.items() if a == "turn-right"]
         swap = {left[0]: right[0], right[0]: left[0]} if left and right else {}
-        close = {}
+        labels = {}
+        own: dict[str, Bands] = {}
         for col, feed in model.wiring[tname].items():
             bands = model.bands_for(feed)
             if bands is not None:
-                close[col] = bands.bands[0].label
+                labels[col] = bands.bands[0].label
+                edge = close.get(col) if isinstance(close, Mapping) else close
+                if edge is not None:
+                    own[col] = _moved(bands, edge, name, col)
+        if isinstance(close, Mapping) and set(close) - set(labels):
+            raise ValueError(f"client {name!r}: close names {sorted(set(close) - set(labels))!r}"
+                             f", which are not inputs of table {tname!r} ({sorted(labels)!r})")
         inputs = model.inputs_of(tname)
         side, look = _roles(model, tname, name, sides, ahead)
         order = (_open_order(model, tname, look, side)
                  if open_free is not None and side is not None else None)
         return functools.partial(builtin.collision_avoidance, table=tab, inputs=inputs,
-                                 mirror=mirror, angle=angle, swap=swap, close=close,
+                                 mirror=mirror, angle=angle, swap=swap, close=labels,
+                                 bands=own or None,
                                  reply_timeout=reply_timeout, straight=straight,
                                  ahead=look if balance_once and look else None,
                                  sides=side,
@@ -212,7 +245,27 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
                                  open_order=order, open_free=open_free,
                                  balance_by=balance_by)
 
-    return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1)
+    return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1,
+                        factory=collision_avoidance, args=_given(locals(), make))
+
+
+def _moved(bands: Bands, close: float, client: str, column: str) -> Bands:
+    """``bands`` with the boundary between its first two bands moved to ``close`` metres.
+
+    Raises
+    ------
+    ValueError
+        If ``close`` is not inside the second band's span (naming the client and input).
+    """
+    items = list(bands.bands)
+    if len(items) < 2 or not items[0].low < close < items[1].high:
+        raise ValueError(f"client {client!r}: close={close!r} m is not between the low end "
+                         f"of {bands.name!r} and the top of its second band (input {column!r})")
+    first, second = items[0], items[1]
+    moved = [(first.label, first.low, close), (second.label, close, second.high),
+             *((b.label, b.low, b.high) for b in items[2:])]
+    return Bands(f"{bands.name}@{close:g}", moved, range=bands.range,
+                 hysteresis=bands.hysteresis)
 
 
 def _roles(model: Model, table: str, client: str, sides: tuple[str, str] | None,
@@ -318,7 +371,8 @@ def navigator(*, period: float | None = None, name: str = "navigator",
             raise ValueError(f"client {name!r}: command {cmd!r} is not a command of the model")
         return functools.partial(builtin.navigator, period=p, command=cmd)
 
-    return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
+    return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority,
+                        factory=navigator, args=_given(locals(), make))
 
 
 GOAL_COMMANDS = {"GET-POSITION": "get-position", "TURN-LEFT": "turn-left",
@@ -352,7 +406,13 @@ def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
                                  step=None if step is None else math.radians(step),
                                  on_goal=frame.sim.goal_reached)
 
-    return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
+    return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority,
+                        factory=goal_directed, args=_given(locals(), make))
+
+
+def _given(scope: Mapping[str, Any], make: object) -> dict[str, Any]:
+    """A recipe function's arguments, from its ``locals()`` (without the inner ``make``)."""
+    return {k: v for k, v in scope.items() if v is not make}
 
 
 def custom(name: str, process: ClientProcess, *, priority: int,

@@ -13,6 +13,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from des_robot.core.sensors import ClientKind
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.trace.records import Trace
@@ -36,43 +37,48 @@ class Variant:
     """Replacement hold policy (``None``: the scenario's own)."""
 
 
-ABLATIONS = ("paper", "equal-priorities", "no-hold", "no-avoidance", "printed-table")
+ABLATIONS = ("paper", "equal-priorities", "no-hold", "reaction-hold", "no-avoidance",
+             "printed-table")
 """The named variants of :func:`ablation`."""
 
 
-def ablation(name: str, experiment: str) -> Variant:
-    """A named variant of experiment 1 or 2 (``experiment1``/``experiment2``).
+def ablation(name: str, clients: Sequence[ClientRecipe]) -> Variant:
+    """A named variant of a scenario whose clients are ``clients`` (experiment 1 or 2).
 
     ``paper``: the scenario as it is (priorities 1, 5, 9, the running motion's priority
     held). ``equal-priorities``: every client at priority 5, so that the server picks by
     the seeded draw and holds nothing against anyone. ``no-hold``: the paper's order, but a
     later lower-priority command replaces a running one (``hold="none"``).
-    ``no-avoidance``: without the collision-avoidance client. ``printed-table``: Table 1's
-    turns as printed (towards the close side) instead of mirrored.
-    """
-    from des_robot.experiments.recipes import collision_avoidance, goal_directed, navigator
+    ``reaction-hold``: only collision avoidance's running motions are held
+    (``hold="reaction"``). ``no-avoidance``: without the collision-avoidance client.
+    ``printed-table``: Table 1's turns as printed (towards the close side) instead of
+    mirrored. The variants change the scenario's own recipes (:meth:`ClientRecipe.with_args`),
+    so every other figure (turn angles, close band, periods) stays the scenario's.
 
-    goal = experiment == "experiment2"
-    nav = navigator(period=0.7)
+    Raises
+    ------
+    ValueError
+        For an unknown name.
+    """
+    avoid = [c for c in clients if c.kind is ClientKind.COMMANDING_SENSOR]
     if name == "paper":
         return Variant(name)
     if name == "equal-priorities":
-        return Variant(name, [collision_avoidance(priority=5),
-                              *([goal_directed(priority=5)] if goal else []),
-                              navigator(period=0.7, priority=5)])
+        return Variant(name, [c.with_args(priority=5) for c in clients])
     if name == "no-hold":
         return Variant(name, hold="none")
+    if name == "reaction-hold":
+        return Variant(name, hold="reaction")
     if name == "no-avoidance":
-        return Variant(name, [*([goal_directed()] if goal else []), nav])
+        return Variant(name, [c for c in clients if c not in avoid])
     if name == "printed-table":
-        return Variant(name, [collision_avoidance(mirror=False),
-                              *([goal_directed()] if goal else []), nav])
+        return Variant(name, [c.with_args(mirror=False) if c in avoid else c for c in clients])
     raise ValueError(f"unknown ablation {name!r}; must be one of {list(ABLATIONS)!r}")
 
 
 def _one(job: tuple[str, str, int, str | None, float | None]) -> dict[str, Any]:
     path, world, seed, name, until = job
-    variant = None if name is None else ablation(name, Path(path).stem)
+    variant = None if name is None else ablation(name, load_scenario(path).clients)
     return run_seeds(path, world, [seed], variant=variant, until=until)[0]
 
 

@@ -25,8 +25,8 @@ WORLDS = ("lab", "hallway")
 RUNS = [("Figure 17", "experiment1", "lab"), ("Figure 18", "experiment1", "hallway"),
         ("Figure 19", "experiment2", "lab"), ("Figure 19 (hallway)", "experiment2", "hallway")]
 ABLATION_RUNS = [("experiment2", "equal-priorities"), ("experiment2", "no-hold"),
-                 ("experiment2", "no-avoidance"), ("experiment1", "printed-table"),
-                 ("experiment2", "printed-table")]
+                 ("experiment2", "reaction-hold"), ("experiment2", "no-avoidance"),
+                 ("experiment1", "printed-table"), ("experiment2", "printed-table")]
 ROWS = [("collisions", "collisions", "{:.1f}"), ("goal_time", "time to goal (s)", "{:.0f}"),
         ("cells_visited", "0.5 m cells visited", "{:.0f}"),
         ("y_max", "largest y of the centre (m)", "{:.1f}"),
@@ -139,8 +139,11 @@ def seed_entries(progress: Callable[[str], None] = lambda step: None, *,
               for w in WORLDS]
     cases += [("priorities 1, 5, 9, nothing held", w, by[("experiment2", w, "no-hold")])
               for w in WORLDS]
+    cases += [("priorities 1, 5, 9, only collision avoidance's motions held", w,
+               by[("experiment2", w, "reaction-hold")]) for w in WORLDS]
     eq = {w: _counts(by[("experiment2", w, "equal-priorities")]) for w in WORLDS}
     nh = {w: _counts(by[("experiment2", w, "no-hold")]) for w in WORLDS}
+    rh = {w: _counts(by[("experiment2", w, "reaction-hold")]) for w in WORLDS}
     entries.append(Entry(
         "Ablation: the priority order", "Section 5.3",
         f"Experiment 2 over {span} with the paper's priorities against every client at "
@@ -148,7 +151,12 @@ def seed_entries(progress: Callable[[str], None] = lambda step: None, *,
         f"motion) and against the paper's order with nothing held (a later command of any "
         f"priority replaces the running one). With equal priorities "
         + "; ".join(_say(eq[w], w) for w in WORLDS) + ". With nothing held "
-        + "; ".join(_say(nh[w], w) for w in WORLDS) + ".",
+        + "; ".join(_say(nh[w], w) for w in WORLDS) + ". Holding only collision "
+        "avoidance's motions (the goal client's turns may be cut short by the navigator) "
+        + "; ".join(_say(rh[w], w) for w in WORLDS) + ". Times to goal: "
+        + "; ".join(f"{w} {c['time']} s with the paper's hold, {nh[w]['time']} s with none, "
+                    f"{rh[w]['time']} s holding reactions only"
+                    for w, c in ((w, _counts(e2[w])) for w in WORLDS)) + ".",
         markdown=_ablation_table(cases)))
     na = {w: _counts(by[("experiment2", w, "no-avoidance")]) for w in WORLDS}
     cases = [("with collision avoidance", w, e2[w]) for w in WORLDS]

@@ -10,6 +10,7 @@ import numpy as np
 import simpy
 
 from des_robot.core.commands import Command
+from des_robot.core.interpretation import Bands
 from des_robot.core.table import DecisionTable, OneOf
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position
@@ -83,7 +84,8 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                         | None = None,
                         open_free: float | None = None,
                         balance_by: str = "row",
-                        sides: tuple[str, str] | None = None) -> Process:
+                        sides: tuple[str, str] | None = None,
+                        bands: Mapping[str, Bands] | None = None) -> Process:
     """The commanding sensor of the paper's Section 5.2.
 
     ``inputs`` maps each input of ``table`` but ``state`` to the logical sensor that feeds
@@ -117,7 +119,9 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
     in FORWARD, ``d_bkwd`` in BACKWARD for Table 1), and ``sides`` names the left and the
     right input (``d_left``, ``d_right``): both come from the model (the recipe,
     :func:`des_robot.experiments.recipes.collision_avoidance`). ``balance_by="answer"``
-    keys "answered once" by the table's answer instead of its row. When ``ahead`` is
+    keys "answered once" by the table's answer instead of its row. ``bands`` (input ->
+    interpretation) makes the client read those inputs through its own interpretations
+    (with hysteresis) instead of the model's. When ``ahead`` is
     given, a row whose ``ahead`` input reads far
     (the sides are being balanced, nothing is in the way) is answered once, when the
     readings enter it, and not again until they leave it: a balancing turn takes effect by
@@ -167,6 +171,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                     None)
 
     states = table.domains.get("state", ())
+    own = {k: b.tracker() for k, b in bands.items()} if bands else None
     stuck = False
     sticky: Sticky = None
     answered: tuple[str, int | str | None] | None = None  # the balancing row (or answer)
@@ -180,7 +185,12 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
         seen = state
         if state not in states:
             continue
-        events = ctx.events(inputs)
+        if own is None:
+            events = ctx.events(inputs)
+        else:
+            ring = ctx.bus.current()
+            events = {k: own[k].update(ctx.sensors[inputs[k]].read(ring)) if k in own
+                      else ctx.event(inputs[k]) for k in inputs}
         all_close = all(v == (close[k] if close else "c") for k, v in events.items())
         if all_close and not stuck:  # the paper's deadlock: close on every side
             ctx.trace.emit(ctx.env.now, "deadlock", client=ctx.name, state=state)
