@@ -3,16 +3,31 @@ navigator that always sends GO-FRWD (priority 9). Run it in the lab and in the h
 
     des-robot run sim/experiment1.py
     des-robot run sim/experiment1.py --world hallway
+
+The sonar is noisy (1 % Gaussian range error, 1 % of the echoes lost), so every seed is a
+different run; the free figures below were tuned under that noise on seeds 100-139
+(docs/simulation.md, "How the free figures were chosen").
 """
 
 from des_robot import Scenario, collision_avoidance, navigator
+from des_robot.geometry.sonar import Dropout, ProportionalGaussian
+
+SONAR_NOISE = [ProportionalGaussian(0.01), Dropout(0.01)]
+"""The Polaroid ranging module's about 1 % range error, and 1 % of the echoes lost."""
+AVOIDANCE = {"close": {"d_left": 0.5, "d_right": 0.5}, "balance_by": "answer"}
+"""Collision avoidance's figures beyond the recipe's defaults: a side is close below 0.5 m
+(the front and back keep the model's 0.6 m), and a balancing answer is given once."""
+TIMING = {"server_window": 0.05}
+"""The server's selection window: the clients' decision time t_d, 0.05 s."""
 
 scenario = Scenario(
     name="experiment1",
     description="collision avoidance + simple navigator",
     model="../models/labmate.py",
     world="lab",
-    clients=[collision_avoidance(), navigator(period=0.7)],
+    clients=[collision_avoidance(**AVOIDANCE), navigator(period=0.7)],
+    noise=SONAR_NOISE,
+    timing=TIMING,
     until=600.0,
     seed=0,
 )

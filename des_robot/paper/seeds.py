@@ -20,7 +20,7 @@ from des_robot.paper.inputs import input_file
 __all__ = ["SEEDS", "seed_entries"]
 
 SEEDS = tuple(range(10))
-"""The seeds of the report's tables (the free figures were tuned on seeds 100-111)."""
+"""The seeds of the report's tables (the free figures were tuned on seeds 100-139)."""
 WORLDS = ("lab", "hallway")
 RUNS = [("Figure 17", "experiment1", "lab"), ("Figure 18", "experiment1", "hallway"),
         ("Figure 19", "experiment2", "lab"), ("Figure 19 (hallway)", "experiment2", "hallway")]
@@ -75,6 +75,14 @@ def _ablation_table(cases: Sequence[tuple[str, str, Sequence[Mapping[str, Any]]]
     return "\n".join(out) + "\n"
 
 
+def _noise(name: str) -> str:
+    """How the scenario's sonar noise reads in a caption."""
+    from des_robot.experiments.scenario import load_scenario
+
+    models = load_scenario(input_file("sim", f"{name}.py")).noise
+    return ("with " + " and ".join(repr(m) for m in models)) if models else "without noise"
+
+
 def _say(counts: dict[str, Any], world: str) -> str:
     return (f"in the {world} {counts['collided']} of {counts['n']} runs collide and "
             f"{counts['reached']} reach the goal")
@@ -121,13 +129,31 @@ def seed_entries(progress: Callable[[str], None] = lambda step: None, *,
         if stuck:
             failed.append(f"{stuck} of {c['n']} runs were stuck (a stuck record) at some "
                           f"point")
+        if name == "experiment1":
+            few = [r["seed"] for r in rows if r["contested"] < 3]
+            if few:
+                failed.append(f"{len(few)} of {c['n']} runs had fewer than 3 contested "
+                              f"windows (seed{'s' if len(few) > 1 else ''} "
+                              f"{', '.join(map(str, few))})")
+            if world == "lab":
+                low = [r["seed"] for r in rows if r["cells_visited"] < 80]
+                if low:
+                    failed.append(f"{len(low)} of {c['n']} runs visited fewer than 80 cells")
+            else:
+                short = [r["seed"] for r in rows if (r["y_max"] or 0.0) < 8.0]
+                if short:
+                    failed.append(f"{len(short)} of {c['n']} runs never reached the second "
+                                  f"leg (y >= 8 m)")
         entries.append(Entry(
             f"{fig} over {len(rows)} seeds: {name} in the {world}", "Section 5.4",
             f"The figures of {name} in the {world} over {span}, 600 simulated s each (a run "
-            f"ends early at the goal); the trajectory is seed {trajectory_seed}'s. "
+            f"ends early at the goal), the sonar read {_noise(name)}; the trajectory is seed "
+            f"{trajectory_seed}'s. "
             + ("What failed: " + "; ".join(failed) + "." if failed else
                "No run collided or got stuck" + (" and every run reached the goal."
-                                                  if name == "experiment2" else "."))
+                                                  if name == "experiment2" else
+                                                  "; every run met the issue's travel and "
+                                                  "arbitration targets."))
             + " Contested windows held two commands or more; held windows are those where "
             "the server cleared a lower-priority command because a higher-priority motion "
             "was running (docs/simulation.md).",
@@ -185,4 +211,44 @@ def seed_entries(progress: Callable[[str], None] = lambda step: None, *,
                     f"runs collide in the {w}" for w in WORLDS)
         + "; experiment 2 " + "; ".join(_say(pr[("experiment2", w)], w) for w in WORLDS)
         + ".", markdown=_ablation_table(cases)))
+    entries.append(_closing(by, span))
     return entries
+
+
+def _closing(by: Mapping[tuple[str, str, str], Sequence[Mapping[str, Any]]], span: str
+             ) -> Entry:
+    """The closing note: the numbers of the seed tables and the ablations in one place."""
+
+    def rng(rows: Sequence[Mapping[str, Any]], key: str, fmt: str = "{:.0f}") -> str:
+        s = spread(rows, key)
+        return "-" if s is None else (f"{fmt.format(s[0])} ({fmt.format(s[1])}-"
+                                      f"{fmt.format(s[2])})")
+
+    lab = list(by[("experiment1", "lab", "paper")])
+    hall = list(by[("experiment1", "hallway", "paper")])
+    parts = [
+        f"Over {span}, with sonar noise: experiment 1 visits {rng(lab, 'cells_visited')} "
+        f"0.5 m cells of the lab; in the hallway the centre's largest y is "
+        f"{rng(hall, 'y_max', '{:.1f}')} m ({sum((r['y_max'] or 0) >= 8 for r in hall)} of "
+        f"{len(hall)} runs reach the second leg) and its mean offset from the passage's middle "
+        f"on straight runs {rng(hall, 'centre_offset', '{:.2f}')} m; contested windows per run "
+        f"{rng(lab, 'contested', '{:.1f}')} in the lab and {rng(hall, 'contested', '{:.1f}')} "
+        f"in the hallway; collisions {sum(r['collisions'] > 0 for r in lab + hall)} of "
+        f"{len(lab) + len(hall)} runs, stuck {sum(r['stuck'] > 0 for r in lab + hall)}."]
+    for world in WORLDS:
+        c = _counts(by[("experiment2", world, "paper")])
+        parts.append(f"Experiment 2 in the {world}: goal reached in {c['reached']} of {c['n']} "
+                     f"runs, in {c['time']} s, {c['collided']} with a collision.")
+    names = {"equal-priorities": "all at priority 5", "no-hold": "nothing held",
+             "reaction-hold": "only collision avoidance's motions held",
+             "no-avoidance": "without collision avoidance"}
+    for variant, label in names.items():
+        cs = {w: _counts(by[("experiment2", w, variant)]) for w in WORLDS}
+        parts.append(f"Experiment 2, {label}: " + "; ".join(
+            f"{w} {cs[w]['collided']} of {cs[w]['n']} collide, {cs[w]['reached']} reach the goal"
+            f" ({cs[w]['time']} s)" for w in WORLDS) + ".")
+    pr = [(n, w, _counts(by[(n, w, "printed-table")])) for n in ("experiment1", "experiment2")
+          for w in WORLDS]
+    parts.append("Table 1 as printed: " + "; ".join(
+        f"{n} {w} {c['collided']} of {c['n']} collide" for n, w, c in pr) + ".")
+    return Entry("Results over seeds in numbers", "Section 5.4", " ".join(parts))
