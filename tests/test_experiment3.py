@@ -171,12 +171,22 @@ def test_the_map_builder_does_not_change_the_control(tmp_path):
     motion command and only delay nothing that matters (a map builder's GET-POSITION that
     opens a window just before a GO-FRWD delays it by one decision, a few milliseconds: the
     same motions, in the same order, within millimetres)."""
+    # experiment 1 now reads a noisy sonar with its own figures (docs/simulation.md);
+    # experiment 3 keeps the noiseless ones, so its control is compared with its own
+    # collision avoidance and navigator alone
+    from dataclasses import replace
+
+    from des_robot.experiments.scenario import load_scenario, prepare
+
     runs = {}
-    for name in ("experiment1", "experiment3"):
-        out = tmp_path / name
-        run_scenario(ROOT / "sim" / f"{name}.py", out, until=120.0, plots=False)
-        recs = [json.loads(line) for line in (out / "trace.jsonl").read_text().splitlines()]
-        runs[name] = [(r["x"], r["y"], r["v"], r["w"]) for r in recs if r["kind"] == "motion"]
+    sc = load_scenario(ROOT / "sim" / "experiment3.py")
+    alone = replace(sc, clients=[c for c in sc.clients
+                                 if c.name in ("collision-avoidance", "navigator")])
+    for name, scenario in (("experiment1", alone), ("experiment3", sc)):
+        prep = prepare(scenario, seed=0)
+        prep.sim.run(120.0)
+        runs[name] = [(r["x"], r["y"], r["v"], r["w"]) for r in prep.sim.trace.records
+                      if r["kind"] == "motion"]
     assert len(runs["experiment1"]) > 10
     one, three = runs["experiment1"], runs["experiment3"]
     assert [m[2:] for m in three] == [m[2:] for m in one]
