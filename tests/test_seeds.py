@@ -30,7 +30,8 @@ def experiment2(request):
     return request.param, run_seeds(ROOT / "sim" / "experiment2.py", request.param, SEEDS)
 
 
-def test_experiment1_travels_without_collision_or_getting_stuck(experiment1):
+def test_experiment1_travels_safely_and_the_server_arbitrates(experiment1):
+    # one test per world, so that each world's ten runs are made once (by one xdist worker)
     world, rows = experiment1
     assert [r["collisions"] for r in rows] == [0] * 10
     # no 120 s window after the first minute in a box of 2 m diagonal
@@ -40,18 +41,6 @@ def test_experiment1_travels_without_collision_or_getting_stuck(experiment1):
     else:  # down the corridor and into its second leg, near the middle on straight runs
         assert min(r["y_max"] for r in rows) >= 8.0
         assert max(r["centre_offset"] for r in rows) <= 0.35
-
-
-def test_the_seeds_give_different_runs(experiment1):
-    # with sonar noise the ten runs are ten samples, not one run repeated
-    _, rows = experiment1
-    assert load_scenario(ROOT / "sim" / "experiment1.py").noise
-    assert len({r["distance"] for r in rows}) == 10
-    assert len({r["cells_visited"] for r in rows}) >= 4
-
-
-def test_experiment1_server_arbitrates_every_run(experiment1):
-    _, rows = experiment1
     # windows with two commands or more (a winner and notified losers in server.log) in
     # every run, and later lower-priority commands held off by a running motion. The issue
     # asks for 3 or more contested windows in every run; under noise that holds in 9 of the
@@ -61,6 +50,10 @@ def test_experiment1_server_arbitrates_every_run(experiment1):
     assert sum(c >= 3 for c in counts) >= 9
     assert sum(counts) / len(counts) >= 5
     assert min(r["held_windows"] for r in rows) >= 3
+    # with sonar noise the ten runs are ten samples, not one run repeated
+    assert load_scenario(ROOT / "sim" / "experiment1.py").noise
+    assert len({r["distance"] for r in rows}) == 10
+    assert len({r["cells_visited"] for r in rows}) >= 4
 
 
 def test_experiment2_reaches_the_goal_without_collision(experiment2):
