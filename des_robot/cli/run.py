@@ -44,12 +44,21 @@ def _cmd_run(args: argparse.Namespace) -> int:
         stem = Path(args.scenario).stem
         out = Path("out") / (f"{stem}-{args.world}" if args.world else stem)
     stall = None if args.stall == 0 else args.stall
+    settings: dict[str, str] = {}
+    for item in args.set or ():
+        name, eq, value = item.partition("=")
+        if not eq or not name.strip():
+            return error(f"--set {item}: expected NAME=VALUE")
+        if name.strip() in settings:
+            return error(f"--set {name.strip()}: given twice")
+        settings[name.strip()] = value
     try:
         with stop_on_signals(), \
                 progress_bar("simulating", enabled=sys.stderr.isatty()) as bar:
             result = run_scenario(args.scenario, out, world=args.world, seed=args.seed,
                                   until=args.until, progress=bar, wall_limit=args.wall_limit,
-                                  stall=stall, supervisors=args.supervise)
+                                  stall=stall, supervisors=args.supervise,
+                                  settings=settings)
     except RunStopped as exc:
         return error(f"run stopped at t={exc.t:.3f} s: {exc} (trace.jsonl, server.log and "
                      f"summary.json in {out})", EXIT_STOPPED.get(exc.reason, EXIT_FAILED))
@@ -63,6 +72,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
         return error(exc)
     wall, extra = result.wall_seconds, result.extra
     summary = result.summary
+    if "per_robot" in summary:  # a fleet
+        simulated = summary["simulated_time"]
+        print(f"{summary['scenario']} in {summary['world']}: {summary['robots']} robots, "
+              f"{simulated:.1f} s simulated in {wall:.2f} s "
+              f"({simulated / wall if wall > 0 else float('inf'):.1f}x real time), "
+              f"distance {summary['distance']:.1f} m, {summary['robot_robot']} robot-robot "
+              f"and {summary['robot_world']} robot-world contacts, "
+              f"{summary['stuck_robots']} robots stuck")
+        print(f"outputs in {out}/: trace.jsonl summary.json trajectory.png trajectory.svg "
+              f"robots/<name>/server.log robots/<name>/summary.json")
+        return EXIT_OK
     goal = (f"goal reached at {summary['goal_time']:.1f} s" if summary["goal_reached"]
             else "goal not reached")
     print(f"{summary['scenario']} in {summary['world']}: {summary['simulated_time']:.1f} s "
@@ -88,13 +108,16 @@ def register(sub: Any) -> None:
                     "end record giving the reason, and its summary is written.",
         epilog="examples:\n  des-robot run sim/experiment1.py\n"
                "  des-robot run sim/experiment1.py --world hallway --seed 3 --until 300 "
-               "--out out/e1-hall",
+               "--out out/e1-hall\n  des-robot run sim/fleet.py --set robots=100",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenario", help="path of a scenario file")
     p.add_argument("--world", help="world name or .json path (default: the scenario's)")
     p.add_argument("--seed", type=int, help="seed (default: the scenario's)")
     p.add_argument("--until", type=float, help="simulated seconds (default: the scenario's)")
     p.add_argument("--out", help="output directory (default: out/<scenario>[-<world>])")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="set a parameter the scenario declares (its scenario is a function "
+                        "whose keyword parameters are the names; repeatable)")
     p.add_argument("--supervise", action="append", metavar="NAME",
                    help="enforce the model's supervisor NAME in the run (repeatable; replaces "
                         "the scenario's supervisors=)")

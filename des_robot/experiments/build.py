@@ -29,7 +29,8 @@ def build_simulation(model: Model, world: World, start: Pose,
                      seed: int = 0, trace: Any = None, noise: Sequence[Any] = (),
                      stale: str = "keep", hold: str = "motion", record_scans: bool = True,
                      priorities: Mapping[str, PriorityFunction] | None = None,
-                     faults: FaultOptions | None = None) -> Simulation:
+                     faults: FaultOptions | None = None,
+                     env: Any = None) -> Simulation:
     """Build (not run) the simulation of ``model`` in ``world`` with the recipes' clients.
 
     Parameters
@@ -46,8 +47,9 @@ def build_simulation(model: Model, world: World, start: Pose,
         For clients that need one (the goal-directed client).
     timing : Timing, optional
         Time constants (the model's robot's if omitted, :meth:`Timing.for_robot`).
-    seed, trace, noise, stale, hold, record_scans, priorities, faults
-        As for :class:`~des_robot.runtime.system.Simulation`.
+    seed, trace, noise, stale, hold, record_scans, priorities, faults, env
+        As for :class:`~des_robot.runtime.system.Simulation` (``env``: a fleet's shared
+        environment).
 
     Returns
     -------
@@ -57,7 +59,7 @@ def build_simulation(model: Model, world: World, start: Pose,
     sim = Simulation(model, world, start, [], timing=timing or Timing.for_robot(model.robot),
                      seed=seed, trace=trace, priorities=priorities, noise=noise,
                      record_scans=record_scans, stale=stale, faults=faults,
-                     hold=hold)
+                     hold=hold, env=env)
     # load (or, on a machine's first run, compile) the sonar kernel now: a one-time cost of
     # the set-up, not of the run (des_robot.geometry.sonar.cone_jit)
     sim.ring.ranges(world, start)

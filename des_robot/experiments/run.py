@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -38,7 +38,8 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
                  progress: Callable[[float, float], None] | None = None,
                  plots: bool = True, wall_limit: float | None = None,
                  stall: float | None = None,
-                 supervisors: Sequence[str] | None = None) -> RunResult:
+                 supervisors: Sequence[str] | None = None,
+                 settings: Mapping[str, str] | None = None) -> RunResult:
     """Run a scenario file and write ``trace.jsonl``, ``server.log``, ``summary.json`` and plots.
 
     Returns a :class:`RunResult`. The trace is streamed while the run goes, so a failing run keeps
@@ -46,6 +47,8 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
     simulated clock advances (about every 5 simulated seconds). ``wall_limit`` and ``stall``
     are wall-clock seconds for :meth:`~des_robot.runtime.system.Simulation.run`.
     ``supervisors`` names the model's supervisors to enforce, instead of the scenario's own.
+    ``settings`` sets the scenario's declared parameters (``--set NAME=VALUE``). A fleet
+    scenario (``robots=``) writes the fleet's outputs instead (docs/fleet.md).
 
     Raises
     ------
@@ -54,7 +57,14 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
         ``trace.jsonl`` ends with an ``end`` record giving the reason, and ``server.log``
         and ``summary.json`` (with ``"stopped"``: the reason) are written; no plots.
     """
-    sc = load_scenario(path)
+    sc = load_scenario(path, settings)
+    if sc.robots:  # a fleet (docs/fleet.md)
+        from des_robot.experiments.fleet import run_fleet
+
+        summary, wall = run_fleet(sc, out, world=world, seed=seed, until=until,
+                                  progress=progress, plots=plots, wall_limit=wall_limit,
+                                  stall=stall)
+        return RunResult(summary, wall, [], Path(out))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     trace = Trace(out / "trace.jsonl")

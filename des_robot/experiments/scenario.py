@@ -26,6 +26,7 @@ from des_robot.runtime.params import Timing
 from des_robot.runtime.system import Simulation
 
 __all__ = [
+    "Member",
     "Prepared",
     "Scenario",
     "load_scenario",
@@ -33,6 +34,31 @@ __all__ = [
     "scenario_poses",
     "scenario_world",
 ]
+
+
+@dataclass(frozen=True)
+class Member:
+    """One robot of a fleet scenario: its name, start and, where they differ, model and clients.
+
+    Parameters
+    ----------
+    name : str
+        Unique within the fleet; every trace record of the robot carries it.
+    start : str or tuple
+        A pose name of the world, or ``(x, y[, heading_deg])``.
+    model : str, optional
+        Path of its model file, relative to the scenario file (default: the scenario's).
+    clients : sequence of ClientRecipe, optional
+        Its clients (default: the scenario's).
+    goal : str or tuple, optional
+        Its goal, for clients that need one (default: the scenario's).
+    """
+
+    name: str
+    start: str | tuple[float, ...]
+    model: str | None = None
+    clients: Sequence[ClientRecipe] | None = None
+    goal: str | tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -86,6 +112,9 @@ class Scenario:
     supervisors: Sequence[str] = ()
     """Names of the model's supervisors the server enforces in the run (``Model.supervisors``;
     see ``docs/supervisory.md``)."""
+    robots: Sequence[Member] = ()
+    """A fleet: the robots sharing the world, each with its own server, controller and
+    clients (none: the one robot of ``model``, ``start`` and ``clients``; docs/fleet.md)."""
     source: Path | None = None
 
     def __post_init__(self) -> None:
@@ -102,7 +131,7 @@ class Scenario:
             problems.append(f"name must be a non-empty string, got {self.name!r}")
         if not isinstance(self.model, (str, Path)):
             problems.append(f"model must be the path of a model file, got {self.model!r}")
-        if not isinstance(self.world, (str, Path)):
+        if not isinstance(self.world, (str, Path, World)):
             problems.append(f"world must be a world name or a .json path, got {self.world!r}")
         problems += _client_problems(self.clients)
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
@@ -123,6 +152,7 @@ class Scenario:
                 or not all(isinstance(n, str) for n in sups):
             problems.append(f"supervisors must be a list of supervisor names, got "
                             f"{self.supervisors!r}")
+        problems += _member_problems(self.robots)
         if problems:
             name = self.name if isinstance(self.name, str) else ""
             raise DeclarationError(problems, subject=f"scenario {name}" if name else "scenario")
@@ -150,16 +180,101 @@ def _client_problems(clients: Any) -> list[str]:
     return problems
 
 
-def load_scenario(path: str | Path) -> Scenario:
-    """Load the ``scenario`` a file defines.
+def _member_problems(robots: Any) -> list[str]:
+    """What is wrong with a scenario's ``robots`` (each entry named by its index)."""
+    if isinstance(robots, (str, bytes)) or not isinstance(robots, Sequence):
+        return [f"robots must be a list of Member(name, start, ...), got {robots!r}"]
+    problems: list[str] = []
+    seen: set[str] = set()
+    for i, m in enumerate(robots):
+        if not isinstance(m, Member):
+            problems.append(f"robots[{i}] is {m!r}, not a Member(name, start, ...)")
+        elif not isinstance(m.name, str) or not m.name or "/" in m.name:
+            problems.append(f"robots[{i}] has name {m.name!r}; a robot's name is a "
+                            f"non-empty string without '/'")
+        elif m.name in seen:
+            problems.append(f"two robots are named {m.name!r} (robots[{i}])")
+        else:
+            seen.add(m.name)
+            if m.clients is not None:
+                problems += [f"robots[{i}] ({m.name}): {p}" for p in
+                             _client_problems(m.clients)]
+    return problems
+
+
+def scenario_parameters(func: Callable[..., Any]) -> dict[str, Any]:
+    """The parameters a scenario function declares, with their defaults.
+
+    A scenario file may define ``scenario`` as a function whose keyword parameters (each
+    with a default) are what ``des-robot run --set NAME=VALUE`` sets.
+    """
+    import inspect
+
+    out: dict[str, Any] = {}
+    for name, p in inspect.signature(func).parameters.items():
+        out[name] = None if p.default is inspect.Parameter.empty else p.default
+    return out
+
+
+def _converted(name: str, text: str, default: Any) -> Any:
+    """``text`` as a value of the type of ``default`` (the parameter ``name``'s)."""
+    kind = type(default)
+    try:
+        if kind is bool:
+            low = text.strip().lower()
+            if low not in ("true", "false", "1", "0", "yes", "no", "on", "off"):
+                raise ValueError
+            return low in ("true", "1", "yes", "on")
+        if kind is int:
+            return int(text)
+        if kind is float:
+            value = float(text)
+            if not math.isfinite(value):
+                raise ValueError
+            return value
+    except ValueError:
+        what = {bool: "true or false", int: "a whole number",
+                float: "a finite number"}[kind]
+        raise ValueError(f"--set {name}={text}: {name} takes {what}") from None
+    return text
+
+
+def load_scenario(path: str | Path, settings: Mapping[str, str] | None = None) -> Scenario:
+    """Load the ``scenario`` a file defines (a ``Scenario``, or a function returning one).
+
+    ``settings`` (``--set NAME=VALUE``, values as text) are passed to a scenario function
+    as keyword arguments, each converted to the type of the parameter's default.
 
     Raises
     ------
     ModelLoadError
-        If the file cannot be loaded or defines no ``Scenario`` named ``scenario``.
+        If the file cannot be loaded or defines no ``Scenario`` named ``scenario``, or a
+        setting names no declared parameter or has a value of the wrong kind.
     """
     module = load_file(path)
     sc = getattr(module, "scenario", None)
+    settings = dict(settings or {})
+    if callable(sc) and not isinstance(sc, Scenario):
+        declared = scenario_parameters(sc)
+        args: dict[str, Any] = {}
+        for name, text in settings.items():
+            if name not in declared:
+                raise ModelLoadError(f"--set {name}: {path} declares no parameter {name!r} "
+                                     f"(it declares {sorted(declared)!r})")
+            try:
+                args[name] = _converted(name, text, declared[name])
+            except ValueError as exc:
+                raise ModelLoadError(str(exc)) from None
+        try:
+            sc = sc(**args)
+        except (DesRobotError, ValueError, TypeError) as exc:
+            text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+            call = ", ".join(f"{k}={v!r}" for k, v in args.items())
+            raise ModelLoadError(f"{path}: scenario({call}): {text}") from None
+    elif settings:
+        name = next(iter(settings))
+        raise ModelLoadError(f"--set {name}: {path} declares no parameters (its scenario is "
+                             f"a Scenario, not a function of parameters)")
     if not isinstance(sc, Scenario):
         raise ModelLoadError(f"{path}: defines no `scenario = Scenario(...)`")
     return dataclasses.replace(sc, source=Path(path).resolve())
@@ -200,7 +315,9 @@ def scenario_world(sc: Scenario, name: str | None = None) -> World:
     (:func:`~des_robot.geometry.world_io.world_dirs`).
     """
     base = sc.source.parent if sc.source is not None else Path.cwd()
-    text = name or sc.world
+    if isinstance(sc.world, World) and name is None:
+        return sc.world  # made by code (a fleet's tiled labs, say)
+    text = name or str(sc.world)
     if text.endswith(".json") or "/" in text or "\\" in text:
         path = Path(text)
         return load_world(path if path.is_absolute() or name is not None else base / path)

@@ -165,6 +165,8 @@ def first_contact(
         raise ValueError(f"tol must be > 0, got {tol!r}")
     from des_robot.geometry.sweep import point_clearance, translation_contact
 
+    if len(world.segments) > _LOCAL_ABOVE and motion.kind != "stop":
+        return _first_contact_local(world, pose, motion, duration, body, tol)
     # the disc round the centre through the corners: if no wall comes within it and its
     # centre is in free space, the footprint (inside it) is free, and so is every rotation
     # in place; only otherwise is the footprint itself tested
@@ -186,6 +188,46 @@ def first_contact(
             return a
         mid = 0.5 * (a + b)
         stack += [(mid, b), (a, mid)]  # earlier half on top: searched first
+    return None
+
+
+_LOCAL_ABOVE = 512
+"""Worlds of more segments (a fleet's tiled labs, say) are searched only near the motion."""
+
+
+def _first_contact_local(world: World, pose: Pose, motion: Motion, duration: float,
+                         body: Body, tol: float) -> float | None:
+    """:func:`first_contact` in a large world: only the segments near the motion count.
+
+    Every footprint position of the motion lies in the box round the start and end
+    centres grown by the body's radius (a rotation stays in the disc round its centre), so
+    a segment whose bounding box misses that box cannot be touched, and every world vertex
+    inside it is an end of a segment that meets it.
+    """
+    from des_robot.geometry.sweep import segments_translation_contact
+
+    r = body.radius
+    end = pose_at(pose, motion, duration)
+    box = (min(pose.x, end.x) - r, min(pose.y, end.y) - r,
+           max(pose.x, end.x) + r, max(pose.y, end.y) + r)
+    idx = world.segments_near(box)
+    if len(idx) == 0:
+        return None  # nothing near (the start is free: the caller checked it when it began)
+    segs = np.ascontiguousarray(world.segments[idx])
+    if world.collides(footprint(pose, body)):
+        return 0.0
+    if motion.kind == "translate":
+        hit = segments_translation_contact(segs, pose, motion.v, duration, body=body)
+        return None if hit is None else max(0.0, hit - tol / 2)
+    stack = [(0.0, duration)]
+    while stack:
+        a, b = stack.pop()
+        if not world.collides(swept(pose_at(pose, motion, a), motion, b - a, body=body)):
+            continue
+        if b - a <= tol:
+            return a
+        mid = 0.5 * (a + b)
+        stack += [(mid, b), (a, mid)]
     return None
 
 

@@ -14,7 +14,7 @@ from des_robot.geometry.sonar.cone_jit import sweep_kernels, world_arrays
 if TYPE_CHECKING:
     from des_robot.geometry.world import World
 
-__all__ = ["point_clearance", "translation_contact"]
+__all__ = ["point_clearance", "segments_translation_contact", "translation_contact"]
 
 _F = NDArray[np.float64]
 
@@ -87,3 +87,27 @@ def translation_contact(world: World, pose: Pose, v: float, duration: float, *,
     if dist > reach:
         return None
     return dist / abs(v)
+
+
+def segments_translation_contact(segs: _F, pose: Pose, v: float, duration: float, *,
+                                 body: Body = LABMATE) -> float | None:
+    """:func:`translation_contact` against the segments ``segs`` (m, 4) alone.
+
+    Their vertices are both ends of every segment; used for the few segments near a motion
+    in a large world.
+    """
+    if v == 0 or duration <= 0:
+        return None
+    u = np.array([math.cos(pose.heading), math.sin(pose.heading)]) * math.copysign(1.0, v)
+    reach = abs(v) * duration
+    corners = np.ascontiguousarray(_corners(pose, body))
+    verts = np.ascontiguousarray(np.vstack((segs[:, :2], segs[:, 2:])))
+    kernels = sweep_kernels()
+    if kernels is not None:
+        dist = float(kernels[0](corners, float(u[0]), float(u[1]), segs, verts))
+    else:
+        d1 = _ray_hits(corners, u, segs).min(initial=math.inf)
+        edges = np.hstack((corners, np.roll(corners, -1, axis=0)))
+        d2 = _ray_hits(verts, -u, edges).min(initial=math.inf)
+        dist = float(min(d1, d2))
+    return None if dist > reach else dist / abs(v)

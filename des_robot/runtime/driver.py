@@ -102,8 +102,10 @@ class SimulatedLabmate:
         self.keep_history = 2.0
         self.on_done: Callable[[], None] = lambda: None
         """Called when a bounded motion has finished."""
-        self.on_contact: Callable[[str, Pose], None] = lambda side, pose: None
-        """Called with ``"front"`` or ``"back"`` and the pose when the footprint touches."""
+        self.on_contact: Callable[..., None] = lambda side, pose, other=None: None
+        """Called with ``"front"`` or ``"back"`` and the pose when the footprint touches the
+        world; with the side (``"left"`` and ``"right"`` too), the pose and the other robot's
+        name when it touches another robot (:meth:`touch`)."""
         self.on_segment: Callable[[Segment], None] = lambda seg: None
         """Called whenever a new segment starts (for the trace)."""
         self._gen = 0
@@ -204,6 +206,14 @@ class SimulatedLabmate:
         self._gen += 1
         self._new_segment(Segment(end, self.env.now, Motion.translate(0.0), math.inf))
         self.on_done()
+
+    def touch(self, side: str, other: str) -> None:
+        """Stop at once: the body has touched another robot, ``other``, on ``side``."""
+        pose = self.get_position()
+        self._gen += 1
+        self._remaining = math.inf
+        self._new_segment(Segment(pose, self.env.now, Motion.translate(0.0), math.inf))
+        self.on_contact(side, pose, other)
 
     def _contact(self) -> None:
         seg = self.segment

@@ -106,6 +106,9 @@ class Simulation:
     faults : FaultOptions, optional
         The server's fault tolerance, message faults and the watchdog (all off by default
         but the watchdog; see :mod:`des_robot.runtime.faults`).
+    env : simpy.Environment, optional
+        The environment to live in (a fresh one if omitted); a fleet
+        (:class:`~des_robot.runtime.fleet.Fleet`) puts all its robots in one.
     """
 
     def __init__(self, model: Model, world: World, start: Pose, clients: Iterable[ClientDef],
@@ -114,14 +117,15 @@ class Simulation:
                  noise: Sequence[NoiseModel] = (),
                  record_scans: bool = True, stale: str = "keep", hold: str = "motion",
                  stuck: StuckRule | None = StuckRule(),
-                 faults: FaultOptions | None = None) -> None:
+                 faults: FaultOptions | None = None,
+                 env: simpy.Environment | None = None) -> None:
         self.model = model
         self.world = world
         self.robot = robot = robot_of(model)
         self.timing = timing or Timing.for_robot(robot)
         self.seed = seed
         self.trace = trace or Trace()
-        self.env = env = simpy.Environment()
+        self.env = env = simpy.Environment() if env is None else env
         self.ring = ring_for(model)
         self.schedule = FiringSchedule.for_ring(self.ring, n_groups=self.timing.n_groups,
                                                 v_s=self.timing.v_s)
@@ -148,6 +152,10 @@ class Simulation:
                     if self.timing.processors else None)
         """The processors the clients share, or ``None`` (one each)."""
         self.goal_time: float | None = None
+        self.sightings: Callable[[list[tuple[float, Pose, Sequence[int]]], np.ndarray],
+                                 None] | None = None
+        """What else the ring sees besides the world (a fleet's other robots): called
+        with the firings ``(time, pose, group)`` and the readings to lower in place."""
         self._stop = env.event()
         self.driver.on_done = self._on_done
         self.driver.on_contact = self._on_contact
@@ -280,13 +288,16 @@ class Simulation:
         poses = [(self.driver.pose_at_time(t), g) for t, g in firings]
         if not self.noise:
             self.ring.read_into(self.world, poses, values)
-            return
-        for pose, group in poses:  # the models need the whole scan (incidence angles)
-            scan = self.ring.scan(self.world, pose)
-            readings = scan.ranges.copy()
-            for nm in self.noise:
-                readings = nm.apply(readings, scan, self.ring, self._noise_rng)
-            values[list(group)] = self.ring.clip(readings)[list(group)]
+        else:
+            for pose, group in poses:  # the models need the whole scan (incidence angles)
+                scan = self.ring.scan(self.world, pose)
+                readings = scan.ranges.copy()
+                for nm in self.noise:
+                    readings = nm.apply(readings, scan, self.ring, self._noise_rng)
+                values[list(group)] = self.ring.clip(readings)[list(group)]
+        if self.sightings is not None:
+            self.sightings([(t, p, g) for (t, _), (p, g) in zip(firings, poses, strict=True)],
+                           values)
 
     def _sonar(self) -> Generator[simpy.Event, Any, None]:
         # The ring fires on a fixed schedule, so one event per cycle suffices: each group's
@@ -341,8 +352,12 @@ class Simulation:
         if done is not None and self.controller.event(done):
             self._broadcast_event(done)
 
-    def _on_contact(self, side: str, pose: Pose) -> None:
-        self.trace.emit(self.env.now, "collision", x=pose.x, y=pose.y, side=side)
+    def _on_contact(self, side: str, pose: Pose, other: str | None = None) -> None:
+        if other is None:
+            self.trace.emit(self.env.now, "collision", x=pose.x, y=pose.y, side=side)
+        else:
+            self.trace.emit(self.env.now, "collision", x=pose.x, y=pose.y, side=side,
+                            other=other)
         bumpers = self.robot.bumpers
         if side in bumpers.sides:
             self.controller.emergency(f"{side}-bumper", Command("STOP"), bumpers.event)

@@ -10,7 +10,7 @@ from typing import IO, Any
 
 import orjson
 
-__all__ = ["Trace", "read_trace"]
+__all__ = ["RobotTrace", "Trace", "read_trace"]
 
 
 def _round(value: float) -> float | None:
@@ -223,6 +223,44 @@ class Trace:
         if self._fh is not None:
             self._fh.close()
             self._fh = None
+
+
+class RobotTrace(Trace):
+    """One robot's records in a fleet: each carries ``robot`` (after ``t`` and ``kind``).
+
+    The records are kept here (for the robot's own summary and server log) and written to
+    the fleet's shared file, in the order they happen; the fleet flushes that file.
+
+    Parameters
+    ----------
+    robot : str
+        The robot's name.
+    shared : Trace
+        The fleet's trace, whose file the records are written to.
+    keep : bool
+        Whether to keep this robot's records in :attr:`records`.
+    """
+
+    def __init__(self, robot: str, shared: Trace, *, keep: bool = True) -> None:
+        super().__init__(keep=keep, flush_every=math.inf)
+        self.robot = robot
+        """The robot's name."""
+        self.shared = shared
+        """The fleet's trace."""
+        self._fh = shared._fh
+
+    def emit(self, t: float, kind: str, **fields: Any) -> dict[str, Any]:
+        """Record one happening of this robot (with its name) and return the record."""
+        self.shared.counts[kind] = self.shared.counts.get(kind, 0) + 1
+        return super().emit(t, kind, robot=self.robot, **fields)
+
+    def write_raw(self, t: float, kind: str, key: str, values: list[float]) -> None:
+        """Record ``{t, kind, robot, key: values}``."""
+        self.emit(t, kind, **{key: values})
+
+    def close(self) -> None:
+        """Stop writing (the fleet closes the shared file)."""
+        self._fh = None
 
 
 def read_trace(path: str | Path) -> Iterator[dict[str, Any]]:

@@ -407,6 +407,36 @@ class SonarRing:
         kernel(xyh, cones.pose_of, cones.angle_of, self.mount_radius, self.theta, segments,
                idx, self.y_min, self.y_max, slots, out)
 
+    def lower_into(self, segments: _F, pose: Pose, group: Sequence[int], out: _F) -> None:
+        """Lower ``out`` at the transducers of ``group`` to what they read of ``segments``.
+
+        ``segments`` (m, 4) are more walls seen from ``pose`` on top of what ``out`` already
+        holds (a fleet's other robots, their outlines at the firing's instant): each reading
+        becomes the smaller of the two, which is the reading of the union (clipping is
+        monotone).
+        """
+        if len(segments) == 0:
+            return
+        grp = group if type(group) is tuple else tuple(int(i) for i in group)
+        segs = np.ascontiguousarray(segments, dtype=float)
+        kernels = compiled()
+        if kernels is not None:
+            cones = self._cones((grp,))
+            tmp = np.empty(len(grp))
+            kernels[0](np.array([(pose.x, pose.y, pose.heading)]), cones.pose_of,
+                       cones.angle_of, self.mount_radius, self.theta, segs,
+                       np.arange(len(segs), dtype=np.intp), self.y_min, self.y_max,
+                       cones.flat, tmp)
+        else:
+            from des_robot.geometry.sonar.cone import cone_distances
+
+            apex, axis = self.apexes(pose)
+            sel = list(grp)
+            d, _, _ = cone_distances(apex[sel], axis[sel], self.theta, segs)
+            tmp = self.clip(d)
+        sel = list(grp)
+        out[sel] = np.minimum(out[sel], tmp)
+
     def _cones(self, groups: tuple[tuple[int, ...], ...]) -> _Cones:
         """The :class:`_Cones` of firings of these groups (cached per list of groups)."""
         cache = self.__dict__.setdefault("_compiled_cones", {})

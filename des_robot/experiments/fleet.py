@@ -1,0 +1,229 @@
+"""Fleet scenarios: build every robot of a scenario's ``robots`` on one environment, run, write.
+
+A fleet run writes into its output folder ``trace.jsonl`` (every robot's records, each naming
+its robot, in the order they happen), ``summary.json`` (the fleet's totals and one summary
+per robot), ``trajectory.png``/``.svg`` (every path) and, per robot, ``robots/<name>/``
+holding its ``server.log`` and ``summary.json``. docs/fleet.md describes them.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import simpy
+
+from des_robot.core.loader import load_model
+from des_robot.core.model import Model
+from des_robot.errors import DesRobotError, ModelLoadError, RunStopped, _ProblemList
+from des_robot.experiments.build import build_simulation
+from des_robot.experiments.scenario import (
+    Member,
+    Scenario,
+    _pose,
+    _shown,
+    scenario_world,
+)
+from des_robot.geometry import Pose, World, footprint, random_free_poses
+from des_robot.geometry.robot import body_for
+from des_robot.geometry.tiling import tile_origin, tiled
+from des_robot.runtime.fleet import Fleet
+from des_robot.runtime.params import Timing
+from des_robot.runtime.system import Simulation
+from des_robot.trace.fleet import fleet_summary, plot_fleet
+from des_robot.trace.records import RobotTrace, Trace
+from des_robot.trace.summary import server_log, summarize
+
+__all__ = ["PreparedFleet", "lab_fleet", "prepare_fleet", "robot_seed", "run_fleet"]
+
+
+def robot_seed(seed: int, k: int) -> int:
+    """The seed of the ``k``-th robot of a fleet run under ``seed`` (robot 0 gets ``seed``)."""
+    return seed + 1_000_003 * k
+
+
+@dataclass(frozen=True)
+class PreparedFleet:
+    """A fleet scenario made concrete: the world, the fleet and each robot's model."""
+
+    scenario: Scenario
+    world: World
+    fleet: Fleet
+    models: dict[str, Model]
+    goals: dict[str, tuple[float, float] | None]
+
+    @property
+    def sims(self) -> dict[str, Simulation]:
+        """Each robot's simulation, by name."""
+        return dict(zip(self.fleet.names, self.fleet.sims, strict=True))
+
+
+def prepare_fleet(sc: Scenario, *, world: str | None = None, seed: int | None = None,
+                  trace: Trace | None = None) -> PreparedFleet:
+    """Build every robot of ``sc.robots`` on one environment, in one world (not run).
+
+    Raises
+    ------
+    ModelLoadError
+        Naming the scenario file (and the robot) when a robot cannot be built.
+    """
+    base = sc.source.parent if sc.source is not None else Path.cwd()
+    shared = trace or Trace()
+    run_seed = sc.seed if seed is None else seed
+    cache: dict[str, Model] = {}
+    models: dict[str, Model] = {}
+    goals: dict[str, tuple[float, float] | None] = {}
+    try:
+        w = scenario_world(sc, world)
+    except (DesRobotError, ValueError, TypeError) as exc:
+        raise _named(sc, None, exc) from exc
+    env = simpy.Environment()
+    fleet = Fleet(w, env=env, trace=shared)
+    for k, m in enumerate(sc.robots):
+        path = m.model or sc.model
+        if path not in cache:
+            cache[path] = load_model(base / path)
+        model = cache[path]
+        try:
+            start = _pose(w, m.start, f"robot {m.name!r}: start")
+            if not w.contains_free(footprint(start, body_for(model))):
+                raise ValueError(f"robot {m.name!r} starts inside an obstacle or outside "
+                                 f"world {w.name!r} at ({start.x:g}, {start.y:g})")
+            goal_of = m.goal if m.goal is not None else sc.goal
+            goal = None
+            if goal_of is not None:
+                g = _pose(w, goal_of, f"robot {m.name!r}: goal")
+                goal = (g.x, g.y)
+            t = Timing.for_robot(model.robot, **sc.timing)
+            sim = build_simulation(model, w, start, sc.clients if m.clients is None
+                                   else m.clients, goal=goal, timing=t,
+                                   seed=robot_seed(run_seed, k),
+                                   trace=RobotTrace(m.name, shared), noise=sc.noise,
+                                   stale=sc.stale, faults=sc.faults, hold=sc.hold,
+                                   record_scans=False, env=env)
+            fleet.add(m.name, sim)
+        except ModelLoadError:
+            raise
+        except (DesRobotError, ValueError, TypeError) as exc:
+            raise _named(sc, m.name, exc) from exc
+        models[m.name] = model
+        goals[m.name] = goal
+    return PreparedFleet(sc, w, fleet, models, goals)
+
+
+def _named(sc: Scenario, robot: str | None, exc: BaseException) -> BaseException:
+    text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+    where = _shown(sc.source) if sc.source is not None else f"scenario {sc.name}"
+    return ModelLoadError(f"{where}: {text}")
+
+
+def run_fleet(sc: Scenario, out: str | Path, *, world: str | None = None,
+              seed: int | None = None, until: float | None = None,
+              progress: Callable[[float, float], None] | None = None, plots: bool = True,
+              wall_limit: float | None = None, stall: float | None = None
+              ) -> tuple[dict[str, Any], float]:
+    """Run a fleet scenario and write its outputs; return (the fleet summary, wall seconds)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    shared = Trace(out / "trace.jsonl")
+    try:
+        prep = prepare_fleet(sc, world=world, seed=seed, trace=shared)
+    except BaseException:
+        shared.close()
+        raise
+    horizon = sc.until if until is None else until
+    tick = None if progress is None else (lambda now: progress(now, horizon))
+    wall = time.perf_counter()
+    stopped: str | None = None
+    try:
+        prep.fleet.run(horizon, progress=tick, wall_limit=wall_limit, stall=stall)
+    except RunStopped as exc:
+        stopped = exc.reason
+        raise
+    finally:
+        wall = time.perf_counter() - wall
+        summary = write_fleet_outputs(prep, out, horizon, stopped=stopped,
+                                      plots=plots and stopped is None)
+    return summary, wall
+
+
+def write_fleet_outputs(prep: PreparedFleet, out: Path, horizon: float, *,
+                        stopped: str | None = None, plots: bool = True) -> dict[str, Any]:
+    """``summary.json``, ``robots/<name>/{server.log,summary.json}`` and the plot."""
+    per_robot: dict[str, dict[str, Any]] = {}
+    records: dict[str, list[dict[str, Any]]] = {}
+    for name, sim in prep.sims.items():
+        recs = sim.trace.records
+        records[name] = recs
+        aut = prep.models[name].automaton
+        s = {"robot": name, "model": prep.models[name].name,
+             **summarize(recs, body=body_for(prep.models[name]),
+                         fault_states=tuple(n for n, st in aut.states.items() if st.fault)),
+             "until": horizon}
+        s["robot_robot"] = sum(1 for r in recs if r["kind"] == "collision" and "other" in r)
+        s["robot_world"] = sum(1 for r in recs if r["kind"] == "collision"
+                               and "other" not in r)
+        per_robot[name] = s
+        folder = out / "robots" / name
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / "server.log").write_text(server_log(recs), encoding="utf-8")
+        (folder / "summary.json").write_text(json.dumps(s, indent=2) + "\n",
+                                             encoding="utf-8")
+    total = {"scenario": prep.scenario.name, "world": prep.world.name,
+             "seed": next(iter(per_robot.values()))["seed"] if per_robot else None,
+             "simulated_time": prep.fleet.env.now, "until": horizon,
+             **fleet_summary(per_robot, records),
+             "per_robot": {n: {k: s[k] for k in ("distance", "robot_robot", "robot_world",
+                                                   "stuck_time", "selections")}
+                           for n, s in per_robot.items()}}
+    if stopped is not None:
+        total["stopped"] = stopped
+    (out / "summary.json").write_text(json.dumps(total, indent=2) + "\n", encoding="utf-8")
+    if plots:
+        plot_fleet(prep.world, records, [out / "trajectory.png", out / "trajectory.svg"],
+                   title=f"{prep.scenario.name}: {len(records)} robots in "
+                         f"{prep.world.name} (seed {total['seed']})")
+    return total
+
+
+LAB_DOORS = {"door_y": (4.5, 5.7), "door_x": (8.6, 9.8)}
+"""Where the lab's walls can have a doorway (no furniture in the way, sim/worlds/lab.json)."""
+
+
+def lab_fleet(lab: World, robots: int, *, per_lab: int = 1, seed: int = 0
+              ) -> tuple[World, list[Member]]:
+    """Tiled labs for ``robots`` robots, ``per_lab`` to a lab, and their members.
+
+    The first robot of each lab starts at the lab's ``start`` pose; the others at free
+    poses of their lab drawn with ``seed``, apart from every other robot's footprint by at
+    least 0.2 m (heading drawn too).
+    """
+    if robots < 1 or per_lab < 1:
+        raise ValueError(f"robots and per_lab must be >= 1, got {robots!r}, {per_lab!r}")
+    labs = math.ceil(robots / per_lab)
+    world, cols = tiled(lab, labs, door_y=LAB_DOORS["door_y"], door_x=LAB_DOORS["door_x"],
+                        name=f"labs-x{labs}")
+    rng = np.random.default_rng(seed)
+    body_r = 0.54
+    members: list[Member] = []
+    for k in range(labs):
+        dx, dy = tile_origin(lab, k, cols)
+        poses: list[Pose] = []
+        first = lab.pose("start")
+        poses.append(first)
+        want = min(per_lab, robots - k * per_lab)
+        while len(poses) < want:
+            cand = random_free_poses(lab, 1, rng)[0]
+            if all(math.hypot(cand.x - p.x, cand.y - p.y) > 2 * body_r + 0.2 for p in poses):
+                poses.append(cand)
+        for n, p in enumerate(poses):
+            members.append(Member(f"r{k * per_lab + n:04d}",
+                                  (p.x + dx, p.y + dy, math.degrees(p.heading))))
+    return world, members
+

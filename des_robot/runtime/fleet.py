@@ -1,0 +1,295 @@
+"""Several robots in one world and one SimPy environment, each with the paper's scheme.
+
+A :class:`Fleet` owns the shared environment, the world and a spatial index of the robots'
+poses; each robot is a whole :class:`~des_robot.runtime.system.Simulation` (its own model,
+sonar ring, clients, server and controller) built on the fleet's environment. The fleet adds
+what the robots are to each other:
+
+* **seeing.** Every firing of a robot's ring also sees the other robots' outlines at the
+  firing's own instant (their poses are closed-form along their segments), through the same
+  cone kernel as the walls (:meth:`~des_robot.geometry.SonarRing.lower_into`);
+* **touching.** Every pair of robots that could touch before the next refresh of the index
+  is watched: its first contact is predicted from the two current segments
+  (:func:`~des_robot.geometry.pair.pair_contact`) and re-predicted whenever either robot
+  starts a new segment. At contact both robots stop, and each writes a ``collision`` record
+  naming the other and the side it was touched on; a touch on a bumper side steps the
+  model's bumper event, as a wall does.
+
+The index is a uniform grid of the robots' centres, rebuilt every ``refresh`` simulated
+seconds: no point of a robot moves faster than its fastest point speed (its top speed, or its
+turn rate times its radius), so a robot farther than the watch distance cannot be reached
+before the next rebuild, and nothing is ever compared with every other robot.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+import simpy
+
+from des_robot.errors import DesRobotError, SimulationError
+from des_robot.geometry import Pose, World, footprint, pose_at
+from des_robot.geometry.pair import contact_side, pair_contact
+from des_robot.geometry.robot import body_for
+from des_robot.runtime.driver import Segment
+from des_robot.runtime.system import Simulation
+from des_robot.runtime.watchdog import StopRun, wall_clock
+from des_robot.trace.records import Trace
+
+__all__ = ["Fleet"]
+
+
+class Fleet:
+    """Robots in one world, one environment: they see and touch each other.
+
+    Parameters
+    ----------
+    world : World
+        The world they share.
+    env : simpy.Environment, optional
+        The environment (a fresh one if omitted); build each robot's simulation on
+        :attr:`env` and :meth:`add` it.
+    trace : Trace, optional
+        The fleet's trace (its file gets every robot's records, each naming its robot).
+    refresh : float
+        Simulated seconds between rebuilds of the spatial index.
+    """
+
+    def __init__(self, world: World, *, env: simpy.Environment | None = None,
+                 trace: Trace | None = None, refresh: float = 2.0) -> None:
+        if not refresh > 0:
+            raise ValueError(f"refresh must be > 0 simulated seconds, got {refresh!r}")
+        self.world = world
+        self.env = env or simpy.Environment()
+        self.trace = trace or Trace()
+        self.refresh = float(refresh)
+        self.names: list[str] = []
+        self.sims: list[Simulation] = []
+        self._bodies: list[Any] = []
+        self._radius: list[float] = []
+        self._local: list[list[tuple[float, float]]] = []
+        self._speed: list[float] = []
+        self._watch: list[set[int]] = []
+        self._seen: list[list[int]] = []
+        self._gen: dict[tuple[int, int], int] = {}
+        self._started = False
+        self._poses: dict[int, tuple[Pose, list[tuple[float, float, float, float]]]] = {}
+        self._poses_at = math.nan
+        self.contacts = 0
+        """Robot-robot contacts so far (each pair's touch once)."""
+        self.pair_checks = 0
+        """Pair predictions made (for the benchmark's account of where the time goes)."""
+
+    # -- building ------------------------------------------------------------------------
+    def add(self, name: str, sim: Simulation) -> None:
+        """Add a robot (its simulation built on :attr:`env`) under a unique ``name``."""
+        if sim.env is not self.env:
+            raise ValueError(f"robot {name!r}: its simulation is not on the fleet's "
+                             f"environment")
+        if name in self.names:
+            raise ValueError(f"two robots are named {name!r}")
+        if self._started:
+            raise ValueError("robots are added before the fleet runs")
+        i = len(self.sims)
+        body = body_for(sim.robot)
+        start = sim.driver.get_position()
+        fp = footprint(start, body)
+        for j, other in enumerate(self.sims):
+            if footprint(other.driver.get_position(), self._bodies[j]).intersects(fp):
+                raise ValueError(f"robot {name!r} starts on robot {self.names[j]!r} at "
+                                 f"({start.x:g}, {start.y:g})")
+        self.names.append(name)
+        self.sims.append(sim)
+        self._bodies.append(body)
+        self._radius.append(body.radius)
+        self._local.append([(float(x), float(y)) for x, y in body.corners()])
+        self._speed.append(max(sim.timing.v_r, sim.timing.w_r * body.radius))
+        self._watch.append(set())
+        self._seen.append([])
+        trace_segment = sim.driver.on_segment
+
+        def moved(seg: Segment, i: int = i) -> None:
+            trace_segment(seg)
+            if self._started:
+                self._replan(i)
+
+        sim.driver.on_segment = moved
+        sim.sightings = lambda firings, values, i=i: self._sightings(i, firings, values)
+
+    # -- the index -----------------------------------------------------------------------
+    def _positions(self) -> np.ndarray:
+        return np.array([(p.x, p.y) for p in (s.driver.get_position() for s in self.sims)])
+
+    def _reach(self) -> tuple[float, float]:
+        """(watch distance for contact, seeing distance for the sonar) between centres."""
+        r = max(b.radius for b in self._bodies)
+        s = max(self._speed)
+        watch = 2 * r + 2 * s * self.refresh
+        cycle = max(sim.schedule.cycle for sim in self.sims)
+        ymax = max(sim.ring.y_max + sim.ring.mount_radius for sim in self.sims)
+        seen = ymax + r + 2 * s * (self.refresh + 2 * cycle)
+        return watch, seen
+
+    @staticmethod
+    def _near(xy: np.ndarray, cell: float) -> list[list[int]]:
+        """Per robot, the others whose centres are within ``cell`` (uniform grid hash)."""
+        keys = np.floor(xy / cell).astype(np.int64)
+        grid: dict[tuple[int, int], list[int]] = {}
+        for k, (cx, cy) in enumerate(keys.tolist()):
+            grid.setdefault((cx, cy), []).append(k)
+        out: list[list[int]] = []
+        c2 = cell * cell
+        xs, ys = xy[:, 0].tolist(), xy[:, 1].tolist()
+        for k, (cx, cy) in enumerate(keys.tolist()):
+            found = []
+            x, y = xs[k], ys[k]
+            for gx in (cx - 1, cx, cx + 1):
+                for gy in (cy - 1, cy, cy + 1):
+                    for j in grid.get((gx, gy), ()):
+                        if j != k and (xs[j] - x) ** 2 + (ys[j] - y) ** 2 <= c2:
+                            found.append(j)
+            found.sort()
+            out.append(found)
+        return out
+
+    def _rebuild(self) -> None:
+        xy = self._positions()
+        watch, seen = self._reach()
+        near = self._near(xy, watch)
+        for i, now in enumerate(near):
+            keep = set(now)
+            for j in self._watch[i] - keep:  # out of reach until the next rebuild
+                key = (min(i, j), max(i, j))
+                self._gen[key] = self._gen.get(key, 0) + 1
+            for j in sorted(keep - self._watch[i]):
+                if j > i:  # the pair's other robot finds it too (the distance is symmetric)
+                    self._plan(i, j)
+            self._watch[i] = keep
+        self._seen = self._near(xy, seen)
+
+    def _index(self) -> Any:
+        while True:
+            self._rebuild()
+            yield self.env.timeout(self.refresh)
+
+    # -- touching ------------------------------------------------------------------------
+    def _replan(self, i: int) -> None:
+        for j in sorted(self._watch[i]):
+            self._plan(min(i, j), max(i, j))
+
+    def _plan(self, i: int, j: int) -> None:
+        key = (i, j)
+        gen = self._gen[key] = self._gen.get(key, 0) + 1
+        a, b = self.sims[i].driver.segment, self.sims[j].driver.segment
+        still_a = a.motion.v == 0.0 and a.motion.w == 0.0
+        still_b = b.motion.v == 0.0 and b.motion.w == 0.0
+        if still_a and still_b:
+            return
+        now = self.env.now
+        left = min(a.t0 + a.duration - now, b.t0 + b.duration - now)
+        if not left > 0:
+            return  # a segment ends now: its successor plans again
+        self.pair_checks += 1
+        pa = pose_at(a.pose, a.motion, now - a.t0)
+        pb = pose_at(b.pose, b.motion, now - b.t0)
+        hit = pair_contact(pa, a.motion, self._bodies[i], pb, b.motion, self._bodies[j],
+                           left)
+        if hit is None:
+            return
+        ev = self.env.timeout(hit)
+        ev.callbacks.append(lambda _e: self._touch(i, j) if self._gen.get(key) == gen
+                            else None)
+
+    def _touch(self, i: int, j: int) -> None:
+        di, dj = self.sims[i].driver, self.sims[j].driver
+        pi, pj = di.get_position(), dj.get_position()
+        fi, fj = footprint(pi, self._bodies[i]), footprint(pj, self._bodies[j])
+        side_i = contact_side(pi, self._bodies[i], fj)
+        side_j = contact_side(pj, self._bodies[j], fi)
+        self.contacts += 1
+        di.touch(side_i, self.names[j])
+        dj.touch(side_j, self.names[i])
+
+    # -- seeing --------------------------------------------------------------------------
+    def _sightings(self, i: int, firings: list[tuple[float, Pose, Sequence[int]]],
+                   values: np.ndarray) -> None:
+        seen = self._seen[i]
+        if not seen:
+            return
+        ring = self.sims[i].ring
+        reach = ring.mount_radius
+        radius = self._radius
+        memo = self._poses
+        for t, pose, group in firings:
+            if t != self._poses_at:  # every robot's ring fires at the same instants
+                memo.clear()
+                self._poses_at = t
+            far = float(values[list(group)].max()) + reach
+            rows: list[tuple[float, float, float, float]] = []
+            for j in seen:
+                hit = memo.get(j)
+                if hit is None:
+                    hit = memo[j] = self._outline(j, t)
+                pj = hit[0]
+                # nearer than the farthest reading of the group, or it cannot change one
+                if math.hypot(pj.x - pose.x, pj.y - pose.y) - radius[j] < far:
+                    rows += hit[1]
+            if rows:
+                ring.lower_into(np.array(rows), pose, group, values)
+
+    def _outline(self, j: int, t: float) -> tuple[Pose, list[tuple[float, float, float,
+                                                                   float]]]:
+        """Robot ``j``'s pose at ``t`` and its outline's edges (x1, y1, x2, y2) there."""
+        p = self.sims[j].driver.pose_at_time(t)
+        c, s = math.cos(p.heading), math.sin(p.heading)
+        pts = [(p.x + c * x - s * y, p.y + s * x + c * y) for x, y in self._local[j]]
+        edges = [(*pts[k], *pts[(k + 1) % len(pts)]) for k in range(len(pts))]
+        return p, edges
+
+    # -- running -------------------------------------------------------------------------
+    def run(self, until: float, *, progress: Callable[[float], None] | None = None,
+            chunk: float = 5.0, wall_limit: float | None = None,
+            stall: float | None = None) -> None:
+        """Run every robot to simulated time ``until``, calling ``progress(t)`` per chunk.
+
+        A robot that reaches its goal stops where it is; the others go on. Errors are those
+        of :meth:`Simulation.run <des_robot.runtime.system.Simulation.run>`.
+        """
+        if not self.sims:
+            raise ValueError("a fleet needs at least one robot")
+        if not until > 0 or not math.isfinite(until):
+            raise ValueError(f"until must be a positive number of seconds, got {until!r}")
+        if not self._started:
+            self._started = True
+            self.env.process(self._index())
+        try:
+            with wall_clock(self.env, limit=wall_limit, stall=stall,
+                            locate=self.sims[0]._locate):
+                t = self.env.now
+                while t < until:
+                    t = min(until, t + chunk)
+                    try:
+                        self.env.run(until=t)
+                    except DesRobotError as exc:
+                        cause = exc.__cause__
+                        raise (cause if isinstance(cause, type(exc)) else exc) from None
+                    self.trace.flush()
+                    if progress is not None:
+                        progress(self.env.now)
+            for sim in self.sims:
+                p = sim.driver.get_position()
+                sim.trace.emit(self.env.now, "end", state=sim.controller.state, x=p.x,
+                               y=p.y, heading=p.heading)
+        except (StopRun, KeyboardInterrupt) as exc:
+            stopped = [sim._stopped(exc) for sim in self.sims]
+            raise stopped[0] from None
+        except SimulationError:
+            raise
+        finally:
+            for sim in self.sims:
+                sim.trace.close()
+            self.trace.close()
+
