@@ -71,13 +71,13 @@ class Fleet:
         self._bodies: list[Any] = []
         self._radius: list[float] = []
         self._local: list[list[tuple[float, float]]] = []
+        self._angles: list[list[float]] = []
         self._speed: list[float] = []
         self._watch: list[set[int]] = []
         self._seen: list[list[int]] = []
         self._gen: dict[tuple[int, int], int] = {}
         self._started = False
-        self._poses: dict[int, tuple[Pose, list[tuple[float, float, float, float]]]] = {}
-        self._poses_at = math.nan
+        self._outlines: dict[float, dict[int, Pose]] = {}
         self.contacts = 0
         """Robot-robot contacts so far (each pair's touch once)."""
         self.pair_checks = 0
@@ -105,6 +105,7 @@ class Fleet:
         self.sims.append(sim)
         self._bodies.append(body)
         self._radius.append(body.radius)
+        self._angles.append(sim.ring.angles.tolist())
         self._local.append([(float(x), float(y)) for x, y in body.corners()])
         self._speed.append(max(sim.timing.v_r, sim.timing.w_r * body.radius))
         self._watch.append(set())
@@ -222,32 +223,52 @@ class Fleet:
         ring = self.sims[i].ring
         reach = ring.mount_radius
         radius = self._radius
-        memo = self._poses
+        outlines = self._outlines
         for t, pose, group in firings:
-            if t != self._poses_at:  # every robot's ring fires at the same instants
-                memo.clear()
-                self._poses_at = t
-            far = float(values[list(group)].max()) + reach
+            memo = outlines.get(t)
+            if memo is None:  # rings that fire at the same instants share the outlines
+                if len(outlines) > 64:
+                    for old in sorted(outlines)[:32]:
+                        del outlines[old]
+                memo = outlines[t] = {}
+            readings = values[list(group)].tolist()
+            far = max(readings) + reach
+            axes = None
             rows: list[tuple[float, float, float, float]] = []
             for j in seen:
-                hit = memo.get(j)
-                if hit is None:
-                    hit = memo[j] = self._outline(j, t)
-                pj = hit[0]
+                pj = memo.get(j)
+                if pj is None:
+                    pj = memo[j] = self.sims[j].driver.pose_at_time(t)
+                dx, dy = pj.x - pose.x, pj.y - pose.y
+                d = math.hypot(dx, dy)
+                rj = radius[j]
                 # nearer than the farthest reading of the group, or it cannot change one
-                if math.hypot(pj.x - pose.x, pj.y - pose.y) - radius[j] < far:
-                    rows += hit[1]
+                if d - rj >= far:
+                    continue
+                if d > rj + reach:
+                    # a cone sees only within theta of its axis, seen from the robot's
+                    # centre (the wedge at the apex lies inside the one at the centre), and
+                    # j's disc spans asin(r / d) round its bearing
+                    cos_a = math.cos(min(math.pi, ring.theta + math.asin(rj / d)))
+                    if axes is None:
+                        h = pose.heading
+                        angles = self._angles[i]
+                        axes = [(math.cos(h + angles[k]), math.sin(h + angles[k]))
+                                for k in group]
+                    ux, uy = dx / d, dy / d
+                    near = d - rj - reach
+                    if not any(y > near and ax * ux + ay * uy >= cos_a
+                               for (ax, ay), y in zip(axes, readings, strict=True)):
+                        continue
+                rows += self._outline(j, pj)
             if rows:
                 ring.lower_into(np.array(rows), pose, group, values)
 
-    def _outline(self, j: int, t: float) -> tuple[Pose, list[tuple[float, float, float,
-                                                                   float]]]:
-        """Robot ``j``'s pose at ``t`` and its outline's edges (x1, y1, x2, y2) there."""
-        p = self.sims[j].driver.pose_at_time(t)
+    def _outline(self, j: int, p: Pose) -> list[tuple[float, float, float, float]]:
+        """Robot ``j``'s outline at pose ``p``: its edges (x1, y1, x2, y2)."""
         c, s = math.cos(p.heading), math.sin(p.heading)
         pts = [(p.x + c * x - s * y, p.y + s * x + c * y) for x, y in self._local[j]]
-        edges = [(*pts[k], *pts[(k + 1) % len(pts)]) for k in range(len(pts))]
-        return p, edges
+        return [(*pts[k], *pts[(k + 1) % len(pts)]) for k in range(len(pts))]
 
     # -- running -------------------------------------------------------------------------
     def run(self, until: float, *, progress: Callable[[float], None] | None = None,

@@ -69,6 +69,41 @@ def _bounds(world: World) -> tuple[float, float, float, float]:
 _NO_CULL = 256
 """Worlds of at most this many segments skip the tree query on the compiled path."""
 
+_NEAR_CELL = 1.0
+"""Boxes asked of :func:`_near_cached` are grown to whole cells of this side (m)."""
+_NEAR_CACHE: weakref.WeakKeyDictionary[World, dict[tuple[int, int, int, int],
+                                                   NDArray[np.intp]]] = (
+    weakref.WeakKeyDictionary())
+
+
+def _near_cached(world: World, box: tuple[float, float, float, float]) -> NDArray[np.intp]:
+    """The segments whose bounding boxes meet ``box`` grown to whole cells (a superset).
+
+    Robots move a little between firings, so the grown boxes repeat and the tree is asked
+    once per cell box; the superset changes no reading (every segment it adds is one the
+    kernel would reach anyway, or one farther than the box the caller relies on).
+    """
+    q = _NEAR_CELL
+    key = (math.floor(box[0] / q), math.floor(box[1] / q), math.ceil(box[2] / q),
+           math.ceil(box[3] / q))
+    cache = _NEAR_CACHE.get(world)
+    if cache is None:
+        cache = _NEAR_CACHE[world] = {}
+    hit = cache.get(key)
+    if hit is None:
+        if len(cache) >= 1 << 14:
+            cache.clear()
+        hit = cache[key] = np.ascontiguousarray(world.segments_near(
+            (key[0] * q, key[1] * q, key[2] * q, key[3] * q)))
+    return hit
+
+
+_NEAR_FIRST = 2048
+"""Worlds of more segments look at the segments near the robot first (``_near_first``)."""
+_NEAR_BOX = 4.5
+"""Half side (m) of the box of near segments in ``_near_first``."""
+
+
 class _Cones(NamedTuple):
     """The cones of a list of firings, for the compiled kernel (see ``SonarRing._cones``)."""
 
@@ -401,11 +436,42 @@ class SonarRing:
             # reading clips to y_max anyway: below this size the kernel's division-free miss
             # is cheaper than querying the tree, and the readings are the same
             idx = world.all_segments
+        elif len(world.segments) > _NEAR_FIRST and len(set(slots.tolist())) == len(slots):
+            self._near_first(kernel, world, firings, xyh, cones, slots, out)
+            return
         else:
             idx = self._segments_for_many(world, [p for p, _ in firings])
         segments, idx = _compiled_inputs(world, idx)
         kernel(xyh, cones.pose_of, cones.angle_of, self.mount_radius, self.theta, segments,
                idx, self.y_min, self.y_max, slots, out)
+
+    def _near_first(self, kernel: Any, world: World,
+                    firings: Sequence[tuple[Pose, Sequence[int]]], xyh: _F, cones: _Cones,
+                    slots: NDArray[np.intp], out: _F) -> None:
+        """Readings in a large world: the segments near the robot first, the rest if need be.
+
+        A segment whose bounding box misses the box ``near`` round every firing's centre is
+        farther than ``near - mount_radius`` from every apex, so a reading shorter than
+        that, found among the near segments, is exact; only the cones reading farther are
+        computed again against every segment within ``y_max`` (a room's walls hide most of a
+        tiled world, and most readings are short).
+        """
+        xs, ys = xyh[:, 0], xyh[:, 1]
+        near = _NEAR_BOX
+        box = (float(xs.min()) - near, float(ys.min()) - near, float(xs.max()) + near,
+               float(ys.max()) + near)
+        segments = world_arrays(world).segments
+        kernel(xyh, cones.pose_of, cones.angle_of, self.mount_radius, self.theta, segments,
+               _near_cached(world, box), self.y_min, self.y_max, slots, out)
+        again = np.flatnonzero(out[slots] >= near - self.mount_radius)
+        if len(again) == 0:
+            return
+        reach = self.y_max + self.mount_radius
+        idx = _near_cached(world, (float(xs.min()) - reach, float(ys.min()) - reach,
+                                   float(xs.max()) + reach, float(ys.max()) + reach))
+        kernel(xyh, np.ascontiguousarray(cones.pose_of[again]),
+               np.ascontiguousarray(cones.angle_of[again]), self.mount_radius, self.theta,
+               segments, idx, self.y_min, self.y_max, np.ascontiguousarray(slots[again]), out)
 
     def lower_into(self, segments: _F, pose: Pose, group: Sequence[int], out: _F) -> None:
         """Lower ``out`` at the transducers of ``group`` to what they read of ``segments``.
