@@ -196,13 +196,21 @@ LAB_DOORS = {"door_y": (4.5, 5.7), "door_x": (8.6, 9.8)}
 """Where the lab's walls can have a doorway (no furniture in the way, sim/worlds/lab.json)."""
 
 
+START_CLEARANCE = 0.5
+"""Metres between a drawn start's footprint and the lab's furniture and walls: a robot
+started a centimetre from a table creeps into it (collision avoidance stops it, the
+navigator starts it again, a few millimetres each time), which is the start's fault, not
+the crowd's."""
+
+
 def lab_fleet(lab: World, robots: int, *, per_lab: int = 1, seed: int = 0
               ) -> tuple[World, list[Member]]:
     """Tiled labs for ``robots`` robots, ``per_lab`` to a lab, and their members.
 
-    The first robot of each lab starts at the lab's ``start`` pose; the others at free
-    poses of their lab drawn with ``seed``, apart from every other robot's footprint by at
-    least 0.2 m (heading drawn too).
+    The first robot of each lab starts at the lab's ``start`` pose; the others at poses of
+    their lab drawn with ``seed`` (heading drawn too) whose footprints are at least
+    :data:`START_CLEARANCE` from the furniture and walls and whose centres are more than
+    two radii and 0.2 m from every other robot's.
     """
     if robots < 1 or per_lab < 1:
         raise ValueError(f"robots and per_lab must be >= 1, got {robots!r}, {per_lab!r}")
@@ -220,7 +228,9 @@ def lab_fleet(lab: World, robots: int, *, per_lab: int = 1, seed: int = 0
         want = min(per_lab, robots - k * per_lab)
         while len(poses) < want:
             cand = random_free_poses(lab, 1, rng)[0]
-            if all(math.hypot(cand.x - p.x, cand.y - p.y) > 2 * body_r + 0.2 for p in poses):
+            apart = all(math.hypot(cand.x - p.x, cand.y - p.y) > 2 * body_r + 0.2
+                        for p in poses)
+            if apart and lab.clearance(footprint(cand)) >= START_CLEARANCE:
                 poses.append(cand)
         for n, p in enumerate(poses):
             members.append(Member(f"r{k * per_lab + n:04d}",

@@ -23,6 +23,7 @@ before the next rebuild, and nothing is ever compared with every other robot.
 
 from __future__ import annotations
 
+import gc
 import math
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -286,6 +287,9 @@ class Fleet:
         if not self._started:
             self._started = True
             self.env.process(self._index())
+        # the simulations built so far live as long as the run: the collector need not
+        # walk them again and again while the records pile up (undone at the end)
+        gc.freeze()
         try:
             with wall_clock(self.env, limit=wall_limit, stall=stall,
                             locate=self.sims[0]._locate):
@@ -310,6 +314,7 @@ class Fleet:
         except SimulationError:
             raise
         finally:
+            gc.unfreeze()
             for sim in self.sims:
                 sim.trace.close()
             self.trace.close()

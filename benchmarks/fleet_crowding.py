@@ -1,0 +1,99 @@
+"""The paper's scheme under crowding: experiment 1 with many robots to a lab, over seeds.
+
+Run from the repository root: ``python benchmarks/fleet_crowding.py [--robots 10 100]
+[--per-lab 10] [--seeds 0-9] [--until 600]``.
+
+Each run is ``sim/fleet.py`` with ``robots=N`` and ``per_lab`` robots in each lab (the first
+at the lab's start, the others at free poses drawn with the seed). Printed per run and in
+total: robot-robot contacts (each once) with the sides that touched, robot-world contacts,
+the collision-avoidance client's ``deadlock`` records (all sides close: the paper's
+deadlock), robots counted stuck (docs/simulation.md's rule) and their stuck time.
+docs/fleet.md reports and explains the figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from des_robot.experiments.fleet import prepare_fleet  # noqa: E402
+from des_robot.experiments.scenario import load_scenario  # noqa: E402
+from des_robot.trace import Trace  # noqa: E402
+from des_robot.trace.summary import stuck_episodes  # noqa: E402
+
+
+def _seeds(text: str) -> list[int]:
+    if "-" in text:
+        a, b = text.split("-")
+        return list(range(int(a), int(b) + 1))
+    return [int(s) for s in text.split(",")]
+
+
+def crowd(n: int, per_lab: int, seed: int, until: float) -> dict[str, object]:
+    """One crowded run: its contacts, deadlocks and stuck robots."""
+    sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": str(n), "per_lab": str(per_lab),
+                                                   "seed": str(seed)})
+    prep = prepare_fleet(sc, trace=Trace())
+    t0 = time.perf_counter()
+    prep.fleet.run(until)
+    wall = time.perf_counter() - t0
+    sides: collections.Counter[str] = collections.Counter()
+    world_hits = deadlocks = stuck = 0
+    stuck_time = 0.0
+    for name, sim in prep.sims.items():
+        recs = sim.trace.records
+        for r in recs:
+            if r["kind"] == "collision":
+                other = r.get("other")
+                if other is None:
+                    world_hits += 1
+                elif name < other:
+                    theirs = next(q for q in prep.sims[other].trace.records
+                                  if q["kind"] == "collision" and q.get("other") == name
+                                  and q["t"] == r["t"])
+                    sides["-".join(sorted((r["side"], theirs["side"])))] += 1
+            elif r["kind"] == "deadlock":
+                deadlocks += 1
+        episodes = stuck_episodes(recs)
+        if episodes:
+            stuck += 1
+            stuck_time += sum(b - a for a, b in episodes)
+    return {"robot_robot": prep.fleet.contacts, "sides": dict(sorted(sides.items())),
+            "robot_world": world_hits, "deadlocks": deadlocks, "stuck": stuck,
+            "stuck_time": round(stuck_time, 1), "wall": wall}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robots", type=int, nargs="+", default=[10, 100])
+    parser.add_argument("--per-lab", type=int, default=10)
+    parser.add_argument("--seeds", type=_seeds, default=list(range(10)))
+    parser.add_argument("--until", type=float, default=600.0)
+    args = parser.parse_args()
+    for n in args.robots:
+        total: collections.Counter[str] = collections.Counter()
+        sides: collections.Counter[str] = collections.Counter()
+        for seed in args.seeds:
+            r = crowd(n, args.per_lab, seed, args.until)
+            for key in ("robot_robot", "robot_world", "deadlocks", "stuck"):
+                total[key] += int(r[key])  # type: ignore[call-overload]
+            sides.update(r["sides"])  # type: ignore[arg-type]
+            print(f"N={n} per_lab={args.per_lab} seed={seed}: {r['robot_robot']} robot-robot "
+                  f"{r['sides']}, {r['robot_world']} robot-world, {r['deadlocks']} deadlock "
+                  f"records, {r['stuck']} robots stuck ({r['stuck_time']} s), "
+                  f"wall {r['wall']:.1f} s", flush=True)
+        print(f"N={n}, {len(args.seeds)} seeds, {args.until:g} s: {total['robot_robot']} "
+              f"robot-robot contacts (sides {dict(sorted(sides.items()))}), "
+              f"{total['robot_world']} robot-world, {total['deadlocks']} deadlock records, "
+              f"{total['stuck']} robot-runs stuck", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
