@@ -126,7 +126,7 @@ def run_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[E
 
 
 def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[Entry]:
-    """Experiments 3 and 4 and the timing comparison."""
+    """Experiments 3 and 4, the timing comparison and the fleet section."""
     entries = []
     for name, title, section in [
             ("experiment3", "Experiment 3: monitoring and map building", "Section 5.4 (lost)"),
@@ -143,6 +143,9 @@ def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> l
                              markdown="\n".join(t.read_text(encoding="utf-8") for t in tables)))
     progress("timing comparison (two small sweeps)")
     entries += _timing_entry(out / "timing")
+    from des_robot.paper.fleet import fleet_entries
+
+    entries += fleet_entries(out, seed, progress)
     return entries
 
 
