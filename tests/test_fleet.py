@@ -188,3 +188,30 @@ def test_two_members_of_one_name_are_refused():
     with pytest.raises(DeclarationError, match="two robots are named 'r'"):
         Scenario(name="x", model="m.py", clients=[], robots=[Member("r", (0, 0)),
                                                              Member("r", (2, 2))])
+
+
+def test_des_robot_run_writes_a_fleet_s_outputs(tmp_path, capsys):
+    from des_robot.cli import main
+
+    out = tmp_path / "f"
+    code = main(["run", str(ROOT / "sim" / "fleet.py"), "--set", "robots=3", "--until", "10",
+                 "--out", str(out)])
+    text = capsys.readouterr().out
+    assert code == 0
+    assert "3 robots" in text
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["robots"] == 3
+    assert sorted(summary["per_robot"]) == ["r0000", "r0001", "r0002"]
+    for name in summary["per_robot"]:
+        assert (out / "robots" / name / "server.log").is_file()
+    assert (out / "trajectory.svg").is_file()
+
+
+def test_head_on_in_a_narrow_corridor_is_a_backing_up_cycle_not_a_contact(tmp_path):
+    sc = load_scenario(ROOT / "sim" / "fleet_corridor.py", {"until": "200"})
+    summary, _ = run_fleet(sc, tmp_path / "c", plots=False)
+    assert summary["robot_robot"] == 0
+    assert summary["robot_world"] == 0
+    assert summary["stuck_robots"] == 2  # both go back and forth in a 0.6 m box
+    east = json.loads((tmp_path / "c" / "robots" / "east" / "summary.json").read_text())
+    assert east["distance"] > 30  # they keep moving: backing up and driving on
