@@ -273,9 +273,12 @@ class Fleet:
 
     # -- running -------------------------------------------------------------------------
     def run(self, until: float, *, progress: Callable[[float], None] | None = None,
-            chunk: float = 5.0, wall_limit: float | None = None,
+            chunk: float = 1.0, wall_limit: float | None = None,
             stall: float | None = None) -> None:
         """Run every robot to simulated time ``until``, calling ``progress(t)`` per chunk.
+
+        The chunk is one simulated second (a fleet of 1,000 robots takes seconds of wall
+        time for it): the progress bar moves and the trace file is flushed that often.
 
         A robot that reaches its goal stops where it is; the others go on. Errors are those
         of :meth:`Simulation.run <des_robot.runtime.system.Simulation.run>`.
