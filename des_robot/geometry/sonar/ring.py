@@ -98,7 +98,7 @@ def _near_cached(world: World, box: tuple[float, float, float, float]) -> NDArra
     return hit
 
 
-_NEAR_FIRST = 2048
+_NEAR_FIRST = _NO_CULL
 """Worlds of more segments look at the segments near the robot first (``_near_first``)."""
 _NEAR_BOX = 4.5
 """Half side (m) of the box of near segments in ``_near_first``."""
