@@ -5,7 +5,7 @@ from __future__ import annotations
 import random
 from collections import deque
 from collections.abc import Callable, Generator, Mapping, Sequence
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 import simpy
@@ -26,7 +26,7 @@ from des_robot.runtime.messages import (
 )
 from des_robot.trace.records import Trace
 
-__all__ = ["ClientContext", "SensorBus"]
+__all__ = ["ClientContext", "Context", "SensorBus"]
 
 
 class SensorBus:
@@ -87,6 +87,87 @@ def _made_key(name: str, arg: Any) -> tuple[str, Any] | None:
     if tp is int or (tp is float and arg != 0):
         return (name, arg)
     return None
+
+
+@runtime_checkable
+class Context(Protocol):
+    """What a client process may use of the handle it receives: the client interface.
+
+    A client is a generator function ``process(ctx)`` yielding SimPy events of ``ctx.env``;
+    everything it knows of the rest of the system comes through these names. Two classes
+    implement it: :class:`ClientContext`, inside one simulation, and
+    :class:`des_robot.live.context.LiveContext`, in a process of its own in a live run
+    (``des-robot live``), so the same client code runs in both without edits.
+    """
+
+    env: simpy.Environment
+    signature: Signature
+    name: str
+    commands: CommandSet
+    sensors: dict[str, LogicalSensor]
+    decision_time: float
+    rng: random.Random
+    trace: Trace
+    state: str
+    rest: str
+    actions: dict[str, str]
+    last_broadcast: Broadcast | None
+    heard: dict[str, float]
+    position: Position | None
+    bus: SensorBus
+    locks: frozenset[str]
+
+    def read(self, sensor: str) -> float:
+        """The raw reading of a logical sensor."""
+
+    def ring(self) -> np.ndarray:
+        """Every physical sensor's latest reading."""
+
+    def event(self, sensor: str) -> str:
+        """The event of a logical sensor through its interpretation."""
+
+    def events(self, sensors: Mapping[str, str]) -> dict[str, str]:
+        """The events of several logical sensors, by key."""
+
+    def next_scan(self) -> simpy.Event:
+        """An event for the ring's next complete scan."""
+
+    def decide(self, seconds: float | None = None) -> simpy.Event:
+        """The time this client takes to decide."""
+
+    def send(self, command: str | Command, arg: float | None = None) -> CommandMsg:
+        """Send a command to the server."""
+
+    def lock(self, name: str, *, held: bool = True) -> None:
+        """Take or release a declared lock of the server."""
+
+    def unlock(self, name: str) -> None:
+        """Release a lock."""
+
+    @property
+    def close_label(self) -> str:
+        """The interpretation's lowest band label."""
+
+    def bound(self, action: str) -> str:
+        """The command the robot binds to a drive action."""
+
+    def pause(self, seconds: float, *, wake_at_rest: bool = True
+              ) -> Generator[simpy.Event, Any, None]:
+        """Wait, or less if another client's command leaves the robot at rest."""
+
+    def outcome(self, msg: CommandMsg, *, timeout: float = 2.0
+                ) -> Generator[simpy.Event, Any, str]:
+        """Wait until the fate of a sent command is known."""
+
+    def ask(self, command: str, arg: float | None = None
+            ) -> Generator[simpy.Event, Any, Any]:
+        """Send a query and wait for its answer."""
+
+    def next_broadcast(self) -> simpy.Event:
+        """An event carrying the next broadcast."""
+
+    def wait_for(self, kind: type) -> simpy.Event:
+        """An event carrying the next inbox message of ``kind``."""
 
 
 class ClientContext:

@@ -1,0 +1,204 @@
+"""Starting a live run: ``mpirun`` for the user, local worker processes, or one rank's part.
+
+``des-robot live SCENARIO.py`` run by hand starts the processes itself: with ``--transport
+mpi`` one ``mpirun`` of ``2 + clients`` ranks (as root with ``--allow-run-as-root``, always
+with ``--oversubscribe`` and ``--enable-recovery``, so that a client process that dies
+does not take the job down), each rank running the same command; with ``--transport
+local`` as many worker processes talking over Unix datagram sockets. Run under an
+``mpirun`` the user started (several hosts), the command is one rank's part.
+
+The launcher starts its processes in a session of their own and forwards Ctrl-C and
+SIGTERM as SIGUSR2 and SIGUSR1 (``mpirun`` forwards those to every rank, where SIGINT and
+SIGTERM would make it kill them at once): every rank stops its loop, rank 0 writes the
+``end`` record and the outputs, and the launcher waits for them all, killing (SIGKILL) any
+left after :data:`GRACE` seconds, so no process is left behind.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from des_robot.errors import DesRobotError
+from des_robot.live.roles import LiveOptions, run_rank
+from des_robot.live.transport import (
+    LocalTransport,
+    MpiTransport,
+    mpi_available,
+    under_mpirun,
+)
+
+__all__ = ["EXIT", "GRACE", "launch", "mpirun_command", "run_here"]
+
+GRACE = 15.0
+"""Wall seconds the launcher waits for its processes after asking them to stop."""
+
+EXIT = {"until": 0, "goal": 0, "SIGTERM": 143, "SIGINT": 130, "client-failed": 1}
+"""Exit code of a live run by how it ended."""
+
+
+class LaunchError(DesRobotError):
+    """The live run cannot be started as asked (MPI missing, say): exit 2."""
+
+
+def mpirun_command(size: int, argv: Sequence[str]) -> list[str]:
+    """The ``mpirun`` command line that runs ``argv`` on ``size`` ranks."""
+    mpirun = shutil.which("mpirun")
+    if mpirun is None:
+        raise LaunchError("--transport mpi: Open MPI's mpirun is not on PATH (install "
+                          "Debian's openmpi-bin, e.g. with `make setup` as root); or use "
+                          "--transport local")
+    why = mpi_available()
+    if why is not None:
+        raise LaunchError(f"--transport mpi: {why}; install the live extra (pip install "
+                          f"'des-robot[live]', done by `make setup`), or use --transport local")
+    cmd = [mpirun]
+    if hasattr(os, "geteuid") and os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    return [*cmd, "--oversubscribe", "--enable-recovery", "-n", str(size), *argv]
+
+
+def _worker_argv(opts: LiveOptions, transport: str) -> list[str]:
+    argv = [sys.executable, "-m", "des_robot.cli", "live", opts.scenario,
+            "--transport", transport, "--speed", repr(opts.speed), "--out", opts.out,
+            "--silence", repr(opts.silence)]
+    if opts.until is not None:
+        argv += ["--until", repr(opts.until)]
+    if opts.on_client_error is not None:
+        argv += ["--on-client-error", opts.on_client_error]
+    if opts.seed is not None:
+        argv += ["--seed", str(opts.seed)]
+    if opts.world is not None:
+        argv += ["--world", opts.world]
+    return argv
+
+
+def launch(opts: LiveOptions, size: int) -> int:
+    """Start the run's processes, wait for them, and return the exit code."""
+    if opts.transport == "mpi":
+        cmd = mpirun_command(size, _worker_argv(opts, "mpi"))
+        procs = [subprocess.Popen(cmd, start_new_session=True)]
+        folder = None
+    else:
+        folder = tempfile.mkdtemp(prefix="des-live-")
+        base = _worker_argv(opts, "local")
+        procs = [subprocess.Popen([*base, "--rank", str(r), "--size", str(size),
+                                   "--sockets", folder], start_new_session=True)
+                 for r in range(size)]
+    got: list[str] = []
+
+    def forward(sig: int, _frame: Any) -> None:
+        name = "SIGINT" if sig == signal.SIGINT else "SIGTERM"
+        if got:  # a second signal: stop waiting
+            for p in procs:
+                if p.poll() is None:
+                    p.kill()
+            return
+        got.append(name)
+        for p in procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGUSR2 if name == "SIGINT" else signal.SIGUSR1)
+
+    old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        code = _wait(procs, got)
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        if folder is not None:
+            shutil.rmtree(folder, ignore_errors=True)
+    if got:
+        return EXIT[got[0]]
+    return code
+
+
+def _wait(procs: list[subprocess.Popen[Any]], got: list[str]) -> int:
+    """Wait for rank 0 (or mpirun), then the rest for at most GRACE s; kill what is left."""
+    first = procs[0]
+    deadline: float | None = None
+    while True:
+        if first.poll() is not None and deadline is None:
+            deadline = time.monotonic() + GRACE
+        if got and deadline is None:
+            deadline = time.monotonic() + GRACE
+        if all(p.poll() is not None for p in procs):
+            break
+        if deadline is not None and time.monotonic() > deadline:
+            for p in procs:
+                if p.poll() is None:
+                    p.kill()
+            for p in procs:
+                p.wait()
+            break
+        time.sleep(0.05)
+    return int(first.returncode or 0) if first.returncode is None or \
+        first.returncode >= 0 else 128 - first.returncode
+
+
+def run_here(opts: LiveOptions, *, rank: int | None = None, size: int | None = None,
+             sockets: str | None = None) -> int:
+    """Run the rank of this process (a local worker, or a rank under ``mpirun``)."""
+    from des_robot.live.outputs import write_outputs
+
+    if rank is not None:
+        assert size is not None
+        assert sockets is not None
+        transport: Any = LocalTransport(sockets, rank, size)
+        if not transport.ready(60.0):
+            raise LaunchError("the other local worker processes did not start within 60 s")
+    else:
+        transport = MpiTransport()
+    wall = time.perf_counter()
+    try:
+        result = run_rank(transport, opts)
+    finally:
+        if rank is not None:
+            transport.close()
+    if result is None:
+        return 0
+    result.update(transport=opts.transport, speed=opts.speed,
+                  wall=round(time.perf_counter() - wall, 3),
+                  hosts=sorted({st.get("host", "?") for st in result["stats"].values()}))
+    summary = write_outputs(result, Path(opts.out))
+    reason = result["reason"]
+    print(f"{summary['scenario']} live over {opts.transport} ({summary['live']['ranks']} "
+          f"processes, speed {opts.speed:g}): {summary['simulated_time']:.1f} s, distance "
+          f"{summary['distance']:.2f} m, {summary['selections']} selections, "
+          f"{summary['collisions']} collisions"
+          + ("" if reason in ("until", "goal") else f", stopped ({reason})"))
+    print(f"outputs in {opts.out}/: trace.jsonl server.log summary.json trajectory.png "
+          f"trajectory.svg")
+    if result.get("message"):
+        print(f"error: {result['message']}", file=sys.stderr)
+    missing = [r for r in range(1, transport.size) if r not in result["stats"]
+               and r not in result["failed"]]
+    code = EXIT.get(reason, 1)
+    if missing and rank is None:  # a rank that never said goodbye would keep mpirun waiting
+        transport.comm.Abort(code)
+    return code
+
+
+def hostname() -> str:
+    """The name of this host (for the summary: where each rank ran)."""
+    return socket.gethostname()
+
+
+def options(**kw: Any) -> LiveOptions:
+    """:class:`LiveOptions` from keyword arguments (``None`` values dropped)."""
+    return replace(LiveOptions(kw.pop("scenario"), kw.pop("out")),
+                   **{k: v for k, v in kw.items() if v is not None})
+
+
+def is_rank() -> bool:
+    """Whether this process is a rank under ``mpirun`` (rather than the launcher)."""
+    return under_mpirun()

@@ -1,0 +1,723 @@
+"""The three kinds of process of a live run: the server, the robot and each client.
+
+Rank 0 runs the :class:`~des_robot.runtime.server.Server` with its
+:class:`~des_robot.runtime.controller.Controller`, whose driver is a :class:`RemoteDriver`
+speaking to rank 1; rank 1 runs the robot (:class:`RobotProcess`: the simulated LABMATE
+and its sonar ring in real time, the place where a real robot's driver plugs in); ranks 2..
+run one client each, in a :class:`~des_robot.live.context.LiveContext`. Every process
+keeps its own SimPy environment on the wall clock (:class:`~des_robot.live.clock.RealTime`).
+
+Messages are tuples ``(kind, wall_sent, payload)``; ``wall_sent`` (``time.time()``) gives
+each receiver the latency of every message, per channel (``navigator->server``,
+``server->robot``, ``robot->navigator`` for scans...).
+"""
+
+from __future__ import annotations
+
+import functools
+import random
+import signal
+import socket
+import time
+from collections.abc import Callable, Generator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, cast
+
+import numpy as np
+import simpy
+
+from des_robot.core.commands import Command
+from des_robot.core.loader import load_model
+from des_robot.core.model import Model
+from des_robot.core.robot import Feed
+from des_robot.experiments.recipes import Frame
+from des_robot.experiments.scenario import Scenario, load_scenario, scenario_poses, scenario_world
+from des_robot.geometry import FiringSchedule, Motion, Pose, World, pose_at
+from des_robot.geometry.robot import body_for, ring_for, robot_of
+from des_robot.live.clock import RealTime, stats
+from des_robot.live.context import LiveBus, LiveContext, Outbox
+from des_robot.live.transport import Transport
+from des_robot.runtime.context import SensorBus
+from des_robot.runtime.controller import Controller
+from des_robot.runtime.driver import SimulatedLabmate
+from des_robot.runtime.faults import FaultOptions
+from des_robot.runtime.messages import Broadcast, Signature
+from des_robot.runtime.params import Timing
+from des_robot.runtime.server import Server
+from des_robot.runtime.system import Simulation
+from des_robot.trace.records import Trace
+
+__all__ = ["LiveOptions", "RemoteDriver", "RobotProcess", "run_rank"]
+
+SERVER, ROBOT = 0, 1
+FLUSH = 0.25
+"""Wall seconds between two batches of trace records (and signs of life) to rank 0."""
+PINGS = 200
+"""Round trips between rank 0 and rank 1 before the start: the transport's own latency."""
+
+
+@dataclass(frozen=True)
+class LiveOptions:
+    """What ``des-robot live`` asks of every rank."""
+
+    scenario: str
+    out: str
+    speed: float = 1.0
+    until: float | None = None
+    transport: str = "mpi"
+    on_client_error: str | None = None
+    """``"stop"`` or ``"isolate"`` (``None``: the scenario's faults)."""
+    silence: float = 2.0
+    """Wall seconds without a word from a client before the server counts it failed."""
+    seed: int | None = None
+    world: str | None = None
+
+
+class Stop(Exception):
+    """A signal asked this process to stop (``reason``: ``"SIGTERM"``, ``"SIGINT"``)."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
+
+
+class ClientHung(Exception):
+    """The client's code ran for too long without yielding (the live watchdog)."""
+
+
+@dataclass
+class Setup:
+    """What every rank loads: the scenario, model, world, poses and timing."""
+
+    sc: Scenario
+    model: Model
+    world: World
+    start: Pose
+    goal: tuple[float, float] | None
+    timing: Timing
+    seed: int
+    faults: FaultOptions
+    names: list[str] = field(default_factory=list)
+
+    @classmethod
+    def load(cls, opts: LiveOptions) -> Setup:
+        """Load the scenario file as ``des-robot run`` does."""
+        sc = load_scenario(opts.scenario)
+        base = sc.source.parent if sc.source is not None else Path.cwd()
+        model = load_model(base / sc.model)
+        world = scenario_world(sc, opts.world)
+        start, goal = scenario_poses(sc, world, body_for(model))
+        timing = Timing.for_robot(model.robot, **dict(sc.timing))
+        faults = sc.faults or FaultOptions()
+        if opts.on_client_error is not None:
+            faults = FaultOptions(**{**faults.__dict__,
+                                     "on_client_error": opts.on_client_error})
+        seed = sc.seed if opts.seed is None else opts.seed
+        names = ["server", "robot", *[c.name for c in sc.clients]]
+        return cls(sc, model, world, start, goal, timing, seed, faults, names)
+
+
+class Node:
+    """What every rank shares: the transport, the clock, the records and the latencies."""
+
+    def __init__(self, transport: Transport, setup: Setup, opts: LiveOptions) -> None:
+        self.tx = transport
+        self.setup = setup
+        self.opts = opts
+        self.rank = transport.rank
+        self.name = setup.names[self.rank]
+        self.env = simpy.Environment()
+        self.trace = Trace()
+        self.latency: dict[str, list[float]] = {}
+        self.clock: RealTime | None = None
+        self.dead: set[int] = set()
+
+    def send(self, dest: int, kind: str, payload: Any = None) -> None:
+        """Send ``(kind, wall now, payload)`` to rank ``dest`` (not to ranks known dead)."""
+        if dest in self.dead:
+            return
+        if not self.tx.send(dest, (kind, time.time(), payload)):
+            self.dead.add(dest)
+
+    def received(self, src: int, msg: Any) -> tuple[str, Any]:
+        """Note the latency of ``msg`` on its channel; its kind and payload."""
+        kind, sent, payload = msg
+        if src >= 0 and kind not in ("rec", "bye", "ready", "ping", "pong"):
+            channel = f"{self.setup.names[src]}->{self.name}"
+            self.latency.setdefault(channel, []).append(time.time() - sent)
+        return kind, payload
+
+    def start_clock(self, t0: float, handle: Callable[[int, Any], None]) -> RealTime:
+        """The real-time loop of this rank from the common start ``t0``."""
+        self.clock = RealTime(self.env, self.tx, handle, t0, self.opts.speed)
+        return self.clock
+
+    def stats(self) -> dict[str, Any]:
+        """What this rank measured: slip, CPU seconds, latencies (raw samples)."""
+        clock = self.clock
+        return {"rank": self.rank, "name": self.name, "host": socket.gethostname(),
+                "slip": stats(clock.slip if clock is not None else []),
+                "passes": clock.passes if clock is not None else 0,
+                "cpu": time.process_time(),
+                "latency": {k: stats(v) for k, v in self.latency.items()}}
+
+
+def await_go(node: Node) -> float:
+    """Report ready to rank 0, answer its pings, and return the start ``t0`` it sends."""
+    node.send(SERVER, "ready", node.rank)
+    deadline = time.monotonic() + 300.0
+    while time.monotonic() < deadline:
+        for src, msg in node.tx.poll():
+            kind, payload = msg[0], msg[2]
+            if kind == "ping":  # answer at once, looking without sleeping for a while
+                node.send(src, "pong", payload)
+                spin = time.monotonic() + 0.05
+                while time.monotonic() < spin:
+                    got = node.tx.poll()
+                    for s2, m2 in got:
+                        if m2[0] == "ping":
+                            node.send(s2, "pong", m2[2])
+                            spin = time.monotonic() + 0.05
+                        elif m2[0] == "go":
+                            return float(m2[2])
+            elif kind == "go":
+                return float(payload)
+            elif kind == "stop":
+                raise Stop("stopped before the start")
+        node.tx.wait(0.01)
+    raise Stop("no start from rank 0 within 300 s")
+
+
+def _flusher(node: Node, *, every: float = FLUSH) -> Callable[[], None]:
+    """A tick that sends the records kept so far to rank 0 every ``every`` wall seconds."""
+    last = [time.monotonic()]
+
+    def tick() -> None:
+        now = time.monotonic()
+        if now - last[0] >= every:
+            last[0] = now
+            batch, node.trace.records = node.trace.records, []
+            node.send(SERVER, "rec", batch)
+
+    return tick
+
+
+def _finish(node: Node) -> None:
+    """Send the last records and the measurements to rank 0."""
+    batch, node.trace.records = node.trace.records, []
+    node.send(SERVER, "rec", batch)
+    node.send(SERVER, "bye", node.stats())
+
+
+# -- the robot -----------------------------------------------------------------------------
+class RemoteDriver:
+    """The :class:`~des_robot.runtime.driver.Driver` the server's controller drives.
+
+    Each call is a ``drive`` message to the robot process, numbered so that a ``done``
+    that crossed a newer command on the way is not taken for that command's end. The pose
+    is the robot's latest segment (start pose, time, speeds), reported on every change and
+    followed exactly in between, as a real robot's odometry would be read.
+    """
+
+    def __init__(self, node: Node, start: Pose, n: int) -> None:
+        self.node = node
+        self.seq = 0
+        self.segment = (start, 0.0, Motion.translate(0.0))
+        self.sonars = np.zeros(n)
+
+    def _drive(self, action: str, *args: float) -> None:
+        self.seq += 1
+        self.node.send(ROBOT, "drive", (self.seq, action, args))
+
+    def go(self, distance: float, direction: int) -> None:
+        """Start translating (see :class:`~des_robot.runtime.driver.Driver`)."""
+        self._drive("go", distance, direction)
+
+    def turn(self, angle: float, direction: int) -> None:
+        """Start turning in place."""
+        self._drive("turn", angle, direction)
+
+    def stop(self) -> None:
+        """Stop at once."""
+        self._drive("stop")
+
+    def read_sonars(self) -> np.ndarray:
+        """The latest scan the robot sent."""
+        return self.sonars.copy()
+
+    def get_position(self) -> Pose:
+        """The pose now, on the robot's latest reported segment."""
+        pose, t0, motion = self.segment
+        return pose_at(pose, motion, max(0.0, self.node.env.now - t0))
+
+
+class RobotProcess:
+    """Rank 1: the robot in real time, its sonar ring, and the link to the server.
+
+    It drives a :class:`~des_robot.runtime.driver.SimulatedLabmate` in the scenario's world.
+    A real robot plugs in here: replace the simulated driver by one that implements the
+    same :class:`~des_robot.runtime.driver.Driver` calls on the hardware (``go``, ``turn``,
+    ``stop``, ``get_position``, ``read_sonars``), calls ``on_done`` when a bounded motion
+    ends and ``on_contact`` when a bumper fires, and send the ring's readings as they come
+    (``docs/live.md``).
+    """
+
+    def __init__(self, node: Node) -> None:
+        self.node = node
+        s = node.setup
+        env = node.env
+        robot = robot_of(s.model)
+        self.model = s.model
+        self.ring = ring_for(s.model)
+        self.schedule = FiringSchedule.for_ring(self.ring, n_groups=s.timing.n_groups,
+                                                v_s=s.timing.v_s)
+        self.driver = SimulatedLabmate(env, s.world, s.start, self.ring, v_r=s.timing.v_r,
+                                       w_r=s.timing.w_r, body=body_for(robot))
+        self.driver.keep_history = max(2.0, 2.0 * self.schedule.cycle)
+        self.seq = 0
+        """The number of the server's last drive command."""
+        self.driver.on_done = lambda: node.send(SERVER, "done", self.seq)
+        self.driver.on_contact = self._contact
+        self.driver.on_segment = self._segment
+        self.noise = tuple(s.sc.noise)
+        self._rng = np.random.default_rng(s.seed)
+        self.bus = SensorBus(env, self.ring.n, self.ring.y_max, self._readings)
+        self.ring.ranges(s.world, s.start)  # load the sonar kernel before the clock starts
+        if self.noise:
+            self.ring.scan(s.world, s.start)
+
+    def _segment(self, seg: Any) -> None:
+        p = seg.pose
+        self.node.send(SERVER, "seg", (seg.t0, p.x, p.y, p.heading, seg.motion.v,
+                                       seg.motion.w))
+
+    def _contact(self, side: str, pose: Pose) -> None:
+        self.node.trace.emit(self.node.env.now, "collision", x=pose.x, y=pose.y, side=side)
+        self.node.send(SERVER, "contact", (self.seq, side))
+
+    def _readings(self, firings: list[tuple[float, Any]], values: np.ndarray) -> None:
+        world = self.node.setup.world
+        poses = [(self.driver.pose_at_time(t), g) for t, g in firings]
+        if not self.noise:
+            self.ring.read_into(world, poses, values)
+            return
+        for pose, group in poses:
+            scan = self.ring.scan(world, pose)
+            readings = scan.ranges.copy()
+            for nm in self.noise:
+                readings = nm.apply(readings, scan, self.ring, self._rng)
+            values[list(group)] = self.ring.clip(readings)[list(group)]
+
+    def sonar(self) -> Generator[simpy.Event, Any, None]:
+        """Fire the ring group after group; send each complete scan to every process."""
+        env, bus = self.node.env, self.bus
+        t_m = self.schedule.t_m
+        groups = [tuple(int(i) for i in g) for g in self.schedule.groups]
+        while True:
+            t0 = env.now
+            for k, g in enumerate(groups):
+                bus.fire(t0 + k * t_m, g, t0 + (k + 1) * t_m)
+            yield env.timeout(t_m * len(groups))
+            values = np.round(bus.current(), 3).tolist()
+            self.node.trace.write_raw(env.now, "scan", "ranges", values)
+            bus.publish()
+            for r in range(self.node.tx.size):
+                if r != ROBOT:
+                    self.node.send(r, "scan", (env.now, values))
+
+    def handle(self, src: int, msg: Any) -> None:
+        """A message from the server: a drive command, or the end of the run."""
+        kind, payload = self.node.received(src, msg)
+        clock = self.node.clock
+        if kind == "drive":
+            seq, action, args = payload
+            self.seq = seq
+            if action == "go":
+                self.driver.go(*args)
+            elif action == "turn":
+                self.driver.turn(*args)
+            else:
+                self.driver.stop()
+        elif kind == "stop" and clock is not None:
+            clock.stopped = "stop"
+
+    def run(self, t0: float) -> None:
+        """Run until the server says stop."""
+        clock = self.node.start_clock(t0, self.handle)
+        clock.ticks.append(_flusher(self.node))
+        self._segment(self.driver.segment)
+        self.node.env.process(self.sonar())
+        clock.run()
+        self.driver.stop()
+
+
+# -- a client ------------------------------------------------------------------------------
+class LiveSim:
+    """What a recipe may ask of ``frame.sim`` in a live client: the timing, the goal."""
+
+    def __init__(self, node: Node) -> None:
+        self.node = node
+        self.timing = node.setup.timing
+        self.goal_time: float | None = None
+
+    def goal_reached(self, t: float) -> None:
+        """Tell the server the goal is reached (it records it and ends the run)."""
+        if self.goal_time is None:
+            self.goal_time = t
+            self.node.send(SERVER, "goal", t)
+
+
+class ClientProcess:
+    """Rank 2..: one client of the scenario, in a :class:`LiveContext`."""
+
+    def __init__(self, node: Node) -> None:
+        self.node = node
+        s = node.setup
+        model = s.model
+        recipe = s.sc.clients[node.rank - 2]
+        spec = recipe.spec(model)
+        self.spec = spec
+        frame = Frame(model, s.world, s.goal, cast(Simulation, LiveSim(node)))
+        self.process = recipe.make(frame)
+        interp = dict(model.interpretations)
+        for feeds in model.wiring.values():
+            for feed in feeds.values():
+                if isinstance(feed, Feed) and feed.interpretation is not None:
+                    interp.setdefault(feed.sensor, interp[feed.interpretation])
+        ring = ring_for(model)
+        robot = robot_of(model)
+        count = iter(range(1, 1 << 62))
+        self.bus = LiveBus(node.env, ring.n, ring.y_max)
+        ctx = LiveContext(node.env, Signature(spec.name, spec.kind, spec.priority),
+                          model.commands, self.bus, dict(model.sensors), interp,
+                          s.timing.decision_time if recipe.decision_time is None
+                          else recipe.decision_time,
+                          random.Random(f"{s.seed}:{spec.name}"), node.trace,
+                          lambda: next(count) * 1000 + node.rank,
+                          initial=model.automaton.initial, actions=robot.bindings)
+        ctx.outbox = cast(Any, Outbox(lambda m: node.send(SERVER, "cmd", m)))
+        ctx.locks = frozenset(s.faults.locks)
+        self.ctx = ctx
+        self.failed: str | None = None
+
+    def _fail(self, error: str, message: str) -> None:
+        if self.failed is None:
+            self.failed = error
+            self.node.send(SERVER, "failed", (self.spec.name, error, message))
+            if self.node.clock is not None:
+                self.node.clock.stopped = "failed"
+
+    def guard(self, gen: Generator[simpy.Event, Any, None]
+              ) -> Generator[simpy.Event, Any, None]:
+        """Drive the client's generator; report it to the server when it raises."""
+        value: Any = None
+        error: BaseException | None = None
+        name = self.spec.name
+        while True:
+            try:
+                event = gen.send(value) if error is None else gen.throw(error)
+            except StopIteration:
+                return
+            except Exception as exc:
+                kind = "watchdog" if isinstance(exc, ClientHung) else type(exc).__name__
+                self._fail(kind, f"client {name!r} raised {kind}: {exc}")
+                return
+            if not isinstance(event, simpy.Event):
+                self._fail("TypeError", f"client {name!r} yielded {event!r}, which is not a "
+                                        f"SimPy event")
+                return
+            error = None
+            try:
+                value = yield event
+            except BaseException as exc:
+                error = exc
+
+    def handle(self, src: int, msg: Any) -> None:
+        """A message: the server's replies and broadcasts, the robot's scans, the stop."""
+        kind, payload = self.node.received(src, msg)
+        if kind == "msg":
+            self.ctx.deliver(payload)
+        elif kind == "scan":
+            self.bus.receive(payload[1], payload[0])
+        elif kind == "stop" and self.node.clock is not None:
+            self.node.clock.stopped = "stop"
+
+    def run(self, t0: float) -> None:
+        """Run the client until the server says stop (or the client fails)."""
+        node = self.node
+        clock = node.start_clock(t0, self.handle)
+        clock.ticks.append(_flusher(node))
+        try:
+            gen = self.process(self.ctx)
+        except Exception as exc:
+            self._fail(type(exc).__name__, f"client {self.spec.name!r} raised "
+                                           f"{type(exc).__name__}: {exc}")
+            return
+        if not isinstance(gen, Generator):
+            self._fail("TypeError", f"client {self.spec.name!r}: its process function must "
+                                    f"be a generator function, but it returned {gen!r}")
+            return
+        node.env.process(self.guard(gen))
+        limit = 0.6 * node.opts.silence
+
+        def hung(_sig: int, _frame: Any) -> None:
+            raise ClientHung(f"its code ran {limit:.1f} s (wall clock) without yielding")
+
+        old = signal.signal(signal.SIGALRM, hung)
+        try:
+            while clock.stopped is None:
+                signal.setitimer(signal.ITIMER_REAL, limit)
+                try:
+                    clock.step()
+                except ClientHung as exc:
+                    # raised inside SimPy rather than in the client's own frames
+                    self._fail("watchdog", f"client {self.spec.name!r}: {exc}")
+                finally:
+                    signal.setitimer(signal.ITIMER_REAL, 0)
+                if clock.stopped is None:
+                    wait = node.env.peek() - clock.now()
+                    node.tx.wait(min(0.05, max(0.0, wait / clock.speed)))
+        finally:
+            signal.signal(signal.SIGALRM, old)
+        if self.failed is not None:  # stay reachable until the server says stop
+            clock.stopped = None
+            clock.ticks.append(lambda: None)
+            deadline = time.monotonic() + 5.0
+            while clock.stopped is None and time.monotonic() < deadline:
+                for _src, msg in node.tx.poll():
+                    if msg[0] == "stop":
+                        clock.stopped = "stop"
+                node.tx.wait(0.05)
+
+
+# -- the server ----------------------------------------------------------------------------
+class ServerProcess:
+    """Rank 0: the server and its controller, the run's clock and its outputs."""
+
+    def __init__(self, node: Node) -> None:
+        self.node = node
+        s = node.setup
+        env = node.env
+        robot = robot_of(s.model)
+        self.robot = robot
+        # the transport is the message latency: the server's own channels add none
+        timing = s.timing.with_(message_latency=0.0)
+        ring = ring_for(s.model)
+        self.driver = RemoteDriver(node, s.start, ring.n)
+        self.controller = Controller(env, s.model.automaton, self.driver, timing, node.trace,
+                                     robot.actions())
+        self.server = Server(env, self.controller, timing, random.Random(s.seed), node.trace,
+                             None, stale=s.sc.stale, hold=s.sc.hold, faults=s.faults,
+                             seed=s.seed)
+        for sup in s.sc.supervisors:
+            if sup not in s.model.supervisors:
+                raise ValueError(f"supervisor {sup!r}: the model declares none of that name")
+            self.server.supervise(s.model.supervisors[sup])
+        self.outboxes = {}
+        for rank in range(2, node.tx.size):
+            name = s.names[rank]
+            self.outboxes[rank] = self.server.connect(
+                name, functools.partial(self._to_client, rank))
+        self.records: list[dict[str, Any]] = []
+        self.byes: dict[int, dict[str, Any]] = {}
+        self.heard: dict[int, float] = {}
+        self.failed: dict[int, str] = {}
+        self.goal: float | None = None
+        self.stop_reason: str | None = None
+        self.baseline: list[float] = []
+
+    def _to_client(self, rank: int, message: Any) -> None:
+        self.node.send(rank, "msg", message)
+
+    # -- set-up --------------------------------------------------------------------------
+    def gather(self, timeout: float = 300.0) -> float:
+        """Wait for every rank to be ready, measure the transport, and give the start."""
+        node = self.node
+        ready = {SERVER}
+        deadline = time.monotonic() + timeout
+        while len(ready) < node.tx.size:
+            if time.monotonic() > deadline:
+                missing = sorted(set(range(node.tx.size)) - ready)
+                raise Stop(f"ranks {missing} were not ready within {timeout:g} s")
+            for src, msg in node.tx.poll():
+                if msg[0] == "ready":
+                    ready.add(src)
+            node.tx.wait(0.01)
+        for _ in range(PINGS):  # round trips to the robot: the transport's own latency
+            t = time.perf_counter()
+            node.send(ROBOT, "ping", t)
+            spin = time.monotonic() + 5.0
+            while time.monotonic() < spin:  # without sleeping: the transport's own figure
+                if any(m[0] == "pong" for _, m in node.tx.poll()):
+                    break
+            self.baseline.append((time.perf_counter() - t) / 2)
+        t0 = time.time() + 0.2
+        for r in range(1, node.tx.size):
+            node.send(r, "go", t0)
+        return t0
+
+    # -- running -------------------------------------------------------------------------
+    def handle(self, src: int, msg: Any) -> None:
+        """Every message that reaches the server process."""
+        node, env = self.node, self.node.env
+        kind, payload = node.received(src, msg)
+        self.heard[src] = time.monotonic()
+        if kind == "cmd":
+            box = self.outboxes.get(src)
+            if box is not None and src not in self.failed:
+                box.send(payload)
+        elif kind == "rec":
+            self.records.extend(payload)
+        elif kind == "seg":
+            t0, x, y, h, v, w = payload
+            self.driver.segment = (Pose(x, y, h), t0, Motion(v, w))
+            node.trace.emit(t0, "motion", x=x, y=y, heading=h, v=v, w=w,
+                            client=self.controller.mover if (v or w) else None)
+        elif kind == "scan":
+            self.driver.sonars = np.asarray(payload[1], dtype=float)
+        elif kind == "done":
+            done = self.robot.done_event
+            if payload == self.driver.seq and done is not None and \
+                    self.controller.event(done):
+                self._broadcast(done)
+        elif kind == "contact":
+            bumpers = self.robot.bumpers
+            _seq, side = payload
+            if side in bumpers.sides:
+                self.controller.emergency(f"{side}-bumper", Command("STOP"), bumpers.event)
+                self._broadcast(bumpers.event)
+        elif kind == "failed":
+            _name, error, message = payload
+            self._client_failed(src, error, message)
+        elif kind == "goal":
+            if self.goal is None:
+                self.goal = env.now
+                p = self.driver.get_position()
+                node.trace.emit(env.now, "goal", x=p.x, y=p.y)
+                if node.clock is not None:
+                    node.clock.stopped = "goal"
+        elif kind == "bye":
+            self.byes[src] = payload
+
+    def _broadcast(self, event: str) -> None:
+        env = self.node.env
+        self.server.broadcast(Broadcast(Command(event), "robot", self.controller.state, env.now))
+
+    def _client_failed(self, rank: int, error: str, message: str) -> None:
+        if rank in self.failed:
+            return
+        self.failed[rank] = error
+        name = self.node.setup.names[rank]
+        node = self.node
+        if node.setup.faults.on_client_error == "isolate":
+            node.trace.emit(node.env.now, "client_failed", client=name, error=error,
+                            message=message)
+            self.server.isolate(name)
+        elif node.clock is not None:
+            node.trace.emit(node.env.now, "client_failed", client=name, error=error,
+                            message=message)
+            node.clock.stopped = "client-failed"
+            self.stop_reason = message
+
+    def _watch(self) -> None:
+        """A client silent for ``silence`` wall seconds has died or hangs."""
+        now = time.monotonic()
+        limit = self.node.opts.silence
+        for rank in range(2, self.node.tx.size):
+            if rank not in self.failed and now - self.heard.get(rank, now) > limit:
+                self._client_failed(rank, "lost", f"client {self.node.setup.names[rank]!r} "
+                                                  f"sent nothing for {limit:g} s (wall "
+                                                  f"clock): its process died or hangs")
+
+    def run(self, t0: float, until: float) -> str:
+        """Run to ``until`` simulated seconds (or the goal, a failure, a signal)."""
+        node = self.node
+        s = node.setup
+        now = time.monotonic()
+        self.heard = dict.fromkeys(range(1, node.tx.size), now)
+        node.trace.emit(0.0, "start", seed=s.seed, world=s.world.name, x=s.start.x,
+                        y=s.start.y, heading=s.start.heading, model=s.model.name, live=True,
+                        speed=node.opts.speed, transport=node.opts.transport,
+                        ranks=node.tx.size)
+        clock = node.start_clock(t0, self.handle)
+        clock.ticks.append(self._watch)
+        try:
+            clock.run(until)
+        except Stop as exc:
+            clock.stopped = exc.reason
+        return clock.stopped or "until"
+
+    def end(self, reason: str) -> None:
+        """Write the ``end`` record, stop every rank and collect their last records."""
+        node = self.node
+        p = self.driver.get_position()
+        extra = {} if reason in ("until", "goal") else {"reason": reason}
+        node.trace.emit(node.env.now, "end", state=self.controller.state, x=p.x, y=p.y,
+                        heading=p.heading, **extra)
+        for r in range(1, node.tx.size):
+            node.send(r, "stop")
+        waiting = set(range(1, node.tx.size)) - set(self.byes)
+        deadline = time.monotonic() + 3.0
+        while waiting - set(self.byes) and time.monotonic() < deadline:
+            for src, msg in node.tx.poll():
+                kind, payload = msg[0], msg[2]
+                if kind == "rec":
+                    self.records.extend(payload)
+                elif kind == "bye":
+                    self.byes[src] = payload
+            waiting = {r for r in waiting if r not in self.byes and r not in node.dead
+                       and not (r in self.failed and self.failed[r] == "lost")}
+            node.tx.wait(0.02)
+        self.byes[SERVER] = node.stats()
+
+
+def _install_signals(stop: Callable[[str], None]) -> None:
+    """SIGTERM/SIGUSR1 and SIGINT/SIGUSR2 stop this rank's loop (a launcher sends USR1/2)."""
+    names = {signal.SIGTERM: "SIGTERM", signal.SIGUSR1: "SIGTERM", signal.SIGINT: "SIGINT",
+             signal.SIGUSR2: "SIGINT"}
+    def handler(sig: int, _frame: Any) -> None:
+        stop(names[signal.Signals(sig)])
+
+    for sig in names:
+        signal.signal(sig, handler)
+
+
+def run_rank(transport: Transport, opts: LiveOptions) -> dict[str, Any] | None:
+    """Run this process's part of the live run; on rank 0 return what the outputs need.
+
+    Rank 0 returns ``{"records", "stats", "baseline", "reason", "setup", ...}`` for
+    :func:`des_robot.live.outputs.write_outputs`; the other ranks return ``None``.
+    """
+    setup = Setup.load(opts)
+    if transport.size != len(setup.names):
+        raise ValueError(f"{opts.scenario}: the scenario has {len(setup.names) - 2} clients, "
+                         f"so a live run needs {len(setup.names)} processes (server, robot, "
+                         f"one per client), not {transport.size}")
+    node = Node(transport, setup, opts)
+    pending: list[str] = []
+
+    def stop(reason: str) -> None:
+        pending.append(reason)
+        if node.clock is not None and node.clock.stopped is None:
+            node.clock.stopped = reason
+
+    _install_signals(stop)
+    until = setup.sc.until if opts.until is None else opts.until
+    if node.rank == SERVER:
+        srv = ServerProcess(node)
+        t0 = srv.gather()
+        reason = "SIGTERM" if pending and pending[0] == "SIGTERM" else (
+            pending[0] if pending else srv.run(t0, until))
+        srv.end(reason)
+        records = srv.records + node.trace.records
+        return {"records": records, "stats": srv.byes, "baseline": srv.baseline,
+                "reason": reason, "setup": setup, "failed": srv.failed, "until": until,
+                "message": srv.stop_reason}
+    role: RobotProcess | ClientProcess = (RobotProcess(node) if node.rank == ROBOT
+                                          else ClientProcess(node))
+    t0 = await_go(node)
+    if not pending:
+        role.run(t0)
+    _finish(node)
+    return None
