@@ -1,0 +1,332 @@
+"""``des-robot live``: the same client code in the simulator and in its own process, faults
+(a client process killed, a client that hangs), a clean stop on SIGTERM with no process left,
+and the measured message latencies within the budget docs/live.md states.
+
+The live runs are slow (processes start, import numpy and shapely, and run in wall-clock
+time): they carry the slow mark. Each runs over MPI when mpirun and mpi4py are there, else
+over the local transport.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from helpers import assert_one_line_error
+
+from des_robot.cli import main
+from des_robot.experiments.run import run_scenario
+from des_robot.live.clock import stats
+from des_robot.live.compare import distribution, reaction_latencies, response_times
+from des_robot.live.context import LiveContext
+from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.live.outputs import merge
+from des_robot.live.roles import ClientProcess, LiveOptions, Node, Setup
+from des_robot.live.transport import Transport
+from des_robot.runtime.context import Context
+from des_robot.trace import read_trace
+
+ROOT = Path(__file__).resolve().parent.parent
+MODEL = ROOT / "models" / "labmate.py"
+EXPERIMENT1 = ROOT / "sim" / "experiment1.py"
+HAVE_MPI = shutil.which("mpirun") is not None and \
+    subprocess.run([sys.executable, "-c", "import mpi4py"], check=False).returncode == 0
+TRANSPORT = "mpi" if HAVE_MPI else "local"
+
+MEDIAN_BUDGET_MS = 20.0
+"""docs/live.md: the median latency of every channel stays below 20 ms on this machine."""
+
+PROBE = '''
+import math
+from des_robot import Scenario, collision_avoidance, custom, navigator
+from des_robot.runtime.context import Context
+
+
+def probe(ctx):
+    """A user's own client: every look at the interface the stock clients use."""
+    sensor = sorted(ctx.sensors)[0]
+    while True:
+        yield ctx.next_scan()
+        ring = ctx.ring()
+        events = ctx.events({"front": "LS-FRWD"})
+        yield ctx.decide()
+        pos = yield from ctx.ask("GET-POSITION")
+        ctx.trace.emit(ctx.env.now, "probe", client=ctx.name, proto=isinstance(ctx, Context),
+                       n=len(ring), read=ctx.read(sensor), front=events["front"],
+                       x=None if pos is None else pos.x, state=ctx.state)
+        yield from ctx.pause(2.0)
+{hang}
+
+scenario = Scenario(
+    name="probe", model={model!r}, world="lab",
+    clients=[collision_avoidance(), navigator(period=0.7),
+             custom("probe", probe, priority=5){more}],
+    until=30.0, seed=0)
+'''
+
+HANGER = '''
+
+def hanger(ctx):
+    yield ctx.env.timeout(3.0)
+    while True:  # a bug: never yields again
+        math.sqrt(2.0)
+'''
+
+
+def probe_scenario(tmp_path: Path, *, hang: bool = False) -> Path:
+    path = tmp_path / "probe.py"
+    text = PROBE.replace("{model!r}", repr(str(MODEL))).replace(
+        "{hang}", HANGER if hang else "").replace(
+        "{more}", ', custom("hanger", hanger, priority=7)' if hang else "")
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def live(args: list[str], *, timeout: float = 240.0) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "des_robot.cli", "live", *args],
+                          capture_output=True, text=True, timeout=timeout, check=False)
+
+
+def records(out: Path) -> list[dict]:
+    return list(read_trace(out / "trace.jsonl"))
+
+
+def processes_of(token: str) -> list[int]:
+    """Pids of processes whose command line names ``token`` (a run's output folder)."""
+    pids = []
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            cmd = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if token.encode() in cmd and b"des_robot.cli" in cmd:
+            pids.append(int(pid))
+    return pids
+
+
+def rank_pid(token: str, rank: int, timeout: float = 120.0) -> int:
+    """The pid of rank ``rank`` of the run writing into ``token``, once it has started."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        for pid in processes_of(token):
+            try:
+                cmd = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+                env = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
+            except OSError:
+                continue
+            if (b"--rank" in cmd and cmd[cmd.index(b"--rank") + 1] == str(rank).encode()) \
+                    or f"OMPI_COMM_WORLD_RANK={rank}".encode() in env:
+                return pid
+        time.sleep(0.1)
+    raise AssertionError(f"no rank {rank} of {token} started")
+
+
+def wait_started(out: Path, pid_of_launcher: subprocess.Popen, timeout: float = 120.0) -> None:
+    """Until every rank is past its set-up (the robot has written records)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and pid_of_launcher.poll() is None:
+        if len(processes_of(str(out))) >= 5:
+            time.sleep(8.0)  # set-up, the start, a few seconds of running
+            return
+        time.sleep(0.2)
+
+
+# -- fast: the interface, the measures -----------------------------------------------------
+class FakeTransport(Transport):
+    """Rank 3 of 4, keeping what it is asked to send."""
+
+    rank, size = 3, 4
+
+    def __init__(self) -> None:
+        self.sent: list[tuple[int, object]] = []
+
+    def send(self, dest: int, obj: object) -> bool:
+        self.sent.append((dest, obj))
+        return True
+
+    def poll(self) -> list:
+        return []
+
+    def wait(self, timeout: float) -> None:
+        pass
+
+
+def test_both_contexts_implement_the_client_interface() -> None:
+    sim = prepare(load_scenario(EXPERIMENT1)).sim
+    assert all(isinstance(ctx, Context) for ctx in sim.contexts.values())
+    opts = LiveOptions(str(EXPERIMENT1), "unused", transport="local")
+    tx = FakeTransport()
+    client = ClientProcess(Node(tx, Setup.load(opts), opts))
+    assert isinstance(client.ctx, LiveContext)
+    assert isinstance(client.ctx, Context)
+    # the navigator, unchanged, sends its command to rank 0 through the live context
+    client.node.env.process(client.guard(client.process(client.ctx)))
+    client.node.env.run(until=1.0)
+    cmds = [m[2] for dest, m in tx.sent if m[0] == "cmd" and dest == 0]  # type: ignore[index]
+    assert [c.command.name for c in cmds] == ["GO-FRWD", "GO-FRWD"]
+    assert cmds[0].sender.name == "navigator"
+
+
+def test_user_client_runs_in_the_simulator(tmp_path: Path) -> None:
+    """The very client file the live tests run, in the simulator: every call answers."""
+    result = run_scenario(probe_scenario(tmp_path), tmp_path / "out", plots=False)
+    probes = [r for r in records(tmp_path / "out") if r["kind"] == "probe"]
+    assert len(probes) >= 5
+    assert all(p["proto"] and p["n"] == 24 for p in probes)
+    assert all(p["front"] in ("c", "f") for p in probes)
+    assert any(p["x"] is not None for p in probes)
+    assert result.summary["commands_sent"]["navigator"] > 10
+
+
+def test_reaction_latency_and_response_time_from_a_trace() -> None:
+    recs = [{"t": 0.0, "kind": "scan"},
+            {"t": 0.25, "kind": "scan"},
+            {"t": 0.3, "kind": "command", "client": "ca", "command": "TURN-LEFT", "arg": 20.0},
+            {"t": 0.35, "kind": "broadcast", "sender": "nav", "command": "GO-FRWD",
+             "arg": 0.0},
+            {"t": 0.7, "kind": "broadcast", "sender": "ca", "command": "TURN-LEFT",
+             "arg": 20.0},
+            {"t": 0.9, "kind": "broadcast", "sender": "robot", "command": "DONE", "arg": None},
+            {"t": 1.0, "kind": "broadcast", "sender": "ca", "command": "STOP", "arg": None}]
+    assert reaction_latencies(recs, "ca") == [pytest.approx(0.45)]  # from the scan at 0.25
+    assert response_times(recs) == [pytest.approx(0.35), pytest.approx(0.3)]
+    d = distribution([0.001, 0.002, 0.003, 0.004])
+    assert d["n"] == 4
+    assert d["median"] == pytest.approx(2.5)
+    assert d["max"] == pytest.approx(4.0)
+    assert stats([])["median"] is None
+    assert stats([0.5])["p99"] == pytest.approx(500.0)
+
+
+def test_merge_orders_by_time_and_ends_with_the_end_record() -> None:
+    recs = [{"t": 1.0, "kind": "a"}, {"t": 2.0, "kind": "end"}, {"t": 0.5, "kind": "b"},
+            {"t": 2.5, "kind": "late"}, {"t": 2.0, "kind": "c"}]
+    merged, late = merge(recs)
+    assert [r["kind"] for r in merged] == ["b", "a", "c", "end"]
+    assert late == 1
+
+
+def test_mpi_transport_without_mpirun_is_one_error_line(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture) -> None:
+    for var in ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"):
+        monkeypatch.delenv(var, raising=False)
+    monkeypatch.setenv("PATH", str(tmp_path))  # no mpirun on it
+    code = main(["live", str(EXPERIMENT1), "--transport", "mpi", "--out", str(tmp_path)])
+    assert code == 2
+    assert_one_line_error(capsys.readouterr().err, r"--transport mpi: .*mpirun")
+
+
+def test_bad_scenario_is_one_error_line(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    code = main(["live", str(tmp_path / "missing.py"), "--transport", "local"])
+    assert code == 2
+    assert_one_line_error(capsys.readouterr().err, r"missing\.py")
+
+
+# -- slow: live runs -------------------------------------------------------------------------
+@pytest.mark.slow
+def test_same_client_code_live(tmp_path: Path) -> None:
+    """The stock clients and the user's probe, unchanged, each in its own process."""
+    out = tmp_path / "out"
+    run = live([str(probe_scenario(tmp_path)), "--transport", TRANSPORT, "--until", "20",
+                "--speed", "4", "--out", str(out)])
+    assert run.returncode == 0, run.stderr
+    recs = records(out)
+    times = [r["t"] for r in recs]
+    assert times == sorted(times)
+    assert recs[0]["kind"] == "start" and recs[-1]["kind"] == "end"
+    probes = [r for r in recs if r["kind"] == "probe"]
+    assert len(probes) >= 3
+    assert all(p["proto"] and p["n"] == 24 and p["front"] in ("c", "f") for p in probes)
+    assert any(p["x"] is not None for p in probes)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["live"]["ranks"] == 5
+    assert set(summary["live"]["processes"]) == {"server", "robot", "collision-avoidance",
+                                                 "navigator", "probe"}
+    assert summary["commands_sent"]["navigator"] >= 5
+    assert summary["collisions"] == 0
+    for name in ("server.log", "trajectory.png", "trajectory.svg"):
+        assert (out / name).stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_killed_and_hung_clients_are_isolated(tmp_path: Path) -> None:
+    """SIGKILL of the navigator's process and a client stuck in a loop: the others go on."""
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "des_robot.cli", "live",
+                             str(probe_scenario(tmp_path, hang=True)), "--transport", TRANSPORT,
+                             "--until", "60", "--speed", "3", "--on-client-error", "isolate",
+                             "--out", str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        nav = rank_pid(str(out), 3)
+        wait_started(out, proc)
+        os.kill(nav, signal.SIGKILL)
+        stdout, stderr = proc.communicate(timeout=180)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, stderr
+    recs = records(out)
+    failed = {r["client"]: r for r in recs if r["kind"] == "client_failed"}
+    assert failed["navigator"]["error"] == "lost"
+    assert failed["hanger"]["error"] == "watchdog"
+    t_lost = failed["navigator"]["t"]
+    later = [r for r in recs if r["kind"] == "probe" and r["t"] > t_lost]
+    assert later, "the probe client went on after the navigator died"
+    assert not [r for r in recs if r["kind"] == "select" and r["client"] == "navigator"
+                and r["t"] > t_lost]
+    assert recs[-1]["kind"] == "end"
+    assert recs[-1]["t"] == pytest.approx(60.0, abs=0.5)
+    assert not processes_of(str(out))
+
+
+@pytest.mark.slow
+def test_sigterm_stops_every_process_and_closes_the_trace(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "des_robot.cli", "live", str(EXPERIMENT1),
+                             "--transport", TRANSPORT, "--until", "300", "--speed", "2",
+                             "--out", str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        wait_started(out, proc)
+        assert processes_of(str(out))
+        proc.send_signal(signal.SIGTERM)
+        proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 143
+    recs = records(out)
+    assert recs[-1]["kind"] == "end"
+    assert recs[-1]["reason"] == "SIGTERM"
+    assert recs[-1]["t"] < 300
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["stopped"] == "SIGTERM"
+    time.sleep(0.5)
+    assert not processes_of(str(out)), "processes left behind"
+
+
+@pytest.mark.slow
+def test_latency_within_the_documented_budget(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    run = live([str(EXPERIMENT1), "--transport", TRANSPORT, "--until", "30", "--speed", "5",
+                "--out", str(out)])
+    assert run.returncode == 0, run.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    lat = summary["live"]["latency"]
+    assert {"navigator->server", "server->navigator", "server->robot", "robot->server",
+            "robot->collision-avoidance"} <= set(lat)
+    for channel, st in lat.items():
+        assert st["n"] > 0
+        assert st["median"] < MEDIAN_BUDGET_MS, (channel, st)
+    assert summary["collisions"] == 0
+    assert summary["live"]["processes"]["robot"]["slip"]["median"] < MEDIAN_BUDGET_MS
