@@ -1,6 +1,7 @@
 # The two set-up commands of the README: `make demo` and `make test`.
 # Each creates .venv if missing, installs the project and what it needs, and installs Debian's
-# graphviz when the `dot` program is missing and we are root.
+# graphviz when the `dot` program is missing and Debian's openmpi-bin when `mpirun` is missing
+# (for `des-robot live`), when we are root.
 
 PYTHON ?= python3
 VENV   ?= .venv
@@ -8,14 +9,14 @@ BIN    := $(VENV)/bin
 OUT    ?= out
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-slow setup graphviz lint bench clean
+.PHONY: demo test test-slow setup graphviz openmpi lint bench clean
 
-setup: $(STAMP) graphviz
+setup: $(STAMP) graphviz openmpi
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	@$(BIN)/python -m pip install --quiet --upgrade pip
-	@$(BIN)/python -m pip install --quiet -e '.[test,dask,dev]'
+	@$(BIN)/python -m pip install --quiet -e '.[test,dask,dev,live]'
 	@touch $(STAMP)
 
 graphviz:
@@ -26,6 +27,17 @@ graphviz:
 	      || echo "warning: could not install graphviz; DOT and Mermaid are still written"; \
 	  else \
 	    echo "note: Graphviz's 'dot' is missing; install it with 'sudo apt-get install graphviz' for SVG/PNG/PDF (DOT and Mermaid still work)"; \
+	  fi; \
+	fi
+
+openmpi:
+	@if ! command -v mpirun >/dev/null 2>&1; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing Debian's openmpi-bin (for des-robot live over MPI)"; \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openmpi-bin >/dev/null) \
+	      || echo "warning: could not install openmpi-bin; des-robot live --transport local still works"; \
+	  else \
+	    echo "note: Open MPI's 'mpirun' is missing; install it with 'sudo apt-get install openmpi-bin' for des-robot live over MPI (--transport local works without)"; \
 	  fi; \
 	fi
 

@@ -16,6 +16,7 @@ left after :data:`GRACE` seconds, so no process is left behind.
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import signal
@@ -84,7 +85,12 @@ def _worker_argv(opts: LiveOptions, transport: str) -> list[str]:
 
 
 def launch(opts: LiveOptions, size: int) -> int:
-    """Start the run's processes, wait for them, and return the exit code."""
+    """Start the run's processes, wait for them, and return the exit code.
+
+    The code is rank 0's, read from the ``summary.json`` it wrote (``mpirun`` with
+    ``--enable-recovery`` does not pass a rank's exit code on), else the process's own.
+    """
+    began = time.time()
     if opts.transport == "mpi":
         cmd = mpirun_command(size, _worker_argv(opts, "mpi"))
         procs = [subprocess.Popen(cmd, start_new_session=True)]
@@ -119,7 +125,14 @@ def launch(opts: LiveOptions, size: int) -> int:
             shutil.rmtree(folder, ignore_errors=True)
     if got:
         return EXIT[got[0]]
-    return code
+    summary = Path(opts.out) / "summary.json"
+    if summary.exists() and summary.stat().st_mtime >= began:
+        try:
+            stopped = json.loads(summary.read_text(encoding="utf-8")).get("stopped")
+        except ValueError:
+            return code or 1
+        return code if stopped is None and code else EXIT.get(stopped or "until", 1)
+    return code or 1  # rank 0 wrote no outputs: the run failed
 
 
 def _wait(procs: list[subprocess.Popen[Any]], got: list[str]) -> int:

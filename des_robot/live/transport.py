@@ -10,10 +10,13 @@ between events.
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import os
 import pickle
 import select
 import socket
+import subprocess
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -38,11 +41,25 @@ def under_mpirun() -> bool:
 
 
 def mpi_available() -> str | None:
-    """``None`` when mpi4py imports; else why not (one line)."""
-    try:
-        import mpi4py  # noqa: F401
-    except ImportError as exc:
-        return f"mpi4py is not installed ({exc})"
+    """``None`` when mpi4py loads an MPI library; else why not (one line).
+
+    Under ``mpirun`` it is tried here; elsewhere in a child process, since loading MPI
+    would make this process an MPI singleton, whose environment the ``mpirun`` it starts
+    would inherit.
+    """
+    if importlib.util.find_spec("mpi4py") is None:
+        return "mpi4py is not installed"
+    if under_mpirun():
+        try:
+            from mpi4py import MPI  # noqa: F401
+        except ImportError as exc:
+            return f"mpi4py cannot load an MPI library ({exc})"
+        return None
+    run = subprocess.run([sys.executable, "-c", "from mpi4py import MPI"],
+                         capture_output=True, text=True, check=False)
+    if run.returncode != 0:
+        last = (run.stderr.strip().splitlines() or ["?"])[-1]
+        return f"mpi4py cannot load an MPI library ({last})"
     return None
 
 
