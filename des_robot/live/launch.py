@@ -131,7 +131,7 @@ def launch(opts: LiveOptions, size: int) -> int:
             stopped = json.loads(summary.read_text(encoding="utf-8")).get("stopped")
         except ValueError:
             return code or 1
-        return code if stopped is None and code else EXIT.get(stopped or "until", 1)
+        return EXIT.get(stopped or "until", 1)
     return code or 1  # rank 0 wrote no outputs: the run failed
 
 
