@@ -55,7 +55,7 @@ def main() -> int:
         return 1
     sim, liv = measures(out / "sim"), measures(out / "live")
     summary = json.loads((out / "live" / "summary.json").read_text())
-    print(f"| measure (ms) | run | n | median | p90 | p99 | max |\n|---|---|---|---|---|---|---|")
+    print("| measure (ms) | run | n | median | p90 | p99 | max |\n|---|---|---|---|---|---|---|")
     for key in sim:
         for name, m in (("simulated", sim), ("live", liv)):
             d = distribution(m[key])

@@ -23,10 +23,10 @@ from helpers import assert_one_line_error
 
 from des_robot.cli import main
 from des_robot.experiments.run import run_scenario
+from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.live.clock import stats
 from des_robot.live.compare import distribution, reaction_latencies, response_times
 from des_robot.live.context import LiveContext
-from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.live.outputs import merge
 from des_robot.live.roles import ClientProcess, LiveOptions, Node, Setup
 from des_robot.live.transport import Transport
@@ -242,7 +242,8 @@ def test_same_client_code_live(tmp_path: Path) -> None:
     recs = records(out)
     times = [r["t"] for r in recs]
     assert times == sorted(times)
-    assert recs[0]["kind"] == "start" and recs[-1]["kind"] == "end"
+    assert recs[0]["kind"] == "start"
+    assert recs[-1]["kind"] == "end"
     probes = [r for r in recs if r["kind"] == "probe"]
     assert len(probes) >= 3
     assert all(p["proto"] and p["n"] == 24 and p["front"] in ("c", "f") for p in probes)
@@ -270,7 +271,7 @@ def test_killed_and_hung_clients_are_isolated(tmp_path: Path) -> None:
         nav = rank_pid(str(out), 3)
         wait_started(out, proc)
         os.kill(nav, signal.SIGKILL)
-        stdout, stderr = proc.communicate(timeout=180)
+        _stdout, stderr = proc.communicate(timeout=180)
     finally:
         if proc.poll() is None:
             proc.kill()

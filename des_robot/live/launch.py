@@ -24,6 +24,7 @@ import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Sequence
 from dataclasses import replace
@@ -166,6 +167,7 @@ def run_here(opts: LiveOptions, *, rank: int | None = None, size: int | None = N
     if rank is not None:
         assert size is not None
         assert sockets is not None
+        _watch_parent()
         transport: Any = LocalTransport(sockets, rank, size)
         if not transport.ready(60.0):
             raise LaunchError("the other local worker processes did not start within 60 s")
@@ -199,6 +201,18 @@ def run_here(opts: LiveOptions, *, rank: int | None = None, size: int | None = N
     if missing and rank is None:  # a rank that never said goodbye would keep mpirun waiting
         transport.comm.Abort(code)
     return code
+
+
+def _watch_parent() -> None:
+    """Stop this local worker cleanly (SIGUSR1 to itself) if its launcher goes away."""
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os.kill(os.getpid(), signal.SIGUSR1)
+
+    threading.Thread(target=watch, name="parent-watch", daemon=True).start()
 
 
 def hostname() -> str:
