@@ -113,31 +113,22 @@ def processes_of(token: str) -> list[int]:
     return pids
 
 
-def rank_pid(token: str, rank: int, timeout: float = 120.0) -> int:
-    """The pid of rank ``rank`` of the run writing into ``token``, once it has started."""
+def wait_started(out: Path, launcher: subprocess.Popen, *, then: float = 4.0,
+                 timeout: float = 180.0) -> dict[str, int]:
+    """Until rank 0 has given the start (``ranks.json``), then ``then`` s; pid per name."""
     deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        for pid in processes_of(token):
+    path = out / "ranks.json"
+    while time.monotonic() < deadline and launcher.poll() is None:
+        if path.exists():
             try:
-                cmd = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
-                env = Path(f"/proc/{pid}/environ").read_bytes().split(b"\0")
-            except OSError:
+                ranks = json.loads(path.read_text())["ranks"]
+            except ValueError:  # being written
+                time.sleep(0.1)
                 continue
-            if (b"--rank" in cmd and cmd[cmd.index(b"--rank") + 1] == str(rank).encode()) \
-                    or f"OMPI_COMM_WORLD_RANK={rank}".encode() in env:
-                return pid
+            time.sleep(then)
+            return {r["name"]: r["pid"] for r in ranks}
         time.sleep(0.1)
-    raise AssertionError(f"no rank {rank} of {token} started")
-
-
-def wait_started(out: Path, pid_of_launcher: subprocess.Popen, timeout: float = 120.0) -> None:
-    """Until every rank is past its set-up (the robot has written records)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and pid_of_launcher.poll() is None:
-        if len(processes_of(str(out))) >= 5:
-            time.sleep(8.0)  # set-up, the start, a few seconds of running
-            return
-        time.sleep(0.2)
+    raise AssertionError(f"the run in {out} did not start")
 
 
 # -- fast: the interface, the measures -----------------------------------------------------
@@ -268,9 +259,8 @@ def test_killed_and_hung_clients_are_isolated(tmp_path: Path) -> None:
                              "--out", str(out)], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
-        nav = rank_pid(str(out), 3)
-        wait_started(out, proc)
-        os.kill(nav, signal.SIGKILL)
+        pids = wait_started(out, proc)
+        os.kill(pids["navigator"], signal.SIGKILL)
         _stdout, stderr = proc.communicate(timeout=180)
     finally:
         if proc.poll() is None:
@@ -298,7 +288,8 @@ def test_sigterm_stops_every_process_and_closes_the_trace(tmp_path: Path) -> Non
                              "--out", str(out)], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
-        wait_started(out, proc)
+        pids = wait_started(out, proc)
+        assert set(pids) == {"server", "robot", "collision-avoidance", "navigator"}
         assert processes_of(str(out))
         proc.send_signal(signal.SIGTERM)
         proc.communicate(timeout=60)

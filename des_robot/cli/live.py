@@ -22,6 +22,10 @@ def _positive(text: str) -> float:
 
 
 def _cmd_live(args: argparse.Namespace) -> int:
+    from des_robot.live import signals, transport
+
+    if args.rank is not None or transport.under_mpirun():  # a worker: stop signals first
+        signals.install()
     from des_robot.experiments.scenario import load_scenario
     from des_robot.live import launch
 

@@ -7,10 +7,8 @@ the robot (rank 1) and each client (ranks 2..) in processes of their own, over M
 (:mod:`des_robot.live.clock`). Clients see a :class:`~des_robot.live.context.LiveContext`,
 which implements the same :class:`~des_robot.runtime.context.Context` interface as the
 simulator's, so their code runs unchanged. See ``docs/live.md``.
+
+The package's modules are imported one by one (``from des_robot.live.roles import ...``):
+a worker process takes its signals (:mod:`des_robot.live.signals`) before it imports
+SimPy, numpy and the model.
 """
-
-from des_robot.live.compare import reaction_latencies, response_times
-from des_robot.live.context import LiveContext
-from des_robot.live.roles import LiveOptions
-
-__all__ = ["LiveContext", "LiveOptions", "reaction_latencies", "response_times"]

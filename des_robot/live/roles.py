@@ -14,7 +14,11 @@ each receiver the latency of every message, per channel (``navigator->server``,
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import functools
+import json
+import os
 import random
 import signal
 import socket
@@ -35,6 +39,7 @@ from des_robot.experiments.recipes import Frame
 from des_robot.experiments.scenario import Scenario, load_scenario, scenario_poses, scenario_world
 from des_robot.geometry import FiringSchedule, Motion, Pose, World, pose_at
 from des_robot.geometry.robot import body_for, ring_for, robot_of
+from des_robot.live import signals
 from des_robot.live.clock import RealTime, stats
 from des_robot.live.context import LiveBus, LiveContext, Outbox
 from des_robot.live.transport import Transport
@@ -111,8 +116,7 @@ class Setup:
         timing = Timing.for_robot(model.robot, **dict(sc.timing))
         faults = sc.faults or FaultOptions()
         if opts.on_client_error is not None:
-            faults = FaultOptions(**{**faults.__dict__,
-                                     "on_client_error": opts.on_client_error})
+            faults = dataclasses.replace(faults, on_client_error=opts.on_client_error)
         seed = sc.seed if opts.seed is None else opts.seed
         names = ["server", "robot", *[c.name for c in sc.clients]]
         return cls(sc, model, world, start, goal, timing, seed, faults, names)
@@ -165,7 +169,7 @@ class Node:
 
 def await_go(node: Node) -> float:
     """Report ready to rank 0, answer its pings, and return the start ``t0`` it sends."""
-    node.send(SERVER, "ready", node.rank)
+    node.send(SERVER, "ready", (node.rank, socket.gethostname(), os.getpid()))
     deadline = time.monotonic() + 300.0
     while time.monotonic() < deadline:
         for src, msg in node.tx.poll():
@@ -519,6 +523,10 @@ class ServerProcess:
             name = s.names[rank]
             self.outboxes[rank] = self.server.connect(
                 name, functools.partial(self._to_client, rank))
+        node.trace.emit(0.0, "start", seed=s.seed, world=s.world.name, x=s.start.x,
+                        y=s.start.y, heading=s.start.heading, model=s.model.name, live=True,
+                        speed=node.opts.speed, transport=node.opts.transport,
+                        ranks=node.tx.size)
         self.records: list[dict[str, Any]] = []
         self.byes: dict[int, dict[str, Any]] = {}
         self.heard: dict[int, float] = {}
@@ -531,18 +539,24 @@ class ServerProcess:
         self.node.send(rank, "msg", message)
 
     # -- set-up --------------------------------------------------------------------------
-    def gather(self, timeout: float = 300.0) -> float:
-        """Wait for every rank to be ready, measure the transport, and give the start."""
+    def gather(self, pending: list[str], timeout: float = 120.0) -> float:
+        """Wait for every rank to be ready, measure the transport, and give the start.
+
+        Writes ``ranks.json`` into the output folder: each rank's name, host and process
+        id (to find a process of the run), and the common start.
+        """
         node = self.node
-        ready = {SERVER}
+        ready = {SERVER: (SERVER, socket.gethostname(), os.getpid())}
         deadline = time.monotonic() + timeout
         while len(ready) < node.tx.size:
+            if pending:
+                raise Stop(pending[0])
             if time.monotonic() > deadline:
-                missing = sorted(set(range(node.tx.size)) - ready)
+                missing = sorted(set(range(node.tx.size)) - set(ready))
                 raise Stop(f"ranks {missing} were not ready within {timeout:g} s")
             for src, msg in node.tx.poll():
                 if msg[0] == "ready":
-                    ready.add(src)
+                    ready[src] = msg[2]
             node.tx.wait(0.01)
         for _ in range(PINGS):  # round trips to the robot: the transport's own latency
             t = time.perf_counter()
@@ -553,6 +567,14 @@ class ServerProcess:
                     break
             self.baseline.append((time.perf_counter() - t) / 2)
         t0 = time.time() + 0.2
+        out = Path(node.opts.out)
+        out.mkdir(parents=True, exist_ok=True)
+        names = node.setup.names
+        (out / "ranks.json").write_text(json.dumps(
+            {"t0": t0, "transport": node.opts.transport, "speed": node.opts.speed,
+             "ranks": [{"rank": r, "name": names[r], "host": h, "pid": pid}
+                       for r, (_, h, pid) in sorted(ready.items())]}, indent=2) + "\n",
+            encoding="utf-8")
         for r in range(1, node.tx.size):
             node.send(r, "go", t0)
         return t0
@@ -633,19 +655,16 @@ class ServerProcess:
     def run(self, t0: float, until: float) -> str:
         """Run to ``until`` simulated seconds (or the goal, a failure, a signal)."""
         node = self.node
-        s = node.setup
         now = time.monotonic()
         self.heard = dict.fromkeys(range(1, node.tx.size), now)
-        node.trace.emit(0.0, "start", seed=s.seed, world=s.world.name, x=s.start.x,
-                        y=s.start.y, heading=s.start.heading, model=s.model.name, live=True,
-                        speed=node.opts.speed, transport=node.opts.transport,
-                        ranks=node.tx.size)
         clock = node.start_clock(t0, self.handle)
         clock.ticks.append(self._watch)
         try:
             clock.run(until)
-        except Stop as exc:
-            clock.stopped = exc.reason
+        except Exception as exc:  # the server or controller failed: end the run, say why
+            clock.stopped = "error"
+            self.stop_reason = f"the server process failed at t={node.env.now:.3f} s: " \
+                               f"{type(exc).__name__}: {exc}"
         return clock.stopped or "until"
 
     def end(self, reason: str) -> None:
@@ -672,17 +691,6 @@ class ServerProcess:
         self.byes[SERVER] = node.stats()
 
 
-def _install_signals(stop: Callable[[str], None]) -> None:
-    """SIGTERM/SIGUSR1 and SIGINT/SIGUSR2 stop this rank's loop (a launcher sends USR1/2)."""
-    names = {signal.SIGTERM: "SIGTERM", signal.SIGUSR1: "SIGTERM", signal.SIGINT: "SIGINT",
-             signal.SIGUSR2: "SIGINT"}
-    def handler(sig: int, _frame: Any) -> None:
-        stop(names[signal.Signals(sig)])
-
-    for sig in names:
-        signal.signal(sig, handler)
-
-
 def run_rank(transport: Transport, opts: LiveOptions) -> dict[str, Any] | None:
     """Run this process's part of the live run; on rank 0 return what the outputs need.
 
@@ -695,20 +703,23 @@ def run_rank(transport: Transport, opts: LiveOptions) -> dict[str, Any] | None:
                          f"so a live run needs {len(setup.names)} processes (server, robot, "
                          f"one per client), not {transport.size}")
     node = Node(transport, setup, opts)
-    pending: list[str] = []
+    pending = signals.PENDING
 
     def stop(reason: str) -> None:
-        pending.append(reason)
         if node.clock is not None and node.clock.stopped is None:
             node.clock.stopped = reason
 
-    _install_signals(stop)
+    signals.install()  # again: a no-op if the command line took them already
+    signals.on_stop(stop)
     until = setup.sc.until if opts.until is None else opts.until
     if node.rank == SERVER:
         srv = ServerProcess(node)
-        t0 = srv.gather()
-        reason = "SIGTERM" if pending and pending[0] == "SIGTERM" else (
-            pending[0] if pending else srv.run(t0, until))
+        try:
+            t0 = srv.gather(pending)
+            reason = pending[0] if pending else srv.run(t0, until)
+        except Stop as exc:  # a signal, or a rank that never came, before the start
+            reason = exc.reason if exc.reason in ("SIGTERM", "SIGINT") else "error"
+            srv.stop_reason = None if reason != "error" else exc.reason
         srv.end(reason)
         records = srv.records + node.trace.records
         return {"records": records, "stats": srv.byes, "baseline": srv.baseline,
@@ -716,8 +727,10 @@ def run_rank(transport: Transport, opts: LiveOptions) -> dict[str, Any] | None:
                 "message": srv.stop_reason}
     role: RobotProcess | ClientProcess = (RobotProcess(node) if node.rank == ROBOT
                                           else ClientProcess(node))
-    t0 = await_go(node)
-    if not pending:
-        role.run(t0)
+    start: float | None = None
+    with contextlib.suppress(Stop):  # stopped before the start: send what there is
+        start = await_go(node)
+    if start is not None and not pending:
+        role.run(start)
     _finish(node)
     return None
