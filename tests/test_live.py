@@ -22,15 +22,17 @@ import pytest
 from helpers import assert_one_line_error
 
 from des_robot.cli import main
+from des_robot.core.sensors import ClientKind
 from des_robot.experiments.run import run_scenario
 from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.live.clock import stats
 from des_robot.live.compare import distribution, reaction_latencies, response_times
 from des_robot.live.context import LiveContext
 from des_robot.live.outputs import merge
-from des_robot.live.roles import ClientProcess, LiveOptions, Node, Setup
+from des_robot.live.roles import ClientProcess, LiveOptions, Node, ServerProcess, Setup
 from des_robot.live.transport import Transport
 from des_robot.runtime.context import Context
+from des_robot.runtime.messages import Signature, command_msg
 from des_robot.trace import read_trace
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -46,7 +48,9 @@ MEDIAN_BUDGET_MS = 20.0
 PROBE = '''
 import math
 from des_robot import Scenario, collision_avoidance, custom, navigator
+from des_robot.core.sensors import ClientKind
 from des_robot.runtime.context import Context
+from des_robot.runtime.messages import Signature, command_msg
 
 
 def probe(ctx):
@@ -165,6 +169,46 @@ def test_both_contexts_implement_the_client_interface() -> None:
     cmds = [m[2] for dest, m in tx.sent if m[0] == "cmd" and dest == 0]  # type: ignore[index]
     assert [c.command.name for c in cmds] == ["GO-FRWD", "GO-FRWD"]
     assert cmds[0].sender.name == "navigator"
+
+
+class ServerSide(FakeTransport):
+    rank = 0
+
+
+def test_server_process_follows_the_robot_and_ignores_a_stale_done() -> None:
+    """The server's controller over the RemoteDriver: drive messages, done, bumpers."""
+    opts = LiveOptions(str(EXPERIMENT1), "unused", transport="local")
+    tx = ServerSide()
+    srv = ServerProcess(Node(tx, Setup.load(opts), opts))
+    env = srv.node.env
+    ctl = srv.controller
+    nav = srv.outboxes[3]
+    nav.send(command_msg(Signature("navigator", ClientKind.GENERAL_CONTROLLER, 9),
+                         srv.node.setup.model.commands.make("GO-FRWD", 20), 0.0, 1))
+    env.run(until=0.1)
+    drives = [m[2] for dest, m in tx.sent if dest == 1 and m[0] == "drive"]
+    assert drives == [(1, "go", (pytest.approx(0.508), 1))]
+    assert ctl.state == "FORWARD"
+    # the robot reports its segment: the position follows it exactly
+    srv.handle(1, ("seg", time.time(), (0.1, 0.8, 5.0, 0.0, 0.3, 0.0)))
+    assert srv.driver.get_position().x == pytest.approx(0.8 + 0.3 * (env.now - 0.1))
+    srv.handle(1, ("done", time.time(), 0))  # a done of an older command: not this one's
+    assert ctl.state == "FORWARD"
+    srv.handle(1, ("done", time.time(), 1))
+    assert ctl.state == "IDLE"
+    nav.send(command_msg(Signature("navigator", ClientKind.GENERAL_CONTROLLER, 9),
+                         srv.node.setup.model.commands.make("GO-FRWD", 0), env.now, 2))
+    env.run(until=0.3)
+    srv.handle(1, ("contact", time.time(), (2, "front")))
+    assert ctl.state == "FAULT"
+    env.run(until=0.4)
+    told = [m[2] for dest, m in tx.sent if dest in (2, 3) and m[0] == "msg"]
+    assert any(getattr(b, "state", None) == "FAULT" for b in told)
+    assert [m[2][1] for dest, m in tx.sent if dest == 1 and m[0] == "drive"][-1] == "stop"
+    kinds = [r["kind"] for r in srv.node.trace.records]
+    assert kinds[0] == "start"
+    assert "emergency" in kinds
+    assert "motion" in kinds
 
 
 def test_user_client_runs_in_the_simulator(tmp_path: Path) -> None:
