@@ -295,7 +295,8 @@ def test_same_client_code_live(tmp_path: Path) -> None:
 
 @pytest.mark.slow
 def test_killed_and_hung_clients_are_isolated(tmp_path: Path) -> None:
-    """SIGKILL of the navigator's process and a client stuck in a loop: the others go on."""
+    """SIGKILL of the navigator's process, SIGSTOP of collision avoidance's, and a client
+    stuck in a loop: the others go on, and no process is left (the stopped one included)."""
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "des_robot.cli", "live",
                              str(probe_scenario(tmp_path, hang=True)), "--transport", TRANSPORT,
@@ -305,6 +306,7 @@ def test_killed_and_hung_clients_are_isolated(tmp_path: Path) -> None:
     try:
         pids = wait_started(out, proc)
         os.kill(pids["navigator"], signal.SIGKILL)
+        os.kill(pids["collision-avoidance"], signal.SIGSTOP)  # alive, but silent for good
         _stdout, stderr = proc.communicate(timeout=180)
     finally:
         if proc.poll() is None:
@@ -313,6 +315,7 @@ def test_killed_and_hung_clients_are_isolated(tmp_path: Path) -> None:
     recs = records(out)
     failed = {r["client"]: r for r in recs if r["kind"] == "client_failed"}
     assert failed["navigator"]["error"] == "lost"
+    assert failed["collision-avoidance"]["error"] == "lost"
     assert failed["hanger"]["error"] == "watchdog"
     t_lost = failed["navigator"]["t"]
     later = [r for r in recs if r["kind"] == "probe" and r["t"] > t_lost]

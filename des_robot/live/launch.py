@@ -16,6 +16,7 @@ left after :data:`GRACE` seconds, so no process is left behind.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -26,7 +27,7 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -117,8 +118,13 @@ def launch(opts: LiveOptions, size: int) -> int:
                 p.send_signal(signal.SIGUSR2 if name == "SIGINT" else signal.SIGUSR1)
 
     old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
+    summary = Path(opts.out) / "summary.json"
+
+    def written() -> bool:  # rank 0 has written its outputs: the run is over
+        return summary.exists() and summary.stat().st_mtime >= began
+
     try:
-        code = _wait(procs, got)
+        code = _wait(procs, got, written)
     finally:
         for s, h in old.items():
             signal.signal(s, h)
@@ -126,8 +132,7 @@ def launch(opts: LiveOptions, size: int) -> int:
             shutil.rmtree(folder, ignore_errors=True)
     if got:
         return EXIT[got[0]]
-    summary = Path(opts.out) / "summary.json"
-    if summary.exists() and summary.stat().st_mtime >= began:
+    if written():
         try:
             stopped = json.loads(summary.read_text(encoding="utf-8")).get("stopped")
         except ValueError:
@@ -136,18 +141,27 @@ def launch(opts: LiveOptions, size: int) -> int:
     return code or 1  # rank 0 wrote no outputs: the run failed
 
 
-def _wait(procs: list[subprocess.Popen[Any]], got: list[str]) -> int:
-    """Wait for rank 0 (or mpirun), then the rest for at most GRACE s; kill what is left."""
+def _wait(procs: list[subprocess.Popen[Any]], got: list[str],
+          written: Callable[[], bool]) -> int:
+    """Wait for the processes; from the end of the run on, at most GRACE s more.
+
+    The run is over when rank 0 has exited (local workers), has written its summary (a
+    rank stuck where no signal reaches it, SIGSTOP say, would keep ``mpirun`` waiting),
+    or a stop was asked for. Then whatever is left is ended: ``mpirun`` with SIGTERM (it
+    kills its ranks) and SIGKILL 5 s later, local workers with SIGKILL.
+    """
     first = procs[0]
     deadline: float | None = None
     while True:
-        if first.poll() is not None and deadline is None:
-            deadline = time.monotonic() + GRACE
-        if got and deadline is None:
+        if deadline is None and (first.poll() is not None or got or written()):
             deadline = time.monotonic() + GRACE
         if all(p.poll() is not None for p in procs):
             break
         if deadline is not None and time.monotonic() > deadline:
+            if len(procs) == 1:  # mpirun
+                first.terminate()
+                with contextlib.suppress(subprocess.TimeoutExpired):
+                    first.wait(5.0)
             for p in procs:
                 if p.poll() is None:
                     p.kill()
@@ -195,12 +209,7 @@ def run_here(opts: LiveOptions, *, rank: int | None = None, size: int | None = N
           f"trajectory.svg")
     if result.get("message"):
         print(f"error: {result['message']}", file=sys.stderr)
-    missing = [r for r in range(1, transport.size) if r not in result["stats"]
-               and r not in result["failed"]]
-    code = EXIT.get(reason, 1)
-    if missing and rank is None:  # a rank that never said goodbye would keep mpirun waiting
-        transport.comm.Abort(code)
-    return code
+    return EXIT.get(reason, 1)
 
 
 def _watch_parent() -> None:
