@@ -21,7 +21,6 @@ import json
 import os
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
@@ -222,11 +221,6 @@ def _watch_parent() -> None:
         os.kill(os.getpid(), signal.SIGUSR1)
 
     threading.Thread(target=watch, name="parent-watch", daemon=True).start()
-
-
-def hostname() -> str:
-    """The name of this host (for the summary: where each rank ran)."""
-    return socket.gethostname()
 
 
 def options(**kw: Any) -> LiveOptions:
