@@ -25,7 +25,7 @@ scenario = Scenario(
     description="collision avoidance + simple navigator",
     model="../models/labmate.py",
     world="lab",
-    clients=[collision_avoidance(**AVOIDANCE), navigator(period=0.7)],
+    clients=[collision_avoidance(**AVOIDANCE), navigator(period=0.5)],
     noise=SONAR_NOISE,
     timing=TIMING,
     until=600.0,

@@ -20,7 +20,7 @@ scenario = Scenario(
     description="collision avoidance + goal-directed client + simple navigator",
     model="../models/labmate.py",
     world="lab",
-    clients=[collision_avoidance(**AVOIDANCE), goal_directed(), navigator(period=0.7)],
+    clients=[collision_avoidance(**AVOIDANCE), goal_directed(), navigator(period=0.5)],
     start="start",
     goal="goal",
     noise=SONAR_NOISE,

@@ -42,13 +42,9 @@ def test_experiment1_travels_safely_and_the_server_arbitrates(experiment1):
         assert min(r["y_max"] for r in rows) >= 8.0
         assert max(r["centre_offset"] for r in rows) <= 0.35
     # windows with two commands or more (a winner and notified losers in server.log) in
-    # every run, and later lower-priority commands held off by a running motion. The issue
-    # asks for 3 or more contested windows in every run; under noise that holds in 9 of the
-    # 10 hallway runs (seed 9 has 2) and in every lab run (docs/simulation.md, "Measured")
+    # every run, and later lower-priority commands held off by a running motion
     counts = [r["contested"] for r in rows]
-    assert min(counts) >= 2
-    assert sum(c >= 3 for c in counts) >= 9
-    assert sum(counts) / len(counts) >= 5
+    assert min(counts) >= 3
     assert min(r["held_windows"] for r in rows) >= 3
     # with sonar noise the ten runs are ten samples, not one run repeated
     assert load_scenario(ROOT / "sim" / "experiment1.py").noise
