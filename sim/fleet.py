@@ -9,11 +9,15 @@ navigator), in N tiled copies of the lab joined by doorways (one robot to a lab,
 
 from pathlib import Path
 
-from des_robot import Scenario, collision_avoidance, navigator
+from des_robot import Scenario
 from des_robot.experiments.fleet import lab_fleet
+from des_robot.experiments.scenario import load_scenario
 from des_robot.geometry import load_world
 
-LAB = Path(__file__).parent / "worlds" / "lab.json"
+HERE = Path(__file__).parent
+LAB = HERE / "worlds" / "lab.json"
+EXPERIMENT1 = load_scenario(HERE / "experiment1.py")
+"""Experiment 1 as it stands: each robot gets its clients, sonar noise and server window."""
 
 
 def scenario(robots: int = 10, per_lab: int = 1, until: float = 600.0, seed: int = 0
@@ -25,7 +29,9 @@ def scenario(robots: int = 10, per_lab: int = 1, until: float = 600.0, seed: int
         description=f"{robots} LABMATEs, experiment 1's clients, {per_lab} to a lab",
         model="../models/labmate.py",
         world=world,
-        clients=[collision_avoidance(), navigator(period=0.7)],
+        clients=EXPERIMENT1.clients,
+        noise=EXPERIMENT1.noise,
+        timing=EXPERIMENT1.timing,
         robots=members,
         until=until,
         seed=seed,

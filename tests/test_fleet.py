@@ -215,3 +215,15 @@ def test_head_on_in_a_narrow_corridor_is_a_backing_up_cycle_not_a_contact(tmp_pa
     assert summary["stuck_robots"] == 2  # both go back and forth in a 0.6 m box
     east = json.loads((tmp_path / "c" / "robots" / "east" / "summary.json").read_text())
     assert east["distance"] > 30  # they keep moving: backing up and driving on
+
+
+def test_the_run_s_seed_draws_the_fleet_s_starts_unless_set(tmp_path):
+    path = ROOT / "sim" / "fleet.py"
+    starts = {}
+    for seed in (0, 1):
+        sc = load_scenario(path, {"robots": "3", "per_lab": "3"}, seed=seed)
+        starts[seed] = [m.start for m in sc.robots]
+    assert starts[0] != starts[1]  # --seed moves the drawn starts too
+    # an explicit --set seed wins over --seed
+    pinned = load_scenario(path, {"robots": "3", "per_lab": "3", "seed": "0"}, seed=1)
+    assert [m.start for m in pinned.robots] == starts[0]

@@ -57,7 +57,7 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
         ``trace.jsonl`` ends with an ``end`` record giving the reason, and ``server.log``
         and ``summary.json`` (with ``"stopped"``: the reason) are written; no plots.
     """
-    sc = load_scenario(path, settings)
+    sc = load_scenario(path, settings, seed=seed)
     if sc.robots:  # a fleet (docs/fleet.md)
         from des_robot.experiments.fleet import run_fleet
 

@@ -240,11 +240,15 @@ def _converted(name: str, text: str, default: Any) -> Any:
     return text
 
 
-def load_scenario(path: str | Path, settings: Mapping[str, str] | None = None) -> Scenario:
+def load_scenario(path: str | Path, settings: Mapping[str, str] | None = None, *,
+                  seed: int | None = None) -> Scenario:
     """Load the ``scenario`` a file defines (a ``Scenario``, or a function returning one).
 
     ``settings`` (``--set NAME=VALUE``, values as text) are passed to a scenario function
-    as keyword arguments, each converted to the type of the parameter's default.
+    as keyword arguments, each converted to the type of the parameter's default. ``seed``
+    (the run's ``--seed``) is passed too when the function declares a ``seed`` parameter and
+    ``settings`` does not set it, so that one seed draws whatever the function draws (a
+    fleet's start poses) as well as the run's own randomness.
 
     Raises
     ------
@@ -257,6 +261,8 @@ def load_scenario(path: str | Path, settings: Mapping[str, str] | None = None) -
     settings = dict(settings or {})
     if callable(sc) and not isinstance(sc, Scenario):
         declared = scenario_parameters(sc)
+        if seed is not None and "seed" in declared and "seed" not in settings:
+            settings["seed"] = str(seed)
         args: dict[str, Any] = {}
         for name, text in settings.items():
             if name not in declared:
