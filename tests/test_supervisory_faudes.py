@@ -241,7 +241,9 @@ def test_to_gen_is_read_by_libfaudes(a: Automaton) -> None:
     g = read_gen_text(sv.to_gen(a))
     states, alphabet, controllable, trans, inits, marks = g.ToLists()
     assert states == list(a.states)
-    assert alphabet == list(a.events)
+    # libfaudes lists an alphabet by its process-wide event index, i.e. in the order event
+    # names were first seen by any generator of the process, not in this file's order
+    assert sorted(alphabet) == sorted(a.events)
     assert set(controllable) == {e for e, ev in a.events.items() if ev.controllable}
     assert sorted(trans) == sorted(a.transitions())
     assert inits == [a.initial]
