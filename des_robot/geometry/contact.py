@@ -9,6 +9,7 @@ thin wall can never be jumped over between two events.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -30,7 +31,7 @@ from des_robot.geometry.kinematics import (
 if TYPE_CHECKING:
     from des_robot.geometry.world import World
 
-__all__ = ["first_contact", "random_free_poses", "swept"]
+__all__ = ["first_contact", "first_hit", "random_free_poses", "swept"]
 
 _ARC_STEP = math.radians(5.0)
 
@@ -179,16 +180,8 @@ def first_contact(
         return None if hit is None else max(0.0, hit - tol / 2)
     if motion.kind == "rotate" and disc_free:
         return None  # every point the body can sweep turning in place is free
-    stack = [(0.0, duration)]
-    while stack:
-        a, b = stack.pop()
-        if not world.collides(swept(pose_at(pose, motion, a), motion, b - a, body=body)):
-            continue
-        if b - a <= tol:
-            return a
-        mid = 0.5 * (a + b)
-        stack += [(mid, b), (a, mid)]  # earlier half on top: searched first
-    return None
+    return first_hit(lambda a, b: world.collides(
+        swept(pose_at(pose, motion, a), motion, b - a, body=body)), duration, tol)
 
 
 _LOCAL_ABOVE = 512
@@ -219,16 +212,8 @@ def _first_contact_local(world: World, pose: Pose, motion: Motion, duration: flo
     if motion.kind == "translate":
         hit = segments_translation_contact(segs, pose, motion.v, duration, body=body)
         return None if hit is None else max(0.0, hit - tol / 2)
-    stack = [(0.0, duration)]
-    while stack:
-        a, b = stack.pop()
-        if not world.collides(swept(pose_at(pose, motion, a), motion, b - a, body=body)):
-            continue
-        if b - a <= tol:
-            return a
-        mid = 0.5 * (a + b)
-        stack += [(mid, b), (a, mid)]
-    return None
+    return first_hit(lambda a, b: world.collides(
+        swept(pose_at(pose, motion, a), motion, b - a, body=body)), duration, tol)
 
 
 def random_free_poses(
@@ -271,3 +256,23 @@ def random_free_poses(
         found += [Pose(float(x), float(y), float(a)) for (x, y), a in zip(xy[ok], h[ok],
                                                                           strict=True)]
     return found[:count]
+
+
+def first_hit(hits: Callable[[float, float], bool], duration: float, tol: float
+              ) -> float | None:
+    """The start of the earliest interval of length ``tol`` in ``[0, duration]`` that ``hits``.
+
+    ``hits(a, b)`` says whether anything is touched between times ``a`` and ``b`` (a swept
+    region against the walls or another body); intervals are halved, the earlier half
+    searched first, so the answer is at most ``tol`` before the first contact, never after.
+    """
+    stack = [(0.0, duration)]
+    while stack:
+        a, b = stack.pop()
+        if not hits(a, b):
+            continue
+        if b - a <= tol:
+            return a
+        mid = 0.5 * (a + b)
+        stack += [(mid, b), (a, mid)]  # earlier half on top: searched first
+    return None

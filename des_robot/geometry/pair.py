@@ -30,7 +30,7 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
-from des_robot.geometry.contact import swept
+from des_robot.geometry.contact import first_hit, swept
 from des_robot.geometry.kinematics import Body, Motion, Pose, _corners, footprint, pose_at
 from des_robot.geometry.sonar.cone_jit import sweep_kernels
 from des_robot.geometry.sweep import _ray_hits
@@ -108,16 +108,8 @@ def pair_contact(pa: Pose, ma: Motion, ba: Body, pb: Pose, mb: Motion, bb: Body,
         if shapely.distance(shapely.Point(rot.x, rot.y), fixed) > rb.radius:
             return None  # the rotating body's disc misses the standing one
         shapely.prepare(fixed)
-        stack = [(0.0, duration)]
-        while stack:
-            a, b = stack.pop()
-            if not shapely.intersects(fixed, swept(pose_at(rot, rm, a), rm, b - a, body=rb)):
-                continue
-            if b - a <= tol:
-                return a
-            mid = 0.5 * (a + b)
-            stack += [(mid, b), (a, mid)]
-        return None
+        return first_hit(lambda a, b: bool(shapely.intersects(
+            fixed, swept(pose_at(rot, rm, a), rm, b - a, body=rb))), duration, tol)
     return _advance(pa, ma, ba, pb, mb, bb, duration, gap_tol)
 
 
