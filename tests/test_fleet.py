@@ -227,3 +227,26 @@ def test_the_run_s_seed_draws_the_fleet_s_starts_unless_set(tmp_path):
     # an explicit --set seed wins over --seed
     pinned = load_scenario(path, {"robots": "3", "per_lab": "3", "seed": "0"}, seed=1)
     assert [m.start for m in pinned.robots] == starts[0]
+
+
+def test_a_motion_stopped_by_a_touch_where_no_bumper_is_ends_as_done(model):
+    from des_robot.experiments.recipes import custom
+
+    def turner(ctx):
+        msg = ctx.send("TURN-LEFT", 170)
+        yield from ctx.outcome(msg)
+        yield ctx.env.timeout(60.0)
+
+    fleet = _fleet(model, [("a", Pose(0.0, 0.0))], clients=[custom("turner", turner, priority=5)])
+    (sim,) = fleet.sims
+    def touch():
+        yield fleet.env.timeout(1.0)
+        assert sim.controller.state == "LEFT"
+        sim.driver.touch("left", "ghost")
+    fleet.env.process(touch())
+    fleet.run(3.0)
+    (hit,) = [r for r in sim.trace.records if r["kind"] == "collision"]
+    assert (hit["side"], hit["other"]) == ("left", "ghost")
+    # no bumper on the left: no FAULT, and the turn is over (not left running for ever)
+    assert sim.controller.state == "IDLE"
+    assert not sim.driver.moving

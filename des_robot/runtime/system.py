@@ -381,6 +381,11 @@ class Simulation:
         if side in bumpers.sides:
             self.controller.emergency(f"{side}-bumper", Command("STOP"), bumpers.event)
             self._broadcast_event(bumpers.event)
+        else:
+            # touched where no bumper is (a fleet's robot on a side): the driver has stopped,
+            # so the motion is over as if it had run out; without this the state (and the
+            # server's hold on the motion's priority) would stay on a motion that never ends
+            self._on_done()
 
     def _on_segment(self, seg: Segment) -> None:
         m = seg.motion
