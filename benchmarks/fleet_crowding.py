@@ -5,7 +5,8 @@ Run from the repository root: ``python benchmarks/fleet_crowding.py [--robots 10
 
 Each run is ``sim/fleet.py`` with ``robots=N`` and ``per_lab`` robots in each lab (the first
 at the lab's start, the others at free poses drawn with the seed). Printed per run and in
-total: robot-robot contacts (each once) with the sides that touched, robot-world contacts,
+total: robot-robot contacts (each once) with the sides that touched and the number of
+pairs of robots that touched (a pinned pair touches again at every command), robot-world contacts,
 the collision-avoidance client's ``deadlock`` records (all sides close: the paper's
 deadlock), robots counted stuck (docs/simulation.md's rule) and their stuck time.
 docs/fleet.md reports and explains the figures.
@@ -45,6 +46,7 @@ def crowd(n: int, per_lab: int, seed: int, until: float) -> dict[str, object]:
     wall = time.perf_counter() - t0
     sides: collections.Counter[str] = collections.Counter()
     world_hits = deadlocks = stuck = 0
+    pairs: set[tuple[str, str]] = set()
     stuck_time = 0.0
     for name, sim in prep.sims.items():
         recs = sim.trace.records
@@ -54,6 +56,7 @@ def crowd(n: int, per_lab: int, seed: int, until: float) -> dict[str, object]:
                 if other is None:
                     world_hits += 1
                 elif name < other:
+                    pairs.add((name, other))
                     theirs = next(q for q in prep.sims[other].trace.records
                                   if q["kind"] == "collision" and q.get("other") == name
                                   and q["t"] == r["t"])
@@ -64,7 +67,8 @@ def crowd(n: int, per_lab: int, seed: int, until: float) -> dict[str, object]:
         if episodes:
             stuck += 1
             stuck_time += sum(b - a for a, b in episodes)
-    return {"robot_robot": prep.fleet.contacts, "sides": dict(sorted(sides.items())),
+    return {"robot_robot": prep.fleet.contacts, "pairs": len(pairs),
+            "sides": dict(sorted(sides.items())),
             "robot_world": world_hits, "deadlocks": deadlocks, "stuck": stuck,
             "stuck_time": round(stuck_time, 1), "wall": wall}
 
@@ -81,15 +85,17 @@ def main() -> int:
         sides: collections.Counter[str] = collections.Counter()
         for seed in args.seeds:
             r = crowd(n, args.per_lab, seed, args.until)
-            for key in ("robot_robot", "robot_world", "deadlocks", "stuck"):
+            for key in ("robot_robot", "pairs", "robot_world", "deadlocks", "stuck"):
                 total[key] += int(r[key])  # type: ignore[call-overload]
             sides.update(r["sides"])  # type: ignore[arg-type]
             print(f"N={n} per_lab={args.per_lab} seed={seed}: {r['robot_robot']} robot-robot "
-                  f"{r['sides']}, {r['robot_world']} robot-world, {r['deadlocks']} deadlock "
+                  f"{r['sides']} between {r['pairs']} pairs, {r['robot_world']} robot-world, "
+                  f"{r['deadlocks']} deadlock "
                   f"records, {r['stuck']} robots stuck ({r['stuck_time']} s), "
                   f"wall {r['wall']:.1f} s", flush=True)
         print(f"N={n}, {len(args.seeds)} seeds, {args.until:g} s: {total['robot_robot']} "
-              f"robot-robot contacts (sides {dict(sorted(sides.items()))}), "
+              f"robot-robot contacts between {total['pairs']} pairs of robots (sides "
+              f"{dict(sorted(sides.items()))}), "
               f"{total['robot_world']} robot-world, {total['deadlocks']} deadlock records, "
               f"{total['stuck']} robot-runs stuck", flush=True)
     return 0
