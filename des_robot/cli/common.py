@@ -31,6 +31,7 @@ __all__ = [
     "error",
     "format_table",
     "guarded",
+    "positive",
     "progress_bar",
 ]
 
@@ -222,3 +223,19 @@ def progress_bar(label: str, *, enabled: bool
         yield update
     finally:
         bar.stop()
+
+
+def positive(unit: str = "") -> Callable[[str], float]:
+    """An argparse type: a finite number > 0 (``unit``, e.g. "seconds", names it in errors)."""
+    what = f"a number of {unit}" if unit else "a number"
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {what}") from None
+        if not (value > 0 and value != float("inf")):
+            raise argparse.ArgumentTypeError(f"{text!r} must be {what} > 0")
+        return value
+
+    return parse

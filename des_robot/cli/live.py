@@ -5,20 +5,14 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from des_robot.cli.common import EXIT_BAD_INPUT, error
+from des_robot.cli.common import EXIT_BAD_INPUT, error, positive
 from des_robot.errors import DesRobotError
 
 __all__ = ["register"]
 
 
-def _positive(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (value > 0 and value != float("inf")):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a number > 0")
-    return value
+_positive = positive()
+"""An argparse type: a finite number > 0."""
 
 
 def _cmd_live(args: argparse.Namespace) -> int:

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error, progress_bar
+from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error, positive, progress_bar
 from des_robot.errors import DesRobotError, RunStopped, SimulationError
 
 __all__ = ["EXIT_STOPPED", "register"]
@@ -22,15 +22,8 @@ STALL = 10.0
 """Default ``--stall``: wall-clock seconds without simulated time advancing."""
 
 
-def _positive(text: str) -> float:
-    """An argparse type: a finite number of seconds > 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
-    if not (value > 0 and value != float("inf")):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a number of seconds > 0")
-    return value
+_positive = positive("seconds")
+"""An argparse type: a finite number of seconds > 0."""
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
