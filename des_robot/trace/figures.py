@@ -6,7 +6,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["new_figure", "save_figure"]
+__all__ = ["new_figure", "save_figure", "save_plan"]
 
 
 def new_figure(width: float, height: float, *, dpi: int = 110) -> Any:
@@ -36,3 +36,13 @@ def save_figure(fig: Any, paths: Iterable[str | Path]) -> list[Path]:
             fig.savefig(p, metadata={"Date": None} if str(p).endswith(".svg") else None)
             written.append(Path(p))
     return written
+
+
+def save_plan(fig: Any, ax: Any, title: str, paths: Iterable[str | Path]) -> list[Path]:
+    """Finish a plan of the world (equal axes in metres, ``title``) and write it to ``paths``."""
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    fig.tight_layout()
+    return save_figure(fig, paths)

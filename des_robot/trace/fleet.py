@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.geometry import World
-from des_robot.trace.figures import new_figure, save_figure
+from des_robot.trace.figures import new_figure, save_plan
 from des_robot.trace.trajectory import path_segments
 
 __all__ = ["fleet_summary", "plot_fleet"]
@@ -92,9 +92,4 @@ def plot_fleet(world: World, records: Mapping[str, Sequence[dict[str, Any]]],
     ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
     ax.set_xlim(x0 - 0.5, x1 + 0.5)
     ax.set_ylim(y0 - 0.5, y1 + 0.5)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(title)
-    fig.tight_layout()
-    return save_figure(fig, paths)
+    return save_plan(fig, ax, title, paths)

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.geometry import Body, Pose, World, footprint
-from des_robot.trace.figures import new_figure, save_figure
+from des_robot.trace.figures import new_figure, save_plan
 
 __all__ = ["path_segments", "plot_trajectory"]
 
@@ -93,12 +93,7 @@ def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iter
     if hits:
         handles.append(Line2D([0], [0], marker="X", ls="", color="black", label="collision"))
     ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(title)
-    fig.tight_layout()
-    return save_figure(fig, paths)
+    return save_plan(fig, ax, title, paths)
 
 
 def _aspect(world: World) -> float:
