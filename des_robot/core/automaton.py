@@ -277,6 +277,11 @@ class Automaton:
         """Events by name, in declaration order."""
         return MappingProxyType(self._events)
 
+    @property
+    def fault_states(self) -> tuple[str, ...]:
+        """The states declared ``fault=True``, in declaration order (the LABMATE's FAULT)."""
+        return tuple(n for n, st in self._states.items() if st.fault)
+
     def transitions(self) -> Iterator[tuple[str, str, str]]:
         """Iterate over ``(source, event, target)`` in declaration order."""
         for (src, ev), targets in self._delta.items():

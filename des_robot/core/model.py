@@ -127,6 +127,20 @@ class Model:
         if problems:
             raise DeclarationError(problems, subject=self.name)
 
+    @property
+    def rest_state(self) -> str:
+        """The state of a robot at rest: the automaton's initial state (the LABMATE's IDLE).
+
+        The runtime asks this instead of naming a state: a motion that ends leaves the robot
+        here, clients wait for it before a new manoeuvre, plots draw it grey.
+        """
+        return self.automaton.initial
+
+    @property
+    def fault_states(self) -> tuple[str, ...]:
+        """The automaton's fault states (the LABMATE's FAULT), in declaration order."""
+        return self.automaton.fault_states
+
     def _robot_problems(self, robot: Robot) -> list[str]:
         problems = []
         for cmd in robot.bindings:

@@ -481,3 +481,28 @@ class Robot:
     def actions(self) -> dict[str, tuple[str, int]]:
         """Command name -> the controller's (action, direction)."""
         return {cmd: ACTIONS[a] for cmd, a in self.bindings.items()}
+
+    def command_for(self, action: str) -> str | None:
+        """The command this robot binds to drive ``action``, or ``None`` if none is bound.
+
+        The inverse of :attr:`bindings`: code that must make the robot do something (stop
+        on a bump, ask the position, turn towards a goal) asks the robot for the command's
+        name instead of assuming the LABMATE's. Where several commands are bound to one
+        action, the first declared is the one.
+
+        Raises
+        ------
+        ValueError
+            If ``action`` is not one of :data:`ACTIONS`.
+
+        Examples
+        --------
+        >>> r = Robot("r", body=Body.rectangle(0.4, 0.3),
+        ...           drive=Drive("differential", speed=0.5, turn_rate=1.0, track=0.3),
+        ...           bindings={"AHEAD": "forward", "HALT": "stop"})
+        >>> r.command_for("stop"), r.command_for("backward")
+        ('HALT', None)
+        """
+        if action not in ACTIONS:
+            raise ValueError(f"action {action!r} must be one of {list(ACTIONS)!r}")
+        return next((c for c, a in self.bindings.items() if a == action), None)
