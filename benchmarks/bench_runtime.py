@@ -30,9 +30,11 @@ sys.path.insert(0, str(ROOT))
 
 from des_robot.core.loader import load_model  # noqa: E402
 from des_robot.core.sensors import ClientKind, ClientSpec  # noqa: E402
-from des_robot.experiments.scenario import load_scenario, prepare  # noqa: E402
+from des_robot.experiments.build import prepare  # noqa: E402
+from des_robot.experiments.scenario import load_scenario  # noqa: E402
 from des_robot.geometry import Pose, World  # noqa: E402
 from des_robot.runtime import ClientDef, Simulation, Timing  # noqa: E402
+from des_robot.runtime.options import RunOptions  # noqa: E402
 from des_robot.trace import Trace  # noqa: E402
 
 
@@ -65,7 +67,7 @@ def server_per_message(model, n: int, keep: bool = False) -> float:
     spec = ClientSpec("bench", ClientKind.GENERAL_CONTROLLER, 5)
     sim = Simulation(model, World("room", shapely.box(0.0, 0.0, 20.0, 20.0)),
                      Pose(10.0, 10.0, 0.0), [ClientDef(spec, client)], timing=timing,
-                     trace=Trace(keep=keep), record_scans=False)
+                     trace=Trace(keep=keep), options=RunOptions(record_scans=False))
     finished["event"] = sim.env.event()
     t0 = time.perf_counter()
     sim.env.run(until=finished["event"])

@@ -31,7 +31,8 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.core.sensors import ClientKind
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.build import prepare
+from des_robot.experiments.scenario import load_scenario
 from des_robot.geometry.sonar.noise import Dropout, ProportionalGaussian, SpecularMiss
 from des_robot.trace.records import Trace
 from des_robot.trace.summary import centre_offsets, summarize

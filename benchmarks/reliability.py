@@ -42,8 +42,9 @@ sys.path.insert(0, str(ROOT))
 import simpy  # noqa: E402
 
 from des_robot.experiments import recipes  # noqa: E402
+from des_robot.experiments.build import prepare  # noqa: E402
 from des_robot.experiments.recipes import ClientRecipe, Frame  # noqa: E402
-from des_robot.experiments.scenario import Scenario, load_scenario, prepare  # noqa: E402
+from des_robot.experiments.scenario import Scenario, load_scenario  # noqa: E402
 from des_robot.runtime import FaultOptions  # noqa: E402
 from des_robot.runtime.context import ClientContext  # noqa: E402
 from des_robot.trace.records import Trace  # noqa: E402

@@ -10,6 +10,7 @@ import shapely
 from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.geometry import Pose, World
 from des_robot.runtime import ClientDef, Notice, Reject, Simulation, Timing
+from des_robot.runtime.options import RunOptions
 
 
 def assert_one_line_error(err: str, pattern: str) -> None:
@@ -51,8 +52,14 @@ def sends(plan, log: dict | None = None):
     return process
 
 
+OPTION_NAMES = ("stale", "hold", "faults", "noise", "priorities", "supervisors", "stuck")
+
+
 def simulate(model, clients, *, until=3.0, seed=0, world=ROOM, start=CENTRE, **kw):
-    sim = Simulation(model, world, start, clients, seed=seed, record_scans=False, **kw)
+    """Run ``model`` with ``clients``; ``kw`` are RunOptions fields or Simulation arguments."""
+    opts = {k: kw.pop(k) for k in OPTION_NAMES if k in kw}
+    sim = Simulation(model, world, start, clients, seed=seed,
+                     options=RunOptions(record_scans=False, **opts), **kw)
     sim.run(until)
     return sim
 

@@ -132,7 +132,8 @@ def test_environment_switch_chooses_the_backend(value, expected):
 def test_a_run_is_the_same_with_either_kernel(world):
     # the compiled kernel changes speed, not behaviour: experiment 2 (three clients) for 120 s
     # gives the same trace record for record, scans included
-    from des_robot.experiments.scenario import load_scenario, prepare
+    from des_robot.experiments.build import prepare
+    from des_robot.experiments.scenario import load_scenario
 
     sc = load_scenario(Path(__file__).resolve().parent.parent / "sim" / "experiment2.py")
 

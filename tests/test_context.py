@@ -9,6 +9,7 @@ from helpers import CENTRE, ROOM, SELECT_DELAY, T, client, of, sends, simulate
 
 from des_robot.geometry import Pose
 from des_robot.runtime import Broadcast, Position, Simulation
+from des_robot.runtime.options import RunOptions
 
 
 def test_get_position_through_ask_returns_the_pose(labmate):
@@ -72,7 +73,8 @@ def test_outcome_sees_its_broadcast_when_two_arrive_at_the_same_instant(labmate)
 
     sim_box: dict = {}
     sim = Simulation(labmate, ROOM, CENTRE, [client("waiter", 5, waiter),
-                                            client("crowd", 6, crowd)], record_scans=False)
+                                            client("crowd", 6, crowd)],
+                     options=RunOptions(record_scans=False))
     sim_box["sim"] = sim
     sim.run(2.0)
     assert fates == ["executed"]

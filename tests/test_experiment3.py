@@ -176,7 +176,8 @@ def test_the_map_builder_does_not_change_the_control(tmp_path):
     # collision avoidance and navigator alone
     from dataclasses import replace
 
-    from des_robot.experiments.scenario import load_scenario, prepare
+    from des_robot.experiments.build import prepare
+    from des_robot.experiments.scenario import load_scenario
 
     runs = {}
     sc = load_scenario(ROOT / "sim" / "experiment3.py")

@@ -14,10 +14,12 @@ from des_robot.core.loader import load_model
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.fleet import run_fleet
 from des_robot.experiments.recipes import navigator
+from des_robot.experiments.resolve import resolved_run
 from des_robot.experiments.scenario import Member, Scenario, load_scenario
 from des_robot.geometry import Obstacle, Pose, World, footprint, pose_at
 from des_robot.geometry.robot import body_for
 from des_robot.runtime.fleet import Fleet
+from des_robot.runtime.options import RunOptions
 from des_robot.trace.records import RobotTrace, Trace
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -38,9 +40,9 @@ def _fleet(model, starts, clients=(), world=None):
     shared = Trace()
     fleet = Fleet(world, trace=shared)
     for k, (name, pose) in enumerate(starts):
-        sim = build_simulation(model, world, pose, clients, seed=k,
-                               trace=RobotTrace(name, shared), record_scans=False,
-                               env=fleet.env)
+        run = resolved_run(model, world, pose, clients, seed=k,
+                           options=RunOptions(record_scans=False))
+        sim = build_simulation(run, trace=RobotTrace(name, shared), env=fleet.env)
         fleet.add(name, sim)
     return fleet
 

@@ -23,8 +23,9 @@ from helpers import assert_one_line_error
 
 from des_robot.cli import main
 from des_robot.core.sensors import ClientKind
+from des_robot.experiments.build import prepare
 from des_robot.experiments.run import run_scenario
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.scenario import load_scenario
 from des_robot.live.clock import stats
 from des_robot.live.compare import distribution, reaction_latencies, response_times
 from des_robot.live.context import LiveContext
@@ -32,6 +33,7 @@ from des_robot.live.outputs import merge
 from des_robot.live.roles import ClientProcess, LiveOptions, Node, ServerProcess, Setup
 from des_robot.live.transport import Transport
 from des_robot.runtime.context import Context
+from des_robot.runtime.guard import guard
 from des_robot.runtime.messages import Signature, command_msg
 from des_robot.trace import read_trace
 
@@ -164,7 +166,8 @@ def test_both_contexts_implement_the_client_interface() -> None:
     assert isinstance(client.ctx, LiveContext)
     assert isinstance(client.ctx, Context)
     # the navigator, unchanged, sends its command to rank 0 through the live context
-    client.node.env.process(client.guard(client.process(client.ctx)))
+    client.node.env.process(guard(client.node.env, "navigator", client.process(client.ctx),
+                                  client._fail))
     client.node.env.run(until=1.0)
     cmds = [m[2] for dest, m in tx.sent if m[0] == "cmd" and dest == 0]  # type: ignore[index]
     assert [c.command.name for c in cmds] == ["GO-FRWD", "GO-FRWD"]
@@ -199,7 +202,7 @@ def test_server_process_follows_the_robot_and_ignores_a_stale_done() -> None:
     nav.send(command_msg(Signature("navigator", ClientKind.GENERAL_CONTROLLER, 9),
                          srv.node.setup.model.commands.make("GO-FRWD", 0), env.now, 2))
     env.run(until=0.3)
-    srv.handle(1, ("contact", time.time(), (2, "front")))
+    srv.handle(1, ("contact", time.time(), (2, "front", 0.8, 5.0, 0.0, None)))
     assert ctl.state == "FAULT"
     env.run(until=0.4)
     told = [m[2] for dest, m in tx.sent if dest in (2, 3) and m[0] == "msg"]

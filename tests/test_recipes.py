@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from des_robot.errors import ModelLoadError
+from des_robot.experiments.build import prepare
 from des_robot.experiments.recipes import (
     _open_order,
     _roles,
@@ -15,7 +16,7 @@ from des_robot.experiments.recipes import (
     goal_directed,
     navigator,
 )
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 

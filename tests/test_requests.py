@@ -19,6 +19,7 @@ import shapely
 
 from des_robot.cli import main
 from des_robot.core.sensors import ClientKind, ClientSpec
+from des_robot.experiments.recipes import Frame as RunFrame
 from des_robot.experiments.requests import (
     Action,
     Frame,
@@ -41,6 +42,7 @@ from des_robot.experiments.requests.trial import run_request
 from des_robot.experiments.tolerance import STRATEGIES, InfeasibleRequest, SonarParams, plan
 from des_robot.geometry import Obstacle, Pose, World
 from des_robot.runtime import ClientDef, Simulation, Timing
+from des_robot.runtime.options import RunOptions
 
 ROOT = Path(__file__).resolve().parent.parent
 MODEL = ROOT / "models" / "labmate.py"
@@ -220,8 +222,10 @@ def test_a_single_reading_claims_its_whole_footprint():
 # -- requests in simulation ---------------------------------------------------------------
 
 def simulate(labmate, world, start, reqs, *, clients=(), until=60.0, seed=0):
-    sim = Simulation(labmate, world, start, list(clients), seed=seed, record_scans=False)
-    rig = Rig.of(sim)
+    sim = Simulation(labmate, world, start, list(clients), seed=seed,
+                     options=RunOptions(record_scans=False))
+    rig = Rig.of(RunFrame(labmate, world, None, sim.timing, sim.ring, sim.schedule, seed,
+                          sim.goal_reached, sim.driver.pose_at_time))
     sim.add_client(ClientDef(ClientSpec("ls-request", ClientKind.GENERAL_CONTROLLER, 3),
                              functools.partial(request_client, requests=reqs, rig=rig,
                                                on_done=sim.goal_reached)))

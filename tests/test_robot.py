@@ -221,7 +221,8 @@ def test_a_reaction_table_not_shaped_for_the_client_stops_the_run(tmp_path, caps
 
 
 def test_the_client_context_starts_in_the_automatons_initial_state():
-    from des_robot.experiments.scenario import load_scenario, prepare
+    from des_robot.experiments.build import prepare
+    from des_robot.experiments.scenario import load_scenario
 
     prep = prepare(load_scenario(ROOT / "sim" / "scout.py"))
     assert {ctx.state for ctx in prep.sim.contexts.values()} == {"REST"}

@@ -18,6 +18,7 @@ from des_robot.geometry import Pose, World
 from des_robot.runtime import ClientDef, Simulation, Timing
 from des_robot.runtime.context import _made_key
 from des_robot.runtime.messages import Broadcast, CommandMsg, broadcast, command_msg
+from des_robot.runtime.options import RunOptions
 from des_robot.trace import Trace
 from des_robot.trace.records import _clean, _dumps, _line, _plain, _round
 
@@ -44,7 +45,7 @@ def competing(model, *, trace=None, **timing):
                ClientDef(spec("walker", 5), pusher("GO-FRWD", 2, 0.9)),
                ClientDef(spec("asker", 5), pusher("GET-POSITION", None, 0.9))]
     sim = Simulation(model, ROOM, CENTRE, clients, seed=3, trace=trace,
-                     timing=Timing().with_(**timing), record_scans=False)
+                     timing=Timing().with_(**timing), options=RunOptions(record_scans=False))
     sim.run(8.0)
     return sim
 
@@ -249,7 +250,7 @@ def test_remembered_commands_are_the_commands_made_and_errors_stay(labmate):
                 ctx.send(*bad)  # the same error the second time
 
     Simulation(labmate, ROOM, CENTRE, [ClientDef(spec("a", 5), process)],
-               record_scans=False).run(0.5)
+               options=RunOptions(record_scans=False)).run(0.5)
     assert len(made) == 12
     for name, arg, cmd in made:
         fresh = labmate.commands.make(name, arg)
@@ -262,7 +263,7 @@ def test_remembered_commands_are_the_commands_made_and_errors_stay(labmate):
 
 
 def test_the_inbox_look_back_takes_the_deliveries_after_the_mark(labmate):
-    sim = Simulation(labmate, ROOM, CENTRE, [], record_scans=False)
+    sim = Simulation(labmate, ROOM, CENTRE, [], options=RunOptions(record_scans=False))
     sim.add_client(ClientDef(spec("a", 5), pusher("STOP", None, 0.5)))
     ctx = sim.contexts["a"]
     for n in range(300):
@@ -297,7 +298,7 @@ def test_reading_all_sensors_at_once_is_reading_them_one_by_one(labmate):
     assert len(together) > 50
     assert together == apart
     assert {v for e in together for v in e.values()} == {"c", "f"}
-    sim = Simulation(labmate, ROOM, CENTRE, [], record_scans=False)
+    sim = Simulation(labmate, ROOM, CENTRE, [], options=RunOptions(record_scans=False))
     sim.add_client(ClientDef(spec("b", 5), pusher("STOP", None, 0.5)))
     ctx = sim.contexts["b"]
     with pytest.raises(ValueError, match="unknown logical sensor 'LS-NOPE'"):
@@ -341,8 +342,8 @@ def test_a_failing_priority_function_stops_the_run_naming_it_and_the_server_stay
 
     clients = [ClientDef(spec("walker", 5), pusher("GO-FRWD", 2, 0.9)),
                ClientDef(spec("back", 4), pusher("STOP", None, 0.7))]
-    sim = Simulation(labmate, ROOM, CENTRE, clients, seed=3, priorities={"walker": f},
-                     record_scans=False)
+    sim = Simulation(labmate, ROOM, CENTRE, clients, seed=3,
+                     options=RunOptions(priorities={"walker": f}, record_scans=False))
     # the user's function raised: the run stops naming it and its line (SimPy hands the
     # server's failure on one event later, as for a failed process)
     line = f.__code__.co_firstlineno + 3

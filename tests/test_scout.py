@@ -11,7 +11,8 @@ import pytest
 
 from des_robot.cli import main
 from des_robot.core.loader import load_model
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.build import prepare
+from des_robot.experiments.scenario import load_scenario
 from des_robot.geometry.robot import body_for, ring_for
 
 ROOT = Path(__file__).resolve().parent.parent

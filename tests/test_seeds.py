@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.build import prepare
+from des_robot.experiments.scenario import load_scenario
 from des_robot.experiments.seeds import Variant, ablation, run_seeds, spread
 from des_robot.trace.summary import server_log
 

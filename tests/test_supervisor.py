@@ -10,7 +10,8 @@ import pytest
 
 from des_robot.analysis.supervisory.supervisor import monitor, trace_events
 from des_robot.core.loader import load_model
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.build import prepare
+from des_robot.experiments.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 

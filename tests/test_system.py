@@ -12,6 +12,7 @@ from helpers import client, sends, simulate
 from des_robot.errors import SimulationError
 from des_robot.geometry import load_world
 from des_robot.runtime import Simulation, Timing
+from des_robot.runtime.options import RunOptions
 from des_robot.trace import Trace, read_trace
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -63,7 +64,8 @@ def test_sonar_noise_is_seeded_and_changes_readings(labmate):
     world = load_world("hallway", ROOT / "sim" / "worlds")
 
     def run(noise, seed):
-        sim = Simulation(labmate, world, world.pose("start"), [], seed=seed, noise=noise)
+        sim = Simulation(labmate, world, world.pose("start"), [], seed=seed,
+                         options=RunOptions(noise=noise))
         sim.run(5.0)
         return [r["ranges"] for r in sim.trace.of("scan")]
 
@@ -76,8 +78,8 @@ def test_sonar_noise_is_seeded_and_changes_readings(labmate):
     # dropouts read the maximum range
     assert any(10.7 in scan for scan in noisy)
     assert not any(10.7 in scan for scan in clean)
-    with pytest.raises(TypeError, match="has no apply"):
-        Simulation(labmate, world, world.pose("start"), [], noise=[object()])
+    with pytest.raises(ValueError, match="has no apply"):
+        RunOptions(noise=[object()])
 
 
 def test_elementwise_noise_reads_only_the_group_and_agrees_with_the_full_scan(labmate):
@@ -96,7 +98,8 @@ def test_elementwise_noise_reads_only_the_group_and_agrees_with_the_full_scan(la
     models = (ProportionalGaussian(0.02), Dropout(0.1))
 
     def run(noise):
-        sim = Simulation(labmate, world, world.pose("start"), [], seed=3, noise=noise)
+        sim = Simulation(labmate, world, world.pose("start"), [], seed=3,
+                         options=RunOptions(noise=noise))
         sim.run(5.0)
         return np.array([r["ranges"] for r in sim.trace.of("scan")])
 

@@ -15,10 +15,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from des_robot.core.sensors import ClientKind, ClientSpec
+from des_robot.experiments.build import prepare
 from des_robot.experiments.run import run_scenario
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.scenario import load_scenario
 from des_robot.geometry import Pose, World
 from des_robot.runtime import ClientDef, Simulation, Timing
+from des_robot.runtime.options import RunOptions
 from des_robot.trace import read_trace
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -227,7 +229,7 @@ def test_random_clients_always_get_highest_priority_selection(labmate, motions, 
     defs = [ClientDef(ClientSpec(f"c{i}", ClientKind.GENERAL_CONTROLLER, prio),
                       timed_sender(plan)) for i, (prio, plan) in enumerate(clients)]
     sim = Simulation(labmate, ROOM, Pose(10.0, 10.0, 0.0), defs, seed=seed,
-                     record_scans=False)
+                     options=RunOptions(record_scans=False))
     sim.run(2.0)
     records = sim.trace.records
     n = check_all(records, sim.timing, labmate.automaton, motions)

@@ -21,10 +21,10 @@ _LAZY = {
     "navigator": "des_robot.experiments.recipes",
     "RunResult": "des_robot.experiments.run",
     "run_scenario": "des_robot.experiments.run",
-    "Prepared": "des_robot.experiments.scenario",
+    "Prepared": "des_robot.experiments.build",
     "Scenario": "des_robot.experiments.scenario",
     "load_scenario": "des_robot.experiments.scenario",
-    "prepare": "des_robot.experiments.scenario",
+    "prepare": "des_robot.experiments.build",
 }
 """Public names, imported on first use (PEP 562): the pure studies (``tolerance``) then
 load without SimPy."""

@@ -1,71 +1,118 @@
-"""The one simulation builder: a model, a world, a start and client recipes, made a run.
+"""The one simulation builder: a resolved run (or one robot of it) made a Simulation.
 
-Scenarios (:func:`des_robot.experiments.scenario.prepare`), the timing study's runs
-(:func:`des_robot.experiments.timing.runner.build`) and the logical-sensor requests
-(:func:`des_robot.experiments.requests.trial.run_request`) all build their simulation here,
-so every run is wired the same way: the process network of :class:`Simulation`, the sonar
-kernel loaded before the clock starts, then each recipe's client connected in order.
+Scenarios (:func:`des_robot.experiments.scenario.prepare`), fleets, the timing study's runs
+and the logical-sensor requests all build their simulation here, from a
+:class:`~des_robot.experiments.resolve.Resolved` run, so every run is wired the same way: the
+process network of :class:`Simulation`, the sonar kernel loaded before the clock starts, then
+each recipe's client connected in order, made from the same narrow :class:`Frame` that a live
+run's client process builds.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from des_robot.core.model import Model
-from des_robot.experiments.recipes import ClientRecipe, Frame
+from des_robot.errors import DesRobotError, ModelLoadError, _ProblemList
+from des_robot.experiments.recipes import Frame
+from des_robot.experiments.resolve import Overrides, Resolved, ResolvedRobot, resolve
+from des_robot.experiments.scenario import Scenario, _shown
 from des_robot.geometry import Pose, World
-from des_robot.runtime.faults import FaultOptions
-from des_robot.runtime.params import Timing
-from des_robot.runtime.server import PriorityFunction
 from des_robot.runtime.system import ClientDef, Simulation
 
-__all__ = ["build_simulation"]
+__all__ = ["Prepared", "build_simulation", "prepare"]
 
 
-def build_simulation(model: Model, world: World, start: Pose,
-                     clients: Iterable[ClientRecipe], *,
-                     goal: tuple[float, float] | None = None, timing: Timing | None = None,
-                     seed: int = 0, trace: Any = None, noise: Sequence[Any] = (),
-                     stale: str = "keep", hold: str = "motion", record_scans: bool = True,
-                     priorities: Mapping[str, PriorityFunction] | None = None,
-                     faults: FaultOptions | None = None,
+def build_simulation(run: Resolved, robot: ResolvedRobot | None = None, *, trace: Any = None,
                      env: Any = None) -> Simulation:
-    """Build (not run) the simulation of ``model`` in ``world`` with the recipes' clients.
+    """Build (not run) the simulation of one robot of a resolved run, with its clients.
 
     Parameters
     ----------
-    model : Model
-        The robot model.
-    world : World
-        Where it runs.
-    start : Pose
-        Where it starts (the caller has checked that the pose is free).
-    clients : iterable of ClientRecipe
-        The clients, connected in this order.
-    goal : (x, y), optional
-        For clients that need one (the goal-directed client).
-    timing : Timing, optional
-        Time constants (the model's robot's if omitted, :meth:`Timing.for_robot`).
-    seed, trace, noise, stale, hold, record_scans, priorities, faults, env
-        As for :class:`~des_robot.runtime.system.Simulation` (``env``: a fleet's shared
-        environment).
+    run : Resolved
+        The resolved run (:func:`~des_robot.experiments.resolve.resolve`).
+    robot : ResolvedRobot, optional
+        Which of its robots (default: the one robot of a single run).
+    trace : Trace, optional
+        Where records go (a fresh in-memory trace if omitted).
+    env : simpy.Environment, optional
+        A fleet's shared environment.
 
     Returns
     -------
     Simulation
         Ready to :meth:`~des_robot.runtime.system.Simulation.run`.
     """
-    sim = Simulation(model, world, start, [], timing=timing or Timing.for_robot(model.robot),
-                     seed=seed, trace=trace, priorities=priorities, noise=noise,
-                     record_scans=record_scans, stale=stale, faults=faults,
-                     hold=hold, env=env)
-    # load (or, on a machine's first run, compile) the sonar kernel now: a one-time cost of
-    # the set-up, not of the run (des_robot.geometry.sonar.cone_jit)
-    sim.ring.ranges(world, start)
-    if sim.noise:
-        sim.ring.scan(world, start)
-    frame = Frame(model, world, goal, sim)
-    for recipe in clients:
-        sim.add_client(ClientDef(recipe.spec(model), recipe.make(frame), recipe.decision_time))
+    r = run.robot if robot is None else robot
+    sim = Simulation(r.model, run.world, r.start, timing=r.timing, seed=r.seed,
+                     options=r.options, trace=trace, env=env)
+    sim.plant.warm(r.start)
+    frame = Frame(r.model, run.world, r.goal, sim.timing, sim.ring, sim.schedule, r.seed,
+                  report_goal=sim.goal_reached, pose_at_time=sim.driver.pose_at_time)
+    for recipe in r.clients:
+        sim.add_client(ClientDef(recipe.spec(r.model), recipe.make(frame), recipe.decision_time))
     return sim
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """A scenario made concrete: the resolved run and its built simulation (not run)."""
+
+    run: Resolved
+    sim: Simulation
+
+    @property
+    def scenario(self) -> Scenario:
+        """The scenario."""
+        return self.run.scenario
+
+    @property
+    def model(self) -> Model:
+        """The robot's model."""
+        return self.run.model
+
+    @property
+    def world(self) -> World:
+        """The world."""
+        return self.run.world
+
+    @property
+    def start(self) -> Pose:
+        """The start pose."""
+        return self.run.start
+
+    @property
+    def goal(self) -> tuple[float, float] | None:
+        """The goal, if any."""
+        return self.run.goal
+
+
+def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
+            trace: Any = None, timing: Mapping[str, Any] | None = None,
+            supervisors: Sequence[str] | None = None) -> Prepared:
+    """Resolve a single-robot scenario and build its simulation (not run).
+
+    ``world``, ``seed``, ``timing`` and ``supervisors`` are as for
+    :func:`~des_robot.experiments.resolve.resolve` (the command line's overrides).
+
+    Raises
+    ------
+    ModelLoadError
+        If the model file cannot be loaded (naming the model file and line), or if the
+        scenario cannot be made a run: an unknown world, a pose outside free space, a
+        client that cannot be built; the message names the scenario file.
+    """
+    run = resolve(sc, Overrides(world=world, timing=timing or {}, supervisors=supervisors),
+                  seed=seed)
+    try:
+        sim = build_simulation(run, trace=trace)
+    except ModelLoadError:
+        raise
+    except (DesRobotError, ValueError, TypeError) as exc:
+        if sc.source is None:
+            raise
+        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+        raise ModelLoadError(f"{_shown(sc.source)}: {text}") from exc
+    return Prepared(run, sim)

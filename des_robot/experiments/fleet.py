@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -19,33 +19,21 @@ from typing import Any
 import numpy as np
 import simpy
 
-from des_robot.core.loader import load_model
 from des_robot.core.model import Model
 from des_robot.errors import DesRobotError, ModelLoadError, RunStopped, _ProblemList
 from des_robot.experiments.build import build_simulation
-from des_robot.experiments.scenario import (
-    Member,
-    Scenario,
-    _pose,
-    _shown,
-    scenario_world,
-)
+from des_robot.experiments.resolve import Overrides, resolve, robot_seed
+from des_robot.experiments.scenario import Member, Scenario, _shown
 from des_robot.geometry import Pose, World, footprint, random_free_poses
 from des_robot.geometry.robot import body_for
 from des_robot.geometry.tiling import tile_origin, tiled
 from des_robot.runtime.fleet import Fleet
-from des_robot.runtime.params import Timing
 from des_robot.runtime.system import Simulation
 from des_robot.trace.fleet import fleet_summary, plot_fleet
 from des_robot.trace.records import RobotTrace, Trace
 from des_robot.trace.summary import server_log, summarize
 
 __all__ = ["PreparedFleet", "lab_fleet", "prepare_fleet", "robot_seed", "run_fleet"]
-
-
-def robot_seed(seed: int, k: int) -> int:
-    """The seed of the ``k``-th robot of a fleet run under ``seed`` (robot 0 gets ``seed``)."""
-    return seed + 1_000_003 * k
 
 
 @dataclass(frozen=True)
@@ -65,56 +53,33 @@ class PreparedFleet:
 
 
 def prepare_fleet(sc: Scenario, *, world: str | None = None, seed: int | None = None,
-                  trace: Trace | None = None) -> PreparedFleet:
-    """Build every robot of ``sc.robots`` on one environment, in one world (not run).
+                  trace: Trace | None = None,
+                  supervisors: Sequence[str] | None = None) -> PreparedFleet:
+    """Resolve every robot of ``sc.robots`` and build them on one environment (not run).
 
     Raises
     ------
     ModelLoadError
         Naming the scenario file (and the robot) when a robot cannot be built.
     """
-    base = sc.source.parent if sc.source is not None else Path.cwd()
+    run = resolve(sc, Overrides(world=world, supervisors=supervisors), seed=seed)
     shared = trace or Trace()
-    run_seed = sc.seed if seed is None else seed
-    cache: dict[str, Model] = {}
+    env = simpy.Environment()
+    fleet = Fleet(run.world, env=env, trace=shared)
     models: dict[str, Model] = {}
     goals: dict[str, tuple[float, float] | None] = {}
-    try:
-        w = scenario_world(sc, world)
-    except (DesRobotError, ValueError, TypeError) as exc:
-        raise _named(sc, None, exc) from exc
-    env = simpy.Environment()
-    fleet = Fleet(w, env=env, trace=shared)
-    for k, m in enumerate(sc.robots):
-        path = m.model or sc.model
-        if path not in cache:
-            cache[path] = load_model(base / path)
-        model = cache[path]
+    for robot in run.robots:
+        name = str(robot.name)
         try:
-            start = _pose(w, m.start, f"robot {m.name!r}: start")
-            if not w.contains_free(footprint(start, body_for(model))):
-                raise ValueError(f"robot {m.name!r} starts inside an obstacle or outside "
-                                 f"world {w.name!r} at ({start.x:g}, {start.y:g})")
-            goal_of = m.goal if m.goal is not None else sc.goal
-            goal = None
-            if goal_of is not None:
-                g = _pose(w, goal_of, f"robot {m.name!r}: goal")
-                goal = (g.x, g.y)
-            t = Timing.for_robot(model.robot, **sc.timing)
-            sim = build_simulation(model, w, start, sc.clients if m.clients is None
-                                   else m.clients, goal=goal, timing=t,
-                                   seed=robot_seed(run_seed, k),
-                                   trace=RobotTrace(m.name, shared), noise=sc.noise,
-                                   stale=sc.stale, faults=sc.faults, hold=sc.hold,
-                                   record_scans=False, env=env)
-            fleet.add(m.name, sim)
+            sim = build_simulation(run, robot, trace=RobotTrace(name, shared), env=env)
+            fleet.add(name, sim)
         except ModelLoadError:
             raise
         except (DesRobotError, ValueError, TypeError) as exc:
-            raise _named(sc, m.name, exc) from exc
-        models[m.name] = model
-        goals[m.name] = goal
-    return PreparedFleet(sc, w, fleet, models, goals)
+            raise _named(sc, name, exc) from exc
+        models[name] = robot.model
+        goals[name] = robot.goal
+    return PreparedFleet(sc, run.world, fleet, models, goals)
 
 
 def _named(sc: Scenario, robot: str | None, exc: BaseException) -> BaseException:
@@ -126,14 +91,14 @@ def _named(sc: Scenario, robot: str | None, exc: BaseException) -> BaseException
 def run_fleet(sc: Scenario, out: str | Path, *, world: str | None = None,
               seed: int | None = None, until: float | None = None,
               progress: Callable[[float, float], None] | None = None, plots: bool = True,
-              wall_limit: float | None = None, stall: float | None = None
-              ) -> tuple[dict[str, Any], float]:
+              wall_limit: float | None = None, stall: float | None = None,
+              supervisors: Sequence[str] | None = None) -> tuple[dict[str, Any], float]:
     """Run a fleet scenario and write its outputs; return (the fleet summary, wall seconds)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     shared = Trace(out / "trace.jsonl")
     try:
-        prep = prepare_fleet(sc, world=world, seed=seed, trace=shared)
+        prep = prepare_fleet(sc, world=world, seed=seed, trace=shared, supervisors=supervisors)
     except BaseException:
         shared.close()
         raise
@@ -161,10 +126,9 @@ def write_fleet_outputs(prep: PreparedFleet, out: Path, horizon: float, *,
     for name, sim in prep.sims.items():
         recs = sim.trace.records
         records[name] = recs
-        aut = prep.models[name].automaton
         s = {"robot": name, "model": prep.models[name].name,
              **summarize(recs, body=body_for(prep.models[name]),
-                         fault_states=tuple(n for n, st in aut.states.items() if st.fault)),
+                         fault_states=prep.models[name].fault_states),
              "until": horizon}
         s["robot_robot"] = sum(1 for r in recs if r["kind"] == "collision" and "other" in r)
         s["robot_world"] = sum(1 for r in recs if r["kind"] == "collision"

@@ -19,9 +19,10 @@ from des_robot.core.interpretation import Bands
 from des_robot.core.model import Model
 from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.core.table import OneOf
-from des_robot.geometry import World
+from des_robot.geometry import FiringSchedule, Pose, SonarRing, World
 from des_robot.runtime import clients as builtin
-from des_robot.runtime.system import ClientProcess, Simulation
+from des_robot.runtime.params import Timing
+from des_robot.runtime.system import ClientProcess
 
 __all__ = [
     "ClientRecipe",
@@ -56,12 +57,44 @@ GOAL_TOLERANCE_DEG = 20.0
 
 @dataclass(frozen=True)
 class Frame:
-    """What a recipe needs to build its client: the model, world, goal and simulation."""
+    """What a recipe may use to build its client: a narrow, typed view of the run.
+
+    The simulator (:func:`~des_robot.experiments.build.build_simulation`) and a live run's
+    client process (:mod:`des_robot.live.roles`) build the same frame, so every recipe that
+    uses only these names runs in both.
+
+    Parameters
+    ----------
+    model : Model
+        The robot model.
+    world : World
+        The world (a live client knows the map as the simulator's does).
+    goal : (x, y), optional
+        The run's goal, for clients that need one.
+    timing : Timing
+        The run's time constants.
+    ring : SonarRing
+        The robot's sonar ring (its geometry: angles, cone, ranges).
+    schedule : FiringSchedule
+        The ring's firing schedule.
+    seed : int
+        The run's seed.
+    report_goal : callable
+        ``report_goal(t)``: the client says the goal is reached; the run records it and ends.
+    pose_at_time : callable, optional
+        ``pose_at_time(t)``: the robot's true pose at a recent instant, for ground truth in
+        the trace (the simulator's only: ``None`` in a live run).
+    """
 
     model: Model
     world: World
     goal: tuple[float, float] | None
-    sim: Simulation
+    timing: Timing
+    ring: SonarRing
+    schedule: FiringSchedule
+    seed: int
+    report_goal: Callable[[float], None]
+    pose_at_time: Callable[[float], Pose] | None = None
 
 
 @dataclass(frozen=True)
@@ -358,7 +391,7 @@ def navigator(*, period: float | None = None, name: str = "navigator",
     """
 
     def make(frame: Frame) -> ClientProcess:
-        p = frame.sim.timing.navigator_period if period is None else period
+        p = frame.timing.navigator_period if period is None else period
         cmd = command
         if cmd is None:
             robot = frame.model.robot
@@ -404,7 +437,7 @@ def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
         return functools.partial(builtin.goal_directed, goal=frame.goal, reach=reach,
                                  period=period, tolerance=math.radians(tolerance),
                                  step=None if step is None else math.radians(step),
-                                 on_goal=frame.sim.goal_reached)
+                                 on_goal=frame.report_goal)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority,
                         factory=goal_directed, args=_given(locals(), make))

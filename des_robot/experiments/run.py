@@ -14,7 +14,8 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.errors import RunStopped
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.build import prepare
+from des_robot.experiments.scenario import load_scenario
 from des_robot.geometry.robot import body_for
 from des_robot.trace.records import Trace
 from des_robot.trace.summary import server_log, summarize
@@ -63,7 +64,7 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
 
         summary, wall = run_fleet(sc, out, world=world, seed=seed, until=until,
                                   progress=progress, plots=plots, wall_limit=wall_limit,
-                                  stall=stall)
+                                  stall=stall, supervisors=supervisors)
         return RunResult(summary, wall, [], Path(out))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -97,10 +98,9 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
 def _write_summary(out: Path, name: str, trace: Trace, prep: Any, horizon: float, *,
                    stopped: str | None = None) -> dict[str, Any]:
     """Compute ``summary.json`` from the records, write it and return it."""
-    aut = prep.model.automaton
     summary = {"scenario": name,
                **summarize(trace.records, world=prep.world, body=body_for(prep.model),
-                           fault_states=tuple(n for n, st in aut.states.items() if st.fault)),
+                           fault_states=prep.model.fault_states),
                "until": horizon}
     if stopped is not None:
         summary["stopped"] = stopped

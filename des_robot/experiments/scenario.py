@@ -14,23 +14,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from des_robot.core.loader import load_file, load_model
-from des_robot.core.model import Model
+from des_robot.core.loader import load_file
 from des_robot.errors import DeclarationError, DesRobotError, ModelLoadError, _ProblemList
-from des_robot.experiments.build import build_simulation
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.geometry import Body, Pose, World, footprint, load_world
-from des_robot.geometry.robot import body_for
 from des_robot.runtime.faults import FaultOptions
-from des_robot.runtime.params import Timing
-from des_robot.runtime.system import Simulation
 
 __all__ = [
     "Member",
-    "Prepared",
     "Scenario",
     "load_scenario",
-    "prepare",
     "scenario_poses",
     "scenario_world",
 ]
@@ -105,7 +98,7 @@ class Scenario:
     ``"reaction"`` (only a commanding sensor's) or ``"none"``."""
     noise: Sequence[Any] = ()
     """Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), seeded by the run."""
-    reports: Sequence[Callable[[Prepared, Path], list[Path]]] = ()
+    reports: Sequence[Callable[[Any, Path], list[Path]]] = ()
     """Extra outputs: ``f(prepared, out_dir) -> paths`` called after a run (maps, tables)."""
     faults: FaultOptions | None = None
     """The server's fault tolerance and the message faults
@@ -301,18 +294,6 @@ def _pose(world: World, value: str | tuple[float, ...], what: str) -> Pose:
     return Pose(float(value[0]), float(value[1]), heading)
 
 
-@dataclass(frozen=True)
-class Prepared:
-    """A scenario made concrete: the model, the world, the poses and the built simulation."""
-
-    scenario: Scenario
-    model: Model
-    world: World
-    start: Pose
-    goal: tuple[float, float] | None
-    sim: Simulation
-
-
 def scenario_world(sc: Scenario, name: str | None = None) -> World:
     """The world of a scenario, or ``name`` given on the command line instead.
 
@@ -351,45 +332,6 @@ def scenario_poses(sc: Scenario, w: World, body: Body | None = None
         raise ValueError(f"goal ({g.x:g}, {g.y:g}) is inside an obstacle or outside world "
                          f"{w.name!r}")
     return start, (g.x, g.y)
-
-
-def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
-            trace: Any = None, timing: Mapping[str, Any] | None = None,
-            supervisors: Sequence[str] | None = None) -> Prepared:
-    """Load the model and world, check the poses, and build the simulation (not run).
-
-    ``supervisors`` (names of the model's supervisors) replaces the scenario's own list.
-
-    Raises
-    ------
-    ModelLoadError
-        If the model file cannot be loaded (naming the model file and line), or if the
-        scenario cannot be made a run: an unknown world, a pose outside free space, a
-        client that cannot be built; the message names the scenario file.
-    """
-    base = sc.source.parent if sc.source is not None else Path.cwd()
-    model = load_model(base / sc.model)
-    try:
-        w = scenario_world(sc, world)
-        start, goal = scenario_poses(sc, w, body_for(model))
-        t = Timing.for_robot(model.robot, **{**sc.timing, **(timing or {})})
-        sim = build_simulation(model, w, start, sc.clients, goal=goal, timing=t,
-                               seed=sc.seed if seed is None else seed, trace=trace,
-                               noise=sc.noise, stale=sc.stale, faults=sc.faults,
-                               hold=sc.hold)
-        for name in sc.supervisors if supervisors is None else supervisors:
-            if name not in model.supervisors:
-                raise ValueError(f"supervisor {name!r}: the model declares none of that name "
-                                 f"(it declares {sorted(model.supervisors)!r})")
-            sim.server.supervise(model.supervisors[name])
-    except ModelLoadError:
-        raise
-    except (DesRobotError, ValueError, TypeError) as exc:
-        if sc.source is None:
-            raise
-        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
-        raise ModelLoadError(f"{_shown(sc.source)}: {text}") from exc
-    return Prepared(sc, model, w, start, goal, sim)
 
 
 def _shown(path: Path) -> str:

@@ -23,34 +23,31 @@ import random
 import signal
 import socket
 import time
-from collections.abc import Callable, Generator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 import simpy
 
-from des_robot.core.commands import Command
-from des_robot.core.loader import load_model
 from des_robot.core.model import Model
-from des_robot.core.robot import Feed
 from des_robot.experiments.recipes import Frame
-from des_robot.experiments.scenario import Scenario, load_scenario, scenario_poses, scenario_world
+from des_robot.experiments.resolve import Overrides, Resolved, resolve
+from des_robot.experiments.scenario import Scenario, load_scenario
 from des_robot.geometry import FiringSchedule, Motion, Pose, World, pose_at
-from des_robot.geometry.robot import body_for, ring_for, robot_of
+from des_robot.geometry.robot import ring_for
 from des_robot.live import signals
 from des_robot.live.clock import RealTime, stats
 from des_robot.live.context import LiveBus, LiveContext, Outbox
 from des_robot.live.transport import Transport
-from des_robot.runtime.context import SensorBus
-from des_robot.runtime.controller import Controller
-from des_robot.runtime.driver import SimulatedLabmate
+from des_robot.runtime.arbiter import Arbiter
 from des_robot.runtime.faults import FaultOptions
-from des_robot.runtime.messages import Broadcast, Signature
+from des_robot.runtime.guard import guard, start_client
+from des_robot.runtime.messages import Signature
+from des_robot.runtime.options import RunOptions
 from des_robot.runtime.params import Timing
-from des_robot.runtime.server import Server
-from des_robot.runtime.system import Simulation
+from des_robot.runtime.plant import Plant
 from des_robot.trace.records import Trace
 
 __all__ = ["LiveOptions", "RemoteDriver", "RobotProcess", "run_rank"]
@@ -93,33 +90,67 @@ class ClientHung(Exception):
 
 @dataclass
 class Setup:
-    """What every rank loads: the scenario, model, world, poses and timing."""
+    """What every rank loads: the scenario resolved for a live run, and the ranks' names."""
 
-    sc: Scenario
-    model: Model
-    world: World
-    start: Pose
-    goal: tuple[float, float] | None
-    timing: Timing
-    seed: int
-    faults: FaultOptions
+    run: Resolved
     names: list[str] = field(default_factory=list)
+
+    @property
+    def sc(self) -> Scenario:
+        """The scenario."""
+        return self.run.scenario
+
+    @property
+    def model(self) -> Model:
+        """The robot's model."""
+        return self.run.model
+
+    @property
+    def world(self) -> World:
+        """The world."""
+        return self.run.world
+
+    @property
+    def start(self) -> Pose:
+        """The start pose."""
+        return self.run.start
+
+    @property
+    def goal(self) -> tuple[float, float] | None:
+        """The goal, if any."""
+        return self.run.goal
+
+    @property
+    def timing(self) -> Timing:
+        """The run's time constants (the scenario's and the model's, as in a simulated run)."""
+        return self.run.timing
+
+    @property
+    def seed(self) -> int:
+        """The run's seed."""
+        return self.run.seed
+
+    @property
+    def options(self) -> RunOptions:
+        """The run's options (server policy, faults, noise, supervisors)."""
+        return self.run.options
+
+    @property
+    def faults(self) -> FaultOptions:
+        """The run's fault options."""
+        return self.run.options.faults
 
     @classmethod
     def load(cls, opts: LiveOptions) -> Setup:
-        """Load the scenario file as ``des-robot run`` does."""
+        """Load and resolve the scenario file as ``des-robot run`` does (the one resolver)."""
         sc = load_scenario(opts.scenario)
-        base = sc.source.parent if sc.source is not None else Path.cwd()
-        model = load_model(base / sc.model)
-        world = scenario_world(sc, opts.world)
-        start, goal = scenario_poses(sc, world, body_for(model))
-        timing = Timing.for_robot(model.robot, **dict(sc.timing))
         faults = sc.faults or FaultOptions()
         if opts.on_client_error is not None:
             faults = dataclasses.replace(faults, on_client_error=opts.on_client_error)
-        seed = sc.seed if opts.seed is None else opts.seed
-        names = ["server", "robot", *[c.name for c in sc.clients]]
-        return cls(sc, model, world, start, goal, timing, seed, faults, names)
+        run = resolve(sc, Overrides(world=opts.world, faults=faults), seed=opts.seed,
+                      door="live")
+        names = ["server", "robot", *[c.name for c in run.robot.clients]]
+        return cls(run, names)
 
 
 class Node:
@@ -270,65 +301,34 @@ class RobotProcess:
     def __init__(self, node: Node) -> None:
         self.node = node
         s = node.setup
-        env = node.env
-        robot = robot_of(s.model)
         self.model = s.model
-        self.ring = ring_for(s.model)
-        self.schedule = FiringSchedule.for_ring(self.ring, n_groups=s.timing.n_groups,
-                                                v_s=s.timing.v_s)
-        self.driver = SimulatedLabmate(env, s.world, s.start, self.ring, v_r=s.timing.v_r,
-                                       w_r=s.timing.w_r, body=body_for(robot))
-        self.driver.keep_history = max(2.0, 2.0 * self.schedule.cycle)
+        self.plant = Plant(node.env, s.model, s.world, s.start, s.timing,
+                           noise=s.options.noise, seed=s.seed,
+                           on_done=lambda: node.send(SERVER, "done", self.seq),
+                           on_contact=self._contact, on_segment=self._segment)
+        self.ring = self.plant.ring
+        self.schedule = self.plant.schedule
+        self.driver = self.plant.driver
         self.seq = 0
         """The number of the server's last drive command."""
-        self.driver.on_done = lambda: node.send(SERVER, "done", self.seq)
-        self.driver.on_contact = self._contact
-        self.driver.on_segment = self._segment
-        self.noise = tuple(s.sc.noise)
-        self._rng = np.random.default_rng(s.seed)
-        self.bus = SensorBus(env, self.ring.n, self.ring.y_max, self._readings)
-        self.ring.ranges(s.world, s.start)  # load the sonar kernel before the clock starts
-        if self.noise:
-            self.ring.scan(s.world, s.start)
+        self.plant.warm(s.start)  # load the sonar kernel before the clock starts
 
     def _segment(self, seg: Any) -> None:
         p = seg.pose
         self.node.send(SERVER, "seg", (seg.t0, p.x, p.y, p.heading, seg.motion.v,
                                        seg.motion.w))
 
-    def _contact(self, side: str, pose: Pose) -> None:
-        self.node.trace.emit(self.node.env.now, "collision", x=pose.x, y=pose.y, side=side)
-        self.node.send(SERVER, "contact", (self.seq, side))
+    def _contact(self, side: str, pose: Pose, other: str | None = None) -> None:
+        # the server's arbiter records it and reacts, as in a simulated run
+        self.node.send(SERVER, "contact", (self.seq, side, pose.x, pose.y, pose.heading,
+                                           other))
 
-    def _readings(self, firings: list[tuple[float, Any]], values: np.ndarray) -> None:
-        world = self.node.setup.world
-        poses = [(self.driver.pose_at_time(t), g) for t, g in firings]
-        if not self.noise:
-            self.ring.read_into(world, poses, values)
-            return
-        for pose, group in poses:
-            scan = self.ring.scan(world, pose)
-            readings = scan.ranges.copy()
-            for nm in self.noise:
-                readings = nm.apply(readings, scan, self.ring, self._rng)
-            values[list(group)] = self.ring.clip(readings)[list(group)]
-
-    def sonar(self) -> Generator[simpy.Event, Any, None]:
-        """Fire the ring group after group; send each complete scan to every process."""
-        env, bus = self.node.env, self.bus
-        t_m = self.schedule.t_m
-        groups = [tuple(int(i) for i in g) for g in self.schedule.groups]
-        while True:
-            t0 = env.now
-            for k, g in enumerate(groups):
-                bus.fire(t0 + k * t_m, g, t0 + (k + 1) * t_m)
-            yield env.timeout(t_m * len(groups))
-            values = np.round(bus.current(), 3).tolist()
-            self.node.trace.write_raw(env.now, "scan", "ranges", values)
-            bus.publish()
-            for r in range(self.node.tx.size):
-                if r != ROBOT:
-                    self.node.send(r, "scan", (env.now, values))
+    def _scan(self, now: float, values: np.ndarray) -> None:
+        rounded = np.round(values, 3).tolist()
+        self.node.trace.write_raw(now, "scan", "ranges", rounded)
+        for r in range(self.node.tx.size):
+            if r != ROBOT:
+                self.node.send(r, "scan", (now, rounded))
 
     def handle(self, src: int, msg: Any) -> None:
         """A message from the server: a drive command, or the end of the run."""
@@ -351,27 +351,12 @@ class RobotProcess:
         clock = self.node.start_clock(t0, self.handle)
         clock.ticks.append(_flusher(self.node))
         self._segment(self.driver.segment)
-        self.node.env.process(self.sonar())
+        self.node.env.process(self.plant.sonar(self._scan))
         clock.run()
         self.driver.stop()
 
 
 # -- a client ------------------------------------------------------------------------------
-class LiveSim:
-    """What a recipe may ask of ``frame.sim`` in a live client: the timing, the goal."""
-
-    def __init__(self, node: Node) -> None:
-        self.node = node
-        self.timing = node.setup.timing
-        self.goal_time: float | None = None
-
-    def goal_reached(self, t: float) -> None:
-        """Tell the server the goal is reached (it records it and ends the run)."""
-        if self.goal_time is None:
-            self.goal_time = t
-            self.node.send(SERVER, "goal", t)
-
-
 class ClientProcess:
     """Rank 2..: one client of the scenario, in a :class:`LiveContext`."""
 
@@ -379,31 +364,31 @@ class ClientProcess:
         self.node = node
         s = node.setup
         model = s.model
-        recipe = s.sc.clients[node.rank - 2]
+        recipe = s.run.robot.clients[node.rank - 2]
         spec = recipe.spec(model)
         self.spec = spec
-        frame = Frame(model, s.world, s.goal, cast(Simulation, LiveSim(node)))
-        self.process = recipe.make(frame)
-        interp = dict(model.interpretations)
-        for feeds in model.wiring.values():
-            for feed in feeds.values():
-                if isinstance(feed, Feed) and feed.interpretation is not None:
-                    interp.setdefault(feed.sensor, interp[feed.interpretation])
         ring = ring_for(model)
-        robot = robot_of(model)
+        schedule = FiringSchedule.for_ring(ring, n_groups=s.timing.n_groups, v_s=s.timing.v_s)
+        frame = Frame(model, s.world, s.goal, s.timing, ring, schedule, s.seed,
+                      report_goal=self._goal)
+        self.process = recipe.make(frame)
         count = iter(range(1, 1 << 62))
         self.bus = LiveBus(node.env, ring.n, ring.y_max)
-        ctx = LiveContext(node.env, Signature(spec.name, spec.kind, spec.priority),
-                          model.commands, self.bus, dict(model.sensors), interp,
-                          s.timing.decision_time if recipe.decision_time is None
-                          else recipe.decision_time,
-                          random.Random(f"{s.seed}:{spec.name}"), node.trace,
-                          lambda: next(count) * 1000 + node.rank,
-                          initial=model.automaton.initial, actions=robot.bindings)
-        ctx.outbox = cast(Any, Outbox(lambda m: node.send(SERVER, "cmd", m)))
-        ctx.locks = frozenset(s.faults.locks)
-        self.ctx = ctx
+        self.goal_time: float | None = None
+        self.ctx = LiveContext(node.env, Signature(spec.name, spec.kind, spec.priority),
+                               model, self.bus, Outbox(lambda m: node.send(SERVER, "cmd", m)),
+                               decision_time=s.timing.decision_time
+                               if recipe.decision_time is None else recipe.decision_time,
+                               rng=random.Random(f"{s.seed}:{spec.name}"), trace=node.trace,
+                               seq=lambda: next(count) * 1000 + node.rank,
+                               locks=frozenset(s.faults.locks))
         self.failed: str | None = None
+
+    def _goal(self, t: float) -> None:
+        """Tell the server the goal is reached (it records it and ends the run)."""
+        if self.goal_time is None:
+            self.goal_time = t
+            self.node.send(SERVER, "goal", t)
 
     def _fail(self, error: str, message: str) -> None:
         if self.failed is None:
@@ -411,31 +396,6 @@ class ClientProcess:
             self.node.send(SERVER, "failed", (self.spec.name, error, message))
             if self.node.clock is not None:
                 self.node.clock.stopped = "failed"
-
-    def guard(self, gen: Generator[simpy.Event, Any, None]
-              ) -> Generator[simpy.Event, Any, None]:
-        """Drive the client's generator; report it to the server when it raises."""
-        value: Any = None
-        error: BaseException | None = None
-        name = self.spec.name
-        while True:
-            try:
-                event = gen.send(value) if error is None else gen.throw(error)
-            except StopIteration:
-                return
-            except Exception as exc:
-                kind = "watchdog" if isinstance(exc, ClientHung) else type(exc).__name__
-                self._fail(kind, f"client {name!r} raised {kind}: {exc}")
-                return
-            if not isinstance(event, simpy.Event):
-                self._fail("TypeError", f"client {name!r} yielded {event!r}, which is not a "
-                                        f"SimPy event")
-                return
-            error = None
-            try:
-                value = yield event
-            except BaseException as exc:
-                error = exc
 
     def handle(self, src: int, msg: Any) -> None:
         """A message: the server's replies and broadcasts, the robot's scans, the stop."""
@@ -452,17 +412,10 @@ class ClientProcess:
         node = self.node
         clock = node.start_clock(t0, self.handle)
         clock.ticks.append(_flusher(node))
-        try:
-            gen = self.process(self.ctx)
-        except Exception as exc:
-            self._fail(type(exc).__name__, f"client {self.spec.name!r} raised "
-                                           f"{type(exc).__name__}: {exc}")
+        gen = start_client(self.spec.name, self.process, self.ctx, self._fail)
+        if gen is None:
             return
-        if not isinstance(gen, Generator):
-            self._fail("TypeError", f"client {self.spec.name!r}: its process function must "
-                                    f"be a generator function, but it returned {gen!r}")
-            return
-        node.env.process(self.guard(gen))
+        node.env.process(guard(node.env, self.spec.name, gen, self._fail, hung=ClientHung))
         limit = 0.6 * node.opts.silence
 
         def hung(_sig: int, _frame: Any) -> None:
@@ -503,21 +456,15 @@ class ServerProcess:
         self.node = node
         s = node.setup
         env = node.env
-        robot = robot_of(s.model)
-        self.robot = robot
         # the transport is the message latency: the server's own channels add none
         timing = s.timing.with_(message_latency=0.0)
         ring = ring_for(s.model)
         self.driver = RemoteDriver(node, s.start, ring.n)
-        self.controller = Controller(env, s.model.automaton, self.driver, timing, node.trace,
-                                     robot.actions())
-        self.server = Server(env, self.controller, timing, random.Random(s.seed), node.trace,
-                             None, stale=s.sc.stale, hold=s.sc.hold, faults=s.faults,
-                             seed=s.seed)
-        for sup in s.sc.supervisors:
-            if sup not in s.model.supervisors:
-                raise ValueError(f"supervisor {sup!r}: the model declares none of that name")
-            self.server.supervise(s.model.supervisors[sup])
+        self.arbiter = Arbiter(env, s.model, self.driver, timing, node.trace,
+                               options=s.options, seed=s.seed)
+        self.arbiter.on_goal = self._goal
+        self.controller = self.arbiter.controller
+        self.server = self.arbiter.server
         self.outboxes = {}
         for rank in range(2, node.tx.size):
             name = s.names[rank]
@@ -531,7 +478,6 @@ class ServerProcess:
         self.byes: dict[int, dict[str, Any]] = {}
         self.heard: dict[int, float] = {}
         self.failed: dict[int, str] = {}
-        self.goal: float | None = None
         self.stop_reason: str | None = None
         self.baseline: list[float] = []
 
@@ -599,32 +545,27 @@ class ServerProcess:
         elif kind == "scan":
             self.driver.sonars = np.asarray(payload[1], dtype=float)
         elif kind == "done":
-            done = self.robot.done_event
-            if payload == self.driver.seq and done is not None and \
-                    self.controller.event(done):
-                self._broadcast(done)
+            if payload == self.driver.seq:  # not a done that crossed a newer command
+                self.arbiter.done()
         elif kind == "contact":
-            bumpers = self.robot.bumpers
-            _seq, side = payload
-            if side in bumpers.sides:
-                self.controller.emergency(f"{side}-bumper", Command("STOP"), bumpers.event)
-                self._broadcast(bumpers.event)
+            _seq, side, x, y, h, other = payload
+            self.arbiter.contact(side, Pose(x, y, h), other)
         elif kind == "failed":
             _name, error, message = payload
             self._client_failed(src, error, message)
         elif kind == "goal":
-            if self.goal is None:
-                self.goal = env.now
-                p = self.driver.get_position()
-                node.trace.emit(env.now, "goal", x=p.x, y=p.y)
-                if node.clock is not None:
-                    node.clock.stopped = "goal"
+            self.arbiter.goal(env.now)
         elif kind == "bye":
             self.byes[src] = payload
 
-    def _broadcast(self, event: str) -> None:
-        env = self.node.env
-        self.server.broadcast(Broadcast(Command(event), "robot", self.controller.state, env.now))
+    def _goal(self, _t: float) -> None:
+        if self.node.clock is not None:
+            self.node.clock.stopped = "goal"
+
+    @property
+    def goal(self) -> float | None:
+        """When the goal was reached (``None``: not reached)."""
+        return self.arbiter.goal_time
 
     def _client_failed(self, rank: int, error: str, message: str) -> None:
         if rank in self.failed:
@@ -670,10 +611,7 @@ class ServerProcess:
     def end(self, reason: str) -> None:
         """Write the ``end`` record, stop every rank and collect their last records."""
         node = self.node
-        p = self.driver.get_position()
-        extra = {} if reason in ("until", "goal") else {"reason": reason}
-        node.trace.emit(node.env.now, "end", state=self.controller.state, x=p.x, y=p.y,
-                        heading=p.heading, **extra)
+        self.arbiter.end(**({} if reason in ("until", "goal") else {"reason": reason}))
         for r in range(1, node.tx.size):
             node.send(r, "stop")
         waiting = set(range(1, node.tx.size)) - set(self.byes)

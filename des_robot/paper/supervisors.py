@@ -15,7 +15,8 @@ from typing import Any
 from des_robot.analysis.supervisory.supervisor import monitor, trace_events
 from des_robot.core.loader import load_model
 from des_robot.diagram import have_dot, write
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.build import prepare
+from des_robot.experiments.scenario import load_scenario
 from des_robot.paper.entries import Entry
 from des_robot.paper.inputs import input_file
 

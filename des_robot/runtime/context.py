@@ -12,6 +12,8 @@ import simpy
 
 from des_robot.core.commands import Command, CommandSet
 from des_robot.core.interpretation import Bands, BandTracker
+from des_robot.core.model import Model
+from des_robot.core.robot import Feed
 from des_robot.core.sensors import LogicalSensor
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.messages import (
@@ -26,7 +28,7 @@ from des_robot.runtime.messages import (
 )
 from des_robot.trace.records import Trace
 
-__all__ = ["ClientContext", "Context", "SensorBus"]
+__all__ = ["ClientContext", "Context", "SensorBus", "interpretations"]
 
 
 class SensorBus:
@@ -87,6 +89,20 @@ def _made_key(name: str, arg: Any) -> tuple[str, Any] | None:
     if tp is int or (tp is float and arg != 0):
         return (name, arg)
     return None
+
+
+def interpretations(model: Model) -> dict[str, Bands]:
+    """The interpretation (T) of every logical sensor a client may read, by name.
+
+    The model's own interpretations (per logical sensor, else its default), and where a
+    table's wiring names an interpretation for a sensor that has none of its own, that one.
+    """
+    interp = dict(model.interpretations)
+    for feeds in model.wiring.values():  # the wiring names a sensor's own T
+        for feed in feeds.values():
+            if isinstance(feed, Feed) and feed.interpretation is not None:
+                interp.setdefault(feed.sensor, interp[feed.interpretation])
+    return interp
 
 
 @runtime_checkable
@@ -178,12 +194,15 @@ class ClientContext:
     positions arrive in the client's inbox the same way.
     """
 
-    def __init__(self, env: simpy.Environment, signature: Signature, commands: CommandSet,
-                 bus: SensorBus, sensors: dict[str, LogicalSensor],
-                 interpretation: Bands | Mapping[str, Bands] | None, decision_time: float,
-                 rng: random.Random,
-                 trace: Trace, seq: Callable[[], int], *, initial: str = "IDLE",
-                 actions: Mapping[str, str] | None = None) -> None:
+    def __init__(self, env: simpy.Environment, signature: Signature, model: Model,
+                 bus: SensorBus, outbox: Any, *, decision_time: float, rng: random.Random,
+                 trace: Trace, seq: Callable[[], int], cpu: simpy.Resource | None = None,
+                 locks: frozenset[str] = frozenset()) -> None:
+        commands = model.commands
+        sensors = dict(model.sensors)
+        interpretation = interpretations(model)
+        initial = model.rest_state
+        actions = model.robot.bindings if model.robot is not None else {}
         self.env = env
         self.signature = signature
         self.name = signature.name
@@ -220,16 +239,17 @@ class ClientContext:
                                 None)
         self._broadcast: simpy.Event = env.event()
         self._waiting: dict[type, simpy.Event] = {}
-        self.outbox: Channel | None = None
+        self.outbox: Channel | None = outbox
+        """Where this client's commands go: its channel to the server (or a live transport)."""
         self._received = 0
         self._log: deque[tuple[int, Any]] = deque(maxlen=256)
         self._sent_marks: dict[int, int] = {}
         self._made: dict[tuple[str, Any], Command] = {}
         """Commands already made and validated, by :func:`_made_key` (they are immutable)."""
         self._made_for: CommandSet | None = None
-        self.cpu: simpy.Resource | None = None
+        self.cpu: simpy.Resource | None = cpu
         """The shared processors, when the run models them (else ``None``)."""
-        self.locks: frozenset[str] = frozenset()
+        self.locks: frozenset[str] = frozenset(locks)
         """The locks the server declares (``FaultOptions.locks``)."""
 
     # -- sensing ---------------------------------------------------------------------

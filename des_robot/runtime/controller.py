@@ -171,8 +171,13 @@ class Controller:
         else:
             self.driver.turn(amount, direction)
 
-    def emergency(self, source: str, cmd: Command, event: str) -> None:
-        """An emergency exit: stop now and step ``event`` (e.g. ``BUMP``), bypassing the server."""
-        self.trace.emit(self.env.now, "emergency", source=source, command=cmd.name)
+    def emergency(self, source: str, cmd: Command | None, event: str) -> None:
+        """An emergency exit: stop now and step ``event`` (e.g. ``BUMP``), bypassing the server.
+
+        ``cmd`` is the robot's stop command, recorded as what the exit executed (``None``
+        when the robot binds none: the drive is stopped all the same).
+        """
+        self.trace.emit(self.env.now, "emergency", source=source,
+                        command=cmd.name if cmd is not None else None)
         self.driver.stop()
         self.event(event)

@@ -83,7 +83,10 @@ class SimulatedLabmate:
     """
 
     def __init__(self, env: simpy.Environment, world: World, start: Pose, ring: SonarRing, *,
-                 v_r: float, w_r: float, body: Body = LABMATE, horizon: float = 30.0) -> None:
+                 v_r: float, w_r: float, body: Body = LABMATE, horizon: float = 30.0,
+                 keep_history: float = 2.0, on_done: Callable[[], None] | None = None,
+                 on_contact: Callable[..., None] | None = None,
+                 on_segment: Callable[[Segment], None] | None = None) -> None:
         if v_r <= 0 or w_r <= 0:
             raise ValueError(f"robot speeds must be > 0, got v_r={v_r}, w_r={w_r}")
         if not world.contains_free(footprint(start, body)):
@@ -99,14 +102,16 @@ class SimulatedLabmate:
         self.segment = Segment(start, env.now, Motion.translate(0.0), math.inf)
         self.history: list[Segment] = [self.segment]
         """Recent segments, oldest first (for poses at past instants, e.g. sonar firings)."""
-        self.keep_history = 2.0
-        self.on_done: Callable[[], None] = lambda: None
+        self.keep_history = float(keep_history)
+        """Seconds of path kept for :meth:`pose_at_time`."""
+        self.on_done: Callable[[], None] = on_done or (lambda: None)
         """Called when a bounded motion has finished."""
-        self.on_contact: Callable[..., None] = lambda side, pose, other=None: None
+        self.on_contact: Callable[..., None] = on_contact or (lambda side, pose, other=None:
+                                                              None)
         """Called with ``"front"`` or ``"back"`` and the pose when the footprint touches the
         world; with the side (``"left"`` and ``"right"`` too), the pose and the other robot's
         name when it touches another robot (:meth:`touch`)."""
-        self.on_segment: Callable[[Segment], None] = lambda seg: None
+        self.on_segment: Callable[[Segment], None] = on_segment or (lambda seg: None)
         """Called whenever a new segment starts (for the trace)."""
         self._gen = 0
         self._remaining = math.inf

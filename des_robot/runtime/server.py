@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import functools
 import random
-from collections.abc import Callable, Generator, Mapping
+from collections.abc import Callable, Generator
 from typing import Any, cast
 
 import simpy
@@ -44,26 +44,13 @@ from des_robot.core.commands import Command
 from des_robot.core.sensors import ClientKind, check_priority
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.controller import Controller
-from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.messages import Broadcast, CommandMsg, LockMsg, Notice, Position, Reject
 from des_robot.runtime.messages import broadcast as make_broadcast
+from des_robot.runtime.options import HOLD_POLICIES, STALE_POLICIES, PriorityFunction, RunOptions
 from des_robot.runtime.params import Timing
 from des_robot.trace.records import Trace
 
-__all__ = ["PriorityFunction", "Server"]
-
-STALE_POLICIES = ("keep", "clear")
-"""Commands that arrive while a decision is under way: ``"keep"`` them for the next window
-(the default), or ``"clear"`` them with a notice once the decision is broadcast, since they
-were decided on before the state changed (the paper's reason for clearing the losers)."""
-
-HOLD_POLICIES = ("motion", "reaction", "none")
-"""``"motion"``: a running motion's priority is held until it ends; ``"reaction"``: only a
-commanding sensor's running motion is held; ``"none"``: no hold."""
-
-PriorityFunction = Callable[[CommandMsg, str], int]
-"""``f(message, state) -> priority`` for clients whose priority depends on the system state."""
-
+__all__ = ["HOLD_POLICIES", "STALE_POLICIES", "PriorityFunction", "Server"]
 
 class Server:
     """The multiplexer between clients and the low-level controller.
@@ -75,30 +62,22 @@ class Server:
         Where selected commands go (through a channel with the message latency).
     timing : Timing
         Window, server latency and message latency.
-    rng : random.Random
-        The run's seeded generator; breaks ties between equal priorities.
     trace : Trace
         Where commands, selections, notices and broadcasts are recorded.
-    priorities : mapping client -> PriorityFunction, optional
-        Dynamic priorities; other clients keep the priority of their signature.
-    stale : {"keep", "clear"}
-        See :data:`STALE_POLICIES`.
-    faults : FaultOptions, optional
-        Stale commands, locks, isolation of failed clients and message faults (all off by
-        default).
+    options : RunOptions, optional
+        The run's server policy (``stale``, ``hold``, dynamic ``priorities``), its fault
+        options and the supervisors to enforce (:class:`~des_robot.runtime.options.RunOptions`;
+        the default is the paper's server).
     seed : int or str
-        Seeds each channel's own generator for message faults (with the channel's name).
+        Seeds the tie-breaks between equal priorities and each channel's own generator for
+        message faults (with the channel's name).
     """
 
     def __init__(self, env: simpy.Environment, controller: Controller, timing: Timing,
-                 rng: random.Random, trace: Trace,
-                 priorities: Mapping[str, PriorityFunction] | None = None,
-                 stale: str = "keep", hold: str = "motion", *,
-                 faults: FaultOptions | None = None, seed: int | str = 0) -> None:
-        if stale not in STALE_POLICIES:
-            raise ValueError(f"stale {stale!r} must be one of {list(STALE_POLICIES)!r}")
-        if hold not in HOLD_POLICIES:
-            raise ValueError(f"hold {hold!r} must be one of {list(HOLD_POLICIES)!r}")
+                 trace: Trace, *, options: RunOptions | None = None,
+                 seed: int | str = 0) -> None:
+        options = options or RunOptions()
+        stale, hold, priorities = options.stale, options.hold, options.priorities
         self.hold = hold
         """Whether a running motion's priority is held (see :data:`HOLD_POLICIES`)."""
         self.held_off = 0
@@ -114,7 +93,8 @@ class Server:
         self.env = env
         self.controller = controller
         self.timing = timing
-        self.rng = rng
+        self.rng = random.Random(seed)
+        """The run's seeded generator; breaks ties between equal priorities."""
         self.trace = trace
         self.priorities = dict(priorities or {})
         self.inboxes: dict[str, Channel] = {}
@@ -137,7 +117,7 @@ class Server:
         self._accepted = False
         self._next: Callable[[], None] = self._close
         """The step of the decision that the pending timeout resumes."""
-        self.faults = faults or FaultOptions()
+        self.faults = options.faults
         """The fault-tolerance options (:class:`~des_robot.runtime.faults.FaultOptions`)."""
         self.seed = seed
         self.isolated: set[str] = set()
@@ -153,6 +133,8 @@ class Server:
             env.process(self._heartbeat(self.faults.state_every))
         self.supervisors: list[tuple[str, Any]] = []
         """Supervisors enforced (see :meth:`supervise`): ``(name, tracker)`` pairs."""
+        for supervisor in options.supervisors:
+            self.supervise(supervisor)
 
     # -- clients -----------------------------------------------------------------------
     def connect(self, name: str, sink: Callable[[Any], None]) -> Channel:

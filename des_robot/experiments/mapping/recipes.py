@@ -21,11 +21,10 @@ def map_recipe(*, cell: float = 0.1, max_range: float = 3.0, name: str = "map-bu
     wins a selection window against a command that moves the robot.
     """
     def make(frame: Any) -> Any:
-        sim = frame.sim
-        g = OccupancyGrid.covering(frame.world.bounds, cell=cell, theta=sim.ring.theta,
+        g = OccupancyGrid.covering(frame.world.bounds, cell=cell, theta=frame.ring.theta,
                                    max_range=max_range, **grid)
-        return functools.partial(map_builder, grid=g, ring=sim.ring, schedule=sim.schedule,
-                                 v_r=sim.timing.v_r)
+        return functools.partial(map_builder, grid=g, ring=frame.ring, schedule=frame.schedule,
+                                 v_r=frame.timing.v_r)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
 

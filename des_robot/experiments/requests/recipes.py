@@ -62,9 +62,9 @@ def requests(reqs: Sequence[Request], *, name: str = "ls-request", priority: int
             raise TypeError(f"client {name!r}: requests must be Request objects, got {r!r}")
 
     def make(frame: Any) -> Any:
-        rig = Rig.of(frame.sim, decision_time=decision_time, slack=slack)
+        rig = Rig.of(frame, decision_time=decision_time, slack=slack)
         _check(reqs, frame, rig)
-        done = frame.sim.goal_reached if end_run else None
+        done = frame.report_goal if end_run else None
         return functools.partial(request_client, requests=reqs, rig=rig, pause=pause,
                                  on_done=done)
 

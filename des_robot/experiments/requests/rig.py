@@ -31,18 +31,18 @@ class Oracle:
     ----------
     world : World
     ring : SonarRing
-    driver : object
-        Anything with ``pose_at_time(t)`` (the simulated LABMATE).
+    pose_at_time : callable
+        The robot's true pose at a recent instant (the simulated robot's).
     """
 
-    def __init__(self, world: World, ring: SonarRing, driver: Any) -> None:
+    def __init__(self, world: World, ring: SonarRing, pose_at_time: Any) -> None:
         self.world = world
         self.ring = ring
-        self.driver = driver
+        self.pose_at_time = pose_at_time
 
     def point(self, t: float, transducer: int) -> tuple[float, float] | None:
         """The point transducer ``transducer`` saw when it fired at ``t`` (``None``: nothing)."""
-        scan = self.ring.scan(self.world, self.driver.pose_at_time(t))
+        scan = self.ring.scan(self.world, self.pose_at_time(t))
         p = scan.points[transducer]
         if not np.isfinite(p).all():
             return None
@@ -66,14 +66,19 @@ class Rig:
     """Seconds from asking GET-POSITION to its answer (``4c + W + L``)."""
 
     @classmethod
-    def of(cls, sim: Any, *, decision_time: float | None = None, truth: bool = True,
+    def of(cls, frame: Any, *, decision_time: float | None = None, truth: bool = True,
            slack: float = 0.005) -> Rig:
-        """The rig of a :class:`~des_robot.runtime.Simulation` (its ring, schedule, timing)."""
-        t = sim.timing
+        """The rig of a run's frame (:class:`~des_robot.experiments.recipes.Frame`).
+
+        With ``truth``, the :class:`Oracle` follows the robot's true pose where the frame
+        has it (the simulator's); a live run's frame has none, and the rig goes without.
+        """
+        t = frame.timing
         t_d = t.decision_time if decision_time is None else decision_time
-        oracle = Oracle(sim.world, sim.ring, sim.driver) if truth else None
+        truth = truth and frame.pose_at_time is not None
+        oracle = Oracle(frame.world, frame.ring, frame.pose_at_time) if truth else None
         c, w, lat = t.message_latency, t.server_window, t.server_latency
-        return cls(sim.ring, sim.schedule, sonar_params(sim.ring, t, t_d), oracle, slack,
+        return cls(frame.ring, frame.schedule, sonar_params(frame.ring, t, t_d), oracle, slack,
                    3 * c + w + lat, 4 * c + w + lat)
 
     def overhead(self, plan: Plan, actions: Sequence[Action]) -> float:

@@ -14,7 +14,9 @@ from des_robot.experiments.recipes import ClientRecipe, Frame, collision_avoidan
 from des_robot.experiments.requests.client import request_client
 from des_robot.experiments.requests.rig import Rig
 from des_robot.experiments.requests.spec import Request
+from des_robot.experiments.resolve import resolved_run
 from des_robot.geometry import Pose, World
+from des_robot.runtime.options import RunOptions
 from des_robot.runtime.params import Timing
 from des_robot.runtime.system import ClientProcess
 
@@ -49,15 +51,16 @@ def run_request(model: Model, world: World, start: Pose, request: Request, *, se
     """
     def make(frame: Frame) -> ClientProcess:
         # unchecked, unlike the ``requests`` recipe: an infeasible request is an outcome here
-        return functools.partial(request_client, requests=(request,), rig=Rig.of(frame.sim),
-                                 on_done=frame.sim.goal_reached)
+        return functools.partial(request_client, requests=(request,), rig=Rig.of(frame),
+                                 on_done=frame.report_goal)
 
     recipes = [ClientRecipe("ls-request", ClientKind.GENERAL_CONTROLLER, make, priority)]
     if avoidance:
         recipes.insert(0, collision_avoidance(table=table, mirror=True))
-    sim = build_simulation(model, world, start, recipes,
-                           timing=Timing.for_robot(model.robot, **dict(timing or {})), seed=seed,
-                           noise=noise, record_scans=False)
+    run = resolved_run(model, world, start, recipes,
+                       timing=Timing.for_robot(model.robot, **dict(timing or {})), seed=seed,
+                       options=RunOptions(noise=noise, record_scans=False), until=until)
+    sim = build_simulation(run)
     sim.run(until)
     records = sim.trace.records
     measured = next((r for r in records if r["kind"] == "measure"), None)

@@ -103,8 +103,8 @@ def centralized(costs: SensorCosts | None = None, *, name: str = "central",
     def make(frame: Frame) -> ClientProcess:
         tab, inputs, bands = _inputs(frame, table, name)
         return functools.partial(central_controller, table=tab, inputs=inputs,
-                                 bands=bands, costs=c, t_m=frame.sim.schedule.t_m,
-                                 mirror=mirror, angle=angle, groups=frame.sim.schedule.groups)
+                                 bands=bands, costs=c, t_m=frame.schedule.t_m,
+                                 mirror=mirror, angle=angle, groups=frame.schedule.groups)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
 
@@ -126,9 +126,9 @@ def distributed(costs: SensorCosts | None = None, *, avoidance: str = "collision
     def make_avoidance(frame: Frame) -> ClientProcess:
         tab, inputs, bands = _inputs(frame, table, avoidance)
         return functools.partial(parallel_avoidance, table=tab, inputs=inputs,
-                                 bands=bands, costs=c, t_m=frame.sim.schedule.t_m,
-                                 latency=frame.sim.timing.message_latency, mirror=mirror,
-                                 angle=angle, groups=frame.sim.schedule.groups)
+                                 bands=bands, costs=c, t_m=frame.schedule.t_m,
+                                 latency=frame.timing.message_latency, mirror=mirror,
+                                 angle=angle, groups=frame.schedule.groups)
 
     def make_navigator(frame: Frame) -> ClientProcess:
         return feedback_navigator

@@ -19,7 +19,8 @@ from des_robot.core.loader import load_file, load_model
 from des_robot.core.model import Model
 from des_robot.errors import ModelLoadError
 from des_robot.experiments.build import build_simulation
-from des_robot.experiments.scenario import Scenario, scenario_poses, scenario_world
+from des_robot.experiments.resolve import Overrides, resolve
+from des_robot.experiments.scenario import Scenario, scenario_world
 from des_robot.experiments.timing.bound import reaction_bound
 from des_robot.experiments.timing.metrics import (
     avoiding,
@@ -39,8 +40,7 @@ from des_robot.experiments.timing.sensing import (
 )
 from des_robot.experiments.timing.stats import describe
 from des_robot.geometry import World
-from des_robot.geometry.robot import body_for, ring_for
-from des_robot.runtime.params import Timing
+from des_robot.geometry.robot import ring_for
 from des_robot.runtime.system import Simulation
 from des_robot.trace.records import Trace
 
@@ -189,19 +189,18 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
                          f"{sorted(study.schemes)!r}")
     model = with_sensors(study.model, spec.sensors)
     world = study_world(study, spec.world)
-    start, goal = scenario_poses(sc, world, body_for(model))
-    changes = {**sc.timing, **dict(spec.timing), "processors": spec.processors}
+    changes = {**dict(spec.timing), "processors": spec.processors}
     if "n_groups" in changes:  # a count, though a sweep carries it as a number
         changes["n_groups"] = int(changes["n_groups"])
-    timing = Timing.for_robot(model.robot, **changes)
     costs = dataclasses.replace(
         study.costs,
         read=study.costs.read if spec.read_time is None else spec.read_time,
         interpret=study.costs.interpret if spec.interpret_time is None else spec.interpret_time,
         io=study.costs.io if spec.io is None else spec.io)
-    sim = build_simulation(model, world, start, scheme.clients(costs), goal=goal,
-                           timing=timing, seed=spec.replication, trace=Trace(),
-                           noise=sc.noise, stale=sc.stale, record_scans=False)
+    resolved = resolve(sc, Overrides(world=world, timing=changes, model=model,
+                                     clients=scheme.clients(costs)),
+                       seed=spec.replication, door="timing")
+    sim = build_simulation(resolved, trace=Trace())
     return sim, study, model, world, scheme, costs
 
 

@@ -1,0 +1,119 @@
+"""The arbiter of a run: the controller, the server, and what the robot's events do to them.
+
+One :class:`Arbiter` holds the low-level controller that enforces the model's automaton and
+the server (multiplexer) in front of it, with its supervisors, and turns the robot's events
+into steps of the automaton and broadcasts: a bounded motion that finished, a contact
+(an emergency exit where a bumper is), the goal. The simulator and a live run's server
+process compose the same arbiter: they differ only in the driver behind it (the simulated
+robot itself, or the robot process over a transport).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import simpy
+
+from des_robot.core.commands import Command
+from des_robot.core.model import Model
+from des_robot.geometry import Pose
+from des_robot.geometry.robot import robot_of
+from des_robot.runtime.controller import Controller
+from des_robot.runtime.driver import Driver
+from des_robot.runtime.messages import Broadcast
+from des_robot.runtime.options import RunOptions
+from des_robot.runtime.params import Timing
+from des_robot.runtime.server import Server
+from des_robot.trace.records import Trace
+
+__all__ = ["Arbiter"]
+
+
+class Arbiter:
+    """The decision side of one robot: controller, server, supervisors, event handling.
+
+    Parameters
+    ----------
+    env : simpy.Environment
+        The environment.
+    model : Model
+        The robot model: its automaton is enforced, its robot's bindings, bumpers and done
+        event say what each command and each event of the robot does.
+    driver : Driver
+        The robot the controller drives.
+    timing : Timing
+        The run's time constants.
+    trace : Trace
+        Where records go.
+    options : RunOptions, optional
+        The server's policy, faults and supervisors; ``seed`` seeds its tie-breaks.
+    seed : int or str
+        The run's seed.
+    """
+
+    def __init__(self, env: simpy.Environment, model: Model, driver: Driver, timing: Timing,
+                 trace: Trace, *, options: RunOptions | None = None,
+                 seed: int | str = 0) -> None:
+        self.env = env
+        self.model = model
+        self.robot = robot = robot_of(model)
+        self.trace = trace
+        self.driver = driver
+        self.controller = Controller(env, model.automaton, driver, timing, trace,
+                                     robot.actions())
+        self.server = Server(env, self.controller, timing, trace, options=options, seed=seed)
+        stop = robot.command_for("stop")
+        self._stop_command = Command(stop) if stop is not None else None
+        """The command an emergency exit executes (the robot's stop), if it binds one."""
+        self.goal_time: float | None = None
+        """When the goal was reached (``None``: not yet)."""
+        self.on_goal: Callable[[float], None] | None = None
+        """Called once, when the goal is reached (the run ends there)."""
+
+    # -- the robot's events --------------------------------------------------------------
+    def broadcast_event(self, name: str) -> None:
+        """Tell every client that the robot's own event ``name`` stepped the automaton."""
+        self.server.broadcast(Broadcast(Command(name), "robot", self.controller.state,
+                                        self.env.now))
+
+    def done(self) -> None:
+        """A bounded motion finished: step the robot's done event (``DONE``), if enabled."""
+        done = self.robot.done_event
+        if done is not None and self.controller.event(done):
+            self.broadcast_event(done)
+
+    def contact(self, side: str, pose: Pose, other: str | None = None) -> None:
+        """The body touched the world (or robot ``other``) on ``side``: record it, react.
+
+        Where a bumper is, it is an emergency exit: the robot stops at once, bypassing the
+        server, and the bumper event steps the automaton. Elsewhere the driver has stopped,
+        so the motion is over as if it had run out (:meth:`done`); without this the state
+        (and the server's hold on the motion's priority) would stay on a motion that never
+        ends.
+        """
+        extra: dict[str, Any] = {} if other is None else {"other": other}
+        self.trace.emit(self.env.now, "collision", x=pose.x, y=pose.y, side=side, **extra)
+        bumpers = self.robot.bumpers
+        if side in bumpers.sides:
+            self.controller.emergency(f"{side}-bumper", self._stop_command, bumpers.event)
+            self.broadcast_event(bumpers.event)
+        else:
+            self.done()
+
+    def goal(self, t: float) -> bool:
+        """Record that the goal was reached at ``t`` (once); whether this was the first time."""
+        if self.goal_time is not None:
+            return False
+        self.goal_time = t
+        p = self.driver.get_position()
+        self.trace.emit(t, "goal", x=p.x, y=p.y)
+        if self.on_goal is not None:
+            self.on_goal(t)
+        return True
+
+    def end(self, **extra: Any) -> None:
+        """Write the run's ``end`` record: the state and pose now, and ``extra`` (a reason)."""
+        p = self.driver.get_position()
+        self.trace.emit(self.env.now, "end", state=self.controller.state, x=p.x, y=p.y,
+                        heading=p.heading, **extra)
