@@ -8,9 +8,7 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from des_robot.experiments.tolerance.params import DEFAULT_TEMPERATURE_C
-from des_robot.experiments.tolerance.plans import STRATEGIES
-from des_robot.experiments.tolerance.reports import (
+from des_robot.cli.tolerance_reports import (
     Handler,
     Row,
     approach_report,
@@ -20,6 +18,8 @@ from des_robot.experiments.tolerance.reports import (
     rotate_report,
     sideways_report,
 )
+from des_robot.experiments.tolerance.params import DEFAULT_TEMPERATURE_C
+from des_robot.experiments.tolerance.plans import STRATEGIES
 
 __all__ = ["main", "register"]
 
