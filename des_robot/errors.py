@@ -120,7 +120,7 @@ class InfeasibleRequest(DesRobotError, ValueError):
 
     def __init__(self, message: str, *, best: Any = None) -> None:
         self.best = best
-        """The best achievable plan (a :class:`~des_robot.experiments.tolerance.Plan`), or
+        """The best achievable plan (a :class:`~des_robot.analysis.tolerance.Plan`), or
         ``None``."""
         super().__init__(message)
 

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from des_robot.analysis.tolerance import SonarParams, approach, half_width, rotate, sideways
 from des_robot.core.loader import load_model
-from des_robot.experiments.tolerance import SonarParams, approach, half_width, rotate, sideways
 from des_robot.paper.geometry_figures import DX, DY, PHI, SCENE_RUNS, Y, geometry_entries
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 import shapely
 
+from des_robot.analysis.tolerance import STRATEGIES, InfeasibleRequest, SonarParams, plan
 from des_robot.cli import main
 from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.experiments.requests import (
@@ -38,7 +39,6 @@ from des_robot.experiments.requests import (
     sonar_params,
 )
 from des_robot.experiments.requests.trial import run_request
-from des_robot.experiments.tolerance import STRATEGIES, InfeasibleRequest, SonarParams, plan
 from des_robot.geometry import Obstacle, Pose, World
 from des_robot.runtime import ClientDef, Simulation, Timing
 

@@ -101,7 +101,7 @@ def test_robot_requires_body_and_drive_and_known_actions():
 
 
 def test_labmate_figures_come_from_its_robot():
-    from des_robot.experiments.tolerance import SonarParams
+    from des_robot.analysis.tolerance import SonarParams
     from des_robot.geometry.robot import body_for, ring_for
     from des_robot.runtime.params import Timing
 

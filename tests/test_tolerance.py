@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from shapely import affinity
 from shapely.geometry import LineString, Polygon
 
-from des_robot.experiments.tolerance import (
+from des_robot.analysis.tolerance import (
     SonarParams,
     approach,
     approach_regions,

@@ -9,8 +9,7 @@ from helpers import T_M, TAN, WIDTH_1, X_MIN, Y
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from des_robot.errors import DesRobotError
-from des_robot.experiments.tolerance import (
+from des_robot.analysis.tolerance import (
     STRATEGIES,
     InfeasibleRequest,
     Move,
@@ -20,6 +19,7 @@ from des_robot.experiments.tolerance import (
     plan,
     rotate,
 )
+from des_robot.errors import DesRobotError
 
 P = SonarParams()
 

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from des_robot.experiments.tolerance import SonarParams, half_width
-from des_robot.experiments.tolerance.scenes import (
+from des_robot.analysis.tolerance import SonarParams, half_width
+from des_robot.analysis.tolerance.scenes import (
     ASSUMPTIONS,
     SCENES,
     _edge_depth,

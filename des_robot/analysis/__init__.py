@@ -3,7 +3,9 @@
 ``queries`` answers questions about an automaton (is a state reachable, does every path
 between two sets pass a third, is a state left only by given events) with a witness path of
 ``(state, event, state)`` steps; ``checks`` turns each into a declared :class:`Check` that
-``des-robot check`` and the pytest plugin run. Supervisory control will live here too.
+``des-robot check`` and the pytest plugin run. ``supervisory`` holds supervisory control, and
+``tolerance`` the tolerance analysis of a robot's sonar readings and its planner (the paper's
+Sections 3.4 and 4, pure functions of the robot's declaration).
 """
 
 from des_robot.analysis import checks, queries

@@ -8,6 +8,8 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from des_robot.analysis.tolerance.params import DEFAULT_TEMPERATURE_C
+from des_robot.analysis.tolerance.plans import STRATEGIES
 from des_robot.cli.tolerance_reports import (
     Handler,
     Row,
@@ -18,8 +20,6 @@ from des_robot.cli.tolerance_reports import (
     rotate_report,
     sideways_report,
 )
-from des_robot.experiments.tolerance.params import DEFAULT_TEMPERATURE_C
-from des_robot.experiments.tolerance.plans import STRATEGIES
 
 __all__ = ["main", "register"]
 

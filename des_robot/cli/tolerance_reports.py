@@ -7,25 +7,25 @@ import math
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from des_robot.experiments.tolerance.formulas import (
+from des_robot.analysis.tolerance.formulas import (
     approach,
     approach_regions,
     half_width,
     measurement_time,
     x_min,
 )
-from des_robot.experiments.tolerance.params import SonarParams, speed_of_sound
-from des_robot.experiments.tolerance.planner import plan
-from des_robot.experiments.tolerance.plans import STRATEGIES, Move, Read, Step, Turn
-from des_robot.experiments.tolerance.regions import Region
-from des_robot.experiments.tolerance.ring import ring
-from des_robot.experiments.tolerance.rotation import (
+from des_robot.analysis.tolerance.params import SonarParams, speed_of_sound
+from des_robot.analysis.tolerance.planner import plan
+from des_robot.analysis.tolerance.plans import STRATEGIES, Move, Read, Step, Turn
+from des_robot.analysis.tolerance.regions import Region
+from des_robot.analysis.tolerance.ring import ring
+from des_robot.analysis.tolerance.rotation import (
     Rotation,
     max_rotation,
     rotate,
     rotation_regions,
 )
-from des_robot.experiments.tolerance.sideways import Sideways, sideways, sideways_regions
+from des_robot.analysis.tolerance.sideways import Sideways, sideways, sideways_regions
 
 __all__ = [
     "Handler",

@@ -4,9 +4,9 @@ A scenario file names a model, a world, a start (and goal) and the clients as re
 (``scenario``, ``recipes``); :func:`build_simulation` (``build``) is the one place a run is
 wired; :func:`run_scenario` (``run``) runs a scenario to its files. The studies built on runs
 live in their own folders: ``timing`` (centralized against distributed control, sweeps over
-executors), ``tolerance`` (the paper's Section 4 analysis and planner, pure functions),
-``requests`` (logical-sensor requests in simulation, experiment 4) and ``mapping``
-(monitoring and map building, experiment 3).
+executors), ``requests`` (logical-sensor requests in simulation, experiment 4) and ``mapping``
+(monitoring and map building, experiment 3). The tolerance analysis, pure functions of a robot
+declaration, is :mod:`des_robot.analysis.tolerance`.
 """
 
 from des_robot.lazy import attach
@@ -26,8 +26,8 @@ _LAZY = {
     "load_scenario": "des_robot.experiments.scenario",
     "prepare": "des_robot.experiments.scenario",
 }
-"""Public names, imported on first use (PEP 562): the pure studies (``tolerance``) then
-load without SimPy."""
+"""Public names, imported on first use (PEP 562): importing a study's module then loads
+only what that module needs."""
 
 
 __getattr__, __dir__ = attach('des_robot.experiments', _LAZY, globals())

@@ -12,10 +12,10 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
+from des_robot.analysis.tolerance import SonarParams, measurement_time, region_width
 from des_robot.core.loader import load_model
 from des_robot.diagram import table_markdown
 from des_robot.experiments.run import run_scenario
-from des_robot.experiments.tolerance import SonarParams, measurement_time, region_width
 from des_robot.paper.entries import Entry
 from des_robot.paper.figures import plot_sensor_groups
 from des_robot.paper.inputs import input_file

@@ -8,6 +8,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from des_robot.analysis.tolerance import (
+    SonarParams,
+    measurement_time,
+    min_width,
+    overlap_start,
+)
 from des_robot.core.loader import load_model
 from des_robot.diagram import have_dot, table_markdown, write
 from des_robot.experiments.run import run_scenario
@@ -17,12 +23,6 @@ from des_robot.experiments.timing.report import write_report
 from des_robot.experiments.timing.runner import load_study
 from des_robot.experiments.timing.summary import summarize
 from des_robot.experiments.timing.sweep import sweep
-from des_robot.experiments.tolerance import (
-    SonarParams,
-    measurement_time,
-    min_width,
-    overlap_start,
-)
 from des_robot.paper.entry import Entry
 from des_robot.paper.figures import (
     plot_reaction_cases,

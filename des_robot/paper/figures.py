@@ -125,10 +125,10 @@ def plot_reaction_cases(model: Model, table_name: str, path: Path, *, mirror: bo
 def plot_tolerance_curves(path: Path, params: Any = None) -> Path:
     """Section 4: the tolerance one sensor gives with distance, and what each strategy gains.
 
-    ``params`` are the :class:`~des_robot.experiments.tolerance.SonarParams` of the robot
+    ``params`` are the :class:`~des_robot.analysis.tolerance.SonarParams` of the robot
     (the defaults if omitted).
     """
-    from des_robot.experiments.tolerance import SonarParams, min_width, region_width, ring, sideways
+    from des_robot.analysis.tolerance import SonarParams, min_width, region_width, ring, sideways
 
     p = params if params is not None else SonarParams()
     ys = np.linspace(p.y_min, 6.0, 200)

@@ -3,7 +3,7 @@
 Figure 3 (the control scheme) is drawn from the model's own declarations: its logical
 sensors, its clients with their kinds and priorities, its automaton. Figures 4-10 (the sonar
 cone and the tolerance of approaching, moving sideways and rotating) are drawn from the
-functions of :mod:`des_robot.experiments.tolerance` that the planner uses, so the pictures
+functions of :mod:`des_robot.analysis.tolerance` that the planner uses, so the pictures
 are the formulas' own numbers. :func:`geometry_entries` returns them as report entries;
 :func:`scene_entry` adds the sideways promise measured under several scene models.
 """
@@ -17,10 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from des_robot.core.model import Model
-from des_robot.core.sensors import ClientKind
-from des_robot.diagram import query_events
-from des_robot.experiments.tolerance import (
+from des_robot.analysis.tolerance import (
     SonarParams,
     approach,
     approach_regions,
@@ -32,7 +29,10 @@ from des_robot.experiments.tolerance import (
     sideways,
     sideways_regions,
 )
-from des_robot.experiments.tolerance.scenes import ASSUMPTIONS, scene_frequency
+from des_robot.analysis.tolerance.scenes import ASSUMPTIONS, scene_frequency
+from des_robot.core.model import Model
+from des_robot.core.sensors import ClientKind
+from des_robot.diagram import query_events
 from des_robot.paper.entry import Entry
 from des_robot.trace.figures import new_figure
 

@@ -3,7 +3,7 @@
 A :class:`Request` asks a transducer (or a logical sensor) for the point it sees, within a
 tolerance or a deadline (paper, Sections 1 and 3.4). In a run it is a client of the server
 (:func:`request_client`, or the recipe :func:`.recipes.requests`): the planner
-(:func:`des_robot.experiments.tolerance.plan`) chooses a strategy for the first reading, its
+(:func:`des_robot.analysis.tolerance.plan`) chooses a strategy for the first reading, its
 moves go to
 the server as LABMATE commands with the request's priority, its readings come from the ring,
 and the readings are combined by the paper's case analysis (:func:`fuse`). The trace records

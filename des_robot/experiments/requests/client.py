@@ -21,13 +21,7 @@ from typing import Any
 
 import simpy
 
-from des_robot.experiments.requests.compile import Action, command_for, compile_plan
-from des_robot.experiments.requests.frames import Frame
-from des_robot.experiments.requests.fusion import Claim, Reading, fuse
-from des_robot.experiments.requests.motion import duration, execute, moved, rest, where
-from des_robot.experiments.requests.rig import Rig
-from des_robot.experiments.requests.spec import Request, plan_request
-from des_robot.experiments.tolerance import (
+from des_robot.analysis.tolerance import (
     InfeasibleRequest,
     Move,
     Plan,
@@ -36,6 +30,12 @@ from des_robot.experiments.tolerance import (
     Turn,
     measurement_time,
 )
+from des_robot.experiments.requests.compile import Action, command_for, compile_plan
+from des_robot.experiments.requests.frames import Frame
+from des_robot.experiments.requests.fusion import Claim, Reading, fuse
+from des_robot.experiments.requests.motion import duration, execute, moved, rest, where
+from des_robot.experiments.requests.rig import Rig
+from des_robot.experiments.requests.spec import Request, plan_request
 from des_robot.geometry import Pose
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position

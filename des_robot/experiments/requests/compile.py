@@ -12,8 +12,8 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
+from des_robot.analysis.tolerance import Move, Plan, Read, Turn
 from des_robot.core.commands import Command, CommandSet
-from des_robot.experiments.tolerance import Move, Plan, Read, Turn
 
 __all__ = ["MIN_MOVE", "MIN_TURN", "Action", "command_for", "compile_plan"]
 
@@ -79,7 +79,7 @@ def compile_plan(plan: Plan, offset: float) -> list[Action]:
 
     Examples
     --------
-    >>> from des_robot.experiments.tolerance import SonarParams, plan
+    >>> from des_robot.analysis.tolerance import SonarParams, plan
     >>> p = plan(SonarParams(), 2.0, tolerance=0.3)
     >>> [a.describe() for a in compile_plan(p, math.radians(7.5))]
     ['turn 7.5 deg', 'go 1.228 m', 'turn -7.5 deg', 'read sensor +0']

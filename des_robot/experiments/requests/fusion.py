@@ -20,15 +20,15 @@ from typing import Any
 
 import numpy as np
 
-from des_robot.experiments.requests.frames import Frame, classify
-from des_robot.experiments.tolerance import (
+from des_robot.analysis.tolerance import (
     SonarParams,
     approach_regions,
     max_rotation,
     rotation_regions,
     sideways_regions,
 )
-from des_robot.experiments.tolerance.regions import Interval, Region
+from des_robot.analysis.tolerance.regions import Interval, Region
+from des_robot.experiments.requests.frames import Frame, classify
 
 __all__ = ["Claim", "Reading", "fuse", "split_strategy"]
 

@@ -7,7 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
-from des_robot.experiments.tolerance import (
+from des_robot.analysis.tolerance import (
     STRATEGIES,
     InfeasibleRequest,
     Plan,
@@ -36,7 +36,7 @@ class Request:
     deadline : float, optional
         Time limit (s) counting the first reading (the planner's ``deadline``).
     strategies : iterable of str, default every strategy
-        Strategies the planner may choose from (:data:`des_robot.experiments.tolerance.STRATEGIES`).
+        Strategies the planner may choose from (:data:`des_robot.analysis.tolerance.STRATEGIES`).
     min_probability : float, default 1.0
         Smallest acceptable probability of the predicted region (1.0: deterministic plans).
     standoff : float, optional

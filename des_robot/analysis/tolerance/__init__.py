@@ -5,7 +5,7 @@ derivations, assumptions and corrections to the printed paper are in ``docs/tole
 
 Examples
 --------
->>> from des_robot.experiments.tolerance import SonarParams, plan, region_width
+>>> from des_robot.analysis.tolerance import SonarParams, plan, region_width
 >>> p = SonarParams()
 >>> round(region_width(p, 2.0), 4)
 0.7775
@@ -13,7 +13,7 @@ Examples
 'approach'
 """
 
-from des_robot.experiments.tolerance.formulas import (
+from des_robot.analysis.tolerance.formulas import (
     Approach,
     approach,
     approach_regions,
@@ -25,9 +25,9 @@ from des_robot.experiments.tolerance.formulas import (
     region_width,
     x_min,
 )
-from des_robot.experiments.tolerance.params import SonarParams, speed_of_sound
-from des_robot.experiments.tolerance.planner import plan
-from des_robot.experiments.tolerance.plans import (
+from des_robot.analysis.tolerance.params import SonarParams, speed_of_sound
+from des_robot.analysis.tolerance.planner import plan
+from des_robot.analysis.tolerance.plans import (
     STRATEGIES,
     InfeasibleRequest,
     Move,
@@ -36,9 +36,9 @@ from des_robot.experiments.tolerance.plans import (
     Step,
     Turn,
 )
-from des_robot.experiments.tolerance.regions import Region
-from des_robot.experiments.tolerance.ring import Ring, min_ring_sensors, ring
-from des_robot.experiments.tolerance.rotation import (
+from des_robot.analysis.tolerance.regions import Region
+from des_robot.analysis.tolerance.ring import Ring, min_ring_sensors, ring
+from des_robot.analysis.tolerance.rotation import (
     Rotation,
     max_rotation,
     overlap_start,
@@ -48,8 +48,8 @@ from des_robot.experiments.tolerance.rotation import (
     rotation_footprints,
     rotation_regions,
 )
-from des_robot.experiments.tolerance.scenes import SCENES, SceneResult, scene_frequency
-from des_robot.experiments.tolerance.sideways import Sideways, sideways, sideways_regions
+from des_robot.analysis.tolerance.scenes import SCENES, SceneResult, scene_frequency
+from des_robot.analysis.tolerance.sideways import Sideways, sideways, sideways_regions
 
 __all__ = [
     "SCENES",

@@ -5,15 +5,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from des_robot.experiments.tolerance.formulas import (
+from des_robot.analysis.tolerance.formulas import (
     ATOL,
     check_reading,
     footprint,
     half_width,
     measurement_time,
 )
-from des_robot.experiments.tolerance.params import SonarParams
-from des_robot.experiments.tolerance.regions import (
+from des_robot.analysis.tolerance.params import SonarParams
+from des_robot.analysis.tolerance.regions import (
     FARTHER,
     NEARER,
     Region,

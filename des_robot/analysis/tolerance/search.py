@@ -6,12 +6,12 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from des_robot.experiments.tolerance.formulas import approach, measurement_time
-from des_robot.experiments.tolerance.params import SonarParams
-from des_robot.experiments.tolerance.plans import Move, Plan, Read, Step, Turn
-from des_robot.experiments.tolerance.ring import ring
-from des_robot.experiments.tolerance.rotation import max_rotation, rotate
-from des_robot.experiments.tolerance.sideways import sideways
+from des_robot.analysis.tolerance.formulas import approach, measurement_time
+from des_robot.analysis.tolerance.params import SonarParams
+from des_robot.analysis.tolerance.plans import Move, Plan, Read, Step, Turn
+from des_robot.analysis.tolerance.ring import ring
+from des_robot.analysis.tolerance.rotation import max_rotation, rotate
+from des_robot.analysis.tolerance.sideways import sideways
 
 __all__ = [
     "SLACK",

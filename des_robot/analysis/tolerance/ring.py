@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from des_robot.experiments.tolerance.formulas import half_width, measurement_time
-from des_robot.experiments.tolerance.params import SonarParams
-from des_robot.experiments.tolerance.rotation import rotate
+from des_robot.analysis.tolerance.formulas import half_width, measurement_time
+from des_robot.analysis.tolerance.params import SonarParams
+from des_robot.analysis.tolerance.rotation import rotate
 
 __all__ = ["Ring", "min_ring_sensors", "ring"]
 

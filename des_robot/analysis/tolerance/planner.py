@@ -5,10 +5,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable
 
-from des_robot.experiments.tolerance.formulas import check_reading, min_width
-from des_robot.experiments.tolerance.params import SonarParams
-from des_robot.experiments.tolerance.plans import STRATEGIES, InfeasibleRequest, Plan
-from des_robot.experiments.tolerance.search import (
+from des_robot.analysis.tolerance.formulas import check_reading, min_width
+from des_robot.analysis.tolerance.params import SonarParams
+from des_robot.analysis.tolerance.plans import STRATEGIES, InfeasibleRequest, Plan
+from des_robot.analysis.tolerance.search import (
     Context,
     approach_head,
     assemble,
@@ -121,7 +121,7 @@ def plan(
     deadline : float, optional
         Time limit in s, counting the first reading (``math.inf`` for no limit).
     strategies : iterable of str, default STRATEGIES
-        Strategies to consider, from :data:`~des_robot.experiments.tolerance.plans.STRATEGIES`.
+        Strategies to consider, from :data:`~des_robot.analysis.tolerance.plans.STRATEGIES`.
     min_probability : float, default 1.0
         Smallest acceptable probability that the point lies in the predicted region. At 1.0
         only deterministic plans (``repeat``, ``approach``) qualify; lower it to let the

@@ -34,9 +34,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from des_robot.experiments.tolerance.formulas import half_width
-from des_robot.experiments.tolerance.params import SonarParams
-from des_robot.experiments.tolerance.sideways import sideways
+from des_robot.analysis.tolerance.formulas import half_width
+from des_robot.analysis.tolerance.params import SonarParams
+from des_robot.analysis.tolerance.sideways import sideways
 
 __all__ = ["ASSUMPTIONS", "SCENES", "SceneResult", "scene_frequency"]
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from des_robot.experiments.tolerance.params import SonarParams
-from des_robot.experiments.tolerance.regions import Interval, Region
+from des_robot.analysis.tolerance.params import SonarParams
+from des_robot.analysis.tolerance.regions import Interval, Region
 
 __all__ = [
     "Approach",
