@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 import simpy
 
-from des_robot.experiments.timing.grid import Grid, parse_vary
+from des_robot.cli.timing_vary import parse_vary
+from des_robot.experiments.timing.grid import Grid
 from des_robot.experiments.timing.runner import RunSpec, run
 from des_robot.experiments.timing.sensing import (
     SensorCosts,

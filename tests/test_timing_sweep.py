@@ -9,7 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from des_robot.experiments.timing.grid import Grid, parse_vary
+from des_robot.cli.timing_vary import parse_vary
+from des_robot.experiments.timing.grid import Grid
 from des_robot.experiments.timing.runner import RunSpec, run
 from des_robot.experiments.timing.summary import summarize, summary_markdown
 from des_robot.experiments.timing.sweep import (

@@ -58,7 +58,8 @@ def _progress(enabled: bool) -> tuple[Callable[[int, int], None], Callable[[], N
 
 def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
     """The study and the grid the arguments describe (raises ValueError/ModelLoadError)."""
-    from des_robot.experiments.timing.grid import Grid, parse_vary
+    from des_robot.cli.timing_vary import parse_vary
+    from des_robot.experiments.timing.grid import Grid
     from des_robot.experiments.timing.runner import load_study, study_world
     from des_robot.experiments.timing.sensing import ring_layout
 

@@ -18,7 +18,7 @@ from des_robot.core.loader import load_model
 from des_robot.diagram import have_dot, table_markdown, write
 from des_robot.experiments.run import run_scenario
 from des_robot.experiments.timing.claim import claim_lines, compare
-from des_robot.experiments.timing.grid import Grid, parse_vary
+from des_robot.experiments.timing.grid import Grid
 from des_robot.experiments.timing.report import write_report
 from des_robot.experiments.timing.runner import load_study
 from des_robot.experiments.timing.summary import summarize
@@ -155,16 +155,15 @@ TIMING_UNTIL = 60.0
 """Simulated seconds per run of the report's timing sweeps."""
 
 
-def _timing_sweep(folder: Path, vary: list[str]
+def _timing_sweep(folder: Path, axes: dict[str, list[Any]]
                   ) -> tuple[Grid, list[dict[str, Any]], list[dict[str, Any]]]:
-    """One of the report's timing sweeps, its summary and plots written in ``folder``.
+    """One of the report's timing sweeps over ``axes``, its summary and plots in ``folder``.
 
     Returns the grid, the runs' rows and the summary's entries.
     """
     path = input_file("sim", "timing.py")
     study = load_study(path)
-    grid = Grid(path, parse_vary(vary, schemes=list(study.schemes)), TIMING_REPLICATIONS,
-                TIMING_UNTIL)
+    grid = Grid(path, axes, TIMING_REPLICATIONS, TIMING_UNTIL)
     result = sweep(grid, folder)
     write_report(study, grid, result.rows, folder)
     return grid, result.rows, summarize(result.rows, grid.axes)
@@ -176,12 +175,13 @@ def _timing_entry(folder: Path) -> list[Entry]:
     The second sweep runs the distributed scheme only: the central controller is one
     process, so 4 processors change nothing for it, and its rows are the first sweep's.
     """
-    grid, equal_rows, equal = _timing_sweep(folder, [
-        "sensors=8,24,48", "processors=1", "io=serial,parallel",
-        "scheme=centralized,distributed"])
+    grid, equal_rows, equal = _timing_sweep(folder, {
+        "sensors": [8, 24, 48], "processors": [1], "io": ["serial", "parallel"],
+        "scheme": ["centralized", "distributed"]})
     more_folder = folder.parent / f"{folder.name}-processors"
-    more_grid, more_rows, _ = _timing_sweep(more_folder, [
-        "sensors=8,24,48", "processors=4", "io=serial,parallel", "scheme=distributed"])
+    more_grid, more_rows, _ = _timing_sweep(more_folder, {
+        "sensors": [8, 24, 48], "processors": [4], "io": ["serial", "parallel"],
+        "scheme": ["distributed"]})
     # one table and plot: the central controller (on its one processor) beside the
     # distributed scheme on 4, each labelled with its processors
     labels = {("centralized", 1): "centralized, 1 processor",

@@ -10,7 +10,7 @@ processors run on local processes or a Dask cluster
 """
 
 from des_robot.experiments.timing.bound import Bound, reaction_bound
-from des_robot.experiments.timing.grid import Grid, parse_vary
+from des_robot.experiments.timing.grid import Grid
 from des_robot.experiments.timing.models import SCHEMES, Scheme, centralized, distributed
 from des_robot.experiments.timing.runner import RunSpec, run
 from des_robot.experiments.timing.sensing import IO_MODES, SensorCosts, with_sensors
@@ -28,7 +28,6 @@ __all__ = [
     "SweepResult",
     "centralized",
     "distributed",
-    "parse_vary",
     "reaction_bound",
     "run",
     "with_sensors",
