@@ -2,8 +2,8 @@
 
 Reads the ``layers`` contract in pyproject.toml, asks grimp (import-linter's import graph)
 which layer imports which, lazy imports included, and draws one box per folder, top layer
-first, with an arrow for every pair of layers that import one another directly. The
-ignored imports of the contract (the Jupyter representations) are drawn dashed.
+first, with an arrow for every pair of layers that import one another directly. Imports that
+the contract ignores, if it ever names some, are drawn dashed.
 
     python docs/layers.py            # writes docs/layers.dot and, with Graphviz, layers.svg
 """
@@ -66,7 +66,7 @@ def dot(layers: list[list[str]], ignored: set[tuple[str, str]]) -> str:
     for (a, b), pairs in sorted(found.items()):
         lazy = all(any(src.startswith(i) and dst.startswith(j) for i, j in ignored)
                    for src, dst in pairs)
-        style = ' [style=dashed, label="Jupyter reprs"]' if lazy else ""
+        style = ' [style=dashed, label="ignored"]' if lazy else ""
         lines.append(f'  "{a}" -> "{b}"{style};')
     lines.append("}")
     return "\n".join(lines) + "\n"

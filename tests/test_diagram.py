@@ -92,6 +92,28 @@ def test_jupyter_reprs(labmate):
     assert "<table>" in labmate.tables["table1"]._repr_html_()
 
 
+def test_reprs_load_the_diagram_layer_only_when_a_notebook_asks():
+    # the core imports nothing above it: the diagram layer lends its drawings through
+    # core.views, loaded by name on the first representation asked for
+    code = ("import sys; from des_robot import Automaton; "
+            "a = Automaton('door', states={'CLOSED': {'initial': True}, 'OPEN': {}}, "
+            "events=['open'], transitions=[('CLOSED', 'open', 'OPEN')]); "
+            "before = 'des_robot.diagram' in sys.modules; md = a._repr_markdown_(); "
+            "print(before, 'des_robot.diagram' in sys.modules, md.splitlines()[1])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.split() == ["False", "True", "stateDiagram-v2"]
+
+
+def test_views_refuse_an_unknown_kind():
+    from des_robot.core import views
+
+    with pytest.raises(ValueError, match=r"kind must be one of \['automaton-svg'"):
+        views.view("automaton-png", None)
+    with pytest.raises(ValueError, match="kind must be one of"):
+        views.register("automaton-png", str)
+
+
 def test_import_does_not_pull_heavy_optional_packages():
     code = ("import sys, des_robot, des_robot.diagram, des_robot.cli, des_robot.geometry; "
             "heavy = [m for m in ('graphviz', 'matplotlib', 'dask', 'simpy', 'numba') "

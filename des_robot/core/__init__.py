@@ -5,8 +5,9 @@ that make one well formed (``rules``); commands with units (``commands``); decis
 F: E -> A with finite domains and don't-cares (``table``); interpretation bands T: R -> E
 (``interpretation``); the abstract sensor model of the paper's Figure 2 and client
 signatures (``sensors``); checks as objects (``check``); the :class:`Model` that ties one
-robot's declarations together and cross-checks them (``model``); and loading model files by
-path (``loader``). Nothing here imports SimPy, shapely or a higher layer.
+robot's declarations together and cross-checks them (``model``); loading model files by
+path (``loader``); and the registry through which the diagram layer draws the Jupyter
+representations (``views``). Nothing here imports SimPy, shapely or a higher layer.
 """
 
 from des_robot.core.automaton import Automaton, Event, State

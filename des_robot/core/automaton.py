@@ -12,6 +12,7 @@ import networkx as nx
 
 from des_robot.core.rules import RULES
 from des_robot.core.rules import validate as validate_rules
+from des_robot.core.views import view
 from des_robot.errors import DeclarationError
 
 __all__ = ["Automaton", "Event", "State"]
@@ -357,12 +358,9 @@ class Automaton:
         return (f"Automaton({self.name!r}, {len(self._states)} states, "
                 f"{len(self._events)} events, {self._graph.number_of_edges()} transitions)")
 
+    # Jupyter representations, drawn by the diagram layer through core.views
     def _repr_svg_(self) -> str | None:
-        from des_robot.diagram import render_svg
-
-        return render_svg(self)
+        return view("automaton-svg", self)
 
     def _repr_markdown_(self) -> str:
-        from des_robot.diagram import to_mermaid
-
-        return f"```mermaid\n{to_mermaid(self)}```\n"
+        return f"```mermaid\n{view('automaton-mermaid', self)}```\n"

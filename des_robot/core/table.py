@@ -12,6 +12,7 @@ from typing import Any, Final, TypeAlias
 import networkx as nx
 
 from des_robot.core.commands import Command, CommandSet
+from des_robot.core.views import view
 from des_robot.errors import DeclarationError, InvalidModel
 
 __all__ = [
@@ -433,17 +434,12 @@ class DecisionTable:
             g.nodes[combo]["output"] = None if idx is None else str(self.rows[idx].output)
         return g
 
-    # Jupyter representations: the one place where the core imports the diagram layer,
-    # lazily (an exception the import contracts in pyproject.toml name)
-    def _repr_markdown_(self) -> str:
-        from des_robot.diagram.tables import table_markdown
+    # Jupyter representations, drawn by the diagram layer through core.views
+    def _repr_markdown_(self) -> str | None:
+        return view("table-markdown", self)
 
-        return table_markdown(self)
-
-    def _repr_html_(self) -> str:
-        from des_robot.diagram.tables import table_html
-
-        return table_html(self)
+    def _repr_html_(self) -> str | None:
+        return view("table-html", self)
 
     def __repr__(self) -> str:
         cols = ", ".join(f"{c} in {{{','.join(d)}}}" for c, d in self.domains.items())

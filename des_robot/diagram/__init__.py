@@ -1,11 +1,18 @@
 """Diagrams of models: a small description, then DOT, Mermaid and table text, then files."""
 
+from des_robot.core import views
 from des_robot.diagram.describe import Diagram, EdgeSpec, NodeSpec, describe, query_events
 from des_robot.diagram.dot import render_svg, to_dot
 from des_robot.diagram.engine import have_dot
 from des_robot.diagram.files import FORMATS, write
 from des_robot.diagram.mermaid import to_mermaid
 from des_robot.diagram.tables import table_html, table_markdown
+
+# the drawings behind the Jupyter representations of automata and tables (see core.views)
+views.register("automaton-svg", render_svg)
+views.register("automaton-mermaid", to_mermaid)
+views.register("table-markdown", table_markdown)
+views.register("table-html", table_html)
 
 __all__ = [
     "FORMATS",
