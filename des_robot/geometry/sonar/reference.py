@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 import shapely
@@ -12,10 +12,38 @@ from numpy.typing import NDArray
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import World
 
-if TYPE_CHECKING:  # the ring calls this module; only its type is needed here
-    from des_robot.geometry.sonar.ring import SonarRing
+__all__ = ["Cones", "ranges_reference", "wedge"]
 
-__all__ = ["ranges_reference", "wedge"]
+
+class Cones(Protocol):
+    """What the reference reads of a ring: its cones and their clipping.
+
+    :class:`~des_robot.geometry.sonar.ring.SonarRing` is one. Named here as a protocol so
+    that the reference, which the ring calls, does not import the ring back.
+    """
+
+    @property
+    def n(self) -> int:
+        """Number of transducers."""
+        ...
+
+    @property
+    def theta(self) -> float:
+        """Cone half-angle, radians."""
+        ...
+
+    @property
+    def y_max(self) -> float:
+        """Maximum range, metres."""
+        ...
+
+    def apexes(self, pose: Pose) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The transducer positions (n, 2) and world axis angles (n,) at ``pose``."""
+        ...
+
+    def clip(self, distances: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The distances clipped to the ring's range."""
+        ...
 
 
 def wedge(x: float, y: float, axis: float, theta: float, reach: float) -> shapely.Polygon:
@@ -39,7 +67,7 @@ def wedge(x: float, y: float, axis: float, theta: float, reach: float) -> shapel
 
 
 def ranges_reference(
-    world: World, pose: Pose, ring: SonarRing
+    world: World, pose: Pose, ring: Cones
 ) -> NDArray[np.float64]:
     """Return the ring's clipped readings computed with plain shapely, shape (n,).
 

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from des_robot.geometry.kinematics import Pose
+from des_robot.geometry.sonar import reference
 from des_robot.geometry.sonar.cone import _cone_rows, _kernel, _kernel_min, _table
 from des_robot.geometry.sonar.cone_jit import compiled, world_arrays
 from des_robot.geometry.world import World
@@ -294,9 +295,7 @@ class SonarRing:
 
         See :func:`des_robot.geometry.sonar.reference.ranges_reference`.
         """
-        from des_robot.geometry.sonar.reference import ranges_reference
-
-        return ranges_reference(world, pose, self)
+        return reference.ranges_reference(world, pose, self)
 
     def scan(self, world: World, pose: Pose) -> Scan:
         """Return a full :class:`Scan`: readings plus the segment, point and incidence of each hit.
