@@ -22,8 +22,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from des_robot.experiments.timing.grid import Grid  # noqa: E402
-from des_robot.experiments.timing.sweep import sweep  # noqa: E402
+from des_robot.studies.timing.grid import Grid  # noqa: E402
+from des_robot.studies.timing.sweep import sweep  # noqa: E402
 
 
 def throughput(grid: Grid, workers: int) -> float:

@@ -13,8 +13,8 @@ Besides the standard outputs it writes map.png (the map beside the true world), 
 """
 
 from des_robot import Scenario, collision_avoidance, navigator
-from des_robot.experiments.mapping.recipes import map_recipe, monitor_recipe
-from des_robot.experiments.mapping.reports import map_report
+from des_robot.studies.mapping.recipes import map_recipe, monitor_recipe
+from des_robot.studies.mapping.reports import map_report
 
 scenario = Scenario(
     name="experiment3",

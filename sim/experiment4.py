@@ -17,10 +17,10 @@ import json
 import numpy as np
 
 from des_robot import Scenario, collision_avoidance
-from des_robot.experiments.requests import Request
-from des_robot.experiments.requests.doorway import CONFIGS, placements, sweep
-from des_robot.experiments.requests.recipes import request_report, requests
-from des_robot.experiments.requests.tradeoff import plot_tradeoff, table, table_markdown
+from des_robot.studies.requests import Request
+from des_robot.studies.requests.doorway import CONFIGS, placements, sweep
+from des_robot.studies.requests.recipes import request_report, requests
+from des_robot.studies.requests.tradeoff import plot_tradeoff, table, table_markdown
 
 # Collision avoidance calls a side "close" below 0.6 m (0.05 m hysteresis); keeping the
 # measuring transducer 0.7 m from the point keeps the request's approach out of its way.

@@ -8,7 +8,7 @@ scheme, as the number of sonar transducers and processors grows.
 """
 
 from des_robot import Scenario
-from des_robot.experiments.timing import SCHEMES, SensorCosts, distributed
+from des_robot.studies.timing import SCHEMES, SensorCosts, distributed
 
 # Per transducer: 2 ms to fetch a raw reading (I/O), 3 ms to interpret it (computing); the
 # reads go over one serial link shared by every reader, for both schemes alike

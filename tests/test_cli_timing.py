@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from helpers import assert_one_line_error
 
-import des_robot.experiments.timing.sweep as sweep_module
+import des_robot.studies.timing.sweep as sweep_module
 from des_robot.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -71,7 +71,7 @@ def test_a_failing_run_exits_1_keeping_the_finished_runs(tmp_path, capsys):
     scenario = tmp_path / "bad.py"
     scenario.write_text(
         "from des_robot import Scenario, custom\n"
-        "from des_robot.experiments.timing import Scheme\n"
+        "from des_robot.studies.timing import Scheme\n"
         "def oops(ctx):\n"
         "    raise RuntimeError('no sonar')\n"
         "    yield\n"
@@ -158,7 +158,7 @@ def _study(tmp_path, model: Path) -> Path:
     scenario = tmp_path / "study.py"
     scenario.write_text(
         "from des_robot import Scenario\n"
-        "from des_robot.experiments.timing import SCHEMES, SensorCosts, distributed\n"
+        "from des_robot.studies.timing import SCHEMES, SensorCosts, distributed\n"
         "costs = SensorCosts(read=0.002, interpret=0.003)\n"
         "schemes = SCHEMES\n"
         f"scenario = Scenario(name='study', model={str(model)!r}, world='lab',\n"

@@ -14,7 +14,11 @@ import shapely
 
 from des_robot.cli import main
 from des_robot.core.sensors import ClientKind, ClientSpec
-from des_robot.experiments.mapping import (
+from des_robot.experiments.run import run_scenario
+from des_robot.geometry import FiringSchedule, Obstacle, Pose, World
+from des_robot.runtime import ClientDef, Position, Simulation
+from des_robot.runtime import clients as builtin
+from des_robot.studies.mapping import (
     OccupancyGrid,
     accuracy,
     dilate,
@@ -22,11 +26,7 @@ from des_robot.experiments.mapping import (
     map_builder,
     monitor,
 )
-from des_robot.experiments.mapping.reports import grid_from_records, monitor_log
-from des_robot.experiments.run import run_scenario
-from des_robot.geometry import FiringSchedule, Obstacle, Pose, World
-from des_robot.runtime import ClientDef, Position, Simulation
-from des_robot.runtime import clients as builtin
+from des_robot.studies.mapping.reports import grid_from_records, monitor_log
 
 ROOT = Path(__file__).resolve().parent.parent
 THETA = math.radians(11.0)
@@ -67,7 +67,7 @@ def test_grid_parameters_are_checked():
 
 def test_a_perfect_map_scores_one():
     g = OccupancyGrid.covering(ROOM.bounds, cell=0.1, theta=THETA)
-    from des_robot.experiments.mapping import truth
+    from des_robot.studies.mapping import truth
 
     surface, free = truth(ROOM, g)
     g.logodds[surface] = 5.0
@@ -147,7 +147,7 @@ def test_the_trace_rebuilds_the_builders_map(labmate):
     # the builder integrates in batches of 4: the trace holds up to 3 more scans
     assert 0 <= rebuilt.readings - grid.readings < 4 * 24
     online = OccupancyGrid(**grid.settings())
-    from des_robot.experiments.mapping import integrate
+    from des_robot.studies.mapping import integrate
 
     firsts = [r for r in sim.trace.records if r["kind"] == "map_scan"][: grid.readings // 24]
     integrate(online, sim.ring, sim.schedule.groups,

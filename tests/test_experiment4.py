@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from des_robot.experiments.requests.doorway import CONFIGS, jambs, placement, placements, sweep
-from des_robot.experiments.requests.tradeoff import table, table_markdown
 from des_robot.experiments.run import run_scenario
 from des_robot.geometry import footprint, load_world
 from des_robot.runtime.system import ring_for
+from des_robot.studies.requests.doorway import CONFIGS, jambs, placement, placements, sweep
+from des_robot.studies.requests.tradeoff import table, table_markdown
 
 ROOT = Path(__file__).resolve().parent.parent
 DOORWAY = ROOT / "sim" / "worlds" / "doorway.json"

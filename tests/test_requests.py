@@ -20,7 +20,9 @@ import shapely
 from des_robot.analysis.tolerance import STRATEGIES, InfeasibleRequest, SonarParams, plan
 from des_robot.cli import main
 from des_robot.core.sensors import ClientKind, ClientSpec
-from des_robot.experiments.requests import (
+from des_robot.geometry import Obstacle, Pose, World
+from des_robot.runtime import ClientDef, Simulation, Timing
+from des_robot.studies.requests import (
     Action,
     Frame,
     Reading,
@@ -38,9 +40,7 @@ from des_robot.experiments.requests import (
     request_client,
     sonar_params,
 )
-from des_robot.experiments.requests.trial import run_request
-from des_robot.geometry import Obstacle, Pose, World
-from des_robot.runtime import ClientDef, Simulation, Timing
+from des_robot.studies.requests.trial import run_request
 
 ROOT = Path(__file__).resolve().parent.parent
 MODEL = ROOT / "models" / "labmate.py"
@@ -452,8 +452,8 @@ def test_binomial_floor_is_the_three_sigma_bound():
 # -- the scenario recipe and the CLI ------------------------------------------------------
 
 def write_scenario(tmp_path: Path, request: str) -> Path:
-    text = ("from des_robot.experiments.requests import Request\n"
-            "from des_robot.experiments.requests.recipes import request_report, requests\n"
+    text = ("from des_robot.studies.requests import Request\n"
+            "from des_robot.studies.requests.recipes import request_report, requests\n"
             "from des_robot import Scenario, collision_avoidance\n"
             f"scenario = Scenario(name='req', model={str(MODEL)!r}, world='doorway',\n"
             "    clients=[collision_avoidance(), requests([" + request + "], end_run=True)],\n"

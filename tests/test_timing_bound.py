@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from des_robot.experiments.timing.bound import cpu_wait, reaction_bound
-from des_robot.experiments.timing.runner import RunSpec, run
-from des_robot.experiments.timing.sensing import SensorCosts
 from des_robot.runtime import Timing
+from des_robot.studies.timing.bound import cpu_wait, reaction_bound
+from des_robot.studies.timing.runner import RunSpec, run
+from des_robot.studies.timing.sensing import SensorCosts
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = str(ROOT / "sim" / "timing.py")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from des_robot.experiments.timing.claim import CLAIM, claim_lines, compare, verdict
+from des_robot.studies.timing.claim import CLAIM, claim_lines, compare, verdict
 
 
 def _entry(scheme: str, n: int, k: int, response: float, reaction: float,

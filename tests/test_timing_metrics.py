@@ -10,21 +10,21 @@ import numpy as np
 import pytest
 import shapely
 
-from des_robot.experiments.timing import SensorCosts, with_sensors
-from des_robot.experiments.timing.metrics import (
+from des_robot.geometry import SonarRing, World
+from des_robot.runtime import Timing
+from des_robot.studies.timing import SensorCosts, with_sensors
+from des_robot.studies.timing.metrics import (
     avoiding,
     decisions,
     reaction_latencies,
     response_times,
     server_metrics,
 )
-from des_robot.experiments.timing.onsets import Onset, close_onsets
-from des_robot.experiments.timing.onsets import Path as RobotPath
-from des_robot.experiments.timing.runner import RunSpec, run
-from des_robot.experiments.timing.sensing import close_entry, ring_layout
-from des_robot.experiments.timing.stats import describe, mean_ci, t_quantile
-from des_robot.geometry import SonarRing, World
-from des_robot.runtime import Timing
+from des_robot.studies.timing.onsets import Onset, close_onsets
+from des_robot.studies.timing.onsets import Path as RobotPath
+from des_robot.studies.timing.runner import RunSpec, run
+from des_robot.studies.timing.sensing import close_entry, ring_layout
+from des_robot.studies.timing.stats import describe, mean_ci, t_quantile
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = str(ROOT / "sim" / "timing.py")

@@ -10,9 +10,9 @@ import pytest
 import simpy
 
 from des_robot.cli.timing_vary import parse_vary
-from des_robot.experiments.timing.grid import Grid
-from des_robot.experiments.timing.runner import RunSpec, run
-from des_robot.experiments.timing.sensing import (
+from des_robot.studies.timing.grid import Grid
+from des_robot.studies.timing.runner import RunSpec, run
+from des_robot.studies.timing.sensing import (
     SensorCosts,
     firing_order,
     io_channel,

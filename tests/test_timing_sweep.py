@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 
 from des_robot.cli.timing_vary import parse_vary
-from des_robot.experiments.timing.grid import Grid
-from des_robot.experiments.timing.runner import RunSpec, run
-from des_robot.experiments.timing.summary import summarize, summary_markdown
-from des_robot.experiments.timing.sweep import (
+from des_robot.studies.timing.grid import Grid
+from des_robot.studies.timing.runner import RunSpec, run
+from des_robot.studies.timing.summary import summarize, summary_markdown
+from des_robot.studies.timing.sweep import (
     RESULTS,
     ExecutorUnavailable,
     SweepError,
@@ -29,7 +29,7 @@ LAB = ROOT / "sim" / "worlds" / "lab.json"
 FLAKY = f"""
 from pathlib import Path
 from des_robot import Scenario, custom
-from des_robot.experiments.timing import SCHEMES, Scheme, SensorCosts, centralized
+from des_robot.studies.timing import SCHEMES, Scheme, SensorCosts, centralized
 
 MARKER = Path(__file__).with_name("broken")
 
@@ -251,7 +251,7 @@ def test_missing_dask_is_one_clear_error(monkeypatch):
 
 
 def test_a_folder_of_another_configuration_is_refused_and_force_starts_afresh(study, tmp_path):
-    from des_robot.experiments.timing.sweep import SweepRefused, configuration
+    from des_robot.studies.timing.sweep import SweepRefused, configuration
 
     out = tmp_path / "out"
     g = grid(study, sensors=(8,), reps=1, until=5.0)
@@ -273,7 +273,7 @@ def test_a_folder_of_another_configuration_is_refused_and_force_starts_afresh(st
 
 
 def test_a_model_or_world_edit_changes_the_configuration(tmp_path):
-    from des_robot.experiments.timing.sweep import configuration
+    from des_robot.studies.timing.sweep import configuration
 
     (tmp_path / "worlds").mkdir()
     world = json.loads(LAB.read_text(encoding="utf-8"))
@@ -290,7 +290,7 @@ def test_a_model_or_world_edit_changes_the_configuration(tmp_path):
     after_model = configuration(g)
     world["obstacles"] = world["obstacles"][:-1]
     (tmp_path / "worlds" / "w.json").write_text(json.dumps(world), encoding="utf-8")
-    from des_robot.experiments.timing import runner
+    from des_robot.studies.timing import runner
     runner._WORLDS.clear()  # the world is loaded once per process; a new sweep reloads it
     assert configuration(g) != after_model
 

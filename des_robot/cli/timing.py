@@ -59,9 +59,9 @@ def _progress(enabled: bool) -> tuple[Callable[[int, int], None], Callable[[], N
 def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
     """The study and the grid the arguments describe (raises ValueError/ModelLoadError)."""
     from des_robot.cli.timing_vary import parse_vary
-    from des_robot.experiments.timing.grid import Grid
-    from des_robot.experiments.timing.runner import load_study, study_world
-    from des_robot.experiments.timing.sensing import ring_layout
+    from des_robot.studies.timing.grid import Grid
+    from des_robot.studies.timing.runner import load_study, study_world
+    from des_robot.studies.timing.sensing import ring_layout
 
     study = load_study(args.scenario)
     axes = parse_vary(args.vary or [], schemes=list(study.schemes))
@@ -91,7 +91,7 @@ def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
              else _number("--until", args.until, float, minimum=0.0, strict=True))
     args.workers = workers
     grid = Grid(Path(args.scenario), axes, int(replications), float(until))
-    from des_robot.experiments.timing.runner import check_study
+    from des_robot.studies.timing.runner import check_study
 
     check_study(grid.specs()[0])  # what the study lacks is bad input, before any run
     return study, grid
@@ -117,14 +117,14 @@ def _maybe_dask(address: str | None) -> Iterator[Executor | None]:
     if address is None:
         yield None
         return
-    from des_robot.experiments.timing.sweep import dask_executor
+    from des_robot.studies.timing.sweep import dask_executor
 
     with dask_executor(address) as ex:
         yield ex
 
 
 def _cmd_timing(args: argparse.Namespace) -> int:
-    from des_robot.experiments.timing.sweep import (
+    from des_robot.studies.timing.sweep import (
         ExecutorUnavailable,
         SweepError,
         SweepRefused,
@@ -161,7 +161,7 @@ def _cmd_timing(args: argparse.Namespace) -> int:
         stop()
         return _error(str(exc))
     stop()
-    from des_robot.experiments.timing.report import write_report
+    from des_robot.studies.timing.report import write_report
 
     paths = write_report(study, grid, result.rows, out)
     print(f"{result.ran} runs made, {result.skipped} already in {result.path}")

@@ -6,9 +6,9 @@ import math
 from collections.abc import Iterable, Sequence
 from typing import Any
 
-from des_robot.experiments.timing.grid import TIMING_AXES, VARIABLES
-from des_robot.experiments.timing.sensing import IO_MODES, ring_layout
 from des_robot.runtime.params import Timing
+from des_robot.studies.timing.grid import TIMING_AXES, VARIABLES
+from des_robot.studies.timing.sensing import IO_MODES, ring_layout
 
 __all__ = ["parse_vary"]
 

@@ -17,12 +17,6 @@ from des_robot.analysis.tolerance import (
 from des_robot.core.loader import load_model
 from des_robot.diagram import have_dot, table_markdown, write
 from des_robot.experiments.run import run_scenario
-from des_robot.experiments.timing.claim import claim_lines, compare
-from des_robot.experiments.timing.grid import Grid
-from des_robot.experiments.timing.report import write_report
-from des_robot.experiments.timing.runner import load_study
-from des_robot.experiments.timing.summary import summarize
-from des_robot.experiments.timing.sweep import sweep
 from des_robot.paper.entry import Entry
 from des_robot.paper.figures import (
     plot_reaction_cases,
@@ -31,6 +25,12 @@ from des_robot.paper.figures import (
 )
 from des_robot.paper.geometry_figures import geometry_entries
 from des_robot.paper.inputs import input_file
+from des_robot.studies.timing.claim import claim_lines, compare
+from des_robot.studies.timing.grid import Grid
+from des_robot.studies.timing.report import write_report
+from des_robot.studies.timing.runner import load_study
+from des_robot.studies.timing.summary import summarize
+from des_robot.studies.timing.sweep import sweep
 
 __all__ = ["Entry", "model_entries", "optional_entries", "run_entries"]
 

@@ -14,10 +14,10 @@ from typing import Any
 import numpy as np
 import simpy
 
-from des_robot.experiments.mapping.grid import OccupancyGrid
 from des_robot.geometry import FiringSchedule, Pose, SonarRing
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position
+from des_robot.studies.mapping.grid import OccupancyGrid
 
 __all__ = ["SIDES", "firing_poses", "map_builder", "monitor"]
 

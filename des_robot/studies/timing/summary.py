@@ -8,8 +8,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from des_robot.experiments.timing.claim import CLAIM, claim_lines
-from des_robot.experiments.timing.stats import CONFIDENCE, mean_ci
+from des_robot.studies.timing.claim import CLAIM, claim_lines
+from des_robot.studies.timing.stats import CONFIDENCE, mean_ci
 
 __all__ = ["ci_note", "summarize", "summary_markdown", "write_summary"]
 

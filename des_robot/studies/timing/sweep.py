@@ -30,8 +30,8 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.errors import ExecutorUnavailable, SweepError, SweepRefused
-from des_robot.experiments.timing.grid import Grid
-from des_robot.experiments.timing.runner import RunSpec, Study, load_study, run, study_world
+from des_robot.studies.timing.grid import Grid
+from des_robot.studies.timing.runner import RunSpec, Study, load_study, run, study_world
 
 __all__ = ["ExecutorUnavailable", "SweepError", "SweepRefused", "SweepResult", "configuration",
            "dask_executor", "read_results", "sweep"]
@@ -303,7 +303,7 @@ def _executor(given: Executor | None, workers: int | None, jobs: int) -> Iterato
     context: BaseContext
     if "forkserver" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("forkserver")
-        multiprocessing.set_forkserver_preload(["des_robot.experiments.timing.runner",
+        multiprocessing.set_forkserver_preload(["des_robot.studies.timing.runner",
                                                 "des_robot.geometry._preload"])
     else:  # pragma: no cover - Windows
         context = multiprocessing.get_context("spawn")

@@ -16,13 +16,13 @@ from des_robot.core.interpretation import Bands
 from des_robot.core.sensors import ClientKind, LogicalSensor
 from des_robot.core.table import DecisionTable
 from des_robot.experiments.recipes import ClientRecipe, Frame, reaction_table
-from des_robot.experiments.timing.clients import (
+from des_robot.runtime.system import ClientProcess
+from des_robot.studies.timing.clients import (
     central_controller,
     feedback_navigator,
     parallel_avoidance,
 )
-from des_robot.experiments.timing.sensing import SensorCosts
-from des_robot.runtime.system import ClientProcess
+from des_robot.studies.timing.sensing import SensorCosts
 
 __all__ = ["ROLES", "SCHEMES", "Scheme", "centralized", "distributed"]
 

@@ -6,9 +6,9 @@ import functools
 from typing import Any
 
 from des_robot.core.sensors import ClientKind
-from des_robot.experiments.mapping.clients import SIDES, map_builder, monitor
-from des_robot.experiments.mapping.grid import OccupancyGrid
 from des_robot.experiments.recipes import ClientRecipe
+from des_robot.studies.mapping.clients import SIDES, map_builder, monitor
+from des_robot.studies.mapping.grid import OccupancyGrid
 
 __all__ = ["map_recipe", "monitor_recipe"]
 

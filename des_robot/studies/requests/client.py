@@ -30,15 +30,15 @@ from des_robot.analysis.tolerance import (
     Turn,
     measurement_time,
 )
-from des_robot.experiments.requests.compile import Action, command_for, compile_plan
-from des_robot.experiments.requests.frames import Frame
-from des_robot.experiments.requests.fusion import Claim, Reading, fuse
-from des_robot.experiments.requests.motion import duration, execute, moved, rest, where
-from des_robot.experiments.requests.rig import Rig
-from des_robot.experiments.requests.spec import Request, plan_request
 from des_robot.geometry import Pose
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position
+from des_robot.studies.requests.compile import Action, command_for, compile_plan
+from des_robot.studies.requests.frames import Frame
+from des_robot.studies.requests.fusion import Claim, Reading, fuse
+from des_robot.studies.requests.motion import duration, execute, moved, rest, where
+from des_robot.studies.requests.rig import Rig
+from des_robot.studies.requests.spec import Request, plan_request
 
 __all__ = ["measure", "request_client"]
 

@@ -20,28 +20,28 @@ from des_robot.core.model import Model
 from des_robot.errors import ModelLoadError
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.scenario import Scenario, scenario_poses, scenario_world
-from des_robot.experiments.timing.bound import reaction_bound
-from des_robot.experiments.timing.metrics import (
+from des_robot.geometry import World
+from des_robot.geometry.robot import body_for, ring_for
+from des_robot.runtime.params import Timing
+from des_robot.runtime.system import Simulation
+from des_robot.studies.timing.bound import reaction_bound
+from des_robot.studies.timing.metrics import (
     avoiding,
     decisions,
     reaction_latencies,
     response_times,
     server_metrics,
 )
-from des_robot.experiments.timing.models import SCHEMES, Scheme
-from des_robot.experiments.timing.onsets import close_onsets
-from des_robot.experiments.timing.sensing import (
+from des_robot.studies.timing.models import SCHEMES, Scheme
+from des_robot.studies.timing.onsets import close_onsets
+from des_robot.studies.timing.sensing import (
     SensorCosts,
     ahead_sensor,
     close_entry,
     interpretation_for,
     with_sensors,
 )
-from des_robot.experiments.timing.stats import describe
-from des_robot.geometry import World
-from des_robot.geometry.robot import body_for, ring_for
-from des_robot.runtime.params import Timing
-from des_robot.runtime.system import Simulation
+from des_robot.studies.timing.stats import describe
 from des_robot.trace.records import Trace
 
 __all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "load_study", "run",

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from des_robot.experiments.timing.stats import CONFIDENCE
+from des_robot.studies.timing.stats import CONFIDENCE
 from des_robot.trace.figures import new_figure
 
 __all__ = ["plot_metric", "x_axis"]

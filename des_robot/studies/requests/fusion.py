@@ -28,7 +28,7 @@ from des_robot.analysis.tolerance import (
     sideways_regions,
 )
 from des_robot.analysis.tolerance.regions import Interval, Region
-from des_robot.experiments.requests.frames import Frame, classify
+from des_robot.studies.requests.frames import Frame, classify
 
 __all__ = ["Claim", "Reading", "fuse", "split_strategy"]
 

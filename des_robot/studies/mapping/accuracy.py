@@ -8,8 +8,8 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
-from des_robot.experiments.mapping.grid import OccupancyGrid
 from des_robot.geometry import World
+from des_robot.studies.mapping.grid import OccupancyGrid
 
 __all__ = ["accuracy", "dilate", "truth"]
 

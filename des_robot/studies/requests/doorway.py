@@ -18,9 +18,9 @@ import numpy as np
 
 from des_robot.analysis.tolerance import STRATEGIES
 from des_robot.core.model import Model
-from des_robot.experiments.requests.spec import Request
-from des_robot.experiments.requests.trial import run_request
 from des_robot.geometry import Pose, SonarRing, World, footprint
+from des_robot.studies.requests.spec import Request
+from des_robot.studies.requests.trial import run_request
 
 __all__ = ["CONFIGS", "Config", "Placement", "jambs", "placement", "placements", "sweep"]
 

@@ -9,12 +9,12 @@ processors run on local processes or a Dask cluster
 (:func:`des_robot.experiments.timing.sweep.sweep`). See ``docs/timing.md``.
 """
 
-from des_robot.experiments.timing.bound import Bound, reaction_bound
-from des_robot.experiments.timing.grid import Grid
-from des_robot.experiments.timing.models import SCHEMES, Scheme, centralized, distributed
-from des_robot.experiments.timing.runner import RunSpec, run
-from des_robot.experiments.timing.sensing import IO_MODES, SensorCosts, with_sensors
-from des_robot.experiments.timing.sweep import SweepError, SweepResult
+from des_robot.studies.timing.bound import Bound, reaction_bound
+from des_robot.studies.timing.grid import Grid
+from des_robot.studies.timing.models import SCHEMES, Scheme, centralized, distributed
+from des_robot.studies.timing.runner import RunSpec, run
+from des_robot.studies.timing.sensing import IO_MODES, SensorCosts, with_sensors
+from des_robot.studies.timing.sweep import SweepError, SweepResult
 
 __all__ = [
     "IO_MODES",

@@ -5,11 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from des_robot.experiments.timing.assumptions import assumptions
-from des_robot.experiments.timing.grid import Grid
-from des_robot.experiments.timing.plots import plot_metric
-from des_robot.experiments.timing.runner import Study
-from des_robot.experiments.timing.summary import summarize, write_summary
+from des_robot.studies.timing.assumptions import assumptions
+from des_robot.studies.timing.grid import Grid
+from des_robot.studies.timing.plots import plot_metric
+from des_robot.studies.timing.runner import Study
+from des_robot.studies.timing.summary import summarize, write_summary
 
 __all__ = ["write_report"]
 

@@ -7,15 +7,15 @@ scores a map against the world. Scenario recipes are in :mod:`.recipes`, the out
 (``map.png``, ``map.json``, ``monitor.log``) in :mod:`.reports`.
 """
 
-from des_robot.experiments.mapping.accuracy import accuracy, dilate, truth
-from des_robot.experiments.mapping.clients import (
+from des_robot.studies.mapping.accuracy import accuracy, dilate, truth
+from des_robot.studies.mapping.clients import (
     SIDES,
     firing_poses,
     integrate,
     map_builder,
     monitor,
 )
-from des_robot.experiments.mapping.grid import OccupancyGrid
+from des_robot.studies.mapping.grid import OccupancyGrid
 
 __all__ = [
     "SIDES",

@@ -8,8 +8,8 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-from des_robot.experiments.timing.runner import RunSpec
 from des_robot.runtime.params import Timing
+from des_robot.studies.timing.runner import RunSpec
 
 __all__ = ["TIMING_AXES", "VARIABLES", "Grid"]
 

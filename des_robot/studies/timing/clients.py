@@ -24,14 +24,14 @@ from des_robot.core.commands import Command
 from des_robot.core.interpretation import Bands
 from des_robot.core.sensors import LogicalSensor
 from des_robot.core.table import DecisionTable
-from des_robot.experiments.timing.sensing import (
+from des_robot.runtime.clients import Sticky, table1_reaction
+from des_robot.runtime.context import ClientContext
+from des_robot.studies.timing.sensing import (
     SensorCosts,
     firing_order,
     fresh_pass,
     read_serially,
 )
-from des_robot.runtime.clients import Sticky, table1_reaction
-from des_robot.runtime.context import ClientContext
 
 __all__ = ["central_controller", "feedback_navigator", "navigation_command",
            "parallel_avoidance"]

@@ -10,10 +10,10 @@ from typing import Any
 
 import numpy as np
 
-from des_robot.experiments.mapping.accuracy import accuracy
-from des_robot.experiments.mapping.clients import integrate
-from des_robot.experiments.mapping.grid import OccupancyGrid
 from des_robot.geometry import FiringSchedule, Pose, SonarRing, World
+from des_robot.studies.mapping.accuracy import accuracy
+from des_robot.studies.mapping.clients import integrate
+from des_robot.studies.mapping.grid import OccupancyGrid
 from des_robot.trace.figures import new_figure, save_figure
 
 __all__ = ["grid_from_records", "map_report", "monitor_log", "plot_map"]

@@ -17,9 +17,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from des_robot.experiments.timing.onsets import Onset
-from des_robot.experiments.timing.stats import describe
 from des_robot.runtime.params import Timing
+from des_robot.studies.timing.onsets import Onset
+from des_robot.studies.timing.stats import describe
 
 __all__ = ["Decision", "avoiding", "decisions", "reaction_latencies", "response_times",
            "server_metrics"]

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from des_robot.experiments.timing.grid import Grid
-from des_robot.experiments.timing.runner import Study
 from des_robot.geometry.robot import ring_for
 from des_robot.runtime.params import Timing
+from des_robot.studies.timing.grid import Grid
+from des_robot.studies.timing.runner import Study
 
 __all__ = ["assumptions"]
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from des_robot.experiments.timing.sensing import SensorCosts
 from des_robot.runtime.params import Timing
+from des_robot.studies.timing.sensing import SensorCosts
 
 __all__ = ["Bound", "cpu_wait", "reaction_bound"]
 

@@ -11,18 +11,18 @@ the plan, each step and the answer beside the truth from the world geometry.
 ``docs/experiments34.md`` describes the records and experiments 3 and 4.
 """
 
-from des_robot.experiments.requests.client import measure, request_client
-from des_robot.experiments.requests.compile import Action, command_for, compile_plan
-from des_robot.experiments.requests.frames import Frame, classify, reach
-from des_robot.experiments.requests.fusion import Claim, Reading, fuse, split_strategy
-from des_robot.experiments.requests.results import (
+from des_robot.studies.requests.client import measure, request_client
+from des_robot.studies.requests.compile import Action, command_for, compile_plan
+from des_robot.studies.requests.frames import Frame, classify, reach
+from des_robot.studies.requests.fusion import Claim, Reading, fuse, split_strategy
+from des_robot.studies.requests.results import (
     binomial_floor,
     promise_markdown,
     promise_rows,
     promise_summary,
 )
-from des_robot.experiments.requests.rig import Oracle, Rig
-from des_robot.experiments.requests.spec import Request, check_request, plan_request, sonar_params
+from des_robot.studies.requests.rig import Oracle, Rig
+from des_robot.studies.requests.spec import Request, check_request, plan_request, sonar_params
 
 __all__ = [
     "Action",

@@ -17,9 +17,9 @@ from typing import Any
 import numpy as np
 
 from des_robot.analysis.tolerance import Move, Plan, SonarParams, Turn
-from des_robot.experiments.requests.compile import Action
-from des_robot.experiments.requests.spec import sonar_params
 from des_robot.geometry import FiringSchedule, SonarRing, World
+from des_robot.studies.requests.compile import Action
+from des_robot.studies.requests.spec import sonar_params
 
 __all__ = ["Oracle", "Rig"]
 

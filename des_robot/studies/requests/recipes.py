@@ -10,10 +10,10 @@ from typing import Any
 
 from des_robot.core.sensors import ClientKind
 from des_robot.experiments.recipes import ClientRecipe
-from des_robot.experiments.requests.client import request_client
-from des_robot.experiments.requests.results import promise_markdown, promise_rows, promise_summary
-from des_robot.experiments.requests.rig import Rig
-from des_robot.experiments.requests.spec import Request, check_request
+from des_robot.studies.requests.client import request_client
+from des_robot.studies.requests.results import promise_markdown, promise_rows, promise_summary
+from des_robot.studies.requests.rig import Rig
+from des_robot.studies.requests.spec import Request, check_request
 
 __all__ = ["request_report", "requests"]
 

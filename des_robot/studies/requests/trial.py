@@ -11,12 +11,12 @@ from des_robot.core.model import Model
 from des_robot.core.sensors import ClientKind
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.recipes import ClientRecipe, Frame, collision_avoidance
-from des_robot.experiments.requests.client import request_client
-from des_robot.experiments.requests.rig import Rig
-from des_robot.experiments.requests.spec import Request
 from des_robot.geometry import Pose, World
 from des_robot.runtime.params import Timing
 from des_robot.runtime.system import ClientProcess
+from des_robot.studies.requests.client import request_client
+from des_robot.studies.requests.rig import Rig
+from des_robot.studies.requests.spec import Request
 
 __all__ = ["Trial", "run_request"]
 
