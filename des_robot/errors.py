@@ -93,7 +93,7 @@ class SweepError(DesRobotError):
 
     def __init__(self, message: str, *, spec: Any = None, done: int = 0) -> None:
         self.spec = spec
-        """The run that failed (a :class:`~des_robot.experiments.timing.runner.RunSpec`)."""
+        """The run that failed (a :class:`~des_robot.studies.timing.runner.RunSpec`)."""
         self.done = done
         """Runs of the grid in the results file when the sweep stopped."""
         super().__init__(message)

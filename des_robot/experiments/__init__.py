@@ -1,12 +1,11 @@
-"""The experimental frame: scenarios, client recipes, the one simulation builder, runs, studies.
+"""The experimental frame: scenarios, client recipes, the one simulation builder, runs.
 
 A scenario file names a model, a world, a start (and goal) and the clients as recipes
 (``scenario``, ``recipes``); :func:`build_simulation` (``build``) is the one place a run is
-wired; :func:`run_scenario` (``run``) runs a scenario to its files. The studies built on runs
-live in their own folders: ``timing`` (centralized against distributed control, sweeps over
-executors), ``requests`` (logical-sensor requests in simulation, experiment 4) and ``mapping``
-(monitoring and map building, experiment 3). The tolerance analysis, pure functions of a robot
-declaration, is :mod:`des_robot.analysis.tolerance`.
+wired; :func:`run_scenario` (``run``) runs a scenario to its files; ``fleet`` runs several
+robots in one world and ``seeds`` one scenario over several seeds. The studies built of runs
+(timing, requests, mapping) are the layer above, :mod:`des_robot.studies`; the tolerance
+analysis, pure functions of a robot declaration, is :mod:`des_robot.analysis.tolerance`.
 """
 
 from des_robot.lazy import attach

@@ -1,6 +1,6 @@
 """Load the compiled kernels on import (for the fork server of a sweep's workers).
 
-See :mod:`des_robot.experiments.timing.sweep`.
+See :mod:`des_robot.studies.timing.sweep`.
 
 Worker processes forked from a server that imported this module start with the kernels in
 memory, instead of each importing Numba and loading them from the disk cache (about half a

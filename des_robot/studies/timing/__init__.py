@@ -1,12 +1,12 @@
 """Timing analysis: centralized vs distributed control, response time and reaction latency.
 
 The two control schemes of the paper's Sections 1 and 5 run in the same simulation
-(:mod:`~des_robot.experiments.timing.models`); their response time, reaction latency and server load
-are computed from the trace (:mod:`~des_robot.experiments.timing.metrics`,
-:mod:`~des_robot.experiments.timing.onsets`) beside an analytic worst-case reaction bound
-(:mod:`~des_robot.experiments.timing.bound`); sweeps over the number of sensors and
+(:mod:`~des_robot.studies.timing.models`); their response time, reaction latency and server load
+are computed from the trace (:mod:`~des_robot.studies.timing.metrics`,
+:mod:`~des_robot.studies.timing.onsets`) beside an analytic worst-case reaction bound
+(:mod:`~des_robot.studies.timing.bound`); sweeps over the number of sensors and
 processors run on local processes or a Dask cluster
-(:func:`des_robot.experiments.timing.sweep.sweep`). See ``docs/timing.md``.
+(:func:`des_robot.studies.timing.sweep.sweep`). See ``docs/timing.md``.
 """
 
 from des_robot.studies.timing.bound import Bound, reaction_bound

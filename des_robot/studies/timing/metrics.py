@@ -5,7 +5,7 @@
 - **server**: each decision from its window's opening to its broadcast (or refusal), the
   share of selections per client, commands cleared unselected, the queue per window and
   the server's utilisation;
-- **reaction latency** (with :mod:`des_robot.experiments.timing.onsets`): from an obstacle
+- **reaction latency** (with :mod:`des_robot.studies.timing.onsets`): from an obstacle
   entering the close band ahead of the robot to the execution of the avoiding command.
 """
 

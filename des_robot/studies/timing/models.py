@@ -44,7 +44,7 @@ class Scheme:
         Client name -> one of :data:`ROLES`.
     bound : str or None
         Which analytic reaction bound applies (``"centralized"`` or ``"distributed"``, see
-        :mod:`des_robot.experiments.timing.bound`), or ``None`` for none.
+        :mod:`des_robot.studies.timing.bound`), or ``None`` for none.
     """
 
     name: str

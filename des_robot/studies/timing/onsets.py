@@ -5,7 +5,7 @@ The robot's exact path follows from the ``motion`` records (piecewise closed for
 the state is one Table 1 reacts in (FORWARD, BACKWARD), the logical sensor facing the
 direction of travel (LS-FRWD forwards, LS-BKWD backwards) is *close* when the true cone
 distance of one of its transducers, as the sonar model would read it at that instant, is
-below the close-entry threshold (:func:`~des_robot.experiments.timing.sensing.close_entry`). Table 1
+below the close-entry threshold (:func:`~des_robot.studies.timing.sensing.close_entry`). Table 1
 answers a close reading ahead with a command whatever the other sides read, so each such
 onset demands a reaction. Distances are sampled every ``dt`` seconds and each change of the
 condition is located by bisection.

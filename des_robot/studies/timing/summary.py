@@ -105,7 +105,7 @@ def summary_markdown(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any
 
     When the sweep compares the two built-in schemes over several numbers of sensors, the
     table is followed by the paper's claim and whether it holds at each combination of the
-    other parameters (:func:`~des_robot.experiments.timing.claim.claim_lines`).
+    other parameters (:func:`~des_robot.studies.timing.claim.claim_lines`).
     """
     names = ["scheme", *(k for k in axes if k != "scheme" and len(axes[k]) > 1)]
     head = [*names, "response mean", "response p95", "response max", "reaction mean",

@@ -184,7 +184,7 @@ def sweep(grid: Grid, out: str | Path, *, executor: Executor | None = None,
         ``progress(done, total)`` after each run, counting the runs already in the file.
     runner : callable
         The function that makes one run (picklable; the default is
-        :func:`des_robot.experiments.timing.runner.run`).
+        :func:`des_robot.studies.timing.runner.run`).
     force : bool
         Delete the folder's results file first (whatever configuration made it).
 
