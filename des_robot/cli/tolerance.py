@@ -8,9 +8,9 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from des_robot.experiments.tolerance.params import DEFAULT_TEMPERATURE_C
-from des_robot.experiments.tolerance.plans import STRATEGIES
-from des_robot.experiments.tolerance.reports import (
+from des_robot.analysis.tolerance.params import DEFAULT_TEMPERATURE_C
+from des_robot.analysis.tolerance.plans import STRATEGIES
+from des_robot.cli.tolerance_reports import (
     Handler,
     Row,
     approach_report,
