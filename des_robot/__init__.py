@@ -23,6 +23,7 @@ from des_robot.core.check import Check, CheckResult, assert_check
 from des_robot.core.commands import Arg, Command, CommandSet, CommandSpec
 from des_robot.core.interpretation import Band, Bands, BandTracker
 from des_robot.core.model import Model
+from des_robot.core.reaction import Reaction
 from des_robot.core.robot import Body, Bumpers, Drive, Feed, Robot, SonarRing
 from des_robot.core.sensors import (
     ClientKind,
@@ -109,6 +110,7 @@ __all__ = [
     "OneOf",
     "Path",
     "Pose",
+    "Reaction",
     "Robot",
     "Row",
     "RunStopped",

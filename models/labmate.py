@@ -22,6 +22,7 @@ from des_robot import (
     Feed,
     LogicalSensor,
     Model,
+    Reaction,
     Robot,
     SonarRing,
     checks,
@@ -155,11 +156,12 @@ WIRING = {"table1": {"d_right": Feed("LS-RIGHT", "close-far"),
                      "d_frwd": Feed("LS-FRWD", "close-far"),
                      "d_bkwd": Feed("LS-BKWD", "close-far")}}
 
-# -- the roles of Table 1's inputs, for the collision-avoidance client: which two inputs are
-# the sides (its open-side rule compares them) and which looks where the robot goes in each
+# -- the collision-avoidance client's reaction: Table 1, with the roles of its inputs: which two
+# are the sides (its open-side rule compares them) and which looks where the robot goes in each
 # state (its balancing rows are those where that input reads far)
-REACTION_INPUTS = {"table1": {"left": "d_left", "right": "d_right",
-                              "ahead": {"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"}}}
+REACTIONS = {"collision-avoidance": Reaction("table1", left="d_left", right="d_right",
+                                             ahead={"FORWARD": "d_frwd",
+                                                    "BACKWARD": "d_bkwd"})}
 
 # -- clients and their priorities (paper Section 5.3-5.4; 1 is the highest) ---------------
 CLIENTS = {
@@ -179,8 +181,7 @@ model = Model(
     clients=CLIENTS,
     robot=ROBOT,
     wiring=WIRING,
-    reactions={"collision-avoidance": "table1"},
-    parameters={"reaction_inputs": REACTION_INPUTS},
+    reactions=REACTIONS,
     checks=[
         checks.passes_through(fsm, MOTION, MOTION, via={"IDLE"},
                               name="every direction change passes IDLE"),

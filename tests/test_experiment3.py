@@ -27,6 +27,7 @@ from des_robot.experiments.run import run_scenario
 from des_robot.geometry import FiringSchedule, Obstacle, Pose, World
 from des_robot.runtime import ClientDef, Position, Simulation
 from des_robot.runtime import clients as builtin
+from des_robot.runtime.avoidance import AvoidanceConfig
 
 ROOT = Path(__file__).resolve().parent.parent
 THETA = math.radians(11.0)
@@ -107,10 +108,9 @@ def room_run(labmate, until=40.0, seed=0):
     sim = Simulation(labmate, ROOM, Pose(1.0, 1.0, 0.3), [], seed=seed)
     grid = OccupancyGrid.covering(ROOM.bounds, cell=0.1, theta=sim.ring.theta)
     ca = labmate.clients["collision-avoidance"]
-    sim.add_client(ClientDef(ca, functools.partial(builtin.collision_avoidance,
-                                                   table=labmate.tables["table1"],
-                                                   inputs=labmate.inputs_of("table1"),
-                                                   mirror=True)))
+    config = AvoidanceConfig(labmate.tables["table1"], labmate.inputs_of("table1"),
+                             mirror=True)
+    sim.add_client(ClientDef(ca, functools.partial(builtin.avoid_collisions, config=config)))
     sim.add_client(ClientDef(labmate.clients["navigator"], builtin.navigator))
     low = functools.partial(ClientSpec, kind=ClientKind.GENERAL_CONTROLLER, priority=10)
     sim.add_client(ClientDef(low("monitor"), monitor))

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from des_robot.core.reaction import Reaction
 from des_robot.errors import ModelLoadError
 from des_robot.experiments.recipes import (
     _open_order,
@@ -16,6 +17,7 @@ from des_robot.experiments.recipes import (
     navigator,
 )
 from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.runtime.avoidance import AvoidanceConfig
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -73,10 +75,56 @@ def test_misnamed_side_or_ahead_inputs_stop_the_run_before_it_starts():
 
 def test_a_model_that_declares_no_roles_gets_no_look_ahead_or_open_side_rule():
     model, _ = _model()
-    bare = replace(model, parameters={})
+    bare = replace(model, reactions={"collision-avoidance": "table1"})
+    assert bare.reactions.of("collision-avoidance") == Reaction("table1")
     side, ahead = _roles(bare, "table1", "collision-avoidance", None, None)
     assert side is None
     assert ahead == {}
-    wrong = replace(model, parameters={"reaction_inputs": {"table1": {"front": "d_frwd"}}})
-    with pytest.raises(ValueError, match="unknown roles \\['front'\\]"):
-        _roles(wrong, "table1", "collision-avoidance", None, None)
+
+
+def test_the_roles_come_from_the_reaction_that_names_the_table():
+    model, _ = _model()
+    assert model.reactions["collision-avoidance"] == "table1"
+    # another client on the same table gets the roles the model declares for it
+    side, ahead = _roles(model, "table1", "ca-2", None, None)
+    assert side == ("d_left", "d_right")
+    assert ahead == {"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"}
+
+
+@pytest.mark.parametrize(("option", "words"), [
+    ({"balance_by": "rows"}, "balance_by 'rows' must be one of ['row', 'answer']"),
+    ({"angle": -20.0}, "angle must be a finite number of degrees > 0"),
+    ({"ahead_angle": 0}, "ahead_angle must be a finite number of degrees > 0"),
+    ({"straight": float("nan")}, "straight must be a finite number"),
+    ({"reply_timeout": 0.0}, "reply_timeout must be a finite number of seconds > 0"),
+    ({"open_side": -0.1}, "open_side must be a finite number of metres >= 0"),
+    ({"open_free": 0.0}, "open_free must be a finite number of metres > 0"),
+    ({"mirror": "yes"}, "mirror must be True or False"),
+])
+def test_a_bad_avoidance_option_stops_the_run_before_it_starts(option, words):
+    _, sc = _model()
+    bad = replace(sc, clients=[collision_avoidance(**option), navigator()])
+    with pytest.raises(ModelLoadError, match="client 'collision-avoidance': collision "
+                                             "avoidance: ") as err:
+        prepare(bad, world="lab", seed=0)
+    assert words in str(err.value)
+
+
+def test_the_recipe_builds_one_config_and_with_args_varies_it():
+    _, sc = _model()
+    prep = prepare(sc, world="lab", seed=0)
+    recipe = sc.clients[0]
+    config = recipe.make(_frame(prep)).keywords["config"]
+    assert isinstance(config, AvoidanceConfig)
+    assert (config.mirror, config.balance_by, config.sides) == (True, "answer",
+                                                                ("d_left", "d_right"))
+    assert config.ahead == {"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"}
+    varied = recipe.with_args(mirror=False).make(_frame(prep)).keywords["config"]
+    # the same config but for the varied option (the moved bands are made anew each time)
+    assert replace(varied, bands=config.bands) == replace(config, mirror=False)
+
+
+def _frame(prep):
+    from des_robot.experiments.recipes import Frame
+
+    return Frame(prep.model, prep.world, prep.goal, prep.sim)

@@ -18,6 +18,7 @@ from helpers import assert_one_line_error
 from des_robot import Body, Bumpers, DeclarationError, Drive, Feed, Robot, SonarRing
 from des_robot.cli import main
 from des_robot.core.loader import load_model
+from des_robot.trace.records import read_trace
 
 ROOT = Path(__file__).resolve().parent.parent
 LABMATE = ROOT / "models" / "labmate.py"
@@ -273,13 +274,30 @@ def test_the_docs_robot_runs_from_another_folder(tmp_path, capsys, monkeypatch):
 
 
 def test_the_goal_directed_client_refuses_a_robot_without_its_commands(tmp_path, capsys):
+    bot(tmp_path)  # binds GO to forward and HALT to stop, nothing to turn or to ask with
+    (tmp_path / "go.py").write_text(
+        "from des_robot import Scenario, goal_directed, navigator\n"
+        "scenario = Scenario(name='go', model='bot.py', world='lab', start=(2.0, 4.0, 0),\n"
+        "                    goal='goal', clients=[goal_directed(priority=5), navigator()],\n"
+        "                    until=10.0)\n",
+        encoding="utf-8")
+    code, _, err = run(capsys, "run", tmp_path / "go.py", "--out", tmp_path / "out")
+    assert code == 2
+    assert_one_line_error(err, r"client 'goal-directed': the robot binds no command to "
+                               r"\['get-position', 'turn-left', 'turn-right'\]")
+
+
+def test_the_goal_directed_client_sends_the_scouts_own_commands(tmp_path, capsys):
+    # the Scout binds every action the client needs, under its own names (WHERE, SPIN-...)
     (tmp_path / "go.py").write_text(
         "from des_robot import Scenario, collision_avoidance, goal_directed, navigator\n"
         f"scenario = Scenario(name='go', model={str(ROOT / 'models' / 'scout.py')!r},\n"
         "                    world='lab', goal='goal',\n"
         "                    clients=[collision_avoidance(mirror=False),\n"
-        "                             goal_directed(priority=5), navigator()], until=10.0)\n",
+        "                             goal_directed(priority=5), navigator()], until=30.0)\n",
         encoding="utf-8")
     code, _, err = run(capsys, "run", tmp_path / "go.py", "--out", tmp_path / "out")
-    assert code == 2
-    assert_one_line_error(err, r"client 'goal-directed': it sends \['GET-POSITION', 'TURN-LEFT'")
+    assert code == 0, err
+    sent = {r["command"] for r in read_trace(tmp_path / "out" / "trace.jsonl")
+            if r["kind"] == "command" and r["client"] == "goal-directed"}
+    assert "WHERE" in sent

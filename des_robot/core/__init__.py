@@ -15,6 +15,7 @@ from des_robot.core.commands import Arg, Command, CommandSet, CommandSpec
 from des_robot.core.interpretation import Band, Bands, BandTracker
 from des_robot.core.loader import load_checks, load_file, load_model
 from des_robot.core.model import Model
+from des_robot.core.reaction import Reaction
 from des_robot.core.sensors import (
     ClientKind,
     ClientSpec,
@@ -49,6 +50,7 @@ __all__ = [
     "Model",
     "NoCommand",
     "OneOf",
+    "Reaction",
     "Row",
     "State",
     "assert_check",

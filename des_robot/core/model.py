@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -10,12 +10,13 @@ from des_robot.core.automaton import Automaton
 from des_robot.core.check import Check, CheckResult, valid
 from des_robot.core.commands import CommandSet
 from des_robot.core.interpretation import Bands
+from des_robot.core.reaction import Reaction
 from des_robot.core.robot import Feed, Robot
 from des_robot.core.sensors import ClientSpec, LogicalSensor
 from des_robot.core.table import Command, DecisionTable, OneOf
 from des_robot.errors import DeclarationError
 
-__all__ = ["Model", "ring_parameters"]
+__all__ = ["Model", "Reactions", "ring_parameters"]
 
 _RING_KEYS = ("n_sensors", "first_angle", "theta", "y_min", "y_max", "mount_radius")
 
@@ -31,6 +32,46 @@ def ring_parameters(robot: Robot) -> dict[str, Any]:
     if s.angles is None and s.spacing is None:
         out["first_angle"] = s.first_angle
     return out
+
+
+class Reactions(Mapping[str, str]):
+    """A model's reaction clients: client -> table name, with each one's declaration.
+
+    Read as a mapping it gives the table each client answers from (``reactions[client]``);
+    :meth:`of` gives the whole :class:`~des_robot.core.reaction.Reaction`, with the roles of
+    the table's inputs. Built by :class:`Model` from what the model file declares (a
+    ``Reaction``, or a bare table name for a reaction with no roles).
+    """
+
+    def __init__(self, declared: Mapping[str, Reaction]) -> None:
+        self._declared = dict(declared)
+
+    def of(self, client: str) -> Reaction | None:
+        """The declaration of ``client``'s reaction, or ``None`` if the model has none."""
+        return self._declared.get(client)
+
+    def declarations(self) -> dict[str, Reaction]:
+        """Every client's declaration."""
+        return dict(self._declared)
+
+    def __getitem__(self, client: str) -> str:
+        return self._declared[client].table
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._declared)
+
+    def __len__(self) -> int:
+        return len(self._declared)
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Reactions):
+            return self._declared == other._declared
+        return super().__eq__(other)
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"Reactions({self._declared!r})"
 
 
 @dataclass(frozen=True)
@@ -65,8 +106,11 @@ class Model:
     wiring : mapping table -> (mapping input -> Feed or sensor name)
         Which logical sensor, through which interpretation, feeds each input of a table;
         every input but ``state`` of a wired table must be fed.
-    reactions : mapping client -> table
-        The table each reaction client (``collision_avoidance``) uses.
+    reactions : mapping client -> Reaction or table name
+        The table each reaction client (``collision_avoidance``) answers from and the roles
+        of its inputs (:class:`~des_robot.core.reaction.Reaction`); a bare table name is a
+        reaction with no roles. Kept as :class:`Reactions`: ``model.reactions[client]`` is
+        the table's name, ``model.reactions.of(client)`` the declaration.
     supervisors : mapping name -> Supervisor
         Supervisors on this robot (:class:`des_robot.supervisory.Supervisor`): ``check``
         runs their checks, the runtime can enforce them.
@@ -83,7 +127,7 @@ class Model:
     parameters: Mapping[str, Any] = field(default_factory=dict)
     robot: Robot | None = None
     wiring: Mapping[str, Mapping[str, Feed | str]] = field(default_factory=dict)
-    reactions: Mapping[str, str] = field(default_factory=dict)
+    reactions: Mapping[str, Reaction | str] = field(default_factory=dict)
     supervisors: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -95,6 +139,7 @@ class Model:
             else:
                 problems += self._robot_problems(self.robot)
         problems += self._wiring_problems()
+        problems += self._reaction_problems()
         if not isinstance(self.automaton, Automaton):
             problems.append(f"automaton must be an Automaton, got {self.automaton!r}")
         else:
@@ -211,13 +256,34 @@ class Model:
                                     f"two interpretations; one per sensor")
                 fed[feed.sensor] = feed.interpretation
         object.__setattr__(self, "wiring", wiring)
-        for client, tname in self.reactions.items():
-            if tname not in self.tables:
-                problems.append(f"reactions[{client!r}]: no table {tname!r}; tables: "
-                                f"{sorted(self.tables)!r}")
-            elif tname not in wiring:
-                problems.append(f"reactions[{client!r}]: table {tname!r} has no wiring (which "
-                                f"sensor feeds each input)")
+        return problems
+
+    def _reaction_problems(self) -> list[str]:
+        """Normalise ``reactions`` to :class:`Reactions` and check its names."""
+        given = self.reactions
+        if isinstance(given, Reactions):
+            given = given.declarations()
+        if not isinstance(given, Mapping):
+            object.__setattr__(self, "reactions", Reactions({}))
+            return [f"reactions must map a client to a Reaction, got {given!r}"]
+        problems = []
+        declared: dict[str, Reaction] = {}
+        for client, r in given.items():
+            if isinstance(r, str):
+                r = Reaction(r)
+            if not isinstance(r, Reaction):
+                problems.append(f"reactions[{client!r}] must be a Reaction or a table name, "
+                                f"got {r!r}")
+                continue
+            declared[client] = r
+        object.__setattr__(self, "reactions", Reactions(declared))
+        states = self.automaton.states if isinstance(self.automaton, Automaton) else ()
+        for client, r in declared.items():
+            found = r.problems(self.tables, states, client)
+            if not found and r.table not in self.wiring:
+                found = [f"reactions[{client!r}]: table {r.table!r} has no wiring (which "
+                         f"sensor feeds each input)"]
+            problems += found
         return problems
 
     def bands_for(self, feed: Feed | str) -> Bands | None:

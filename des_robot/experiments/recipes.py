@@ -17,10 +17,12 @@ from typing import Any
 from des_robot.core.commands import Command
 from des_robot.core.interpretation import Bands
 from des_robot.core.model import Model
+from des_robot.core.reaction import Reaction
 from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.core.table import OneOf
 from des_robot.geometry import World
 from des_robot.runtime import clients as builtin
+from des_robot.runtime.avoidance import AvoidanceConfig
 from des_robot.runtime.system import ClientProcess, Simulation
 
 __all__ = [
@@ -39,11 +41,6 @@ AHEAD_TURN = 35.0
 """Degrees of collision avoidance's turns when something is close ahead."""
 STRAIGHT_IN = 20.0
 """Inches of collision avoidance's straight reactions (GO-BKWD, GO-FRWD): about 0.5 m."""
-REACTION_INPUTS = "reaction_inputs"
-"""The key of ``Model.parameters`` under which a model names the roles of a reaction table's
-inputs: ``{table: {"left": input, "right": input, "ahead": {state: input}}}`` (the sides
-the open-side rule compares, and the input that looks where the robot goes in each state).
-"""
 OPEN_SIDE = 0.3
 """Metres by which one side must read farther for TURN-L/R to turn towards it."""
 OPEN_FREE = 1.6
@@ -198,12 +195,14 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
 
     The look-ahead (balancing rows, ``ahead_angle``) and the open-side rules need to know
     which inputs are the sides and which looks ahead: ``sides`` (the left and the right
-    input) and ``ahead`` (state -> input), else what the model declares under
-    ``Model.parameters["reaction_inputs"][table]`` (:data:`REACTION_INPUTS`). A table with
-    neither gets no look-ahead and no open-side rule (every row answered after every scan,
-    TURN-L/R by the seeded draw). Names that are not inputs of the table, or states it does
-    not react in, stop the run before it starts. See
-    :func:`des_robot.runtime.clients.collision_avoidance`; ``docs/simulation.md`` says how
+    input) and ``ahead`` (state -> input), else what the model's
+    :class:`~des_robot.core.reaction.Reaction` for the table declares
+    (``Model(reactions={client: Reaction(table, left=..., right=..., ahead=...)})``). A
+    table with neither gets no look-ahead and no open-side rule (every row answered after
+    every scan, TURN-L/R by the seeded draw). Names that are not inputs of the table, or
+    states it does not react in, stop the run before it starts. The options become one
+    :class:`~des_robot.runtime.avoidance.AvoidanceConfig`, validated when the run is built,
+    for :func:`des_robot.runtime.clients.avoid_collisions`; ``docs/simulation.md`` says how
     the figures were chosen. ``reply_timeout`` is how long it waits for the server's answer
     to a command before reacting again.
 
@@ -214,11 +213,6 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
     def make(frame: Frame) -> ClientProcess:
         model = frame.model
         tname = reaction_table(model, name, table)
-        tab = model.tables[tname]
-        bound = model.robot.bindings if model.robot is not None else {}
-        left = [c for c, a in bound.items() if a == "turn-left"]
-        right = [c for c, a in bound.items() if a == "turn-right"]
-        swap = {left[0]: right[0], right[0]: left[0]} if left and right else {}
         labels = {}
         own: dict[str, Bands] = {}
         for col, feed in model.wiring[tname].items():
@@ -231,19 +225,19 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
         if isinstance(close, Mapping) and set(close) - set(labels):
             raise ValueError(f"client {name!r}: close names {sorted(set(close) - set(labels))!r}"
                              f", which are not inputs of table {tname!r} ({sorted(labels)!r})")
-        inputs = model.inputs_of(tname)
         side, look = _roles(model, tname, name, sides, ahead)
         order = (_open_order(model, tname, look, side)
                  if open_free is not None and side is not None else None)
-        return functools.partial(builtin.collision_avoidance, table=tab, inputs=inputs,
-                                 mirror=mirror, angle=angle, swap=swap, close=labels,
-                                 bands=own or None,
-                                 reply_timeout=reply_timeout, straight=straight,
-                                 ahead=look if balance_once and look else None,
-                                 sides=side,
-                                 open_side=open_side, ahead_angle=ahead_angle,
-                                 open_order=order, open_free=open_free,
-                                 balance_by=balance_by)
+        try:
+            config = AvoidanceConfig(
+                model.tables[tname], model.inputs_of(tname), mirror=mirror, angle=angle,
+                ahead_angle=ahead_angle, straight=straight, reply_timeout=reply_timeout,
+                close=labels, ahead=look if balance_once and look else None,
+                balance_by=balance_by, sides=side, open_side=open_side, open_free=open_free,
+                open_order=order, bands=own or None)
+        except ValueError as exc:
+            raise ValueError(f"client {name!r}: {exc}") from None
+        return functools.partial(builtin.avoid_collisions, config=config)
 
     return ClientRecipe(name, ClientKind.COMMANDING_SENSOR, make, priority, fallback_priority=1,
                         factory=collision_avoidance, args=_given(locals(), make))
@@ -273,37 +267,26 @@ def _roles(model: Model, table: str, client: str, sides: tuple[str, str] | None,
            ) -> tuple[tuple[str, str] | None, dict[str, str]]:
     """The side inputs (left, right) and the look-ahead input per state of a reaction table.
 
-    From the recipe's arguments, else from the model's ``parameters["reaction_inputs"]``.
+    From the recipe's arguments, else from the model's :class:`~des_robot.core.reaction.
+    Reaction` for ``table``: the client's own, else any that names the table.
 
     Raises
     ------
     ValueError
         Naming the client, the table and the name that is not an input (or state) of it.
     """
-    declared = model.parameters.get(REACTION_INPUTS, {})
-    if not isinstance(declared, Mapping):
-        raise ValueError(f"model {model.name!r}: parameters[{REACTION_INPUTS!r}] must map "
-                         f"a table to its roles, got {declared!r}")
-    roles = declared.get(table, {})
-    if not isinstance(roles, Mapping):
-        raise ValueError(f"model {model.name!r}: parameters[{REACTION_INPUTS!r}][{table!r}] "
-                         f"must map 'left', 'right', 'ahead' to inputs, got {roles!r}")
-    unknown_keys = sorted(set(roles) - {"left", "right", "ahead"})
-    if unknown_keys:
-        raise ValueError(f"model {model.name!r}: parameters[{REACTION_INPUTS!r}][{table!r}] "
-                         f"has unknown roles {unknown_keys!r}; the roles are 'left', "
-                         f"'right' and 'ahead'")
-    if sides is None and ("left" in roles or "right" in roles):
-        sides = (roles.get("left", ""), roles.get("right", ""))
+    declared = _reaction_for(model, client, table)
+    if sides is None and declared is not None:
+        sides = declared.sides
     if ahead is None:
-        ahead = roles.get("ahead", {})
+        ahead = declared.ahead if declared is not None else {}
     if not isinstance(ahead, Mapping):
         raise ValueError(f"client {client!r}, table {table!r}: ahead must map a state to an "
                          f"input, got {ahead!r}")
     inputs = set(model.inputs_of(table))
     states = set(model.tables[table].domains.get("state", ()))
     where = ("the recipe's arguments" if sides is not None or ahead else
-             f"the model's parameters[{REACTION_INPUTS!r}]")
+             "the model's reactions")
     problems = []
     if sides is not None:
         if len(sides) != 2:
@@ -321,6 +304,15 @@ def _roles(model: Model, table: str, client: str, sides: tuple[str, str] | None,
         raise ValueError(f"client {client!r}, table {table!r} ({where}): "
                          + "; ".join(problems) + f"; its inputs are {sorted(inputs)!r}")
     return (tuple(sides) if sides is not None else None), dict(ahead)  # type: ignore[return-value]
+
+
+def _reaction_for(model: Model, client: str, table: str) -> Reaction | None:
+    """The model's declared reaction of ``client`` if it uses ``table``, else any on it."""
+    own = model.reactions.of(client)
+    if own is not None and own.table == table:
+        return own
+    return next((r for r in model.reactions.declarations().values() if r.table == table),
+                None)
 
 
 def _open_order(model: Model, table: str, ahead: Mapping[str, str],
@@ -362,11 +354,10 @@ def navigator(*, period: float | None = None, name: str = "navigator",
         cmd = command
         if cmd is None:
             robot = frame.model.robot
-            bound = [c for c, a in (robot.bindings if robot else {}).items() if a == "forward"]
-            if not bound:
+            cmd = robot.command_for("forward") if robot is not None else None
+            if cmd is None:
                 raise ValueError(f"client {name!r}: the robot binds no command to 'forward' "
                                  f"(Robot.bindings); give navigator(command=...)")
-            cmd = bound[0]
         if cmd not in frame.model.commands:
             raise ValueError(f"client {name!r}: command {cmd!r} is not a command of the model")
         return functools.partial(builtin.navigator, period=p, command=cmd)
@@ -375,9 +366,8 @@ def navigator(*, period: float | None = None, name: str = "navigator",
                         factory=navigator, args=_given(locals(), make))
 
 
-GOAL_COMMANDS = {"GET-POSITION": "get-position", "TURN-LEFT": "turn-left",
-                 "TURN-RIGHT": "turn-right", "STOP": "stop"}
-"""The commands the goal-directed client sends, and the action each must be bound to."""
+GOAL_ACTIONS = ("get-position", "turn-left", "turn-right", "stop")
+"""The drive actions the goal-directed client sends the robot's commands for."""
 
 
 def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
@@ -388,19 +378,20 @@ def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
 
     Every ``period`` seconds it turns the robot towards the goal when the bearing is more
     than ``tolerance`` degrees off: by the whole bearing, or by at most ``step`` degrees when
-    given; it never reads the sonar.
+    given; it never reads the sonar. It sends the commands the robot binds to
+    :data:`GOAL_ACTIONS`.
     """
 
     def make(frame: Frame) -> ClientProcess:
         if frame.goal is None:
             raise ValueError(f"client {name!r} needs a goal: give the scenario goal=")
-        # the client speaks the LABMATE's commands: say so before the run, not in it
-        bound = frame.model.robot.bindings if frame.model.robot is not None else {}
-        lacking = [c for c, a in GOAL_COMMANDS.items() if bound.get(c) != a]
+        # the client sends the commands the robot binds to these actions: a robot that
+        # lacks one is refused before the run, not in it
+        robot = frame.model.robot
+        lacking = [a for a in GOAL_ACTIONS if robot is None or robot.command_for(a) is None]
         if lacking:
-            raise ValueError(f"client {name!r}: it sends {lacking!r}, which the model does "
-                             f"not bind as {[GOAL_COMMANDS[c] for c in lacking]!r} "
-                             f"(Robot.bindings)")
+            raise ValueError(f"client {name!r}: the robot binds no command to "
+                             f"{lacking!r}, which it needs (Robot.bindings)")
         return functools.partial(builtin.goal_directed, goal=frame.goal, reach=reach,
                                  period=period, tolerance=math.radians(tolerance),
                                  step=None if step is None else math.radians(step),

@@ -1,7 +1,8 @@
 """The runtime: the paper's client/server process network in SimPy, driving a robot."""
 
+from des_robot.runtime.avoidance import AvoidanceConfig
 from des_robot.runtime.channel import Channel
-from des_robot.runtime.clients import collision_avoidance, goal_directed, navigator
+from des_robot.runtime.clients import avoid_collisions, goal_directed, navigator
 from des_robot.runtime.context import ClientContext, SensorBus
 from des_robot.runtime.controller import Controller
 from des_robot.runtime.driver import Driver, Segment, SimulatedLabmate
@@ -12,6 +13,7 @@ from des_robot.runtime.server import Server
 from des_robot.runtime.system import ClientDef, Simulation
 
 __all__ = [
+    "AvoidanceConfig",
     "Broadcast",
     "Channel",
     "ClientContext",
@@ -30,7 +32,7 @@ __all__ = [
     "SimulatedLabmate",
     "Simulation",
     "Timing",
-    "collision_avoidance",
+    "avoid_collisions",
     "goal_directed",
     "navigator",
 ]

@@ -3,50 +3,61 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Generator, Mapping, Sequence
+from collections.abc import Callable, Generator, Mapping
 from typing import Any
 
 import numpy as np
 import simpy
 
 from des_robot.core.commands import Command
-from des_robot.core.interpretation import Bands
 from des_robot.core.table import DecisionTable, OneOf
-from des_robot.runtime.context import ClientContext
+from des_robot.runtime.avoidance import AvoidanceConfig
+from des_robot.runtime.context import Context
 from des_robot.runtime.messages import Position
 
-__all__ = ["MIRROR", "Sticky", "collision_avoidance", "goal_directed", "navigator",
+__all__ = ["TURNS", "Sticky", "avoid_collisions", "goal_directed", "navigator",
            "table1_reaction", "turn_as"]
 
 Process = Generator[simpy.Event, Any, None]
 Sticky = tuple[int, Command] | None
 """The row of the last alternative (TURN-L/R) taken and the choice made, or ``None``."""
 
-MIRROR = {"TURN-LEFT": "TURN-RIGHT", "TURN-RIGHT": "TURN-LEFT"}
-"""Swap of the turn commands (see ``collision_avoidance(mirror=...)``)."""
+TURNS = {"turn-left": "turn-right", "turn-right": "turn-left"}
+"""Each turning drive action and its opposite: ``mirror`` swaps the commands bound to them."""
 
-TURNING = ("RIGHT", "LEFT")
-
-STRAIGHT = ("GO-FRWD", "GO-BKWD")
-"""The straight motions, whose argument 0 means "until another command"."""
+STRAIGHT = frozenset({"forward", "backward"})
+"""The straight drive actions, whose commands' argument 0 means "until another command"."""
 
 
-def turn_as(ctx: ClientContext, cmd: Command, *, mirror: bool = False,
-            angle: float | None = None, swap: Mapping[str, str] = MIRROR) -> Command:
+def turn_as(ctx: Context, cmd: Command, *, mirror: bool = False,
+            angle: float | None = None, swap: Mapping[str, str] | None = None) -> Command:
     """``cmd``, with the turns swapped if ``mirror`` and turned by ``angle``.
 
-    ``swap`` maps each turn command to its opposite (TURN-LEFT and TURN-RIGHT by default);
-    ``angle`` (degrees) replaces a turn's own angle; other commands pass unchanged.
+    ``swap`` maps each turn command to its opposite; by default the commands the robot binds
+    to ``turn-left`` and ``turn-right`` (:data:`TURNS`; a robot that binds only one of them
+    has nothing to swap). ``angle`` (degrees) replaces a turn's own angle; other commands
+    pass unchanged.
     """
-    if cmd.name in swap and (mirror or angle is not None):
-        name = swap[cmd.name] if mirror else cmd.name
-        cmd = ctx.commands.make(name, cmd.arg if angle is None else angle)
-    return cmd
+    if not mirror and angle is None:
+        return cmd
+    if swap is None:
+        action = ctx.actions.get(cmd.name)
+        if action not in TURNS:
+            return cmd
+        other = next((c for c, a in ctx.actions.items() if a == TURNS[action]), None)
+        if other is None:
+            return cmd
+    elif cmd.name in swap:
+        other = swap[cmd.name]
+    else:
+        return cmd
+    name = other if mirror else cmd.name
+    return ctx.commands.make(name, cmd.arg if angle is None else angle)
 
 
-def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
+def table1_reaction(ctx: Context, table: DecisionTable, state: str,
                     events: Mapping[str, str], sticky: Sticky, *, mirror: bool = False,
-                    angle: float | None = None, swap: Mapping[str, str] = MIRROR,
+                    angle: float | None = None, swap: Mapping[str, str] | None = None,
                     prefer: Callable[[OneOf], Command | None] | None = None
                     ) -> tuple[Command | None, Sticky]:
     """What ``table`` answers for ``state`` and the logical sensors' ``events``.
@@ -71,79 +82,37 @@ def table1_reaction(ctx: ClientContext, table: DecisionTable, state: str,
     return cmd, sticky
 
 
-def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
-                        inputs: Mapping[str, str], mirror: bool = False,
-                        angle: float | None = None, swap: Mapping[str, str] = MIRROR,
-                        close: Mapping[str, str] | None = None,
-                        reply_timeout: float = 2.0,
-                        straight: float | None = None,
-                        ahead: Mapping[str, str] | None = None,
-                        open_side: float | None = None,
-                        ahead_angle: float | None = None,
-                        open_order: Mapping[str, tuple[Sequence[int], Sequence[int]]]
-                        | None = None,
-                        open_free: float | None = None,
-                        balance_by: str = "row",
-                        sides: tuple[str, str] | None = None,
-                        bands: Mapping[str, Bands] | None = None) -> Process:
-    """The commanding sensor of the paper's Section 5.2.
-
-    ``inputs`` maps each input of ``table`` but ``state`` to the logical sensor that feeds
-    it (the model's wiring, :meth:`~des_robot.core.model.Model.inputs_of`); ``swap`` maps
-    each turn command to its opposite; ``close`` maps each input to the label of its
-    interpretation's lowest band (``"c"`` for all when omitted), for the deadlock record.
+def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
+    """The commanding sensor of the paper's Section 5.2, with the options of ``config``.
 
     After every complete scan, and whenever a broadcast changes the state (the state is an
     input of the table too: a robot set going towards an obstacle close ahead is answered at
-    once, not a scan later), it reads the four logical sensors as intelligent sensors
+    once, not a scan later), it reads the table's logical sensors as intelligent sensors
     (close/far through T), takes ``t_d`` to decide, and sends what the reaction table F gives
     for the broadcast state, if anything, then waits for the server to execute or clear it
-    before reacting again. States outside the table's ``state`` column (IDLE,
-    turning, FAULT) get no reaction, as in the paper ("always enough space to rotate").
+    (at most ``config.reply_timeout`` seconds: on a lossy link the command or its answer may
+    never come; see ``docs/reliability.md``) before reacting again. States outside the
+    table's ``state`` column (the LABMATE's IDLE, turning, FAULT) get no reaction, as in the
+    paper ("always enough space to rotate").
 
-    ``mirror=True`` swaps TURN-LEFT and TURN-RIGHT in the table's answers: read with the
-    usual meaning of left and right, the printed Table 1 turns towards the close side (see
-    ``docs/model.md``); the swap turns away from it. ``angle`` (degrees) replaces the
-    table's turning angle. Alternatives (TURN-L/R) are drawn with the client's seeded
-    generator and then kept while the same row keeps answering, so that a blocked front is
-    turned away from in one direction instead of left, right, left. It waits at most
-    ``reply_timeout`` seconds for the server's answer (on a lossy link the command or its
-    answer may never come; see ``docs/reliability.md``).
+    Alternatives (TURN-L/R) are drawn with the client's seeded generator and then kept
+    while the same row keeps answering, so that a blocked front is turned away from in one
+    direction instead of left, right, left; the open-side rules of ``config`` choose first
+    where they can. A straight reaction given without a distance is bounded by
+    ``config.straight``, so that it ends and the other clients take over again.
 
-    ``straight`` (the command's unit, inches for the LABMATE) bounds the table's GO-FRWD and
-    GO-BKWD, which it gives without a distance ("until another command"): a bounded
-    reaction ends, so the priority the server holds for it is released and the other
-    clients take over again; an unbounded one would keep them out until the next reaction.
-
-    ``ahead`` maps a state to the input that looks where the robot goes in it (``d_frwd``
-    in FORWARD, ``d_bkwd`` in BACKWARD for Table 1), and ``sides`` names the left and the
-    right input (``d_left``, ``d_right``): both come from the model (the recipe,
-    :func:`des_robot.experiments.recipes.collision_avoidance`). ``balance_by="answer"``
-    keys "answered once" by the table's answer instead of its row. ``bands`` (input ->
-    interpretation) makes the client read those inputs through its own interpretations
-    (with hysteresis) instead of the model's. When ``ahead`` is
-    given, a row whose ``ahead`` input reads far
-    (the sides are being balanced, nothing is in the way) is answered once, when the
-    readings enter it, and not again until they leave it: a balancing turn takes effect by
-    moving, and answering the same side reading again before the robot has moved turns it
-    on the spot until it faces the other wall. Rows with something ahead are answered
-    after every scan, as long as they last. ``None`` answers every row after every scan.
-
-    ``open_side`` (metres) resolves TURN-L/R towards the more open side: the side whose
-    transducers read farther on average (the dumb-sensor view of the two logical sensors),
-    when the two averages differ by more than ``open_side``; otherwise the seeded draw
-    chooses. Both sides read far whenever the table offers the choice, so the close/far
-    events cannot tell them apart; the raw readings can (the open leg at a corner).
-
-    ``open_free`` (metres), with ``open_order``, comes first: ``open_order`` maps a state
-    to the side transducers a turn-left and a turn-right bring ahead, each nearest the way
-    ahead first; the turn that brings a transducer reading at least ``open_free`` ahead
-    sooner is taken (the smaller turn that frees the way ahead). When both reach one at
-    the same step, or neither, the average rule above decides.
-
-    ``ahead_angle`` (degrees), with ``ahead``, replaces the turning angle of rows with
-    something close ahead; ``angle`` then applies to the balancing rows only.
+    With ``config.ahead``, a row whose ``ahead`` input reads far (the sides are being
+    balanced, nothing is in the way) is answered once, when the readings enter it, and not
+    again until they leave it: a balancing turn takes effect by moving, and answering the
+    same side reading again before the robot has moved turns it on the spot until it faces
+    the other wall. Rows with something ahead are answered after every scan, as long as they
+    last. Every option is documented on :class:`~des_robot.runtime.avoidance.AvoidanceConfig`;
+    :func:`des_robot.experiments.recipes.collision_avoidance` builds it from the model.
     """
+    table, inputs, close = config.table, config.inputs, config.close
+    mirror, angle, ahead, sides = config.mirror, config.angle, config.ahead, config.sides
+    open_side, open_free, open_order = config.open_side, config.open_free, config.open_order
+    by_row = config.balance_by == "row"
 
     def prefer(alts: OneOf) -> Command | None:
         # a table without side inputs is left to the seeded draw
@@ -157,7 +126,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
             first = [next((k for k, i in enumerate(idx) if ring[i] >= open_free), len(idx))
                      for idx in order]
             if first[0] != first[1]:
-                want = ctx.bound("turn-left") if first[0] < first[1] else ctx.bound("turn-right")
+                want = ctx.bound("turn-left" if first[0] < first[1] else "turn-right")
                 return next((o for o in alts.options
                              if turn_as(ctx, o, mirror=mirror).name == want), None)
         if open_side is None:
@@ -166,12 +135,14 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                        for k in sides)
         if abs(left - right) <= open_side:
             return None
-        want = ctx.bound("turn-left") if left > right else ctx.bound("turn-right")
+        want = ctx.bound("turn-left" if left > right else "turn-right")
         return next((o for o in alts.options if turn_as(ctx, o, mirror=mirror).name == want),
                     None)
 
     states = table.domains.get("state", ())
+    bands = config.bands
     own = {k: b.tracker() for k, b in bands.items()} if bands else None
+    straight = {c for c, a in ctx.actions.items() if a in STRAIGHT}
     stuck = False
     sticky: Sticky = None
     answered: tuple[str, int | str | None] | None = None  # the balancing row (or answer)
@@ -198,38 +169,40 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
         turn = angle
         if ahead is not None:
             values = {"state": state, **events}
-            key = (state, table.row_for(values) if balance_by == "row"
-                   else str(table.lookup(values)))
+            key = (state, table.row_for(values) if by_row else str(table.lookup(values)))
             look = ahead.get(state, "")
             label = close.get(look, "c") if close else "c"
             if events.get(look, label) == label:
                 answered = None  # something ahead: answer every scan
-                turn = angle if ahead_angle is None else ahead_angle
+                turn = angle if config.ahead_angle is None else config.ahead_angle
             elif key == answered:
                 continue  # answered already; the robot has to move first
             else:
                 answered = key
         yield ctx.decide()
         cmd, sticky = table1_reaction(ctx, table, state, events, sticky, mirror=mirror,
-                                      angle=turn, swap=swap, prefer=prefer)
+                                      angle=turn, prefer=prefer)
         if cmd is None or ctx.state != state:  # nothing to do, or the news overtook us
             continue
-        if straight is not None and cmd.name in STRAIGHT and not cmd.arg:
-            cmd = ctx.commands.make(cmd.name, straight)
+        if config.straight is not None and cmd.name in straight and not cmd.arg:
+            cmd = ctx.commands.make(cmd.name, config.straight)
         # one reaction at a time: scans that arrive before the server has answered describe
         # the robot before the reaction, so they would only repeat it
-        yield from ctx.outcome(ctx.send(cmd), timeout=reply_timeout)
+        yield from ctx.outcome(ctx.send(cmd), timeout=config.reply_timeout)
 
 
-def navigator(ctx: ClientContext, *, period: float = 1.0, command: str = "GO-FRWD") -> Process:
+def navigator(ctx: Context, *, period: float = 1.0, command: str | None = None) -> Process:
     """The simple navigator of experiment 1: it "always sends the command GO-FRWD".
 
     Every ``period`` seconds, whatever the broadcast state, it takes its decision time and
-    sends ``GO-FRWD 0`` (keep moving forward). It never looks at the state or the sensors:
-    that a GO-FRWD does not cut a turn of collision avoidance short is the server's doing
-    (the running motion's priority is held, :mod:`des_robot.runtime.server`), and that it
-    is refused in FAULT the controller's.
+    sends ``command 0`` (keep moving forward): by default the command the robot binds to
+    ``forward`` (GO-FRWD on the LABMATE). It never looks at the state or the sensors: that
+    a forward command does not cut a turn of collision avoidance short is the server's
+    doing (the running motion's priority is held, :mod:`des_robot.runtime.server`), and
+    that it is refused in a fault state the controller's.
     """
+    if command is None:
+        command = ctx.bound("forward")
     due = ctx.env.now
     while True:
         yield ctx.decide()
@@ -257,30 +230,33 @@ def free_direction(ranges: np.ndarray, angles: np.ndarray, desired: float, *,
     return float((angles[int(diff.argmin())] + math.pi) % (2 * math.pi) - math.pi)
 
 
-def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float = 0.5,
+def goal_directed(ctx: Context, goal: tuple[float, float], *, reach: float = 0.5,
                   tolerance: float = math.radians(20.0), period: float = 4.0,
                   step: float | None = None,
                   on_goal: Callable[[float], None] | None = None) -> Process:
     """The goal-directed client of experiment 2: updates the direction towards ``goal``.
 
-    Every ``period`` seconds it asks for the position with GET-POSITION (through the
-    server, like any command). Within ``reach`` metres of the goal it sends STOP, calls
-    ``on_goal(t)`` and ends. Otherwise, when the goal's bearing is more than ``tolerance``
-    (rad) off the heading, it sends the turn that points the robot at the goal (at most
-    ``step`` rad of it, when given). That is all
-    it does: it never reads the sonar and never sends GO-FRWD (the navigator moves the
-    robot). Avoiding the obstacles on the way is left to collision avoidance, whose higher
-    priority the server holds while its reaction runs (the paper's "burden" lifted).
+    Every ``period`` seconds it asks for the position with the command the robot binds to
+    ``get-position`` (GET-POSITION on the LABMATE; through the server, like any command).
+    Within ``reach`` metres of the goal it sends the ``stop`` command, calls ``on_goal(t)``
+    and ends. Otherwise, when the goal's bearing is more than ``tolerance`` (rad) off the
+    heading, it sends the ``turn-left`` or ``turn-right`` command that points the robot at
+    the goal (at most ``step`` rad of it, when given). That is all it does: it never reads
+    the sonar and never drives forward (the navigator moves the robot). Avoiding the
+    obstacles on the way is left to collision avoidance, whose higher priority the server
+    holds while its reaction runs (the paper's "burden" lifted).
     """
     gx, gy = goal
+    where, halt = ctx.bound("get-position"), ctx.bound("stop")
+    left, right = ctx.bound("turn-left"), ctx.bound("turn-right")
     while True:
-        pos: Position | None = yield from ctx.ask("GET-POSITION")
+        pos: Position | None = yield from ctx.ask(where)
         if pos is None:  # cleared in favour of another command: try again shortly
             yield ctx.env.timeout(period / 4)
             continue
         dist = math.hypot(gx - pos.x, gy - pos.y)
         if dist <= reach:
-            ctx.send("STOP")
+            ctx.send(halt)
             if on_goal is not None:
                 on_goal(ctx.env.now)
             return
@@ -288,7 +264,7 @@ def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float
         bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
         yield ctx.decide()
         if abs(bearing) > tolerance:
-            name = "TURN-LEFT" if bearing > 0 else "TURN-RIGHT"
+            name = left if bearing > 0 else right
             turn = abs(bearing) if step is None else min(abs(bearing), step)
             ctx.send(ctx.commands.make(name, round(math.degrees(turn), 3)))
         yield ctx.env.timeout(period)
