@@ -19,7 +19,7 @@ def test_a_reaction_checks_its_own_shape():
         Reaction("t", right="d_right")
     with pytest.raises(DeclarationError, match=r"unknown field 'ahaed' \(did you mean 'ahead'"):
         Reaction("t", ahaed={"FORWARD": "d_frwd"})  # type: ignore[call-arg]
-    with pytest.raises(DeclarationError, match="Reaction.table must be a table name"):
+    with pytest.raises(DeclarationError, match=r"Reaction\.table must be a table name"):
         Reaction("")
     with pytest.raises(DeclarationError, match=r"ahead\['FORWARD'\] must map a state name"):
         Reaction("t", ahead={"FORWARD": 3})  # type: ignore[dict-item]

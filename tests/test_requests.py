@@ -165,16 +165,21 @@ def test_a_vanishing_approach_is_dropped_with_its_turns():
 
 
 def test_commands_use_the_models_units(labmate):
-    go = command_for(Action("go", 1.0, (1,)), labmate.commands)
+    bound = labmate.robot.bindings
+    go = command_for(Action("go", 1.0, (1,)), labmate.commands, bound)
     assert go.name == "GO-FRWD"
     assert go.arg == pytest.approx(1.0 / 0.0254)
     assert go.si == \
         pytest.approx(1.0)
-    right = command_for(Action("turn", -math.radians(30), (1,)), labmate.commands)
+    right = command_for(Action("turn", -math.radians(30), (1,)), labmate.commands, bound)
     assert (right.name, right.arg) == ("TURN-RIGHT", pytest.approx(30.0))
-    assert command_for(Action("go", 1e-4, (1,)), labmate.commands) is None
+    assert command_for(Action("go", 1e-4, (1,)), labmate.commands, bound) is None
     with pytest.raises(ValueError, match="read sensor \\+0 is not a motion"):
-        command_for(Action("read", 0.0, (1,)), labmate.commands)
+        command_for(Action("read", 0.0, (1,)), labmate.commands, bound)
+    # the commands are the ones the robot binds: no binding, no command
+    with pytest.raises(ValueError, match="the robot binds no command to 'backward'"):
+        command_for(Action("go", -1.0, (1,)), labmate.commands,
+                    {c: a for c, a in bound.items() if a != "backward"})
 
 
 # -- readings and their fusion ------------------------------------------------------------

@@ -127,7 +127,7 @@ class Model:
     parameters: Mapping[str, Any] = field(default_factory=dict)
     robot: Robot | None = None
     wiring: Mapping[str, Mapping[str, Feed | str]] = field(default_factory=dict)
-    reactions: Mapping[str, Reaction | str] = field(default_factory=dict)
+    reactions: Reactions = field(default_factory=lambda: Reactions({}))
     supervisors: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -260,7 +260,7 @@ class Model:
 
     def _reaction_problems(self) -> list[str]:
         """Normalise ``reactions`` to :class:`Reactions` and check its names."""
-        given = self.reactions
+        given: Any = self.reactions
         if isinstance(given, Reactions):
             given = given.declarations()
         if not isinstance(given, Mapping):

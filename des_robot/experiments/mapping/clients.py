@@ -14,12 +14,14 @@ from typing import Any
 import numpy as np
 import simpy
 
+from des_robot.core.model import Model
 from des_robot.experiments.mapping.grid import OccupancyGrid
 from des_robot.geometry import FiringSchedule, Pose, SonarRing
-from des_robot.runtime.context import ClientContext
+from des_robot.runtime.clients import StateLog
+from des_robot.runtime.context import Context
 from des_robot.runtime.messages import Position
 
-__all__ = ["SIDES", "firing_poses", "map_builder", "monitor"]
+__all__ = ["SIDES", "firing_poses", "map_builder", "monitor", "straight_speeds"]
 
 Process = Generator[simpy.Event, Any, None]
 
@@ -27,7 +29,25 @@ SIDES: Mapping[str, str] = {"LS-FRWD": "ahead", "LS-BKWD": "behind", "LS-LEFT": 
                             "LS-RIGHT": "on the right"}
 """Where each of the paper's logical sensors looks, for the monitor's messages."""
 
-_SPEED = {"FORWARD": 1.0, "BACKWARD": -1.0, "IDLE": 0.0}
+_SIGN = {"forward": 1.0, "backward": -1.0}
+
+
+def straight_speeds(model: Model) -> dict[str, float]:
+    """The sign of the robot's speed in its rest and straight-motion states, from the model.
+
+    The rest state is 0; the state the command bound to ``forward`` (``backward``) leads to
+    from rest is +1 (-1): for the LABMATE ``{"IDLE": 0.0, "FORWARD": 1.0, "BACKWARD": -1.0}``.
+    """
+    rest = model.rest_state
+    out = {rest: 0.0}
+    if model.robot is None:
+        return out
+    for action, sign in _SIGN.items():
+        cmd = model.robot.command_for(action)
+        target = model.automaton.next_state(rest, cmd) if cmd is not None else None
+        if target is not None and target != rest:
+            out[target] = sign
+    return out
 
 
 def firing_poses(pos: Position, v: float, t_scan: float, schedule: FiringSchedule
@@ -47,18 +67,23 @@ def firing_poses(pos: Position, v: float, t_scan: float, schedule: FiringSchedul
     return out
 
 
-def map_builder(ctx: ClientContext, grid: OccupancyGrid, *, ring: SonarRing,
+def map_builder(ctx: Context, grid: OccupancyGrid, *, ring: SonarRing,
                 schedule: FiringSchedule, v_r: float, batch: int = 8,
-                margin: float = 0.01) -> Process:
+                margin: float = 0.01, speeds: Mapping[str, float] | None = None) -> Process:
     """A general controller that builds ``grid`` from the raw ring (dumb sensors).
 
-    After every scan it asks for the position (GET-POSITION, through the server like any
-    command) and works out where each firing group was, from the robot's straight motion
-    (its speed ``v_r`` and the broadcast state). Scans taken while the robot turned, or
-    while a command changed its motion, are skipped: their poses are not known well
-    enough. Each used scan is a ``map_scan`` trace record (firing poses and ranges), and
-    every ``batch`` scans are integrated into the grid.
+    After every scan it asks for the position (with the command the robot binds to
+    ``get-position``, through the server like any command) and works out where each firing
+    group was, from the robot's straight motion (its speed ``v_r`` and the broadcast
+    state). Scans taken while the robot turned, or while a command changed its motion, are
+    skipped: their poses are not known well enough. Each used scan is a ``map_scan`` trace
+    record (firing poses and ranges), and every ``batch`` scans are integrated into the
+    grid. ``speeds`` maps the rest and straight-motion states to the sign of the speed
+    (:func:`straight_speeds` of the model); when not given, the client learns them from
+    the broadcasts it hears (:class:`~des_robot.runtime.clients.StateLog`).
     """
+    log = StateLog(ctx) if speeds is None else None
+    query = ctx.bound("get-position")
     pending: list[tuple[list[Pose], np.ndarray]] = []
     groups = [tuple(int(i) for i in g) for g in schedule.groups]
     ctx.trace.emit(ctx.env.now, "map_start", client=ctx.name, **grid.settings())
@@ -68,15 +93,16 @@ def map_builder(ctx: ClientContext, grid: OccupancyGrid, *, ring: SonarRing,
         ranges = ctx.ring()
         quiet_since = t_scan - schedule.cycle - margin
         state = ctx.state
-        if state not in _SPEED or _changed(ctx, quiet_since):
+        sign = _sign(ctx, state, speeds, log)
+        if sign is None or _changed(ctx, quiet_since):
             continue
-        pos: Position | None = yield from ctx.ask("GET-POSITION")
+        pos: Position | None = yield from ctx.ask(query)
         if pos is None or ctx.state != state or _changed(ctx, quiet_since):
             continue
         # integrate exactly what the trace keeps (poses to 1e-9, ranges to the mm), so that
         # the map rebuilt from the trace is this very map
         poses = [Pose(*(round(v, 9) for v in (p.x, p.y, p.heading)))
-                 for p in firing_poses(pos, _SPEED[state] * v_r, t_scan, schedule)]
+                 for p in firing_poses(pos, sign * v_r, t_scan, schedule)]
         ranges = np.round(ranges, 3)
         ctx.trace.emit(ctx.env.now, "map_scan", scan=t_scan,
                        poses=[[p.x, p.y, p.heading] for p in poses], ranges=ranges.tolist())
@@ -86,7 +112,18 @@ def map_builder(ctx: ClientContext, grid: OccupancyGrid, *, ring: SonarRing,
             pending = []
 
 
-def _changed(ctx: ClientContext, since: float) -> bool:
+def _sign(ctx: Context, state: str, speeds: Mapping[str, float] | None,
+          log: StateLog | None) -> float | None:
+    """The sign of the speed in ``state``: given, or learned; ``None`` when not straight."""
+    if speeds is not None:
+        return speeds.get(state)
+    if state == ctx.rest:
+        return 0.0
+    assert log is not None
+    return _SIGN.get(log.motion(state) or "")
+
+
+def _changed(ctx: Context, since: float) -> bool:
     """Whether any other client's command (or the robot's DONE/BUMP) was broadcast since."""
     return any(t >= since for sender, t in ctx.heard.items() if sender != ctx.name)
 
@@ -107,7 +144,7 @@ def integrate(grid: OccupancyGrid, ring: SonarRing, groups: Sequence[Sequence[in
                        y_max=ring.y_max)
 
 
-def monitor(ctx: ClientContext, *, sensors: Mapping[str, str] = SIDES) -> Process:
+def monitor(ctx: Context, *, sensors: Mapping[str, str] = SIDES) -> Process:
     """A monitoring process that listens to intelligent sensors only and never commands.
 
     After every scan it takes each logical sensor's event (close/far through T, with the

@@ -16,7 +16,7 @@ ring as a dumb sensor's raw data. Trace records (see ``docs/experiments34.md``):
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Generator, Sequence
+from collections.abc import Callable, Collection, Generator, Sequence
 from typing import Any
 
 import simpy
@@ -37,7 +37,8 @@ from des_robot.experiments.tolerance import (
     measurement_time,
 )
 from des_robot.geometry import Pose
-from des_robot.runtime.context import ClientContext
+from des_robot.runtime.clients import StateLog
+from des_robot.runtime.context import Context
 from des_robot.runtime.messages import Position
 
 __all__ = ["measure", "request_client"]
@@ -64,7 +65,7 @@ def _step_dict(step: Step) -> dict[str, Any]:
     return {"step": "turn", "angle": step.angle}
 
 
-def _transducers(ctx: ClientContext, req: Request, n: int) -> tuple[int, ...]:
+def _transducers(ctx: Context, req: Request, n: int) -> tuple[int, ...]:
     if isinstance(req.sensor, int):
         if req.sensor >= n:
             raise ValueError(f"{req.describe()}: transducer {req.sensor} is not on the ring "
@@ -76,7 +77,7 @@ def _transducers(ctx: ClientContext, req: Request, n: int) -> tuple[int, ...]:
     return ctx.sensors[req.sensor].sensors
 
 
-def _read(ctx: ClientContext, rig: Rig, transducers: Sequence[int], after: float) -> Gen:
+def _read(ctx: Context, rig: Rig, transducers: Sequence[int], after: float) -> Gen:
     """Wait for a firing of each transducer at or after ``after``; ``{k: (y, fired)}``."""
     env = ctx.env
     echo = max(rig.next_echo(k, after) for k in transducers)
@@ -90,22 +91,24 @@ def _truth(rig: Rig, fired: float, k: int) -> tuple[float, float] | None:
     return None if rig.oracle is None else rig.oracle.point(fired, k)
 
 
-def _motion(ctx: ClientContext, rig: Rig, req: Request, act: Action, before: Position) -> Gen:
+def _motion(ctx: Context, rig: Rig, req: Request, act: Action, before: Position,
+            faults: Collection[str]) -> Gen:
     """Carry out a turn or a drive; returns ``(commands, status)`` or raises :class:`_Lost`."""
-    cmd = command_for(act, ctx.commands)
+    cmd = command_for(act, ctx.commands, ctx.actions)
     if cmd is None:
         return [], "skipped: below the robot's resolution"
     sent = []
     for _ in range(_STEP_TRIES):
         sent.append(str(cmd))
         status, detail = yield from execute(ctx, cmd, duration(cmd, rig.params.v_r,
-                                                              rig.params.w_r))
+                                                              rig.params.w_r, ctx.actions),
+                                            faults=faults)
         if status == "done":
             return sent, "done"
         if status == "cleared" and detail.startswith("query "):
             continue  # a query won the window: nothing moved, send it again
         if status in ("cleared", "refused", "unknown"):
-            ok = yield from rest(ctx)
+            ok = yield from rest(ctx, faults=faults)
             now = (yield from where(ctx))[0] if ok else None
             if now is not None and not moved(before, now) and status != "refused":
                 continue  # lost, but the robot is where the plan left it: send it again
@@ -115,12 +118,12 @@ def _motion(ctx: ClientContext, rig: Rig, req: Request, act: Action, before: Pos
                 retry=True)
 
 
-def _attempt(ctx: ClientContext, req: Request, rig: Rig, attempt: int, t_request: float
-             ) -> Gen:
+def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: float,
+             faults: Collection[str]) -> Gen:
     env, ring, trace = ctx.env, rig.ring, ctx.trace
     t_start = env.now
-    if not (yield from rest(ctx)):
-        fault = ctx.state == "FAULT"
+    if not (yield from rest(ctx, faults=faults)):
+        fault = ctx.state in faults
         raise _Lost(f"{req.describe()}: the robot is not at rest (state {ctx.state})",
                     retry=not fault, cause="fault" if fault else "lost")
     group = _transducers(ctx, req, ring.n)
@@ -130,7 +133,7 @@ def _attempt(ctx: ClientContext, req: Request, rig: Rig, attempt: int, t_request
     pose, why = yield from where(ctx)
     if pose is None:
         raise _Lost(f"{req.describe()}: no position: {why}", retry=True)
-    if ctx.state != "IDLE":
+    if ctx.state != ctx.rest:
         raise _Lost(f"{req.describe()}: the robot started moving (state {ctx.state}) during "
                     "the first reading", retry=True)
     readings = [Reading(Frame.of(ring, _pose(pose), k), y0, k, fired0)]
@@ -176,7 +179,7 @@ def _attempt(ctx: ClientContext, req: Request, rig: Rig, attempt: int, t_request
             if n < len(actions) - 1:
                 yield ctx.decide()
             continue
-        sent, status = yield from _motion(ctx, rig, req, act, pose)
+        sent, status = yield from _motion(ctx, rig, req, act, pose, faults)
         trace.emit(env.now, "plan_step", request=req.label or req.describe(), attempt=attempt,
                    index=n, steps=list(act.steps), action=act.kind, started=began,
                    amount=act.amount, commands=sent, status=status)
@@ -194,7 +197,7 @@ def _pose(pos: Position) -> Pose:
     return Pose(pos.x, pos.y, pos.heading)
 
 
-def _still(ctx: ClientContext, pose: Position, what: str) -> Gen:
+def _still(ctx: Context, pose: Position, what: str) -> Gen:
     """Raise :class:`_Lost` if another client moved the robot since ``pose`` was taken.
 
     Cheap when nothing was broadcast since; otherwise one GET-POSITION settles it.
@@ -211,7 +214,7 @@ def _dist(a: tuple[float, float] | None, b: tuple[float, float]) -> float | None
     return None if a is None else math.hypot(a[0] - b[0], a[1] - b[1])
 
 
-def _record(ctx: ClientContext, req: Request, the_plan: Plan, claim: Claim,
+def _record(ctx: Context, req: Request, the_plan: Plan, claim: Claim,
             readings: list[Reading], truths: list[tuple[float, float] | None], attempt: int,
             t_start: float, t_request: float, expected: float) -> dict[str, Any]:
     env = ctx.env
@@ -239,19 +242,20 @@ def _record(ctx: ClientContext, req: Request, the_plan: Plan, claim: Claim,
         readings=[[r.transducer, r.y, r.fired] for r in readings])
 
 
-def measure(ctx: ClientContext, req: Request, rig: Rig) -> Gen:
+def measure(ctx: Context, req: Request, rig: Rig, *, faults: Collection[str] = ()) -> Gen:
     """Carry out one request; return its ``measure`` record, or ``None`` if it failed.
 
     Use as ``record = yield from measure(ctx, request, rig)``. A step lost to another client
     (cleared, interrupted, refused) after the robot moved starts the request again from a
     new reading, up to ``request.retries`` times; a request that cannot be planned, or a
-    fault, fails at once. Each retry and the final failure are trace records.
+    fault (the robot in one of ``faults``, or stopped by its bumper), fails at once. Each
+    retry and the final failure are trace records.
     """
     t_request = ctx.env.now
     ctx.trace.emit(t_request, "request", **req.as_dict())
     for attempt in range(req.retries + 1):
         try:
-            record = yield from _attempt(ctx, req, rig, attempt, t_request)
+            record = yield from _attempt(ctx, req, rig, attempt, t_request, faults)
             return record
         except _Lost as lost:
             if lost.retry and attempt < req.retries:
@@ -264,17 +268,22 @@ def measure(ctx: ClientContext, req: Request, rig: Rig) -> Gen:
     return None  # pragma: no cover - the loop always returns
 
 
-def request_client(ctx: ClientContext, requests: Sequence[Request], rig: Rig, *,
-                   pause: float = 0.5, on_done: Callable[[float], None] | None = None
+def request_client(ctx: Context, requests: Sequence[Request], rig: Rig, *,
+                   pause: float = 0.5, on_done: Callable[[float], None] | None = None,
+                   faults: Collection[str] | None = None
                    ) -> Generator[simpy.Event, Any, None]:
     """A client that carries out ``requests`` one after another, ``pause`` seconds apart.
 
     ``on_done(t)`` is called when the last one has been answered or has failed (for
     example ``Simulation.goal_reached``, to end a run whose goal is the requests).
+    ``faults`` are the model's fault states (:attr:`~des_robot.core.model.Model.
+    fault_states`); when not given, the client learns them from the broadcasts it hears
+    (:class:`~des_robot.runtime.clients.StateLog`).
     """
+    known = StateLog(ctx).faults if faults is None else frozenset(faults)
     for i, req in enumerate(requests):
         if i:
             yield ctx.env.timeout(pause)
-        yield from measure(ctx, req, rig)
+        yield from measure(ctx, req, rig, faults=known)
     if on_done is not None:
         on_done(ctx.env.now)

@@ -1,4 +1,4 @@
-"""From a plan's steps to robot actions and LABMATE commands (inches and degrees).
+"""From a plan's steps to robot actions and the robot's commands (in their own units).
 
 The planner's steps assume the sensor in use faces the robot's heading. On the LABMATE's
 ring no transducer does (transducer ``i`` looks ``7.5 + 15 i`` degrees off the heading), so a
@@ -9,6 +9,7 @@ Turns that follow one another are merged into one.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Literal
 
@@ -18,7 +19,7 @@ from des_robot.experiments.tolerance import Move, Plan, Read, Turn
 __all__ = ["MIN_MOVE", "MIN_TURN", "Action", "command_for", "compile_plan"]
 
 MIN_MOVE = 1e-3
-"""Moves shorter than this (m) are skipped: GO-FRWD 0 would mean "until further notice"."""
+"""Moves shorter than this (m) are skipped: a drive of 0 would mean "until further notice"."""
 MIN_TURN = math.radians(0.01)
 """Turns smaller than this (rad) are skipped."""
 
@@ -104,8 +105,18 @@ def compile_plan(plan: Plan, offset: float) -> list[Action]:
     return _merge(actions)
 
 
-def command_for(action: Action, commands: CommandSet) -> Command | None:
+def command_for(action: Action, commands: CommandSet, bindings: Mapping[str, str]
+                ) -> Command | None:
     """The command that carries out a motion action, in the model's units; ``None`` if too small.
+
+    ``bindings`` maps each command to the drive action the robot binds it to
+    (``Robot.bindings``, or ``ctx.actions`` in a client): a drive is the command bound to
+    ``forward`` or ``backward``, a turn the one bound to ``turn-left`` or ``turn-right``.
+
+    Raises
+    ------
+    ValueError
+        If ``action`` is a reading, or the robot binds no command to the drive action.
 
     Examples
     --------
@@ -114,9 +125,11 @@ def command_for(action: Action, commands: CommandSet) -> Command | None:
     ...                  CommandSpec("GO-BKWD", Arg("d", "in")),
     ...                  CommandSpec("TURN-LEFT", Arg("a", "deg")),
     ...                  CommandSpec("TURN-RIGHT", Arg("a", "deg"))])
-    >>> str(command_for(Action("go", 0.254, (1,)), cs))
+    >>> bound = {"GO-FRWD": "forward", "GO-BKWD": "backward", "TURN-LEFT": "turn-left",
+    ...          "TURN-RIGHT": "turn-right"}
+    >>> str(command_for(Action("go", 0.254, (1,)), cs, bound))
     'GO-FRWD 10'
-    >>> str(command_for(Action("turn", -math.pi / 2, (1,)), cs))
+    >>> str(command_for(Action("turn", -math.pi / 2, (1,)), cs, bound))
     'TURN-RIGHT 90'
     """
     if action.kind == "read":
@@ -124,11 +137,15 @@ def command_for(action: Action, commands: CommandSet) -> Command | None:
     if action.kind == "go":
         if abs(action.amount) < MIN_MOVE:
             return None
-        name = "GO-FRWD" if action.amount > 0 else "GO-BKWD"
+        drive = "forward" if action.amount > 0 else "backward"
     else:
         if abs(action.amount) < MIN_TURN:
             return None
-        name = "TURN-LEFT" if action.amount > 0 else "TURN-RIGHT"
+        drive = "turn-left" if action.amount > 0 else "turn-right"
+    name = next((c for c, a in bindings.items() if a == drive), None)
+    if name is None:
+        raise ValueError(f"{action.describe()}: the robot binds no command to {drive!r} "
+                         f"(Robot.bindings)")
     spec = commands[name]
     factor = spec.arg.si_factor if spec.arg is not None else 1.0
     return commands.make(name, abs(action.amount) / factor)
