@@ -21,6 +21,7 @@ from des_robot.experiments.mapping import (
     firing_poses,
     map_builder,
     monitor,
+    straight_speeds,
 )
 from des_robot.experiments.mapping.reports import grid_from_records, monitor_log
 from des_robot.experiments.run import run_scenario
@@ -103,7 +104,7 @@ def test_firing_poses_go_back_along_the_heading():
     assert firing_poses(pos, 0.0, 10.0, s)[0] == Pose(2.0, 1.0, math.pi / 2)
 
 
-def room_run(labmate, until=40.0, seed=0):
+def room_run(labmate, until=40.0, seed=0, speeds=None):
     """Collision avoidance, the navigator, a monitor and a map builder in a small room."""
     sim = Simulation(labmate, ROOM, Pose(1.0, 1.0, 0.3), [], seed=seed)
     grid = OccupancyGrid.covering(ROOM.bounds, cell=0.1, theta=sim.ring.theta)
@@ -116,9 +117,21 @@ def room_run(labmate, until=40.0, seed=0):
     sim.add_client(ClientDef(low("monitor"), monitor))
     sim.add_client(ClientDef(low("map-builder"), functools.partial(
         map_builder, grid=grid, ring=sim.ring, schedule=sim.schedule, v_r=sim.timing.v_r,
-        batch=4)))
+        batch=4, speeds=speeds)))
     sim.run(until)
     return sim, grid
+
+
+def test_the_map_builder_learns_the_straight_motions_the_model_declares(labmate):
+    assert straight_speeds(labmate) == {"IDLE": 0.0, "FORWARD": 1.0, "BACKWARD": -1.0}
+    learned, _ = room_run(labmate)
+    told, _ = room_run(labmate, speeds=straight_speeds(labmate))
+    scans = [r for r in told.trace.records if r["kind"] == "map_scan"]
+    assert scans
+    assert learned.trace.records == told.trace.records
+    # told that the robot never moves straight, it uses the scans at rest only
+    still, _ = room_run(labmate, speeds={"IDLE": 0.0})
+    assert len([r for r in still.trace.records if r["kind"] == "map_scan"]) < len(scans)
 
 
 def test_monitor_and_map_builder_never_move_the_robot(labmate):

@@ -14,6 +14,7 @@ from des_robot.experiments.mapping.clients import (
     integrate,
     map_builder,
     monitor,
+    straight_speeds,
 )
 from des_robot.experiments.mapping.grid import OccupancyGrid
 
@@ -26,5 +27,6 @@ __all__ = [
     "integrate",
     "map_builder",
     "monitor",
+    "straight_speeds",
     "truth",
 ]
