@@ -21,7 +21,7 @@ give both left and right, or neither (got left='d_left', right=None)
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -91,7 +91,8 @@ class Reaction:
             return None
         return (self.left, self.right)
 
-    def problems(self, tables: Mapping[str, Any], states: Any, client: str) -> list[str]:
+    def problems(self, tables: Mapping[str, Any], states: Collection[str], client: str
+                 ) -> list[str]:
         """What is wrong with this declaration in a model with ``tables`` and ``states``.
 
         ``tables`` maps a name to a :class:`~des_robot.core.table.DecisionTable` and

@@ -275,6 +275,8 @@ def _roles(model: Model, table: str, client: str, sides: tuple[str, str] | None,
     ValueError
         Naming the client, the table and the name that is not an input (or state) of it.
     """
+    where = ("the recipe's arguments" if sides is not None or ahead is not None else
+             "the model's reactions")
     declared = _reaction_for(model, client, table)
     if sides is None and declared is not None:
         sides = declared.sides
@@ -285,8 +287,6 @@ def _roles(model: Model, table: str, client: str, sides: tuple[str, str] | None,
                          f"input, got {ahead!r}")
     inputs = set(model.inputs_of(table))
     states = set(model.tables[table].domains.get("state", ()))
-    where = ("the recipe's arguments" if sides is not None or ahead else
-             "the model's reactions")
     problems = []
     if sides is not None:
         if len(sides) != 2:

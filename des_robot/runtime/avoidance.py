@@ -34,12 +34,15 @@ BALANCE_BY = ("row", "answer")
 _WHO = "collision avoidance"
 
 
-def _positive(value: Any, what: str, unit: str) -> None:
-    if value is None:
+def _number(value: Any, what: str, unit: str, *, least: float = 0.0, strict: bool = True,
+            optional: bool = True) -> None:
+    """Raise unless ``value`` is a finite number above ``least`` (or ``None``, if optional)."""
+    if value is None and optional:
         return
     if isinstance(value, bool) or not isinstance(value, (int, float)) \
-            or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{_WHO}: {what} must be a finite number of {unit} > 0 or None, "
+            or not math.isfinite(value) or value < least or (strict and value == least):
+        rule = f"{'>' if strict else '>='} {least:g}" + (" or None" if optional else "")
+        raise ValueError(f"{_WHO}: {what} must be a finite number of {unit} {rule}, "
                          f"got {value!r}")
 
 
@@ -131,18 +134,12 @@ class AvoidanceConfig:
         _names(self.inputs, "inputs")
         if not isinstance(self.mirror, bool):
             raise ValueError(f"{_WHO}: mirror must be True or False, got {self.mirror!r}")
-        _positive(self.angle, "angle", "degrees")
-        _positive(self.ahead_angle, "ahead_angle", "degrees")
-        _positive(self.straight, "straight", "the command's unit")
-        _positive(self.reply_timeout, "reply_timeout", "seconds")
-        if self.reply_timeout is None:
-            raise ValueError(f"{_WHO}: reply_timeout must be a number of seconds > 0")
-        _positive(self.open_free, "open_free", "metres")
-        if self.open_side is not None and (
-                isinstance(self.open_side, bool) or not isinstance(self.open_side, (int, float))
-                or not math.isfinite(self.open_side) or self.open_side < 0):
-            raise ValueError(f"{_WHO}: open_side must be a finite number of metres >= 0 or "
-                             f"None, got {self.open_side!r}")
+        _number(self.angle, "angle", "degrees")
+        _number(self.ahead_angle, "ahead_angle", "degrees")
+        _number(self.straight, "straight", "the command's unit")
+        _number(self.reply_timeout, "reply_timeout", "seconds", optional=False)
+        _number(self.open_side, "open_side", "metres", strict=False)
+        _number(self.open_free, "open_free", "metres")
         if self.balance_by not in BALANCE_BY:
             raise ValueError(f"{_WHO}: balance_by {self.balance_by!r} must be one of "
                              f"{list(BALANCE_BY)!r}")

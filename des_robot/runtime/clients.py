@@ -44,8 +44,11 @@ class StateLog:
     state that a command bound to a drive action was broadcast in, away from rest, is that
     action's motion state (the LABMATE's FORWARD, announced by GO-FRWD, is ``forward``'s);
     a state the robot's own event (sender :data:`ROBOT`: a bumper) left it in, away from
-    rest, is a fault state. Make it when the client starts: it watches every broadcast from
-    then on, in a process of its own that touches nothing but itself.
+    rest, is a fault state (a motion's end leaves the robot at rest, as the LABMATE's and
+    the Scout's automata have it). Make it when the client starts: it watches every
+    broadcast from then on, in a process of its own that touches nothing but itself (the
+    run's events and trace stay as they were). A client given these states from the model
+    does not need it.
     """
 
     def __init__(self, ctx: Context) -> None:
