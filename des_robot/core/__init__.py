@@ -16,6 +16,7 @@ from des_robot.core.commands import Arg, Command, CommandSet, CommandSpec
 from des_robot.core.interpretation import Band, Bands, BandTracker
 from des_robot.core.loader import load_checks, load_file, load_model
 from des_robot.core.model import Model
+from des_robot.core.reaction import Reaction
 from des_robot.core.sensors import (
     ClientKind,
     ClientSpec,
@@ -50,6 +51,7 @@ __all__ = [
     "Model",
     "NoCommand",
     "OneOf",
+    "Reaction",
     "Row",
     "State",
     "assert_check",
