@@ -18,9 +18,9 @@ from pathlib import Path
 import pytest
 
 from des_robot.core.loader import load_model
-from des_robot.experiments.build import build_simulation
+from des_robot.experiments.build import build_simulation, prepare
 from des_robot.experiments.resolve import Overrides, resolve
-from des_robot.experiments.scenario import load_scenario, prepare
+from des_robot.experiments.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 RENAMED = {

@@ -21,7 +21,7 @@ from des_robot.geometry import Pose
 from des_robot.geometry.robot import robot_of
 from des_robot.runtime.controller import Controller
 from des_robot.runtime.driver import Driver
-from des_robot.runtime.messages import Broadcast
+from des_robot.runtime.messages import ROBOT, Broadcast
 from des_robot.runtime.options import RunOptions
 from des_robot.runtime.params import Timing
 from des_robot.runtime.server import Server
@@ -74,7 +74,7 @@ class Arbiter:
     # -- the robot's events --------------------------------------------------------------
     def broadcast_event(self, name: str) -> None:
         """Tell every client that the robot's own event ``name`` stepped the automaton."""
-        self.server.broadcast(Broadcast(Command(name), "robot", self.controller.state,
+        self.server.broadcast(Broadcast(Command(name), ROBOT, self.controller.state,
                                         self.env.now))
 
     def done(self) -> None:

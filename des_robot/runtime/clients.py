@@ -13,9 +13,9 @@ from des_robot.core.commands import Command
 from des_robot.core.table import DecisionTable, OneOf
 from des_robot.runtime.avoidance import AvoidanceConfig
 from des_robot.runtime.context import Context
-from des_robot.runtime.messages import Broadcast, Position
+from des_robot.runtime.messages import Position
 
-__all__ = ["ROBOT", "TURNS", "StateLog", "Sticky", "avoid_collisions", "goal_directed",
+__all__ = ["TURNS", "Sticky", "avoid_collisions", "goal_directed",
            "navigator", "table1_reaction", "turn_as"]
 
 Process = Generator[simpy.Event, Any, None]
@@ -30,61 +30,6 @@ STRAIGHT = frozenset({"forward", "backward"})
 
 DRIVES = frozenset({*STRAIGHT, *TURNS})
 """The drive actions that set the robot moving."""
-
-ROBOT = "robot"
-"""The sender of the broadcasts of the robot's own events (a motion's end, a bumper)."""
-
-
-class StateLog:
-    """What a client learns of the robot's states from the broadcasts it hears.
-
-    The model knows the rest, motion and fault states before the run
-    (:attr:`~des_robot.core.model.Model.fault_states`, the automaton's transitions); a
-    client that is not given them learns them here, as the broadcasts announce them: a
-    state that a command bound to a drive action was broadcast in, away from rest, is that
-    action's motion state (the LABMATE's FORWARD, announced by GO-FRWD, is ``forward``'s);
-    a state the robot's own event (sender :data:`ROBOT`: a bumper) left it in, away from
-    rest, is a fault state (a motion's end leaves the robot at rest, as the LABMATE's and
-    the Scout's automata have it). Make it when the client starts: it watches every
-    broadcast from then on, in a process of its own that touches nothing but itself (the
-    run's events and trace stay as they were). A client given these states from the model
-    does not need it.
-    """
-
-    def __init__(self, ctx: Context) -> None:
-        self.rest = ctx.rest
-        """The rest state (the context's)."""
-        self.motions: dict[str, str | None] = {}
-        """State -> drive action of the commands broadcast in it (``None`` if several)."""
-        self.faults: set[str] = set()
-        """The fault states the robot's own events have announced."""
-        self._ctx = ctx
-        ctx.env.process(self._watch())
-
-    def motion(self, state: str) -> str | None:
-        """The drive action ``state`` is the motion of, or ``None`` (rest, unknown, fault)."""
-        return None if state in self.faults else self.motions.get(state)
-
-    def _watch(self) -> Generator[simpy.Event, Any, None]:
-        ctx = self._ctx
-        while True:
-            msg = yield ctx.next_broadcast()
-            self._learn(msg)
-            if ctx.last_broadcast is not msg and ctx.last_broadcast is not None:
-                self._learn(ctx.last_broadcast)  # another came in the same instant
-
-    def _learn(self, msg: Broadcast) -> None:
-        if msg.state == self.rest:
-            return
-        if msg.sender == ROBOT:
-            self.faults.add(msg.state)
-            return
-        action = self._ctx.actions.get(msg.command.name)
-        if action in DRIVES:
-            known = self.motions.setdefault(msg.state, action)
-            if known != action:
-                self.motions[msg.state] = None
-
 
 def turn_as(ctx: Context, cmd: Command, *, mirror: bool = False,
             angle: float | None = None, swap: Mapping[str, str] | None = None) -> Command:

@@ -28,7 +28,8 @@ from des_robot.runtime.messages import (
 )
 from des_robot.trace.records import Trace
 
-__all__ = ["ClientContext", "Context", "SensorBus", "interpretations"]
+__all__ = ["DRIVE_ACTIONS", "ClientContext", "Context", "SensorBus", "interpretations",
+           "motion_states"]
 
 
 class SensorBus:
@@ -91,6 +92,29 @@ def _made_key(name: str, arg: Any) -> tuple[str, Any] | None:
     return None
 
 
+DRIVE_ACTIONS = ("forward", "backward", "turn-left", "turn-right")
+"""The drive actions that set the robot moving."""
+
+
+def motion_states(model: Model) -> dict[str, str]:
+    """Each state a drive command leads to from rest, with that command's drive action.
+
+    For the LABMATE ``{"FORWARD": "forward", "BACKWARD": "backward", "RIGHT": "turn-right",
+    "LEFT": "turn-left"}``: what a client needs to know of the states to tell how the robot
+    moves in the state last broadcast, asked of the model instead of assumed.
+    """
+    out: dict[str, str] = {}
+    if model.robot is None:
+        return out
+    rest = model.rest_state
+    for cmd, action in model.robot.bindings.items():
+        if action in DRIVE_ACTIONS:
+            target = model.automaton.next_state(rest, cmd)
+            if target is not None and target != rest:
+                out.setdefault(target, action)
+    return out
+
+
 def interpretations(model: Model) -> dict[str, Bands]:
     """The interpretation (T) of every logical sensor a client may read, by name.
 
@@ -126,6 +150,8 @@ class Context(Protocol):
     trace: Trace
     state: str
     rest: str
+    fault_states: tuple[str, ...]
+    motions: dict[str, str]
     actions: dict[str, str]
     last_broadcast: Broadcast | None
     heard: dict[str, float]
@@ -220,6 +246,11 @@ class ClientContext:
         """The state in which the robot is at rest and waits for a motion (the initial one)."""
         self.actions = dict(actions or {})
         """Command name -> drive action, as the model's robot binds them."""
+        self.fault_states = model.fault_states
+        """The model's fault states (the LABMATE's FAULT)."""
+        self.motions = motion_states(model)
+        """Each state a drive command leads to from rest -> its drive action
+        (:func:`motion_states`)."""
         self.last_broadcast: Broadcast | None = None
         self.heard: dict[str, float] = {}
         """Per sender, when its last executed command was broadcast."""

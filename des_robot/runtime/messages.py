@@ -8,9 +8,13 @@ from typing import Any, TypeVar
 from des_robot.core.commands import Command
 from des_robot.core.sensors import ClientKind
 
-__all__ = ["Broadcast", "CommandMsg", "LockMsg", "Notice", "Position", "Reject", "Signature"]
+__all__ = ["ROBOT", "Broadcast", "CommandMsg", "LockMsg", "Notice", "Position", "Reject",
+           "Signature"]
 
 _T = TypeVar("_T")
+
+ROBOT = "robot"
+"""The sender of the broadcasts of the robot's own events (a motion's end, a bumper)."""
 
 
 @dataclass(frozen=True)

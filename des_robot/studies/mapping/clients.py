@@ -16,7 +16,6 @@ import simpy
 
 from des_robot.core.model import Model
 from des_robot.geometry import FiringSchedule, Pose, SonarRing
-from des_robot.runtime.clients import StateLog
 from des_robot.runtime.context import Context
 from des_robot.runtime.messages import Position
 from des_robot.studies.mapping.grid import OccupancyGrid
@@ -79,10 +78,8 @@ def map_builder(ctx: Context, grid: OccupancyGrid, *, ring: SonarRing,
     skipped: their poses are not known well enough. Each used scan is a ``map_scan`` trace
     record (firing poses and ranges), and every ``batch`` scans are integrated into the
     grid. ``speeds`` maps the rest and straight-motion states to the sign of the speed
-    (:func:`straight_speeds` of the model); when not given, the client learns them from
-    the broadcasts it hears (:class:`~des_robot.runtime.clients.StateLog`).
+    (default: from the model's motion states, ``ctx.motions``; :func:`straight_speeds`).
     """
-    log = StateLog(ctx) if speeds is None else None
     query = ctx.bound("get-position")
     pending: list[tuple[list[Pose], np.ndarray]] = []
     groups = [tuple(int(i) for i in g) for g in schedule.groups]
@@ -93,7 +90,7 @@ def map_builder(ctx: Context, grid: OccupancyGrid, *, ring: SonarRing,
         ranges = ctx.ring()
         quiet_since = t_scan - schedule.cycle - margin
         state = ctx.state
-        sign = _sign(ctx, state, speeds, log)
+        sign = _sign(ctx, state, speeds)
         if sign is None or _changed(ctx, quiet_since):
             continue
         pos: Position | None = yield from ctx.ask(query)
@@ -112,15 +109,13 @@ def map_builder(ctx: Context, grid: OccupancyGrid, *, ring: SonarRing,
             pending = []
 
 
-def _sign(ctx: Context, state: str, speeds: Mapping[str, float] | None,
-          log: StateLog | None) -> float | None:
-    """The sign of the speed in ``state``: given, or learned; ``None`` when not straight."""
+def _sign(ctx: Context, state: str, speeds: Mapping[str, float] | None) -> float | None:
+    """The sign of the speed in ``state``: given, or the model's; ``None`` when not straight."""
     if speeds is not None:
         return speeds.get(state)
     if state == ctx.rest:
         return 0.0
-    assert log is not None
-    return _SIGN.get(log.motion(state) or "")
+    return _SIGN.get(ctx.motions.get(state, ""))
 
 
 def _changed(ctx: Context, since: float) -> bool:

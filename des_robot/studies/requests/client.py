@@ -31,7 +31,6 @@ from des_robot.analysis.tolerance import (
     measurement_time,
 )
 from des_robot.geometry import Pose
-from des_robot.runtime.clients import StateLog
 from des_robot.runtime.context import Context
 from des_robot.runtime.messages import Position
 from des_robot.studies.requests.compile import Action, command_for, compile_plan
@@ -276,11 +275,9 @@ def request_client(ctx: Context, requests: Sequence[Request], rig: Rig, *,
 
     ``on_done(t)`` is called when the last one has been answered or has failed (for
     example ``Simulation.goal_reached``, to end a run whose goal is the requests).
-    ``faults`` are the model's fault states (:attr:`~des_robot.core.model.Model.
-    fault_states`); when not given, the client learns them from the broadcasts it hears
-    (:class:`~des_robot.runtime.clients.StateLog`).
+    ``faults`` are the fault states to stop at (default: the model's, ``ctx.fault_states``).
     """
-    known = StateLog(ctx).faults if faults is None else frozenset(faults)
+    known = frozenset(ctx.fault_states if faults is None else faults)
     for i, req in enumerate(requests):
         if i:
             yield ctx.env.timeout(pause)

@@ -14,9 +14,8 @@ from typing import Any
 import simpy
 
 from des_robot.core.commands import Command
-from des_robot.runtime.clients import ROBOT
 from des_robot.runtime.context import Context
-from des_robot.runtime.messages import Broadcast, Notice, Position, Reject
+from des_robot.runtime.messages import ROBOT, Broadcast, Notice, Position, Reject
 
 __all__ = ["QUERY_ACTIONS", "execute", "rest", "where"]
 
