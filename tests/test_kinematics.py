@@ -22,6 +22,7 @@ from des_robot.geometry import (
     random_free_poses,
     swept,
 )
+from des_robot.geometry.kinematics import wrap_angle
 
 HALF = LABMATE.length / 2  # 0.381 m
 R = LABMATE.radius  # centre to corner
@@ -219,3 +220,17 @@ def test_random_free_poses_are_free_and_seeded():
     tiny = World("closet", shapely.box(0, 0, 0.7, 0.7))
     with pytest.raises(ValueError, match=r"found only 0 of 3 free poses in world 'closet'"):
         random_free_poses(tiny, 3, np.random.default_rng(0), max_tries=500)
+
+
+@given(st.floats(min_value=-100.0, max_value=100.0))
+def test_wrap_angle_lands_in_half_open_range_and_keeps_the_direction(angle):
+    wrapped = wrap_angle(angle)
+    assert -math.pi <= wrapped < math.pi
+    assert math.isclose(math.cos(wrapped), math.cos(angle), abs_tol=1e-9)
+    assert math.isclose(math.sin(wrapped), math.sin(angle), abs_tol=1e-9)
+
+
+def test_wrap_angle_on_an_array_is_the_scalar_wrap_elementwise():
+    angles = np.array([-7.0, -math.pi, 0.0, math.pi, 3 * math.pi / 2, 20.0])
+    assert wrap_angle(angles).tolist() == [wrap_angle(float(a)) for a in angles]
+    assert wrap_angle(math.pi) == -math.pi

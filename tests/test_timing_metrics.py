@@ -24,6 +24,7 @@ from des_robot.experiments.timing.runner import RunSpec, run
 from des_robot.experiments.timing.sensing import close_entry, ring_layout
 from des_robot.experiments.timing.stats import describe, mean_ci, t_quantile
 from des_robot.geometry import SonarRing, World
+from des_robot.geometry.kinematics import wrap_angle
 from des_robot.runtime import Timing
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -50,7 +51,7 @@ def test_each_side_gets_a_quarter_of_the_ring_symmetric_about_its_axis(labmate, 
         a = first + 2 * math.pi * np.asarray(g) / n
         mean = math.atan2(np.sin(a).sum(), np.cos(a).sum())
         assert len(g) == n // 4
-        assert abs((mean - side * math.pi / 2 + math.pi) % (2 * math.pi) - math.pi) < 1e-9
+        assert abs(wrap_angle(mean - side * math.pi / 2)) < 1e-9
 
 
 @pytest.mark.parametrize("n", [6, 0, -4, 10])

@@ -20,6 +20,7 @@ from des_robot.core.model import Model
 from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.core.table import OneOf
 from des_robot.geometry import World
+from des_robot.geometry.kinematics import wrap_angle
 from des_robot.runtime import clients as builtin
 from des_robot.runtime.system import ClientProcess, Simulation
 
@@ -341,7 +342,7 @@ def _open_order(model: Model, table: str, ahead: Mapping[str, str],
     for state, look in ahead.items():
         idx = model.sensors[wiring[look]].sensors
         a = math.atan2(sum(math.sin(axes[i]) for i in idx), sum(math.cos(axes[i]) for i in idx))
-        off = {i: (axes[i] - a + math.pi) % (2 * math.pi) - math.pi for i in side}
+        off = {i: wrap_angle(axes[i] - a) for i in side}
         ccw = sorted((i for i in side if off[i] > 0), key=lambda i: off[i])
         cw = sorted((i for i in side if off[i] < 0), key=lambda i: -off[i])
         if ccw and cw:

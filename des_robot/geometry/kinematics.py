@@ -5,7 +5,7 @@ side that either translates along its heading or rotates in place; it never driv
 :class:`Motion` is therefore a translation at signed speed ``v`` (m/s, negative = backward) or a
 rotation in place at signed angular speed ``w`` (rad/s, positive = counter-clockwise), and the
 pose during a motion has a closed form (:func:`pose_at`). Swept regions and contact times are in
-:mod:`des_robot.geometry.contact`.
+:mod:`des_robot.geometry.contact`. :func:`wrap_angle` is the package's one angle wrap.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import overload
 
 import numpy as np
 import shapely
@@ -27,7 +28,40 @@ __all__ = [
     "footprint",
     "footprints",
     "pose_at",
+    "wrap_angle",
 ]
+
+
+@overload
+def wrap_angle(angle: float) -> float: ...
+@overload
+def wrap_angle(angle: NDArray[np.float64]) -> NDArray[np.float64]: ...
+def wrap_angle(angle: float | NDArray[np.float64]) -> float | NDArray[np.float64]:
+    """An angle (rad) or an array of them wrapped into ``[-pi, pi)``.
+
+    The one angle wrap of the package: ``(angle + pi) % (2 pi) - pi``, elementwise on an
+    array. ``pi`` itself wraps to ``-pi``.
+
+    Parameters
+    ----------
+    angle : float or numpy.ndarray
+        Angle or angles in radians, any magnitude.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The same angles in ``[-pi, pi)``, of the same type as ``angle``.
+
+    Examples
+    --------
+    >>> round(wrap_angle(3 * math.pi / 2), 12)
+    -1.570796326795
+    >>> wrap_angle(math.pi) == -math.pi
+    True
+    >>> wrap_angle(np.array([0.0, 2 * math.pi + 0.5])).round(6).tolist()
+    [0.0, 0.5]
+    """
+    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 def _finite(owner: str, **values: float) -> None:

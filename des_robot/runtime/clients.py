@@ -12,6 +12,7 @@ import simpy
 from des_robot.core.commands import Command
 from des_robot.core.interpretation import Bands
 from des_robot.core.table import DecisionTable, OneOf
+from des_robot.geometry.kinematics import wrap_angle
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position
 
@@ -252,9 +253,9 @@ def free_direction(ranges: np.ndarray, angles: np.ndarray, desired: float, *,
     ok = (ranges >= clear) & (np.roll(ranges, 1) >= side) & (np.roll(ranges, -1) >= side)
     if not ok.any():
         return None
-    diff = (angles - desired + math.pi) % (2 * math.pi) - math.pi
+    diff = wrap_angle(angles - desired)
     diff = np.where(ok, np.abs(diff), np.inf)
-    return float((angles[int(diff.argmin())] + math.pi) % (2 * math.pi) - math.pi)
+    return float(wrap_angle(angles[int(diff.argmin())]))
 
 
 def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float = 0.5,
@@ -285,7 +286,7 @@ def goal_directed(ctx: ClientContext, goal: tuple[float, float], *, reach: float
                 on_goal(ctx.env.now)
             return
         bearing = math.atan2(gy - pos.y, gx - pos.x) - pos.heading
-        bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+        bearing = wrap_angle(bearing)
         yield ctx.decide()
         if abs(bearing) > tolerance:
             name = "TURN-LEFT" if bearing > 0 else "TURN-RIGHT"

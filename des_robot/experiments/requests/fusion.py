@@ -29,6 +29,7 @@ from des_robot.experiments.tolerance import (
     sideways_regions,
 )
 from des_robot.experiments.tolerance.regions import Interval, Region
+from des_robot.geometry.kinematics import wrap_angle
 
 __all__ = ["Claim", "Reading", "fuse", "split_strategy"]
 
@@ -254,7 +255,7 @@ def fuse(strategy: str, readings: Sequence[Reading], params: SonarParams, *,
         dx = a.frame.local((b.frame.x, b.frame.y))[0]
         regions = sideways_regions(params, a.y, dx, y_new)
     else:
-        phi = (b.frame.axis - a.frame.axis + math.pi) % (2 * math.pi) - math.pi
+        phi = wrap_angle(b.frame.axis - a.frame.axis)
         # the turn was planned just inside its limit; float sums must not push it across
         phi = math.copysign(min(abs(phi), max_rotation(params, a.y) * (1 - 1e-9)), phi)
         regions = rotation_regions(params, a.y, phi, y_new)

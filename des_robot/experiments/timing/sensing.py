@@ -21,6 +21,7 @@ import simpy
 from des_robot.core.interpretation import Bands
 from des_robot.core.model import Model
 from des_robot.core.sensors import LogicalSensor
+from des_robot.geometry.kinematics import wrap_angle
 from des_robot.runtime.context import ClientContext
 
 __all__ = ["IO_MODES", "SensorCosts", "ahead_sensor", "close_entry", "firing_order",
@@ -124,7 +125,7 @@ def ring_layout(n: int) -> tuple[float, tuple[tuple[int, ...], ...]]:
     sides: list[list[tuple[float, int]]] = [[] for _ in SECTORS]
     for i, a in enumerate(angles):
         side = round(float(a) / quarter) % 4
-        offset = (a - side * quarter + math.pi) % (2 * math.pi) - math.pi
+        offset = wrap_angle(a - side * quarter)
         sides[side].append((offset, i))
     return first, tuple(tuple(i for _, i in sorted(s)) for s in sides)
 
@@ -207,7 +208,7 @@ def ahead_sensor(model: Model, backward: bool = False) -> str:
     def off(ls: LogicalSensor) -> float:
         a = axes[list(ls.sensors)]
         mean = math.atan2(float(np.sin(a).sum()), float(np.cos(a).sum()))
-        return abs((mean - target + math.pi) % (2 * math.pi) - math.pi)
+        return abs(wrap_angle(mean - target))
 
     return min(model.sensors, key=lambda name: off(model.sensors[name]))
 
