@@ -17,7 +17,47 @@ __all__ = [
     "StopRun",
     "SupervisoryError",
     "SweepRefused",
+    "one_of",
 ]
+
+
+def one_of(what: str, value: object, allowed: Iterable[object], *,
+           alternative: str | None = None) -> str:
+    """The one message for a value outside the values it may take.
+
+    Every "must be one of" of the package is worded here, so that there is one wording:
+    ``"{what} {value!r} must be one of [...]"``, the allowed values in the order given (sort
+    them first if their order means nothing). A long value is cut to 60 characters.
+
+    Parameters
+    ----------
+    what : str
+        What the value is, as the user would name it (``"stale"``, ``"--format"``,
+        ``"logical sensor"``); put any subject before it (``"client 'nav': logical sensor"``).
+    value : object
+        The value given.
+    allowed : iterable
+        The values it may take.
+    alternative : str, optional
+        What else it may be that is not a value (``"a callable"``), said after the list.
+
+    Returns
+    -------
+    str
+        The message, one line, for a ``ValueError`` or a list of problems.
+
+    Examples
+    --------
+    >>> one_of("stale", "drop", ("keep", "clear"))
+    "stale 'drop' must be one of ['keep', 'clear']"
+    >>> one_of("fusion", "avg", ["max", "min"], alternative="a callable")
+    "fusion 'avg' must be one of ['max', 'min'] or a callable"
+    """
+    shown = repr(value)
+    if len(shown) > 60:
+        shown = shown[:57] + "..."
+    tail = f" or {alternative}" if alternative else ""
+    return f"{what} {shown} must be one of {list(allowed)!r}{tail}"
 
 
 class DesRobotError(Exception):

@@ -55,7 +55,7 @@ def test_check_labmate_passes_and_lists_checks(capsys):
     ("t = DecisionTable('t', inputs={'d': ('c', 'f')}, rows=[(('x',), '-')])\n",
      "d='x' is outside the domain"),
     ("t = DecisionTable('t', inputs={'d': ('c', 'f')}, rows=[((ANY,), 'JUMP')],\n"
-     "                  commands=CMDS)\n", "output command 'JUMP' is not declared"),
+     "                  commands=CMDS)\n", "output command 'JUMP' must be one of"),
     ("c = ClientSpec('nav', ClientKind.GENERAL_CONTROLLER, 12)\n",
      "priority 12 is outside 1..10"),
     ("cmd = CMDS['GO-FRWD'](-3)\n", "GO-FRWD: d must be >= 0 in, got -3"),

@@ -88,13 +88,13 @@ def test_a_failing_run_exits_1_keeping_the_finished_runs(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(("args", "pattern"), [
-    (["--vary", "speed=1"], r"--vary 'speed': unknown parameter"),
+    (["--vary", "speed=1"], r"--vary parameter 'speed' must be one of"),
     (["--vary", "sensors=8,x"], r"--vary sensors: 'x' is not a whole number"),
     (["--vary", "sensors=6,12"], r"--vary sensors=6: .*multiple of 4"),
     (["--vary", "processors=1.5"], r"'1.5' is not a whole number"),
-    (["--vary", "scheme=hybrid"], r"unknown scheme 'hybrid'; must be one of "
+    (["--vary", "scheme=hybrid"], r"scheme 'hybrid' must be one of "
                                   r"\['centralized', 'distributed'\]"),
-    (["--vary", "io=usb"], r"--vary io: unknown I/O mode 'usb'; must be one of "
+    (["--vary", "io=usb"], r"--vary io: I/O mode 'usb' must be one of "
                            r"\['serial', 'parallel'\]"),
     (["--replications", "0"], r"--replications must be >= 1, got 0"),
     (["--replications", "three"], r"--replications: 'three' is not a whole number"),

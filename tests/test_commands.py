@@ -44,7 +44,7 @@ def test_command_set():
     assert cs.make("GO-FRWD", 1).arg == 1.0
     assert [e.name for e in cs.events()] == ["GO-FRWD", "TURN-LEFT"]
     assert all(e.controllable for e in cs.events())
-    with pytest.raises(KeyError, match="unknown command 'FLY'"):
+    with pytest.raises(KeyError, match="command 'FLY' must be one of"):
         cs["FLY"]
     with pytest.raises(DeclarationError, match="declared twice"):
         CommandSet([GO, GO])

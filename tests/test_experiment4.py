@@ -53,7 +53,7 @@ def test_placements_look_squarely_at_the_wall_beside_the_corner(world, labmate):
 
 def test_placement_errors_name_the_problem(world, labmate):
     ring = ring_for(labmate)
-    with pytest.raises(ValueError, match=r"jamb must be one of \['east', 'west'\], got 'north'"):
+    with pytest.raises(ValueError, match=r"jamb 'north' must be one of \['east', 'west'\]"):
         placement(world, ring, "north", 2.0, 0.2)
     with pytest.raises(ValueError, match=r"offset 0.5 m must be in \(0, 0.3888\) m"):
         placement(world, ring, "west", 2.0, 0.5)

@@ -73,8 +73,8 @@ def test_request_fields_are_checked():
     with pytest.raises(ValueError, match=r"request for transducer 0: tolerance must be a number "
                                          r"> 0, got -0.1"):
         Request(0, tolerance=-0.1)
-    with pytest.raises(ValueError, match=r"strategies \['teleport'\] are not known: each must "
-                                         r"be one of \['repeat'"):
+    with pytest.raises(ValueError, match=r"strategies \['teleport'\] must be one of "
+                                         r"\['repeat'"):
         Request(0, tolerance=0.3, strategies=("teleport",))
     with pytest.raises(ValueError, match=r"request for LS-FRWD: min_probability must be in "
                                          r"\(0, 1\], got 0"):

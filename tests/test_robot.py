@@ -69,7 +69,7 @@ def test_differential_drive_needs_a_track_and_a_feasible_turn_rate():
     with pytest.raises(DeclarationError, match=r"exceeds what the wheels allow, 2 speed / "
                                                r"track = 1\.333"):
         Drive("differential", speed=0.2, turn_rate=2.0, track=0.3)
-    with pytest.raises(DeclarationError, match=r"Drive\.kind must be one of"):
+    with pytest.raises(DeclarationError, match=r"Drive\.kind 'tracked' must be one of"):
         Drive("tracked", speed=0.2, turn_rate=1.0)
 
 

@@ -95,7 +95,7 @@ def test_ablations_vary_the_scenarios_own_recipes():
     assert [c.name for c in ablation("no-avoidance", clients).clients] == [
         "goal-directed", "navigator"]
     assert ablation("reaction-hold", clients).hold == "reaction"
-    with pytest.raises(ValueError, match="unknown ablation 'lock'"):
+    with pytest.raises(ValueError, match="ablation 'lock' must be one of"):
         ablation("lock", clients)
     with pytest.raises(TypeError, match="custom recipe cannot be varied"):
         custom("probe", lambda ctx: iter(()), priority=5).with_args(priority=3)

@@ -75,9 +75,9 @@ def test_value_outside_domain_is_refused():
 
 
 def test_undeclared_output_command_is_refused():
-    with pytest.raises(DeclarationError, match="output command 'JUMP' is not declared"):
+    with pytest.raises(DeclarationError, match="output command 'JUMP' must be one of"):
         table([((ANY, ANY), "JUMP")])
-    with pytest.raises(DeclarationError, match="output command 'JUMP' is not declared"):
+    with pytest.raises(DeclarationError, match="output command 'JUMP' must be one of"):
         table([((ANY, ANY), Command("JUMP"))])
 
 

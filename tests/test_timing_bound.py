@@ -68,7 +68,7 @@ def test_cpu_wait_first_come_first_served():
 
 
 def test_an_unknown_scheme_has_no_bound():
-    with pytest.raises(ValueError, match=r"scheme 'mixed' has no bound; must be one of"):
+    with pytest.raises(ValueError, match=r"bounded scheme 'mixed' must be one of"):
         reaction_bound("mixed", 24, Timing(), COSTS, y_max=Y_MAX)
 
 

@@ -92,9 +92,9 @@ def test_both_schemes_read_in_the_rings_firing_order():
 
 
 def test_io_is_checked_and_varied_for_both_schemes_alike():
-    with pytest.raises(ValueError, match=r"io must be one of \('serial', 'parallel'\)"):
+    with pytest.raises(ValueError, match=r"io 'usb' must be one of \['serial', 'parallel'\]"):
         SensorCosts(io="usb")
-    with pytest.raises(ValueError, match=r"--vary io: unknown I/O mode 'usb'"):
+    with pytest.raises(ValueError, match=r"--vary io: I/O mode 'usb' must be one of"):
         parse_vary(["io=serial,usb"], schemes=["centralized"])
     axes = parse_vary(["io=serial,parallel", "scheme=centralized,distributed",
                        "sensors=8", "processors=1"], schemes=["centralized", "distributed"])

@@ -77,11 +77,11 @@ def test_the_grid_makes_every_combination_with_one_seed_per_replication(study):
 
 
 @pytest.mark.parametrize(("item", "message"), [
-    ("bogus=1", r"--vary 'bogus': unknown parameter; must be one of \['sensors'"),
+    ("bogus=1", r"--vary parameter 'bogus' must be one of \['sensors'"),
     ("sensors=8,a", r"--vary sensors: 'a' is not a whole number"),
     ("sensors=6", r"--vary sensors=6: the number of sensors must be a positive multiple of 4"),
     ("processors=-1", r"--vary processors=-1: must be >= 0"),
-    ("scheme=magic", r"--vary scheme: unknown scheme 'magic'; must be one of \['flaky'\]"),
+    ("scheme=magic", r"--vary scheme: scheme 'magic' must be one of \['flaky'\]"),
     ("sensors", r"expected NAME=V1,V2"),
     ("sensors=", r"--vary sensors: no values given"),
     ("read_time=fast", r"--vary read_time: 'fast' is not a number"),

@@ -103,7 +103,7 @@ def test_same_seed_same_result_and_bad_input_is_named():
     a = scene_frequency(P, 2.0, 0.2, "scatterers", trials=3000, seed=9)
     assert a == scene_frequency(P, 2.0, 0.2, "scatterers", trials=3000, seed=9)
     assert set(ASSUMPTIONS) == set(SCENES)
-    with pytest.raises(ValueError, match=r"scene 'fog' is unknown"):
+    with pytest.raises(ValueError, match=r"scene 'fog' must be one of"):
         scene_frequency(P, 2.0, 0.2, "fog")
     with pytest.raises(ValueError, match=r"must be below 2\*y\*tan\(theta\)"):
         scene_frequency(P, 2.0, 2.0, "union")

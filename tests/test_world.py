@@ -257,7 +257,7 @@ def test_every_problem_is_collected_into_one_error():
         ({"boundary": [[0, 0], [1, 0], [1, True]]},
          "boundary[2][1]: must be a finite number, got True"),
         ({"boundary": SQUARE, "units": "yd"},
-         "units: must be one of ['cm', 'ft', 'in', 'm', 'mm']"),
+         "units 'yd' must be one of ['cm', 'ft', 'in', 'm', 'mm']"),
         ({"boundary": SQUARE, "obstacles": {}}, "obstacles: must be a list, got dict"),
         ({"boundary": SQUARE, "poses": []}, "poses: must be an object, got list"),
         ({"boundary": [[0, 0], [2, 2], [2, 0], [0, 2]]}, "boundary is invalid: Self-intersection"),

@@ -12,7 +12,7 @@ from des_robot.cli.common import EXIT_OK, error
 from des_robot.core.loader import load_file
 from des_robot.core.model import collect
 from des_robot.diagram import FORMATS, have_dot, write
-from des_robot.errors import ModelLoadError
+from des_robot.errors import ModelLoadError, one_of
 
 __all__ = ["register"]
 
@@ -34,7 +34,7 @@ def _cmd_render(args: argparse.Namespace) -> int:
     formats = [f.strip() for part in args.format for f in part.split(",") if f.strip()]
     bad = [f for f in formats if f not in FORMATS]
     if bad:
-        return error(f"--format {bad[0]!r} must be one of {list(FORMATS)!r}")
+        return error(one_of("--format", bad[0], FORMATS))
     try:
         paths = model_files(args.model)
         # one folder per model file when rendering a folder: two files may name a table alike

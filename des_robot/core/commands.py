@@ -7,7 +7,7 @@ from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 
 from des_robot.core.automaton import Event
-from des_robot.errors import DeclarationError
+from des_robot.errors import DeclarationError, one_of
 
 __all__ = ["UNITS", "Arg", "Command", "CommandSet", "CommandSpec"]
 
@@ -106,8 +106,7 @@ class CommandSpec:
 
     def __post_init__(self) -> None:
         if self.arg is not None and self.arg.unit not in UNITS:
-            raise ValueError(f"{self.name}: unit {self.arg.unit!r} must be one of "
-                             f"{sorted(UNITS)!r}")
+            raise ValueError(one_of(f"{self.name}: unit", self.arg.unit, sorted(UNITS)))
 
     def __call__(self, value: float | None = None) -> Command:
         """Make a validated command; ``value`` is in the argument's unit."""
@@ -162,8 +161,7 @@ class CommandSet(Mapping[str, CommandSpec]):
         try:
             return self._specs[name]
         except KeyError:
-            raise KeyError(f"unknown command {name!r}; must be one of {sorted(self._specs)!r}"
-                           ) from None
+            raise KeyError(one_of("command", name, sorted(self._specs))) from None
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._specs)

@@ -33,7 +33,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any, TypeVar
 
-from des_robot.errors import DeclarationError
+from des_robot.errors import DeclarationError, one_of
 
 __all__ = [
     "ACTIONS",
@@ -228,8 +228,7 @@ class Drive:
     def __post_init__(self) -> None:
         problems: list[str] = []
         if self.kind not in DRIVE_KINDS:
-            problems.append(f"Drive.kind must be one of {list(DRIVE_KINDS)!r}, got "
-                            f"{self.kind!r}")
+            problems.append(one_of("Drive.kind", self.kind, DRIVE_KINDS))
         _need(problems, "Drive", "speed", self.speed, lambda x: x > 0, "> 0 m/s")
         _need(problems, "Drive", "turn_rate", self.turn_rate, lambda x: x > 0, "> 0 rad/s")
         _need(problems, "Drive", "stop_time", self.stop_time, lambda x: x >= 0, ">= 0 s")
@@ -473,8 +472,7 @@ class Robot:
             object.__setattr__(self, "bindings", dict(self.bindings))
             for cmd, action in self.bindings.items():
                 if action not in ACTIONS:
-                    problems.append(f"Robot.bindings[{cmd!r}]: action {action!r} must be one "
-                                    f"of {list(ACTIONS)!r}")
+                    problems.append(one_of(f"Robot.bindings[{cmd!r}]: action", action, ACTIONS))
         if problems:
             raise DeclarationError(problems, subject=str(self.name))
 
@@ -504,5 +502,5 @@ class Robot:
         ('HALT', None)
         """
         if action not in ACTIONS:
-            raise ValueError(f"action {action!r} must be one of {list(ACTIONS)!r}")
+            raise ValueError(one_of("action", action, ACTIONS))
         return next((c for c, a in self.bindings.items() if a == action), None)

@@ -12,6 +12,7 @@ import numpy as np
 from des_robot.core.commands import Command
 from des_robot.core.interpretation import Bands
 from des_robot.core.table import DecisionTable
+from des_robot.errors import one_of
 
 __all__ = [
     "FUSIONS",
@@ -103,8 +104,8 @@ class LogicalSensor:
             raise ValueError(f"logical sensor {self.name!r} groups no sensors")
         object.__setattr__(self, "_index", np.asarray(self.sensors, dtype=np.intp))
         if isinstance(self.fusion, str) and self.fusion not in FUSIONS:
-            raise ValueError(f"logical sensor {self.name!r}: fusion {self.fusion!r} must be "
-                             f"one of {sorted(FUSIONS)!r} or a callable")
+            raise ValueError(one_of(f"logical sensor {self.name!r}: fusion", self.fusion,
+                                    sorted(FUSIONS), alternative="a callable"))
 
     def read(self, physical: Sequence[float] | np.ndarray) -> float:
         """Fuse the group's readings out of the full array of physical readings."""

@@ -12,7 +12,7 @@ from typing import Any, Final, TypeAlias
 import networkx as nx
 
 from des_robot.core.commands import Command, CommandSet
-from des_robot.errors import DeclarationError, InvalidModel
+from des_robot.errors import DeclarationError, InvalidModel, one_of
 
 __all__ = [
     "ANY",
@@ -201,7 +201,7 @@ class DecisionTable:
                             f"({shape}), more than the {MAX_COMBINATIONS:,} a decision table "
                             f"may have; split it into smaller tables or merge values")
         if choice not in CHOICE_POLICIES:
-            problems.append(f"choice {choice!r} must be one of {list(CHOICE_POLICIES)!r}")
+            problems.append(one_of("choice", choice, CHOICE_POLICIES))
         self.choice = choice
         """Policy for alternatives."""
         if layout is not None and layout not in self.domains:
@@ -274,8 +274,8 @@ class DecisionTable:
             for part in names:
                 cname, _, arg = part.partition(" ")
                 if cname not in self.commands:
-                    problems.append(f"row {n}: output command {cname!r} is not declared; "
-                                    f"must be one of {sorted(self.commands)!r}")
+                    problems.append(one_of(f"row {n}: output command", cname,
+                                           sorted(self.commands)))
                     return None
                 try:
                     made.append(self.commands[cname](float(arg) if arg else None))
@@ -289,8 +289,8 @@ class DecisionTable:
             if self.commands is not None:
                 for c in named:
                     if c.name not in self.commands:
-                        problems.append(f"row {n}: output command {c.name!r} is not declared; "
-                                        f"must be one of {sorted(self.commands)!r}")
+                        problems.append(one_of(f"row {n}: output command", c.name,
+                                               sorted(self.commands)))
                         return None
             return output
         problems.append(f"row {n}: output must be a Command, NO_COMMAND, OneOf or a command "

@@ -11,6 +11,7 @@ from des_robot.diagram.dot import to_dot
 from des_robot.diagram.engine import have_dot, pipe
 from des_robot.diagram.mermaid import to_mermaid
 from des_robot.diagram.tables import table_markdown
+from des_robot.errors import one_of
 from des_robot.supervisory import Supervisor
 
 __all__ = ["FORMATS", "have_dot", "pipe", "write"]
@@ -42,7 +43,7 @@ def write(obj: Any, out_dir: str | Path, fmt: str, *, fold_queries: bool = False
         If an image format is asked for and ``dot`` is missing.
     """
     if fmt not in FORMATS:
-        raise ValueError(f"format {fmt!r} must be one of {list(FORMATS)!r}")
+        raise ValueError(one_of("format", fmt, FORMATS))
     out = Path(out_dir)
     disabled = None
     if isinstance(obj, Supervisor):

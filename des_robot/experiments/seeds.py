@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.core.sensors import ClientKind
+from des_robot.errors import one_of
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.trace.records import Trace
@@ -73,7 +74,7 @@ def ablation(name: str, clients: Sequence[ClientRecipe]) -> Variant:
         return Variant(name, [c for c in clients if c not in avoid])
     if name == "printed-table":
         return Variant(name, [c.with_args(mirror=False) if c in avoid else c for c in clients])
-    raise ValueError(f"unknown ablation {name!r}; must be one of {list(ABLATIONS)!r}")
+    raise ValueError(one_of("ablation", name, ABLATIONS))
 
 
 def _one(job: tuple[str, str, int, str | None, float | None]) -> dict[str, Any]:

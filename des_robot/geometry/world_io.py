@@ -42,6 +42,7 @@ from typing import Any
 
 from shapely import Polygon
 
+from des_robot.errors import one_of
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import InvalidWorld, Obstacle, World, _check_geometry
 
@@ -163,7 +164,7 @@ a polygon needs at least 3
         problems.append("description: must be a string")
     units = data.get("units", "m")
     if not isinstance(units, str) or units not in UNITS:
-        problems.append(f"units: must be one of {sorted(UNITS)}, got {_short(units)}")
+        problems.append(one_of("units", units, sorted(UNITS)))
         units = "m"
     scale = UNITS[units]
     boundary = _points(data.get("boundary"), "boundary", scale, problems)

@@ -21,6 +21,7 @@ from typing import Any
 
 import simpy
 
+from des_robot.errors import one_of
 from des_robot.experiments.requests.compile import Action, command_for, compile_plan
 from des_robot.experiments.requests.frames import Frame
 from des_robot.experiments.requests.fusion import Claim, Reading, fuse
@@ -71,8 +72,8 @@ def _transducers(ctx: ClientContext, req: Request, n: int) -> tuple[int, ...]:
                              f"(0..{n - 1})")
         return (req.sensor,)
     if req.sensor not in ctx.sensors:
-        raise ValueError(f"{req.describe()}: unknown logical sensor {req.sensor!r}; must be "
-                         f"one of {sorted(ctx.sensors)!r}")
+        raise ValueError(one_of(f"{req.describe()}: logical sensor", req.sensor,
+                                sorted(ctx.sensors)))
     return ctx.sensors[req.sensor].sensors
 
 

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from des_robot.core.model import Model
+from des_robot.errors import one_of
 from des_robot.experiments.requests.spec import Request
 from des_robot.experiments.requests.trial import run_request
 from des_robot.experiments.tolerance import STRATEGIES
@@ -92,7 +93,7 @@ def placement(world: World, ring: SonarRing, jamb: str, distance: float, offset:
     """
     corners = jambs(world)
     if jamb not in corners:
-        raise ValueError(f"jamb must be one of {sorted(corners)!r}, got {jamb!r}")
+        raise ValueError(one_of("jamb", jamb, sorted(corners)))
     half = distance * math.tan(ring.theta)
     if not 0 < offset < half:
         raise ValueError(f"offset {offset:g} m must be in (0, {half:.4g}) m: the corner must "

@@ -7,6 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
+from des_robot.errors import one_of
 from des_robot.experiments.tolerance import (
     STRATEGIES,
     InfeasibleRequest,
@@ -90,9 +91,11 @@ class Request:
         chosen = (self.strategies,) if isinstance(self.strategies, str) else \
             tuple(self.strategies)
         unknown = [x for x in chosen if x not in STRATEGIES]
-        if unknown or not chosen:
-            raise ValueError(f"{who}: strategies {unknown or chosen!r} are not known: each must "
-                             f"be one of {list(STRATEGIES)!r}")
+        if unknown:
+            raise ValueError(one_of(f"{who}: strategies", unknown, STRATEGIES))
+        if not chosen:
+            raise ValueError(f"{who}: strategies must not be empty: choose from "
+                             f"{list(STRATEGIES)!r}")
         object.__setattr__(self, "strategies", chosen)
         if not 0.0 < self.min_probability <= 1.0:
             raise ValueError(f"{who}: min_probability must be in (0, 1], got "

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from des_robot.errors import one_of
 from des_robot.experiments.timing.sensing import SensorCosts
 from des_robot.runtime.params import Timing
 
@@ -83,7 +84,7 @@ def reaction_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts
     0.002
     """
     if scheme not in CPU_USERS:
-        raise ValueError(f"scheme {scheme!r} has no bound; must be one of {sorted(CPU_USERS)!r}")
+        raise ValueError(one_of("bounded scheme", scheme, sorted(CPU_USERS)))
     t_m = timing.t_m(y_max)
     c, w, lat = timing.message_latency, timing.server_window, timing.server_latency
     t_d, stop, start = timing.decision_time, timing.stop_time, timing.start_time

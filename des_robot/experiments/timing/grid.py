@@ -9,6 +9,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
+from des_robot.errors import one_of
 from des_robot.experiments.timing.runner import RunSpec
 from des_robot.experiments.timing.sensing import IO_MODES, ring_layout
 from des_robot.runtime.params import Timing
@@ -72,8 +73,7 @@ def parse_vary(items: Iterable[str], *, schemes: Sequence[str]) -> dict[str, lis
         if not sep or not name:
             raise ValueError(f"--vary {item!r}: expected NAME=V1,V2,... (e.g. sensors=8,24)")
         if name not in VARIABLES:
-            raise ValueError(f"--vary {name!r}: unknown parameter; must be one of "
-                             f"{list(VARIABLES)!r}")
+            raise ValueError(one_of("--vary parameter", name, VARIABLES))
         if name in out:
             raise ValueError(f"--vary {name} is given twice; give all its values in one option")
         raw = [v.strip() for v in text.split(",") if v.strip()]
@@ -147,5 +147,5 @@ def _one_of(name: str, what: str, raw: list[str], allowed: list[str]) -> list[An
     """``raw`` if every value is in ``allowed``, else a ValueError naming the first that is not."""
     bad = [v for v in raw if v not in allowed]
     if bad:
-        raise ValueError(f"--vary {name}: unknown {what} {bad[0]!r}; must be one of {allowed!r}")
+        raise ValueError(one_of(f"--vary {name}: {what}", bad[0], allowed))
     return list(raw)

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from des_robot.core.interpretation import Bands
 from des_robot.core.sensors import ClientKind, LogicalSensor
 from des_robot.core.table import DecisionTable
+from des_robot.errors import one_of
 from des_robot.experiments.recipes import ClientRecipe, Frame, reaction_table
 from des_robot.experiments.timing.clients import (
     central_controller,
@@ -56,11 +57,11 @@ class Scheme:
     def __post_init__(self) -> None:
         bad = sorted(k for k, v in self.roles.items() if v not in ROLES)
         if bad:
-            raise ValueError(f"scheme {self.name!r}: roles of {bad!r} must be one of "
-                             f"{list(ROLES)!r}")
+            raise ValueError(one_of(f"scheme {self.name!r}: roles[{bad[0]!r}]: role",
+                                    self.roles[bad[0]], ROLES))
         if self.bound not in (None, "centralized", "distributed"):
-            raise ValueError(f"scheme {self.name!r}: bound {self.bound!r} must be one of "
-                             f"['centralized', 'distributed'] or None")
+            raise ValueError(one_of(f"scheme {self.name!r}: bound", self.bound,
+                                    ["centralized", "distributed", None]))
 
 
 def _inputs(frame: Frame, table: str | None, who: str

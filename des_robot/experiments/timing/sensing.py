@@ -21,6 +21,7 @@ import simpy
 from des_robot.core.interpretation import Bands
 from des_robot.core.model import Model
 from des_robot.core.sensors import LogicalSensor
+from des_robot.errors import one_of
 from des_robot.geometry.kinematics import wrap_angle
 from des_robot.runtime.context import ClientContext
 
@@ -52,7 +53,7 @@ class SensorCosts:
     >>> SensorCosts(io="bus")
     Traceback (most recent call last):
     ...
-    ValueError: sensor costs: io must be one of ('serial', 'parallel'), got 'bus'
+    ValueError: sensor costs: io 'bus' must be one of ['serial', 'parallel']
     """
 
     read: float = 0.002
@@ -64,7 +65,7 @@ class SensorCosts:
 
     def __post_init__(self) -> None:
         if self.io not in IO_MODES:
-            raise ValueError(f"sensor costs: io must be one of {IO_MODES!r}, got {self.io!r}")
+            raise ValueError(one_of("sensor costs: io", self.io, IO_MODES))
         bad = [f.name for f in dataclasses.fields(self) if f.name != "io"
                and (isinstance(getattr(self, f.name), bool)
                or not isinstance(getattr(self, f.name), (int, float))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable
 
+from des_robot.errors import one_of
 from des_robot.experiments.tolerance.formulas import check_reading, min_width
 from des_robot.experiments.tolerance.params import SonarParams
 from des_robot.experiments.tolerance.plans import STRATEGIES, InfeasibleRequest, Plan
@@ -83,9 +84,7 @@ def _check_strategies(strategies: Iterable[str]) -> tuple[str, ...]:
     chosen = (strategies,) if isinstance(strategies, str) else tuple(strategies)
     unknown = [s for s in chosen if s not in STRATEGIES]
     if unknown:
-        raise ValueError(
-            f"unknown strategies {unknown!r}: each must be one of {list(STRATEGIES)!r}"
-        )
+        raise ValueError(one_of("strategies", unknown, STRATEGIES))
     if not chosen:
         raise ValueError(f"strategies must not be empty: choose from {list(STRATEGIES)!r}")
     return chosen

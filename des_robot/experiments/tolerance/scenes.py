@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from des_robot.errors import one_of
 from des_robot.experiments.tolerance.formulas import half_width
 from des_robot.experiments.tolerance.params import SonarParams
 from des_robot.experiments.tolerance.sideways import sideways
@@ -128,7 +129,7 @@ def scene_frequency(params: SonarParams, y: float, dx: float, scene: str, *,
     (0.74, 0.74)
     """
     if scene not in SCENES:
-        raise ValueError(f"scene {scene!r} is unknown; must be one of {list(SCENES)!r}")
+        raise ValueError(one_of("scene", scene, SCENES))
     formula = sideways(params, y, dx).probability  # checks y and dx
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise ValueError(f"trials must be a whole number >= 1, got {trials!r}")
