@@ -17,6 +17,7 @@ __all__ = [
     "StopRun",
     "SupervisoryError",
     "SweepRefused",
+    "one_line",
     "one_of",
 ]
 
@@ -60,8 +61,30 @@ def one_of(what: str, value: object, allowed: Iterable[object], *,
     return f"{what} {shown} must be one of {list(allowed)!r}{tail}"
 
 
+def one_line(exc: BaseException) -> str:
+    r"""Any exception's message on one line, for command-line messages and records.
+
+    A des-robot error renders itself (:meth:`DesRobotError.one_line`: an error that lists
+    several problems puts them on one line); any other exception gives its text. Line
+    breaks become spaces.
+
+    Examples
+    --------
+    >>> one_line(ValueError("two\nlines"))
+    'two lines'
+    >>> one_line(InvalidModel(["a", "b"], subject="m"))
+    "invalid model in 'm': a; b"
+    """
+    text = exc.one_line() if isinstance(exc, DesRobotError) else str(exc)
+    return text.replace("\n", " ")
+
+
 class DesRobotError(Exception):
     """Base class of every error des-robot raises on purpose."""
+
+    def one_line(self) -> str:
+        """The message on one line (line breaks become spaces), for command-line messages."""
+        return str(self).replace("\n", " ")
 
 
 class _ProblemList(DesRobotError):

@@ -1,4 +1,4 @@
-"""The error module: the one "must be one of" wording and where the package uses it."""
+"""The error module: the one "must be one of" wording, and every error on one line."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import re
 from pathlib import Path
 
 import des_robot
-from des_robot.errors import one_of
+from des_robot.errors import DeclarationError, ModelLoadError, one_line, one_of
 
 PACKAGE = Path(des_robot.__file__).resolve().parent
 
@@ -62,3 +62,13 @@ def test_one_of_cuts_a_long_value():
     assert "..." in message
     assert len(message) < 100
 
+
+
+def test_every_error_renders_itself_on_one_line():
+    assert ModelLoadError("a\nb").one_line() == "a b"
+    many = DeclarationError(["x is bad", "y is bad"], subject="m")
+    assert "\n" in str(many)
+    assert many.one_line() == "invalid declaration in 'm': x is bad; y is bad"
+    assert one_line(many) == many.one_line()
+    assert one_line(KeyError("k")) == "'k'"
+    assert one_line(TypeError("first\nsecond")) == "first second"

@@ -19,6 +19,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, NoReturn
 
+from des_robot.errors import one_line
+
 __all__ = [
     "EXIT_BAD_INPUT",
     "EXIT_FAILED",
@@ -195,8 +197,7 @@ def error(problem: str | BaseException, code: int = EXIT_BAD_INPUT) -> int:
     """
     if _debug["on"]:
         _trace(True)
-    one = getattr(problem, "one_line", None)
-    text = one() if callable(one) else str(problem)
+    text = one_line(problem) if isinstance(problem, BaseException) else problem
     print(f"error: {text}".replace("\n", " "), file=sys.stderr)
     return code
 

@@ -11,7 +11,7 @@ from types import ModuleType
 
 from des_robot.core.check import Check, valid
 from des_robot.core.model import Model, collect
-from des_robot.errors import DesRobotError, ModelLoadError, StopRun, _ProblemList
+from des_robot.errors import DesRobotError, ModelLoadError, StopRun, one_line
 
 __all__ = ["load_checks", "load_file", "load_model"]
 
@@ -66,8 +66,7 @@ def _import_failure(exc: BaseException, p: Path) -> str:
         return (f"{where}: called sys.exit({exc.code!r}) while being imported; a model or "
                 f"scenario file must define objects, not exit")
     if isinstance(exc, DesRobotError):
-        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
-        return f"{where}: {text}"
+        return f"{where}: {one_line(exc)}"
     if isinstance(exc, RecursionError):
         return f"{where}: RecursionError: {exc}"
     return f"{where}: {type(exc).__name__}: {exc}"

@@ -29,7 +29,7 @@ from multiprocessing.context import BaseContext
 from pathlib import Path
 from typing import Any
 
-from des_robot.errors import ExecutorUnavailable, SweepError, SweepRefused
+from des_robot.errors import ExecutorUnavailable, SweepError, SweepRefused, one_line
 from des_robot.experiments.timing.grid import Grid
 from des_robot.experiments.timing.runner import RunSpec, Study, load_study, run, study_world
 
@@ -262,8 +262,7 @@ def _sweep(grid: Grid, folder: Path, executor: Executor | None, workers: int | N
             appender.close()
     if failure is not None:
         spec, exc = failure
-        text = str(exc).replace("\n", " ")
-        raise SweepError(f"run {_describe(spec)} failed: {type(exc).__name__}: {text}",
+        raise SweepError(f"run {_describe(spec)} failed: {type(exc).__name__}: {one_line(exc)}",
                          spec=spec, done=done)
     rows = [have[k] for k in wanted if k in have]
     return SweepResult(ran, total - ran, rows, path)
@@ -362,7 +361,7 @@ def dask_executor(address: str, *, timeout: float | None = None) -> Iterator[Exe
     try:
         client = Client(address, timeout=DASK_TIMEOUT if timeout is None else timeout)
     except Exception as exc:  # OSError, TimeoutError, ValueError for a malformed address
-        text = str(exc).replace("\n", " ") or type(exc).__name__
+        text = one_line(exc) or type(exc).__name__
         raise ExecutorUnavailable(f"no Dask scheduler answers at {address!r}: {text}") from None
     try:
         yield client.get_executor()
