@@ -15,6 +15,7 @@ from des_robot.core.table import DecisionTable, OneOf
 from des_robot.geometry.kinematics import wrap_angle
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position
+from des_robot.trace import kinds
 
 __all__ = ["MIRROR", "Sticky", "collision_avoidance", "goal_directed", "navigator",
            "table1_reaction", "turn_as"]
@@ -194,7 +195,7 @@ def collision_avoidance(ctx: ClientContext, table: DecisionTable, *,
                       else ctx.event(inputs[k]) for k in inputs}
         all_close = all(v == (close[k] if close else "c") for k, v in events.items())
         if all_close and not stuck:  # the paper's deadlock: close on every side
-            ctx.trace.emit(ctx.env.now, "deadlock", client=ctx.name, state=state)
+            ctx.trace.emit(ctx.env.now, kinds.DEADLOCK, client=ctx.name, state=state)
         stuck = all_close
         turn = angle
         if ahead is not None:

@@ -18,6 +18,7 @@ from des_robot.experiments.mapping.grid import OccupancyGrid
 from des_robot.geometry import FiringSchedule, Pose, SonarRing
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position
+from des_robot.trace import kinds
 
 __all__ = ["SIDES", "firing_poses", "map_builder", "monitor"]
 
@@ -61,7 +62,7 @@ def map_builder(ctx: ClientContext, grid: OccupancyGrid, *, ring: SonarRing,
     """
     pending: list[tuple[list[Pose], np.ndarray]] = []
     groups = [tuple(int(i) for i in g) for g in schedule.groups]
-    ctx.trace.emit(ctx.env.now, "map_start", client=ctx.name, **grid.settings())
+    ctx.trace.emit(ctx.env.now, kinds.MAP_START, client=ctx.name, **grid.settings())
     while True:
         yield ctx.next_scan()
         t_scan = ctx.env.now
@@ -78,7 +79,7 @@ def map_builder(ctx: ClientContext, grid: OccupancyGrid, *, ring: SonarRing,
         poses = [Pose(*(round(v, 9) for v in (p.x, p.y, p.heading)))
                  for p in firing_poses(pos, _SPEED[state] * v_r, t_scan, schedule)]
         ranges = np.round(ranges, 3)
-        ctx.trace.emit(ctx.env.now, "map_scan", scan=t_scan,
+        ctx.trace.emit(ctx.env.now, kinds.MAP_SCAN, scan=t_scan,
                        poses=[[p.x, p.y, p.heading] for p in poses], ranges=ranges.tolist())
         pending.append((poses, ranges))
         if len(pending) >= batch:
@@ -124,6 +125,6 @@ def monitor(ctx: ClientContext, *, sensors: Mapping[str, str] = SIDES) -> Proces
             if event != was and (was is not None or event == close):
                 text = (f"obstacle close {where}" if event == close else
                         f"clear {where} again")
-                ctx.trace.emit(ctx.env.now, "monitor", client=ctx.name, sensor=name,
+                ctx.trace.emit(ctx.env.now, kinds.MONITOR, client=ctx.name, sensor=name,
                                event=event, was=was, message=text)
             last[name] = event

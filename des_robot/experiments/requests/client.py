@@ -40,6 +40,7 @@ from des_robot.experiments.tolerance import (
 from des_robot.geometry import Pose
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.messages import Position
+from des_robot.trace import kinds
 
 __all__ = ["measure", "request_client"]
 
@@ -154,7 +155,7 @@ def _attempt(ctx: ClientContext, req: Request, rig: Rig, attempt: int, t_request
         raise _Lost(f"{req.describe()}: {exc}", retry=False, cause="infeasible") from None
     actions = compile_plan(the_plan, offset)
     expected = spent + the_plan.time + overhead(the_plan)
-    trace.emit(env.now, "plan", request=req.label or req.describe(), attempt=attempt,
+    trace.emit(env.now, kinds.PLAN, request=req.label or req.describe(), attempt=attempt,
                transducer=k, y=y0, strategy=the_plan.strategy, time=the_plan.time,
                tolerance=the_plan.tolerance, probability=the_plan.probability,
                expected_time=expected, steps=[_step_dict(s) for s in the_plan.steps],
@@ -170,7 +171,7 @@ def _attempt(ctx: ClientContext, req: Request, rig: Rig, attempt: int, t_request
             y, fired = got[kk]
             readings.append(Reading(Frame.of(ring, _pose(pose), kk), y, kk, fired))
             truths.append(_truth(rig, fired, kk))
-            trace.emit(env.now, "plan_step", request=req.label or req.describe(),
+            trace.emit(env.now, kinds.PLAN_STEP, request=req.label or req.describe(),
                        attempt=attempt, index=n, steps=list(act.steps), action="read",
                        started=began, transducer=kk, range=y, fired=fired, commands=[],
                        status="done")
@@ -178,7 +179,7 @@ def _attempt(ctx: ClientContext, req: Request, rig: Rig, attempt: int, t_request
                 yield ctx.decide()
             continue
         sent, status = yield from _motion(ctx, rig, req, act, pose)
-        trace.emit(env.now, "plan_step", request=req.label or req.describe(), attempt=attempt,
+        trace.emit(env.now, kinds.PLAN_STEP, request=req.label or req.describe(), attempt=attempt,
                    index=n, steps=list(act.steps), action=act.kind, started=began,
                    amount=act.amount, commands=sent, status=status)
         if sent:
@@ -227,7 +228,7 @@ def _record(ctx: ClientContext, req: Request, the_plan: Plan, claim: Claim,
         quick = req.deadline is None or elapsed <= req.deadline + 1e-9
         met = bool(within) and close and quick
     return ctx.trace.emit(
-        env.now, "measure", request=req.label or req.describe(), attempt=attempt,
+        env.now, kinds.MEASURE, request=req.label or req.describe(), attempt=attempt,
         strategy=the_plan.strategy, outcome=claim.outcome, label=claim.label,
         estimate=list(estimate), region=claim.as_dict(),
         truth=None if truth is None else list(truth), error=error, within=within,
@@ -249,17 +250,18 @@ def measure(ctx: ClientContext, req: Request, rig: Rig) -> Gen:
     fault, fails at once. Each retry and the final failure are trace records.
     """
     t_request = ctx.env.now
-    ctx.trace.emit(t_request, "request", **req.as_dict())
+    ctx.trace.emit(t_request, kinds.REQUEST, **req.as_dict())
     for attempt in range(req.retries + 1):
         try:
             record = yield from _attempt(ctx, req, rig, attempt, t_request)
             return record
         except _Lost as lost:
             if lost.retry and attempt < req.retries:
-                ctx.trace.emit(ctx.env.now, "request_retry", request=req.label or req.describe(),
-                               attempt=attempt, reason=str(lost))
+                ctx.trace.emit(ctx.env.now, kinds.REQUEST_RETRY,
+                               request=req.label or req.describe(), attempt=attempt,
+                               reason=str(lost))
                 continue
-            ctx.trace.emit(ctx.env.now, "request_failed", request=req.label or req.describe(),
+            ctx.trace.emit(ctx.env.now, kinds.REQUEST_FAILED, request=req.label or req.describe(),
                            attempt=attempt, cause=lost.cause, reason=str(lost))
             return None
     return None  # pragma: no cover - the loop always returns
