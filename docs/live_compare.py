@@ -4,7 +4,7 @@
                                 [--transport mpi|local] [--out out/live-compare]
 
 Runs the scenario in the simulator and live (``des-robot live``), reads both traces with
-the same code (:mod:`des_robot.live.compare`), prints a Markdown table and draws
+the same code (:mod:`des_robot.trace.metrics`), prints a Markdown table and draws
 ``docs/live-compare.png``. At ``--speed 1`` the live trace's times are wall-clock seconds;
 at another speed they are wall seconds times the speed (so are the latencies read from them).
 """
@@ -23,8 +23,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 from des_robot.experiments.run import run_scenario
-from des_robot.live.compare import distribution, reaction_latencies, response_times
 from des_robot.trace import read_trace
+from des_robot.trace.distribution import distribution
+from des_robot.trace.metrics import broadcast_intervals, scan_to_broadcast
 
 HERE = Path(__file__).resolve().parent
 
@@ -32,8 +33,8 @@ HERE = Path(__file__).resolve().parent
 def measures(out: Path) -> dict[str, list[float]]:
     recs = list(read_trace(out / "trace.jsonl"))
     return {"reaction latency (collision-avoidance)":
-            reaction_latencies(recs, "collision-avoidance"),
-            "response time": response_times(recs)}
+            scan_to_broadcast(recs, "collision-avoidance"),
+            "response time": broadcast_intervals(recs)}
 
 
 def main() -> int:

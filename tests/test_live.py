@@ -26,7 +26,6 @@ from des_robot.core.sensors import ClientKind
 from des_robot.experiments.run import run_scenario
 from des_robot.experiments.scenario import load_scenario, prepare
 from des_robot.live.clock import stats
-from des_robot.live.compare import distribution, reaction_latencies, response_times
 from des_robot.live.context import LiveContext
 from des_robot.live.outputs import merge
 from des_robot.live.roles import ClientProcess, LiveOptions, Node, ServerProcess, Setup
@@ -34,6 +33,8 @@ from des_robot.live.transport import Transport
 from des_robot.runtime.context import Context
 from des_robot.runtime.messages import Signature, command_msg
 from des_robot.trace import read_trace
+from des_robot.trace.distribution import distribution
+from des_robot.trace.metrics import broadcast_intervals, scan_to_broadcast
 
 ROOT = Path(__file__).resolve().parent.parent
 MODEL = ROOT / "models" / "labmate.py"
@@ -232,8 +233,8 @@ def test_reaction_latency_and_response_time_from_a_trace() -> None:
              "arg": 20.0},
             {"t": 0.9, "kind": "broadcast", "sender": "robot", "command": "DONE", "arg": None},
             {"t": 1.0, "kind": "broadcast", "sender": "ca", "command": "STOP", "arg": None}]
-    assert reaction_latencies(recs, "ca") == [pytest.approx(0.45)]  # from the scan at 0.25
-    assert response_times(recs) == [pytest.approx(0.35), pytest.approx(0.3)]
+    assert scan_to_broadcast(recs, "ca") == [pytest.approx(0.45)]  # from the scan at 0.25
+    assert broadcast_intervals(recs) == [pytest.approx(0.35), pytest.approx(0.3)]
     d = distribution([0.001, 0.002, 0.003, 0.004])
     assert d["n"] == 4
     assert d["median"] == pytest.approx(2.5)

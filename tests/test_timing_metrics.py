@@ -11,13 +11,7 @@ import pytest
 import shapely
 
 from des_robot.experiments.timing import SensorCosts, with_sensors
-from des_robot.experiments.timing.metrics import (
-    avoiding,
-    decisions,
-    reaction_latencies,
-    response_times,
-    server_metrics,
-)
+from des_robot.experiments.timing.metrics import avoiding
 from des_robot.experiments.timing.onsets import Onset, close_onsets
 from des_robot.experiments.timing.onsets import Path as RobotPath
 from des_robot.experiments.timing.runner import RunSpec, run
@@ -26,6 +20,12 @@ from des_robot.experiments.timing.stats import describe, mean_ci, t_quantile
 from des_robot.geometry import SonarRing, World
 from des_robot.geometry.kinematics import wrap_angle
 from des_robot.runtime import Timing
+from des_robot.trace.metrics import (
+    decisions,
+    execution_intervals,
+    onset_to_reaction,
+    server_metrics,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = str(ROOT / "sim" / "timing.py")
@@ -118,7 +118,7 @@ def test_decisions_follow_each_select_to_its_broadcast_or_refusal():
 
 
 def test_response_time_is_the_time_between_executed_commands():
-    assert response_times(decisions(TRACE)) == [0.8, 1.2]
+    assert execution_intervals(decisions(TRACE)) == [0.8, 1.2]
 
 
 def test_server_metrics_from_the_trace():
@@ -151,7 +151,7 @@ def test_reaction_latency_pairs_onsets_with_the_next_avoiding_command():
     onsets = [Onset(0.9, 1.032, "FORWARD"),   # answered by the TURN (selected at 1.027)
               Onset(0.6, 0.7, "FORWARD"),     # over before any reaction: lapsed
               Onset(3.5, None, "FORWARD")]    # still on at the end, nothing came
-    out = reaction_latencies(sorted(onsets, key=lambda o: o.t), reactions, 4.0)
+    out = onset_to_reaction(sorted(onsets, key=lambda o: o.t), reactions, 4.0)
     assert out["n"] == 1
     assert out["max"] == pytest.approx(1.337 - 0.9)
     assert out["lapsed"] == 2

@@ -23,6 +23,7 @@ from typing import Any
 import simpy
 
 from des_robot.live.transport import Transport
+from des_robot.trace.distribution import distribution
 
 __all__ = ["RealTime", "stats"]
 
@@ -31,18 +32,11 @@ MAX_WAIT = 0.05
 
 
 def stats(samples: list[float]) -> dict[str, Any]:
-    """``{"n", "median", "p99", "max"}`` of ``samples`` in milliseconds (``None`` if empty)."""
-    if not samples:
-        return {"n": 0, "median": None, "p99": None, "max": None}
-    s = sorted(samples)
-    n = len(s)
+    """``{"n", "median", "p99", "max"}`` of ``samples`` in milliseconds (``None`` if empty).
 
-    def q(p: float) -> float:
-        return round(1000.0 * s[min(n - 1, math.ceil(p * n) - 1)], 4)
-
-    return {"n": n, "median": round(1000.0 * s[(n - 1) // 2], 4) if n % 2 else
-            round(500.0 * (s[n // 2 - 1] + s[n // 2]), 4),
-            "p99": q(0.99), "max": round(1000.0 * s[-1], 4)}
+    :func:`des_robot.trace.distribution.distribution` to 4 decimals.
+    """
+    return distribution(samples, ("n", "median", "p99", "max"), digits=4)
 
 
 class RealTime:

@@ -17,25 +17,16 @@ import bisect
 import dataclasses
 import itertools
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from des_robot.geometry import Motion, Pose, SonarRing, World, pose_at
+from des_robot.trace.metrics import Onset
 
 __all__ = ["Onset", "Path", "close_onsets"]
 
 _CHUNK = 256  # poses per vectorised call (a fixed size keeps the ring's row cache small)
-
-
-@dataclass(frozen=True)
-class Onset:
-    """The close condition ahead began at ``t`` and ended at ``end`` (``None``: still on)."""
-
-    t: float
-    end: float | None
-    state: str
 
 
 class Path:

@@ -7,6 +7,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from des_robot.trace.distribution import SAMPLE_STATS, distribution
+
 __all__ = ["CONFIDENCE", "describe", "mean_ci", "t_quantile"]
 
 CONFIDENCE = 0.95
@@ -60,14 +62,12 @@ def mean_ci(values: Sequence[float]) -> tuple[float | None, float | None]:
 def describe(values: Sequence[float]) -> dict[str, float | int | None]:
     """Count, mean, median, 95th percentile and maximum of a sample (``None`` if empty).
 
+    The study's summary: :func:`des_robot.trace.distribution.distribution` of
+    :data:`~des_robot.trace.distribution.SAMPLE_STATS` in seconds, percentiles interpolated.
+
     Examples
     --------
     >>> describe([1.0, 2.0, 3.0, 4.0])
     {'n': 4, 'mean': 2.5, 'p50': 2.5, 'p95': 3.85, 'max': 4.0}
     """
-    xs = np.asarray([float(v) for v in values], dtype=float)
-    if len(xs) == 0:
-        return {"n": 0, "mean": None, "p50": None, "p95": None, "max": None}
-    return {"n": len(xs), "mean": round(float(xs.mean()), 9),
-            "p50": round(float(np.percentile(xs, 50)), 9),
-            "p95": round(float(np.percentile(xs, 95)), 9), "max": round(float(xs.max()), 9)}
+    return distribution(values, SAMPLE_STATS, percentile="linear", unit=1.0, digits=9)
