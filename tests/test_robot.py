@@ -36,18 +36,22 @@ def run(capsys, *argv):
 def test_unknown_field_is_an_error_with_a_suggestion():
     with pytest.raises(DeclarationError, match=r"unknown field 'mount_radus' \(did you mean "
                                                r"'mount_radius'\?\)"):
-        SonarRing(count=8, mount_radus=0.2)
+        SonarRing(n=8, mount_radus=0.2)
+    with pytest.raises(DeclarationError) as info:  # the former names of the ring's fields
+        SonarRing(count=8, range_max=4.0)
+    assert info.value.problems == ["unknown field 'count' (did you mean 'n'?)",
+                                   "unknown field 'range_max' (did you mean 'y_max'?)"]
     with pytest.raises(DeclarationError, match="unknown field 'wheels'"):
         Drive("synchro", speed=0.3, turn_rate=1.0, wheels=4)
 
 
 def test_every_bad_field_is_named_at_once():
     with pytest.raises(DeclarationError) as info:
-        SonarRing(count=10, mount_radius=-1.0, cone_half_angle=math.radians(95),
-                  range_min=5.0, range_max=2.0, firing_groups=4, speed_of_sound=0)
+        SonarRing(n=10, mount_radius=-1.0, theta=math.radians(95),
+                  y_min=5.0, y_max=2.0, firing_groups=4, speed_of_sound=0)
     text = info.value.one_line()
-    for field in ("mount_radius", "cone_half_angle", "range_min must be < range_max",
-                  "firing_groups 4 does not divide count=10", "speed_of_sound"):
+    for field in ("mount_radius", "theta", "y_min must be < y_max",
+                  "firing_groups 4 does not divide n=10", "speed_of_sound"):
         assert field in text
     assert len(info.value.problems) == 5
 
@@ -74,16 +78,16 @@ def test_differential_drive_needs_a_track_and_a_feasible_turn_rate():
 
 
 def test_ring_angles_or_spacing():
-    even = SonarRing(count=4, first_angle=0.1)
+    even = SonarRing(n=4, first_angle=0.1)
     assert even.even
     assert even.axes[1] == pytest.approx(0.1 + math.pi / 2)
-    fan = SonarRing(count=3, angles=(-0.5, 0.0, 0.5))
+    fan = SonarRing(n=3, angles=(-0.5, 0.0, 0.5))
     assert not fan.even
     assert fan.axes == (-0.5, 0.0, 0.5)
-    with pytest.raises(DeclarationError, match="has 2 angles for count=3"):
-        SonarRing(count=3, angles=(0.0, 1.0))
+    with pytest.raises(DeclarationError, match="has 2 angles for n=3"):
+        SonarRing(n=3, angles=(0.0, 1.0))
     with pytest.raises(DeclarationError, match="either angles or first_angle/spacing"):
-        SonarRing(count=2, angles=(0.0, 1.0), spacing=0.5)
+        SonarRing(n=2, angles=(0.0, 1.0), spacing=0.5)
 
 
 def test_robot_requires_body_and_drive_and_known_actions():
@@ -153,7 +157,7 @@ SENSORS = {"ahead": LogicalSensor("ahead", (0,))}
 BANDS = Bands("nf", [("n", 0.1, 0.5), ("f", 0.5, 4.0)], range=(0.1, 4.0))
 ROBOT = Robot("bot", body=BODY,
               drive=Drive("synchro", speed=0.2, turn_rate=1.0),
-              sonar=SonarRing(count=4, mount_radius=0.2, range_min=0.1, range_max=4.0),
+              sonar=SonarRing(n=4, mount_radius=0.2, y_min=0.1, y_max=4.0),
               bindings=BINDINGS)
 model = Model("bot", automaton=aut, commands=CMDS, tables={"t": table},
               interpretations={"nf": BANDS}, sensors=SENSORS, robot=ROBOT,

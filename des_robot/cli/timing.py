@@ -75,7 +75,7 @@ def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
         if robot is None or robot.sonar is None:
             raise ValueError(f"{args.scenario}: the timing study needs the model's robot and "
                              f"its sonar ring (Model(robot=Robot(sonar=SonarRing(...))))")
-        n = robot.sonar.count
+        n = robot.sonar.n
         ring_layout(n)
         axes["sensors"] = [n]
     axes.setdefault("processors", [int(study.scenario.timing.get("processors", 0))])

@@ -25,8 +25,8 @@ def ring_parameters(robot: Robot) -> dict[str, Any]:
     s = robot.sonar
     if s is None:
         return {}
-    out: dict[str, Any] = {"n_sensors": s.count, "theta": s.cone_half_angle,
-                           "y_min": s.range_min, "y_max": s.range_max,
+    out: dict[str, Any] = {"n_sensors": s.n, "theta": s.theta,
+                           "y_min": s.y_min, "y_max": s.y_max,
                            "mount_radius": s.mount_radius}
     if s.angles is None and s.spacing is None:
         out["first_angle"] = s.first_angle

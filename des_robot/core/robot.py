@@ -12,16 +12,21 @@ Examples
 ...     "cube",
 ...     body=Body.rectangle(0.4, 0.3),
 ...     drive=Drive("differential", speed=0.2, turn_rate=1.0, stop_time=0.1, track=0.25),
-...     sonar=SonarRing(count=8, mount_radius=0.2),
+...     sonar=SonarRing(n=8, mount_radius=0.2),
 ...     bindings={"GO": "forward", "HALT": "stop"},
 ... )
 >>> robot.sonar.axes[2]
 1.5707963267948966
->>> SonarRing(count=8, mount_radus=0.2)
+>>> SonarRing(n=8, mount_radus=0.2)
 Traceback (most recent call last):
 ...
 des_robot.errors.DeclarationError: invalid declaration in 'SonarRing': unknown field \
 'mount_radus' (did you mean 'mount_radius'?)
+>>> SonarRing(count=8)
+Traceback (most recent call last):
+...
+des_robot.errors.DeclarationError: invalid declaration in 'SonarRing': unknown field \
+'count' (did you mean 'n'?)
 """
 
 from __future__ import annotations
@@ -64,10 +69,18 @@ DRIVE_KINDS = ("synchro", "differential")
 _T = TypeVar("_T")
 
 
+_RENAMED: dict[str, dict[str, str]] = {
+    "SonarRing": {"count": "n", "cone_half_angle": "theta", "range_min": "y_min",
+                  "range_max": "y_max"},
+}
+"""Former field names of a declaration -> today's, suggested when a model uses the old one."""
+
+
 def _declaration(cls: type[_T]) -> type[_T]:
     """Make unknown keyword fields a :class:`DeclarationError` that suggests the right name."""
     init = cls.__init__
     names = [f.name for f in fields(cls)]  # type: ignore[arg-type]
+    renamed = _RENAMED.get(cls.__name__, {})
 
     @functools.wraps(init)
     def checked(self: Any, *args: Any, **kwargs: Any) -> None:
@@ -75,7 +88,7 @@ def _declaration(cls: type[_T]) -> type[_T]:
         if unknown:
             problems = []
             for k in unknown:
-                near = difflib.get_close_matches(k, names, n=1)
+                near = [renamed[k]] if k in renamed else difflib.get_close_matches(k, names, n=1)
                 hint = f" (did you mean {near[0]!r}?)" if near else f"; fields: {names!r}"
                 problems.append(f"unknown field {k!r}{hint}")
             raise DeclarationError(problems, subject=cls.__name__)
@@ -250,18 +263,23 @@ class Drive:
 @_declaration
 @dataclass(frozen=True)
 class SonarRing:
-    """The range sensors: ``count`` transducers on a circle, each pointing radially outward.
+    """The range sensors: ``n`` transducers on a circle, each pointing radially outward.
 
     Transducer ``i`` points at ``angles[i]`` from the heading, counter-clockwise: either the
     ``angles`` given, or ``first_angle + i * spacing`` (``spacing`` defaults to an even ring,
-    ``2 pi / count``). Each returns the distance to the nearest obstacle in its cone of
-    half-angle ``cone_half_angle``, clipped to ``[range_min, range_max]``. The ring fires in
+    ``2 pi / n``). Each returns the distance to the nearest obstacle in its cone of
+    half-angle ``theta``, clipped to ``[y_min, y_max]``. The ring fires in
     ``firing_groups`` interleaved groups one after another (group ``g`` holds transducers
-    ``g, g + firing_groups, ...``), each listening ``2 range_max / speed_of_sound``.
+    ``g, g + firing_groups, ...``), each listening ``2 y_max / speed_of_sound``.
+
+    The figures have the paper's names (``n``, ``theta``, ``y_min``, ``y_max``), as the
+    simulator's ring (:class:`des_robot.geometry.SonarRing`) and the tolerance analysis have
+    them; the former names (``count``, ``cone_half_angle``, ``range_min``, ``range_max``)
+    are refused with the new one suggested.
 
     Parameters
     ----------
-    count : int
+    n : int
         Number of transducers, >= 1.
     first_angle : float
         Axis of transducer 0 from the heading (rad).
@@ -271,17 +289,17 @@ class SonarRing:
         Every transducer's axis (rad); excludes ``first_angle`` and ``spacing``.
     mount_radius : float
         Distance of the transducers from the robot's centre (m), >= 0.
-    cone_half_angle : float
+    theta : float
         Half-angle of the beam (rad), in (0, 90) degrees.
-    range_min, range_max : float
-        Shortest and longest measurable distances (m), ``0 <= range_min < range_max``.
+    y_min, y_max : float
+        Shortest and longest measurable distances (m), ``0 <= y_min < y_max``.
     firing_groups : int
-        Groups fired one after another; must divide ``count``.
+        Groups fired one after another; must divide ``n``.
     speed_of_sound : float
         m/s, > 0.
     """
 
-    count: int
+    n: int
     """Number of transducers."""
     first_angle: float = 0.0
     """Axis of transducer 0 from the heading (rad)."""
@@ -291,11 +309,11 @@ class SonarRing:
     """Every transducer's axis (rad), when not evenly spaced."""
     mount_radius: float = 0.0
     """Distance of the transducers from the centre (m)."""
-    cone_half_angle: float = math.radians(11.0)
+    theta: float = math.radians(11.0)
     """Beam half-angle (rad)."""
-    range_min: float = 0.15
+    y_min: float = 0.15
     """Shortest measurable distance (m)."""
-    range_max: float = 10.7
+    y_max: float = 10.7
     """Longest measurable distance (m)."""
     firing_groups: int = 1
     """Groups fired one after another."""
@@ -304,9 +322,9 @@ class SonarRing:
 
     def __post_init__(self) -> None:
         problems: list[str] = []
-        n = self.count
+        n = self.n
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            problems.append(f"SonarRing.count must be a whole number >= 1, got {n!r}")
+            problems.append(f"SonarRing.n must be a whole number >= 1, got {n!r}")
             n = 0
         if self.angles is not None:
             if self.spacing is not None or self.first_angle != 0.0:
@@ -320,7 +338,7 @@ class SonarRing:
             else:
                 object.__setattr__(self, "angles", tuple(float(x) for x in a))
                 if n and len(a) != n:
-                    problems.append(f"SonarRing.angles has {len(a)} angles for count={n}")
+                    problems.append(f"SonarRing.angles has {len(a)} angles for n={n}")
         else:
             _need(problems, "SonarRing", "first_angle", self.first_angle, lambda x: True, "")
             if self.spacing is not None:
@@ -328,19 +346,18 @@ class SonarRing:
                       "> 0 rad")
         _need(problems, "SonarRing", "mount_radius", self.mount_radius, lambda x: x >= 0,
               ">= 0 m")
-        _need(problems, "SonarRing", "cone_half_angle", self.cone_half_angle,
+        _need(problems, "SonarRing", "theta", self.theta,
               lambda x: 0 < x < math.pi / 2, "in (0, pi/2) rad")
-        _need(problems, "SonarRing", "range_min", self.range_min, lambda x: x >= 0, ">= 0 m")
-        _need(problems, "SonarRing", "range_max", self.range_max, lambda x: x > 0, "> 0 m")
-        if _number(self.range_min) and _number(self.range_max) and \
-                self.range_min >= self.range_max:
-            problems.append(f"SonarRing.range_min must be < range_max, got "
-                            f"{self.range_min!r} >= {self.range_max!r}")
+        _need(problems, "SonarRing", "y_min", self.y_min, lambda x: x >= 0, ">= 0 m")
+        _need(problems, "SonarRing", "y_max", self.y_max, lambda x: x > 0, "> 0 m")
+        if _number(self.y_min) and _number(self.y_max) and self.y_min >= self.y_max:
+            problems.append(f"SonarRing.y_min must be < y_max, got "
+                            f"{self.y_min!r} >= {self.y_max!r}")
         g = self.firing_groups
         if isinstance(g, bool) or not isinstance(g, int) or g < 1:
             problems.append(f"SonarRing.firing_groups must be a whole number >= 1, got {g!r}")
         elif n and n % g:
-            problems.append(f"SonarRing.firing_groups {g} does not divide count={n}")
+            problems.append(f"SonarRing.firing_groups {g} does not divide n={n}")
         _need(problems, "SonarRing", "speed_of_sound", self.speed_of_sound, lambda x: x > 0,
               "> 0 m/s")
         if problems:
@@ -356,8 +373,8 @@ class SonarRing:
         """Every transducer's axis from the heading (rad)."""
         if self.angles is not None:
             return self.angles
-        step = 2 * math.pi / self.count if self.spacing is None else self.spacing
-        return tuple(self.first_angle + step * i for i in range(self.count))
+        step = 2 * math.pi / self.n if self.spacing is None else self.spacing
+        return tuple(self.first_angle + step * i for i in range(self.n))
 
 
 @_declaration

@@ -43,8 +43,8 @@ def ring_for(model: Model) -> SonarRing:
                                 f"(Robot.sonar); the simulated sensors need one"],
                                subject=model.name)
     if s.even:
-        return SonarRing(n=s.count, theta=s.cone_half_angle, y_min=s.range_min,
-                         y_max=s.range_max, mount_radius=s.mount_radius,
+        return SonarRing(n=s.n, theta=s.theta, y_min=s.y_min,
+                         y_max=s.y_max, mount_radius=s.mount_radius,
                          first_angle=s.first_angle)
-    return SonarRing(n=s.count, theta=s.cone_half_angle, y_min=s.range_min,
-                     y_max=s.range_max, mount_radius=s.mount_radius, axes=s.axes)
+    return SonarRing(n=s.n, theta=s.theta, y_min=s.y_min,
+                     y_max=s.y_max, mount_radius=s.mount_radius, axes=s.axes)

@@ -44,7 +44,7 @@ def another_robot_entries(out: Path, seed: int,
         f"`models/scout.py` declares a robot unlike the LABMATE in every part: a round body "
         f"{2 * max(math.hypot(x, y) for x, y in robot.body.polygon) if robot.body else 0:.2f} m "
         f"across, a {drive.kind} drive ({drive.speed:g} m/s, "
-        f"{math.degrees(drive.turn_rate):.0f} deg/s), {ring.count} sonars in two fans "
+        f"{math.degrees(drive.turn_rate):.0f} deg/s), {ring.n} sonars in two fans "
         f"(axes {fans} degrees from the heading), its own commands "
         f"({', '.join(model.commands)}), a rest state called {model.automaton.initial} and "
         f"its own reaction table over {len(model.sensors)} logical sensors. The same "

@@ -28,7 +28,7 @@ def plot_sensor_groups(model: Model, path: Path) -> Path:
     ring = robot.sonar
     if ring is None or robot.body is None:
         raise ValueError(f"model {model.name!r}: the figure needs the robot's body and ring")
-    n, theta, r = ring.count, math.degrees(ring.cone_half_angle), ring.mount_radius
+    n, theta, r = ring.n, math.degrees(ring.theta), ring.mount_radius
     owner = {i: name for name, s in model.sensors.items() for i in s.sensors}
     palette = iter(("#ff7f0e", "#17becf", "#bcbd22", "#e377c2", "#8c564b", "#7f7f7f"))
     colours = {name: GROUP_COLOURS.get(name) or next(palette, "#999999")

@@ -167,7 +167,7 @@ def with_sensors(model: Model, n: int) -> Model:
     if not ring0.even:
         raise ValueError(f"model {model.name!r}: with_sensors needs an evenly spaced ring; "
                          f"the robot's SonarRing gives angles or spacing")
-    n0, first0 = ring0.count, ring0.first_angle
+    n0, first0 = ring0.n, ring0.first_angle
     by_side: dict[int, str] = {}
     for name, ls in model.sensors.items():
         side = _side_of(ls, n0, first0)
@@ -182,7 +182,7 @@ def with_sensors(model: Model, n: int) -> Model:
     sensors = {name: dataclasses.replace(model.sensors[name], sensors=sides[side])
                for side, name in sorted(by_side.items())}
     groups = ring0.firing_groups if n % ring0.firing_groups == 0 else 1
-    sonar = dataclasses.replace(ring0, count=n, first_angle=first, firing_groups=groups)
+    sonar = dataclasses.replace(ring0, n=n, first_angle=first, firing_groups=groups)
     params = {k: v for k, v in model.parameters.items() if k not in ("n_sensors", "first_angle")}
     return dataclasses.replace(model, sensors=sensors, parameters=params,
                                robot=dataclasses.replace(robot, sonar=sonar))

@@ -146,8 +146,8 @@ class SonarParams:
             missing = [f"Robot.{n}" for n, v in (("sonar", s), ("drive", d)) if v is None]
             raise ValueError(f"robot {robot.name!r}: the tolerance analysis needs "
                              f"{' and '.join(missing)}")
-        values: dict[str, Any] = {"theta": s.cone_half_angle, "y_min": s.range_min,
-                                  "y_max": s.range_max, "v_s": s.speed_of_sound,
+        values: dict[str, Any] = {"theta": s.theta, "y_min": s.y_min,
+                                  "y_max": s.y_max, "v_s": s.speed_of_sound,
                                   "v_r": d.speed, "w_r": d.turn_rate, "r": s.mount_radius}
         return cls(**{**values, **changes})
 
