@@ -14,7 +14,7 @@ __all__ = [
     "ModelLoadError",
     "RunStopped",
     "SimulationError",
-    "StopRun",
+    "StopSignal",
     "SupervisoryError",
     "SweepRefused",
     "one_line",
@@ -191,6 +191,8 @@ class InfeasibleRequest(DesRobotError, ValueError):
 class RunStopped(SimulationError):
     """A run stopped from outside its events; its trace ends with an ``end`` record.
 
+    The public error a :class:`StopSignal` becomes when the run's driver has caught it.
+
     ``reason`` is one of :data:`des_robot.runtime.watchdog.REASONS` (``"watchdog"``,
     ``"stall"``, ``"wall-limit"``, ``"SIGINT"``, ``"SIGTERM"``).
     """
@@ -204,8 +206,13 @@ class RunStopped(SimulationError):
         super().__init__(message, t=t)
 
 
-class StopRun(BaseException):
-    """Raised inside the simulation loop to stop the run; not an error of the user's code.
+class StopSignal(BaseException):
+    """The signal that stops a run, raised inside the simulation loop; not an error.
+
+    The run's driver (:meth:`~des_robot.runtime.system.Simulation.run`) catches it, writes
+    the ``end`` record and raises the public error :class:`RunStopped` in its place: callers
+    catch that one. Only what runs outside a run (the command line before and after it, the
+    model loader) sees this signal itself.
 
     It derives from ``BaseException``, as ``KeyboardInterrupt`` does, so that a client's
     ``except Exception`` does not swallow it. SimPy re-raises a failed process's exception

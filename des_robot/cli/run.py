@@ -30,7 +30,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     # imported here, as in every subcommand that simulates: `des-robot check` and `--help`
     # start without SimPy, numpy and shapely
     from des_robot.experiments.run import run_scenario
-    from des_robot.runtime.watchdog import StopRun, stop_on_signals
+    from des_robot.runtime.watchdog import StopSignal, stop_on_signals
 
     out = args.out
     if out is None:
@@ -55,7 +55,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except RunStopped as exc:
         return error(f"run stopped at t={exc.t:.3f} s: {exc} (trace.jsonl, server.log and "
                      f"summary.json in {out})", EXIT_STOPPED.get(exc.reason, EXIT_FAILED))
-    except StopRun as exc:  # before the run started, or after it ended (plots, reports)
+    except StopSignal as exc:  # before the run started, or after it ended (plots, reports)
         return error(f"{exc} (outside the run; outputs so far in {out})",
                      EXIT_STOPPED.get(exc.reason, EXIT_FAILED))
     except SimulationError as exc:

@@ -11,7 +11,7 @@ from types import ModuleType
 
 from des_robot.core.check import Check, valid
 from des_robot.core.model import Model, collect
-from des_robot.errors import DesRobotError, ModelLoadError, StopRun, one_line
+from des_robot.errors import DesRobotError, ModelLoadError, StopSignal, one_line
 
 __all__ = ["load_checks", "load_file", "load_model"]
 
@@ -45,7 +45,7 @@ def load_file(path: str | Path) -> ModuleType:
     sys.modules[name] = module
     try:
         spec.loader.exec_module(module)
-    except (KeyboardInterrupt, StopRun):  # Ctrl-C, or a signal that stops a run
+    except (KeyboardInterrupt, StopSignal):  # Ctrl-C, or a signal that stops a run
         sys.modules.pop(name, None)
         raise
     except BaseException as exc:

@@ -14,9 +14,9 @@ A run can stop for reasons outside its own events:
 - ``"wall-limit"``: the run has taken more than its wall-clock allowance.
 - ``"SIGINT"``, ``"SIGTERM"``: the process was asked to stop (:func:`stop_on_signals`).
 
-All of them raise :class:`StopRun` inside the simulation loop; :meth:`Simulation.run` turns
-it into an ``end`` record that gives the reason and a
-:class:`~des_robot.errors.RunStopped` for the caller.
+All of them raise the internal :class:`~des_robot.errors.StopSignal` inside the simulation
+loop; :meth:`Simulation.run` turns it into an ``end`` record that gives the reason and the
+public error :class:`~des_robot.errors.RunStopped` for the caller.
 """
 
 from __future__ import annotations
@@ -32,9 +32,13 @@ from typing import Any
 
 import simpy
 
-from des_robot.errors import StopRun
+from des_robot.errors import StopSignal
 
-__all__ = ["REASONS", "StopRun", "stop_on_signals", "wall_clock"]
+__all__ = ["REASONS", "StopRun", "StopSignal", "stop_on_signals", "wall_clock"]
+
+StopRun = StopSignal
+"""Transitional: the former name of :class:`~des_robot.errors.StopSignal`, still imported by
+``runtime/system.py`` and ``runtime/fleet.py`` until the run pipeline's merge (issue 20)."""
 
 REASONS = ("watchdog", "stall", "wall-limit", "SIGINT", "SIGTERM")
 """Why a run can be stopped from outside its events (the ``reason`` of its ``end`` record)."""
@@ -86,13 +90,13 @@ def wall_clock(env: simpy.Environment, *, limit: float | None = None,
     def look(_signum: int, frame: FrameType | None) -> None:
         now = time.monotonic()
         if limit is not None and now - started >= limit:
-            raise StopRun("wall-limit", f"wall-clock limit of {limit:g} s reached")
+            raise StopSignal("wall-limit", f"wall-clock limit of {limit:g} s reached")
         if env.now != seen[0]:
             seen[0], seen[1] = env.now, now
         elif stall is not None and now - seen[1] >= stall:
             client, where = locate(frame) if locate is not None else (None, "?")
             who = f"client {client!r}" if client is not None else "the run"
-            raise StopRun("stall", f"{who} kept simulated time at t={env.now:.3f} s for "
+            raise StopSignal("stall", f"{who} kept simulated time at t={env.now:.3f} s for "
                                    f"{stall:g} s of wall-clock time ({where})", client)
 
     previous = signal.signal(signal.SIGALRM, look)
@@ -107,7 +111,7 @@ def wall_clock(env: simpy.Environment, *, limit: float | None = None,
 
 @contextmanager
 def stop_on_signals() -> Iterator[dict[str, Any]]:
-    """Turn SIGINT and SIGTERM into one :class:`StopRun` while the block runs.
+    """Turn SIGINT and SIGTERM into one :class:`~des_robot.errors.StopSignal` while it runs.
 
     Yields a dict whose ``"signal"`` entry names the signal once one has come. A second
     signal while the run is being stopped (the trace closed, the summary written) is
@@ -123,7 +127,7 @@ def stop_on_signals() -> Iterator[dict[str, Any]]:
             return
         name = signal.Signals(signum).name
         state["signal"] = name
-        raise StopRun(name, f"stopped by {name}")
+        raise StopSignal(name, f"stopped by {name}")
 
     previous = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
