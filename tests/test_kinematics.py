@@ -56,8 +56,8 @@ def test_labmate_body_is_a_30_inch_square():
     assert LABMATE.length == pytest.approx(30 * 0.0254)
     assert LABMATE.width == LABMATE.length
     assert LABMATE.radius == pytest.approx(math.hypot(0.381, 0.381))
-    with pytest.raises(ValueError, match=r"Body\.width must be > 0, got -1"):
-        Body(0.5, -1)
+    with pytest.raises(ValueError, match=r"Body\.rectangle\.width must be > 0, got -1"):
+        Body.rectangle(0.5, -1)
 
 
 def test_motion_is_translation_or_rotation():
@@ -70,7 +70,7 @@ def test_motion_is_translation_or_rotation():
 
 
 def test_footprint_is_centred_and_oriented():
-    body = Body(length=1.0, width=0.5)
+    body = Body.rectangle(1.0, 0.5)
     fp = footprint(Pose(2.0, 3.0, math.pi / 2), body)
     assert fp.area == pytest.approx(0.5)
     assert (fp.centroid.x, fp.centroid.y) == pytest.approx((2.0, 3.0))

@@ -115,8 +115,9 @@ def test_labmate_figures_come_from_its_robot():
     assert (ring.n, ring.mount_radius) == (24, 0.38)
     assert math.degrees(ring.first_angle) == pytest.approx(7.5)
     assert math.degrees(ring.theta) == pytest.approx(11.0)
-    assert body_for(m).corners().tolist() == [[0.381, -0.381], [0.381, 0.381],
-                                               [-0.381, 0.381], [-0.381, -0.381]]
+    assert body_for(m) is robot.body  # the declared body itself, not a copy
+    assert robot.body.polygon == ((0.381, -0.381), (0.381, 0.381), (-0.381, 0.381),
+                                  (-0.381, -0.381))
     t = Timing.for_robot(robot)
     assert (t.v_r, t.stop_time, t.n_groups, t.v_s) == (0.3, 0.3, 4, 343.0)
     assert t.w_r == pytest.approx(math.radians(45))

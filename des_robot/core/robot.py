@@ -199,6 +199,22 @@ class Body:
         """Distance from the centre to the farthest corner (m), what a turn in place sweeps."""
         return max(math.hypot(x, y) for x, y in self.polygon)
 
+    @property
+    def length(self) -> float:
+        """Extent along the heading (m)."""
+        xs = [x for x, _ in self.polygon]
+        return max(xs) - min(xs)
+
+    @property
+    def width(self) -> float:
+        """Extent across the heading (m)."""
+        ys = [y for _, y in self.polygon]
+        return max(ys) - min(ys)
+
+    def corners(self) -> tuple[tuple[float, float], ...]:
+        """The corners (:attr:`polygon`); transitional, for ``runtime/fleet.py`` (issue 20)."""
+        return self.polygon
+
 
 @_declaration
 @dataclass(frozen=True)

@@ -1,16 +1,17 @@
 """Geometry and physics: worlds, robot kinematics, contact times and the sonar ring (no SimPy).
 
 Worlds are shapely polygons indexed once (``world``, read from JSON by ``world_io``); the
-robot's body and its two motion primitives are closed-form (``kinematics``); ``contact`` and
+robot's pose and its two motion primitives are closed-form (``kinematics``, on the model's
+own :class:`~des_robot.core.robot.Body`); ``contact`` and
 ``sweep`` give exact first-contact times of a moving footprint; the ``sonar`` folder holds the
 ring, its cone model and kernels. Nothing here knows about SimPy, clients or the server.
 """
 
+from des_robot.core.robot import Body
 from des_robot.errors import InvalidWorld
 from des_robot.geometry.contact import first_contact, random_free_poses, swept
 from des_robot.geometry.kinematics import (
     LABMATE,
-    Body,
     Motion,
     Pose,
     footprint,

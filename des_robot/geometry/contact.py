@@ -16,13 +16,14 @@ import numpy as np
 import shapely
 from shapely import Polygon
 
+from des_robot.core.robot import Body
 from des_robot.geometry.kinematics import (
     LABMATE,
-    Body,
     Motion,
     Pose,
     _corners,
     _finite,
+    _local,
     footprint,
     footprints,
     pose_at,
@@ -86,7 +87,7 @@ def swept(
     r = body.radius
     if abs(angle) >= 2 * math.pi:
         return _disc(pose.x, pose.y, r, arc_step)
-    local = body.corners()
+    local = _local(body)
     starts = pose.heading + np.arctan2(local[:, 1], local[:, 0])
     sectors = [_sector(pose.x, pose.y, r, a0, angle, arc_step) for a0 in starts]
     return shapely.union_all([footprint(pose, body), footprint(end, body), *sectors])

@@ -1,4 +1,4 @@
-"""Robot pose, the LABMATE body and footprint, and its two motion primitives in closed form.
+"""Robot pose, the LABMATE body and footprints, and its two motion primitives in closed form.
 
 The LABMATE (Transitions Research Corporation) is a square platform about 30 in (0.762 m) on a
 side that either translates along its heading or rotates in place; it never drives an arc. A
@@ -6,6 +6,9 @@ side that either translates along its heading or rotates in place; it never driv
 rotation in place at signed angular speed ``w`` (rad/s, positive = counter-clockwise), and the
 pose during a motion has a closed form (:func:`pose_at`). Swept regions and contact times are in
 :mod:`des_robot.geometry.contact`. :func:`wrap_angle` is the package's one angle wrap.
+
+A body is the model's own :class:`des_robot.core.robot.Body` (a convex polygon round the
+centre); :data:`LABMATE` is the default.
 """
 
 from __future__ import annotations
@@ -20,9 +23,10 @@ import shapely
 from numpy.typing import NDArray
 from shapely import Polygon
 
+from des_robot.core.robot import Body
+
 __all__ = [
     "LABMATE",
-    "Body",
     "Motion",
     "Pose",
     "footprint",
@@ -107,79 +111,13 @@ class Pose:
         return pose
 
 
-@dataclass(frozen=True)
-class Body:
-    """Robot body in its own frame (x forward, y left), centred on the pose.
-
-    By default a rectangle, ``length`` along the heading and ``width`` across. With
-    ``outline``, any convex polygon (counter-clockwise, the centre inside) instead; ``length``
-    and ``width`` are then its extents. The contact and sweep code needs convexity: a
-    translation sweeps the hull of the two end footprints, a rotation the corners' sectors.
-
-    Raises
-    ------
-    ValueError
-        If a side is not positive, or the outline is not convex round the centre.
-
-    Examples
-    --------
-    >>> round(Body().radius, 4)
-    0.5388
-    >>> Body.polygon([(0.2, 0.0), (-0.1, 0.1), (-0.1, -0.1)]).corners().shape
-    (3, 2)
-    """
-
-    length: float = 0.762
-    """Extent along the heading (m); the LABMATE is 30 in = 0.762 m."""
-    width: float = 0.762
-    """Extent across the heading (m)."""
-    outline: tuple[tuple[float, float], ...] = ()
-    """The corners counter-clockwise (m), or empty for the ``length`` x ``width`` rectangle."""
-
-    def __post_init__(self) -> None:
-        _finite("Body", length=self.length, width=self.width)
-        for key in ("length", "width"):
-            if getattr(self, key) <= 0:
-                raise ValueError(f"Body.{key} must be > 0, got {getattr(self, key)!r}")
-        if self.outline:
-            pts = np.asarray(self.outline, dtype=float)
-            if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3 or \
-                    not np.isfinite(pts).all():
-                raise ValueError(f"Body.outline must be at least 3 finite (x, y) points, got "
-                                 f"{self.outline!r}")
-            nxt = np.roll(pts, -1, axis=0)
-            # every edge must have the centre and the next corner on its left
-            centre = (nxt[:, 0] - pts[:, 0]) * -pts[:, 1] - (nxt[:, 1] - pts[:, 1]) * -pts[:, 0]
-            d1, d2 = nxt - pts, np.roll(pts, -2, axis=0) - nxt
-            turn = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-            if (centre <= 0).any() or (turn <= 0).any():
-                raise ValueError("Body.outline must be convex, counter-clockwise and contain "
-                                 "the centre (0, 0)")
-
-    @classmethod
-    def polygon(cls, points: Sequence[Sequence[float]]) -> Body:
-        """A body of any convex outline (counter-clockwise round the centre)."""
-        pts = tuple((float(x), float(y)) for x, y in points)
-        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-        return cls(max(xs) - min(xs), max(ys) - min(ys), pts)
-
-    @property
-    def radius(self) -> float:
-        """Distance from the centre to a corner (m): the radius swept by a rotation in place."""
-        if self.outline:
-            return float(max(math.hypot(x, y) for x, y in self.outline))
-        return math.hypot(self.length / 2, self.width / 2)
-
-    def corners(self) -> NDArray[np.float64]:
-        """Corners in the body frame, counter-clockwise from front-right, shape (k, 2)."""
-        if self.outline:
-            return np.array(self.outline, dtype=float)
-        a, b = self.length / 2, self.width / 2
-        return np.array([[a, -b], [a, b], [-a, b], [-a, -b]])
+LABMATE = Body.rectangle(0.762, 0.762)
+"""The LABMATE body: a 0.762 m (30 in) square (the default of the functions here)."""
 
 
-LABMATE = Body()
-"""The LABMATE body: a 0.762 m (30 in) square."""
+def _local(body: Body) -> NDArray[np.float64]:
+    """The body's corners in its own frame as an array (k, 2)."""
+    return np.array(body.polygon, dtype=float)
 
 
 @dataclass(frozen=True)
@@ -241,7 +179,7 @@ def footprint(pose: Pose, body: Body = LABMATE) -> Polygon:
 
 def _corners(pose: Pose, body: Body) -> NDArray[np.float64]:
     c, s = math.cos(pose.heading), math.sin(pose.heading)
-    local = body.corners()
+    local = _local(body)
     return np.column_stack(
         (pose.x + c * local[:, 0] - s * local[:, 1], pose.y + s * local[:, 0] + c * local[:, 1])
     )
@@ -278,7 +216,7 @@ def footprints(
     """
     xy = np.asarray(xy, dtype=float)
     h = np.asarray(heading, dtype=float)[:, None]
-    local = body.corners()
+    local = _local(body)
     c, s = np.cos(h), np.sin(h)
     x = xy[:, :1] + c * local[:, 0] - s * local[:, 1]
     y = xy[:, 1:] + s * local[:, 0] + c * local[:, 1]

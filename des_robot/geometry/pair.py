@@ -30,8 +30,9 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
+from des_robot.core.robot import Body
 from des_robot.geometry.contact import first_hit, swept
-from des_robot.geometry.kinematics import Body, Motion, Pose, _corners, footprint, pose_at
+from des_robot.geometry.kinematics import Motion, Pose, _corners, footprint, pose_at
 from des_robot.geometry.sonar.cone_jit import sweep_kernels
 from des_robot.geometry.sweep import _ray_hits
 

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 from des_robot.core.model import Model
-from des_robot.core.robot import Robot
+from des_robot.core.robot import Body, Robot
 from des_robot.errors import DeclarationError
-from des_robot.geometry.kinematics import Body
 from des_robot.geometry.sonar.ring import SonarRing
 
 __all__ = ["body_for", "ring_for", "robot_of"]
@@ -21,11 +20,11 @@ def robot_of(model: Model) -> Robot:
 
 
 def body_for(robot: Robot | Model) -> Body:
-    """The footprint of a robot (or of a model's robot) for contact, sweeps and plots."""
+    """The body of a robot (or of a model's robot), for contact, sweeps and plots."""
     r = robot_of(robot) if isinstance(robot, Model) else robot
     if r.body is None:  # pragma: no cover - a Robot without a body is refused when declared
         raise DeclarationError(["Robot.body is missing"], subject=r.name)
-    return Body.polygon(r.body.polygon)
+    return r.body
 
 
 def ring_for(model: Model) -> SonarRing:

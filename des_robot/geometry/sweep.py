@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from des_robot.geometry.kinematics import LABMATE, Body, Pose, _corners
+from des_robot.core.robot import Body
+from des_robot.geometry.kinematics import LABMATE, Pose, _corners
 from des_robot.geometry.sonar.cone_jit import sweep_kernels, world_arrays
 
 if TYPE_CHECKING:

@@ -7,7 +7,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from des_robot.geometry import Body, Motion, Pose, World, footprint, swept
+from des_robot.geometry import LABMATE, Body, Motion, Pose, World, footprint, swept
 
 __all__ = [
     "CELL",
@@ -129,10 +129,10 @@ def min_clearance(world: World, records: Sequence[dict[str, Any]],
                   body: Body | None = None) -> float:
     """Smallest distance between the robot's swept footprint and any obstacle over the run.
 
-    ``body`` is the robot's :class:`~des_robot.geometry.Body` (the model's; the default
-    geometry body when omitted).
+    ``body`` is the robot's :class:`~des_robot.core.robot.Body` (the model's; the LABMATE's
+    square when omitted).
     """
-    shape = body if body is not None else Body()
+    shape = body if body is not None else LABMATE
     moves = [r for r in records if r["kind"] == "motion"]
     end = next((r["t"] for r in reversed(records) if r["kind"] == "end"), None)
     best = math.inf
