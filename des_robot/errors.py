@@ -14,14 +14,77 @@ __all__ = [
     "ModelLoadError",
     "RunStopped",
     "SimulationError",
-    "StopRun",
+    "StopSignal",
     "SupervisoryError",
     "SweepRefused",
+    "one_line",
+    "one_of",
 ]
+
+
+def one_of(what: str, value: object, allowed: Iterable[object], *,
+           alternative: str | None = None) -> str:
+    """The one message for a value outside the values it may take.
+
+    Every "must be one of" of the package is worded here, so that there is one wording:
+    ``"{what} {value!r} must be one of [...]"``, the allowed values in the order given (sort
+    them first if their order means nothing). A long value is cut to 60 characters.
+
+    Parameters
+    ----------
+    what : str
+        What the value is, as the user would name it (``"stale"``, ``"--format"``,
+        ``"logical sensor"``); put any subject before it (``"client 'nav': logical sensor"``).
+    value : object
+        The value given.
+    allowed : iterable
+        The values it may take.
+    alternative : str, optional
+        What else it may be that is not a value (``"a callable"``), said after the list.
+
+    Returns
+    -------
+    str
+        The message, one line, for a ``ValueError`` or a list of problems.
+
+    Examples
+    --------
+    >>> one_of("stale", "drop", ("keep", "clear"))
+    "stale 'drop' must be one of ['keep', 'clear']"
+    >>> one_of("fusion", "avg", ["max", "min"], alternative="a callable")
+    "fusion 'avg' must be one of ['max', 'min'] or a callable"
+    """
+    shown = repr(value)
+    if len(shown) > 60:
+        shown = shown[:57] + "..."
+    tail = f" or {alternative}" if alternative else ""
+    return f"{what} {shown} must be one of {list(allowed)!r}{tail}"
+
+
+def one_line(exc: BaseException) -> str:
+    r"""Any exception's message on one line, for command-line messages and records.
+
+    A des-robot error renders itself (:meth:`DesRobotError.one_line`: an error that lists
+    several problems puts them on one line); any other exception gives its text. Line
+    breaks become spaces.
+
+    Examples
+    --------
+    >>> one_line(ValueError("two\nlines"))
+    'two lines'
+    >>> one_line(InvalidModel(["a", "b"], subject="m"))
+    "invalid model in 'm': a; b"
+    """
+    text = exc.one_line() if isinstance(exc, DesRobotError) else str(exc)
+    return text.replace("\n", " ")
 
 
 class DesRobotError(Exception):
     """Base class of every error des-robot raises on purpose."""
+
+    def one_line(self) -> str:
+        """The message on one line (line breaks become spaces), for command-line messages."""
+        return str(self).replace("\n", " ")
 
 
 class _ProblemList(DesRobotError):
@@ -128,6 +191,8 @@ class InfeasibleRequest(DesRobotError, ValueError):
 class RunStopped(SimulationError):
     """A run stopped from outside its events; its trace ends with an ``end`` record.
 
+    The public error a :class:`StopSignal` becomes when the run's driver has caught it.
+
     ``reason`` is one of :data:`des_robot.runtime.watchdog.REASONS` (``"watchdog"``,
     ``"stall"``, ``"wall-limit"``, ``"SIGINT"``, ``"SIGTERM"``).
     """
@@ -141,8 +206,13 @@ class RunStopped(SimulationError):
         super().__init__(message, t=t)
 
 
-class StopRun(BaseException):
-    """Raised inside the simulation loop to stop the run; not an error of the user's code.
+class StopSignal(BaseException):
+    """The signal that stops a run, raised inside the simulation loop; not an error.
+
+    The run's driver (:meth:`~des_robot.runtime.system.Simulation.run`) catches it, writes
+    the ``end`` record and raises the public error :class:`RunStopped` in its place: callers
+    catch that one. Only what runs outside a run (the command line before and after it, the
+    model loader) sees this signal itself.
 
     It derives from ``BaseException``, as ``KeyboardInterrupt`` does, so that a client's
     ``except Exception`` does not swallow it. SimPy re-raises a failed process's exception

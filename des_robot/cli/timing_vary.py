@@ -6,6 +6,7 @@ import math
 from collections.abc import Iterable, Sequence
 from typing import Any
 
+from des_robot.errors import one_of
 from des_robot.runtime.params import Timing
 from des_robot.studies.timing.grid import TIMING_AXES, VARIABLES
 from des_robot.studies.timing.sensing import IO_MODES, ring_layout
@@ -64,8 +65,7 @@ def parse_vary(items: Iterable[str], *, schemes: Sequence[str]) -> dict[str, lis
         if not sep or not name:
             raise ValueError(f"--vary {item!r}: expected NAME=V1,V2,... (e.g. sensors=8,24)")
         if name not in VARIABLES:
-            raise ValueError(f"--vary {name!r}: unknown parameter; must be one of "
-                             f"{list(VARIABLES)!r}")
+            raise ValueError(one_of("--vary parameter", name, VARIABLES))
         if name in out:
             raise ValueError(f"--vary {name} is given twice; give all its values in one option")
         raw = [v.strip() for v in text.split(",") if v.strip()]
@@ -95,5 +95,5 @@ def _one_of(name: str, what: str, raw: list[str], allowed: list[str]) -> list[An
     """``raw`` if every value is in ``allowed``, else a ValueError naming the first that is not."""
     bad = [v for v in raw if v not in allowed]
     if bad:
-        raise ValueError(f"--vary {name}: unknown {what} {bad[0]!r}; must be one of {allowed!r}")
+        raise ValueError(one_of(f"--vary {name}: {what}", bad[0], allowed))
     return list(raw)

@@ -12,16 +12,21 @@ Examples
 ...     "cube",
 ...     body=Body.rectangle(0.4, 0.3),
 ...     drive=Drive("differential", speed=0.2, turn_rate=1.0, stop_time=0.1, track=0.25),
-...     sonar=SonarRing(count=8, mount_radius=0.2),
+...     sonar=SonarRing(n=8, mount_radius=0.2),
 ...     bindings={"GO": "forward", "HALT": "stop"},
 ... )
 >>> robot.sonar.axes[2]
 1.5707963267948966
->>> SonarRing(count=8, mount_radus=0.2)
+>>> SonarRing(n=8, mount_radus=0.2)
 Traceback (most recent call last):
 ...
 des_robot.errors.DeclarationError: invalid declaration in 'SonarRing': unknown field \
 'mount_radus' (did you mean 'mount_radius'?)
+>>> SonarRing(count=8)
+Traceback (most recent call last):
+...
+des_robot.errors.DeclarationError: invalid declaration in 'SonarRing': unknown field \
+'count' (did you mean 'n'?)
 """
 
 from __future__ import annotations
@@ -33,7 +38,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any, TypeVar
 
-from des_robot.errors import DeclarationError
+from des_robot.errors import DeclarationError, one_of
 
 __all__ = [
     "ACTIONS",
@@ -64,10 +69,18 @@ DRIVE_KINDS = ("synchro", "differential")
 _T = TypeVar("_T")
 
 
+_RENAMED: dict[str, dict[str, str]] = {
+    "SonarRing": {"count": "n", "cone_half_angle": "theta", "range_min": "y_min",
+                  "range_max": "y_max"},
+}
+"""Former field names of a declaration -> today's, suggested when a model uses the old one."""
+
+
 def _declaration(cls: type[_T]) -> type[_T]:
     """Make unknown keyword fields a :class:`DeclarationError` that suggests the right name."""
     init = cls.__init__
     names = [f.name for f in fields(cls)]  # type: ignore[arg-type]
+    renamed = _RENAMED.get(cls.__name__, {})
 
     @functools.wraps(init)
     def checked(self: Any, *args: Any, **kwargs: Any) -> None:
@@ -75,7 +88,7 @@ def _declaration(cls: type[_T]) -> type[_T]:
         if unknown:
             problems = []
             for k in unknown:
-                near = difflib.get_close_matches(k, names, n=1)
+                near = [renamed[k]] if k in renamed else difflib.get_close_matches(k, names, n=1)
                 hint = f" (did you mean {near[0]!r}?)" if near else f"; fields: {names!r}"
                 problems.append(f"unknown field {k!r}{hint}")
             raise DeclarationError(problems, subject=cls.__name__)
@@ -186,6 +199,22 @@ class Body:
         """Distance from the centre to the farthest corner (m), what a turn in place sweeps."""
         return max(math.hypot(x, y) for x, y in self.polygon)
 
+    @property
+    def length(self) -> float:
+        """Extent along the heading (m)."""
+        xs = [x for x, _ in self.polygon]
+        return max(xs) - min(xs)
+
+    @property
+    def width(self) -> float:
+        """Extent across the heading (m)."""
+        ys = [y for _, y in self.polygon]
+        return max(ys) - min(ys)
+
+    def corners(self) -> tuple[tuple[float, float], ...]:
+        """The corners (:attr:`polygon`); transitional, for ``runtime/fleet.py`` (issue 20)."""
+        return self.polygon
+
 
 @_declaration
 @dataclass(frozen=True)
@@ -228,8 +257,7 @@ class Drive:
     def __post_init__(self) -> None:
         problems: list[str] = []
         if self.kind not in DRIVE_KINDS:
-            problems.append(f"Drive.kind must be one of {list(DRIVE_KINDS)!r}, got "
-                            f"{self.kind!r}")
+            problems.append(one_of("Drive.kind", self.kind, DRIVE_KINDS))
         _need(problems, "Drive", "speed", self.speed, lambda x: x > 0, "> 0 m/s")
         _need(problems, "Drive", "turn_rate", self.turn_rate, lambda x: x > 0, "> 0 rad/s")
         _need(problems, "Drive", "stop_time", self.stop_time, lambda x: x >= 0, ">= 0 s")
@@ -251,18 +279,23 @@ class Drive:
 @_declaration
 @dataclass(frozen=True)
 class SonarRing:
-    """The range sensors: ``count`` transducers on a circle, each pointing radially outward.
+    """The range sensors: ``n`` transducers on a circle, each pointing radially outward.
 
     Transducer ``i`` points at ``angles[i]`` from the heading, counter-clockwise: either the
     ``angles`` given, or ``first_angle + i * spacing`` (``spacing`` defaults to an even ring,
-    ``2 pi / count``). Each returns the distance to the nearest obstacle in its cone of
-    half-angle ``cone_half_angle``, clipped to ``[range_min, range_max]``. The ring fires in
+    ``2 pi / n``). Each returns the distance to the nearest obstacle in its cone of
+    half-angle ``theta``, clipped to ``[y_min, y_max]``. The ring fires in
     ``firing_groups`` interleaved groups one after another (group ``g`` holds transducers
-    ``g, g + firing_groups, ...``), each listening ``2 range_max / speed_of_sound``.
+    ``g, g + firing_groups, ...``), each listening ``2 y_max / speed_of_sound``.
+
+    The figures have the paper's names (``n``, ``theta``, ``y_min``, ``y_max``), as the
+    simulator's ring (:class:`des_robot.geometry.SonarRing`) and the tolerance analysis have
+    them; the former names (``count``, ``cone_half_angle``, ``range_min``, ``range_max``)
+    are refused with the new one suggested.
 
     Parameters
     ----------
-    count : int
+    n : int
         Number of transducers, >= 1.
     first_angle : float
         Axis of transducer 0 from the heading (rad).
@@ -272,17 +305,17 @@ class SonarRing:
         Every transducer's axis (rad); excludes ``first_angle`` and ``spacing``.
     mount_radius : float
         Distance of the transducers from the robot's centre (m), >= 0.
-    cone_half_angle : float
+    theta : float
         Half-angle of the beam (rad), in (0, 90) degrees.
-    range_min, range_max : float
-        Shortest and longest measurable distances (m), ``0 <= range_min < range_max``.
+    y_min, y_max : float
+        Shortest and longest measurable distances (m), ``0 <= y_min < y_max``.
     firing_groups : int
-        Groups fired one after another; must divide ``count``.
+        Groups fired one after another; must divide ``n``.
     speed_of_sound : float
         m/s, > 0.
     """
 
-    count: int
+    n: int
     """Number of transducers."""
     first_angle: float = 0.0
     """Axis of transducer 0 from the heading (rad)."""
@@ -292,11 +325,11 @@ class SonarRing:
     """Every transducer's axis (rad), when not evenly spaced."""
     mount_radius: float = 0.0
     """Distance of the transducers from the centre (m)."""
-    cone_half_angle: float = math.radians(11.0)
+    theta: float = math.radians(11.0)
     """Beam half-angle (rad)."""
-    range_min: float = 0.15
+    y_min: float = 0.15
     """Shortest measurable distance (m)."""
-    range_max: float = 10.7
+    y_max: float = 10.7
     """Longest measurable distance (m)."""
     firing_groups: int = 1
     """Groups fired one after another."""
@@ -305,9 +338,9 @@ class SonarRing:
 
     def __post_init__(self) -> None:
         problems: list[str] = []
-        n = self.count
+        n = self.n
         if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            problems.append(f"SonarRing.count must be a whole number >= 1, got {n!r}")
+            problems.append(f"SonarRing.n must be a whole number >= 1, got {n!r}")
             n = 0
         if self.angles is not None:
             if self.spacing is not None or self.first_angle != 0.0:
@@ -321,7 +354,7 @@ class SonarRing:
             else:
                 object.__setattr__(self, "angles", tuple(float(x) for x in a))
                 if n and len(a) != n:
-                    problems.append(f"SonarRing.angles has {len(a)} angles for count={n}")
+                    problems.append(f"SonarRing.angles has {len(a)} angles for n={n}")
         else:
             _need(problems, "SonarRing", "first_angle", self.first_angle, lambda x: True, "")
             if self.spacing is not None:
@@ -329,19 +362,18 @@ class SonarRing:
                       "> 0 rad")
         _need(problems, "SonarRing", "mount_radius", self.mount_radius, lambda x: x >= 0,
               ">= 0 m")
-        _need(problems, "SonarRing", "cone_half_angle", self.cone_half_angle,
+        _need(problems, "SonarRing", "theta", self.theta,
               lambda x: 0 < x < math.pi / 2, "in (0, pi/2) rad")
-        _need(problems, "SonarRing", "range_min", self.range_min, lambda x: x >= 0, ">= 0 m")
-        _need(problems, "SonarRing", "range_max", self.range_max, lambda x: x > 0, "> 0 m")
-        if _number(self.range_min) and _number(self.range_max) and \
-                self.range_min >= self.range_max:
-            problems.append(f"SonarRing.range_min must be < range_max, got "
-                            f"{self.range_min!r} >= {self.range_max!r}")
+        _need(problems, "SonarRing", "y_min", self.y_min, lambda x: x >= 0, ">= 0 m")
+        _need(problems, "SonarRing", "y_max", self.y_max, lambda x: x > 0, "> 0 m")
+        if _number(self.y_min) and _number(self.y_max) and self.y_min >= self.y_max:
+            problems.append(f"SonarRing.y_min must be < y_max, got "
+                            f"{self.y_min!r} >= {self.y_max!r}")
         g = self.firing_groups
         if isinstance(g, bool) or not isinstance(g, int) or g < 1:
             problems.append(f"SonarRing.firing_groups must be a whole number >= 1, got {g!r}")
         elif n and n % g:
-            problems.append(f"SonarRing.firing_groups {g} does not divide count={n}")
+            problems.append(f"SonarRing.firing_groups {g} does not divide n={n}")
         _need(problems, "SonarRing", "speed_of_sound", self.speed_of_sound, lambda x: x > 0,
               "> 0 m/s")
         if problems:
@@ -357,8 +389,8 @@ class SonarRing:
         """Every transducer's axis from the heading (rad)."""
         if self.angles is not None:
             return self.angles
-        step = 2 * math.pi / self.count if self.spacing is None else self.spacing
-        return tuple(self.first_angle + step * i for i in range(self.count))
+        step = 2 * math.pi / self.n if self.spacing is None else self.spacing
+        return tuple(self.first_angle + step * i for i in range(self.n))
 
 
 @_declaration
@@ -473,8 +505,7 @@ class Robot:
             object.__setattr__(self, "bindings", dict(self.bindings))
             for cmd, action in self.bindings.items():
                 if action not in ACTIONS:
-                    problems.append(f"Robot.bindings[{cmd!r}]: action {action!r} must be one "
-                                    f"of {list(ACTIONS)!r}")
+                    problems.append(one_of(f"Robot.bindings[{cmd!r}]: action", action, ACTIONS))
         if problems:
             raise DeclarationError(problems, subject=str(self.name))
 
@@ -504,5 +535,5 @@ class Robot:
         ('HALT', None)
         """
         if action not in ACTIONS:
-            raise ValueError(f"action {action!r} must be one of {list(ACTIONS)!r}")
+            raise ValueError(one_of("action", action, ACTIONS))
         return next((c for c, a in self.bindings.items() if a == action), None)

@@ -11,9 +11,11 @@ import simpy
 
 from des_robot.core.commands import Command
 from des_robot.core.table import DecisionTable, OneOf
+from des_robot.geometry.kinematics import wrap_angle
 from des_robot.runtime.avoidance import AvoidanceConfig
 from des_robot.runtime.context import Context
 from des_robot.runtime.messages import Position
+from des_robot.trace import kinds
 
 __all__ = ["TURNS", "Sticky", "avoid_collisions", "goal_directed",
            "navigator", "table1_reaction", "turn_as"]
@@ -166,7 +168,7 @@ def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
                       else ctx.event(inputs[k]) for k in inputs}
         all_close = all(v == (close[k] if close else "c") for k, v in events.items())
         if all_close and not stuck:  # the paper's deadlock: close on every side
-            ctx.trace.emit(ctx.env.now, "deadlock", client=ctx.name, state=state)
+            ctx.trace.emit(ctx.env.now, kinds.DEADLOCK, client=ctx.name, state=state)
         stuck = all_close
         turn = angle
         if ahead is not None:
@@ -227,9 +229,9 @@ def free_direction(ranges: np.ndarray, angles: np.ndarray, desired: float, *,
     ok = (ranges >= clear) & (np.roll(ranges, 1) >= side) & (np.roll(ranges, -1) >= side)
     if not ok.any():
         return None
-    diff = (angles - desired + math.pi) % (2 * math.pi) - math.pi
+    diff = wrap_angle(angles - desired)
     diff = np.where(ok, np.abs(diff), np.inf)
-    return float((angles[int(diff.argmin())] + math.pi) % (2 * math.pi) - math.pi)
+    return float(wrap_angle(angles[int(diff.argmin())]))
 
 
 def goal_directed(ctx: Context, goal: tuple[float, float], *, reach: float = 0.5,
@@ -263,7 +265,7 @@ def goal_directed(ctx: Context, goal: tuple[float, float], *, reach: float = 0.5
                 on_goal(ctx.env.now)
             return
         bearing = math.atan2(gy - pos.y, gx - pos.x) - pos.heading
-        bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+        bearing = wrap_angle(bearing)
         yield ctx.decide()
         if abs(bearing) > tolerance:
             name = left if bearing > 0 else right

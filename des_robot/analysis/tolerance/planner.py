@@ -16,6 +16,7 @@ from des_robot.analysis.tolerance.search import (
     minimize,
     tail_within,
 )
+from des_robot.errors import one_of
 
 __all__ = ["plan"]
 
@@ -83,9 +84,7 @@ def _check_strategies(strategies: Iterable[str]) -> tuple[str, ...]:
     chosen = (strategies,) if isinstance(strategies, str) else tuple(strategies)
     unknown = [s for s in chosen if s not in STRATEGIES]
     if unknown:
-        raise ValueError(
-            f"unknown strategies {unknown!r}: each must be one of {list(STRATEGIES)!r}"
-        )
+        raise ValueError(one_of("strategies", unknown, STRATEGIES))
     if not chosen:
         raise ValueError(f"strategies must not be empty: choose from {list(STRATEGIES)!r}")
     return chosen

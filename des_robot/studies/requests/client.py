@@ -30,6 +30,7 @@ from des_robot.analysis.tolerance import (
     Turn,
     measurement_time,
 )
+from des_robot.errors import one_of
 from des_robot.geometry import Pose
 from des_robot.runtime.context import Context
 from des_robot.runtime.messages import Position
@@ -39,6 +40,7 @@ from des_robot.studies.requests.fusion import Claim, Reading, fuse
 from des_robot.studies.requests.motion import duration, execute, moved, rest, where
 from des_robot.studies.requests.rig import Rig
 from des_robot.studies.requests.spec import Request, plan_request
+from des_robot.trace import kinds
 
 __all__ = ["measure", "request_client"]
 
@@ -71,8 +73,8 @@ def _transducers(ctx: Context, req: Request, n: int) -> tuple[int, ...]:
                              f"(0..{n - 1})")
         return (req.sensor,)
     if req.sensor not in ctx.sensors:
-        raise ValueError(f"{req.describe()}: unknown logical sensor {req.sensor!r}; must be "
-                         f"one of {sorted(ctx.sensors)!r}")
+        raise ValueError(one_of(f"{req.describe()}: logical sensor", req.sensor,
+                                sorted(ctx.sensors)))
     return ctx.sensors[req.sensor].sensors
 
 
@@ -155,7 +157,7 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
         raise _Lost(f"{req.describe()}: {exc}", retry=False, cause="infeasible") from None
     actions = compile_plan(the_plan, offset)
     expected = spent + the_plan.time + overhead(the_plan)
-    trace.emit(env.now, "plan", request=req.label or req.describe(), attempt=attempt,
+    trace.emit(env.now, kinds.PLAN, request=req.label or req.describe(), attempt=attempt,
                transducer=k, y=y0, strategy=the_plan.strategy, time=the_plan.time,
                tolerance=the_plan.tolerance, probability=the_plan.probability,
                expected_time=expected, steps=[_step_dict(s) for s in the_plan.steps],
@@ -171,7 +173,7 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
             y, fired = got[kk]
             readings.append(Reading(Frame.of(ring, _pose(pose), kk), y, kk, fired))
             truths.append(_truth(rig, fired, kk))
-            trace.emit(env.now, "plan_step", request=req.label or req.describe(),
+            trace.emit(env.now, kinds.PLAN_STEP, request=req.label or req.describe(),
                        attempt=attempt, index=n, steps=list(act.steps), action="read",
                        started=began, transducer=kk, range=y, fired=fired, commands=[],
                        status="done")
@@ -179,7 +181,7 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
                 yield ctx.decide()
             continue
         sent, status = yield from _motion(ctx, rig, req, act, pose, faults)
-        trace.emit(env.now, "plan_step", request=req.label or req.describe(), attempt=attempt,
+        trace.emit(env.now, kinds.PLAN_STEP, request=req.label or req.describe(), attempt=attempt,
                    index=n, steps=list(act.steps), action=act.kind, started=began,
                    amount=act.amount, commands=sent, status=status)
         if sent:
@@ -228,7 +230,7 @@ def _record(ctx: Context, req: Request, the_plan: Plan, claim: Claim,
         quick = req.deadline is None or elapsed <= req.deadline + 1e-9
         met = bool(within) and close and quick
     return ctx.trace.emit(
-        env.now, "measure", request=req.label or req.describe(), attempt=attempt,
+        env.now, kinds.MEASURE, request=req.label or req.describe(), attempt=attempt,
         strategy=the_plan.strategy, outcome=claim.outcome, label=claim.label,
         estimate=list(estimate), region=claim.as_dict(),
         truth=None if truth is None else list(truth), error=error, within=within,
@@ -251,17 +253,18 @@ def measure(ctx: Context, req: Request, rig: Rig, *, faults: Collection[str] = (
     retry and the final failure are trace records.
     """
     t_request = ctx.env.now
-    ctx.trace.emit(t_request, "request", **req.as_dict())
+    ctx.trace.emit(t_request, kinds.REQUEST, **req.as_dict())
     for attempt in range(req.retries + 1):
         try:
             record = yield from _attempt(ctx, req, rig, attempt, t_request, faults)
             return record
         except _Lost as lost:
             if lost.retry and attempt < req.retries:
-                ctx.trace.emit(ctx.env.now, "request_retry", request=req.label or req.describe(),
-                               attempt=attempt, reason=str(lost))
+                ctx.trace.emit(ctx.env.now, kinds.REQUEST_RETRY,
+                               request=req.label or req.describe(), attempt=attempt,
+                               reason=str(lost))
                 continue
-            ctx.trace.emit(ctx.env.now, "request_failed", request=req.label or req.describe(),
+            ctx.trace.emit(ctx.env.now, kinds.REQUEST_FAILED, request=req.label or req.describe(),
                            attempt=attempt, cause=lost.cause, reason=str(lost))
             return None
     return None  # pragma: no cover - the loop always returns

@@ -21,6 +21,8 @@ import simpy
 from des_robot.core.interpretation import Bands
 from des_robot.core.model import Model
 from des_robot.core.sensors import LogicalSensor
+from des_robot.errors import one_of
+from des_robot.geometry.kinematics import wrap_angle
 from des_robot.runtime.context import ClientContext
 
 __all__ = ["IO_MODES", "SensorCosts", "ahead_sensor", "close_entry", "firing_order",
@@ -51,7 +53,7 @@ class SensorCosts:
     >>> SensorCosts(io="bus")
     Traceback (most recent call last):
     ...
-    ValueError: sensor costs: io must be one of ('serial', 'parallel'), got 'bus'
+    ValueError: sensor costs: io 'bus' must be one of ['serial', 'parallel']
     """
 
     read: float = 0.002
@@ -63,7 +65,7 @@ class SensorCosts:
 
     def __post_init__(self) -> None:
         if self.io not in IO_MODES:
-            raise ValueError(f"sensor costs: io must be one of {IO_MODES!r}, got {self.io!r}")
+            raise ValueError(one_of("sensor costs: io", self.io, IO_MODES))
         bad = [f.name for f in dataclasses.fields(self) if f.name != "io"
                and (isinstance(getattr(self, f.name), bool)
                or not isinstance(getattr(self, f.name), (int, float))
@@ -124,7 +126,7 @@ def ring_layout(n: int) -> tuple[float, tuple[tuple[int, ...], ...]]:
     sides: list[list[tuple[float, int]]] = [[] for _ in SECTORS]
     for i, a in enumerate(angles):
         side = round(float(a) / quarter) % 4
-        offset = (a - side * quarter + math.pi) % (2 * math.pi) - math.pi
+        offset = wrap_angle(a - side * quarter)
         sides[side].append((offset, i))
     return first, tuple(tuple(i for _, i in sorted(s)) for s in sides)
 
@@ -165,7 +167,7 @@ def with_sensors(model: Model, n: int) -> Model:
     if not ring0.even:
         raise ValueError(f"model {model.name!r}: with_sensors needs an evenly spaced ring; "
                          f"the robot's SonarRing gives angles or spacing")
-    n0, first0 = ring0.count, ring0.first_angle
+    n0, first0 = ring0.n, ring0.first_angle
     by_side: dict[int, str] = {}
     for name, ls in model.sensors.items():
         side = _side_of(ls, n0, first0)
@@ -180,7 +182,7 @@ def with_sensors(model: Model, n: int) -> Model:
     sensors = {name: dataclasses.replace(model.sensors[name], sensors=sides[side])
                for side, name in sorted(by_side.items())}
     groups = ring0.firing_groups if n % ring0.firing_groups == 0 else 1
-    sonar = dataclasses.replace(ring0, count=n, first_angle=first, firing_groups=groups)
+    sonar = dataclasses.replace(ring0, n=n, first_angle=first, firing_groups=groups)
     params = {k: v for k, v in model.parameters.items() if k not in ("n_sensors", "first_angle")}
     return dataclasses.replace(model, sensors=sensors, parameters=params,
                                robot=dataclasses.replace(robot, sonar=sonar))
@@ -207,7 +209,7 @@ def ahead_sensor(model: Model, backward: bool = False) -> str:
     def off(ls: LogicalSensor) -> float:
         a = axes[list(ls.sensors)]
         mean = math.atan2(float(np.sin(a).sum()), float(np.cos(a).sum()))
-        return abs((mean - target + math.pi) % (2 * math.pi) - math.pi)
+        return abs(wrap_angle(mean - target))
 
     return min(model.sensors, key=lambda name: off(model.sensors[name]))
 
