@@ -108,9 +108,9 @@ def test_reprs_load_the_diagram_layer_only_when_a_notebook_asks():
 def test_views_refuse_an_unknown_kind():
     from des_robot.core import views
 
-    with pytest.raises(ValueError, match=r"kind must be one of \['automaton-svg'"):
+    with pytest.raises(ValueError, match=r"kind 'automaton-png' must be one of \['automaton-svg'"):
         views.view("automaton-png", None)
-    with pytest.raises(ValueError, match="kind must be one of"):
+    with pytest.raises(ValueError, match="kind .automaton-png. must be one of"):
         views.register("automaton-png", str)
 
 

@@ -14,8 +14,7 @@ PACKAGE = Path(des_robot.__file__).resolve().parent
 # Files whose messages the lead changes after merging issue 20's run pipeline (they are
 # being rewritten at the same time); each still words its own "must be one of". Remove a
 # file from here once its messages call one_of.
-NOT_YET = {"runtime/faults.py", "runtime/server.py", "runtime/context.py",
-           "timing/runner.py", "requests/recipes.py"}
+NOT_YET: set[str] = set()
 
 
 def _strings(tree: ast.AST) -> list[tuple[int, str]]:

@@ -22,7 +22,7 @@ import pytest
 from helpers import assert_one_line_error
 
 from des_robot.cli import main
-from des_robot.core.sensors import ClientKind
+from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.experiments.build import prepare
 from des_robot.experiments.run import run_scenario
 from des_robot.experiments.scenario import load_scenario
@@ -33,7 +33,7 @@ from des_robot.live.roles import ClientProcess, LiveOptions, Node, ServerProcess
 from des_robot.live.transport import Transport
 from des_robot.runtime.context import Context
 from des_robot.runtime.guard import guard
-from des_robot.runtime.messages import Signature, command_msg
+from des_robot.runtime.messages import command_msg
 from des_robot.trace import read_trace
 from des_robot.trace.distribution import distribution
 from des_robot.trace.metrics import broadcast_intervals, scan_to_broadcast
@@ -53,7 +53,7 @@ import math
 from des_robot import Scenario, collision_avoidance, custom, navigator
 from des_robot.core.sensors import ClientKind
 from des_robot.runtime.context import Context
-from des_robot.runtime.messages import Signature, command_msg
+from des_robot.runtime.messages import command_msg
 
 
 def probe(ctx):
@@ -187,7 +187,7 @@ def test_server_process_follows_the_robot_and_ignores_a_stale_done() -> None:
     env = srv.node.env
     ctl = srv.controller
     nav = srv.outboxes[3]
-    nav.send(command_msg(Signature("navigator", ClientKind.GENERAL_CONTROLLER, 9),
+    nav.send(command_msg(ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9),
                          srv.node.setup.model.commands.make("GO-FRWD", 20), 0.0, 1))
     env.run(until=0.1)
     drives = [m[2] for dest, m in tx.sent if dest == 1 and m[0] == "drive"]
@@ -200,7 +200,7 @@ def test_server_process_follows_the_robot_and_ignores_a_stale_done() -> None:
     assert ctl.state == "FORWARD"
     srv.handle(1, ("done", time.time(), 1))
     assert ctl.state == "IDLE"
-    nav.send(command_msg(Signature("navigator", ClientKind.GENERAL_CONTROLLER, 9),
+    nav.send(command_msg(ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9),
                          srv.node.setup.model.commands.make("GO-FRWD", 0), env.now, 2))
     env.run(until=0.3)
     srv.handle(1, ("contact", time.time(), (2, "front", 0.8, 5.0, 0.0, None)))

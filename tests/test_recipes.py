@@ -126,6 +126,6 @@ def test_the_recipe_builds_one_config_and_with_args_varies_it():
 
 
 def _frame(prep):
-    from des_robot.experiments.recipes import Frame
+    from des_robot.experiments.build import frame_of
 
-    return Frame(prep.model, prep.world, prep.goal, prep.sim)
+    return frame_of(prep.sim, prep.goal)

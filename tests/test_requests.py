@@ -483,7 +483,7 @@ def test_bad_requests_are_refused_by_the_cli_in_one_line(tmp_path, capsys, monke
     assert err.count("\n") == 1
     path = write_scenario(tmp_path, "Request('LS-NOWHERE', tolerance=0.3)")
     assert main(["run", str(path), "--out", str(tmp_path / "out2")]) == 2
-    assert "unknown logical sensor 'LS-NOWHERE'" in capsys.readouterr().err
+    assert "logical sensor 'LS-NOWHERE' must be one of" in capsys.readouterr().err
 
 
 def test_scenario_report_compares_errors_with_promises(tmp_path, capsys, monkeypatch):

@@ -217,9 +217,7 @@ def test_a_quiet_trace_counts_what_a_recording_trace_records(labmate):
 def test_fast_messages_equal_the_dataclasses(labmate):
     sig = spec("a", 5)
     cmd = labmate.commands.make("GO-FRWD", 2)
-    from des_robot.runtime.messages import Signature
-
-    s = Signature(sig.name, sig.kind, sig.priority)
+    s = sig
     assert command_msg(s, cmd, 1.5, 7) == CommandMsg(s, cmd, 1.5, 7)
     assert repr(command_msg(s, cmd, 1.5, 7)) == repr(CommandMsg(s, cmd, 1.5, 7))
     assert broadcast(cmd, "a", "IDLE", 2.0) == Broadcast(cmd, "a", "IDLE", 2.0)
@@ -301,9 +299,9 @@ def test_reading_all_sensors_at_once_is_reading_them_one_by_one(labmate):
     sim = Simulation(labmate, ROOM, CENTRE, [], options=RunOptions(record_scans=False))
     sim.add_client(ClientDef(spec("b", 5), pusher("STOP", None, 0.5)))
     ctx = sim.contexts["b"]
-    with pytest.raises(ValueError, match="unknown logical sensor 'LS-NOPE'"):
+    with pytest.raises(ValueError, match="logical sensor 'LS-NOPE' must be one of"):
         ctx.events({"x": "LS-FRWD", "y": "LS-NOPE"})
-    with pytest.raises(ValueError, match="unknown logical sensor 'LS-NOPE'"):
+    with pytest.raises(ValueError, match="logical sensor 'LS-NOPE' must be one of"):
         ctx.event("LS-NOPE")
 
 

@@ -211,10 +211,6 @@ class Body:
         ys = [y for _, y in self.polygon]
         return max(ys) - min(ys)
 
-    def corners(self) -> tuple[tuple[float, float], ...]:
-        """The corners (:attr:`polygon`); transitional, for ``runtime/fleet.py`` (issue 20)."""
-        return self.polygon
-
 
 @_declaration
 @dataclass(frozen=True)

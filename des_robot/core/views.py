@@ -22,6 +22,8 @@ import importlib
 from collections.abc import Callable
 from typing import Any
 
+from des_robot.errors import one_of
+
 __all__ = ["KINDS", "PROVIDER", "register", "view"]
 
 KINDS = ("automaton-svg", "automaton-mermaid", "table-markdown", "table-html")
@@ -41,7 +43,7 @@ def register(kind: str, draw: Callable[[Any], str | None]) -> None:
         When ``kind`` is not one of :data:`KINDS`.
     """
     if kind not in KINDS:
-        raise ValueError(f"kind must be one of {list(KINDS)!r}, got {kind!r}")
+        raise ValueError(one_of("kind", kind, KINDS))
     _VIEWS[kind] = draw
 
 
@@ -56,7 +58,7 @@ def view(kind: str, obj: Any) -> str | None:
         When the provider, once loaded, registered no drawing of ``kind``.
     """
     if kind not in KINDS:
-        raise ValueError(f"kind must be one of {list(KINDS)!r}, got {kind!r}")
+        raise ValueError(one_of("kind", kind, KINDS))
     if kind not in _VIEWS:
         importlib.import_module(PROVIDER)
     try:

@@ -15,14 +15,14 @@ from dataclasses import dataclass
 from typing import Any
 
 from des_robot.core.model import Model
-from des_robot.errors import DesRobotError, ModelLoadError, _ProblemList
+from des_robot.errors import DesRobotError, ModelLoadError, one_line
 from des_robot.experiments.recipes import Frame
 from des_robot.experiments.resolve import Overrides, Resolved, ResolvedRobot, resolve
 from des_robot.experiments.scenario import Scenario, _shown
 from des_robot.geometry import Pose, World
 from des_robot.runtime.system import ClientDef, Simulation
 
-__all__ = ["Prepared", "build_simulation", "prepare"]
+__all__ = ["Prepared", "build_simulation", "frame_of", "prepare"]
 
 
 def build_simulation(run: Resolved, robot: ResolvedRobot | None = None, *, trace: Any = None,
@@ -49,11 +49,16 @@ def build_simulation(run: Resolved, robot: ResolvedRobot | None = None, *, trace
     sim = Simulation(r.model, run.world, r.start, timing=r.timing, seed=r.seed,
                      options=r.options, trace=trace, env=env)
     sim.plant.warm(r.start)
-    frame = Frame(r.model, run.world, r.goal, sim.timing, sim.ring, sim.schedule, r.seed,
-                  report_goal=sim.goal_reached, pose_at_time=sim.driver.pose_at_time)
+    frame = frame_of(sim, r.goal)
     for recipe in r.clients:
         sim.add_client(ClientDef(recipe.spec(r.model), recipe.make(frame), recipe.decision_time))
     return sim
+
+
+def frame_of(sim: Simulation, goal: tuple[float, float] | None = None) -> Frame:
+    """The frame a recipe builds its client from, in a simulation (with its ground truth)."""
+    return Frame(sim.model, sim.world, goal, sim.timing, sim.ring, sim.schedule, sim.seed,
+                 report_goal=sim.goal_reached, pose_at_time=sim.driver.pose_at_time)
 
 
 @dataclass(frozen=True)
@@ -113,6 +118,6 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
     except (DesRobotError, ValueError, TypeError) as exc:
         if sc.source is None:
             raise
-        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+        text = one_line(exc)
         raise ModelLoadError(f"{_shown(sc.source)}: {text}") from exc
     return Prepared(run, sim)

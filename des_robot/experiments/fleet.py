@@ -20,7 +20,7 @@ import numpy as np
 import simpy
 
 from des_robot.core.model import Model
-from des_robot.errors import DesRobotError, ModelLoadError, RunStopped, _ProblemList
+from des_robot.errors import DesRobotError, ModelLoadError, RunStopped, one_line
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.resolve import Overrides, resolve, robot_seed
 from des_robot.experiments.scenario import Member, Scenario, _shown
@@ -83,7 +83,7 @@ def prepare_fleet(sc: Scenario, *, world: str | None = None, seed: int | None = 
 
 
 def _named(sc: Scenario, robot: str | None, exc: BaseException) -> BaseException:
-    text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+    text = one_line(exc)
     where = _shown(sc.source) if sc.source is not None else f"scenario {sc.name}"
     return ModelLoadError(f"{where}: {text}")
 

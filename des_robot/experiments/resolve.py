@@ -18,7 +18,7 @@ from typing import Any
 
 from des_robot.core.loader import load_model
 from des_robot.core.model import Model
-from des_robot.errors import DesRobotError, ModelLoadError, _ProblemList
+from des_robot.errors import DesRobotError, ModelLoadError, one_line, one_of
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.experiments.scenario import (
     Scenario,
@@ -212,7 +212,7 @@ def resolve(sc: Scenario, over: Overrides | None = None, *, seed: int | None = N
     over = over or Overrides()
     model, faults = over.model, over.faults
     if door not in DOORS:
-        raise ValueError(f"door {door!r} must be one of {list(DOORS)!r}")
+        raise ValueError(one_of("door", door, DOORS))
     base = sc.source.parent if sc.source is not None else Path.cwd()
     cache: dict[str, Model] = {}
 
@@ -264,7 +264,7 @@ def resolve(sc: Scenario, over: Overrides | None = None, *, seed: int | None = N
     except (DesRobotError, ValueError, TypeError) as exc:
         if sc.source is None:
             raise
-        text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+        text = one_line(exc)
         raise ModelLoadError(f"{_shown(sc.source)}: {text}") from exc
     return Resolved(sc, w, tuple(robots), run_seed, horizon, fleet=bool(sc.robots),
                     door=door)

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.core.loader import load_file
-from des_robot.errors import DeclarationError, DesRobotError, ModelLoadError, _ProblemList
+from des_robot.errors import DeclarationError, DesRobotError, ModelLoadError, one_line
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.geometry import Body, Pose, World, footprint, load_world
 from des_robot.runtime.faults import FaultOptions
@@ -268,7 +268,7 @@ def load_scenario(path: str | Path, settings: Mapping[str, str] | None = None, *
         try:
             sc = sc(**args)
         except (DesRobotError, ValueError, TypeError) as exc:
-            text = exc.one_line() if isinstance(exc, _ProblemList) else str(exc)
+            text = one_line(exc)
             call = ", ".join(f"{k}={v!r}" for k, v in args.items())
             raise ModelLoadError(f"{path}: scenario({call}): {text}") from None
     elif settings:

@@ -18,7 +18,9 @@ from typing import Any
 
 from des_robot.geometry.robot import body_for
 from des_robot.live.clock import stats
-from des_robot.live.compare import distribution, reaction_latencies, response_times
+from des_robot.trace import kinds
+from des_robot.trace.distribution import distribution
+from des_robot.trace.metrics import broadcast_intervals, scan_to_broadcast
 from des_robot.trace.records import Trace
 from des_robot.trace.summary import server_log, summarize
 from des_robot.trace.trajectory import plot_trajectory
@@ -48,7 +50,7 @@ def write_outputs(result: dict[str, Any], out: Path, *, plots: bool = True
     trace = Trace(out / "trace.jsonl", keep=False)
     for r in records:
         if r["kind"] == "scan":
-            trace.write_raw(r["t"], "scan", "ranges", r["ranges"])
+            trace.write_raw(r["t"], kinds.SCAN, "ranges", r["ranges"])
         else:
             trace.emit(r["t"], r["kind"], **{k: v for k, v in r.items()
                                              if k not in ("t", "kind")})
@@ -93,6 +95,6 @@ def live_section(result: dict[str, Any], records: list[dict[str, Any]], late: in
         "latency": dict(sorted(latency.items())),
         "processes": processes,
         "failed": {setup.names[r]: e for r, e in sorted(result["failed"].items())},
-        "reaction_latency": {c: distribution(reaction_latencies(records, c)) for c in clients},
-        "response_time": distribution(response_times(records)),
+        "reaction_latency": {c: distribution(scan_to_broadcast(records, c)) for c in clients},
+        "response_time": distribution(broadcast_intervals(records)),
     }

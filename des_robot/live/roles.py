@@ -44,10 +44,10 @@ from des_robot.live.transport import Transport
 from des_robot.runtime.arbiter import Arbiter
 from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.guard import guard, start_client
-from des_robot.runtime.messages import Signature
 from des_robot.runtime.options import RunOptions
 from des_robot.runtime.params import Timing
 from des_robot.runtime.plant import Plant
+from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
 __all__ = ["LiveOptions", "RemoteDriver", "RobotProcess", "run_rank"]
@@ -290,7 +290,7 @@ class RemoteDriver:
 class RobotProcess:
     """Rank 1: the robot in real time, its sonar ring, and the link to the server.
 
-    It drives a :class:`~des_robot.runtime.driver.SimulatedLabmate` in the scenario's world.
+    It drives a :class:`~des_robot.runtime.driver.SimulatedDrive` in the scenario's world.
     A real robot plugs in here: replace the simulated driver by one that implements the
     same :class:`~des_robot.runtime.driver.Driver` calls on the hardware (``go``, ``turn``,
     ``stop``, ``get_position``, ``read_sonars``), calls ``on_done`` when a bounded motion
@@ -325,7 +325,7 @@ class RobotProcess:
 
     def _scan(self, now: float, values: np.ndarray) -> None:
         rounded = np.round(values, 3).tolist()
-        self.node.trace.write_raw(now, "scan", "ranges", rounded)
+        self.node.trace.write_raw(now, kinds.SCAN, "ranges", rounded)
         for r in range(self.node.tx.size):
             if r != ROBOT:
                 self.node.send(r, "scan", (now, rounded))
@@ -375,7 +375,7 @@ class ClientProcess:
         count = iter(range(1, 1 << 62))
         self.bus = LiveBus(node.env, ring.n, ring.y_max)
         self.goal_time: float | None = None
-        self.ctx = LiveContext(node.env, Signature(spec.name, spec.kind, spec.priority),
+        self.ctx = LiveContext(node.env, spec,
                                model, self.bus, Outbox(lambda m: node.send(SERVER, "cmd", m)),
                                decision_time=s.timing.decision_time
                                if recipe.decision_time is None else recipe.decision_time,
@@ -470,7 +470,7 @@ class ServerProcess:
             name = s.names[rank]
             self.outboxes[rank] = self.server.connect(
                 name, functools.partial(self._to_client, rank))
-        node.trace.emit(0.0, "start", seed=s.seed, world=s.world.name, x=s.start.x,
+        node.trace.emit(0.0, kinds.START, seed=s.seed, world=s.world.name, x=s.start.x,
                         y=s.start.y, heading=s.start.heading, model=s.model.name, live=True,
                         speed=node.opts.speed, transport=node.opts.transport,
                         ranks=node.tx.size)
@@ -540,7 +540,7 @@ class ServerProcess:
         elif kind == "seg":
             t0, x, y, h, v, w = payload
             self.driver.segment = (Pose(x, y, h), t0, Motion(v, w))
-            node.trace.emit(t0, "motion", x=x, y=y, heading=h, v=v, w=w,
+            node.trace.emit(t0, kinds.MOTION, x=x, y=y, heading=h, v=v, w=w,
                             client=self.controller.mover if (v or w) else None)
         elif kind == "scan":
             self.driver.sonars = np.asarray(payload[1], dtype=float)
@@ -574,11 +574,11 @@ class ServerProcess:
         name = self.node.setup.names[rank]
         node = self.node
         if node.setup.faults.on_client_error == "isolate":
-            node.trace.emit(node.env.now, "client_failed", client=name, error=error,
+            node.trace.emit(node.env.now, kinds.CLIENT_FAILED, client=name, error=error,
                             message=message)
             self.server.isolate(name)
         elif node.clock is not None:
-            node.trace.emit(node.env.now, "client_failed", client=name, error=error,
+            node.trace.emit(node.env.now, kinds.CLIENT_FAILED, client=name, error=error,
                             message=message)
             node.clock.stopped = "client-failed"
             self.stop_reason = message

@@ -5,9 +5,9 @@ from des_robot.runtime.channel import Channel
 from des_robot.runtime.clients import avoid_collisions, goal_directed, navigator
 from des_robot.runtime.context import ClientContext, SensorBus
 from des_robot.runtime.controller import Controller
-from des_robot.runtime.driver import Driver, Segment, SimulatedLabmate
+from des_robot.runtime.driver import Driver, Segment, SimulatedDrive
 from des_robot.runtime.faults import FaultOptions
-from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject, Signature
+from des_robot.runtime.messages import Broadcast, CommandMsg, Notice, Position, Reject
 from des_robot.runtime.params import Timing
 from des_robot.runtime.server import Server
 from des_robot.runtime.system import ClientDef, Simulation
@@ -28,8 +28,7 @@ __all__ = [
     "Segment",
     "SensorBus",
     "Server",
-    "Signature",
-    "SimulatedLabmate",
+    "SimulatedDrive",
     "Simulation",
     "Timing",
     "avoid_collisions",

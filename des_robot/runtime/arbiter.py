@@ -25,6 +25,7 @@ from des_robot.runtime.messages import ROBOT, Broadcast
 from des_robot.runtime.options import RunOptions
 from des_robot.runtime.params import Timing
 from des_robot.runtime.server import Server
+from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
 __all__ = ["Arbiter"]
@@ -93,7 +94,7 @@ class Arbiter:
         ends.
         """
         extra: dict[str, Any] = {} if other is None else {"other": other}
-        self.trace.emit(self.env.now, "collision", x=pose.x, y=pose.y, side=side, **extra)
+        self.trace.emit(self.env.now, kinds.COLLISION, x=pose.x, y=pose.y, side=side, **extra)
         bumpers = self.robot.bumpers
         if side in bumpers.sides:
             self.controller.emergency(f"{side}-bumper", self._stop_command, bumpers.event)
@@ -107,7 +108,7 @@ class Arbiter:
             return False
         self.goal_time = t
         p = self.driver.get_position()
-        self.trace.emit(t, "goal", x=p.x, y=p.y)
+        self.trace.emit(t, kinds.GOAL, x=p.x, y=p.y)
         if self.on_goal is not None:
             self.on_goal(t)
         return True
@@ -115,5 +116,5 @@ class Arbiter:
     def end(self, **extra: Any) -> None:
         """Write the run's ``end`` record: the state and pose now, and ``extra`` (a reason)."""
         p = self.driver.get_position()
-        self.trace.emit(self.env.now, "end", state=self.controller.state, x=p.x, y=p.y,
+        self.trace.emit(self.env.now, kinds.END, state=self.controller.state, x=p.x, y=p.y,
                         heading=p.heading, **extra)

@@ -24,6 +24,7 @@ from typing import Any
 
 from des_robot.core.interpretation import Bands
 from des_robot.core.table import DecisionTable
+from des_robot.errors import one_of
 
 __all__ = ["BALANCE_BY", "AvoidanceConfig"]
 
@@ -141,8 +142,7 @@ class AvoidanceConfig:
         _number(self.open_side, "open_side", "metres", strict=False)
         _number(self.open_free, "open_free", "metres")
         if self.balance_by not in BALANCE_BY:
-            raise ValueError(f"{_WHO}: balance_by {self.balance_by!r} must be one of "
-                             f"{list(BALANCE_BY)!r}")
+            raise ValueError(f"{_WHO}: {one_of('balance_by', self.balance_by, BALANCE_BY)}")
         _names(self.close, "close")
         _names(self.ahead, "ahead")
         if self.sides is not None and not (

@@ -14,7 +14,8 @@ from des_robot.core.commands import Command, CommandSet
 from des_robot.core.interpretation import Bands, BandTracker
 from des_robot.core.model import Model
 from des_robot.core.robot import Feed
-from des_robot.core.sensors import LogicalSensor
+from des_robot.core.sensors import ClientSpec, LogicalSensor
+from des_robot.errors import one_of
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.messages import (
     Broadcast,
@@ -23,9 +24,9 @@ from des_robot.runtime.messages import (
     Notice,
     Position,
     Reject,
-    Signature,
     command_msg,
 )
+from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
 __all__ = ["DRIVE_ACTIONS", "ClientContext", "Context", "SensorBus", "interpretations",
@@ -141,7 +142,7 @@ class Context(Protocol):
     """
 
     env: simpy.Environment
-    signature: Signature
+    signature: ClientSpec
     name: str
     commands: CommandSet
     sensors: dict[str, LogicalSensor]
@@ -220,7 +221,7 @@ class ClientContext:
     positions arrive in the client's inbox the same way.
     """
 
-    def __init__(self, env: simpy.Environment, signature: Signature, model: Model,
+    def __init__(self, env: simpy.Environment, signature: ClientSpec, model: Model,
                  bus: SensorBus, outbox: Any, *, decision_time: float, rng: random.Random,
                  trace: Trace, seq: Callable[[], int], cpu: simpy.Resource | None = None,
                  locks: frozenset[str] = frozenset()) -> None:
@@ -327,8 +328,8 @@ class ClientContext:
         try:
             return self.sensors[name]
         except KeyError:
-            raise ValueError(f"client {self.name!r}: unknown logical sensor {name!r}; must be "
-                             f"one of {sorted(self.sensors)!r}") from None
+            raise ValueError(one_of(f"client {self.name!r}: logical sensor", name,
+                                    sorted(self.sensors))) from None
 
     def next_scan(self) -> simpy.Event:
         """An event for the ring's next complete scan."""
@@ -365,8 +366,8 @@ class ClientContext:
         if cmd is None:
             name = command.name if isinstance(command, Command) else command
             if name not in self.commands:
-                raise ValueError(f"client {self.name!r}: unknown command {name!r}; must be "
-                                 f"one of {sorted(self.commands)!r}")
+                raise ValueError(one_of(f"client {self.name!r}: command", name,
+                                        sorted(self.commands)))
             cmd = command if isinstance(command, Command) else self.commands.make(command, arg)
             if key is not None:
                 if len(self._made) >= 1024:
@@ -381,10 +382,10 @@ class ClientContext:
             marks.pop(next(iter(marks)))
         trace = self.trace
         if trace.recording:
-            trace.emit(env.now, "command", client=self.name,
+            trace.emit(env.now, kinds.COMMAND, client=self.name,
                        priority=self.signature.priority, command=cmd.name, arg=cmd.arg)
         else:
-            trace.count("command")
+            trace.count(kinds.COMMAND)
         assert self.outbox is not None, "client is not connected to a server"
         self.outbox.send(msg)
         self.sent += 1

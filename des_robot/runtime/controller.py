@@ -12,6 +12,7 @@ from des_robot.core.commands import Command
 from des_robot.runtime.driver import Driver
 from des_robot.runtime.messages import CommandMsg
 from des_robot.runtime.params import Timing
+from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
 __all__ = ["Controller"]
@@ -72,7 +73,7 @@ class Controller:
     # -- state changes -----------------------------------------------------------------
     def _set(self, new: str, cause: str) -> None:
         if new != self.state:
-            self.trace.emit(self.env.now, "state", **{"from": self.state, "to": new,
+            self.trace.emit(self.env.now, kinds.STATE, **{"from": self.state, "to": new,
                                                       "cause": cause})
             self.state = new
 
@@ -91,7 +92,7 @@ class Controller:
     # -- commands ------------------------------------------------------------------------
     def _refuse(self, msg: CommandMsg, reply: Callable[[tuple[str, Any]], None]) -> bool:
         reason = f"{msg.command.name} is not accepted in state {self.state}"
-        self.trace.emit(self.env.now, "reject", client=msg.sender.name,
+        self.trace.emit(self.env.now, kinds.REJECT, client=msg.sender.name,
                         command=msg.command.name, state=self.state, reason=reason)
         reply(("reject", reason))
         return False
@@ -177,7 +178,7 @@ class Controller:
         ``cmd`` is the robot's stop command, recorded as what the exit executed (``None``
         when the robot binds none: the drive is stopped all the same).
         """
-        self.trace.emit(self.env.now, "emergency", source=source,
+        self.trace.emit(self.env.now, kinds.EMERGENCY, source=source,
                         command=cmd.name if cmd is not None else None)
         self.driver.stop()
         self.event(event)

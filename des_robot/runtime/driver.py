@@ -22,7 +22,7 @@ from des_robot.geometry import (
     pose_at,
 )
 
-__all__ = ["Driver", "Segment", "SimulatedLabmate"]
+__all__ = ["Driver", "Segment", "SimulatedDrive"]
 
 
 class Driver(Protocol):
@@ -58,8 +58,8 @@ class Segment:
     duration: float
 
 
-class SimulatedLabmate:
-    """A simulated LABMATE: exact kinematics between events, contact found on the swept footprint.
+class SimulatedDrive:
+    """A simulated drive of any declared robot: exact kinematics, contact on the swept footprint.
 
     The robot moves along segments (:class:`Segment`). Each new motion plans its segment: when the
     motion will finish (``on_done``) and, through :func:`first_contact`, when the footprint

@@ -12,6 +12,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from des_robot.errors import one_of
+
 __all__ = ["CLIENT_ERROR_POLICIES", "FaultOptions"]
 
 CLIENT_ERROR_POLICIES = ("stop", "isolate")
@@ -83,8 +85,8 @@ class FaultOptions:
         if self.max_age is not None and not _seconds(self.max_age, "max_age") > 0:
             raise ValueError(f"max_age must be > 0 seconds or None, got {self.max_age!r}")
         if self.on_client_error not in CLIENT_ERROR_POLICIES:
-            raise ValueError(f"on_client_error {self.on_client_error!r} must be one of "
-                             f"{list(CLIENT_ERROR_POLICIES)!r}")
+            raise ValueError(one_of("on_client_error", self.on_client_error,
+                                    CLIENT_ERROR_POLICIES))
         for name, prio in dict(self.locks).items():
             if not isinstance(name, str) or isinstance(prio, bool) \
                     or not isinstance(prio, int) or not 1 <= prio <= 10:

@@ -37,7 +37,8 @@ from des_robot.geometry.pair import contact_side, pair_contact
 from des_robot.geometry.robot import body_for
 from des_robot.runtime.driver import Segment
 from des_robot.runtime.system import Simulation
-from des_robot.runtime.watchdog import StopRun, wall_clock
+from des_robot.runtime.watchdog import StopSignal, wall_clock
+from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
 __all__ = ["Fleet"]
@@ -107,7 +108,7 @@ class Fleet:
         self._bodies.append(body)
         self._radius.append(body.radius)
         self._angles.append(sim.ring.angles.tolist())
-        self._local.append([(float(x), float(y)) for x, y in body.corners()])
+        self._local.append([(float(x), float(y)) for x, y in body.polygon])
         self._speed.append(max(sim.timing.v_r, sim.timing.w_r * body.radius))
         self._watch.append(set())
         self._seen.append([])
@@ -309,9 +310,9 @@ class Fleet:
                         progress(self.env.now)
             for sim in self.sims:
                 p = sim.driver.get_position()
-                sim.trace.emit(self.env.now, "end", state=sim.controller.state, x=p.x,
+                sim.trace.emit(self.env.now, kinds.END, state=sim.controller.state, x=p.x,
                                y=p.y, heading=p.heading)
-        except (StopRun, KeyboardInterrupt) as exc:
+        except (StopSignal, KeyboardInterrupt) as exc:
             stopped = [sim._stopped(exc) for sim in self.sims]
             raise stopped[0] from None
         except SimulationError:

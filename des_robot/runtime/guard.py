@@ -17,7 +17,9 @@ from typing import Any, cast
 
 import simpy
 
-__all__ = ["ClientFailure", "definition", "guard", "one_line", "start_client", "user_frame",
+from des_robot.errors import one_line
+
+__all__ = ["ClientFailure", "definition", "guard", "start_client", "user_frame",
            "user_of", "user_summary"]
 
 _PACKAGE = str(Path(__file__).resolve().parent.parent)
@@ -27,12 +29,6 @@ ClientFailure = Callable[[str, str], None]
 """``fail(error, message)``: what a guard does with a client that failed (``error`` is the
 exception's class name, or ``"watchdog"``, or ``"TypeError"`` for a bad yield). It may raise
 (the simulator stops the run) or return (the client is cut off and the guard ends)."""
-
-
-def one_line(exc: BaseException) -> str:
-    """The exception's message on one line (its ``one_line()`` if it has one)."""
-    one = getattr(exc, "one_line", None)
-    return str(one() if callable(one) else exc).replace("\n", " ")
 
 
 def definition(func: Any) -> str:

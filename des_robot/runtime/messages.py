@@ -6,10 +6,9 @@ from dataclasses import dataclass
 from typing import Any, TypeVar
 
 from des_robot.core.commands import Command
-from des_robot.core.sensors import ClientKind
+from des_robot.core.sensors import ClientSpec
 
-__all__ = ["ROBOT", "Broadcast", "CommandMsg", "LockMsg", "Notice", "Position", "Reject",
-           "Signature"]
+__all__ = ["ROBOT", "Broadcast", "CommandMsg", "LockMsg", "Notice", "Position", "Reject"]
 
 _T = TypeVar("_T")
 
@@ -18,19 +17,10 @@ ROBOT = "robot"
 
 
 @dataclass(frozen=True)
-class Signature:
-    """Who sent a command: name, kind and priority (1..10, 1 highest)."""
-
-    name: str
-    kind: ClientKind
-    priority: int
-
-
-@dataclass(frozen=True)
 class CommandMsg:
     """A command with its sender's signature and the time it was sent."""
 
-    sender: Signature
+    sender: ClientSpec
     command: Command
     sent: float
     seq: int
@@ -41,7 +31,7 @@ class CommandMsg:
 class LockMsg:
     """A client takes (``held=True``) or releases a declared lock of the server."""
 
-    sender: Signature
+    sender: ClientSpec
     lock: str
     held: bool
     sent: float
@@ -99,7 +89,7 @@ def _filled(cls: type[_T], fields: dict[str, Any]) -> _T:
     return msg
 
 
-def command_msg(sender: Signature, command: Command, sent: float, seq: int) -> CommandMsg:
+def command_msg(sender: ClientSpec, command: Command, sent: float, seq: int) -> CommandMsg:
     """``CommandMsg(sender, command, sent, seq)``, made faster (see :func:`_filled`)."""
     return _filled(CommandMsg, {"sender": sender, "command": command, "sent": sent, "seq": seq})
 

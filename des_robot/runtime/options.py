@@ -14,6 +14,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from des_robot.errors import one_of
 from des_robot.geometry.sonar.noise import NoiseModel
 from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.messages import CommandMsg
@@ -63,12 +64,6 @@ class StuckRule:
 def _number(value: Any) -> bool:
     return (not isinstance(value, bool) and isinstance(value, (int, float))
             and math.isfinite(value))
-
-
-def _one_of(what: str, value: Any, allowed: Sequence[str]) -> str | None:
-    if value in allowed:
-        return None
-    return f"{what} {value!r} must be one of {list(allowed)!r}"
 
 
 @dataclass(frozen=True)
@@ -126,8 +121,9 @@ class RunOptions:
         object.__setattr__(self, "noise", tuple(self.noise))
         object.__setattr__(self, "supervisors", tuple(self.supervisors))
         object.__setattr__(self, "priorities", dict(self.priorities))
-        problems = [p for p in (_one_of("stale", self.stale, STALE_POLICIES),
-                                _one_of("hold", self.hold, HOLD_POLICIES)) if p]
+        problems = [one_of(what, value, allowed) for what, value, allowed in
+                    (("stale", self.stale, STALE_POLICIES), ("hold", self.hold, HOLD_POLICIES))
+                    if value not in allowed]
         if not isinstance(self.faults, FaultOptions):
             problems.append(f"faults must be FaultOptions, got {self.faults!r}")
         problems += [f"noise model {nm!r} has no apply(readings, scan, ring, rng)"

@@ -21,7 +21,7 @@ from des_robot.geometry.robot import body_for, ring_for, robot_of
 from des_robot.geometry.sonar.noise import NoiseModel
 from des_robot.geometry.sonar.ring import Scan
 from des_robot.runtime.context import SensorBus
-from des_robot.runtime.driver import Segment, SimulatedLabmate
+from des_robot.runtime.driver import Segment, SimulatedDrive
 from des_robot.runtime.params import Timing
 
 __all__ = ["Plant", "Sightings"]
@@ -51,7 +51,7 @@ class Plant:
     seed : int
         The run's seed.
     on_done, on_contact, on_segment : callable
-        The driver's events (:class:`~des_robot.runtime.driver.SimulatedLabmate`): a bounded
+        The driver's events (:class:`~des_robot.runtime.driver.SimulatedDrive`): a bounded
         motion finished, the body touched something, a new segment of the path began.
     """
 
@@ -66,7 +66,7 @@ class Plant:
         self.ring = ring = ring_for(model)
         self.schedule = FiringSchedule.for_ring(ring, n_groups=timing.n_groups, v_s=timing.v_s)
         # a scan asks for the poses of its firings up to one cycle back
-        self.driver = SimulatedLabmate(env, world, start, ring, v_r=timing.v_r, w_r=timing.w_r,
+        self.driver = SimulatedDrive(env, world, start, ring, v_r=timing.v_r, w_r=timing.w_r,
                                        body=body_for(robot),
                                        keep_history=max(2.0, 2.0 * self.schedule.cycle),
                                        on_done=on_done, on_contact=on_contact,

@@ -48,6 +48,7 @@ from des_robot.runtime.messages import Broadcast, CommandMsg, LockMsg, Notice, P
 from des_robot.runtime.messages import broadcast as make_broadcast
 from des_robot.runtime.options import HOLD_POLICIES, STALE_POLICIES, PriorityFunction, RunOptions
 from des_robot.runtime.params import Timing
+from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
 __all__ = ["HOLD_POLICIES", "STALE_POLICIES", "PriorityFunction", "Server"]
@@ -157,7 +158,7 @@ class Server:
 
     def _lost(self, channel: str, msg: Any) -> None:
         seq = getattr(msg, "seq", None)
-        self.trace.emit(self.env.now, "dropped", channel=channel, message=type(msg).__name__,
+        self.trace.emit(self.env.now, kinds.DROPPED, channel=channel, message=type(msg).__name__,
                         seq=seq)
 
     def _receive(self, msg: CommandMsg) -> None:
@@ -187,10 +188,10 @@ class Server:
         self.last_state = message.state
         trace = self.trace
         if trace.recording:
-            trace.emit(self.env.now, "broadcast", command=c.name, arg=c.arg,
+            trace.emit(self.env.now, kinds.BROADCAST, command=c.name, arg=c.arg,
                        state=message.state, sender=message.sender)
         else:
-            trace.count("broadcast")
+            trace.count(kinds.BROADCAST)
         if self._links:  # each link loses and delays on its own
             for inbox in self.inboxes.values():
                 inbox.send(message)
@@ -301,13 +302,13 @@ class Server:
                 keep.append(m)
         if out:
             command = msg.command
-            self.trace.emit(self.env.now, "held", client=msg.sender.name, priority=prio,
+            self.trace.emit(self.env.now, kinds.HELD, client=msg.sender.name, priority=prio,
                             command=command.name, arg=command.arg,
                             losers=[{"client": m.sender.name, "priority": p,
                                      "command": m.command.name, "arg": m.command.arg}
                                     for m, p in out])
             for m, _ in out:
-                self.trace.emit(self.env.now, "notice", client=m.sender.name,
+                self.trace.emit(self.env.now, kinds.NOTICE, client=m.sender.name,
                                 command=command.name, arg=command.arg)
                 self._tell(m.sender.name, Notice(msg, m))
             self.held_off += len(out)
@@ -325,25 +326,25 @@ class Server:
         if losers:
             if recording:
                 prio = {id(m): p for m, p in zip(window, prios, strict=True)}
-                trace.emit(now, "select", client=sender.name, priority=prio[id(winner)],
+                trace.emit(now, kinds.SELECT, client=sender.name, priority=prio[id(winner)],
                            command=command.name, arg=command.arg, seq=winner.seq,
                            losers=[{"client": m.sender.name, "priority": prio[id(m)],
                                     "command": m.command.name, "arg": m.command.arg}
                                    for m in losers])
             else:
-                trace.count("select")
+                trace.count(kinds.SELECT)
             for m in losers:
                 if recording:
-                    trace.emit(now, "notice", client=m.sender.name,
+                    trace.emit(now, kinds.NOTICE, client=m.sender.name,
                                command=command.name, arg=command.arg)
                 else:
-                    trace.count("notice")
+                    trace.count(kinds.NOTICE)
                 self._tell(m.sender.name, Notice(winner, m))
         elif recording:  # a window of one: its priority is prios[0]
-            trace.emit(now, "select", client=sender.name, priority=prios[0],
+            trace.emit(now, kinds.SELECT, client=sender.name, priority=prios[0],
                        command=command.name, arg=command.arg, seq=winner.seq, losers=[])
         else:
-            trace.count("select")
+            trace.count(kinds.SELECT)
         self._winner = winner
         self._after(self._to_controller_latency, self._execute_now)
 
@@ -395,7 +396,7 @@ class Server:
             # they were decided on before this command changed the state: clear them,
             # telling each sender what was executed, as for the losers
             for m in self.pending:
-                self.trace.emit(self.env.now, "notice", client=m.sender.name,
+                self.trace.emit(self.env.now, kinds.NOTICE, client=m.sender.name,
                                 command=winner.command.name, arg=winner.command.arg)
                 self._tell(m.sender.name, Notice(winner, m))
             self.cleared_stale += len(self.pending)
@@ -437,7 +438,7 @@ class Server:
         for sname, tracker in self.supervisors:
             if not tracker.allows(name, steps):
                 why = f"{name} is disabled by supervisor {sname} in state {tracker.state}"
-                self.trace.emit(self.env.now, "disabled", client=msg.sender.name,
+                self.trace.emit(self.env.now, kinds.DISABLED, client=msg.sender.name,
                                 command=name, supervisor=sname, state=tracker.state)
                 tell(msg, why)
                 return True
@@ -450,7 +451,7 @@ class Server:
         state = self.controller.state
         for sname, tracker in self.supervisors:
             if not tracker.observe(event):  # outside its language: it cannot follow any more
-                self.trace.emit(self.env.now, "unsupervised", supervisor=sname, event=event)
+                self.trace.emit(self.env.now, kinds.UNSUPERVISED, supervisor=sname, event=event)
                 continue
             # the automaton may have taken two steps with this event (through IDLE)
             if tracker.state is not None and tracker.state.split("|")[0] != state:
@@ -499,7 +500,7 @@ class Server:
             del self.locks_held[name]
         else:
             return  # already held (by this client or another), or not held by it
-        self.trace.emit(self.env.now, "lock", client=client, lock=name, held=msg.held,
+        self.trace.emit(self.env.now, kinds.LOCK, client=client, lock=name, held=msg.held,
                         priority=self.faults.locks[name])
 
     def _mask(self, msg: CommandMsg) -> str | None:
@@ -524,11 +525,11 @@ class Server:
             lock = self._mask(m) if self.locks_held else None
             c = m.command
             if max_age is not None and age > max_age:
-                self.trace.emit(now, "stale", client=m.sender.name, command=c.name, arg=c.arg,
+                self.trace.emit(now, kinds.STALE, client=m.sender.name, command=c.name, arg=c.arg,
                                 seq=m.seq, age=age)
                 reason = f"stale: sent {age:.3f} s ago, more than max_age {max_age:g} s"
             elif lock is not None:
-                self.trace.emit(now, "masked", client=m.sender.name, command=c.name,
+                self.trace.emit(now, kinds.MASKED, client=m.sender.name, command=c.name,
                                 arg=c.arg, seq=m.seq, lock=lock)
                 reason = f"masked by lock {lock!r} held by {self.locks_held[lock]!r}"
             else:
@@ -561,5 +562,5 @@ class Server:
         self.inboxes.pop(name, None)
         for lock in [k for k, v in self.locks_held.items() if v == name]:
             del self.locks_held[lock]
-            self.trace.emit(self.env.now, "lock", client=name, lock=lock, held=False,
+            self.trace.emit(self.env.now, kinds.LOCK, client=name, lock=lock, held=False,
                             priority=self.faults.locks[lock])

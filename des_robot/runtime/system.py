@@ -18,18 +18,18 @@ import simpy
 
 from des_robot.core.model import Model
 from des_robot.core.sensors import ClientSpec
-from des_robot.errors import DesRobotError, RunStopped, SimulationError
+from des_robot.errors import DesRobotError, RunStopped, SimulationError, one_line
 from des_robot.geometry import Pose, World
 from des_robot.geometry.robot import ring_for, robot_of
 from des_robot.runtime.arbiter import Arbiter
 from des_robot.runtime.context import ClientContext
 from des_robot.runtime.driver import Segment
-from des_robot.runtime.guard import guard, one_line, start_client, user_of, user_summary
-from des_robot.runtime.messages import Signature
+from des_robot.runtime.guard import guard, start_client, user_of, user_summary
 from des_robot.runtime.options import RunOptions, StuckRule
 from des_robot.runtime.params import Timing
 from des_robot.runtime.plant import Plant, Sightings
-from des_robot.runtime.watchdog import StopRun, wall_clock
+from des_robot.runtime.watchdog import StopSignal, wall_clock
+from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
 __all__ = ["ClientDef", "Simulation", "StuckRule", "ring_for"]
@@ -113,7 +113,7 @@ class Simulation:
                     if self.timing.processors else None)
         """The processors the clients share, or ``None`` (one each)."""
         self._stop = env.event()
-        self.trace.emit(0.0, "start", seed=seed, world=world.name, x=start.x, y=start.y,
+        self.trace.emit(0.0, kinds.START, seed=seed, world=world.name, x=start.x, y=start.y,
                         heading=start.heading, model=model.name)
         self._on_segment(self.driver.segment)
         env.process(self.plant.sonar(self._on_scan if options.record_scans else None))
@@ -150,7 +150,7 @@ class Simulation:
             ctx.deliver(message)
 
         outbox = self.server.connect(spec.name, deliver)
-        ctx = ClientContext(self.env, Signature(spec.name, spec.kind, spec.priority),
+        ctx = ClientContext(self.env, spec,
                             self.model, self.bus, outbox,
                             decision_time=self.timing.decision_time if cdef.decision_time is None
                             else cdef.decision_time,
@@ -167,12 +167,12 @@ class Simulation:
     def _client_failed(self, name: str, error: str, message: str) -> None:
         """Client ``name`` failed: isolate it (``on_client_error="isolate"``) or stop the run."""
         if self.faults.on_client_error == "isolate":
-            self.trace.emit(self.env.now, "client_failed", client=name, error=error,
+            self.trace.emit(self.env.now, kinds.CLIENT_FAILED, client=name, error=error,
                             message=message)
             self.server.isolate(name)
             return
         if error == "watchdog":
-            raise StopRun("watchdog", message, name)
+            raise StopSignal("watchdog", message, name)
         raise SimulationError(message, t=self.env.now)
 
     def _locate(self, frame: FrameType | None) -> tuple[str | None, str]:
@@ -189,7 +189,7 @@ class Simulation:
         return client, (f"{pick.filename}:{pick.lineno}" if pick is not None else "?")
 
     def _on_scan(self, now: float, values: np.ndarray) -> None:
-        self.trace.write_raw(now, "scan", "ranges", np.round(values, 3).tolist())
+        self.trace.write_raw(now, kinds.SCAN, "ranges", np.round(values, 3).tolist())
 
     def _watch(self, rule: StuckRule) -> Generator[simpy.Event, Any, None]:
         """Sample the centre and write ``stuck``/``unstuck`` records (see :class:`StuckRule`)."""
@@ -210,11 +210,11 @@ class Simulation:
             diag = math.hypot(max(xs) - min(xs), max(ys) - min(ys))
             if diag < rule.diagonal and stuck_since is None:
                 stuck_since = samples[0][0]
-                self.trace.emit(now, "stuck", since=stuck_since, window=rule.window,
+                self.trace.emit(now, kinds.STUCK, since=stuck_since, window=rule.window,
                                 diagonal=round(diag, 6), box=[min(xs), min(ys), max(xs),
                                                               max(ys)])
             elif diag >= rule.diagonal and stuck_since is not None:
-                self.trace.emit(now, "unstuck", since=stuck_since, x=p.x, y=p.y)
+                self.trace.emit(now, kinds.UNSTUCK, since=stuck_since, x=p.x, y=p.y)
                 stuck_since = None
 
     def _on_done(self) -> None:
@@ -225,7 +225,7 @@ class Simulation:
 
     def _on_segment(self, seg: Segment) -> None:
         m = seg.motion
-        self.trace.emit(self.env.now, "motion", x=seg.pose.x, y=seg.pose.y,
+        self.trace.emit(self.env.now, kinds.MOTION, x=seg.pose.x, y=seg.pose.y,
                         heading=seg.pose.heading, v=m.v, w=m.w,
                         client=self.controller.mover if (m.v or m.w) else None)
 
@@ -252,21 +252,21 @@ class Simulation:
             When a client raises; the trace keeps every record up to that moment.
         RunStopped
             When the run was stopped from outside its events: the watchdog, the wall-clock
-            watch, SIGINT (``KeyboardInterrupt``) or a :class:`StopRun` raised by a signal
+            watch, SIGINT (``KeyboardInterrupt``) or a :class:`StopSignal` raised by a signal
             handler. The trace then ends with an ``end`` record giving the ``reason``.
         """
         try:
             with wall_clock(self.env, limit=wall_limit, stall=stall, locate=self._locate):
                 self._run(until, progress, chunk)
-        except (StopRun, KeyboardInterrupt) as exc:
+        except (StopSignal, KeyboardInterrupt) as exc:
             raise self._stopped(exc) from None
         finally:
             self.trace.close()
 
     def _stopped(self, exc: BaseException) -> RunStopped:
         """Write the ``end`` record of a run stopped from outside; the error to raise."""
-        cause = exc.__cause__ if isinstance(exc.__cause__, StopRun) else exc
-        if isinstance(cause, StopRun):
+        cause = exc.__cause__ if isinstance(exc.__cause__, StopSignal) else exc
+        if isinstance(cause, StopSignal):
             reason, message, client = cause.reason, cause.message, cause.client
         else:
             reason, message, client = "SIGINT", "interrupted (SIGINT)", None

@@ -34,11 +34,7 @@ import simpy
 
 from des_robot.errors import StopSignal
 
-__all__ = ["REASONS", "StopRun", "StopSignal", "stop_on_signals", "wall_clock"]
-
-StopRun = StopSignal
-"""Transitional: the former name of :class:`~des_robot.errors.StopSignal`, still imported by
-``runtime/system.py`` and ``runtime/fleet.py`` until the run pipeline's merge (issue 20)."""
+__all__ = ["REASONS", "StopSignal", "stop_on_signals", "wall_clock"]
 
 REASONS = ("watchdog", "stall", "wall-limit", "SIGINT", "SIGTERM")
 """Why a run can be stopped from outside its events (the ``reason`` of its ``end`` record)."""

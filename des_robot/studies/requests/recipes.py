@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.core.sensors import ClientKind
+from des_robot.errors import one_of
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.studies.requests.client import request_client
 from des_robot.studies.requests.results import promise_markdown, promise_rows, promise_summary
@@ -22,8 +23,8 @@ def _check(requests: Sequence[Request], frame: Any, rig: Rig) -> None:
     names = frame.model.sensors
     for req in requests:
         if isinstance(req.sensor, str) and req.sensor not in names:
-            raise ValueError(f"{req.describe()}: unknown logical sensor {req.sensor!r}; must be "
-                             f"one of {sorted(names)!r}")
+            raise ValueError(one_of(f"{req.describe()}: logical sensor", req.sensor,
+                                    sorted(names)))
         if isinstance(req.sensor, int) and req.sensor >= rig.ring.n:
             raise ValueError(f"{req.describe()}: transducer {req.sensor} is not on the ring "
                              f"(0..{rig.ring.n - 1})")

@@ -10,23 +10,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from des_robot.trace.metrics import (
-    Decision,
-    decisions,
-    execution_intervals,
-    onset_to_reaction,
-    server_metrics,
-)
+from des_robot.trace.metrics import Decision
 
-__all__ = ["Decision", "avoiding", "decisions", "reaction_latencies", "response_times",
-           "server_metrics"]
-
-# timing/runner.py (being rewritten with the run pipeline, issue 20) still imports these
-# two former names; once it imports des_robot.trace.metrics they go.
-reaction_latencies = onset_to_reaction
-"""Transitional: :func:`des_robot.trace.metrics.onset_to_reaction`."""
-response_times = execution_intervals
-"""Transitional: :func:`des_robot.trace.metrics.execution_intervals`."""
+__all__ = ["avoiding"]
 
 
 def avoiding(decs: Sequence[Decision], roles: Mapping[str, str],

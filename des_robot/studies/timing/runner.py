@@ -17,7 +17,7 @@ from typing import Any
 
 from des_robot.core.loader import load_file, load_model
 from des_robot.core.model import Model
-from des_robot.errors import ModelLoadError
+from des_robot.errors import ModelLoadError, one_of
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.resolve import Overrides, resolve
 from des_robot.experiments.scenario import Scenario, scenario_world
@@ -25,13 +25,7 @@ from des_robot.geometry import World
 from des_robot.geometry.robot import ring_for
 from des_robot.runtime.system import Simulation
 from des_robot.studies.timing.bound import reaction_bound
-from des_robot.studies.timing.metrics import (
-    avoiding,
-    decisions,
-    reaction_latencies,
-    response_times,
-    server_metrics,
-)
+from des_robot.studies.timing.metrics import avoiding
 from des_robot.studies.timing.models import SCHEMES, Scheme
 from des_robot.studies.timing.onsets import close_onsets
 from des_robot.studies.timing.sensing import (
@@ -42,6 +36,12 @@ from des_robot.studies.timing.sensing import (
     with_sensors,
 )
 from des_robot.studies.timing.stats import describe
+from des_robot.trace.metrics import (
+    decisions,
+    execution_intervals,
+    onset_to_reaction,
+    server_metrics,
+)
 from des_robot.trace.records import Trace
 
 __all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "load_study", "run",
@@ -185,8 +185,7 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
     sc = study.scenario
     scheme = study.schemes.get(spec.scheme)
     if scheme is None:
-        raise ValueError(f"unknown scheme {spec.scheme!r}; must be one of "
-                         f"{sorted(study.schemes)!r}")
+        raise ValueError(one_of("scheme", spec.scheme, sorted(study.schemes)))
     model = with_sensors(study.model, spec.sensors)
     world = study_world(study, spec.world)
     changes = {**dict(spec.timing), "processors": spec.processors}
@@ -247,7 +246,7 @@ def run(spec: RunSpec) -> dict[str, Any]:
     looks = {s: model.sensors[ls].sensors for s, ls in facing.items()}
     threshold = close_entry(interpretation_for(model, next(iter(facing.values()))))
     onsets = close_onsets(records, world, ring, looks, threshold, horizon=horizon)
-    reaction = reaction_latencies(onsets, avoiding(decs, scheme.roles, table_states), horizon)
+    reaction = onset_to_reaction(onsets, avoiding(decs, scheme.roles, table_states), horizon)
     bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max)
              if scheme.bound is not None else None)
     return {
@@ -257,7 +256,7 @@ def run(spec: RunSpec) -> dict[str, Any]:
         "seed": spec.replication,
         "until": spec.until,
         "horizon": horizon,
-        "response_time": describe(response_times(decs)),
+        "response_time": describe(execution_intervals(decs)),
         "reaction_latency": reaction,
         "bound": bound.as_dict() if bound is not None else None,
         "server": server_metrics(records, decs, sim.timing, horizon),
