@@ -110,7 +110,7 @@ def test_views_refuse_an_unknown_kind():
 
     with pytest.raises(ValueError, match=r"kind 'automaton-png' must be one of \['automaton-svg'"):
         views.view("automaton-png", None)
-    with pytest.raises(ValueError, match="kind .automaton-png. must be one of"):
+    with pytest.raises(ValueError, match=r"kind .automaton-png. must be one of"):
         views.register("automaton-png", str)
 
 

@@ -73,16 +73,18 @@ scenario = Scenario(
 
 CASES = {
     # the front bumper fires: emergency, FAULT, RESET, again and again against the wall
-    "bump": dict(model="labmate", extra="", faults="", timing={}, until=12.0, states=4),
+    "bump": {"model": "labmate", "extra": "", "faults": "", "timing": {}, "until": 12.0,
+             "states": 4},
     # no bumper: the touch ends the motion (DONE), the navigator starts it again
-    "touch without a bumper": dict(model="nobumpers", extra="", faults="", timing={},
-                                   until=10.0, states=3),
+    "touch without a bumper": {"model": "nobumpers", "extra": "", "faults": "", "timing": {},
+                               "until": 10.0, "states": 3},
     # a client that raises is isolated, in both, with a client_failed record
-    "client raises": dict(model="labmate", extra=', custom("crasher", crasher, priority=8)',
-                          faults="", timing={}, until=12.0, states=4),
+    "client raises": {"model": "labmate",
+                      "extra": ', custom("crasher", crasher, priority=8)', "faults": "",
+                      "timing": {}, "until": 12.0, "states": 4},
     # every command is older than max_age when its window closes: all are stale
-    "stale commands": dict(model="labmate", extra="", faults=", max_age=0.01",
-                           timing={"server_window": 0.05}, until=4.0, states=0),
+    "stale commands": {"model": "labmate", "extra": "", "faults": ", max_age=0.01",
+                       "timing": {"server_window": 0.05}, "until": 4.0, "states": 0},
 }
 
 
@@ -129,4 +131,5 @@ def test_the_simulator_and_a_live_run_give_the_same_records(tmp_path: Path, name
     if name == "touch without a bumper":
         assert not [r for r in sim + live if r["kind"] == "emergency"]
     if name == "stale commands":
-        assert not _states(sim) and not _states(live)
+        assert not _states(sim)
+        assert not _states(live)

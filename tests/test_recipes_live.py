@@ -84,7 +84,8 @@ def test_every_stock_recipe_builds_and_starts_in_a_live_client_process(tmp_path:
         failures: list[str] = []
         gen = client.process(client.ctx)
         env = client.node.env
-        env.process(guard(env, client.spec.name, gen, lambda e, m: failures.append(m)))
+        env.process(guard(env, client.spec.name, gen,
+                          lambda _error, message, out=failures: out.append(message)))
         env.run(until=1.0)
         assert failures == []
 
