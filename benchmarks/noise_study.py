@@ -81,7 +81,7 @@ def one(job: tuple[int, str, int, dict[str, Any]]) -> dict[str, Any]:
     trace = Trace()
     prep = prepare(sc, world=world, seed=seed, trace=trace)
     prep.sim.run(600.0)
-    s = summarize(trace.records)
+    s = summarize(trace.records, fault_states=prep.model.fault_states)
     off = centre_offsets(prep.world, trace.records) if world == "hallway" else []
     return {"exp": exp, "world": world, "seed": seed, "collisions": s["collisions"],
             "cells": s["cells_visited"], "y_max": s["extent"]["y"][1] if s["extent"] else 0.0,

@@ -100,7 +100,7 @@ def run(sc: Scenario, world: str, seed: int) -> dict[str, Any]:
     prep = prepare(sc, world=world, seed=seed, trace=trace)
     prep.sim.run(sc.until)
     recs = trace.records
-    s = summarize(recs, world=prep.world)
+    s = summarize(recs, world=prep.world, fault_states=prep.model.fault_states)
     failed = next((r["t"] for r in recs if r["kind"] == "client_failed"), None)
     after = 0.0 if failed is None else distance_after(recs, failed)
     dropped = [r for r in recs if r["kind"] == "dropped"]

@@ -20,16 +20,11 @@ LABMATE_NAMES = frozenset({
     "READ-SONAR", "IDLE", "FORWARD", "BACKWARD", "LEFT", "RIGHT", "FAULT", "BUMP", "DONE",
 })
 """The LABMATE's commands, states and events (``models/labmate.py``)."""
-FILES = (
-    "runtime/clients.py",
-    "runtime/avoidance.py",
-    "experiments/recipes.py",
-    "studies/requests/client.py",
-    "studies/requests/motion.py",
-    "studies/requests/compile.py",
-    "studies/mapping/clients.py",
-)
-"""The run-layer files scanned (more join them as the lead's part of issue 20 lands)."""
+LAYERS = ("runtime", "live", "trace", "experiments", "studies")
+"""The run layers: none names a LABMATE command or state (docstrings aside)."""
+FILES = tuple(sorted(str(p.relative_to(PACKAGE)) for layer in LAYERS
+                     for p in (PACKAGE / layer).rglob("*.py")))
+"""Every module of the run layers."""
 
 
 def labmate_names(source: str) -> list[tuple[int, str]]:

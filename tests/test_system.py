@@ -127,7 +127,7 @@ def test_a_robot_that_stays_in_a_small_box_is_recorded_stuck_once(labmate):
     assert rec["t"] == pytest.approx(15.0)  # after + window: the first moment it can tell
     assert rec["since"] == pytest.approx(5.0)
     assert 0.4 < rec["diagonal"] < 2.0
-    summary = summarize(sim.trace.records)
+    summary = summarize(sim.trace.records, fault_states=labmate.fault_states)
     assert summary["distance"] > 5.0  # the distance alone would not show it
     assert summary["stuck"] == 1
     assert stuck_episodes(sim.trace.records) == [(pytest.approx(5.0), pytest.approx(40.0))]

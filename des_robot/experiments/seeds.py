@@ -128,7 +128,8 @@ def run_seeds(path: str | Path, world: str, seeds: Iterable[int], *,
         trace = Trace()
         prep = prepare(sc, world=world, seed=seed, trace=trace)
         prep.sim.run(sc.until if until is None else until)
-        summary = summarize(trace.records)  # without the world: no clearance (slow, unused)
+        # without the world: no clearance (slow, unused)
+        summary = summarize(trace.records, fault_states=prep.model.fault_states)
         offsets = centre_offsets(prep.world, trace.records)
         summary["centre_offset"] = round(sum(offsets) / len(offsets), 4) if offsets else None
         rows.append({"seed": seed, **figures(summary)})

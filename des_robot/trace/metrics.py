@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 from des_robot.trace.distribution import SAMPLE_STATS, distribution
+from des_robot.trace.records import initial_state
 
 __all__ = [
     "Decision",
@@ -123,7 +124,7 @@ def decisions(records: Sequence[Record]) -> list[Decision]:
     ('IDLE', True, 'executed', 0.51)
     """
     out: list[Decision] = []
-    state = "IDLE"
+    state = initial_state(records) or ""
     open_: dict[str, Any] | None = None
     for r in records:
         kind = r["kind"]

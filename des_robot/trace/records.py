@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import IO, Any
 
 import orjson
 
-__all__ = ["RobotTrace", "Trace", "read_trace"]
+__all__ = ["RobotTrace", "Trace", "initial_state", "read_trace"]
 
 
 def _round(value: float) -> float | None:
@@ -269,3 +269,27 @@ def read_trace(path: str | Path) -> Iterator[dict[str, Any]]:
         for line in fh:
             if line.strip():
                 yield json.loads(line)
+
+
+def initial_state(records: Iterable[Mapping[str, Any]]) -> str | None:
+    """The automaton's state when the run began, read from its records.
+
+    The ``from`` of the first ``state`` record; in a run whose state never changed, the
+    state of its ``end`` record; ``None`` if the records hold neither. Trace readers ask this
+    instead of assuming the LABMATE's IDLE.
+
+    Examples
+    --------
+    >>> initial_state([{"t": 0.0, "kind": "start"},
+    ...                {"t": 1.0, "kind": "state", "from": "REST", "to": "MOVING"}])
+    'REST'
+    >>> initial_state([{"t": 5.0, "kind": "end", "state": "REST"}])
+    'REST'
+    """
+    end = None
+    for r in records:
+        if r["kind"] == "state":
+            return str(r["from"])
+        if r["kind"] == "end":
+            end = str(r["state"])
+    return end

@@ -234,7 +234,7 @@ def centre_offsets(world: World, records: Sequence[dict[str, Any]], *,
 
 
 def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None,
-              body: Body | None = None, fault_states: Sequence[str] = ("FAULT",)) -> dict[str, Any]:
+              body: Body | None = None, fault_states: Sequence[str]) -> dict[str, Any]:
     """The summary of one run: time, distance, commands per client, selections, faults...
 
     ``body`` is the robot's footprint for the clearance, ``fault_states`` the automaton's

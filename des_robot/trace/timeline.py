@@ -7,20 +7,43 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.trace.figures import new_figure, save_figure
+from des_robot.trace.records import initial_state
 
-__all__ = ["plot_timeline"]
+__all__ = ["plot_timeline", "state_colours"]
 
-STATE_COLOURS = {"IDLE": "#dddddd", "FORWARD": "#9ecae1", "BACKWARD": "#c6dbef",
-                 "RIGHT": "#fdae6b", "LEFT": "#fdd0a2", "FAULT": "#e34a33"}
+REST_COLOUR, FAULT_COLOUR, OTHER_COLOUR = "#dddddd", "#e34a33", "#bbbbbb"
+MOTION_COLOURS = ("#9ecae1", "#c6dbef", "#fdae6b", "#fdd0a2", "#a1d99b", "#c7e9c0",
+                  "#bcbddc", "#dadaeb")
+"""The robot lane's colours: the rest state grey, fault states red, the others in turn."""
+
+
+def state_colours(states: Sequence[str], rest: str | None,
+                  faults: Sequence[str] = ()) -> dict[str, str]:
+    """A colour per state: ``rest`` grey, ``faults`` red, the others in the order given.
+
+    For the LABMATE (its states in declaration order) ``FORWARD`` and ``BACKWARD`` are
+    blues, ``RIGHT`` and ``LEFT`` oranges.
+    """
+    out: dict[str, str] = {}
+    others = [s for s in states if s != rest and s not in faults]
+    for k, s in enumerate(others):
+        out[s] = MOTION_COLOURS[k % len(MOTION_COLOURS)]
+    out.update(dict.fromkeys(faults, FAULT_COLOUR))
+    if rest is not None:
+        out[rest] = REST_COLOUR
+    return out
 
 
 def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t0: float,
-                  t1: float, title: str = "") -> list[Path]:
+                  t1: float, title: str = "", states: Sequence[str] = (),
+                  faults: Sequence[str] = ()) -> list[Path]:
     """Draw what happened between ``t0`` and ``t1`` into each of ``paths``.
 
     One lane per client shows when it sent a command (circles) and whether that command won
     (filled) or was cleared (open); the server lane shows each decision from the first
-    competing command to its broadcast; the robot lane shows its states.
+    competing command to its broadcast; the robot lane shows its states, coloured by
+    :func:`state_colours` (``states``: the automaton's, in declaration order, else in the
+    order the trace shows them; ``faults``: its fault states).
     """
     from matplotlib.patches import Rectangle
 
@@ -54,8 +77,12 @@ def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t
                     alpha=0.5, zorder=1)
     for p in pending:
         ax.plot([p["t"]], [lanes[p["client"]]], "o", ms=6, mfc="white", mec="grey")
-    states = [r for r in records if r["kind"] == "state"]
-    current = "IDLE"
+    states_seen = [r for r in records if r["kind"] == "state"]
+    rest = initial_state(records)
+    order = list(states) or list(dict.fromkeys(r["to"] for r in states_seen))
+    colours = state_colours(order, rest, faults)
+    states = states_seen
+    current = rest or ""
     for r in states:
         if r["t"] < t0:
             current = r["to"]
@@ -63,7 +90,7 @@ def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t
     names = [current] + [r["to"] for r in states if t0 <= r["t"] <= t1]
     for a, b, name in zip(edges, edges[1:], names, strict=False):
         ax.add_patch(Rectangle((a, robot_y - 0.3), max(b - a, 1e-4), 0.6,
-                                   color=STATE_COLOURS.get(name, "#bbbbbb")))
+                                   color=colours.get(name, OTHER_COLOUR)))
         if b - a > (t1 - t0) / 40:
             ax.text((a + b) / 2, robot_y, name, ha="center", va="center", fontsize=7)
     ax.set_yticks(range(len(clients) + 2), [*clients, "server", "robot state"])

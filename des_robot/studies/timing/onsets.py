@@ -23,6 +23,7 @@ import numpy as np
 
 from des_robot.geometry import Motion, Pose, SonarRing, World, pose_at
 from des_robot.trace.metrics import Onset
+from des_robot.trace.records import initial_state
 
 __all__ = ["Onset", "Path", "close_onsets"]
 
@@ -42,6 +43,7 @@ class Path:
         states = [r for r in records if r["kind"] == "state"]
         self._st = [float(r["t"]) for r in states]
         self._states = [str(r["to"]) for r in states]
+        self._initial = initial_state(records) or ""
         self.changes = sorted(set(self._mt) | set(self._st))
         """Every instant at which the motion or the state changes."""
 
@@ -53,7 +55,7 @@ class Path:
     def state(self, t: float) -> str:
         """The controller's state at ``t`` (after every record at ``t``)."""
         i = bisect.bisect_right(self._st, t) - 1
-        return self._states[i] if i >= 0 else "IDLE"
+        return self._states[i] if i >= 0 else self._initial
 
 
 def _short_ring(ring: SonarRing, threshold: float) -> SonarRing:
