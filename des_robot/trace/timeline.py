@@ -81,13 +81,12 @@ def plot_timeline(records: Sequence[dict[str, Any]], paths: Iterable[Path], *, t
     rest = initial_state(records)
     order = list(states) or list(dict.fromkeys(r["to"] for r in states_seen))
     colours = state_colours(order, rest, faults)
-    states = states_seen
     current = rest or ""
-    for r in states:
+    for r in states_seen:
         if r["t"] < t0:
             current = r["to"]
-    edges = [t0] + [r["t"] for r in states if t0 <= r["t"] <= t1] + [t1]
-    names = [current] + [r["to"] for r in states if t0 <= r["t"] <= t1]
+    edges = [t0] + [r["t"] for r in states_seen if t0 <= r["t"] <= t1] + [t1]
+    names = [current] + [r["to"] for r in states_seen if t0 <= r["t"] <= t1]
     for a, b, name in zip(edges, edges[1:], names, strict=False):
         ax.add_patch(Rectangle((a, robot_y - 0.3), max(b - a, 1e-4), 0.6,
                                    color=colours.get(name, OTHER_COLOUR)))
