@@ -155,3 +155,18 @@ def test_a_front_door_refuses_a_field_it_cannot_honour(tmp_path: Path) -> None:
         Setup.load(LiveOptions(str(fleet), str(tmp_path / "out"), transport="local"))
     with pytest.raises(ModelLoadError, match=r"robots=: the timing study runs one robot"):
         build(RunSpec(str(fleet), "distributed", 24, 0, 0, 5.0))
+
+
+def test_a_scenario_does_not_change_the_robots_figures(tmp_path: Path) -> None:
+    from des_robot.errors import ModelLoadError
+
+    path = _write(tmp_path)
+    path.write_text(path.read_text(encoding="utf-8").replace(
+        '{"server_window": 0.07}', '{"server_window": 0.07, "v_r": 0.9}'), encoding="utf-8")
+    with pytest.raises(ModelLoadError, match=r"timing\['v_r'\]: the robot's Drive.speed is the "
+                                             r"model's figure"):
+        prepare(load_scenario(path))
+    # a study's own variant of the robot may (the timing sweep's --vary v_r=...)
+    sim, *_ = build(RunSpec(str(_write(tmp_path)), "distributed", 24, 0, 0, 5.0,
+                            timing=(("v_r", 0.9),)))
+    assert sim.timing.v_r == 0.9

@@ -33,8 +33,8 @@ from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.options import RunOptions, StuckRule
 from des_robot.runtime.params import Timing
 
-__all__ = ["DOORS", "Overrides", "Resolved", "ResolvedRobot", "resolve", "resolved_run",
-           "robot_seed"]
+__all__ = ["DOORS", "ROBOT_FIGURES", "Overrides", "Resolved", "ResolvedRobot", "resolve",
+           "resolved_run", "robot_seed"]
 
 DOORS = ("run", "live", "timing")
 """The front doors a scenario can be resolved for: a simulated run (one robot or a fleet,
@@ -53,6 +53,30 @@ _UNHONOURED: dict[str, dict[str, str]] = {
     },
 }
 """Per front door, the scenario fields it cannot honour and why."""
+
+
+ROBOT_FIGURES = {"v_r": ("drive", "Drive.speed"), "w_r": ("drive", "Drive.turn_rate"),
+                 "stop_time": ("drive", "Drive.stop_time"),
+                 "start_time": ("drive", "Drive.start_time"),
+                 "v_s": ("sonar", "SonarRing.speed_of_sound"),
+                 "n_groups": ("sonar", "SonarRing.firing_groups")}
+"""The :class:`~des_robot.runtime.params.Timing` figures that belong to the robot: where the
+model declares that part of the robot, a scenario's ``timing=`` may not change them (the
+model is the single source of every robot figure). A study's own variants (the timing
+sweep's ``--vary v_r=...``) still may, through :class:`Overrides`."""
+
+
+def _robot_figures(timing: Mapping[str, Any], model: Model) -> list[str]:
+    """The scenario's timing keys that would change a figure the model's robot declares."""
+    robot = model.robot
+    out = []
+    for key in timing:
+        part = ROBOT_FIGURES.get(key)
+        if part is not None and robot is not None and getattr(robot, part[0]) is not None:
+            out.append(f"timing[{key!r}]: the robot's {part[1]} is the model's figure "
+                       f"({model.name}); a scenario does not change the robot, declare it "
+                       f"in the model")
+    return out
 
 
 def robot_seed(seed: int, k: int) -> int:
@@ -234,6 +258,11 @@ def resolve(sc: Scenario, over: Overrides | None = None, *, seed: int | None = N
              else scenario_world(sc, over.world))
         changes = {**sc.timing, **over.timing}
         robots: list[ResolvedRobot] = []
+        paths = {m.model or sc.model for m in sc.robots} if sc.robots else {sc.model}
+        for path in sorted(paths):
+            problems = _robot_figures(sc.timing, model_of(path))
+            if problems:
+                raise ValueError(problems[0])
         if not sc.robots:
             m = model_of(sc.model)
             start, goal = scenario_poses(sc, w, body_for(m))
