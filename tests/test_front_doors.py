@@ -170,3 +170,20 @@ def test_a_scenario_does_not_change_the_robots_figures(tmp_path: Path) -> None:
     sim, *_ = build(RunSpec(str(_write(tmp_path)), "distributed", 24, 0, 0, 5.0,
                             timing=(("v_r", 0.9),)))
     assert sim.timing.v_r == 0.9
+
+
+def test_a_fleet_refuses_reports_and_live_refuses_shared_processors(tmp_path: Path) -> None:
+    from des_robot.errors import ModelLoadError
+
+    fleet = _write(tmp_path, fleet=True)
+    fleet.write_text(fleet.read_text(encoding="utf-8").replace(
+        "seed=7,", "seed=7, reports=[lambda prep, out: []],"), encoding="utf-8")
+    with pytest.raises(ModelLoadError, match=r"reports=: reports are written from one robot"):
+        prepare_fleet(load_scenario(fleet))
+    single = _write(tmp_path)
+    single.write_text(single.read_text(encoding="utf-8").replace(
+        '{"server_window": 0.07}', '{"server_window": 0.07, "processors": 1}'),
+        encoding="utf-8")
+    assert prepare(load_scenario(single)).sim.cpu is not None  # the simulator models them
+    with pytest.raises(ModelLoadError, match=r"timing\['processors'\]: a live run"):
+        Setup.load(LiveOptions(str(single), str(tmp_path / "out"), transport="local"))

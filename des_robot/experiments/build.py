@@ -1,6 +1,6 @@
 """The one simulation builder: a resolved run (or one robot of it) made a Simulation.
 
-Scenarios (:func:`des_robot.experiments.scenario.prepare`), fleets, the timing study's runs
+Scenarios (:func:`prepare`), fleets, the timing study's runs
 and the logical-sensor requests all build their simulation here, from a
 :class:`~des_robot.experiments.resolve.Resolved` run, so every run is wired the same way: the
 process network of :class:`Simulation`, the sonar kernel loaded before the clock starts, then

@@ -1,7 +1,8 @@
 """Client recipes: how a scenario names its clients, and how each is built for one run.
 
 A recipe carries a client's name, kind and (optionally) priority, and a factory that makes
-its process once the run's model, world and simulation exist (a :class:`Frame`). The stock
+its process from a narrow, typed view of the run (a :class:`Frame`, built by the simulator
+and by a live client process alike). The stock
 recipes wrap the paper's clients of :mod:`des_robot.runtime.clients`; :func:`custom` wraps a
 process function of your own.
 """

@@ -254,15 +254,16 @@ def resolve(sc: Scenario, over: Overrides | None = None, *, seed: int | None = N
         for fname, why in _UNHONOURED.get(door, {}).items():
             if getattr(sc, fname):
                 raise ValueError(f"{fname}=: {why}")
+        if sc.robots and sc.reports:
+            raise ValueError("reports=: reports are written from one robot's run; a fleet "
+                             "writes its own outputs (docs/fleet.md)")
+        if door == "live" and (sc.timing.get("processors") or over.timing.get("processors")):
+            raise ValueError("timing['processors']: a live run gives every client a process "
+                             "of its own; shared processors are the simulator's model")
         w = (over.world if isinstance(over.world, World)
              else scenario_world(sc, over.world))
         changes = {**sc.timing, **over.timing}
         robots: list[ResolvedRobot] = []
-        paths = {m.model or sc.model for m in sc.robots} if sc.robots else {sc.model}
-        for path in sorted(paths):
-            problems = _robot_figures(sc.timing, model_of(path))
-            if problems:
-                raise ValueError(problems[0])
         if not sc.robots:
             m = model_of(sc.model)
             start, goal = scenario_poses(sc, w, body_for(m))
@@ -288,6 +289,10 @@ def resolve(sc: Scenario, over: Overrides | None = None, *, seed: int | None = N
                                         Timing.for_robot(m.robot, **changes),
                                         robot_seed(run_seed, k),
                                         _options(sc, m, names, scans=False, faults=faults)))
+        for robot in robots:  # after Timing has checked the values themselves
+            problems = _robot_figures(sc.timing, robot.model)
+            if problems:
+                raise ValueError(problems[0])
     except ModelLoadError:
         raise
     except (DesRobotError, ValueError, TypeError) as exc:

@@ -5,7 +5,7 @@ A run can stop for reasons outside its own events:
 - ``"watchdog"``: a client keeps simulated time where it is, resumed again and again at one
   instant (it yields ``timeout(0)`` for ever, say). Each client's guard counts the events
   that resume it without the clock moving; past ``FaultOptions.watchdog_events`` the run
-  stops, naming the client (:meth:`des_robot.runtime.system.Simulation._guard`).
+  stops, naming the client (:func:`des_robot.runtime.guard.guard`).
 - ``"stall"``: simulated time has not moved for ``stall`` wall-clock seconds. A client that
   never yields (``while True: pass``) cannot be seen by any SimPy event, since no event is
   processed any more; :func:`wall_clock` arms an interval timer (``SIGALRM``) whose handler

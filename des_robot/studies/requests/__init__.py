@@ -4,10 +4,10 @@ A :class:`Request` asks a transducer (or a logical sensor) for the point it sees
 tolerance or a deadline (paper, Sections 1 and 3.4). In a run it is a client of the server
 (:func:`request_client`, or the recipe :func:`.recipes.requests`): the planner
 (:func:`des_robot.analysis.tolerance.plan`) chooses a strategy for the first reading, its
-moves go to
-the server as LABMATE commands with the request's priority, its readings come from the ring,
-and the readings are combined by the paper's case analysis (:func:`fuse`). The trace records
-the plan, each step and the answer beside the truth from the world geometry.
+moves go to the server as the robot's own commands (its bindings) with the request's
+priority, its readings come from the ring, and the readings are combined by the paper's
+case analysis (:func:`fuse`). The trace records the plan, each step and the answer beside
+the truth from the world geometry.
 ``docs/experiments34.md`` describes the records and experiments 3 and 4.
 """
 

@@ -2,7 +2,8 @@
 
 The two control schemes of the paper's Sections 1 and 5 run in the same simulation
 (:mod:`~des_robot.studies.timing.models`); their response time, reaction latency and server load
-are computed from the trace (:mod:`~des_robot.studies.timing.metrics`,
+are computed from the trace (:mod:`des_robot.trace.metrics`, with the study's choice of
+the avoiding commands in :mod:`~des_robot.studies.timing.metrics` and the close onsets of
 :mod:`~des_robot.studies.timing.onsets`) beside an analytic worst-case reaction bound
 (:mod:`~des_robot.studies.timing.bound`); sweeps over the number of sensors and
 processors run on local processes or a Dask cluster
