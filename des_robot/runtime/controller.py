@@ -137,17 +137,43 @@ class Controller:
             self.driver.stop()
             self.mover = None
             self._set(target, cmd.name)
+            at = self.state
             yield self.env.timeout(self.timing.stop_time)
-            if self.aut.states[self.state].fault:  # a bumper fired while stopping
-                return True
-            target = self.aut.next_state(self.state, cmd.name)
-            if target is None:  # pragma: no cover - excluded by stops_first
-                return True
+            later = self._still(msg, at, reply)
+            if later is None:
+                return False
+            target = later
         action = self.bindings.get(cmd.name, ("none", 0))[0]
         if action in ("go", "turn") and self.timing.start_time > 0:
+            at = self.state
             yield self.env.timeout(self.timing.start_time)
+            later = self._still(msg, at, reply)
+            if later is None:
+                return False
+            target = later
         self._finish(msg, target, reply)
         return True
+
+    def _still(self, msg: CommandMsg, at: str, reply: Callable[[tuple[str, Any]], None]
+               ) -> str | None:
+        """After a delay of ``msg``'s execution: its target from the state now, or ``None``.
+
+        While the drive stopped or started, an uncontrollable event (a bumper) may have
+        stepped the automaton: the command was accepted in ``at``, and is applied only if
+        the state it finds now accepts it too, so that every trace stays a string of the
+        automaton (an e-stop is never left by a command decided before the bump). A command
+        the state now refuses gets a ``refused`` record and a refusal to its sender.
+        """
+        name = msg.command.name
+        target = self.aut.next_state(self.state, name)
+        if target is not None:
+            return target
+        reason = (f"{name} was accepted in state {at}, but the state became {self.state} "
+                  f"before it could be executed")
+        self.trace.emit(self.env.now, kinds.REFUSED, client=msg.sender.name, command=name,
+                        accepted_in=at, state=self.state, reason=reason)
+        reply(("reject", reason))
+        return None
 
     def _finish(self, msg: CommandMsg, target: str,
                 reply: Callable[[tuple[str, Any]], None]) -> None:

@@ -38,6 +38,7 @@ __all__ = [
     "NOTICE",
     "PLAN",
     "PLAN_STEP",
+    "REFUSED",
     "REJECT",
     "REQUEST",
     "REQUEST_FAILED",
@@ -82,6 +83,8 @@ STATE = "state"
 """The controller's automaton changed state: from, to and the event that caused it."""
 REJECT = "reject"
 """The controller refused a selected command that its state does not accept."""
+REFUSED = "refused"
+"""A bumper changed the state before an accepted command ran, to one that refuses it."""
 COLLISION = "collision"
 """The robot's footprint touched a wall, an obstacle or another robot."""
 DEADLOCK = "deadlock"
@@ -128,7 +131,7 @@ MAP_SCAN = "map_scan"
 
 RUN_KINDS: tuple[str, ...] = (
     START, MOTION, SCAN, COMMAND, SELECT, NOTICE, BROADCAST, HELD, STUCK, UNSTUCK,
-    EMERGENCY, STATE, REJECT, COLLISION, DEADLOCK, GOAL, END, STALE, MASKED, LOCK,
+    EMERGENCY, STATE, REJECT, REFUSED, COLLISION, DEADLOCK, GOAL, END, STALE, MASKED, LOCK,
     CLIENT_FAILED, DROPPED, DISABLED, UNSUPERVISED,
 )
 """The kinds any run may write (the simulator, a fleet, live), in docs/trace.md's order."""
