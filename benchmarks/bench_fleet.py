@@ -44,7 +44,7 @@ from des_robot.trace import Trace  # noqa: E402
 
 def ours(n: int, until: float) -> dict[str, float]:
     """One run of ``sim/fleet.py`` with ``robots=n``: build and run seconds, contacts."""
-    sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": str(n)})
+    sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": n})
     t0 = time.perf_counter()
     prep = prepare_fleet(sc, trace=Trace())
     t1 = time.perf_counter()

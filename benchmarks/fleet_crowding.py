@@ -38,8 +38,7 @@ def _seeds(text: str) -> list[int]:
 
 def crowd(n: int, per_lab: int, seed: int, until: float) -> dict[str, object]:
     """One crowded run: its contacts, deadlocks and stuck robots."""
-    sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": str(n), "per_lab": str(per_lab),
-                                                   "seed": str(seed)})
+    sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": n, "per_lab": per_lab, "seed": seed})
     prep = prepare_fleet(sc, trace=Trace())
     t0 = time.perf_counter()
     prep.fleet.run(until)

@@ -150,8 +150,7 @@ def test_two_moving_robots_one_turning_touch_no_later_than_brute_force(model):
 
 
 def test_a_fleet_trace_is_the_same_byte_for_byte_per_seed(tmp_path):
-    sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": "2", "per_lab": "2",
-                                                    "until": "40"})
+    sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": 2, "per_lab": 2, "until": 40.0})
     texts = []
     for k, seed in enumerate((3, 3, 4)):
         out = tmp_path / f"run{k}"
@@ -210,7 +209,7 @@ def test_des_robot_run_writes_a_fleet_s_outputs(tmp_path, capsys):
 
 
 def test_head_on_in_a_narrow_corridor_is_a_backing_up_cycle_not_a_contact(tmp_path):
-    sc = load_scenario(ROOT / "sim" / "fleet_corridor.py", {"until": "200"})
+    sc = load_scenario(ROOT / "sim" / "fleet_corridor.py", {"until": 200.0})
     summary, _ = run_fleet(sc, tmp_path / "c", plots=False)
     assert summary["robot_robot"] == 0
     assert summary["robot_world"] == 0
@@ -223,11 +222,11 @@ def test_the_run_s_seed_draws_the_fleet_s_starts_unless_set(tmp_path):
     path = ROOT / "sim" / "fleet.py"
     starts = {}
     for seed in (0, 1):
-        sc = load_scenario(path, {"robots": "3", "per_lab": "3"}, seed=seed)
+        sc = load_scenario(path, {"robots": 3, "per_lab": 3}, seed=seed)
         starts[seed] = [m.start for m in sc.robots]
     assert starts[0] != starts[1]  # --seed moves the drawn starts too
     # an explicit --set seed wins over --seed
-    pinned = load_scenario(path, {"robots": "3", "per_lab": "3", "seed": "0"}, seed=1)
+    pinned = load_scenario(path, {"robots": 3, "per_lab": 3, "seed": 0}, seed=1)
     assert [m.start for m in pinned.robots] == starts[0]
 
 

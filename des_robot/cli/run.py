@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error, positive, progress_bar
+from des_robot.cli.settings import parse_set, scenario_settings
 from des_robot.errors import DesRobotError, RunStopped, SimulationError
 
 __all__ = ["EXIT_STOPPED", "register"]
@@ -37,21 +38,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
         stem = Path(args.scenario).stem
         out = Path("out") / (f"{stem}-{args.world}" if args.world else stem)
     stall = None if args.stall == 0 else args.stall
-    settings: dict[str, str] = {}
-    for item in args.set or ():
-        name, eq, value = item.partition("=")
-        if not eq or not name.strip():
-            return error(f"--set {item}: expected NAME=VALUE")
-        if name.strip() in settings:
-            return error(f"--set {name.strip()}: given twice")
-        settings[name.strip()] = value
+    try:
+        texts = parse_set(args.set)
+    except ValueError as exc:
+        return error(str(exc))
+    params = scenario_settings(args.scenario, texts)
     try:
         with stop_on_signals(), \
                 progress_bar("simulating", enabled=sys.stderr.isatty()) as bar:
             result = run_scenario(args.scenario, out, world=args.world, seed=args.seed,
                                   until=args.until, progress=bar, wall_limit=args.wall_limit,
                                   stall=stall, supervisors=args.supervise,
-                                  settings=settings)
+                                  params=params)
     except RunStopped as exc:
         return error(f"run stopped at t={exc.t:.3f} s: {exc} (trace.jsonl, server.log and "
                      f"summary.json in {out})", EXIT_STOPPED.get(exc.reason, EXIT_FAILED))

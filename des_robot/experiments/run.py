@@ -40,7 +40,7 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
                  plots: bool = True, wall_limit: float | None = None,
                  stall: float | None = None,
                  supervisors: Sequence[str] | None = None,
-                 settings: Mapping[str, str] | None = None) -> RunResult:
+                 params: Mapping[str, Any] | None = None) -> RunResult:
     """Run a scenario file and write ``trace.jsonl``, ``server.log``, ``summary.json`` and plots.
 
     Returns a :class:`RunResult`. The trace is streamed while the run goes, so a failing run keeps
@@ -48,7 +48,7 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
     simulated clock advances (about every 5 simulated seconds). ``wall_limit`` and ``stall``
     are wall-clock seconds for :meth:`~des_robot.runtime.system.Simulation.run`.
     ``supervisors`` names the model's supervisors to enforce, instead of the scenario's own.
-    ``settings`` sets the scenario's declared parameters (``--set NAME=VALUE``). A fleet
+    ``params`` sets a scenario function's declared parameters (Python values). A fleet
     scenario (``robots=``) writes the fleet's outputs instead (docs/fleet.md).
 
     Raises
@@ -58,7 +58,7 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
         ``trace.jsonl`` ends with an ``end`` record giving the reason, and ``server.log``
         and ``summary.json`` (with ``"stopped"``: the reason) are written; no plots.
     """
-    sc = load_scenario(path, settings, seed=seed)
+    sc = load_scenario(path, params, seed=seed)
     if sc.robots:  # a fleet (docs/fleet.md)
         from des_robot.experiments.fleet import run_fleet
 

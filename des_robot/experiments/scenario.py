@@ -210,71 +210,81 @@ def scenario_parameters(func: Callable[..., Any]) -> dict[str, Any]:
     return out
 
 
-def _converted(name: str, text: str, default: Any) -> Any:
-    """``text`` as a value of the type of ``default`` (the parameter ``name``'s)."""
+_KINDS = {bool: "true or false", int: "a whole number", float: "a finite number",
+          str: "text"}
+"""What a scenario parameter takes, by the type of its default (a value of another type is
+refused; ``None`` defaults take anything)."""
+
+
+def _checked(path: str | Path, name: str, value: Any, default: Any) -> Any:
+    """``value`` for the parameter ``name`` whose default is ``default``, checked by type."""
     kind = type(default)
-    try:
-        if kind is bool:
-            low = text.strip().lower()
-            if low not in ("true", "false", "1", "0", "yes", "no", "on", "off"):
-                raise ValueError
-            return low in ("true", "1", "yes", "on")
-        if kind is int:
-            return int(text)
-        if kind is float:
-            value = float(text)
-            if not math.isfinite(value):
-                raise ValueError
-            return value
-    except ValueError:
-        what = {bool: "true or false", int: "a whole number",
-                float: "a finite number"}[kind]
-        raise ValueError(f"--set {name}={text}: {name} takes {what}") from None
-    return text
+    if default is None or kind not in _KINDS:
+        return value
+    ok = (isinstance(value, bool) if kind is bool else
+          (isinstance(value, int) and not isinstance(value, bool)) if kind is int else
+          (isinstance(value, (int, float)) and not isinstance(value, bool)
+           and math.isfinite(value)) if kind is float else isinstance(value, str))
+    if not ok:
+        raise ModelLoadError(f"{path}: scenario parameter {name} takes {_KINDS[kind]}, "
+                             f"got {value!r}")
+    return float(value) if kind is float else value
 
 
-def load_scenario(path: str | Path, settings: Mapping[str, str] | None = None, *,
+def declared_parameters(path: str | Path) -> dict[str, Any] | None:
+    """The parameters a scenario file's ``scenario`` function declares, with their defaults.
+
+    ``None`` when ``scenario`` is a :class:`Scenario` (it takes no parameters).
+
+    Raises
+    ------
+    ModelLoadError
+        If the file cannot be loaded.
+    """
+    sc = getattr(load_file(path), "scenario", None)
+    if callable(sc) and not isinstance(sc, Scenario):
+        return scenario_parameters(sc)
+    return None
+
+
+def load_scenario(path: str | Path, params: Mapping[str, Any] | None = None, *,
                   seed: int | None = None) -> Scenario:
     """Load the ``scenario`` a file defines (a ``Scenario``, or a function returning one).
 
-    ``settings`` (``--set NAME=VALUE``, values as text) are passed to a scenario function
-    as keyword arguments, each converted to the type of the parameter's default. ``seed``
-    (the run's ``--seed``) is passed too when the function declares a ``seed`` parameter and
-    ``settings`` does not set it, so that one seed draws whatever the function draws (a
+    ``params`` are passed to a scenario function as keyword arguments, each checked against
+    the type of the parameter's default (a float parameter takes an int too). ``seed`` (the
+    run's seed) is passed too when the function declares a ``seed`` parameter and
+    ``params`` does not set it, so that one seed draws whatever the function draws (a
     fleet's start poses) as well as the run's own randomness.
 
     Raises
     ------
     ModelLoadError
         If the file cannot be loaded or defines no ``Scenario`` named ``scenario``, or a
-        setting names no declared parameter or has a value of the wrong kind.
+        parameter is not declared or has a value of the wrong kind.
     """
     module = load_file(path)
     sc = getattr(module, "scenario", None)
-    settings = dict(settings or {})
+    params = dict(params or {})
     if callable(sc) and not isinstance(sc, Scenario):
         declared = scenario_parameters(sc)
-        if seed is not None and "seed" in declared and "seed" not in settings:
-            settings["seed"] = str(seed)
+        if seed is not None and "seed" in declared and "seed" not in params:
+            params["seed"] = seed
         args: dict[str, Any] = {}
-        for name, text in settings.items():
+        for name, value in params.items():
             if name not in declared:
-                raise ModelLoadError(f"--set {name}: {path} declares no parameter {name!r} "
-                                     f"(it declares {sorted(declared)!r})")
-            try:
-                args[name] = _converted(name, text, declared[name])
-            except ValueError as exc:
-                raise ModelLoadError(str(exc)) from None
+                raise ModelLoadError(f"{path}: scenario() declares no parameter {name!r} (it "
+                                     f"declares {sorted(declared)!r})")
+            args[name] = _checked(path, name, value, declared[name])
         try:
             sc = sc(**args)
         except (DesRobotError, ValueError, TypeError) as exc:
             text = one_line(exc)
             call = ", ".join(f"{k}={v!r}" for k, v in args.items())
             raise ModelLoadError(f"{path}: scenario({call}): {text}") from None
-    elif settings:
-        name = next(iter(settings))
-        raise ModelLoadError(f"--set {name}: {path} declares no parameters (its scenario is "
-                             f"a Scenario, not a function of parameters)")
+    elif params:
+        raise ModelLoadError(f"{path}: its scenario is a Scenario, not a function of "
+                             f"parameters (given {sorted(params)!r})")
     if not isinstance(sc, Scenario):
         raise ModelLoadError(f"{path}: defines no `scenario = Scenario(...)`")
     return dataclasses.replace(sc, source=Path(path).resolve())

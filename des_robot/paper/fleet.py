@@ -53,9 +53,8 @@ def fleet_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list
     progress(f"fleet ({FLEET_ROBOTS} robots in one lab)")
     folder = out / "fleet"
     result = run_scenario(input_file("sim", "fleet.py"), folder, seed=seed,
-                          settings={"robots": str(FLEET_ROBOTS),
-                                    "per_lab": str(FLEET_ROBOTS),
-                                    "until": str(FLEET_UNTIL)})
+                          params={"robots": FLEET_ROBOTS, "per_lab": FLEET_ROBOTS,
+                                  "until": FLEET_UNTIL})
     s = result.summary
     rows = "\n".join(
         f"| {name} | {r['distance']:.1f} | {r['robot_robot']} | {r['robot_world']} | "
