@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import os
+import pickle
 import shutil
 import signal
 import subprocess
@@ -22,18 +23,27 @@ import pytest
 from helpers import assert_one_line_error
 
 from des_robot.cli import main
+from des_robot.core.commands import Command
 from des_robot.core.sensors import ClientKind, ClientSpec
 from des_robot.experiments.build import prepare
 from des_robot.experiments.run import run_scenario
 from des_robot.experiments.scenario import load_scenario
+from des_robot.live import wire
 from des_robot.live.clock import stats
 from des_robot.live.context import LiveContext
 from des_robot.live.outputs import merge
-from des_robot.live.roles import ClientProcess, LiveOptions, Node, ServerProcess, Setup
+from des_robot.live.roles import (
+    ClientProcess,
+    LiveOptions,
+    Node,
+    RobotProcess,
+    ServerProcess,
+    Setup,
+)
 from des_robot.live.transport import Transport
 from des_robot.runtime.context import Context
 from des_robot.runtime.guard import guard
-from des_robot.runtime.messages import command_msg
+from des_robot.runtime.messages import LockMsg, Reject, command_msg
 from des_robot.trace import read_trace
 from des_robot.trace.distribution import distribution
 from des_robot.trace.metrics import broadcast_intervals, scan_to_broadcast
@@ -157,6 +167,16 @@ class FakeTransport(Transport):
     def wait(self, timeout: float) -> None:
         pass
 
+    def messages(self, kind: type, *dests: int) -> list:
+        """The messages of class ``kind`` sent to any of ``dests``, oldest first."""
+        return [m for dest, data in self.sent if dest in dests
+                and type(m := wire.unpack(data).message) is kind]  # type: ignore[arg-type]
+
+
+def at(src: int, message: wire.Message) -> tuple[int, object]:
+    """``message`` as rank ``src`` sends it now: the arguments of a process's ``handle``."""
+    return src, wire.pack(message, time.time())
+
 
 def test_both_contexts_implement_the_client_interface() -> None:
     sim = prepare(load_scenario(EXPERIMENT1)).sim
@@ -170,7 +190,7 @@ def test_both_contexts_implement_the_client_interface() -> None:
     client.node.env.process(guard(client.node.env, "navigator", client.process(client.ctx),
                                   client._fail))
     client.node.env.run(until=1.0)
-    cmds = [m[2] for dest, m in tx.sent if m[0] == "cmd" and dest == 0]  # type: ignore[index]
+    cmds = [m.message for m in tx.messages(wire.ToServer, 0)]
     assert [c.command.name for c in cmds] == ["GO-FRWD", "GO-FRWD"]
     assert cmds[0].sender.name == "navigator"
 
@@ -190,25 +210,24 @@ def test_server_process_follows_the_robot_and_ignores_a_stale_done() -> None:
     nav.send(command_msg(ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9),
                          srv.node.setup.model.commands.make("GO-FRWD", 20), 0.0, 1))
     env.run(until=0.1)
-    drives = [m[2] for dest, m in tx.sent if dest == 1 and m[0] == "drive"]
-    assert drives == [(1, "go", (pytest.approx(0.508), 1))]
+    assert tx.messages(wire.Drive, 1) == [wire.Drive(1, "go", (pytest.approx(0.508), 1))]
     assert ctl.state == "FORWARD"
     # the robot reports its segment: the position follows it exactly
-    srv.handle(1, ("seg", time.time(), (0.1, 0.8, 5.0, 0.0, 0.3, 0.0)))
+    srv.handle(*at(1, wire.SegmentMsg(0.1, 0.8, 5.0, 0.0, 0.3, 0.0)))
     assert srv.driver.get_position().x == pytest.approx(0.8 + 0.3 * (env.now - 0.1))
-    srv.handle(1, ("done", time.time(), 0))  # a done of an older command: not this one's
+    srv.handle(*at(1, wire.Done(0)))  # a done of an older command: not this one's
     assert ctl.state == "FORWARD"
-    srv.handle(1, ("done", time.time(), 1))
+    srv.handle(*at(1, wire.Done(1)))
     assert ctl.state == "IDLE"
     nav.send(command_msg(ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9),
                          srv.node.setup.model.commands.make("GO-FRWD", 0), env.now, 2))
     env.run(until=0.3)
-    srv.handle(1, ("contact", time.time(), (2, "front", 0.8, 5.0, 0.0, None)))
+    srv.handle(*at(1, wire.Contact(2, "front", 0.8, 5.0, 0.0, None)))
     assert ctl.state == "FAULT"
     env.run(until=0.4)
-    told = [m[2] for dest, m in tx.sent if dest in (2, 3) and m[0] == "msg"]
+    told = [m.message for m in tx.messages(wire.ToClient, 2, 3)]
     assert any(getattr(b, "state", None) == "FAULT" for b in told)
-    assert [m[2][1] for dest, m in tx.sent if dest == 1 and m[0] == "drive"][-1] == "stop"
+    assert tx.messages(wire.Drive, 1)[-1].action == "stop"
     kinds = [r["kind"] for r in srv.node.trace.records]
     assert kinds[0] == "start"
     assert "emergency" in kinds
@@ -244,6 +263,70 @@ def test_reaction_latency_and_response_time_from_a_trace() -> None:
     assert d["max"] == pytest.approx(4.0)
     assert stats([])["median"] is None
     assert stats([0.5])["p99"] == pytest.approx(500.0)
+
+
+NAVIGATOR = ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9)
+ONE_OF_EACH = [wire.Ready(2, "host", 123), wire.Ping(1.5), wire.Pong(1.5), wire.Go(1e9),
+               wire.Stop(), wire.Records([{"t": 0.0, "kind": "start"}]),
+               wire.Bye({"rank": 2, "latency": {}}), wire.Drive(4, "turn", (0.3, -1)),
+               wire.Done(4), wire.SegmentMsg(0.1, 0.8, 5.0, 0.0, 0.3, 0.0),
+               wire.ScanMsg(0.25, [1.0] * 24), wire.Contact(4, "front", 0.8, 5.0, 0.0, None),
+               wire.ToServer(LockMsg(NAVIGATOR, "steer", True, 0.5)),
+               wire.ToClient(Reject(Command("GO-FRWD", 20.0), "FAULT", "not in FAULT")),
+               wire.Failed("navigator", "exception", "client 'navigator' raised"),
+               wire.GoalMsg(12.0)]
+
+
+def test_every_wire_message_crosses_a_pickling_transport_unchanged() -> None:
+    assert {type(m) for m in ONE_OF_EACH} == set(wire.KINDS)
+    for m in ONE_OF_EACH:
+        data = pickle.dumps(wire.pack(m, 7.25), protocol=pickle.HIGHEST_PROTOCOL)
+        assert b"des_robot.live" not in data  # plain values on the wire: cheap to pickle
+        assert wire.unpack(pickle.loads(data)) == wire.Envelope(m, 7.25)
+
+
+def test_latency_is_noted_per_channel_but_not_for_the_set_up_and_the_records() -> None:
+    opts = LiveOptions(str(EXPERIMENT1), "unused", transport="local")
+    node = Node(ServerSide(), Setup.load(opts), opts)
+    assert node.received(*at(1, wire.Done(1))) == wire.Done(1)
+    node.received(*at(3, wire.ToServer(LockMsg(NAVIGATOR, "steer", True, 0.5))))
+    for m in (wire.Ready(1, "h", 1), wire.Pong(0.0), wire.Records([]), wire.Bye({})):
+        node.received(*at(1, m))
+    assert sorted(node.latency) == ["navigator->server", "robot->server"]
+    assert len(node.latency["robot->server"]) == 1
+    assert 0.0 <= node.latency["robot->server"][0] < 1.0
+
+
+def test_client_process_takes_the_scans_and_the_server_messages() -> None:
+    opts = LiveOptions(str(EXPERIMENT1), "unused", transport="local")
+    client = ClientProcess(Node(FakeTransport(), Setup.load(opts), opts))
+    client.handle(*at(1, wire.ScanMsg(0.25, [2.5] * 24)))
+    assert client.bus.scan_time == 0.25
+    assert list(client.bus.current()) == [2.5] * 24
+    reject = Reject(Command("GO-FRWD", 20.0), "FAULT", "not in FAULT")
+    client.handle(*at(0, wire.ToClient(reject)))
+    assert client.ctx._log[-1][1] == reject
+
+
+class RobotSide(FakeTransport):
+    rank = 1
+
+
+def test_robot_process_applies_the_drive_calls_and_reports_its_segments() -> None:
+    opts = LiveOptions(str(EXPERIMENT1), "unused", transport="local")
+    tx = RobotSide()
+    robot = RobotProcess(Node(tx, Setup.load(opts), opts))
+    robot.handle(*at(0, wire.Drive(1, "go", (0.5, 1))))
+    assert robot.seq == 1
+    assert robot.driver.moving
+    robot.handle(*at(0, wire.Drive(2, "turn", (0.3, -1))))
+    assert robot.driver.segment.motion.w < 0
+    robot.handle(*at(0, wire.Drive(3, "stop", ())))
+    assert robot.seq == 3
+    assert not robot.driver.moving
+    segments = tx.messages(wire.SegmentMsg, 0)
+    assert [(m.v > 0, m.w < 0) for m in segments] == [(True, False), (False, True),
+                                                      (False, False)]
 
 
 def test_merge_orders_by_time_and_ends_with_the_end_record() -> None:

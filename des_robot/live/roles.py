@@ -7,9 +7,9 @@ and its sonar ring in real time, the place where a real robot's driver plugs in)
 run one client each, in a :class:`~des_robot.live.context.LiveContext`. Every process
 keeps its own SimPy environment on the wall clock (:class:`~des_robot.live.clock.RealTime`).
 
-Messages are tuples ``(kind, wall_sent, payload)``; ``wall_sent`` (``time.time()``) gives
-each receiver the latency of every message, per channel (``navigator->server``,
-``server->robot``, ``robot->navigator`` for scans...).
+The messages are :mod:`des_robot.live.wire`'s frozen dataclasses; each process hands what
+arrives to the handler of its type, and notes the latency of every message per channel
+(``navigator->server``, ``server->robot``, ``robot->navigator`` for scans...).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from des_robot.experiments.resolve import Overrides, Resolved, resolve
 from des_robot.experiments.scenario import Scenario, load_scenario
 from des_robot.geometry import FiringSchedule, Motion, Pose, World, pose_at
 from des_robot.geometry.robot import ring_for
-from des_robot.live import signals
+from des_robot.live import signals, wire
 from des_robot.live.clock import RealTime, stats
 from des_robot.live.context import LiveBus, LiveContext, Outbox
 from des_robot.live.transport import Transport
@@ -168,20 +168,21 @@ class Node:
         self.clock: RealTime | None = None
         self.dead: set[int] = set()
 
-    def send(self, dest: int, kind: str, payload: Any = None) -> None:
-        """Send ``(kind, wall now, payload)`` to rank ``dest`` (not to ranks known dead)."""
+    def send(self, dest: int, message: wire.Message) -> None:
+        """Send ``message``, stamped with the wall time now, to rank ``dest`` (if not dead)."""
         if dest in self.dead:
             return
-        if not self.tx.send(dest, (kind, time.time(), payload)):
+        if not self.tx.send(dest, wire.pack(message, time.time())):
             self.dead.add(dest)
 
-    def received(self, src: int, msg: Any) -> tuple[str, Any]:
-        """Note the latency of ``msg`` on its channel; its kind and payload."""
-        kind, sent, payload = msg
-        if src >= 0 and kind not in ("rec", "bye", "ready", "ping", "pong"):
+    def received(self, src: int, data: Any) -> wire.Message:
+        """The message that arrived from ``src``, its latency noted on its channel."""
+        envelope = wire.unpack(data)
+        message = envelope.message
+        if src >= 0 and type(message) not in wire.UNTIMED:
             channel = f"{self.setup.names[src]}->{self.name}"
-            self.latency.setdefault(channel, []).append(time.time() - sent)
-        return kind, payload
+            self.latency.setdefault(channel, []).append(time.time() - envelope.sent)
+        return message
 
     def start_clock(self, t0: float, handle: Callable[[int, Any], None]) -> RealTime:
         """The real-time loop of this rank from the common start ``t0``."""
@@ -200,25 +201,25 @@ class Node:
 
 def await_go(node: Node) -> float:
     """Report ready to rank 0, answer its pings, and return the start ``t0`` it sends."""
-    node.send(SERVER, "ready", (node.rank, socket.gethostname(), os.getpid()))
+    node.send(SERVER, wire.Ready(node.rank, socket.gethostname(), os.getpid()))
     deadline = time.monotonic() + 300.0
     while time.monotonic() < deadline:
-        for src, msg in node.tx.poll():
-            kind, payload = msg[0], msg[2]
-            if kind == "ping":  # answer at once, looking without sleeping for a while
-                node.send(src, "pong", payload)
+        for src, data in node.tx.poll():
+            msg = wire.unpack(data).message
+            if isinstance(msg, wire.Ping):  # answer at once, looking without sleeping a while
+                node.send(src, wire.Pong(msg.t))
                 spin = time.monotonic() + 0.05
                 while time.monotonic() < spin:
-                    got = node.tx.poll()
-                    for s2, m2 in got:
-                        if m2[0] == "ping":
-                            node.send(s2, "pong", m2[2])
+                    for s2, d2 in node.tx.poll():
+                        m2 = wire.unpack(d2).message
+                        if isinstance(m2, wire.Ping):
+                            node.send(s2, wire.Pong(m2.t))
                             spin = time.monotonic() + 0.05
-                        elif m2[0] == "go":
-                            return float(m2[2])
-            elif kind == "go":
-                return float(payload)
-            elif kind == "stop":
+                        elif isinstance(m2, wire.Go):
+                            return float(m2.t0)
+            elif isinstance(msg, wire.Go):
+                return float(msg.t0)
+            elif isinstance(msg, wire.Stop):
                 raise Stop("stopped before the start")
         node.tx.wait(0.01)
     raise Stop("no start from rank 0 within 300 s")
@@ -233,7 +234,7 @@ def _flusher(node: Node, *, every: float = FLUSH) -> Callable[[], None]:
         if now - last[0] >= every:
             last[0] = now
             batch, node.trace.records = node.trace.records, []
-            node.send(SERVER, "rec", batch)
+            node.send(SERVER, wire.Records(batch))
 
     return tick
 
@@ -241,15 +242,16 @@ def _flusher(node: Node, *, every: float = FLUSH) -> Callable[[], None]:
 def _finish(node: Node) -> None:
     """Send the last records and the measurements to rank 0."""
     batch, node.trace.records = node.trace.records, []
-    node.send(SERVER, "rec", batch)
-    node.send(SERVER, "bye", node.stats())
+    node.send(SERVER, wire.Records(batch))
+    node.send(SERVER, wire.Bye(node.stats()))
 
 
 # -- the robot -----------------------------------------------------------------------------
 class RemoteDriver:
     """The :class:`~des_robot.runtime.driver.Driver` the server's controller drives.
 
-    Each call is a ``drive`` message to the robot process, numbered so that a ``done``
+    Each call is a :class:`~des_robot.live.wire.Drive` message to the robot process,
+    numbered so that a :class:`~des_robot.live.wire.Done`
     that crossed a newer command on the way is not taken for that command's end. The pose
     is the robot's latest segment (start pose, time, speeds), reported on every change and
     followed exactly in between, as a real robot's odometry would be read.
@@ -261,17 +263,17 @@ class RemoteDriver:
         self.segment = (start, 0.0, Motion.translate(0.0))
         self.sonars = np.zeros(n)
 
-    def _drive(self, action: str, *args: float) -> None:
+    def _drive(self, action: str, args: tuple[float, int] | tuple[()] = ()) -> None:
         self.seq += 1
-        self.node.send(ROBOT, "drive", (self.seq, action, args))
+        self.node.send(ROBOT, wire.Drive(self.seq, action, args))
 
     def go(self, distance: float, direction: int) -> None:
         """Start translating (see :class:`~des_robot.runtime.driver.Driver`)."""
-        self._drive("go", distance, direction)
+        self._drive("go", (distance, direction))
 
     def turn(self, angle: float, direction: int) -> None:
         """Start turning in place."""
-        self._drive("turn", angle, direction)
+        self._drive("turn", (angle, direction))
 
     def stop(self) -> None:
         """Stop at once."""
@@ -304,7 +306,7 @@ class RobotProcess:
         self.model = s.model
         self.plant = Plant(node.env, s.model, s.world, s.start, s.timing,
                            noise=s.options.noise, seed=s.seed,
-                           on_done=lambda: node.send(SERVER, "done", self.seq),
+                           on_done=lambda: node.send(SERVER, wire.Done(self.seq)),
                            on_contact=self._contact, on_segment=self._segment)
         self.ring = self.plant.ring
         self.schedule = self.plant.schedule
@@ -315,36 +317,37 @@ class RobotProcess:
 
     def _segment(self, seg: Any) -> None:
         p = seg.pose
-        self.node.send(SERVER, "seg", (seg.t0, p.x, p.y, p.heading, seg.motion.v,
-                                       seg.motion.w))
+        self.node.send(SERVER, wire.SegmentMsg(seg.t0, p.x, p.y, p.heading, seg.motion.v,
+                                               seg.motion.w))
 
     def _contact(self, side: str, pose: Pose, other: str | None = None) -> None:
         # the server's arbiter records it and reacts, as in a simulated run
-        self.node.send(SERVER, "contact", (self.seq, side, pose.x, pose.y, pose.heading,
-                                           other))
+        self.node.send(SERVER, wire.Contact(self.seq, side, pose.x, pose.y, pose.heading,
+                                            other))
 
     def _scan(self, now: float, values: np.ndarray) -> None:
         rounded = np.round(values, 3).tolist()
         self.node.trace.write_raw(now, kinds.SCAN, "ranges", rounded)
+        scan = wire.ScanMsg(now, rounded)
         for r in range(self.node.tx.size):
             if r != ROBOT:
-                self.node.send(r, "scan", (now, rounded))
+                self.node.send(r, scan)
 
-    def handle(self, src: int, msg: Any) -> None:
+    def handle(self, src: int, data: Any) -> None:
         """A message from the server: a drive command, or the end of the run."""
-        kind, payload = self.node.received(src, msg)
         clock = self.node.clock
-        if kind == "drive":
-            seq, action, args = payload
-            self.seq = seq
-            if action == "go":
-                self.driver.go(*args)
-            elif action == "turn":
-                self.driver.turn(*args)
-            else:
+        match self.node.received(src, data):
+            case wire.Drive(seq, "go", (distance, direction)):
+                self.seq = seq
+                self.driver.go(distance, direction)
+            case wire.Drive(seq, "turn", (angle, direction)):
+                self.seq = seq
+                self.driver.turn(angle, direction)
+            case wire.Drive(seq):
+                self.seq = seq
                 self.driver.stop()
-        elif kind == "stop" and clock is not None:
-            clock.stopped = "stop"
+            case wire.Stop() if clock is not None:
+                clock.stopped = "stop"
 
     def run(self, t0: float) -> None:
         """Run until the server says stop."""
@@ -375,8 +378,8 @@ class ClientProcess:
         count = iter(range(1, 1 << 62))
         self.bus = LiveBus(node.env, ring.n, ring.y_max)
         self.goal_time: float | None = None
-        self.ctx = LiveContext(node.env, spec,
-                               model, self.bus, Outbox(lambda m: node.send(SERVER, "cmd", m)),
+        outbox = Outbox(lambda m: node.send(SERVER, wire.ToServer(m)))
+        self.ctx = LiveContext(node.env, spec, model, self.bus, outbox,
                                decision_time=s.timing.decision_time
                                if recipe.decision_time is None else recipe.decision_time,
                                rng=random.Random(f"{s.seed}:{spec.name}"), trace=node.trace,
@@ -388,24 +391,25 @@ class ClientProcess:
         """Tell the server the goal is reached (it records it and ends the run)."""
         if self.goal_time is None:
             self.goal_time = t
-            self.node.send(SERVER, "goal", t)
+            self.node.send(SERVER, wire.GoalMsg(t))
 
     def _fail(self, error: str, message: str) -> None:
         if self.failed is None:
             self.failed = error
-            self.node.send(SERVER, "failed", (self.spec.name, error, message))
+            self.node.send(SERVER, wire.Failed(self.spec.name, error, message))
             if self.node.clock is not None:
                 self.node.clock.stopped = "failed"
 
-    def handle(self, src: int, msg: Any) -> None:
+    def handle(self, src: int, data: Any) -> None:
         """A message: the server's replies and broadcasts, the robot's scans, the stop."""
-        kind, payload = self.node.received(src, msg)
-        if kind == "msg":
-            self.ctx.deliver(payload)
-        elif kind == "scan":
-            self.bus.receive(payload[1], payload[0])
-        elif kind == "stop" and self.node.clock is not None:
-            self.node.clock.stopped = "stop"
+        clock = self.node.clock
+        match self.node.received(src, data):
+            case wire.ToClient(message):
+                self.ctx.deliver(message)
+            case wire.ScanMsg(t, values):
+                self.bus.receive(values, t)
+            case wire.Stop() if clock is not None:
+                clock.stopped = "stop"
 
     def run(self, t0: float) -> None:
         """Run the client until the server says stop (or the client fails)."""
@@ -442,8 +446,8 @@ class ClientProcess:
             clock.ticks.append(lambda: None)
             deadline = time.monotonic() + 5.0
             while clock.stopped is None and time.monotonic() < deadline:
-                for _src, msg in node.tx.poll():
-                    if msg[0] == "stop":
+                for _src, data in node.tx.poll():
+                    if isinstance(wire.unpack(data).message, wire.Stop):
                         clock.stopped = "stop"
                 node.tx.wait(0.05)
 
@@ -482,7 +486,7 @@ class ServerProcess:
         self.baseline: list[float] = []
 
     def _to_client(self, rank: int, message: Any) -> None:
-        self.node.send(rank, "msg", message)
+        self.node.send(rank, wire.ToClient(message))
 
     # -- set-up --------------------------------------------------------------------------
     def gather(self, pending: list[str], timeout: float = 120.0) -> float:
@@ -492,7 +496,7 @@ class ServerProcess:
         id (to find a process of the run), and the common start.
         """
         node = self.node
-        ready = {SERVER: (SERVER, socket.gethostname(), os.getpid())}
+        ready = {SERVER: wire.Ready(SERVER, socket.gethostname(), os.getpid())}
         deadline = time.monotonic() + timeout
         while len(ready) < node.tx.size:
             if pending:
@@ -500,16 +504,17 @@ class ServerProcess:
             if time.monotonic() > deadline:
                 missing = sorted(set(range(node.tx.size)) - set(ready))
                 raise Stop(f"ranks {missing} were not ready within {timeout:g} s")
-            for src, msg in node.tx.poll():
-                if msg[0] == "ready":
-                    ready[src] = msg[2]
+            for src, data in node.tx.poll():
+                msg = wire.unpack(data).message
+                if isinstance(msg, wire.Ready):
+                    ready[src] = msg
             node.tx.wait(0.01)
         for _ in range(PINGS):  # round trips to the robot: the transport's own latency
             t = time.perf_counter()
-            node.send(ROBOT, "ping", t)
+            node.send(ROBOT, wire.Ping(t))
             spin = time.monotonic() + 5.0
             while time.monotonic() < spin:  # without sleeping: the transport's own figure
-                if any(m[0] == "pong" for _, m in node.tx.poll()):
+                if any(isinstance(wire.unpack(d).message, wire.Pong) for _, d in node.tx.poll()):
                     break
             self.baseline.append((time.perf_counter() - t) / 2)
         t0 = time.time() + 0.2
@@ -518,45 +523,43 @@ class ServerProcess:
         names = node.setup.names
         (out / "ranks.json").write_text(json.dumps(
             {"t0": t0, "transport": node.opts.transport, "speed": node.opts.speed,
-             "ranks": [{"rank": r, "name": names[r], "host": h, "pid": pid}
-                       for r, (_, h, pid) in sorted(ready.items())]}, indent=2) + "\n",
+             "ranks": [{"rank": r, "name": names[r], "host": m.host, "pid": m.pid}
+                       for r, m in sorted(ready.items())]}, indent=2) + "\n",
             encoding="utf-8")
         for r in range(1, node.tx.size):
-            node.send(r, "go", t0)
+            node.send(r, wire.Go(t0))
         return t0
 
     # -- running -------------------------------------------------------------------------
-    def handle(self, src: int, msg: Any) -> None:
+    def handle(self, src: int, data: Any) -> None:
         """Every message that reaches the server process."""
-        node, env = self.node, self.node.env
-        kind, payload = node.received(src, msg)
+        node = self.node
+        msg = node.received(src, data)
         self.heard[src] = time.monotonic()
-        if kind == "cmd":
-            box = self.outboxes.get(src)
-            if box is not None and src not in self.failed:
-                box.send(payload)
-        elif kind == "rec":
-            self.records.extend(payload)
-        elif kind == "seg":
-            t0, x, y, h, v, w = payload
-            self.driver.segment = (Pose(x, y, h), t0, Motion(v, w))
-            node.trace.emit(t0, kinds.MOTION, x=x, y=y, heading=h, v=v, w=w,
-                            client=self.controller.mover if (v or w) else None)
-        elif kind == "scan":
-            self.driver.sonars = np.asarray(payload[1], dtype=float)
-        elif kind == "done":
-            if payload == self.driver.seq:  # not a done that crossed a newer command
-                self.arbiter.done()
-        elif kind == "contact":
-            _seq, side, x, y, h, other = payload
-            self.arbiter.contact(side, Pose(x, y, h), other)
-        elif kind == "failed":
-            _name, error, message = payload
-            self._client_failed(src, error, message)
-        elif kind == "goal":
-            self.arbiter.goal(env.now)
-        elif kind == "bye":
-            self.byes[src] = payload
+        match msg:
+            case wire.ToServer(message):
+                box = self.outboxes.get(src)
+                if box is not None and src not in self.failed:
+                    box.send(message)
+            case wire.Records(batch):
+                self.records.extend(batch)
+            case wire.SegmentMsg(t0, x, y, h, v, w):
+                self.driver.segment = (Pose(x, y, h), t0, Motion(v, w))
+                node.trace.emit(t0, kinds.MOTION, x=x, y=y, heading=h, v=v, w=w,
+                                client=self.controller.mover if (v or w) else None)
+            case wire.ScanMsg(_t, values):
+                self.driver.sonars = np.asarray(values, dtype=float)
+            case wire.Done(seq):
+                if seq == self.driver.seq:  # not a done that crossed a newer command
+                    self.arbiter.done()
+            case wire.Contact(_seq, side, x, y, h, other):
+                self.arbiter.contact(side, Pose(x, y, h), other)
+            case wire.Failed(_client, error, message):
+                self._client_failed(src, error, message)
+            case wire.GoalMsg():
+                self.arbiter.goal(node.env.now)
+            case wire.Bye(stats):
+                self.byes[src] = stats
 
     def _goal(self, _t: float) -> None:
         if self.node.clock is not None:
@@ -613,16 +616,16 @@ class ServerProcess:
         node = self.node
         self.arbiter.end(**({} if reason in ("until", "goal") else {"reason": reason}))
         for r in range(1, node.tx.size):
-            node.send(r, "stop")
+            node.send(r, wire.Stop())
         waiting = set(range(1, node.tx.size)) - set(self.byes)
         deadline = time.monotonic() + 3.0
         while waiting - set(self.byes) and time.monotonic() < deadline:
-            for src, msg in node.tx.poll():
-                kind, payload = msg[0], msg[2]
-                if kind == "rec":
-                    self.records.extend(payload)
-                elif kind == "bye":
-                    self.byes[src] = payload
+            for src, data in node.tx.poll():
+                match wire.unpack(data).message:
+                    case wire.Records(batch):
+                        self.records.extend(batch)
+                    case wire.Bye(stats):
+                        self.byes[src] = stats
             waiting = {r for r in waiting if r not in self.byes and r not in node.dead
                        and not (r in self.failed and self.failed[r] == "lost")}
             node.tx.wait(0.02)
