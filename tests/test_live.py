@@ -31,7 +31,8 @@ from des_robot.experiments.scenario import load_scenario
 from des_robot.live import wire
 from des_robot.live.clock import stats
 from des_robot.live.context import LiveContext
-from des_robot.live.outputs import merge
+from des_robot.live.outcome import LiveOutcome
+from des_robot.live.outputs import merge, write_outputs
 from des_robot.live.roles import (
     ClientProcess,
     LiveOptions,
@@ -327,6 +328,36 @@ def test_robot_process_applies_the_drive_calls_and_reports_its_segments() -> Non
     segments = tx.messages(wire.SegmentMsg, 0)
     assert [(m.v > 0, m.w < 0) for m in segments] == [(True, False), (False, True),
                                                       (False, False)]
+
+
+def test_outputs_of_a_live_outcome(tmp_path: Path) -> None:
+    """write_outputs from a LiveOutcome: a simulated run's records, measurements by hand."""
+    run_scenario(EXPERIMENT1, tmp_path / "sim", until=5.0, plots=False)
+    recs = records(tmp_path / "sim")
+    opts = LiveOptions(str(EXPERIMENT1), "unused", transport="local")
+    lat = {"n": 1, "median": 0.5, "p99": 0.5, "max": 0.5}
+    byes = {r: {"rank": r, "name": n, "host": f"h{r % 2}", "slip": lat, "passes": 3,
+                "cpu": 1.23456, "latency": {f"x->{n}": lat}}
+            for r, n in enumerate(["server", "robot", "collision-avoidance", "navigator"])}
+    outcome = LiveOutcome(list(reversed(recs)), byes, [1e-5, 3e-5], "client-failed",
+                          Setup.load(opts), {3: "lost"}, 5.0, "client 'navigator' sent nothing",
+                          "local", 2.0, wall=7.5)
+    summary = write_outputs(outcome, tmp_path / "live", plots=False)
+    assert summary["stopped"] == "client-failed"
+    assert summary["until"] == 5.0
+    live = summary["live"]
+    assert live["hosts"] == outcome.hosts == ["h0", "h1"]
+    assert live["failed"] == {"navigator": "lost"}
+    assert live["transport_one_way"]["median"] == pytest.approx(0.02)
+    assert (live["transport"], live["speed"], live["wall_seconds"]) == ("local", 2.0, 7.5)
+    assert sorted(live["latency"]) == ["x->collision-avoidance", "x->navigator", "x->robot",
+                                       "x->server"]
+    assert live["processes"]["robot"] == {"rank": 1, "host": "h1", "slip": lat, "passes": 3,
+                                          "cpu_seconds": 1.235}
+    merged = records(tmp_path / "live")
+    assert [r["t"] for r in merged] == sorted(r["t"] for r in recs)
+    assert sorted(r["kind"] for r in merged) == sorted(r["kind"] for r in recs)
+    assert merged[-1]["kind"] == "end"
 
 
 def test_merge_orders_by_time_and_ends_with_the_end_record() -> None:

@@ -194,11 +194,9 @@ def run_here(opts: LiveOptions, *, rank: int | None = None, size: int | None = N
             transport.close()
     if result is None:
         return 0
-    result.update(transport=opts.transport, speed=opts.speed,
-                  wall=round(time.perf_counter() - wall, 3),
-                  hosts=sorted({st.get("host", "?") for st in result["stats"].values()}))
+    result = replace(result, wall=round(time.perf_counter() - wall, 3))
     summary = write_outputs(result, Path(opts.out))
-    reason = result["reason"]
+    reason = result.reason
     print(f"{summary['scenario']} live over {opts.transport} ({summary['live']['ranks']} "
           f"processes, speed {opts.speed:g}): {summary['simulated_time']:.1f} s, distance "
           f"{summary['distance']:.2f} m, {summary['selections']} selections, "
@@ -206,8 +204,8 @@ def run_here(opts: LiveOptions, *, rank: int | None = None, size: int | None = N
           + ("" if reason in ("until", "goal") else f", stopped ({reason})"))
     print(f"outputs in {opts.out}/: trace.jsonl server.log summary.json trajectory.png "
           f"trajectory.svg")
-    if result.get("message"):
-        print(f"error: {result['message']}", file=sys.stderr)
+    if result.message:
+        print(f"error: {result.message}", file=sys.stderr)
     return EXIT.get(reason, 1)
 
 

@@ -18,6 +18,7 @@ from typing import Any
 
 from des_robot.geometry.robot import body_for
 from des_robot.live.clock import stats
+from des_robot.live.outcome import LiveOutcome
 from des_robot.trace import kinds
 from des_robot.trace.distribution import distribution
 from des_robot.trace.metrics import broadcast_intervals, scan_to_broadcast
@@ -41,12 +42,11 @@ def merge(records: list[dict[str, Any]]) -> tuple[list[dict[str, Any]], int]:
     return [*before, ordered[end]], after
 
 
-def write_outputs(result: dict[str, Any], out: Path, *, plots: bool = True
-                  ) -> dict[str, Any]:
+def write_outputs(result: LiveOutcome, out: Path, *, plots: bool = True) -> dict[str, Any]:
     """Write trace, log, summary and plots into ``out``; return the summary."""
-    setup = result["setup"]
+    setup = result.setup
     out.mkdir(parents=True, exist_ok=True)
-    records, late = merge(result["records"])
+    records, late = merge(result.records)
     trace = Trace(out / "trace.jsonl", keep=False)
     for r in records:
         if r["kind"] == "scan":
@@ -61,40 +61,40 @@ def write_outputs(result: dict[str, Any], out: Path, *, plots: bool = True
         "scenario": setup.sc.name,
         **summarize(records, world=setup.world, body=body_for(setup.model),
                     fault_states=tuple(n for n, st in aut.states.items() if st.fault)),
-        "until": result["until"]}
-    if result["reason"] not in ("until", "goal"):
-        summary["stopped"] = result["reason"]
+        "until": result.until}
+    if result.reason not in ("until", "goal"):
+        summary["stopped"] = result.reason
     summary["live"] = live_section(result, records, late)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     if plots:
-        title = f"{setup.sc.name} in {setup.world.name} (live, speed {result['speed']:g})"
+        title = f"{setup.sc.name} in {setup.world.name} (live, speed {result.speed:g})"
         plot_trajectory(setup.world, records, [out / "trajectory.png", out / "trajectory.svg"],
                         title=title, goal=setup.goal, body=body_for(setup.model))
     return summary
 
 
-def live_section(result: dict[str, Any], records: list[dict[str, Any]], late: int
+def live_section(result: LiveOutcome, records: list[dict[str, Any]], late: int
                  ) -> dict[str, Any]:
     """The ``live`` part of ``summary.json`` (see the module's docstring)."""
-    setup = result["setup"]
+    setup = result.setup
     latency: dict[str, Any] = {}
     processes = {}
-    for rank, st in sorted(result["stats"].items()):
+    for rank, st in sorted(result.stats.items()):
         latency.update(st["latency"])  # each channel is measured by its receiver only
         processes[st["name"]] = {"rank": rank, "host": st["host"], "slip": st["slip"],
                                  "passes": st["passes"], "cpu_seconds": round(st["cpu"], 3)}
     clients = [c.name for c in setup.sc.clients]
     return {
-        "transport": result["transport"],
-        "speed": result["speed"],
+        "transport": result.transport,
+        "speed": result.speed,
         "ranks": len(setup.names),
-        "hosts": result.get("hosts"),
-        "wall_seconds": result.get("wall"),
+        "hosts": result.hosts,
+        "wall_seconds": result.wall,
         "records_after_end": late,
-        "transport_one_way": stats(result["baseline"]),
+        "transport_one_way": stats(result.baseline),
         "latency": dict(sorted(latency.items())),
         "processes": processes,
-        "failed": {setup.names[r]: e for r, e in sorted(result["failed"].items())},
+        "failed": {setup.names[r]: e for r, e in sorted(result.failed.items())},
         "reaction_latency": {c: distribution(scan_to_broadcast(records, c)) for c in clients},
         "response_time": distribution(broadcast_intervals(records)),
     }

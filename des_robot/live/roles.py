@@ -40,6 +40,7 @@ from des_robot.geometry.robot import ring_for
 from des_robot.live import signals, wire
 from des_robot.live.clock import RealTime, stats
 from des_robot.live.context import LiveBus, LiveContext, Outbox
+from des_robot.live.outcome import LiveOutcome
 from des_robot.live.transport import Transport
 from des_robot.runtime.arbiter import Arbiter
 from des_robot.runtime.faults import FaultOptions
@@ -632,10 +633,10 @@ class ServerProcess:
         self.byes[SERVER] = node.stats()
 
 
-def run_rank(transport: Transport, opts: LiveOptions) -> dict[str, Any] | None:
+def run_rank(transport: Transport, opts: LiveOptions) -> LiveOutcome | None:
     """Run this process's part of the live run; on rank 0 return what the outputs need.
 
-    Rank 0 returns ``{"records", "stats", "baseline", "reason", "setup", ...}`` for
+    Rank 0 returns the :class:`~des_robot.live.outcome.LiveOutcome` for
     :func:`des_robot.live.outputs.write_outputs`; the other ranks return ``None``.
     """
     setup = Setup.load(opts)
@@ -663,9 +664,8 @@ def run_rank(transport: Transport, opts: LiveOptions) -> dict[str, Any] | None:
             srv.stop_reason = None if reason != "error" else exc.reason
         srv.end(reason)
         records = srv.records + node.trace.records
-        return {"records": records, "stats": srv.byes, "baseline": srv.baseline,
-                "reason": reason, "setup": setup, "failed": srv.failed, "until": until,
-                "message": srv.stop_reason}
+        return LiveOutcome(records, srv.byes, srv.baseline, reason, setup, srv.failed, until,
+                           srv.stop_reason, opts.transport, opts.speed)
     role: RobotProcess | ClientProcess = (RobotProcess(node) if node.rank == ROBOT
                                           else ClientProcess(node))
     start: float | None = None
