@@ -40,6 +40,8 @@ from des_robot.live.roles import (
     RobotProcess,
     ServerProcess,
     Setup,
+    Stop,
+    await_go,
 )
 from des_robot.live.transport import Transport
 from des_robot.runtime.context import Context
@@ -358,6 +360,34 @@ def test_outputs_of_a_live_outcome(tmp_path: Path) -> None:
     assert [r["t"] for r in merged] == sorted(r["t"] for r in recs)
     assert sorted(r["kind"] for r in merged) == sorted(r["kind"] for r in recs)
     assert merged[-1]["kind"] == "end"
+
+
+class Scripted(RobotSide):
+    """Rank 1, receiving ``script`` (one list of messages per poll) and then nothing."""
+
+    def __init__(self, script: list[list[wire.Message]]) -> None:
+        super().__init__()
+        self.script = script
+        self.until = time.monotonic() + 2.0
+
+    def poll(self) -> list:
+        assert time.monotonic() < self.until, "still waiting after the script"
+        return [at(0, m) for m in self.script.pop(0)] if self.script else []
+
+
+@pytest.mark.parametrize("then", [[wire.Go(123.5)], [wire.Stop()]])
+def test_a_rank_answers_the_pings_then_takes_the_start_or_the_stop(then: list) -> None:
+    """Right after a ping too: the stop of a run that ends before the start is not lost."""
+    opts = LiveOptions(str(EXPERIMENT1), "unused", transport="local")
+    tx = Scripted([[wire.Ping(1.0)], [wire.Ping(2.0)], then])
+    node = Node(tx, Setup.load(opts), opts)
+    if isinstance(then[0], wire.Go):
+        assert await_go(node) == 123.5
+    else:
+        with pytest.raises(Stop, match="stopped before the start"):
+            await_go(node)
+    assert tx.messages(wire.Pong, 0) == [wire.Pong(1.0), wire.Pong(2.0)]
+    assert type(wire.unpack(tx.sent[0][1]).message) is wire.Ready  # type: ignore[arg-type]
 
 
 def test_merge_orders_by_time_and_ends_with_the_end_record() -> None:

@@ -83,7 +83,7 @@ def live_section(result: LiveOutcome, records: list[dict[str, Any]], late: int
         latency.update(st["latency"])  # each channel is measured by its receiver only
         processes[st["name"]] = {"rank": rank, "host": st["host"], "slip": st["slip"],
                                  "passes": st["passes"], "cpu_seconds": round(st["cpu"], 3)}
-    clients = [c.name for c in setup.sc.clients]
+    clients = setup.names[2:]
     return {
         "transport": result.transport,
         "speed": result.speed,

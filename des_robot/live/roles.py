@@ -148,8 +148,8 @@ class Setup:
         faults = sc.faults or FaultOptions()
         if opts.on_client_error is not None:
             faults = dataclasses.replace(faults, on_client_error=opts.on_client_error)
-        run = resolve(sc, Overrides(world=opts.world, faults=faults), seed=opts.seed,
-                      door="live")
+        run = resolve(sc, Overrides(world=opts.world, until=opts.until, faults=faults),
+                      seed=opts.seed, door="live")
         names = ["server", "robot", *[c.name for c in run.robot.clients]]
         return cls(run, names)
 
@@ -204,25 +204,19 @@ def await_go(node: Node) -> float:
     """Report ready to rank 0, answer its pings, and return the start ``t0`` it sends."""
     node.send(SERVER, wire.Ready(node.rank, socket.gethostname(), os.getpid()))
     deadline = time.monotonic() + 300.0
+    spin = 0.0
     while time.monotonic() < deadline:
         for src, data in node.tx.poll():
-            msg = wire.unpack(data).message
-            if isinstance(msg, wire.Ping):  # answer at once, looking without sleeping a while
-                node.send(src, wire.Pong(msg.t))
-                spin = time.monotonic() + 0.05
-                while time.monotonic() < spin:
-                    for s2, d2 in node.tx.poll():
-                        m2 = wire.unpack(d2).message
-                        if isinstance(m2, wire.Ping):
-                            node.send(s2, wire.Pong(m2.t))
-                            spin = time.monotonic() + 0.05
-                        elif isinstance(m2, wire.Go):
-                            return float(m2.t0)
-            elif isinstance(msg, wire.Go):
-                return float(msg.t0)
-            elif isinstance(msg, wire.Stop):
-                raise Stop("stopped before the start")
-        node.tx.wait(0.01)
+            match wire.unpack(data).message:
+                case wire.Ping(t):  # answer at once, then look without sleeping for a while
+                    node.send(src, wire.Pong(t))
+                    spin = time.monotonic() + 0.05
+                case wire.Go(t0):
+                    return float(t0)
+                case wire.Stop():
+                    raise Stop("stopped before the start")
+        if time.monotonic() >= spin:
+            node.tx.wait(0.01)
     raise Stop("no start from rank 0 within 300 s")
 
 
@@ -515,8 +509,8 @@ class ServerProcess:
             node.send(ROBOT, wire.Ping(t))
             spin = time.monotonic() + 5.0
             while time.monotonic() < spin:  # without sleeping: the transport's own figure
-                if any(isinstance(wire.unpack(d).message, wire.Pong) for _, d in node.tx.poll()):
-                    break
+                if wire.Pong(t) in (wire.unpack(d).message for _, d in node.tx.poll()):
+                    break  # (not a late answer to an earlier ping)
             self.baseline.append((time.perf_counter() - t) / 2)
         t0 = time.time() + 0.2
         out = Path(node.opts.out)
@@ -653,7 +647,7 @@ def run_rank(transport: Transport, opts: LiveOptions) -> LiveOutcome | None:
 
     signals.install()  # again: a no-op if the command line took them already
     signals.on_stop(stop)
-    until = setup.sc.until if opts.until is None else opts.until
+    until = setup.run.until
     if node.rank == SERVER:
         srv = ServerProcess(node)
         try:
