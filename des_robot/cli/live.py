@@ -32,8 +32,13 @@ def _cmd_live(args: argparse.Namespace) -> int:
                           until=args.until, transport=args.transport,
                           on_client_error=args.on_client_error, silence=args.silence,
                           seed=args.seed, world=args.world)
-    size = 2 + len(sc.clients)
     try:
+        if args.rank is None and not launch.is_rank():
+            # the launcher resolves the scenario as every rank will, so that a field a live
+            # run cannot honour is refused here, once, before any process starts
+            from des_robot.live.roles import Setup
+
+            size = len(Setup.load(opts).names)
         if args.rank is not None:  # a worker of --transport local
             return launch.run_here(opts, rank=args.rank, size=args.size,
                                    sockets=args.sockets)
