@@ -19,7 +19,6 @@ import dataclasses
 import functools
 import json
 import os
-import random
 import signal
 import socket
 import time
@@ -374,11 +373,10 @@ class ClientProcess:
         self.bus = LiveBus(node.env, ring.n, ring.y_max)
         self.goal_time: float | None = None
         outbox = Outbox(lambda m: node.send(SERVER, wire.ToServer(m)))
-        self.ctx = LiveContext(node.env, spec, model, self.bus, outbox,
+        self.ctx = LiveContext(node.env, spec, model, self.bus, outbox, seed=s.seed,
+                               trace=node.trace, seq=lambda: next(count) * 1000 + node.rank,
                                decision_time=s.timing.decision_time
                                if recipe.decision_time is None else recipe.decision_time,
-                               rng=random.Random(f"{s.seed}:{spec.name}"), trace=node.trace,
-                               seq=lambda: next(count) * 1000 + node.rank,
                                locks=frozenset(s.faults.locks))
         self.failed: str | None = None
 

@@ -222,9 +222,11 @@ class ClientContext:
     """
 
     def __init__(self, env: simpy.Environment, signature: ClientSpec, model: Model,
-                 bus: SensorBus, outbox: Any, *, decision_time: float, rng: random.Random,
-                 trace: Trace, seq: Callable[[], int], cpu: simpy.Resource | None = None,
+                 bus: SensorBus, outbox: Any, *, seed: int | str, trace: Trace,
+                 seq: Callable[[], int], decision_time: float,
+                 cpu: simpy.Resource | None = None,
                  locks: frozenset[str] = frozenset()) -> None:
+        rng = random.Random(f"{seed}:{signature.name}")
         commands = model.commands
         sensors = dict(model.sensors)
         interpretation = interpretations(model)

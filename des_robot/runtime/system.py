@@ -6,7 +6,6 @@ import collections
 import functools
 import itertools
 import math
-import random
 import traceback
 from collections.abc import Callable, Generator, Iterable
 from dataclasses import dataclass
@@ -150,13 +149,11 @@ class Simulation:
             ctx.deliver(message)
 
         outbox = self.server.connect(spec.name, deliver)
-        ctx = ClientContext(self.env, spec,
-                            self.model, self.bus, outbox,
-                            decision_time=self.timing.decision_time if cdef.decision_time is None
-                            else cdef.decision_time,
-                            rng=random.Random(f"{self.seed}:{spec.name}"), trace=self.trace,
-                            seq=lambda: next(self._seq), cpu=self.cpu,
-                            locks=frozenset(self.faults.locks))
+        ctx = ClientContext(self.env, spec, self.model, self.bus, outbox, seed=self.seed,
+                            trace=self.trace, seq=lambda: next(self._seq),
+                            decision_time=self.timing.decision_time
+                            if cdef.decision_time is None else cdef.decision_time,
+                            cpu=self.cpu, locks=frozenset(self.faults.locks))
         self.contexts[spec.name] = ctx
         fail = functools.partial(self._client_failed, spec.name)
         gen = start_client(spec.name, cdef.process, ctx, fail)
