@@ -78,3 +78,28 @@ T_M = 2 * 10.7 / V_S  # 0.0623517 s, one reading
 Y = 2.0  # the reading every case starts from
 WIDTH_1 = 2 * Y * TAN  # 0.777521 m, the region of that one reading
 X_MIN = 0.15 * TAN  # 0.0291570 m
+
+
+class SilentTransport:
+    """A live transport that sends nowhere, keeping what it was asked to send.
+
+    Enough to build a live rank's objects (its server, robot or client process) in a test,
+    without processes.
+    """
+
+    def __init__(self, rank: int, size: int) -> None:
+        self.rank, self.size = rank, size
+        self.sent: list[tuple[int, object]] = []
+
+    def send(self, dest: int, obj: object) -> bool:
+        self.sent.append((dest, obj))
+        return True
+
+    def poll(self) -> list:
+        return []
+
+    def wait(self, timeout: float) -> None:
+        pass
+
+    def close(self) -> None:
+        pass

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from helpers import SilentTransport
 
 from des_robot.experiments import seeds as seeds_module
 from des_robot.experiments.build import prepare
@@ -20,7 +21,6 @@ from des_robot.experiments.fleet import prepare_fleet
 from des_robot.experiments.scenario import load_scenario
 from des_robot.geometry.sonar.noise import ProportionalGaussian
 from des_robot.live.roles import LiveOptions, Node, RobotProcess, ServerProcess, Setup
-from des_robot.live.transport import Transport
 from des_robot.studies.timing.runner import RunSpec, build
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -64,22 +64,6 @@ class Built:
     seed: int
 
 
-class Quiet(Transport):
-    """A transport that sends nowhere: enough to build a live rank's objects."""
-
-    def __init__(self, rank: int, size: int) -> None:
-        self.rank, self.size = rank, size
-
-    def send(self, dest: int, obj: object) -> bool:
-        return True
-
-    def poll(self) -> list:
-        return []
-
-    def wait(self, timeout: float) -> None:
-        pass
-
-
 def _run(tmp_path: Path) -> Built:
     sim = prepare(load_scenario(_write(tmp_path))).sim
     return Built(sim.server, sim.plant.noise, sim.timing, sim.seed)
@@ -95,8 +79,8 @@ def _live(tmp_path: Path) -> Built:
     opts = LiveOptions(str(_write(tmp_path)), str(tmp_path / "out"), transport="local")
     setup = Setup.load(opts)
     size = len(setup.names)
-    srv = ServerProcess(Node(Quiet(0, size), setup, opts))
-    robot = RobotProcess(Node(Quiet(1, size), setup, opts))
+    srv = ServerProcess(Node(SilentTransport(0, size), setup, opts))
+    robot = RobotProcess(Node(SilentTransport(1, size), setup, opts))
     return Built(srv.server, robot.plant.noise, setup.timing,
                  setup.seed)
 

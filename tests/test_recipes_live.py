@@ -14,9 +14,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers import SilentTransport
 
 from des_robot.live.roles import ClientProcess, LiveOptions, Node, Setup
-from des_robot.live.transport import Transport
 from des_robot.runtime.guard import guard
 from des_robot.trace import read_trace
 
@@ -54,24 +54,6 @@ def _scenario(tmp_path: Path, names: list[str], until: float = 8.0) -> Path:
     return path
 
 
-class Quiet(Transport):
-    """Sends nowhere, keeping what it was asked to send."""
-
-    def __init__(self, rank: int, size: int) -> None:
-        self.rank, self.size = rank, size
-        self.sent: list[tuple[int, object]] = []
-
-    def send(self, dest: int, obj: object) -> bool:
-        self.sent.append((dest, obj))
-        return True
-
-    def poll(self) -> list:
-        return []
-
-    def wait(self, timeout: float) -> None:
-        pass
-
-
 @pytest.mark.parametrize("name", list(RECIPES))
 def test_every_stock_recipe_builds_and_starts_in_a_live_client_process(tmp_path: Path,
                                                                        name: str) -> None:
@@ -79,7 +61,7 @@ def test_every_stock_recipe_builds_and_starts_in_a_live_client_process(tmp_path:
                        transport="local")
     setup = Setup.load(opts)
     for rank in range(2, len(setup.names)):
-        tx = Quiet(rank, len(setup.names))
+        tx = SilentTransport(rank, len(setup.names))
         client = ClientProcess(Node(tx, setup, opts))  # recipe.make(frame) runs here
         failures: list[str] = []
         gen = client.process(client.ctx)

@@ -14,12 +14,10 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from des_robot.core.model import Model
 from des_robot.errors import DesRobotError, ModelLoadError, one_line
 from des_robot.experiments.recipes import Frame
-from des_robot.experiments.resolve import Overrides, Resolved, ResolvedRobot, resolve
+from des_robot.experiments.resolve import Overrides, Resolved, ResolvedRobot, RunView, resolve
 from des_robot.experiments.scenario import Scenario, _shown
-from des_robot.geometry import Pose, World
 from des_robot.runtime.system import ClientDef, Simulation
 
 __all__ = ["Prepared", "build_simulation", "frame_of", "prepare"]
@@ -62,36 +60,15 @@ def frame_of(sim: Simulation, goal: tuple[float, float] | None = None) -> Frame:
 
 
 @dataclass(frozen=True)
-class Prepared:
-    """A scenario made concrete: the resolved run and its built simulation (not run)."""
+class Prepared(RunView):
+    """A scenario made concrete: the resolved run and its built simulation (not run).
+
+    ``scenario``, ``model``, ``world``, ``start``, ``goal``, ``timing`` and ``options`` read
+    the run (:class:`~des_robot.experiments.resolve.RunView`).
+    """
 
     run: Resolved
     sim: Simulation
-
-    @property
-    def scenario(self) -> Scenario:
-        """The scenario."""
-        return self.run.scenario
-
-    @property
-    def model(self) -> Model:
-        """The robot's model."""
-        return self.run.model
-
-    @property
-    def world(self) -> World:
-        """The world."""
-        return self.run.world
-
-    @property
-    def start(self) -> Pose:
-        """The start pose."""
-        return self.run.start
-
-    @property
-    def goal(self) -> tuple[float, float] | None:
-        """The goal, if any."""
-        return self.run.goal
 
 
 def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,

@@ -33,7 +33,7 @@ from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.options import RunOptions, StuckRule
 from des_robot.runtime.params import Timing
 
-__all__ = ["DOORS", "ROBOT_FIGURES", "Overrides", "Resolved", "ResolvedRobot", "resolve",
+__all__ = ["DOORS", "ROBOT_FIGURES", "Overrides", "Resolved", "ResolvedRobot", "RunView", "resolve",
            "resolved_run", "robot_seed"]
 
 DOORS = ("run", "live", "timing")
@@ -160,6 +160,57 @@ class Resolved:
     def options(self) -> RunOptions:
         """The single robot's run options."""
         return self.robot.options
+
+
+class RunView:
+    """Shorthands for an object that holds a resolved single-robot run as ``run``.
+
+    :class:`~des_robot.experiments.build.Prepared` (a run built in the simulator) and live's
+    ``Setup`` (a run resolved by every rank) both hold a :class:`Resolved` run; this is the
+    one place that reads its scenario, world, seed and its one robot's figures.
+    """
+
+    run: Resolved
+
+    @property
+    def scenario(self) -> Scenario:
+        """The scenario."""
+        return self.run.scenario
+
+    @property
+    def world(self) -> World:
+        """The world."""
+        return self.run.world
+
+    @property
+    def seed(self) -> int:
+        """The run's seed."""
+        return self.run.seed
+
+    @property
+    def model(self) -> Model:
+        """The robot's model."""
+        return self.run.robot.model
+
+    @property
+    def start(self) -> Pose:
+        """The start pose."""
+        return self.run.robot.start
+
+    @property
+    def goal(self) -> tuple[float, float] | None:
+        """The goal, if any."""
+        return self.run.robot.goal
+
+    @property
+    def timing(self) -> Timing:
+        """The run's time constants (the model's robot's, with the scenario's overrides)."""
+        return self.run.robot.timing
+
+    @property
+    def options(self) -> RunOptions:
+        """The run's options (server policy, faults, noise, supervisors)."""
+        return self.run.robot.options
 
 
 def _options(sc: Scenario, model: Model, names: Sequence[str], *, scans: bool,

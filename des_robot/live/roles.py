@@ -30,11 +30,10 @@ from typing import Any
 import numpy as np
 import simpy
 
-from des_robot.core.model import Model
 from des_robot.experiments.recipes import Frame
-from des_robot.experiments.resolve import Overrides, Resolved, resolve
+from des_robot.experiments.resolve import Overrides, Resolved, RunView, resolve
 from des_robot.experiments.scenario import Scenario, load_scenario
-from des_robot.geometry import FiringSchedule, Motion, Pose, World, pose_at
+from des_robot.geometry import FiringSchedule, Motion, Pose, pose_at
 from des_robot.geometry.robot import ring_for
 from des_robot.live import signals, wire
 from des_robot.live.clock import RealTime, stats
@@ -44,8 +43,6 @@ from des_robot.live.transport import Transport
 from des_robot.runtime.arbiter import Arbiter
 from des_robot.runtime.faults import FaultOptions
 from des_robot.runtime.guard import guard, start_client
-from des_robot.runtime.options import RunOptions
-from des_robot.runtime.params import Timing
 from des_robot.runtime.plant import Plant
 from des_robot.trace import kinds
 from des_robot.trace.records import Trace
@@ -89,7 +86,7 @@ class ClientHung(Exception):
 
 
 @dataclass
-class Setup:
+class Setup(RunView):
     """What every rank loads: the scenario resolved for a live run, and the ranks' names."""
 
     run: Resolved
@@ -97,43 +94,8 @@ class Setup:
 
     @property
     def sc(self) -> Scenario:
-        """The scenario."""
+        """The scenario (as the live modules name it)."""
         return self.run.scenario
-
-    @property
-    def model(self) -> Model:
-        """The robot's model."""
-        return self.run.model
-
-    @property
-    def world(self) -> World:
-        """The world."""
-        return self.run.world
-
-    @property
-    def start(self) -> Pose:
-        """The start pose."""
-        return self.run.start
-
-    @property
-    def goal(self) -> tuple[float, float] | None:
-        """The goal, if any."""
-        return self.run.goal
-
-    @property
-    def timing(self) -> Timing:
-        """The run's time constants (the scenario's and the model's, as in a simulated run)."""
-        return self.run.timing
-
-    @property
-    def seed(self) -> int:
-        """The run's seed."""
-        return self.run.seed
-
-    @property
-    def options(self) -> RunOptions:
-        """The run's options (server policy, faults, noise, supervisors)."""
-        return self.run.options
 
     @property
     def faults(self) -> FaultOptions:
