@@ -78,3 +78,18 @@ def test_outcome_sees_its_broadcast_when_two_arrive_at_the_same_instant(labmate)
     sim_box["sim"] = sim
     sim.run(2.0)
     assert fates == ["executed"]
+
+
+def test_a_client_of_your_own_reports_the_goal_and_the_run_ends(labmate):
+    def arrives(ctx):
+        yield ctx.env.timeout(2.0)
+        ctx.report_goal()
+        ctx.report_goal()  # a second report changes nothing
+        yield ctx.env.timeout(100.0)
+
+    sim = simulate(labmate, [client("arriver", 5, arrives)], until=60.0)
+    (goal,) = sim.trace.of("goal")
+    assert goal["t"] == pytest.approx(2.0)
+    assert sim.goal_time == pytest.approx(2.0)
+    assert sim.trace.records[-1]["kind"] == "end"
+    assert sim.env.now < 60.0

@@ -93,3 +93,20 @@ def test_every_stock_recipe_runs_live(tmp_path: Path, names: list[str]) -> None:
             assert {"collision-avoidance", "navigator"} & clients
         elif name != "monitor":  # the monitor sends no command: it writes monitor records
             assert name in acted, f"{name} did nothing live"
+
+
+def test_a_live_client_reports_the_goal_to_the_server(tmp_path: Path) -> None:
+    from des_robot.live import wire
+
+    opts = LiveOptions(str(_scenario(tmp_path, ["navigator"])), str(tmp_path / "out"),
+                       transport="local")
+    setup = Setup.load(opts)
+    tx = SilentTransport(2, len(setup.names))
+    client = ClientProcess(Node(tx, setup, opts))
+    client.node.env.run(until=1.5)
+    client.ctx.report_goal()
+    client.ctx.report_goal()
+    sent = [wire.unpack(data).message for dest, data in tx.sent if dest == 0]
+    goals = [m for m in sent if isinstance(m, wire.GoalMsg)]
+    assert len(goals) == 1  # the server records it and ends the run; a second changes nothing
+    assert goals[0].t >= 1.0

@@ -339,7 +339,7 @@ class ClientProcess:
                                trace=node.trace, seq=lambda: next(count) * 1000 + node.rank,
                                decision_time=s.timing.decision_time
                                if recipe.decision_time is None else recipe.decision_time,
-                               locks=frozenset(s.faults.locks))
+                               locks=frozenset(s.faults.locks), goal=self._goal)
         self.failed: str | None = None
 
     def _goal(self, t: float) -> None:

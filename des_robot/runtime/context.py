@@ -187,6 +187,9 @@ class Context(Protocol):
     def unlock(self, name: str) -> None:
         """Release a lock."""
 
+    def report_goal(self) -> None:
+        """Say that the run's goal is reached: the run records it and ends."""
+
     @property
     def close_label(self) -> str:
         """The interpretation's lowest band label."""
@@ -225,7 +228,8 @@ class ClientContext:
                  bus: SensorBus, outbox: Any, *, seed: int | str, trace: Trace,
                  seq: Callable[[], int], decision_time: float,
                  cpu: simpy.Resource | None = None,
-                 locks: frozenset[str] = frozenset()) -> None:
+                 locks: frozenset[str] = frozenset(),
+                 goal: Callable[[float], None] | None = None) -> None:
         rng = random.Random(f"{seed}:{signature.name}")
         commands = model.commands
         sensors = dict(model.sensors)
@@ -284,6 +288,7 @@ class ClientContext:
         self.cpu: simpy.Resource | None = cpu
         """The shared processors, when the run models them (else ``None``)."""
         self.locks: frozenset[str] = frozenset(locks)
+        self._goal = goal
         """The locks the server declares (``FaultOptions.locks``)."""
 
     # -- sensing ---------------------------------------------------------------------
@@ -408,6 +413,22 @@ class ClientContext:
     def unlock(self, name: str) -> None:
         """Release the lock ``name`` (see :meth:`lock`)."""
         self.lock(name, held=False)
+
+    def report_goal(self) -> None:
+        """Say that the run's goal is reached (a client of your own that knows it is there).
+
+        The run records a ``goal`` record and ends, as with the stock goal-directed client,
+        in the simulator and live alike; a second report changes nothing.
+
+        Raises
+        ------
+        ValueError
+            If the context belongs to no run that can end (built by hand, without ``goal``).
+        """
+        if self._goal is None:
+            raise ValueError(f"client {self.name!r}: this context reports no goal (it was "
+                             f"built without a run's goal hook)")
+        self._goal(self.env.now)
 
     @property
     def close_label(self) -> str:

@@ -153,7 +153,8 @@ class Simulation:
                             trace=self.trace, seq=lambda: next(self._seq),
                             decision_time=self.timing.decision_time
                             if cdef.decision_time is None else cdef.decision_time,
-                            cpu=self.cpu, locks=frozenset(self.faults.locks))
+                            cpu=self.cpu, locks=frozenset(self.faults.locks),
+                            goal=self.goal_reached)
         self.contexts[spec.name] = ctx
         fail = functools.partial(self._client_failed, spec.name)
         gen = start_client(spec.name, cdef.process, ctx, fail)
