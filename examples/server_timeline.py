@@ -51,5 +51,6 @@ for s in selects[:6]:
           f"cleared: {losers}")
 out = ROOT / "out"
 out.mkdir(exist_ok=True)
-plot_timeline(sim.trace.records, [out / "server-timeline.png"], t0=0.0, t1=4.0)
+plot_timeline(sim.trace.records, [out / "server-timeline.png"], t0=0.0, t1=4.0,
+              states=list(model.automaton.states), faults=model.fault_states)
 print(f"timeline: {out / 'server-timeline.png'}")
