@@ -14,10 +14,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from des_robot.errors import DesRobotError, ModelLoadError, one_line
 from des_robot.experiments.recipes import Frame
 from des_robot.experiments.resolve import Overrides, Resolved, ResolvedRobot, RunView, resolve
-from des_robot.experiments.scenario import Scenario, _shown
+from des_robot.experiments.scenario import Scenario, naming
 from des_robot.runtime.system import ClientDef, Simulation
 
 __all__ = ["Prepared", "build_simulation", "frame_of", "prepare"]
@@ -88,13 +87,6 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
     """
     run = resolve(sc, Overrides(world=world, timing=timing or {}, supervisors=supervisors),
                   seed=seed)
-    try:
+    with naming(sc):
         sim = build_simulation(run, trace=trace)
-    except ModelLoadError:
-        raise
-    except (DesRobotError, ValueError, TypeError) as exc:
-        if sc.source is None:
-            raise
-        text = one_line(exc)
-        raise ModelLoadError(f"{_shown(sc.source)}: {text}") from exc
     return Prepared(run, sim)

@@ -18,12 +18,12 @@ from typing import Any
 
 from des_robot.core.loader import load_model
 from des_robot.core.model import Model
-from des_robot.errors import DesRobotError, ModelLoadError, one_line, one_of
+from des_robot.errors import one_of
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.experiments.scenario import (
     Scenario,
     _pose,
-    _shown,
+    naming,
     scenario_poses,
     scenario_world,
 )
@@ -301,7 +301,7 @@ def resolve(sc: Scenario, over: Overrides | None = None, *, seed: int | None = N
     run_seed = sc.seed if seed is None else seed
     horizon = sc.until if over.until is None else over.until
     names = sc.supervisors if over.supervisors is None else over.supervisors
-    try:
+    with naming(sc):
         for fname, why in _UNHONOURED.get(door, {}).items():
             if getattr(sc, fname):
                 raise ValueError(f"{fname}=: {why}")
@@ -344,13 +344,6 @@ def resolve(sc: Scenario, over: Overrides | None = None, *, seed: int | None = N
             problems = _robot_figures(sc.timing, robot.model)
             if problems:
                 raise ValueError(problems[0])
-    except ModelLoadError:
-        raise
-    except (DesRobotError, ValueError, TypeError) as exc:
-        if sc.source is None:
-            raise
-        text = one_line(exc)
-        raise ModelLoadError(f"{_shown(sc.source)}: {text}") from exc
     return Resolved(sc, w, tuple(robots), run_seed, horizon, fleet=bool(sc.robots),
                     door=door)
 

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -342,6 +343,25 @@ def scenario_poses(sc: Scenario, w: World, body: Body | None = None
         raise ValueError(f"goal ({g.x:g}, {g.y:g}) is inside an obstacle or outside world "
                          f"{w.name!r}")
     return start, (g.x, g.y)
+
+
+@contextmanager
+def naming(sc: Scenario) -> Iterator[None]:
+    """Turn an error made of a scenario into one line naming its file.
+
+    A :class:`~des_robot.errors.ModelLoadError` (which names a model file already) goes on as
+    it is; any other des-robot error, ``ValueError`` or ``TypeError`` becomes a
+    ``ModelLoadError`` naming the scenario file. A scenario made by code (no file) keeps the
+    original error.
+    """
+    try:
+        yield
+    except ModelLoadError:
+        raise
+    except (DesRobotError, ValueError, TypeError) as exc:
+        if sc.source is None:
+            raise
+        raise ModelLoadError(f"{_shown(sc.source)}: {one_line(exc)}") from exc
 
 
 def _shown(path: Path) -> str:
