@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 import pytest
-from helpers import assert_one_line_error
+from helpers import SilentTransport, assert_one_line_error
 
 from des_robot.cli import main
 from des_robot.core.commands import Command
@@ -43,7 +43,6 @@ from des_robot.live.roles import (
     Stop,
     await_go,
 )
-from des_robot.live.transport import Transport
 from des_robot.runtime.context import Context
 from des_robot.runtime.guard import guard
 from des_robot.runtime.messages import LockMsg, Reject, command_msg
@@ -152,23 +151,11 @@ def wait_started(out: Path, launcher: subprocess.Popen, *, then: float = 4.0,
 
 
 # -- fast: the interface, the measures -----------------------------------------------------
-class FakeTransport(Transport):
+class FakeTransport(SilentTransport):
     """Rank 3 of 4, keeping what it is asked to send."""
 
-    rank, size = 3, 4
-
-    def __init__(self) -> None:
-        self.sent: list[tuple[int, object]] = []
-
-    def send(self, dest: int, obj: object) -> bool:
-        self.sent.append((dest, obj))
-        return True
-
-    def poll(self) -> list:
-        return []
-
-    def wait(self, timeout: float) -> None:
-        pass
+    def __init__(self, rank: int = 3, size: int = 4) -> None:
+        super().__init__(rank, size)
 
     def messages(self, kind: type, *dests: int) -> list:
         """The messages of class ``kind`` sent to any of ``dests``, oldest first."""
@@ -199,7 +186,8 @@ def test_both_contexts_implement_the_client_interface() -> None:
 
 
 class ServerSide(FakeTransport):
-    rank = 0
+    def __init__(self) -> None:
+        super().__init__(0, 4)
 
 
 def test_server_process_follows_the_robot_and_ignores_a_stale_done() -> None:
@@ -312,7 +300,8 @@ def test_client_process_takes_the_scans_and_the_server_messages() -> None:
 
 
 class RobotSide(FakeTransport):
-    rank = 1
+    def __init__(self) -> None:
+        super().__init__(1, 4)
 
 
 def test_robot_process_applies_the_drive_calls_and_reports_its_segments() -> None:

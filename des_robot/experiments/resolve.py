@@ -125,8 +125,6 @@ class Resolved:
     seed: int
     until: float
     fleet: bool = False
-    door: str = "run"
-    extra: Mapping[str, Any] = field(default_factory=dict)
 
     @property
     def robot(self) -> ResolvedRobot:
@@ -344,8 +342,7 @@ def resolve(sc: Scenario, over: Overrides | None = None, *, seed: int | None = N
             problems = _robot_figures(sc.timing, robot.model)
             if problems:
                 raise ValueError(problems[0])
-    return Resolved(sc, w, tuple(robots), run_seed, horizon, fleet=bool(sc.robots),
-                    door=door)
+    return Resolved(sc, w, tuple(robots), run_seed, horizon, fleet=bool(sc.robots))
 
 
 def resolved_run(model: Model, world: World, start: Pose, clients: Sequence[ClientRecipe], *,

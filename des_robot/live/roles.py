@@ -420,8 +420,7 @@ class ServerProcess:
         ring = ring_for(s.model)
         self.driver = RemoteDriver(node, s.start, ring.n)
         self.arbiter = Arbiter(env, s.model, self.driver, timing, node.trace,
-                               options=s.options, seed=s.seed)
-        self.arbiter.on_goal = self._goal
+                               options=s.options, seed=s.seed, on_goal=self._goal)
         self.controller = self.arbiter.controller
         self.server = self.arbiter.server
         self.outboxes = {}

@@ -51,11 +51,13 @@ class Arbiter:
         The server's policy, faults and supervisors; ``seed`` seeds its tie-breaks.
     seed : int or str
         The run's seed.
+    on_goal : callable, optional
+        Called once with the time, when the goal is reached (the run ends there).
     """
 
     def __init__(self, env: simpy.Environment, model: Model, driver: Driver, timing: Timing,
                  trace: Trace, *, options: RunOptions | None = None,
-                 seed: int | str = 0) -> None:
+                 seed: int | str = 0, on_goal: Callable[[float], None] | None = None) -> None:
         self.env = env
         self.model = model
         self.robot = robot = robot_of(model)
@@ -69,7 +71,7 @@ class Arbiter:
         """The command an emergency exit executes (the robot's stop), if it binds one."""
         self.goal_time: float | None = None
         """When the goal was reached (``None``: not yet)."""
-        self.on_goal: Callable[[float], None] | None = None
+        self.on_goal = on_goal
         """Called once, when the goal is reached (the run ends there)."""
 
     # -- the robot's events --------------------------------------------------------------

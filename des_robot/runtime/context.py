@@ -514,9 +514,9 @@ class ClientContext:
 
     def ask(self, command: str, arg: float | None = None
             ) -> Generator[simpy.Event, Any, Any]:
-        """Send a query (e.g. GET-POSITION) and wait for its answer.
+        """Send a query (the robot's get-position command, say) and wait for its answer.
 
-        Use as ``answer = yield from ctx.ask("GET-POSITION")``. Returns the answer, or
+        Use as ``answer = yield from ctx.ask(ctx.bound("get-position"))``. Returns the answer, or
         ``None`` when the server cleared the query in favour of another client's command (a
         notice) or the controller refused it.
         """

@@ -100,8 +100,7 @@ class Simulation:
         self.bus = self.plant.bus
         self.noise = self.plant.noise
         self.arbiter = Arbiter(env, model, self.driver, self.timing, self.trace,
-                               options=options, seed=seed)
-        self.arbiter.on_goal = self._on_goal
+                               options=options, seed=seed, on_goal=self._on_goal)
         self.controller = self.arbiter.controller
         self.server = self.arbiter.server
         self.faults = options.faults

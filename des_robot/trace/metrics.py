@@ -113,15 +113,15 @@ def decisions(records: Sequence[Record]) -> list[Decision]:
     Examples
     --------
     >>> recs = [{"t": 0.0, "kind": "start"},
-    ...         {"t": 0.5, "kind": "select", "client": "a", "command": "GO-FRWD",
+    ...         {"t": 0.5, "kind": "select", "client": "a", "command": "AHEAD",
     ...          "losers": []},
-    ...         {"t": 0.505, "kind": "state", "from": "IDLE", "to": "FORWARD",
-    ...          "cause": "GO-FRWD"},
-    ...         {"t": 0.51, "kind": "broadcast", "command": "GO-FRWD", "state": "FORWARD",
+    ...         {"t": 0.505, "kind": "state", "from": "REST", "to": "MOVING",
+    ...          "cause": "AHEAD"},
+    ...         {"t": 0.51, "kind": "broadcast", "command": "AHEAD", "state": "MOVING",
     ...          "sender": "a"}]
     >>> d = decisions(recs)[0]
     >>> d.state, d.changed, d.outcome, d.t_end
-    ('IDLE', True, 'executed', 0.51)
+    ('REST', True, 'executed', 0.51)
     """
     out: list[Decision] = []
     state = initial_state(records) or ""
