@@ -388,6 +388,20 @@ class SonarRing:
         step = 2 * math.pi / self.n if self.spacing is None else self.spacing
         return tuple(self.first_angle + step * i for i in range(self.n))
 
+    @property
+    def mounts(self) -> tuple[tuple[float, float, float], ...]:
+        """Every transducer's ``(x, y, heading)`` in the robot's frame (m, m, rad).
+
+        Each sits on the mount circle on its own axis, pointing radially outward.
+
+        Examples
+        --------
+        >>> [tuple(round(v, 3) for v in m) for m in SonarRing(n=4, mount_radius=0.2).mounts][:2]
+        [(0.2, 0.0, 0.0), (0.0, 0.2, 1.571)]
+        """
+        r = self.mount_radius
+        return tuple((r * math.cos(a), r * math.sin(a), a) for a in self.axes)
+
 
 @_declaration
 @dataclass(frozen=True)
