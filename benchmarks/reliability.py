@@ -41,7 +41,6 @@ sys.path.insert(0, str(ROOT))
 
 import simpy  # noqa: E402
 
-from des_robot.experiments import recipes  # noqa: E402
 from des_robot.experiments.build import prepare  # noqa: E402
 from des_robot.experiments.recipes import ClientRecipe, Frame  # noqa: E402
 from des_robot.experiments.scenario import Scenario, load_scenario  # noqa: E402
@@ -190,7 +189,7 @@ def main() -> int:
         rows.append(summary_row(f"{world}: the same, state re-broadcast every "
                                 f"{args.state_every:g} s", [run(beat, world, s) for s in seeds]))
         quick = dataclasses.replace(beat, clients=[
-            recipes.collision_avoidance(reply_timeout=args.reply_timeout)
+            c.with_args(reply_timeout=args.reply_timeout)
             if c.name == "collision-avoidance" else c for c in base.clients])
         rows.append(summary_row(f"{world}: the same, and avoidance waits at most "
                                 f"{args.reply_timeout:g} s for an answer",
@@ -228,7 +227,7 @@ def main() -> int:
     if not args.no_sweep:
         world = args.worlds[0]
         sweep = []
-        mended = [recipes.collision_avoidance(reply_timeout=args.reply_timeout)
+        mended = [c.with_args(reply_timeout=args.reply_timeout)
                   if c.name == "collision-avoidance" else c for c in base.clients]
         for mend in (False, True):
             for loss in (0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4):

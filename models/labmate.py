@@ -159,9 +159,20 @@ WIRING = {"table1": {"d_right": Feed("LS-RIGHT", "close-far"),
 # -- the collision-avoidance client's reaction: Table 1, with the roles of its inputs: which two
 # are the sides (its open-side rule compares them) and which looks where the robot goes in each
 # state (its balancing rows are those where that input reads far)
+#
+# mirror=True: the table's turns are read mirrored. The paper says what the side rows are for
+# (Section 5.2): "The goal of the reactive control in this experiment is two fold: 1. Avoid
+# obstacles. 2. Keep the robot in the middle of hallways", and, of Table 1, "we need to balance
+# the distance to the left and to the right of the robot". Read with the usual meaning of left
+# and right, the printed rows do the opposite: moving forward with the right side close
+# (d_right = c, d_left = f) they say TURN-RIGHT, towards the close side. Mirroring the turns
+# (the same as swapping the d_right and d_left headers) makes the table do what the paper says
+# it does; in simulation the printed reading collided in every run of experiments 1 and 2 and
+# the mirrored one in none (docs/model.md, docs/simulation.md). The table stays as printed.
 REACTIONS = {"collision-avoidance": Reaction("table1", left="d_left", right="d_right",
                                              ahead={"FORWARD": "d_frwd",
-                                                    "BACKWARD": "d_bkwd"})}
+                                                    "BACKWARD": "d_bkwd"},
+                                             mirror=True)}
 
 # -- clients and their priorities (paper Section 5.3-5.4; 1 is the highest) ---------------
 CLIENTS = {

@@ -9,14 +9,18 @@ different run; the free figures below were tuned under that noise on seeds 100-1
 (docs/simulation.md, "How the free figures were chosen").
 """
 
+from pathlib import Path
+
 from des_robot import Scenario, collision_avoidance, navigator
+from des_robot.core.loader import load_file
 from des_robot.geometry.sonar import Dropout, ProportionalGaussian
 
 SONAR_NOISE = [ProportionalGaussian(0.01), Dropout(0.01)]
 """The Polaroid ranging module's about 1 % range error, and 1 % of the echoes lost."""
-AVOIDANCE = {"close": {"d_left": 0.5, "d_right": 0.5}, "balance_by": "answer"}
-"""Collision avoidance's figures beyond the recipe's defaults: a side is close below 0.5 m
-(the front and back keep the model's 0.6 m), and a balancing answer is given once."""
+AVOIDANCE = load_file(Path(__file__).parent / "tuned.py").EXPERIMENTS_1_2
+"""Collision avoidance's tuned figures (sim/tuned.py): Table 1's turns of 20 and 35 degrees,
+straight reactions bounded to 20 inches, the open-side rules, a side close below 0.5 m, and a
+balancing answer given once."""
 TIMING = {"server_window": 0.05}
 """The server's selection window: the clients' decision time t_d, 0.05 s."""
 

@@ -8,12 +8,13 @@ The sonar noise, collision avoidance's figures and the server's window are exper
 (sim/experiment1.py, docs/simulation.md).
 """
 
-from des_robot import Scenario, collision_avoidance, goal_directed, navigator
-from des_robot.geometry.sonar import Dropout, ProportionalGaussian
+from pathlib import Path
 
-SONAR_NOISE = [ProportionalGaussian(0.01), Dropout(0.01)]
-AVOIDANCE = {"close": {"d_left": 0.5, "d_right": 0.5}, "balance_by": "answer"}
-TIMING = {"server_window": 0.05}
+from des_robot import Scenario, collision_avoidance, goal_directed, navigator
+from des_robot.core.loader import load_file
+
+EXPERIMENT1 = load_file(Path(__file__).parent / "experiment1.py")
+SONAR_NOISE, AVOIDANCE, TIMING = EXPERIMENT1.SONAR_NOISE, EXPERIMENT1.AVOIDANCE, EXPERIMENT1.TIMING
 
 scenario = Scenario(
     name="experiment2",

@@ -12,16 +12,23 @@ Besides the standard outputs it writes map.png (the map beside the true world), 
 (its accuracy against the world's geometry) and monitor.log.
 """
 
+from pathlib import Path
+
 from des_robot import Scenario, collision_avoidance, navigator
+from des_robot.core.loader import load_file
 from des_robot.studies.mapping.recipes import map_recipe, monitor_recipe
 from des_robot.studies.mapping.reports import map_report
+
+TUNED = load_file(Path(__file__).parent / "tuned.py").TUNED
+"""Collision avoidance's tuned figures (sim/tuned.py), as in experiment 1."""
 
 scenario = Scenario(
     name="experiment3",
     description="collision avoidance + navigator, a monitor and a map builder",
     model="../models/labmate.py",
     world="lab",
-    clients=[collision_avoidance(), navigator(period=0.7), monitor_recipe(), map_recipe()],
+    clients=[collision_avoidance(**TUNED), navigator(period=0.7), monitor_recipe(),
+             map_recipe()],
     until=600.0,
     seed=0,
     reports=[map_report],

@@ -13,14 +13,19 @@ tolerances x strategies over placements and writes experiment4.md/.json and trad
 """
 
 import json
+from pathlib import Path
 
 import numpy as np
 
 from des_robot import Scenario, collision_avoidance
+from des_robot.core.loader import load_file
 from des_robot.studies.requests import Request
 from des_robot.studies.requests.doorway import CONFIGS, placements, sweep
 from des_robot.studies.requests.recipes import request_report, requests
 from des_robot.studies.requests.tradeoff import plot_tradeoff, table, table_markdown
+
+TUNED = load_file(Path(__file__).parent / "tuned.py").TUNED
+"""Collision avoidance's tuned figures (sim/tuned.py), as in experiment 1."""
 
 # Collision avoidance calls a side "close" below 0.6 m (0.05 m hysteresis); keeping the
 # measuring transducer 0.7 m from the point keeps the request's approach out of its way.
@@ -42,7 +47,7 @@ def sweep_report(prepared, out):
     world, model, ring = prepared.world, prepared.model, prepared.sim.ring
     places = placements(world, ring, PLACEMENTS, np.random.default_rng(PLACEMENT_SEED))
     rows = sweep(model, world, ring, places, TOLERANCES, CONFIGS, standoff=STANDOFF,
-                 seed=prepared.sim.seed)
+                 seed=prepared.sim.seed, avoidance=collision_avoidance(**TUNED))
     entries = table(rows)
     notes = (f"{PLACEMENTS} placements (seed {PLACEMENT_SEED}) facing a jamb of the doorway "
              f"in world {world.name!r}, transducer 0 at 1.8-2.5 m from the wall, the corner "
@@ -68,7 +73,7 @@ scenario = Scenario(
     model="../models/labmate.py",
     world="doorway",
     start="start",
-    clients=[collision_avoidance(), requests(REQUESTS, end_run=True)],
+    clients=[collision_avoidance(**TUNED), requests(REQUESTS, end_run=True)],
     until=120.0,
     seed=0,
     reports=[request_report, sweep_report],

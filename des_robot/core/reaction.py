@@ -3,7 +3,8 @@
 A model names, for each reaction client (the paper's collision avoidance, a commanding
 sensor), the decision table it answers from and which of that table's inputs play which
 part: the two sides (``left``, ``right``), which a rule comparing how open each side is
-reads, and, per state, the input that looks where the robot goes (``ahead``). The
+reads, and, per state, the input that looks where the robot goes (``ahead``); and how the
+table's turns are read (``mirror``: as written unless the model says otherwise). The
 declaration checks its own shape where it is written; :class:`~des_robot.core.model.Model`
 checks its names against the model's tables and automaton, so that ``des-robot check``
 reports a misspelt input with the other declaration problems.
@@ -12,6 +13,8 @@ Examples
 --------
 >>> Reaction("table1", left="d_left", right="d_right", ahead={"FORWARD": "d_frwd"}).sides
 ('d_left', 'd_right')
+>>> Reaction("table1", mirror=True).mirror
+True
 >>> Reaction("table1", left="d_left")
 Traceback (most recent call last):
 ...
@@ -49,6 +52,14 @@ class Reaction:
     ahead : mapping state -> input
         In each state, the input that looks where the robot goes (for the LABMATE's Table 1,
         ``d_frwd`` in FORWARD and ``d_bkwd`` in BACKWARD).
+    mirror : bool
+        Read the table's turns mirrored: the command the robot binds to ``turn-left`` where
+        the table says the one bound to ``turn-right``, and the other way round (which is
+        the same as swapping the ``left`` and ``right`` inputs' headers). ``False`` (the
+        default): the table is read as written. A model declares it where its table, as
+        printed, names its turns from another viewpoint (the LABMATE's Table 1, see
+        ``models/labmate.py`` and ``docs/model.md``); a client's own ``mirror=`` overrides
+        it.
 
     Raises
     ------
@@ -60,12 +71,15 @@ class Reaction:
     left: str | None = None
     right: str | None = None
     ahead: Mapping[str, str] = field(default_factory=dict)
+    mirror: bool = False
 
     def __post_init__(self) -> None:
         problems = []
         what = f"Reaction {self.table!r}"
         if not _name(self.table):
             problems.append(f"Reaction.table must be a table name, got {self.table!r}")
+        if not isinstance(self.mirror, bool):
+            problems.append(f"{what}: mirror must be True or False, got {self.mirror!r}")
         for role in ("left", "right"):
             value = getattr(self, role)
             if value is not None and not _name(value):

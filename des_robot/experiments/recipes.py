@@ -38,16 +38,6 @@ __all__ = [
     "reaction_table",
 ]
 
-BALANCE_TURN = 20.0
-"""Degrees of collision avoidance's turns when nothing is close ahead (balancing a side)."""
-AHEAD_TURN = 35.0
-"""Degrees of collision avoidance's turns when something is close ahead."""
-STRAIGHT_IN = 20.0
-"""Inches of collision avoidance's straight reactions (GO-BKWD, GO-FRWD): about 0.5 m."""
-OPEN_SIDE = 0.3
-"""Metres by which one side must read farther for TURN-L/R to turn towards it."""
-OPEN_FREE = 1.6
-"""Metres a side transducer must read for a blocked front to turn towards it (the smaller turn)."""
 GOAL_PERIOD = 12.0
 """Seconds between the goal-directed client's updates of the direction."""
 GOAL_TOLERANCE_DEG = 20.0
@@ -192,12 +182,12 @@ def _commands(out: object) -> tuple[Command, ...]:
     return (out,) if isinstance(out, Command) else ()
 
 
-def collision_avoidance(*, table: str | None = None, mirror: bool = True,
-                        angle: float | None = BALANCE_TURN,
-                        straight: float | None = STRAIGHT_IN,
-                        balance_once: bool = True, open_side: float | None = OPEN_SIDE,
-                        ahead_angle: float | None = AHEAD_TURN,
-                        open_free: float | None = OPEN_FREE,
+def collision_avoidance(*, table: str | None = None, mirror: bool | None = None,
+                        angle: float | None = None,
+                        straight: float | None = None,
+                        balance_once: bool = False, open_side: float | None = None,
+                        ahead_angle: float | None = None,
+                        open_free: float | None = None,
                         balance_by: str = "row",
                         sides: tuple[str, str] | None = None,
                         ahead: Mapping[str, str] | None = None,
@@ -207,42 +197,80 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
                         reply_timeout: float = 2.0) -> ClientRecipe:
     """The commanding sensor: a reaction table (F) over the logical sensors through T.
 
-    The table is ``table``, else the one the model's ``reactions`` names for this client;
-    the model's ``wiring`` says which logical sensor feeds each of its inputs. Both are
-    checked when the run is built (:func:`reaction_table`). ``mirror`` swaps the commands
-    the robot binds to ``turn-left`` and ``turn-right``: it turns away from the close side
-    (the printed Table 1 turns towards it). ``angle`` replaces the table's turning angle
-    (degrees) in the balancing rows (nothing close ahead), which ``balance_once`` answers
-    once per entry, and ``ahead_angle`` in the rows with something close ahead; ``None``
-    keeps the table's own angle. ``open_free`` (metres) resolves TURN-L/R by the smaller
-    turn that brings a side transducer reading that far ahead; where that does not decide,
-    ``open_side`` resolves it towards the side that reads farther on average (metres;
-    ``None`` for both: the seeded draw). ``straight`` bounds GO-FRWD and GO-BKWD
-    (inches; ``None`` leaves them unbounded). ``balance_by="answer"`` answers a balancing
-    row once per answer (the command the table gives) rather than once per row, so that a
-    change of an input the answer does not depend on (the rear, moving forward) does not
-    turn the robot again before it has moved.
+    By default it answers with the table **as written**: its own commands, turns and
+    arguments, every row after every scan, TURN-L/R by the seeded draw. Every option that
+    changes an answer is off unless given (the paper's reading); the figures experiments 1
+    and 2 were tuned with live in ``sim/tuned.py`` and are passed by the scenarios that use
+    them (``docs/scenarios.md`` lists the options, ``docs/simulation.md`` how the figures
+    were chosen).
 
-    ``close`` (metres) moves the upper edge of the lowest band of each input's
-    interpretation (the model's "close" below 0.6 m for the LABMATE) for this client only,
-    hysteresis kept; a mapping input -> metres moves it for those inputs only; ``None``
-    reads through the model's bands as they are.
+    Parameters
+    ----------
+    table : str, optional
+        The reaction table; else the one the model's ``reactions`` names for this client.
+        The model's ``wiring`` says which logical sensor feeds each of its inputs; both are
+        checked when the run is built (:func:`reaction_table`).
+    mirror : bool, optional
+        Swap the commands the robot binds to ``turn-left`` and ``turn-right`` in the
+        table's answers. ``None``: what the model's
+        :class:`~des_robot.core.reaction.Reaction` for the table declares (``mirror=True``
+        on the LABMATE, whose printed Table 1 turns towards the close side), else no swap.
+    angle : float, optional
+        Degrees replacing the table's turning angle (in the balancing rows only, when
+        ``ahead_angle`` is given too). ``None``: the table's own angle.
+    straight : float, optional
+        Bound (the command's unit) given to the straight commands (bound to ``forward``
+        and ``backward``) the table gives without a distance, so that a reaction ends and
+        the server's hold on its priority is released. ``None``: left as the table says.
+    balance_once : bool
+        Answer a balancing row (its ``ahead`` input reads far) once, when the readings enter
+        it, and not again until they leave it; rows with something close ahead are answered
+        after every scan. Needs the look-ahead input per state (``ahead``). ``False``: every
+        row after every scan.
+    open_side : float, optional
+        Metres by which one side's transducers must read farther on average for TURN-L/R to
+        turn towards it (needs ``sides``). ``None``: no such rule.
+    ahead_angle : float, optional
+        Degrees replacing the turning angle of the rows with something close ahead (with
+        ``balance_once``). ``None``: ``angle``, else the table's own.
+    open_free : float, optional
+        Metres a side transducer must read for TURN-L/R to take the smaller turn that brings
+        it ahead (needs ``sides`` and ``ahead``; ``open_side`` decides a tie). ``None``: no
+        such rule.
+    balance_by : {"row", "answer"}
+        What ``balance_once`` keys "answered" by: the table's row, or its answer (so that a
+        change of an input the answer does not depend on does not count as a new row).
+    sides : (str, str), optional
+        The left and the right input; else the model's ``Reaction`` declaration.
+    ahead : mapping state -> input, optional
+        The input that looks where the robot goes in each state; else the model's
+        ``Reaction`` declaration.
+    close : float or mapping input -> float, optional
+        Metres: moves the upper edge of the lowest band of each input's interpretation for
+        this client only (hysteresis kept); a mapping moves it for those inputs only.
+        ``None``: the model's bands as they are.
+    name : str
+        The client's name.
+    priority : int, optional
+        Its priority; else the model's declared one, else 1 (the paper's Section 5.3
+        reserves 1 for collision avoidance).
+    reply_timeout : float
+        Seconds it waits for the server's answer to a command before reacting again.
 
-    The look-ahead (balancing rows, ``ahead_angle``) and the open-side rules need to know
-    which inputs are the sides and which looks ahead: ``sides`` (the left and the right
-    input) and ``ahead`` (state -> input), else what the model's
-    :class:`~des_robot.core.reaction.Reaction` for the table declares
-    (``Model(reactions={client: Reaction(table, left=..., right=..., ahead=...)})``). A
-    table with neither gets no look-ahead and no open-side rule (every row answered after
-    every scan, TURN-L/R by the seeded draw). Names that are not inputs of the table, or
-    states it does not react in, stop the run before it starts. The options become one
-    :class:`~des_robot.runtime.avoidance.AvoidanceConfig`, validated when the run is built,
-    for :func:`des_robot.runtime.clients.avoid_collisions`; ``docs/simulation.md`` says how
-    the figures were chosen. ``reply_timeout`` is how long it waits for the server's answer
-    to a command before reacting again.
+    Returns
+    -------
+    ClientRecipe
+        Its factory checks the names against the model (a name that is not an input of the
+        table, or a state it does not react in, stops the run before it starts) and builds
+        one :class:`~des_robot.runtime.avoidance.AvoidanceConfig` for
+        :func:`des_robot.runtime.clients.avoid_collisions`.
 
-    Its priority is ``priority``, else the model's declared one, else 1: the paper's
-    Section 5.3 reserves 1 for collision avoidance.
+    Examples
+    --------
+    >>> collision_avoidance().args["mirror"] is None  # the model's reading
+    True
+    >>> collision_avoidance(angle=20.0).with_args(angle=None).args["angle"] is None
+    True
     """
 
     def make(frame: Frame) -> ClientProcess:
@@ -263,9 +291,16 @@ def collision_avoidance(*, table: str | None = None, mirror: bool = True,
         side, look = _roles(model, tname, name, sides, ahead)
         order = (_open_order(model, tname, look, side)
                  if open_free is not None and side is not None else None)
+        declared = _reaction_for(model, name, tname)
+        swap = mirror if mirror is not None else (declared is not None and declared.mirror)
+        turns = [a for a in builtin.TURNS if model.robot is None
+                 or model.robot.command_for(a) is None]
+        if swap is True and turns:
+            raise ValueError(f"client {name!r}: mirror swaps the turns, but the robot binds no "
+                             f"command to {turns!r} (Robot.bindings); give mirror=False")
         try:
             config = AvoidanceConfig(
-                model.tables[tname], model.inputs_of(tname), mirror=mirror, angle=angle,
+                model.tables[tname], model.inputs_of(tname), mirror=swap, angle=angle,
                 ahead_angle=ahead_angle, straight=straight, reply_timeout=reply_timeout,
                 close=labels, ahead=look if balance_once and look else None,
                 balance_by=balance_by, sides=side, open_side=open_side, open_free=open_free,

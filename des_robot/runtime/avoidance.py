@@ -59,6 +59,11 @@ def _names(value: Any, what: str) -> None:
 class AvoidanceConfig:
     """Everything the collision-avoidance process reads, besides its context.
 
+    Every option that changes the table's answers is off by default: the table as written,
+    every row after every scan, TURN-L/R by the seeded draw.
+    :func:`~des_robot.experiments.recipes.collision_avoidance` fills them from its arguments
+    and the model (``mirror`` from the model's :class:`~des_robot.core.reaction.Reaction`).
+
     Parameters
     ----------
     table : DecisionTable
@@ -69,7 +74,7 @@ class AvoidanceConfig:
     mirror : bool
         Swap the commands the robot binds to ``turn-left`` and ``turn-right`` in the
         table's answers (the printed Table 1 turns towards the close side; the swap turns
-        away from it, ``docs/model.md``).
+        away from it, ``docs/model.md``). ``False``: the table's own turns.
     angle : float, optional
         Degrees replacing the table's turning angle (in the balancing rows only, when
         ``ahead_angle`` is given). ``None``: the table's own angle.
@@ -84,8 +89,8 @@ class AvoidanceConfig:
     reply_timeout : float
         Seconds it waits for the server's answer to a command before reacting again.
     close : mapping input -> label, optional
-        The label of each input's lowest band (``"c"`` for all when omitted), for the
-        look-ahead and the deadlock record.
+        The label of each input's lowest band, for the look-ahead and the deadlock record;
+        an input it does not name: the first value ``table`` declares for it.
     ahead : mapping state -> input, optional
         The input that looks where the robot goes in each state. A row whose ``ahead``
         input reads far (the sides are being balanced) is answered once, when the readings

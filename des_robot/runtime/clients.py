@@ -113,7 +113,9 @@ def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
     last. Every option is documented on :class:`~des_robot.runtime.avoidance.AvoidanceConfig`;
     :func:`des_robot.experiments.recipes.collision_avoidance` builds it from the model.
     """
-    table, inputs, close = config.table, config.inputs, config.close
+    table, inputs = config.table, config.inputs
+    # each input's lowest label: the model's band, else the first value the table gives it
+    close = {k: (config.close or {}).get(k, table.domains[k][0]) for k in inputs}
     mirror, angle, ahead, sides = config.mirror, config.angle, config.ahead, config.sides
     open_side, open_free, open_order = config.open_side, config.open_free, config.open_order
     by_row = config.balance_by == "row"
@@ -166,7 +168,7 @@ def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
             ring = ctx.bus.current()
             events = {k: own[k].update(ctx.sensors[inputs[k]].read(ring)) if k in own
                       else ctx.event(inputs[k]) for k in inputs}
-        all_close = all(v == (close[k] if close else "c") for k, v in events.items())
+        all_close = all(v == close[k] for k, v in events.items())
         if all_close and not stuck:  # the paper's deadlock: close on every side
             ctx.trace.emit(ctx.env.now, kinds.DEADLOCK, client=ctx.name, state=state)
         stuck = all_close
@@ -175,8 +177,7 @@ def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
             values = {"state": state, **events}
             key = (state, table.row_for(values) if by_row else str(table.lookup(values)))
             look = ahead.get(state, "")
-            label = close.get(look, "c") if close else "c"
-            if events.get(look, label) == label:
+            if look not in events or events[look] == close[look]:
                 answered = None  # something ahead: answer every scan
                 turn = angle if config.ahead_angle is None else config.ahead_angle
             elif key == answered:

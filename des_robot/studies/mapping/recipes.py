@@ -30,11 +30,18 @@ def map_recipe(*, cell: float = 0.1, max_range: float = 3.0, name: str = "map-bu
 
 
 def monitor_recipe(*, name: str = "monitor", priority: int = 10) -> ClientRecipe:
-    """The monitoring process: intelligent sensors in, ``monitor`` records out, no commands."""
+    """The monitoring process: intelligent sensors in, ``monitor`` records out, no commands.
+
+    It listens to every logical sensor of the model: the LABMATE's four by the side each
+    looks to (:data:`~des_robot.studies.mapping.clients.SIDES`, "obstacle close on the
+    left"), any other by its name ("obstacle close at FLANK-L").
+    """
     def make(frame: Any) -> Any:
-        unknown = sorted(set(SIDES) - set(frame.model.sensors))
-        if unknown:
-            raise ValueError(f"client {name!r}: the model has no logical sensors {unknown!r}")
-        return monitor
+        sensors = frame.model.sensors
+        if not sensors:
+            raise ValueError(f"client {name!r}: the model declares no logical sensors")
+        where = {k: v for k, v in SIDES.items() if k in sensors}
+        where.update({k: f"at {k}" for k in sensors if k not in where})
+        return functools.partial(monitor, sensors=where)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)

@@ -19,6 +19,7 @@ import numpy as np
 from des_robot.analysis.tolerance import STRATEGIES
 from des_robot.core.model import Model
 from des_robot.errors import one_of
+from des_robot.experiments.recipes import ClientRecipe
 from des_robot.geometry import Pose, SonarRing, World, footprint
 from des_robot.studies.requests.spec import Request
 from des_robot.studies.requests.trial import run_request
@@ -155,11 +156,13 @@ def _row(cfg: Config, tol: float, place: Placement, trial: Any) -> dict[str, Any
 def sweep(model: Model, world: World, ring: SonarRing, places: Sequence[Placement],
           tolerances: Sequence[float], configs: Sequence[Config] = CONFIGS, *,
           standoff: float | None = None, seed: int = 0,
-          progress: Callable[[int], None] | None = None) -> list[dict[str, Any]]:
+          progress: Callable[[int], None] | None = None,
+          avoidance: bool | ClientRecipe = True) -> list[dict[str, Any]]:
     """Run every (tolerance, config) from every placement; one row per run.
 
     Each run is a fresh simulation with collision avoidance and one request for the
-    placement's transducer. Rows hold the outcome, the predicted and simulated time, the
+    placement's transducer (``avoidance``: as :func:`~des_robot.studies.requests.trial.
+    run_request` takes it). Rows hold the outcome, the predicted and simulated time, the
     true error (to the nearest point in the claimed cone) and ``edge_error``, the distance
     from the estimate to the jamb's corner.
     """
@@ -171,7 +174,8 @@ def sweep(model: Model, world: World, ring: SonarRing, places: Sequence[Placemen
                 req = Request(place.transducer, tolerance=tol, strategies=cfg.strategies,
                               min_probability=cfg.min_probability, standoff=standoff,
                               label=f"{cfg.name} {tol:g} m #{i}")
-                trial = run_request(model, world, place.start, req, seed=seed + i)
+                trial = run_request(model, world, place.start, req, seed=seed + i,
+                                    avoidance=avoidance)
                 rows.append(_row(cfg, tol, place, trial))
                 n += 1
                 if progress is not None:

@@ -40,14 +40,17 @@ class Trial:
 
 
 def run_request(model: Model, world: World, start: Pose, request: Request, *, seed: int = 0,
-                avoidance: bool = True, priority: int = 3, until: float = 120.0,
+                avoidance: bool | ClientRecipe = True, priority: int = 3,
+                until: float = 120.0,
                 timing: Mapping[str, Any] | None = None, noise: Sequence[Any] = (),
                 table: str = "table1") -> Trial:
     """Run ``request`` once from ``start`` (with collision avoidance unless ``avoidance=False``).
 
     The run ends when the request has been answered (or has failed), or at ``until``.
-    Collision avoidance is the model's ``collision-avoidance`` client with ``table`` (Table
-    1, turning away from the close side as in the experiments' scenarios).
+    Collision avoidance is ``avoidance`` when it is a recipe (experiment 4 passes its own,
+    with the tuned figures of ``sim/tuned.py``); with ``True`` it is the stock
+    ``collision_avoidance(table=table)``: the table as written, read as the model's
+    reaction declares (the LABMATE's Table 1 mirrored, turning away from the close side).
     """
     def make(frame: Frame) -> ClientProcess:
         # unchecked, unlike the ``requests`` recipe: an infeasible request is an outcome here
@@ -55,8 +58,10 @@ def run_request(model: Model, world: World, start: Pose, request: Request, *, se
                                  on_done=frame.report_goal)
 
     recipes = [ClientRecipe("ls-request", ClientKind.GENERAL_CONTROLLER, make, priority)]
-    if avoidance:
-        recipes.insert(0, collision_avoidance(table=table, mirror=True))
+    if isinstance(avoidance, ClientRecipe):
+        recipes.insert(0, avoidance)
+    elif avoidance:
+        recipes.insert(0, collision_avoidance(table=table))
     run = resolved_run(model, world, start, recipes,
                        timing=Timing.for_robot(model.robot, **dict(timing or {})), seed=seed,
                        options=RunOptions(noise=noise, record_scans=False), until=until)
