@@ -31,7 +31,7 @@ def test_the_labmate_declares_its_reaction_with_roles():
     assert m.reactions["collision-avoidance"] == "table1"  # read as client -> table
     r = m.reactions.of("collision-avoidance")
     assert r == Reaction("table1", left="d_left", right="d_right",
-                         ahead={"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"})
+                         ahead={"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"}, mirror=True)
     assert r.sides == ("d_left", "d_right")
     assert "reaction_inputs" not in m.parameters
     # replace() keeps the declarations, and a bare table name is a reaction with no roles

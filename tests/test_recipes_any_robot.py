@@ -19,7 +19,7 @@ from des_robot.cli import main
 from des_robot.core.loader import load_file, load_model
 from des_robot.core.reaction import Reaction
 from des_robot.core.table import ANY, DecisionTable
-from des_robot.errors import DeclarationError, ModelLoadError
+from des_robot.errors import DeclarationError
 from des_robot.experiments.build import frame_of, prepare
 from des_robot.geometry import World
 from des_robot.studies.mapping.recipes import map_recipe, monitor_recipe
@@ -162,4 +162,5 @@ def test_every_stock_recipe_runs_on_a_robot_with_none_of_the_labmates_names():
     assert {"collision-avoidance", "goal-directed", "navigator"} <= set(sent)
     used = {r["command"] for r in records if r["kind"] == "command"}
     assert used <= set(model.commands)
-    assert "WHERE" in used and "DRIVE" in used
+    assert "WHERE" in used
+    assert "DRIVE" in used
