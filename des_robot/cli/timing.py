@@ -23,7 +23,8 @@ examples:
   des-robot timing sim/timing.py --vary sensors=8,48 --vary scheme=distributed \\
       --replications 2 --until 60 --dask tcp://127.0.0.1:8786
 
---vary takes sensors (a multiple of 4), processors (0 = one per process), scheme,
+--vary takes sensors (a multiple of 4; needs an evenly spaced ring and four logical
+sensors, one per side; unvaried, the model's ring as declared), processors (0 = one per process), scheme,
 io (serial: one link shared by every reader; parallel: one per transducer; the same
 for both schemes), world, read_time, interpret_time (seconds per transducer) or any
 Timing parameter (e.g. decision_time). Intervals are 95 % (Student's t). Run the
@@ -57,11 +58,16 @@ def _progress(enabled: bool) -> tuple[Callable[[int, int], None], Callable[[], N
 
 
 def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
-    """The study and the grid the arguments describe (raises ValueError/ModelLoadError)."""
+    """The study and the grid the arguments describe (raises ValueError/ModelLoadError).
+
+    What the study cannot use (a number of sensors the model's ring cannot be re-spaced to,
+    a world, what the model lacks) is one line naming the scenario file.
+    """
     from des_robot.cli.timing_vary import parse_vary
+    from des_robot.experiments.scenario import naming
     from des_robot.studies.timing.grid import Grid
-    from des_robot.studies.timing.runner import load_study, study_world
-    from des_robot.studies.timing.sensing import ring_layout
+    from des_robot.studies.timing.runner import check_study, load_study, study_world
+    from des_robot.studies.timing.sensing import with_sensors
 
     study = load_study(args.scenario)
     axes = parse_vary(args.vary or [], schemes=list(study.schemes))
@@ -71,17 +77,17 @@ def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
                              "not both")
         axes["world"] = [args.world]
     axes.setdefault("scheme", list(study.schemes))
-    if "sensors" not in axes:
+    with naming(study.scenario):
         robot = study.model.robot
         if robot is None or robot.sonar is None:
-            raise ValueError(f"{args.scenario}: the timing study needs the model's robot and "
-                             f"its sonar ring (Model(robot=Robot(sonar=SonarRing(...))))")
-        n = robot.sonar.n
-        ring_layout(n)
-        axes["sensors"] = [n]
-    axes.setdefault("processors", [int(study.scenario.timing.get("processors", 0))])
-    for name in axes.get("world", []):
-        study_world(study, name)
+            raise ValueError(f"model {study.model.name!r}: the timing study needs the robot "
+                             f"and its sonar ring (Model(robot=Robot(sonar=SonarRing(...))))")
+        axes.setdefault("sensors", [robot.sonar.n])
+        for n in axes["sensors"]:
+            with_sensors(study.model, n)  # the model's ring as declared, or re-spaced
+        axes.setdefault("processors", [int(study.scenario.timing.get("processors", 0))])
+        for name in axes.get("world", []):
+            study_world(study, name)
     replications = _number("--replications", args.replications, int, minimum=1)
     workers = None if args.workers is None else _number("--workers", args.workers, int,
                                                         minimum=1)
@@ -91,8 +97,6 @@ def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
              else _number("--until", args.until, float, minimum=0.0, strict=True))
     args.workers = workers
     grid = Grid(Path(args.scenario), axes, int(replications), float(until))
-    from des_robot.studies.timing.runner import check_study
-
     check_study(grid.specs()[0])  # what the study lacks is bad input, before any run
     return study, grid
 

@@ -9,6 +9,7 @@ on a reaction to it can exist).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from des_robot.errors import one_of
@@ -18,8 +19,9 @@ from des_robot.studies.timing.sensing import SensorCosts
 __all__ = ["Bound", "cpu_wait", "reaction_bound"]
 
 CPU_USERS = {"centralized": 1, "distributed": 6}
-"""Processes that compete for the processors: the central controller alone, or four
-logical sensors, the avoidance decider and the navigator."""
+"""Processes that compete for the processors: the central controller alone, or (on the
+LABMATE) four logical sensors, the avoidance decider and the navigator; with ``logical``
+given, :func:`reaction_bound` counts that many logical sensors plus the two."""
 
 
 @dataclass(frozen=True)
@@ -56,7 +58,7 @@ def cpu_wait(users: int, processors: int, longest: float) -> float:
 
 
 def reaction_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts, *,
-                   y_max: float) -> Bound:
+                   y_max: float, logical: Sequence[int] | None = None) -> Bound:
     """The worst-case time from a close onset ahead to the avoiding command's broadcast.
 
     Parameters
@@ -73,6 +75,11 @@ def reaction_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts
         three's, or in parallel, where a pass reads all its transducers in one read time.
     y_max : float
         The sonar's range (m), which sets a firing's time t_m = 2 y_max / v_s.
+    logical : sequence of int, optional
+        The distributed scheme's logical sensors, by their number of transducers (default:
+        four of N / 4, the LABMATE's). The bound takes the largest as k, the others' reads
+        as the wait for the serial link, and that many processes plus the decider and the
+        navigator as the processor's users.
 
     Examples
     --------
@@ -82,17 +89,27 @@ def reaction_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts
     >>> p = reaction_bound("centralized", 24, Timing(), SensorCosts(io="parallel"), y_max=10.7)
     >>> round(p.terms["read all"], 3)
     0.002
+    >>> d = reaction_bound("distributed", 24, Timing(), SensorCosts(), y_max=10.7)
+    >>> d == reaction_bound("distributed", 24, Timing(), SensorCosts(), y_max=10.7,
+    ...                     logical=[6, 6, 6, 6])
+    True
     """
     if scheme not in CPU_USERS:
         raise ValueError(one_of("bounded scheme", scheme, sorted(CPU_USERS)))
     t_m = timing.t_m(y_max)
     c, w, lat = timing.message_latency, timing.server_window, timing.server_latency
     t_d, stop, start = timing.decision_time, timing.stop_time, timing.start_time
-    k = sensors if scheme == "centralized" else sensors // 4
+    sizes = list(logical) if logical is not None else [sensors // 4] * 4
+    if not sizes or any(isinstance(n, bool) or not isinstance(n, int) or n < 1 for n in sizes):
+        raise ValueError(f"logical must list each logical sensor's transducers (>= 1), got "
+                         f"{logical!r}")
+    k = sensors if scheme == "centralized" else max(sizes)
     read, interp = costs.read_span(k), k * costs.interpret
-    # on the serial link a logical sensor's pass may find the three others' passes ahead
-    link = 3 * read if scheme == "distributed" and costs.io == "serial" else 0.0
-    wait = cpu_wait(CPU_USERS[scheme], int(timing.processors), max(interp, t_d))
+    # on the serial link a logical sensor's pass may find the others' passes ahead
+    link = (sum(costs.read_span(n) for n in sizes) - read
+            if scheme == "distributed" and costs.io == "serial" else 0.0)
+    users = 1 if scheme == "centralized" else len(sizes) + 2
+    wait = cpu_wait(users, int(timing.processors), max(interp, t_d))
     # the own decision: from the command's arrival to its broadcast (a stop first, if any)
     own = w + lat + 2 * c + stop + start
     terms = {"firing": timing.n_groups * t_m, "echo": t_m}

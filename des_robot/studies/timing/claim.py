@@ -21,7 +21,7 @@ import itertools
 from collections.abc import Sequence
 from typing import Any, cast
 
-__all__ = ["CLAIM", "claim_lines", "compare", "verdict"]
+__all__ = ["CLAIM", "NO_INTERVAL", "claim_lines", "compare", "verdict"]
 
 CLAIM = ("The paper's claim (Section 1): a central controller \"may become a bottleneck when "
          "the number of sensors increases which may lead to longer response time\" (the time "
@@ -38,24 +38,42 @@ def _pick(entries: Sequence[dict[str, Any]], **params: Any) -> dict[str, Any] | 
                  if all(e["params"].get(k) == v for k, v in params.items())), None)
 
 
-def _stat(entry: dict[str, Any] | None, metric: str, stat: str) -> tuple[float, float] | None:
+Stat = tuple[float, float | None]
+"""A mean and the half-width of its interval (``None``: fewer than two runs measured it)."""
+
+NO_INTERVAL = ("no verdict: an interval needs two or more runs per point "
+               "(--replications 2 or more)")
+"""What the claim says where a mean has no interval."""
+
+
+def _stat(entry: dict[str, Any] | None, metric: str, stat: str) -> Stat | None:
     if entry is None:
         return None
     s = entry[metric][stat]
     if s["mean"] is None:
         return None
-    return float(s["mean"]), float(s["ci95"] or 0.0)
+    return float(s["mean"]), None if s["ci95"] is None else float(s["ci95"])
 
 
-def verdict(central: tuple[float, float], distributed: tuple[float, float]) -> str:
-    """``"lower"``, ``"higher"`` (the distributed mean, intervals apart) or ``"overlap"``.
+def _shown(value: Stat) -> str:
+    """``a ± b s``, or ``a s`` without an interval."""
+    return f"{value[0]:.3f} s" if value[1] is None else f"{value[0]:.3f} ± {value[1]:.3f} s"
+
+
+def verdict(central: Stat, distributed: Stat) -> str:
+    """``"lower"``, ``"higher"`` (the distributed mean, intervals apart), ``"overlap"``, or
+    ``"untested"`` when either mean has no interval (one run).
 
     Examples
     --------
     >>> verdict((0.75, 0.01), (0.72, 0.02)), verdict((0.36, 0.01), (0.21, 0.0))
     ('overlap', 'lower')
+    >>> verdict((0.36, None), (0.21, None))
+    'untested'
     """
     (a, ha), (b, hb) = central, distributed
+    if ha is None or hb is None:
+        return "untested"
     if b + hb < a - ha:
         return "lower"
     if a + ha < b - hb:
@@ -65,7 +83,7 @@ def verdict(central: tuple[float, float], distributed: tuple[float, float]) -> s
 
 _WORDS = {"lower": "distributed lower, the intervals apart",
           "higher": "distributed higher, the intervals apart",
-          "overlap": "the intervals overlap"}
+          "overlap": "the intervals overlap", "untested": NO_INTERVAL}
 
 
 def compare(entries: Sequence[dict[str, Any]], metric: str, stat: str, n: int, *,
@@ -78,8 +96,7 @@ def compare(entries: Sequence[dict[str, Any]], metric: str, stat: str, n: int, *
     d = _stat(_pick(entries, scheme=names[1], sensors=n, **fixed), metric, stat)
     if c is None or d is None:
         return "not measured"
-    return (f"centralized {c[0]:.3f} ± {c[1]:.3f} s, distributed {d[0]:.3f} ± {d[1]:.3f} s "
-            f"({_WORDS[verdict(c, d)]})")
+    return f"centralized {_shown(c)}, distributed {_shown(d)} ({_WORDS[verdict(c, d)]})"
 
 
 def _hardware(fixed: dict[str, Any]) -> str:
@@ -100,6 +117,8 @@ def claim_lines(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]]) -
     """One line per combination of the other varied parameters: whether (a) and (b) hold.
 
     Empty unless the sweep has both built-in schemes and at least two numbers of sensors.
+    Where a mean has no interval (one replication), the line gives the means and no
+    verdict (:data:`NO_INTERVAL`).
 
     Examples
     --------
@@ -124,7 +143,14 @@ def claim_lines(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]]) -
                                       ("reaction_latency", "distributed", hi))]
         if any(v is None for v in found):
             continue
-        c_lo, c_hi, d_lo, d_hi, r_c, r_d = cast("list[tuple[float, float]]", found)
+        c_lo, c_hi, d_lo, d_hi, r_c, r_d = cast("list[Stat]", found)
+        if any(v[1] is None for v in found if v is not None):
+            lines.append(
+                f"{_hardware(fixed)}: response time from N = {lo} to {hi} centralized "
+                f"{c_lo[0]:.3f} -> {c_hi[0]:.3f} s, distributed {d_lo[0]:.3f} -> "
+                f"{d_hi[0]:.3f} s; reaction latency at N = {hi} centralized {_shown(r_c)}, "
+                f"distributed {_shown(r_d)}; {NO_INTERVAL}.")
+            continue
         grows = (c_hi[0] - c_lo[0]) > (d_hi[0] - d_lo[0])
         a = grows and verdict(c_hi, d_hi) == "lower"
         b = verdict(r_c, r_d)
@@ -133,6 +159,5 @@ def claim_lines(entries: Sequence[dict[str, Any]], axes: dict[str, list[Any]]) -
             f"from N = {lo} to {hi} centralized {c_lo[0]:.3f} -> {c_hi[0]:.3f} s, "
             f"distributed {d_lo[0]:.3f} -> {d_hi[0]:.3f} s; (b) "
             f"{'holds' if b == 'lower' else 'does not hold'}: reaction latency at N = {hi} "
-            f"centralized {r_c[0]:.3f} ± {r_c[1]:.3f} s, distributed {r_d[0]:.3f} ± "
-            f"{r_d[1]:.3f} s ({_WORDS[b]}).")
+            f"centralized {_shown(r_c)}, distributed {_shown(r_d)} ({_WORDS[b]}).")
     return lines

@@ -1,14 +1,14 @@
 """The two control schemes' clients: one central controller, or logical sensors in parallel.
 
-Both schemes use the same decision (the paper's Table 1, with the turns mirrored as the
-runtime's collision avoidance does) and the same navigation rule, so that they differ only in
+Both schemes use the same decision (the model's reaction table, the paper's Table 1 on the
+LABMATE, its turns mirrored where the model's reaction says so) and the same navigation rule, so that they differ only in
 how the work is spread over processes:
 
 - :func:`central_controller` is the paper's conventional strategy (Section 5): one process
   that reads every transducer one after another, interprets each reading, decides and issues
   one command per pass.
-- :func:`parallel_avoidance` is the commanding sensor of the distributed scheme: four logical
-  sensor processes run in parallel, each reading and interpreting its own transducers and
+- :func:`parallel_avoidance` is the commanding sensor of the distributed scheme: one process
+  per logical sensor the model wires into its table (four on the LABMATE) runs in parallel, each reading and interpreting its own transducers and
   telling the result to the avoidance decider (they "communicate with each other"), which
   sends what Table 1 answers; :func:`feedback_navigator` is the general controller beside it.
 """
@@ -117,18 +117,19 @@ class Board:
         return self._posted
 
 
-def logical_sensor(ctx: ClientContext, board: Board, column: str, sensor: LogicalSensor,
-                   bands: Bands, costs: SensorCosts, t_m: float,
+def logical_sensor(ctx: ClientContext, board: Board, columns: Mapping[str, Bands],
+                   sensor: LogicalSensor, costs: SensorCosts, t_m: float,
                    groups: Sequence[Sequence[int]] = ()) -> Process:
     """One logical sensor of the distributed scheme: its own transducers only, in a loop.
 
     Each pass waits for an echo newer than the previous pass's start, reads the sensor's
     transducers as the central controller reads the ring (in firing order, over the run's
     one link shared with the other logical sensors with ``costs.io == "serial"``, all at
-    once with ``"parallel"``), interprets them on a processor (``k * costs.interpret``) and posts
-    the event to the board.
+    once with ``"parallel"``), interprets them on a processor (``k * costs.interpret``) and
+    posts the event of each table input it feeds (``columns``: input -> its
+    interpretation; one input on the LABMATE) to the board.
     """
-    tracker = bands.tracker()
+    trackers = {col: bands.tracker() for col, bands in columns.items()}
     work = len(sensor.sensors) * costs.interpret
     mine = firing_order(sensor.sensors, groups)
     start = 0.0
@@ -136,7 +137,9 @@ def logical_sensor(ctx: ClientContext, board: Board, column: str, sensor: Logica
         start = yield from fresh_pass(ctx, t_m, start)
         values = yield from read_serially(ctx, mine, costs.read, costs.io)
         yield ctx.decide(work)
-        board.post(column, tracker.update(sensor.read(values)))
+        reading = sensor.read(values)
+        for col, tracker in trackers.items():
+            board.post(col, tracker.update(reading))
 
 
 def parallel_avoidance(ctx: ClientContext, *, table: DecisionTable,
@@ -144,10 +147,11 @@ def parallel_avoidance(ctx: ClientContext, *, table: DecisionTable,
                        costs: SensorCosts, t_m: float, latency: float, mirror: bool = True,
                        angle: float | None = None,
                        groups: Sequence[Sequence[int]] = ()) -> Process:
-    """The distributed scheme's commanding sensor: four logical sensors and a decider.
+    """The distributed scheme's commanding sensor: the logical sensors and a decider.
 
-    It starts one :func:`logical_sensor` process per input column of Table 1; they post
-    their events to a board with the message latency. The decider itself, in FORWARD or
+    It starts one :func:`logical_sensor` process per logical sensor that feeds the table's
+    inputs (``inputs``: input -> logical sensor; the LABMATE's four, one per side, or however
+    many a model wires); they post their events to a board with the message latency. The decider itself, in FORWARD or
     BACKWARD, whenever the state or the events differ from what it last decided on, takes its
     decision time (on a processor) and sends Table 1's answer, if any, then waits for the
     server's answer; it looks at the board again at once after each decision, and otherwise
@@ -155,8 +159,12 @@ def parallel_avoidance(ctx: ClientContext, *, table: DecisionTable,
     """
     env = ctx.env
     board = Board(env, latency)
+    fed: dict[str, dict[str, Bands]] = {}
     for col, ls in inputs.items():
-        env.process(logical_sensor(ctx, board, col, ls, bands[col], costs, t_m, groups))
+        fed.setdefault(ls.name, {})[col] = bands[col]
+    for name, columns in fed.items():
+        sensor = next(ls for ls in inputs.values() if ls.name == name)
+        env.process(logical_sensor(ctx, board, columns, sensor, costs, t_m, groups))
     states = table.domains.get("state", ())
     sticky: Sticky = None
     last: tuple[str, tuple[str, ...]] | None = None

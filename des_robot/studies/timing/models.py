@@ -13,6 +13,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from des_robot.core.interpretation import Bands
+from des_robot.core.model import Model
 from des_robot.core.sensors import ClientKind, LogicalSensor
 from des_robot.core.table import DecisionTable
 from des_robot.errors import one_of
@@ -25,7 +26,11 @@ from des_robot.studies.timing.clients import (
 )
 from des_robot.studies.timing.sensing import SensorCosts
 
-__all__ = ["ROLES", "SCHEMES", "Scheme", "centralized", "distributed"]
+__all__ = ["REACTION", "ROLES", "SCHEMES", "Scheme", "centralized", "distributed",
+           "reaction_mirror", "study_table"]
+
+REACTION = "collision-avoidance"
+"""The reaction client whose declaration (``Model.reactions``) both schemes answer from."""
 
 ROLES = ("avoidance", "navigation", "central")
 """What a client does: avoids obstacles, navigates, or both (the central controller)."""
@@ -64,6 +69,29 @@ class Scheme:
                                     ["centralized", "distributed", None]))
 
 
+def study_table(model: Model, table: str | None = None, who: str = REACTION) -> str:
+    """The reaction table of the study: ``table``, else the one the model declares for
+    :data:`REACTION` (``Model.reactions``), else the model's only wired table, checked to be
+    usable as a reaction table (:func:`~des_robot.experiments.recipes.reaction_table`)."""
+    if table is None:
+        table = model.reactions.get(REACTION)
+    return reaction_table(model, who, table)
+
+
+def reaction_mirror(model: Model, mirror: bool | None) -> bool:
+    """Whether the schemes swap the table's turns: ``mirror`` if given, else the model's.
+
+    The model's reading is its reaction declaration's ``mirror``
+    (``Model.reactions[REACTION].mirror``) where :class:`~des_robot.core.reaction.Reaction`
+    declares one; a declaration without that field keeps the study's former default, the
+    runtime collision avoidance's (``True``: the LABMATE's printed Table 1 reads mirrored).
+    """
+    if mirror is not None:
+        return mirror
+    declared = getattr(model.reactions.of(REACTION), "mirror", None)
+    return True if declared is None else bool(declared)
+
+
 def _inputs(frame: Frame, table: str | None, who: str
             ) -> tuple[DecisionTable, dict[str, LogicalSensor], dict[str, Bands]]:
     """The reaction table, its input columns' logical sensors and their interpretations.
@@ -72,9 +100,7 @@ def _inputs(frame: Frame, table: str | None, who: str
     ``collision-avoidance`` client, else the model's only wired table.
     """
     model = frame.model
-    if table is None:
-        table = model.reactions.get("collision-avoidance")
-    table = reaction_table(model, who, table)
+    table = study_table(model, table, who)
     wired = model.inputs_of(table)
     if not wired:
         raise ValueError(f"client {who!r}: table {table!r} has no wiring in the model (which "
@@ -90,9 +116,12 @@ def _inputs(frame: Frame, table: str | None, who: str
 
 
 def centralized(costs: SensorCosts | None = None, *, name: str = "central",
-                priority: int = 1, table: str | None = None, mirror: bool = True,
+                priority: int = 1, table: str | None = None, mirror: bool | None = None,
                 angle: float | None = None) -> ClientRecipe:
     """The conventional scheme's one client (see :func:`~.clients.central_controller`).
+
+    It reads every transducer of the model's ring and answers from the model's reaction
+    table (:func:`study_table`), its turns swapped as :func:`reaction_mirror` says.
 
     Examples
     --------
@@ -105,17 +134,21 @@ def centralized(costs: SensorCosts | None = None, *, name: str = "central",
         tab, inputs, bands = _inputs(frame, table, name)
         return functools.partial(central_controller, table=tab, inputs=inputs,
                                  bands=bands, costs=c, t_m=frame.schedule.t_m,
-                                 mirror=mirror, angle=angle, groups=frame.schedule.groups)
+                                 mirror=reaction_mirror(frame.model, mirror), angle=angle,
+                                 groups=frame.schedule.groups)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
 
 
 def distributed(costs: SensorCosts | None = None, *, avoidance: str = "collision-avoidance",
-                navigator: str = "navigator", table: str | None = None, mirror: bool = True,
-                angle: float | None = None) -> list[ClientRecipe]:
+                navigator: str = "navigator", table: str | None = None,
+                mirror: bool | None = None, angle: float | None = None) -> list[ClientRecipe]:
     """The distributed scheme's clients: parallel collision avoidance and the navigator.
 
-    Their priorities are the model's (1 and 9 for the LABMATE).
+    The avoidance is one process per logical sensor the model wires into its reaction table
+    (:func:`study_table`; four on the LABMATE, three on a robot that declares three) and the
+    decider; its turns are swapped as :func:`reaction_mirror` says. Their priorities are the
+    model's (1 and 9 for the LABMATE).
 
     Examples
     --------
@@ -128,8 +161,9 @@ def distributed(costs: SensorCosts | None = None, *, avoidance: str = "collision
         tab, inputs, bands = _inputs(frame, table, avoidance)
         return functools.partial(parallel_avoidance, table=tab, inputs=inputs,
                                  bands=bands, costs=c, t_m=frame.schedule.t_m,
-                                 latency=frame.timing.message_latency, mirror=mirror,
-                                 angle=angle, groups=frame.schedule.groups)
+                                 latency=frame.timing.message_latency,
+                                 mirror=reaction_mirror(frame.model, mirror), angle=angle,
+                                 groups=frame.schedule.groups)
 
     def make_navigator(frame: Frame) -> ClientProcess:
         return feedback_navigator
@@ -146,6 +180,6 @@ SCHEMES: dict[str, Scheme] = {
     "distributed": Scheme(
         "distributed", distributed,
         {"collision-avoidance": "avoidance", "navigator": "navigation"}, bound="distributed",
-        description="four logical sensors of N/4 in parallel, a decider and a navigator"),
+        description="the model's logical sensors in parallel, a decider and a navigator"),
 }
 """The built-in schemes, by name."""

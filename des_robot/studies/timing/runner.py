@@ -20,13 +20,13 @@ from des_robot.core.model import Model
 from des_robot.errors import ModelLoadError, one_of
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.resolve import Overrides, resolve
-from des_robot.experiments.scenario import Scenario, scenario_world
+from des_robot.experiments.scenario import Scenario, load_scenario, naming, scenario_world
 from des_robot.geometry import World
 from des_robot.geometry.robot import ring_for
 from des_robot.runtime.system import Simulation
 from des_robot.studies.timing.bound import reaction_bound
 from des_robot.studies.timing.metrics import avoiding
-from des_robot.studies.timing.models import SCHEMES, Scheme
+from des_robot.studies.timing.models import REACTION, SCHEMES, Scheme, study_table
 from des_robot.studies.timing.onsets import close_onsets
 from des_robot.studies.timing.sensing import (
     SensorCosts,
@@ -51,8 +51,11 @@ __all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "load_study", "r
 def ahead(model: Model) -> dict[str, str]:
     """The logical sensor facing the direction of travel, by motion state.
 
-    The motion states are those the commands bound to ``forward`` and ``backward`` lead to
-    from the initial state (FORWARD and BACKWARD on the LABMATE).
+    Where the model's reaction declares, per state, the input that looks where the robot
+    goes (``Reaction(ahead={state: input})``), those states and the logical sensors wired to
+    those inputs. Otherwise the motion states are those the commands bound to ``forward``
+    and ``backward`` lead to from the initial state (FORWARD and BACKWARD on the LABMATE),
+    each with the logical sensor whose transducers look nearest its direction of travel.
 
     Raises
     ------
@@ -62,16 +65,31 @@ def ahead(model: Model) -> dict[str, str]:
     robot = model.robot
     bound = robot.bindings if robot is not None else {}
     aut = model.automaton
+    decl = model.reactions.of(REACTION)
+    cmd = next((c for c, a in bound.items() if a == "forward"), None)
+    if cmd is None or aut.next_state(aut.initial, cmd) is None:
+        raise ValueError(f"model {model.name!r}: the timing study needs a command bound "
+                         f"to 'forward' that the automaton accepts at rest (Robot.bindings)")
+    if decl is not None and decl.ahead:
+        feeds = model.wiring.get(decl.table, {})
+        return {state: feeds[col].sensor for state, col in decl.ahead.items()
+                if col in feeds}
     out: dict[str, str] = {}
     for action, backward in (("forward", False), ("backward", True)):
         cmd = next((c for c, a in bound.items() if a == action), None)
         state = aut.next_state(aut.initial, cmd) if cmd is not None else None
         if state is not None:
             out[state] = ahead_sensor(model, backward=backward)
-        elif not backward:
-            raise ValueError(f"model {model.name!r}: the timing study needs a command bound "
-                             f"to 'forward' that the automaton accepts at rest")
     return out
+
+
+def _close_threshold(model: Model, sensor: str) -> float:
+    """The close-entry reading of ``sensor`` as the reaction table reads it (m)."""
+    decl = model.reactions.of(REACTION)
+    feeds = model.wiring.get(decl.table, {}) if decl is not None else {}
+    feed = next((f for f in feeds.values() if f.sensor == sensor), None)
+    bands = model.bands_for(feed) if feed is not None else None
+    return close_entry(bands if bands is not None else interpretation_for(model, sensor))
 
 
 @dataclass(frozen=True)
@@ -97,21 +115,22 @@ _WORLDS: dict[tuple[str, str], World] = {}
 def load_study(path: str | Path) -> Study:
     """Load (once per process) the study a scenario file defines.
 
+    The file's ``scenario`` is a :class:`Scenario` or a function returning one (called with
+    its defaults), as ``des-robot run`` takes it
+    (:func:`~des_robot.experiments.scenario.load_scenario`).
+
     Raises
     ------
     ModelLoadError
         If the file cannot be loaded, defines no ``scenario``, or its ``costs`` or
-        ``schemes`` have the wrong type.
+        ``schemes`` have the wrong type (naming the file).
     """
     key = str(Path(path).resolve())
     hit = _STUDIES.get(key)
     if hit is not None:
         return hit
+    sc = load_scenario(path)  # a Scenario, or a function of parameters called with defaults
     module = load_file(path)
-    sc = getattr(module, "scenario", None)
-    if not isinstance(sc, Scenario):
-        raise ModelLoadError(f"{path}: defines no `scenario = Scenario(...)`")
-    sc = dataclasses.replace(sc, source=Path(key))
     costs = getattr(module, "costs", SensorCosts())
     if not isinstance(costs, SensorCosts):
         raise ModelLoadError(f"{path}: `costs` must be a SensorCosts, got {costs!r}")
@@ -206,25 +225,29 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
 def check_study(spec: RunSpec) -> None:
     """Build (not run) one run of a study, so that what it lacks is said before any runs.
 
-    The study needs the model's robot with an evenly spaced sonar ring, four logical
-    sensors (one per side), a wired reaction table, and every scheme's clients buildable.
+    The study needs the model's robot with a sonar ring, a reaction table wired to the
+    model's logical sensors (``Model.reactions``, ``Model.wiring``), commands bound to
+    ``forward`` and ``get-position``, and every scheme's clients buildable; varying the
+    number of sensors needs an evenly spaced ring and four logical sensors, one per side.
 
     Raises
     ------
-    ValueError or DesRobotError
-        Naming the part that is missing or wrong; a configuration error, never a run's
-        failure.
+    ModelLoadError
+        One line naming the scenario file (or the model file) and the part that is missing
+        or wrong; a configuration error, never a run's failure.
     """
-    sim, study, model, *_ = build(spec)
-    ahead(model)
-    bound = set(model.robot.bindings.values()) if model.robot is not None else set()
-    lacking = [a for a in ("forward", "get-position") if a not in bound]
-    if lacking:  # the navigation rule of both schemes: forward at rest, else feedback
-        raise ValueError(f"model {model.name!r}: the timing study's navigation needs commands "
-                         f"bound to {lacking!r} (Robot.bindings)")
-    for name in study.schemes:
-        if name != spec.scheme:
-            build(dataclasses.replace(spec, scheme=name))
+    study = load_study(spec.scenario)
+    with naming(study.scenario):
+        sim, study, model, *_ = build(spec)
+        ahead(model)
+        bound = set(model.robot.bindings.values()) if model.robot is not None else set()
+        lacking = [a for a in ("forward", "get-position") if a not in bound]
+        if lacking:  # the navigation rule of both schemes: forward at rest, else feedback
+            raise ValueError(f"model {model.name!r}: the timing study's navigation needs "
+                             f"commands bound to {lacking!r} (Robot.bindings)")
+        for name in study.schemes:
+            if name != spec.scheme:
+                build(dataclasses.replace(spec, scheme=name))
     del sim
 
 
@@ -237,17 +260,18 @@ def run(spec: RunSpec) -> dict[str, Any]:
     records = sim.trace.records
     horizon = float(records[-1]["t"])
     decs = decisions(records)
-    wired = list(model.wiring)
-    table = model.tables.get(model.reactions.get("collision-avoidance",
-                                                 wired[0] if wired else "table1"))
-    table_states = tuple(table.domains.get("state", ())) if table is not None else ()
+    table = model.tables[study_table(model)]
+    table_states = tuple(table.domains.get("state", ()))
     ring = ring_for(model)
     facing = ahead(model)
     looks = {s: model.sensors[ls].sensors for s, ls in facing.items()}
-    threshold = close_entry(interpretation_for(model, next(iter(facing.values()))))
+    threshold = _close_threshold(model, next(iter(facing.values())))
     onsets = close_onsets(records, world, ring, looks, threshold, horizon=horizon)
     reaction = onset_to_reaction(onsets, avoiding(decs, scheme.roles, table_states), horizon)
-    bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max)
+    logical = [len(model.sensors[ls].sensors) for ls in dict.fromkeys(
+        model.inputs_of(study_table(model)).values())]
+    bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max,
+                            logical=logical)
              if scheme.bound is not None else None)
     return {
         "key": spec.key(study.scenario.name),

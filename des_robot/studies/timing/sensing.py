@@ -1,8 +1,8 @@
 """Sensing costs and rings of N transducers: the per-sensor read and interpretation times.
 
-The timing study varies the number of transducers ``N``. :func:`with_sensors` builds the
-model variant with ``N`` transducers grouped into the model's four logical sensors (front,
-left, back, right) of ``N / 4`` each; :class:`SensorCosts` holds what one transducer costs a
+The timing study runs on the model's ring as declared, or varies the number of transducers
+``N``: :func:`with_sensors` builds the model variant with ``N`` transducers grouped into the
+model's four logical sensors (front, left, back, right) of ``N / 4`` each; :class:`SensorCosts` holds what one transducer costs a
 client that reads it as a dumb sensor and interprets its reading.
 """
 
@@ -141,44 +141,56 @@ def _side_of(sensor: LogicalSensor, n: int, first: float) -> int:
 def with_sensors(model: Model, n: int) -> Model:
     """The model with a ring of ``n`` transducers and its four logical sensors of ``n / 4``.
 
-    Each of the model's logical sensors keeps its name and fusion and gets the transducers of
-    the side it looks to (from its transducers' mean direction on the original ring). The
-    ring's other parameters (cone, range, mount radius) are kept.
+    With ``n`` the number the model's ring has, the model itself, whatever its ring and
+    logical sensors (an uneven fan, three logical sensors): the study runs on the robot as
+    declared. Otherwise each of the model's logical sensors keeps its name and fusion and
+    gets the transducers of the side it looks to (from its transducers' mean direction on
+    the original ring); the ring's other parameters (cone, range, mount radius) are kept.
 
     Raises
     ------
     ValueError
-        If ``n`` is not a positive multiple of 4, or the model's logical sensors are not one
-        per side.
+        In the words of ``--vary sensors=``: if ``n`` is not a positive multiple of 4, or,
+        for another ``n`` than the model's, if the model's ring is not evenly spaced (it
+        declares ``angles`` or ``spacing``) or its logical sensors are not four, one per side.
 
     Examples
     --------
     >>> from des_robot.core.loader import load_model
-    >>> m = with_sensors(load_model("models/labmate.py"), 48)
+    >>> labmate = load_model("models/labmate.py")
+    >>> m = with_sensors(labmate, 48)
     >>> m.parameters["n_sensors"], len(m.sensors["LS-LEFT"].sensors)
     (48, 12)
+    >>> with_sensors(labmate, 24) is labmate
+    True
     """
-    first, sides = ring_layout(n)
     robot = model.robot
     ring0 = robot.sonar if robot is not None else None
     if robot is None or ring0 is None:
-        raise ValueError(f"model {model.name!r}: with_sensors needs the robot's sonar ring "
-                         f"(Robot.sonar)")
+        raise ValueError(f"model {model.name!r}: the timing study needs the robot's sonar ring "
+                         f"(Model(robot=Robot(sonar=SonarRing(...))))")
+    if n == ring0.n:
+        return model
+    first, sides = ring_layout(n)
+    varied = f"--vary sensors={n} (model {model.name!r} has {ring0.n})"
     if not ring0.even:
-        raise ValueError(f"model {model.name!r}: with_sensors needs an evenly spaced ring; "
-                         f"the robot's SonarRing gives angles or spacing")
+        given = "angles" if ring0.angles is not None else "spacing"
+        raise ValueError(f"{varied}: varying the number of sensors re-spaces an evenly spaced "
+                         f"ring, and the model's SonarRing declares {given}; leave sensors "
+                         f"unvaried to study the ring as declared")
     n0, first0 = ring0.n, ring0.first_angle
     by_side: dict[int, str] = {}
     for name, ls in model.sensors.items():
         side = _side_of(ls, n0, first0)
         if side in by_side:
-            raise ValueError(f"model {model.name!r}: logical sensors {by_side[side]!r} and "
-                             f"{name!r} both look {SECTORS[side]}; with_sensors needs one per "
-                             f"side")
+            raise ValueError(f"{varied}: varying the number of sensors needs four logical "
+                             f"sensors, one per side; {by_side[side]!r} and {name!r} both "
+                             f"look {SECTORS[side]}")
         by_side[side] = name
     if len(by_side) != 4:
-        raise ValueError(f"model {model.name!r}: with_sensors needs four logical sensors, one "
-                         f"per side, got {sorted(model.sensors)!r}")
+        raise ValueError(f"{varied}: varying the number of sensors needs four logical "
+                         f"sensors, one per side (front, left, back, right); the model "
+                         f"declares {sorted(model.sensors)!r}")
     sensors = {name: dataclasses.replace(model.sensors[name], sensors=sides[side])
                for side, name in sorted(by_side.items())}
     groups = ring0.firing_groups if n % ring0.firing_groups == 0 else 1

@@ -85,8 +85,13 @@ def ci_note(entries: Sequence[dict[str, Any]]) -> str:
     --------
     >>> ci_note([{"replications": 5}, {"replications": 5}])[:55]
     'a ± b: the mean over 5 replications and the half-width '
+    >>> ci_note([{"replications": 1}])[:34]
+    'a: the value of one run per point;'
     """
     reps = sorted({int(e["replications"]) for e in entries})
+    if reps and reps[-1] < 2:
+        return ("a: the value of one run per point; no confidence interval and no verdict on "
+                "the claim (they need --replications 2 or more).")
     over = (f"{reps[0]}" if len(reps) == 1 else f"{reps[0]}-{reps[-1]}") if reps else "0"
     return (f"a ± b: the mean over {over} replications and the half-width of its "
             f"{CONFIDENCE * 100:g} % confidence interval (Student's t, two-sided).")
