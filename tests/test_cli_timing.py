@@ -167,11 +167,14 @@ def _study(tmp_path, model: Path) -> Path:
 
 
 def test_a_model_lacking_what_the_study_needs_is_bad_input(tmp_path, capsys):
-    # the scout's ring is two fans, not the even ring the study re-spaces: exit 2, no resume
+    # the scout's ring is two fans, not the even ring the study re-spaces: varying its sensors
+    # is refused (the study itself runs on the ring as declared): exit 2, no resume
     scenario = _study(tmp_path, ROOT / "models" / "scout.py")
-    code, _, err = timing(capsys, scenario, "--replications", "1", "--out", tmp_path / "o")
+    code, _, err = timing(capsys, scenario, "--vary", "sensors=8,16", "--replications", "1",
+                          "--out", tmp_path / "o")
     assert code == 2
-    assert_one_line_error(err, r"model 'scout': with_sensors needs an evenly spaced ring")
+    assert_one_line_error(err, r"study\.py: --vary sensors=8 \(model 'scout' has 16\): "
+                               r"varying the number of sensors re-spaces an evenly spaced ring")
     assert "resume" not in err
     assert not (tmp_path / "o" / "results.jsonl").exists()
 

@@ -56,6 +56,9 @@ def _runner(handler: Handler) -> Callable[[argparse.Namespace], int]:
             rows, data = handler(args)
         except (ValueError, DesRobotError) as exc:
             return error(exc)
+        # every output names the robot it analysed
+        rows = [("robot", args.robot.name, ""), *rows]
+        data = {"robot": args.robot.name, **data}
         print(json.dumps(data, indent=2) if args.json else _table(rows))
         return 0
 
@@ -98,7 +101,7 @@ _COMMANDS: dict[str, tuple[Handler, str, str]] = {
     "ring": (
         ring_report,
         "combine a reading with its neighbour's on the ring",
-        "ring 2.0 --sensors 24",
+        "ring 2.0 --model models/scout.py   |   ring 2.0 --sensors 24",
     ),
     "plan": (
         plan_report,
@@ -119,7 +122,9 @@ def _arguments(name: str, sp: argparse.ArgumentParser) -> None:
     if name in ("approach", "sideways", "rotate"):
         sp.add_argument("--y-new", type=float, help="the second reading (default: the same point)")
     if name in ("ring", "plan"):
-        sp.add_argument("--sensors", type=int, default=24, help="sensors on the ring (24)")
+        sp.add_argument("--sensors", type=int,
+                        help="analyse an even ring of N sensors instead of the model's ring "
+                             "as declared (each neighbouring pair with its own angle)")
     if name == "plan":
         limit = sp.add_mutually_exclusive_group(required=True)
         limit.add_argument("--tolerance", type=float, help="required full width of the region")
@@ -165,6 +170,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     Examples
     --------
     >>> main(["region", "2.0"])
+    robot                          labmate
     reading y                            2  m
     half-width z = y tan(theta)   0.388761  m
     width 2z                      0.777521  m

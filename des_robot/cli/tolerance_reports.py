@@ -18,7 +18,7 @@ from des_robot.analysis.tolerance.params import SonarParams, speed_of_sound
 from des_robot.analysis.tolerance.planner import plan
 from des_robot.analysis.tolerance.plans import STRATEGIES, Move, Read, Step, Turn
 from des_robot.analysis.tolerance.regions import Region
-from des_robot.analysis.tolerance.ring import ring
+from des_robot.analysis.tolerance.ring import Pair, ring, ring_pairs
 from des_robot.analysis.tolerance.rotation import (
     Rotation,
     max_rotation,
@@ -31,6 +31,7 @@ __all__ = [
     "Handler",
     "Row",
     "approach_report",
+    "declared_pairs",
     "plan_report",
     "region_report",
     "ring_report",
@@ -208,10 +209,51 @@ def rotate_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
                            head, data, regions)
 
 
+def declared_pairs(args: argparse.Namespace, p: SonarParams, y: float) -> list[Pair] | None:
+    """The model's ring's neighbouring pairs, or ``None`` where the even-ring formulas apply.
+
+    ``None`` when ``--sensors N`` asks for an even ring of N, or when the model's ring is
+    even with every transducer radial on one circle (the paper's ring: one angle, one
+    radius). ``--radius`` gives every pair that radius.
+    """
+    robot = getattr(args, "robot", None)
+    sonar = robot.sonar if robot is not None else None
+    if args.sensors is not None or sonar is None:
+        return None
+    mounts = sonar.mounts
+    r0 = math.hypot(mounts[0][0], mounts[0][1])
+    radial = all(abs(math.hypot(x, yy) - r0) < 1e-9 and (
+        math.hypot(x, yy) < 1e-12 or abs(math.remainder(math.atan2(yy, x) - h, 2 * math.pi))
+        < 1e-9) for x, yy, h in mounts)
+    if sonar.even and radial:
+        return None
+    pairs = ring_pairs(p, y, mounts)
+    if args.radius is not None:
+        pairs = ring_pairs(p, y, [(p.r * math.cos(h), p.r * math.sin(h), h)
+                                  for _, _, h in mounts])
+    return pairs
+
+
+def _n_sensors(args: argparse.Namespace) -> int:
+    """``--sensors``, else the model's ring's number of transducers."""
+    if args.sensors is not None:
+        return int(args.sensors)
+    robot = getattr(args, "robot", None)
+    sonar = robot.sonar if robot is not None else None
+    return 24 if sonar is None else sonar.n
+
+
+def _pair_name(pair: Pair) -> str:
+    return f"pair {pair.first}-{pair.second}"
+
+
 def ring_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
-    """Rows and JSON data for a neighbour on the ring."""
+    """Rows and JSON data for a neighbour on the ring: the model's pairs, or an even ring."""
     p, y = _params(args), _length(args, args.y)
-    g = ring(p, y, args.sensors)
+    pairs = declared_pairs(args, p, y)
+    if pairs is not None:
+        return _pairs_report(args, p, y, pairs)
+    g = ring(p, y, _n_sensors(args))
     rows = [
         ("phi = 360 / N", math.degrees(g.phi), "deg"),
         ("limit 2 theta", math.degrees(2 * p.theta), "deg"),
@@ -232,6 +274,45 @@ def ring_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
         "probability": g.probability,
         "probability_assumes": UNION_ASSUMED,
         "time_s": g.time,
+    }
+    return rows, data
+
+
+def _pairs_report(args: argparse.Namespace, p: SonarParams, y: float, pairs: list[Pair]
+                  ) -> tuple[list[Row], dict[str, Any]]:
+    """Rows and JSON data for every neighbouring pair of a declared (uneven) ring."""
+    rows: list[Row] = [
+        _m(args, "reading y", y),
+        ("neighbouring pairs", f"{len(pairs)} (each with its own angle phi)", ""),
+        ("limit 2 theta", math.degrees(2 * p.theta), "deg"),
+        _m(args, "one sensor: width 2z", 2 * half_width(p, y)),
+        ("time 2 t_m + t_d", 2 * measurement_time(p) + p.t_d, "s"),
+    ]
+    listed = []
+    for pair in pairs:
+        name, g = _pair_name(pair), pair.result
+        rows.append((f"{name}: phi", math.degrees(pair.phi), "deg"))
+        rows.append(_m(args, "  radius r", pair.r))
+        entry: dict[str, Any] = {"sensors": [pair.first, pair.second], "phi_rad": pair.phi,
+                                 "r_m": pair.r, "combines": g is not None}
+        if g is None:
+            rows.append(("  does not combine", pair.reason, ""))
+            entry["reason"] = pair.reason
+        else:
+            rows += [_m(args, "  overlap starts at d_o", g.d_o),
+                     _m(args, "  two neighbours: overlap", g.overlap),
+                     ("  probability in overlap", g.probability, "")]
+            entry.update(d_o_m=g.d_o, overlap_m=g.overlap, probability=g.probability)
+        listed.append(entry)
+    rows.append(("probabilities assume", UNION_ASSUMED, ""))
+    data = {
+        "y_m": y,
+        "n_sensors": len(pairs),
+        "theta_rad": p.theta,
+        "width_single_m": 2 * half_width(p, y),
+        "time_s": 2 * measurement_time(p) + p.t_d,
+        "probability_assumes": UNION_ASSUMED,
+        "pairs": listed,
     }
     return rows, data
 
@@ -259,6 +340,10 @@ def plan_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
     p, y = _params(args), _length(args, args.y)
     strategies = STRATEGIES if args.strategies is None else tuple(args.strategies.split(","))
     tol = None if args.tolerance is None else _length(args, args.tolerance)
+    pairs = declared_pairs(args, p, y)
+    pair = None
+    if pairs is not None:  # the declared ring's closest neighbours, for the neighbour moves
+        pair = min(pairs, key=lambda q: (round(q.phi, 9), q.first))
     best = plan(
         p,
         y,
@@ -266,7 +351,8 @@ def plan_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
         deadline=args.deadline,
         strategies=strategies,
         min_probability=args.min_probability,
-        n_sensors=args.sensors,
+        n_sensors=_n_sensors(args),
+        neighbour=None if pair is None else (pair.phi, pair.r),
     )
     rows: list[Row] = [
         ("strategy", best.strategy, ""),
@@ -275,6 +361,9 @@ def plan_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
         ("probability", best.probability, ""),
     ]
     rows += [(f"step {i}", _step_text(args, s), "") for i, s in enumerate(best.steps, 1)]
+    if pair is not None:
+        rows.append(("neighbour (the closest pair)",
+                     f"{_pair_name(pair)}, {math.degrees(pair.phi):g} deg apart", ""))
     data = {
         "strategy": best.strategy,
         "time_s": best.time,
@@ -282,4 +371,7 @@ def plan_report(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
         "probability": best.probability,
         "steps": [_step_json(s) for s in best.steps],
     }
+    if pair is not None:
+        data["neighbour"] = {"sensors": [pair.first, pair.second], "phi_rad": pair.phi,
+                             "r_m": pair.r}
     return rows, data

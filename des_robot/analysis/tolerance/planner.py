@@ -103,6 +103,7 @@ def plan(
     strategies: Iterable[str] = STRATEGIES,
     min_probability: float = 1.0,
     n_sensors: int = 24,
+    neighbour: tuple[float, float] | None = None,
 ) -> Plan:
     """Plan the measurement of the point seen at range ``y`` (paper, Sections 1 and 3.4).
 
@@ -126,7 +127,12 @@ def plan(
         only deterministic plans (``repeat``, ``approach``) qualify; lower it to let the
         two-reading strategies (sideways, rotate, neighbour and their combinations) compete.
     n_sensors : int, default 24
-        Number of sensors on the ring, for the neighbour strategies.
+        Number of sensors on an even ring, for the neighbour strategies (their neighbour is
+        ``2 pi / n_sensors`` away).
+    neighbour : (phi, r), optional
+        The neighbour of a declared ring instead: the angle between the two axes (rad) and
+        the radius the pair's formulas take (m), as
+        :func:`~des_robot.analysis.tolerance.ring.ring_pairs` gives them.
 
     Returns
     -------
@@ -157,7 +163,7 @@ def plan(
         raise ValueError(f"min_probability must be in (0, 1], got {min_probability!r}")
     if isinstance(n_sensors, bool) or not isinstance(n_sensors, int) or n_sensors < 2:
         raise ValueError(f"n_sensors must be an integer >= 2, got {n_sensors!r}")
-    ctx = Context(params, min_probability, n_sensors)
+    ctx = Context(params, min_probability, n_sensors, neighbour)
     if tolerance is not None:
         return _plan_tolerance(ctx, y, tolerance, chosen)
     assert deadline is not None

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -9,7 +10,7 @@ from dataclasses import dataclass
 from des_robot.analysis.tolerance.formulas import approach, measurement_time
 from des_robot.analysis.tolerance.params import SonarParams
 from des_robot.analysis.tolerance.plans import Move, Plan, Read, Step, Turn
-from des_robot.analysis.tolerance.ring import ring
+from des_robot.analysis.tolerance.ring import neighbour, ring
 from des_robot.analysis.tolerance.rotation import max_rotation, rotate
 from des_robot.analysis.tolerance.sideways import sideways
 
@@ -48,6 +49,8 @@ class Context:
     params: SonarParams
     p_min: float
     n_sensors: int
+    neighbour: tuple[float, float] | None = None
+    """A declared ring's neighbour, ``(phi, r)``; ``None``: the even ring's of ``n_sensors``."""
 
     @property
     def t_m(self) -> float:
@@ -75,7 +78,11 @@ def _rotate(ctx: Context, y: float, phi: float) -> Tail:
 
 def _neighbour(ctx: Context, y: float) -> Tail | None:
     try:
-        g = ring(ctx.params, y, ctx.n_sensors)
+        if ctx.neighbour is None:
+            g = ring(ctx.params, y, ctx.n_sensors)
+        else:
+            phi, r = ctx.neighbour
+            g = neighbour(dataclasses.replace(ctx.params, r=r), y, phi, ctx.n_sensors)
     except ValueError:
         return None
     return Tail((Read(1),), g.time - ctx.t_m, g.overlap, g.probability)
