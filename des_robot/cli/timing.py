@@ -23,13 +23,14 @@ examples:
   des-robot timing sim/timing.py --vary sensors=8,48 --vary scheme=distributed \\
       --replications 2 --until 60 --dask tcp://127.0.0.1:8786
 
---vary takes sensors (a multiple of 4; needs an evenly spaced ring and four logical
-sensors, one per side; unvaried, the model's ring as declared), processors (0 = one per process), scheme,
-io (serial: one link shared by every reader; parallel: one per transducer; the same
-for both schemes), world, read_time, interpret_time (seconds per transducer) or any
-Timing parameter (e.g. decision_time). Intervals are 95 % (Student's t). Run the
-same command again after an interruption: the runs already in DIR/results.jsonl are
-skipped. A DIR holding runs made with other scenario, model or world files (or
+--vary takes sensors (a multiple of 4; needs an evenly spaced ring and four logical sensors,
+one per side; unvaried, the model's ring as declared), processors (0 = one per process),
+scheme, io (serial: one link shared by every reader; parallel: one per transducer; the same
+for both schemes), world, read_time, interpret_time (seconds per transducer) or any Timing
+parameter (e.g. decision_time). Intervals are 95 % (Student's t); with one replication
+the summary gives the means only and no verdict on the paper's claim. Run the same command
+again after an interruption: the runs already in DIR/results.jsonl are skipped. A DIR
+holding runs made with other scenario, model or world files (or
 another des-robot version) is refused; --force starts it afresh. Two sweeps cannot
 write into one DIR at once.
 """

@@ -95,23 +95,23 @@ SENSORS = {
 BANDS = Bands("tight-open", [("tight", 0.1, 0.7), ("open", 0.7, 5.0)], range=(0.1, 5.0),
               hysteresis=0.05)
 
-T, O = "tight", "open"
+TI, OP = "tight", "open"
 steer = DecisionTable.wide(
     "steer",
     description="Tug's reaction: ahead, port, starboard",
-    inputs={"ahead": (T, O), "port": (T, O), "stbd": (T, O)},
+    inputs={"ahead": (TI, OP), "port": (TI, OP), "stbd": (TI, OP)},
     split="state", values=("ROLLING",),
     commands=COMMANDS,
     rows=[
         # ahead port stbd   ROLLING
-        (O, O, O, "-"),
-        (O, O, T, "PIVOT-PORT 20"),
-        (O, T, O, "PIVOT-STBD 20"),
-        (O, T, T, "-"),
-        (T, O, O, "PIVOT-PORT 90|PIVOT-STBD 90"),
-        (T, O, T, "PIVOT-PORT 90"),
-        (T, T, O, "PIVOT-STBD 90"),
-        (T, T, T, "BACKUP 0.3"),
+        (OP, OP, OP, "-"),
+        (OP, OP, TI, "PIVOT-PORT 20"),
+        (OP, TI, OP, "PIVOT-STBD 20"),
+        (OP, TI, TI, "-"),
+        (TI, OP, OP, "PIVOT-PORT 90|PIVOT-STBD 90"),
+        (TI, OP, TI, "PIVOT-PORT 90"),
+        (TI, TI, OP, "PIVOT-STBD 90"),
+        (TI, TI, TI, "BACKUP 0.3"),
     ],
 )
 

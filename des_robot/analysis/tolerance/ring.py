@@ -151,13 +151,13 @@ def ring_pairs(params: SonarParams, y: float,
     """Every pair of neighbouring axes of a declared ring, each with its own angle.
 
     The transducers are ordered by their axes' headings (counter-clockwise, from straight
-    behind on the right round to straight behind on the left); each is paired with the next, the last with the first. Each pair gets the
-    paper's even-ring figures (:func:`neighbour`) with its own angle ``phi`` and, as
-    radius, the mean distance of its two transducers from the centre: exact for radial
-    transducers on one circle (every even ring, and an uneven one declared with
-    ``angles``); for transducers off the mount circle or not pointing radially (declared
-    poses) an approximation that keeps the angle between the axes and ignores how far each
-    axis passes from the centre (``docs/tolerance.md``).
+    behind on the right round to straight behind on the left); each is paired with the next,
+    the last with the first. Each pair gets the paper's even-ring figures
+    (:func:`neighbour`) with its own angle ``phi`` and, as radius, the mean distance of its
+    two transducers from the centre: exact for radial transducers on one circle (every even
+    ring, and an uneven one declared with ``angles``); for transducers off the mount circle
+    or not pointing radially (declared poses) an approximation that keeps the angle between
+    the axes and ignores how far each axis passes from the centre (``docs/tolerance.md``).
 
     Parameters
     ----------

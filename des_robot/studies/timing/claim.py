@@ -61,7 +61,9 @@ def _shown(value: Stat) -> str:
 
 
 def verdict(central: Stat, distributed: Stat) -> str:
-    """``"lower"``, ``"higher"`` (the distributed mean, intervals apart), ``"overlap"``, or
+    """How the distributed mean compares with the central one, intervals and all.
+
+    ``"lower"``, ``"higher"`` (the distributed mean, intervals apart), ``"overlap"``, or
     ``"untested"`` when either mean has no interval (one run).
 
     Examples

@@ -1,14 +1,15 @@
 """The two control schemes' clients: one central controller, or logical sensors in parallel.
 
 Both schemes use the same decision (the model's reaction table, the paper's Table 1 on the
-LABMATE, its turns mirrored where the model's reaction says so) and the same navigation rule, so that they differ only in
-how the work is spread over processes:
+LABMATE, its turns mirrored where the model's reaction says so) and the same navigation
+rule, so that they differ only in how the work is spread over processes:
 
 - :func:`central_controller` is the paper's conventional strategy (Section 5): one process
   that reads every transducer one after another, interprets each reading, decides and issues
   one command per pass.
 - :func:`parallel_avoidance` is the commanding sensor of the distributed scheme: one process
-  per logical sensor the model wires into its table (four on the LABMATE) runs in parallel, each reading and interpreting its own transducers and
+  per logical sensor the model wires into its table (four on the LABMATE) runs in
+  parallel, each reading and interpreting its own transducers and
   telling the result to the avoidance decider (they "communicate with each other"), which
   sends what Table 1 answers; :func:`feedback_navigator` is the general controller beside it.
 """
@@ -150,12 +151,12 @@ def parallel_avoidance(ctx: ClientContext, *, table: DecisionTable,
     """The distributed scheme's commanding sensor: the logical sensors and a decider.
 
     It starts one :func:`logical_sensor` process per logical sensor that feeds the table's
-    inputs (``inputs``: input -> logical sensor; the LABMATE's four, one per side, or however
-    many a model wires); they post their events to a board with the message latency. The decider itself, in FORWARD or
-    BACKWARD, whenever the state or the events differ from what it last decided on, takes its
-    decision time (on a processor) and sends Table 1's answer, if any, then waits for the
-    server's answer; it looks at the board again at once after each decision, and otherwise
-    waits for the next post or broadcast.
+    inputs (``inputs``: input -> logical sensor; the LABMATE's four, one per side, or
+    however many a model wires); they post their events to a board with the message latency.
+    The decider itself, in FORWARD or BACKWARD, whenever the state or the events differ from
+    what it last decided on, takes its decision time (on a processor) and sends Table 1's
+    answer, if any, then waits for the server's answer; it looks at the board again at once
+    after each decision, and otherwise waits for the next post or broadcast.
     """
     env = ctx.env
     board = Board(env, latency)

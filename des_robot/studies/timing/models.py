@@ -70,9 +70,11 @@ class Scheme:
 
 
 def study_table(model: Model, table: str | None = None, who: str = REACTION) -> str:
-    """The reaction table of the study: ``table``, else the one the model declares for
-    :data:`REACTION` (``Model.reactions``), else the model's only wired table, checked to be
-    usable as a reaction table (:func:`~des_robot.experiments.recipes.reaction_table`)."""
+    """The name of the study's reaction table, checked to be usable as one.
+
+    ``table``, else the one the model declares for :data:`REACTION` (``Model.reactions``),
+    else the model's only wired table (:func:`~des_robot.experiments.recipes.reaction_table`).
+    """
     if table is None:
         table = model.reactions.get(REACTION)
     return reaction_table(model, who, table)

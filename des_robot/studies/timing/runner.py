@@ -17,6 +17,7 @@ from typing import Any
 
 from des_robot.core.loader import load_file, load_model
 from des_robot.core.model import Model
+from des_robot.core.robot import Feed
 from des_robot.errors import ModelLoadError, one_of
 from des_robot.experiments.build import build_simulation
 from des_robot.experiments.resolve import Overrides, resolve
@@ -71,9 +72,8 @@ def ahead(model: Model) -> dict[str, str]:
         raise ValueError(f"model {model.name!r}: the timing study needs a command bound "
                          f"to 'forward' that the automaton accepts at rest (Robot.bindings)")
     if decl is not None and decl.ahead:
-        feeds = model.wiring.get(decl.table, {})
-        return {state: feeds[col].sensor for state, col in decl.ahead.items()
-                if col in feeds}
+        feeds = model.inputs_of(decl.table)
+        return {state: feeds[col] for state, col in decl.ahead.items() if col in feeds}
     out: dict[str, str] = {}
     for action, backward in (("forward", False), ("backward", True)):
         cmd = next((c for c, a in bound.items() if a == action), None)
@@ -87,7 +87,8 @@ def _close_threshold(model: Model, sensor: str) -> float:
     """The close-entry reading of ``sensor`` as the reaction table reads it (m)."""
     decl = model.reactions.of(REACTION)
     feeds = model.wiring.get(decl.table, {}) if decl is not None else {}
-    feed = next((f for f in feeds.values() if f.sensor == sensor), None)
+    feed = next((f for f in feeds.values() if isinstance(f, Feed) and f.sensor == sensor),
+                None)
     bands = model.bands_for(feed) if feed is not None else None
     return close_entry(bands if bands is not None else interpretation_for(model, sensor))
 

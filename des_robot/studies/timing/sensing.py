@@ -2,8 +2,9 @@
 
 The timing study runs on the model's ring as declared, or varies the number of transducers
 ``N``: :func:`with_sensors` builds the model variant with ``N`` transducers grouped into the
-model's four logical sensors (front, left, back, right) of ``N / 4`` each; :class:`SensorCosts` holds what one transducer costs a
-client that reads it as a dumb sensor and interprets its reading.
+model's four logical sensors (front, left, back, right) of ``N / 4`` each;
+:class:`SensorCosts` holds what one transducer costs a client that reads it as a dumb sensor
+and interprets its reading.
 """
 
 from __future__ import annotations
