@@ -84,14 +84,13 @@ def reaction_mirror(model: Model, mirror: bool | None) -> bool:
     """Whether the schemes swap the table's turns: ``mirror`` if given, else the model's.
 
     The model's reading is its reaction declaration's ``mirror``
-    (``Model.reactions[REACTION].mirror``) where :class:`~des_robot.core.reaction.Reaction`
-    declares one; a declaration without that field keeps the study's former default, the
-    runtime collision avoidance's (``True``: the LABMATE's printed Table 1 reads mirrored).
+    (``Model.reactions[REACTION].mirror``, the LABMATE's ``True``); a model that declares no
+    reaction for :data:`REACTION` has its table read as written.
     """
     if mirror is not None:
         return mirror
-    declared = getattr(model.reactions.of(REACTION), "mirror", None)
-    return True if declared is None else bool(declared)
+    declared = model.reactions.of(REACTION)
+    return declared is not None and declared.mirror
 
 
 def _inputs(frame: Frame, table: str | None, who: str
