@@ -98,6 +98,25 @@ def _declaration(cls: type[_T]) -> type[_T]:
     return cls
 
 
+_ON_BODY = 1e-3
+"""How far (m) a declared transducer pose may stand outside the body (rounding of a face)."""
+
+
+def _outside(polygon: Sequence[tuple[float, float]], x: float, y: float) -> float:
+    """How far ``(x, y)`` is outside the convex counter-clockwise ``polygon`` (0 if inside).
+
+    The largest signed distance to an edge's line: 0 on or inside, and a lower bound of the
+    distance to the polygon outside it.
+    """
+    worst = 0.0
+    n = len(polygon)
+    for i in range(n):
+        (ax, ay), (bx, by) = polygon[i], polygon[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        worst = max(worst, ((x - ax) * ey - (y - ay) * ex) / math.hypot(ex, ey))
+    return worst
+
+
 def _number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool) and \
         math.isfinite(value)
@@ -275,9 +294,13 @@ class Drive:
 @_declaration
 @dataclass(frozen=True)
 class SonarRing:
-    """The range sensors: ``n`` transducers on a circle, each pointing radially outward.
+    """The range sensors: ``n`` transducers, each at its own pose, or on a circle pointing out.
 
-    Transducer ``i`` points at ``angles[i]`` from the heading, counter-clockwise: either the
+    Transducer ``i`` sits at ``poses[i] = (x, y, heading)`` in the robot's frame (m, m, rad:
+    x forward, y to the left, the heading counter-clockwise from the robot's): its cone's
+    apex is the point and its axis the heading, so a fan can sit on a rectangle's front face.
+    Without ``poses``, the shorthands put every transducer on the circle of
+    ``mount_radius`` pointing radially outward at ``angles[i]`` from the heading: either the
     ``angles`` given, or ``first_angle + i * spacing`` (``spacing`` defaults to an even ring,
     ``2 pi / n``). Each returns the distance to the nearest obstacle in its cone of
     half-angle ``theta``, clipped to ``[y_min, y_max]``. The ring fires in
@@ -291,8 +314,11 @@ class SonarRing:
 
     Parameters
     ----------
-    n : int
-        Number of transducers, >= 1.
+    n : int, optional
+        Number of transducers, >= 1; by default the number of ``poses`` (required without).
+    poses : sequence of (x, y, heading), optional
+        Every transducer's pose in the robot's frame; excludes ``angles``, ``first_angle``,
+        ``spacing`` and ``mount_radius``.
     first_angle : float
         Axis of transducer 0 from the heading (rad).
     spacing : float, optional
@@ -309,10 +335,22 @@ class SonarRing:
         Groups fired one after another; must divide ``n``.
     speed_of_sound : float
         m/s, > 0.
+
+    Examples
+    --------
+    >>> fan = SonarRing(poses=[(0.4, 0.1, 0.35), (0.4, 0.0, 0.0), (0.4, -0.1, -0.35)])
+    >>> fan.n, fan.axes, fan.even
+    (3, (0.35, 0.0, -0.35), False)
+    >>> SonarRing(poses=[(0.4, 0.0, 0.0)], mount_radius=0.2)
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.DeclarationError: invalid declaration in 'SonarRing': SonarRing: give either poses or mount_radius, not both (poses place every transducer)
     """
 
-    n: int
+    n: int = None  # type: ignore[assignment]  # the number of poses, when not given
     """Number of transducers."""
+    poses: tuple[tuple[float, float, float], ...] | None = None
+    """Every transducer's ``(x, y, heading)`` in the robot's frame, or ``None`` (a shorthand)."""
     first_angle: float = 0.0
     """Axis of transducer 0 from the heading (rad)."""
     spacing: float | None = None
@@ -334,11 +372,19 @@ class SonarRing:
 
     def __post_init__(self) -> None:
         problems: list[str] = []
+        if self.poses is not None:
+            self._check_poses(problems)
         n = self.n
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        if n is None and self.poses is None:
+            problems.append("SonarRing.n (the number of transducers) is required unless poses "
+                            "are given")
+            n = 0
+        elif isinstance(n, bool) or not isinstance(n, int) or n < 1:
             problems.append(f"SonarRing.n must be a whole number >= 1, got {n!r}")
             n = 0
-        if self.angles is not None:
+        if self.poses is not None:
+            pass  # checked above; the shorthands' fields are excluded there
+        elif self.angles is not None:
             if self.spacing is not None or self.first_angle != 0.0:
                 problems.append("SonarRing: give either angles or first_angle/spacing, not "
                                 "both")
@@ -375,14 +421,70 @@ class SonarRing:
         if problems:
             raise DeclarationError(problems, subject="SonarRing")
 
+    def _check_poses(self, problems: list[str]) -> None:
+        """Check ``poses`` (and what it excludes); set ``n`` from it when not given."""
+        for name, given in (("angles", self.angles is not None),
+                            ("first_angle", self.first_angle != 0.0),
+                            ("spacing", self.spacing is not None),
+                            ("mount_radius", self.mount_radius != 0.0)):
+            if given:
+                problems.append(f"SonarRing: give either poses or {name}, not both (poses "
+                                f"place every transducer)")
+        p = self.poses
+        if isinstance(p, str | bytes) or not isinstance(p, Sequence) or not p:
+            problems.append(f"SonarRing.poses must be a non-empty sequence of (x, y, heading) "
+                            f"triples (m, m, rad), got {p!r}")
+            object.__setattr__(self, "poses", None)
+            return
+        bad = [i for i, q in enumerate(p) if isinstance(q, str | bytes) or not (
+            isinstance(q, Sequence) and len(q) == 3 and all(map(_number, q)))]
+        for i in bad:
+            problems.append(f"SonarRing.poses[{i}] must be an (x, y, heading) triple of finite "
+                            f"numbers (m, m, rad), got {p[i]!r}")
+        if bad:
+            object.__setattr__(self, "poses", None)
+            if self.n is None:
+                object.__setattr__(self, "n", len(p))
+            return
+        object.__setattr__(self, "poses", tuple((float(x), float(y), float(h))
+                                                for x, y, h in p))
+        if self.n is None:
+            object.__setattr__(self, "n", len(p))
+        elif _number(self.n) and self.n != len(p):
+            problems.append(f"SonarRing.poses has {len(p)} poses for n={self.n!r}")
+
     @property
     def even(self) -> bool:
         """Whether the transducers are evenly spaced round the whole circle."""
-        return self.angles is None and self.spacing is None
+        return self.angles is None and self.spacing is None and self.poses is None
+
+    @property
+    def radial(self) -> bool:
+        """Whether every transducer sits on the mount circle pointing outward (no ``poses``)."""
+        return self.poses is None
+
+    @property
+    def reach(self) -> float:
+        """The farthest transducer's distance from the robot's centre (m).
+
+        ``mount_radius`` for a radial ring; with ``poses``, the farthest mount point's. A
+        cone's apex is never farther than this from the centre, so ``reach + y_max`` bounds
+        what the ring can see.
+
+        Examples
+        --------
+        >>> SonarRing(poses=[(0.3, 0.4, 0.0), (0.1, 0.0, 0.0)]).reach
+        0.5
+        """
+        if self.poses is None:
+            return self.mount_radius
+        return max(math.hypot(x, y) for x, y, _ in self.poses)
 
     @property
     def axes(self) -> tuple[float, ...]:
-        """Every transducer's axis from the heading (rad)."""
+        """Every transducer's axis from the heading (rad): its heading."""
+        if self.poses is not None:
+            return tuple(h for _, _, h in self.poses)
         if self.angles is not None:
             return self.angles
         step = 2 * math.pi / self.n if self.spacing is None else self.spacing
@@ -392,13 +494,16 @@ class SonarRing:
     def mounts(self) -> tuple[tuple[float, float, float], ...]:
         """Every transducer's ``(x, y, heading)`` in the robot's frame (m, m, rad).
 
-        Each sits on the mount circle on its own axis, pointing radially outward.
+        The declared ``poses``; for a shorthand ring, each sits on the mount circle on its
+        own axis, pointing radially outward.
 
         Examples
         --------
         >>> [tuple(round(v, 3) for v in m) for m in SonarRing(n=4, mount_radius=0.2).mounts][:2]
         [(0.2, 0.0, 0.0), (0.0, 0.2, 1.571)]
         """
+        if self.poses is not None:
+            return self.poses
         r = self.mount_radius
         return tuple((r * math.cos(a), r * math.sin(a), a) for a in self.axes)
 
@@ -506,6 +611,13 @@ class Robot:
             problems.append(f"Robot.drive must be a Drive, got {self.drive!r}")
         if self.sonar is not None and not isinstance(self.sonar, SonarRing):
             problems.append(f"Robot.sonar must be a SonarRing, got {self.sonar!r}")
+        elif self.sonar is not None and self.sonar.poses is not None and \
+                isinstance(self.body, Body):
+            for i, (x, y, _) in enumerate(self.sonar.poses):
+                out = _outside(self.body.polygon, x, y)
+                if out > _ON_BODY:
+                    problems.append(f"Robot.sonar.poses[{i}] ({x:g}, {y:g}) is {out:.3g} m "
+                                    f"outside the body; a transducer sits on or inside it")
         if not isinstance(self.bumpers, Bumpers):
             problems.append(f"Robot.bumpers must be Bumpers, got {self.bumpers!r}")
         if not isinstance(self.bindings, Mapping):

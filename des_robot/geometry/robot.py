@@ -41,6 +41,8 @@ def ring_for(model: Model) -> SonarRing:
         raise DeclarationError([f"robot {robot.name!r} declares no sonar ring "
                                 f"(Robot.sonar); the simulated sensors need one"],
                                subject=model.name)
+    if s.poses is not None:
+        return SonarRing(n=s.n, theta=s.theta, y_min=s.y_min, y_max=s.y_max, mounts=s.poses)
     if s.even:
         return SonarRing(n=s.n, theta=s.theta, y_min=s.y_min,
                          y_max=s.y_max, mount_radius=s.mount_radius,

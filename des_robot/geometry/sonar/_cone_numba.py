@@ -17,12 +17,17 @@ _jit = numba.njit(cache=True, nogil=True)
 
 
 @_jit
-def wedge(poses: Any, k: int, angle: float, mount: float, theta: float
+def wedge(poses: Any, k: int, angle: float, mount: float, bearing: float, theta: float
           ) -> tuple[float, float, float, float, float, float]:  # pragma: no cover
-    """Apex and the inward normals of the two edge rays: inside is n.(X - A) >= 0."""
+    """Apex and the inward normals of the two edge rays: inside is n.(X - A) >= 0.
+
+    The apex is ``mount`` from the robot's centre at ``bearing`` from its heading (a radial
+    transducer's bearing is its axis ``angle``: the same sum, so the same bits).
+    """
     a = poses[k, 2] + angle
+    b = poses[k, 2] + bearing
     ap, am = a + theta, a - theta
-    return (poses[k, 0] + mount * math.cos(a), poses[k, 1] + mount * math.sin(a),
+    return (poses[k, 0] + mount * math.cos(b), poses[k, 1] + mount * math.sin(b),
             math.sin(ap), -math.cos(ap), -math.sin(am), math.cos(am))
 
 
@@ -56,11 +61,12 @@ def pair(ax: float, ay: float, n1x: float, n1y: float, n2x: float, n2y: float,
 
 
 @_jit
-def ranges_min(poses: Any, pose_of: Any, angle_of: Any, mount: float, theta: float,
-               segments: Any, idx: Any, y_min: float, y_max: float, slot_of: Any,
-               out: Any) -> None:  # pragma: no cover - compiled; tested through callers
+def ranges_min(poses: Any, pose_of: Any, angle_of: Any, mount_of: Any, bearing_of: Any,
+               theta: float, segments: Any, idx: Any, y_min: float, y_max: float,
+               slot_of: Any, out: Any) -> None:  # pragma: no cover - compiled; tested
     for c in range(pose_of.shape[0]):
-        ax, ay, n1x, n1y, n2x, n2y = wedge(poses, pose_of[c], angle_of[c], mount, theta)
+        ax, ay, n1x, n1y, n2x, n2y = wedge(poses, pose_of[c], angle_of[c], mount_of[c],
+                                           bearing_of[c], theta)
         best = math.inf
         for jj in range(idx.shape[0]):
             d2 = pair(ax, ay, n1x, n1y, n2x, n2y, segments, idx[jj])[0]
@@ -71,11 +77,12 @@ def ranges_min(poses: Any, pose_of: Any, angle_of: Any, mount: float, theta: flo
 
 
 @_jit
-def nearest(poses: Any, pose_of: Any, angle_of: Any, mount: float, theta: float,
-            segments: Any, idx: Any, d2_out: Any, local_out: Any,
+def nearest(poses: Any, pose_of: Any, angle_of: Any, mount_of: Any, bearing_of: Any,
+            theta: float, segments: Any, idx: Any, d2_out: Any, local_out: Any,
             t_out: Any) -> None:  # pragma: no cover - compiled; tested through callers
     for c in range(pose_of.shape[0]):
-        ax, ay, n1x, n1y, n2x, n2y = wedge(poses, pose_of[c], angle_of[c], mount, theta)
+        ax, ay, n1x, n1y, n2x, n2y = wedge(poses, pose_of[c], angle_of[c], mount_of[c],
+                                           bearing_of[c], theta)
         best, at, tt = math.inf, 0, 0.0
         for jj in range(idx.shape[0]):
             d2, t = pair(ax, ay, n1x, n1y, n2x, n2y, segments, idx[jj])

@@ -100,8 +100,8 @@ def _checked(kernels: tuple[Callable[..., None], Callable[..., None]]
     seg = np.zeros(1, np.intp)
     out, d2, local, t = np.empty(1), np.empty(1), np.empty(1, np.intp), np.empty(1)
     try:
-        ranges_min(poses, cone, axis, 0.0, 0.2, wall, seg, 0.1, 10.0, cone, out)
-        nearest(poses, cone, axis, 0.0, 0.2, wall, seg, d2, local, t)
+        ranges_min(poses, cone, axis, axis, axis, 0.2, wall, seg, 0.1, 10.0, cone, out)
+        nearest(poses, cone, axis, axis, axis, 0.2, wall, seg, d2, local, t)
     except Exception as exc:
         warnings.warn(f"des-robot: the compiled sonar kernel is unavailable "
                       f"({type(exc).__name__}: {exc}); using the numpy kernel",
@@ -117,8 +117,10 @@ def _checked(kernels: tuple[Callable[..., None], Callable[..., None]]
 def compiled() -> tuple[Callable[..., None], Callable[..., None]] | None:
     """The compiled kernels ``(ranges_min, nearest)``, or ``None`` to use the numpy kernel.
 
-    Both treat cone ``c`` as the transducer at angle ``angle_of[c]`` (from the heading) on a
-    ring of radius ``mount``, robot at ``poses[pose_of[c]]`` (x, y, heading), against the rows
+    Both treat cone ``c`` as the transducer whose axis is ``angle_of[c]`` from the heading and
+    whose apex is ``mount_of[c]`` from the robot's centre at ``bearing_of[c]`` from the
+    heading (a radial transducer's bearing is its axis), robot at ``poses[pose_of[c]]``
+    (x, y, heading), against the rows
     ``idx`` of ``segments``. ``ranges_min`` fills ``out[slot_of[c]]`` with the reading clipped
     to ``[y_min, y_max]`` (cones in order, so a later cone overwrites an earlier one's slot);
     ``nearest`` fills the squared distance (``inf`` if no segment meets the cone), the

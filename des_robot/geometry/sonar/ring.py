@@ -1,9 +1,12 @@
-"""The LABMATE sonar ring: transducer layout, the cone model of each beam and vectorised scans.
+"""The sonar ring: transducer layout, the cone model of each beam and vectorised scans.
 
-Each transducer sits on a circle of radius ``mount_radius`` round the robot's centre and points
-radially outward; transducer ``i`` is at angle ``first_angle + 2 pi i / n`` from the heading, so
-with the default ``first_angle = 0`` index 0 points forward and the numbering runs
-counter-clockwise (index 6 of 24 points left, 12 backward, 18 right).
+By default (the LABMATE's ring) each transducer sits on a circle of radius ``mount_radius``
+round the robot's centre and points radially outward; transducer ``i`` is at angle
+``first_angle + 2 pi i / n`` from the heading, so with the default ``first_angle = 0`` index 0
+points forward and the numbering runs counter-clockwise (index 6 of 24 points left, 12
+backward, 18 right). A ring declared with ``mounts`` has each transducer where its
+``(x, y, heading)`` in the robot's frame puts it: the cone's apex is the mount point and its
+axis the heading (a fan on a rectangle's front face, say).
 
 Following the paper's simplified beam pattern (Section 4, Figure 4), a transducer returns the
 distance ``y`` from its apex to the closest obstacle or wall point inside its cone, the 2-D wedge
@@ -112,6 +115,10 @@ class _Cones(NamedTuple):
     """Per cone, the firing (pose) it belongs to."""
     angle_of: _F
     """Per cone, its transducer's axis angle from the heading (rad)."""
+    mount_of: _F
+    """Per cone, its apex's distance from the robot's centre (m)."""
+    bearing_of: _F
+    """Per cone, its apex's bearing from the heading (rad; the axis, for a radial ring)."""
     bounds: list[tuple[int, int]]
     """Per firing, its slice of a flat output."""
     flat: NDArray[np.intp]
@@ -177,6 +184,11 @@ class SonarRing:
     axes : sequence of float, optional
         Every transducer's axis from the heading (rad), for a ring that is not evenly
         spaced (``first_angle`` is then ignored).
+    mounts : sequence of (x, y, heading), optional
+        Every transducer's pose in the robot's frame (m, m, rad), for transducers that are
+        not on one circle or not radial. The headings are the axes (``axes``, if given too,
+        must equal them), and ``mount_radius`` becomes the farthest mount's distance from
+        the centre (the bound of every reach box).
 
     Raises
     ------
@@ -188,6 +200,9 @@ class SonarRing:
     >>> ring = SonarRing()
     >>> ring.n, round(ring.theta_deg, 6), round(math.degrees(ring.angles[6]), 6)
     (24, 11.0, 90.0)
+    >>> fan = SonarRing(n=2, mounts=((0.4, 0.1, 0.3), (0.4, -0.1, -0.3)))
+    >>> round(fan.mount_radius, 4), fan.apexes(Pose(1.0, 0.0))[0].round(3).tolist()
+    (0.4123, [[1.4, 0.1], [1.4, -0.1]])
     """
 
     n: int = 24
@@ -204,7 +219,11 @@ class SonarRing:
     """Angle of transducer 0 relative to the heading (rad)."""
     axes: tuple[float, ...] | None = None
     """Every transducer's axis (rad) when not evenly spaced, else ``None``."""
+    mounts: tuple[tuple[float, float, float], ...] | None = None
+    """Every transducer's ``(x, y, heading)`` in the robot's frame, or ``None`` (radial)."""
     _robot_rows: _F = field(init=False, repr=False, compare=False)
+    _mount_of: _F = field(init=False, repr=False, compare=False)
+    _bearing_of: _F = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if isinstance(self.n, bool) or not isinstance(self.n, int):
@@ -219,6 +238,8 @@ class SonarRing:
                              f"y_min={self.y_min!r}, y_max={self.y_max!r}")
         if not 0 <= self.mount_radius < math.inf:
             raise ValueError(f"SonarRing.mount_radius must be >= 0, got {self.mount_radius!r}")
+        if self.mounts is not None:
+            self._set_mounts()
         if self.axes is not None:
             axes = tuple(float(a) for a in self.axes)
             if len(axes) != self.n or not all(math.isfinite(a) for a in axes):
@@ -226,9 +247,41 @@ class SonarRing:
                                  f"{self.axes!r}")
             object.__setattr__(self, "axes", axes)
         a = self.angles
-        apex = self.mount_radius * np.column_stack((np.cos(a), np.sin(a)))
+        if self.mounts is None:
+            apex = self.mount_radius * np.column_stack((np.cos(a), np.sin(a)))
+            mount_of, bearing_of = np.full(self.n, float(self.mount_radius)), a
+        else:
+            apex = np.array([(x, y) for x, y, _ in self.mounts], dtype=float)
+            mount_of = np.hypot(apex[:, 0], apex[:, 1])
+            bearing_of = np.arctan2(apex[:, 1], apex[:, 0])
+        object.__setattr__(self, "_mount_of", np.ascontiguousarray(mount_of))
+        object.__setattr__(self, "_bearing_of", np.ascontiguousarray(bearing_of))
         # Cone rows for the robot at the origin with heading 0, mapped to each pose in _nearest.
         object.__setattr__(self, "_robot_rows", _cone_rows(apex, a, self.theta))
+
+    def _set_mounts(self) -> None:
+        """Check ``mounts``; make the headings the axes and the farthest mount the radius."""
+        m = self.mounts
+        ok = m is not None and not isinstance(m, str | bytes) and len(m) == self.n and all(
+            len(p) == 3 and all(isinstance(v, int | float) and not isinstance(v, bool)
+                                and math.isfinite(v) for v in p) for p in m)
+        if not ok:
+            raise ValueError(f"SonarRing.mounts must be {self.n} (x, y, heading) triples of "
+                             f"finite numbers, got {m!r}")
+        clean = tuple((float(x), float(y), float(h)) for x, y, h in m)  # type: ignore[union-attr]
+        heads = tuple(h for _, _, h in clean)
+        if self.axes is not None and tuple(float(a) for a in self.axes) != heads:
+            raise ValueError(f"SonarRing.axes {self.axes!r} differ from the mounts' headings "
+                             f"{heads!r}")
+        object.__setattr__(self, "mounts", clean)
+        object.__setattr__(self, "axes", heads)
+        object.__setattr__(self, "mount_radius",
+                           max(math.hypot(x, y) for x, y, _ in clean))
+
+    @property
+    def radial(self) -> bool:
+        """Whether every transducer sits on the mount circle pointing outward (no ``mounts``)."""
+        return self.mounts is None
 
     @property
     def theta_deg(self) -> float:
@@ -245,8 +298,9 @@ class SonarRing:
     def apexes(self, pose: Pose) -> tuple[_F, _F]:
         """Return the transducer positions (n, 2) and world axis angles (n,) at ``pose``."""
         a = pose.heading + self.angles
-        xy = np.column_stack((pose.x + self.mount_radius * np.cos(a),
-                              pose.y + self.mount_radius * np.sin(a)))
+        b = pose.heading + self._bearing_of
+        xy = np.column_stack((pose.x + self._mount_of * np.cos(b),
+                              pose.y + self._mount_of * np.sin(b)))
         return xy, a
 
     def clip(self, distances: _F) -> _F:
@@ -345,7 +399,8 @@ class SonarRing:
             d2, local, t = np.empty(n), np.empty(n, np.intp), np.empty(n)
             segments, sub = _compiled_inputs(world, idx)
             kernels[1](np.array([(pose.x, pose.y, pose.heading)]), cones.pose_of,
-                       cones.angle_of, self.mount_radius, self.theta, segments, sub, d2, local, t)
+                       cones.angle_of, cones.mount_of, cones.bearing_of, self.theta, segments,
+                       sub, d2, local, t)
             return d2, local, t, idx
         origin, table = _table(world)
         d2, seg, t = _kernel(rows @ _to_robot(pose, origin), table[idx], n)
@@ -441,8 +496,8 @@ class SonarRing:
         else:
             idx = self._segments_for_many(world, [p for p, _ in firings])
         segments, idx = _compiled_inputs(world, idx)
-        kernel(xyh, cones.pose_of, cones.angle_of, self.mount_radius, self.theta, segments,
-               idx, self.y_min, self.y_max, slots, out)
+        kernel(xyh, cones.pose_of, cones.angle_of, cones.mount_of, cones.bearing_of,
+               self.theta, segments, idx, self.y_min, self.y_max, slots, out)
 
     def _near_first(self, kernel: Any, world: World,
                     firings: Sequence[tuple[Pose, Sequence[int]]], xyh: _F, cones: _Cones,
@@ -460,8 +515,9 @@ class SonarRing:
         box = (float(xs.min()) - near, float(ys.min()) - near, float(xs.max()) + near,
                float(ys.max()) + near)
         segments = world_arrays(world).segments
-        kernel(xyh, cones.pose_of, cones.angle_of, self.mount_radius, self.theta, segments,
-               _near_cached(world, box), self.y_min, self.y_max, slots, out)
+        kernel(xyh, cones.pose_of, cones.angle_of, cones.mount_of, cones.bearing_of,
+               self.theta, segments, _near_cached(world, box), self.y_min, self.y_max, slots,
+               out)
         again = np.flatnonzero(out[slots] >= near - self.mount_radius)
         if len(again) == 0:
             return
@@ -469,7 +525,9 @@ class SonarRing:
         idx = _near_cached(world, (float(xs.min()) - reach, float(ys.min()) - reach,
                                    float(xs.max()) + reach, float(ys.max()) + reach))
         kernel(xyh, np.ascontiguousarray(cones.pose_of[again]),
-               np.ascontiguousarray(cones.angle_of[again]), self.mount_radius, self.theta,
+               np.ascontiguousarray(cones.angle_of[again]),
+               np.ascontiguousarray(cones.mount_of[again]),
+               np.ascontiguousarray(cones.bearing_of[again]), self.theta,
                segments, idx, self.y_min, self.y_max, np.ascontiguousarray(slots[again]), out)
 
     def lower_into(self, segments: _F, pose: Pose, group: Sequence[int], out: _F) -> None:
@@ -489,7 +547,7 @@ class SonarRing:
             cones = self._cones((grp,))
             tmp = np.empty(len(grp))
             kernels[0](np.array([(pose.x, pose.y, pose.heading)]), cones.pose_of,
-                       cones.angle_of, self.mount_radius, self.theta, segs,
+                       cones.angle_of, cones.mount_of, cones.bearing_of, self.theta, segs,
                        np.arange(len(segs), dtype=np.intp), self.y_min, self.y_max,
                        cones.flat, tmp)
         else:
@@ -515,6 +573,8 @@ class SonarRing:
             ends = np.cumsum(sizes).tolist()
             bounds = list(zip([0, *ends[:-1]], ends, strict=True))
             cones = cache[groups] = _Cones(pose_of, np.ascontiguousarray(self.angles[flat]),
+                                           np.ascontiguousarray(self._mount_of[flat]),
+                                           np.ascontiguousarray(self._bearing_of[flat]),
                                            bounds, np.arange(len(flat), dtype=np.intp), flat)
         return cones
 
