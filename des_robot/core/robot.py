@@ -79,7 +79,7 @@ _RENAMED: dict[str, dict[str, str]] = {
 def _declaration(cls: type[_T]) -> type[_T]:
     """Make unknown keyword fields a :class:`DeclarationError` that suggests the right name."""
     init = cls.__init__
-    names = [f.name for f in fields(cls)]  # type: ignore[arg-type]
+    names = [f.name for f in fields(cls) if f.init]  # type: ignore[arg-type]
     renamed = _RENAMED.get(cls.__name__, {})
 
     @functools.wraps(init)
@@ -251,9 +251,31 @@ class Drive:
         Dead time before a new motion starts moving (s), >= 0.
     track : float, optional
         Distance between the wheels (m), > 0; required for a differential drive.
+    speeds : mapping level -> float, optional
+        Named linear speeds (m/s, > 0) besides ``speed``, e.g. ``{"slow": 0.15}``: a command
+        bound to ``"forward@slow"`` (see :class:`Robot`) moves at that speed.
+    turn_rates : mapping level -> float, optional
+        Named turn rates (rad/s, > 0) besides ``turn_rate``, for ``"turn-left@slow"``.
+    stop_before_change : bool
+        Whether the drive must come to rest, taking ``stop_time``, before any change of
+        motion (of direction, or from translating to turning), whatever the automaton's
+        shape. ``False`` (the default): ``stop_time`` is taken only where the automaton
+        routes a change of motion through its rest state, as the LABMATE's does.
 
     Speeds are reached at once: accelerations are not modelled, the dead times
     ``stop_time`` and ``start_time`` stand for them.
+
+    Examples
+    --------
+    >>> d = Drive("differential", speed=0.5, turn_rate=1.0, track=0.4,
+    ...           speeds={"slow": 0.15}, turn_rates={"slow": 0.4})
+    >>> d.speeds["slow"], d.turn_rates["slow"], d.stop_before_change
+    (0.15, 0.4, False)
+    >>> Drive("synchro", speed=0.5, turn_rate=1.0, speeds={"slow": -1})
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.DeclarationError: invalid declaration in 'Drive': Drive.speeds['slow'] \
+must be > 0 m/s, got -1
     """
 
     kind: str
@@ -268,9 +290,33 @@ class Drive:
     """Seconds before a new motion starts moving."""
     track: float | None = None
     """Wheel separation of a differential drive (m)."""
+    speeds: Mapping[str, float] = field(default_factory=dict)
+    """Named linear speeds (m/s), e.g. ``{"slow": 0.15}``."""
+    turn_rates: Mapping[str, float] = field(default_factory=dict)
+    """Named turn rates (rad/s), e.g. ``{"slow": 0.4}``."""
+    stop_before_change: bool = False
+    """Whether the drive comes to rest (``stop_time``) before any change of motion."""
 
     def __post_init__(self) -> None:
         problems: list[str] = []
+        for name, unit in (("speeds", "m/s"), ("turn_rates", "rad/s")):
+            levels = getattr(self, name)
+            if not isinstance(levels, Mapping):
+                problems.append(f"Drive.{name} must map level names to {unit}, got "
+                                f"{levels!r}")
+                object.__setattr__(self, name, {})
+                continue
+            object.__setattr__(self, name, dict(levels))
+            for level, v in levels.items():
+                if not isinstance(level, str) or not level or "@" in level:
+                    problems.append(f"Drive.{name}: a level name must be a non-empty string "
+                                    f"without '@', got {level!r}")
+                else:
+                    _need(problems, "Drive", f"{name}[{level!r}]", v, lambda x: x > 0,
+                          f"> 0 {unit}")
+        if not isinstance(self.stop_before_change, bool):
+            problems.append(f"Drive.stop_before_change must be True or False, got "
+                            f"{self.stop_before_change!r}")
         if self.kind not in DRIVE_KINDS:
             problems.append(one_of("Drive.kind", self.kind, DRIVE_KINDS))
         _need(problems, "Drive", "speed", self.speed, lambda x: x > 0, "> 0 m/s")
@@ -283,12 +329,41 @@ class Drive:
             if self.track is None:
                 problems.append("Drive.track (the wheel separation, m) is required for a "
                                 "differential drive")
-            elif self.turn_rate > 2 * self.speed / self.track + 1e-12:
-                problems.append(f"Drive.turn_rate {self.turn_rate!r} rad/s exceeds what the "
-                                f"wheels allow, 2 speed / track = "
-                                f"{2 * self.speed / self.track:.4g} rad/s")
+            else:
+                wheels = max([self.speed, *(v for v in self.speeds.values() if _number(v))])
+                bound = 2 * wheels / self.track
+                rates = {"turn_rate": self.turn_rate, **{
+                    f"turn_rates[{k!r}]": v for k, v in self.turn_rates.items() if _number(v)}}
+                for name, w in rates.items():
+                    if w > bound + 1e-12:
+                        problems.append(f"Drive.{name} {w!r} rad/s exceeds what the wheels "
+                                        f"allow, 2 speed / track = {bound:.4g} rad/s")
         if problems:
             raise DeclarationError(problems, subject="Drive")
+
+    def rate(self, kind: str, level: str | None = None) -> float:
+        """The speed of a motion: ``kind`` ``"go"`` (m/s) or ``"turn"`` (rad/s), at ``level``.
+
+        ``level`` ``None`` is the full ``speed`` or ``turn_rate``.
+
+        Raises
+        ------
+        ValueError
+            If ``level`` is not one the drive declares for ``kind``.
+
+        Examples
+        --------
+        >>> Drive("synchro", speed=0.5, turn_rate=1.0, speeds={"slow": 0.1}).rate("go", "slow")
+        0.1
+        """
+        top, levels = ((self.speed, self.speeds) if kind == "go"
+                       else (self.turn_rate, self.turn_rates))
+        if level is None:
+            return top
+        if level not in levels:
+            field_name = "speeds" if kind == "go" else "turn_rates"
+            raise ValueError(one_of(f"speed level (Drive.{field_name})", level, levels))
+        return levels[level]
 
 
 @_declaration
@@ -344,7 +419,8 @@ class SonarRing:
     >>> SonarRing(poses=[(0.4, 0.0, 0.0)], mount_radius=0.2)
     Traceback (most recent call last):
     ...
-    des_robot.errors.DeclarationError: invalid declaration in 'SonarRing': SonarRing: give either poses or mount_radius, not both (poses place every transducer)
+    des_robot.errors.DeclarationError: invalid declaration in 'SonarRing': SonarRing: give \
+either poses or mount_radius, not both (poses place every transducer)
     """
 
     n: int = None  # type: ignore[assignment]  # the number of poses, when not given
@@ -583,7 +659,10 @@ class Robot:
         Contact switches.
     bindings : mapping command -> action
         Each command's drive action, one of :data:`ACTIONS` (``"forward"``, ``"turn-left"``,
-        ...); a command with no binding changes the automaton's state only.
+        ...); a command with no binding changes the automaton's state only. A motion may
+        name one of the drive's speed levels after an ``@``: ``"forward@slow"`` moves at
+        ``Drive.speeds["slow"]``, ``"turn-left@slow"`` at ``Drive.turn_rates["slow"]``
+        (kept apart in :attr:`levels`; :attr:`bindings` then holds the action alone).
     done_event : str, optional
         The uncontrollable event stepped when a bounded motion finishes (``DONE``).
     """
@@ -595,6 +674,8 @@ class Robot:
     bumpers: Bumpers = field(default_factory=Bumpers)
     bindings: Mapping[str, str] = field(default_factory=dict)
     done_event: str | None = "DONE"
+    levels: Mapping[str, str] = field(init=False, default_factory=dict)
+    """Command -> the speed level its binding names (``"CREEP": "slow"``), if any."""
 
     def __post_init__(self) -> None:
         problems: list[str] = []
@@ -624,10 +705,27 @@ class Robot:
             problems.append(f"Robot.bindings must map command names to actions, got "
                             f"{self.bindings!r}")
         else:
-            object.__setattr__(self, "bindings", dict(self.bindings))
-            for cmd, action in self.bindings.items():
+            bindings, levels = {}, {}
+            for cmd, binding in self.bindings.items():
+                action, level = (binding.split("@", 1) if isinstance(binding, str)
+                                 and "@" in binding else (binding, None))
+                bindings[cmd] = action
                 if action not in ACTIONS:
                     problems.append(one_of(f"Robot.bindings[{cmd!r}]: action", action, ACTIONS))
+                elif level is not None:
+                    kind = ACTIONS[action][0]
+                    if kind not in ("go", "turn"):
+                        problems.append(f"Robot.bindings[{cmd!r}]: {binding!r}: only a motion "
+                                        f"(forward, backward, turn-left, turn-right) takes a "
+                                        f"speed level")
+                    elif isinstance(self.drive, Drive):
+                        try:
+                            self.drive.rate(kind, level)
+                        except ValueError as exc:
+                            problems.append(f"Robot.bindings[{cmd!r}]: {exc}")
+                    levels[cmd] = level
+            object.__setattr__(self, "bindings", bindings)
+            object.__setattr__(self, "levels", levels)
         if problems:
             raise DeclarationError(problems, subject=str(self.name))
 
@@ -635,13 +733,48 @@ class Robot:
         """Command name -> the controller's (action, direction)."""
         return {cmd: ACTIONS[a] for cmd, a in self.bindings.items()}
 
+    def rates(self) -> dict[str, float]:
+        """Command -> the speed it moves at (m/s or rad/s), for the commands bound at a level.
+
+        A motion command not in it moves at the drive's full ``speed`` or ``turn_rate``.
+
+        Examples
+        --------
+        >>> r = Robot("r", body=Body.rectangle(0.4, 0.3),
+        ...           drive=Drive("synchro", speed=0.5, turn_rate=1.0, speeds={"slow": 0.15}),
+        ...           bindings={"GO": "forward", "CREEP": "forward@slow"})
+        >>> r.bindings["CREEP"], r.levels, r.rates()
+        ('forward', {'CREEP': 'slow'}, {'CREEP': 0.15})
+        >>> Robot("r", body=Body.rectangle(0.4, 0.3),
+        ...       drive=Drive("synchro", speed=0.5, turn_rate=1.0, speeds={"slow": 0.15}),
+        ...       bindings={"CREEP": "forward@slw"})
+        Traceback (most recent call last):
+        ...
+        des_robot.errors.DeclarationError: invalid declaration in 'r': Robot.bindings['CREEP']: \
+speed level (Drive.speeds) 'slw' must be one of ['slow']
+        """
+        drive = self.drive
+        if drive is None:  # pragma: no cover - a Robot without a drive is refused
+            return {}
+        return {cmd: drive.rate(ACTIONS[self.bindings[cmd]][0], level)
+                for cmd, level in self.levels.items()}
+
+    def binding(self, command: str) -> str | None:
+        """The binding of ``command`` as declared (``"forward@slow"``), or ``None``."""
+        action = self.bindings.get(command)
+        if action is None:
+            return None
+        level = self.levels.get(command)
+        return action if level is None else f"{action}@{level}"
+
     def command_for(self, action: str) -> str | None:
         """The command this robot binds to drive ``action``, or ``None`` if none is bound.
 
         The inverse of :attr:`bindings`: code that must make the robot do something (stop
         on a bump, ask the position, turn towards a goal) asks the robot for the command's
         name instead of assuming the LABMATE's. Where several commands are bound to one
-        action, the first declared is the one.
+        action, the first declared at full speed is the one (else the first at a speed
+        level).
 
         Raises
         ------
@@ -658,4 +791,5 @@ class Robot:
         """
         if action not in ACTIONS:
             raise ValueError(one_of("action", action, ACTIONS))
-        return next((c for c, a in self.bindings.items() if a == action), None)
+        bound = [c for c, a in self.bindings.items() if a == action]
+        return next((c for c in bound if c not in self.levels), bound[0] if bound else None)

@@ -219,17 +219,26 @@ class RemoteDriver:
         self.segment = (start, 0.0, Motion.translate(0.0))
         self.sonars = np.zeros(n)
 
-    def _drive(self, action: str, args: tuple[float, int] | tuple[()] = ()) -> None:
+    def _drive(self, action: str, args: tuple[float, int] | tuple[()] = (),
+               speed: float | None = None) -> None:
         self.seq += 1
-        self.node.send(ROBOT, wire.Drive(self.seq, action, args))
+        sent: tuple[float, int] | tuple[float, int, float] | tuple[()] = (
+            args if speed is None or not args else (*args, speed))
+        self.node.send(ROBOT, wire.Drive(self.seq, action, sent))
 
-    def go(self, distance: float, direction: int) -> None:
+    def go(self, distance: float, direction: int, speed: float | None = None) -> None:
         """Start translating (see :class:`~des_robot.runtime.driver.Driver`)."""
-        self._drive("go", (distance, direction))
+        self._drive("go", (distance, direction), speed)
 
-    def turn(self, angle: float, direction: int) -> None:
+    def turn(self, angle: float, direction: int, rate: float | None = None) -> None:
         """Start turning in place."""
-        self._drive("turn", (angle, direction))
+        self._drive("turn", (angle, direction), rate)
+
+    @property
+    def moving(self) -> bool:
+        """Whether the robot's latest reported segment moves."""
+        motion = self.segment[2]
+        return motion.v != 0.0 or motion.w != 0.0
 
     def stop(self) -> None:
         """Stop at once."""
@@ -293,12 +302,12 @@ class RobotProcess:
         """A message from the server: a drive command, or the end of the run."""
         clock = self.node.clock
         match self.node.received(src, data):
-            case wire.Drive(seq, "go", (distance, direction)):
+            case wire.Drive(seq, "go", (distance, direction, *level)):
                 self.seq = seq
-                self.driver.go(distance, direction)
-            case wire.Drive(seq, "turn", (angle, direction)):
+                self.driver.go(distance, direction, *level)
+            case wire.Drive(seq, "turn", (angle, direction, *level)):
                 self.seq = seq
-                self.driver.turn(angle, direction)
+                self.driver.turn(angle, direction, *level)
             case wire.Drive(seq):
                 self.seq = seq
                 self.driver.stop()

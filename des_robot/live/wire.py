@@ -90,8 +90,9 @@ class Drive:
     """The number of the call (1, 2, ...): a :class:`Done` names the call it ends."""
     action: str
     """``"go"``, ``"turn"`` or ``"stop"``."""
-    args: tuple[float, int] | tuple[()]
-    """The call's arguments: ``(distance, direction)``, ``(angle, direction)``, ``()``."""
+    args: tuple[float, int] | tuple[float, int, float] | tuple[()]
+    """The call's arguments: ``(distance, direction)``, ``(angle, direction)``, ``()``; a
+    motion at a declared speed level adds its speed (m/s) or rate (rad/s) after them."""
 
 
 @dataclass(frozen=True)

@@ -63,8 +63,9 @@ class Arbiter:
         self.robot = robot = robot_of(model)
         self.trace = trace
         self.driver = driver
-        self.controller = Controller(env, model.automaton, driver, timing, trace,
-                                     robot.actions())
+        self.controller = Controller(
+            env, model.automaton, driver, timing, trace, robot.actions(), rates=robot.rates(),
+            stop_before_change=robot.drive is not None and robot.drive.stop_before_change)
         self.server = Server(env, self.controller, timing, trace, options=options, seed=seed)
         stop = robot.command_for("stop")
         self._stop_command = Command(stop) if stop is not None else None

@@ -24,8 +24,12 @@ class Controller:
     A command the automaton does not accept in the current state is refused (``reject``
     trace record, a notice to the sender). A motion command that the automaton sends to a
     rest state (the paper's "go to IDLE first") stops the robot, waits ``stop_time``, and is
-    applied again from there. Uncontrollable events (``DONE`` when a motion finishes,
-    ``BUMP`` from an emergency exit) step the same automaton.
+    applied again from there. With ``stop_before_change`` (the drive's declaration,
+    ``Drive.stop_before_change``), any motion command that changes the robot's motion while
+    it moves (another direction, or turning instead of translating) stops it and waits
+    ``stop_time`` too, whatever the automaton's shape: :meth:`must_stop` is the one place
+    that decides a stop. Uncontrollable events (``DONE`` when a motion finishes, ``BUMP``
+    from an emergency exit) step the same automaton.
 
     Parameters
     ----------
@@ -41,11 +45,19 @@ class Controller:
     bindings : mapping
         Command name -> (driver action, direction), as the model's robot declares them
         (:meth:`des_robot.core.robot.Robot.actions`).
+    rates : mapping, optional
+        Command name -> the speed it moves at (m/s or rad/s), for the commands bound at a
+        speed level (:meth:`des_robot.core.robot.Robot.rates`); the others move at the
+        driver's full speed.
+    stop_before_change : bool
+        Whether the robot comes to rest (``stop_time``) before any change of motion.
     """
 
     def __init__(self, env: simpy.Environment, automaton: Automaton, driver: Driver,
                  timing: Timing, trace: Trace,
-                 bindings: Mapping[str, tuple[str, int]]) -> None:
+                 bindings: Mapping[str, tuple[str, int]], *,
+                 rates: Mapping[str, float] | None = None,
+                 stop_before_change: bool = False) -> None:
         missing = sorted(set(bindings) - set(automaton.events))
         if missing:
             raise ValueError(f"controller bindings name events the automaton lacks: {missing!r}")
@@ -60,6 +72,11 @@ class Controller:
         self.timing = timing
         self.trace = trace
         self.bindings = dict(bindings)
+        self.rates = dict(rates or {})
+        self.stop_before_change = stop_before_change
+        self.motion: tuple[str, int] | None = None
+        """The (action, direction) of the motion the controller last started (``None``: at
+        rest, as far as it knows; the driver says whether that motion still goes on)."""
         self.state = automaton.initial
         """The current state of the automaton."""
         self.mover: str | None = None
@@ -103,13 +120,34 @@ class Controller:
         return action in ("go", "turn") and target != self.state and \
             self.aut.next_state(target, name) not in (None, target)
 
+    def changes_motion(self, name: str) -> bool:
+        """Whether motion command ``name`` changes the motion the robot is making now.
+
+        A change is another direction or another kind (translating, turning); a new speed
+        level of the same motion is not. At rest nothing changes.
+        """
+        motion = self.bindings.get(name, ("none", 0))
+        if motion[0] not in ("go", "turn") or self.motion is None:
+            return False
+        return motion != self.motion and self.driver.moving
+
+    def must_stop(self, name: str, target: str) -> bool:
+        """Whether executing motion command ``name`` (into ``target``) first stops the robot.
+
+        The automaton routes it through a rest state (:meth:`stops_first`), or the drive
+        declares ``stop_before_change`` and the command changes the robot's motion
+        (:meth:`changes_motion`).
+        """
+        return self.stops_first(name, target) or (
+            self.stop_before_change and self.changes_motion(name))
+
     def waits(self, msg: CommandMsg) -> bool:
         """Whether executing ``msg`` takes simulated time (a stop first, or a start time)."""
         target = self.aut.next_state(self.state, msg.command.name)
         if target is None:
             return False
         action = self.bindings.get(msg.command.name, ("none", 0))[0]
-        return self.stops_first(msg.command.name, target) or (
+        return self.must_stop(msg.command.name, target) or (
             action in ("go", "turn") and self.timing.start_time > 0)
 
     def execute_now(self, msg: CommandMsg, reply: Callable[[tuple[str, Any]], None]) -> bool:
@@ -132,11 +170,13 @@ class Controller:
         if target is None:
             return self._refuse(msg, reply)
         self.executed += 1
-        if self.stops_first(cmd.name, target):
-            # the automaton stops first (e.g. FORWARD --GO-BKWD--> IDLE): stop, wait, go on
-            self.driver.stop()
-            self.mover = None
-            self._set(target, cmd.name)
+        if self.must_stop(cmd.name, target):
+            # stop, wait, go on: the automaton stops first (e.g. FORWARD --GO-BKWD--> IDLE:
+            # the state becomes the rest state), or the drive must (the state stays)
+            rest = self.stops_first(cmd.name, target)
+            self._halt()
+            if rest:
+                self._set(target, cmd.name)
             at = self.state
             yield self.env.timeout(self.timing.stop_time)
             later = self._still(msg, at, reply)
@@ -183,20 +223,27 @@ class Controller:
             self.mover = msg.sender.name
             self._drive(action, direction, cmd)
         elif action == "stop":
-            self.driver.stop()
-            self.mover = None
+            self._halt()
         elif action == "position":
             reply(("position", (self.driver.get_position(), self.env.now)))
         elif action == "sonar":
             reply(("sonar", self.driver.read_sonars()))
         self._set(target, cmd.name)
 
+    def _halt(self) -> None:
+        """Stop the driver: the robot is at rest and nobody moves it."""
+        self.driver.stop()
+        self.mover = None
+        self.motion = None
+
     def _drive(self, action: str, direction: int, cmd: Command) -> None:
         amount = cmd.si or 0.0
+        rate = self.rates.get(cmd.name)
+        self.motion = (action, direction)
         if action == "go":
-            self.driver.go(amount, direction)
+            self.driver.go(amount, direction, rate)
         else:
-            self.driver.turn(amount, direction)
+            self.driver.turn(amount, direction, rate)
 
     def emergency(self, source: str, cmd: Command | None, event: str) -> None:
         """An emergency exit: stop now and step ``event`` (e.g. ``BUMP``), bypassing the server.
@@ -206,5 +253,5 @@ class Controller:
         """
         self.trace.emit(self.env.now, kinds.EMERGENCY, source=source,
                         command=cmd.name if cmd is not None else None)
-        self.driver.stop()
+        self._halt()
         self.event(event)

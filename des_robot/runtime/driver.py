@@ -32,11 +32,21 @@ class Driver(Protocol):
     call, as the LABMATE's ``GO-FRWD 0`` does. A real driver would wrap the LABMATE library.
     """
 
-    def go(self, distance: float, direction: int) -> None:
-        """Start moving ``direction`` (+1 forward, -1 backward) for ``distance`` (0: on)."""
+    def go(self, distance: float, direction: int, speed: float | None = None) -> None:
+        """Start moving ``direction`` (+1 forward, -1 backward) for ``distance`` (0: on).
 
-    def turn(self, angle: float, direction: int) -> None:
-        """Start turning in place by ``angle`` (> 0) to the left (+1) or right (-1)."""
+        At ``speed`` (m/s, a declared speed level), or the drive's full speed (``None``).
+        """
+
+    def turn(self, angle: float, direction: int, rate: float | None = None) -> None:
+        """Start turning in place by ``angle`` (> 0) to the left (+1) or right (-1).
+
+        At ``rate`` (rad/s, a declared level), or the drive's full turn rate (``None``).
+        """
+
+    @property
+    def moving(self) -> bool:
+        """Whether the robot is moving (as far as the driver knows)."""
 
     def stop(self) -> None:
         """Stop at once (the controller accounts for the stopping time)."""
@@ -46,6 +56,13 @@ class Driver(Protocol):
 
     def get_position(self) -> Pose:
         """The current pose."""
+
+
+def _positive(name: str, value: float) -> float:
+    """``value`` as a float, if it is a finite number > 0 (a speed); else a ValueError."""
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return float(value)
 
 
 @dataclass(frozen=True)
@@ -117,21 +134,29 @@ class SimulatedDrive:
         self._remaining = math.inf
 
     # -- the driver interface ----------------------------------------------------------
-    def go(self, distance: float, direction: int) -> None:
-        """Start translating; ``distance`` 0 means until the next command."""
+    def go(self, distance: float, direction: int, speed: float | None = None) -> None:
+        """Start translating; ``distance`` 0 means until the next command.
+
+        At ``speed`` (m/s, > 0), or ``v_r`` when ``None``.
+        """
         if distance < 0:
             raise ValueError(f"distance must be >= 0, got {distance}")
-        motion = Motion.translate(direction * self.v_r)
+        v = self.v_r if speed is None else _positive("speed", speed)
+        motion = Motion.translate(direction * v)
         if distance == 0 and self._remaining == math.inf and self.segment.motion == motion:
             return  # already moving this way until the next command: nothing changes
-        dur = math.inf if distance == 0 else distance / self.v_r
+        dur = math.inf if distance == 0 else distance / v
         self._start(motion, dur)
 
-    def turn(self, angle: float, direction: int) -> None:
-        """Start rotating in place by ``angle`` radians (> 0), left for +1."""
+    def turn(self, angle: float, direction: int, rate: float | None = None) -> None:
+        """Start rotating in place by ``angle`` radians (> 0), left for +1.
+
+        At ``rate`` (rad/s, > 0), or ``w_r`` when ``None``.
+        """
         if angle <= 0:
             raise ValueError(f"angle must be > 0, got {angle}")
-        self._start(Motion.rotate(direction * self.w_r), angle / self.w_r)
+        w = self.w_r if rate is None else _positive("rate", rate)
+        self._start(Motion.rotate(direction * w), angle / w)
 
     def stop(self) -> None:
         """Stop where the robot is now (nothing changes if it is already at rest)."""
