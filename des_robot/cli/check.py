@@ -7,7 +7,8 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error, format_table
-from des_robot.core.loader import load_checks
+from des_robot.core.loader import checks_in, load_file
+from des_robot.core.model import Model, collect
 from des_robot.errors import ModelLoadError
 
 __all__ = ["model_files", "register"]
@@ -41,9 +42,12 @@ def _cmd_check(args: argparse.Namespace) -> int:
     try:
         paths = model_files(args.model)
         found = []
+        models: list[Model] = []
         for path in paths:
             try:
-                found += load_checks(path)
+                module = load_file(path)
+                found += checks_in(module, path)
+                models += collect(vars(module))[0]
             except ModelLoadError as exc:
                 # a folder may hold helpers that declare nothing; a broken file is an error
                 if len(paths) == 1 or "nothing to check" not in str(exc):
@@ -62,6 +66,11 @@ def _cmd_check(args: argparse.Namespace) -> int:
              "" if r.passed else r.detail) for r in results]
     print(format_table(("object", "check", "result", "witness / reason"), rows))
     failed = sum(not r.passed for r in results)
+    for m in models:
+        if m.robot is not None:
+            print(f"\nrobot {m.robot.name} (model {m.name}):")
+            for part, text in m.robot.describe():
+                print(f"  {part:8} {text}")
     print(f"\n{len(results) - failed} of {len(results)} checks passed")
     return EXIT_FAILED if failed else EXIT_OK
 

@@ -13,7 +13,7 @@ from des_robot.core.check import Check, valid
 from des_robot.core.model import Model, collect
 from des_robot.errors import DesRobotError, ModelLoadError, StopSignal, one_line
 
-__all__ = ["load_checks", "load_file", "load_model"]
+__all__ = ["checks_in", "load_checks", "load_file", "load_model"]
 
 _COUNTER = itertools.count()
 
@@ -98,7 +98,12 @@ def load_checks(path: str | Path) -> list[Check]:
     ModelLoadError
         If the file cannot be loaded or declares nothing to check.
     """
-    models, loose, checks = collect(vars(load_file(path)))
+    return checks_in(load_file(path), path)
+
+
+def checks_in(module: ModuleType, path: str | Path) -> list[Check]:
+    """Every check a loaded file (``module``, from ``path``) declares: see :func:`load_checks`."""
+    models, loose, checks = collect(vars(module))
     out: list[Check] = []
     for m in models:
         out += m.all_checks()

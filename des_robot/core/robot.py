@@ -759,6 +759,62 @@ speed level (Drive.speeds) 'slw' must be one of ['slow']
         return {cmd: drive.rate(ACTIONS[self.bindings[cmd]][0], level)
                 for cmd, level in self.levels.items()}
 
+    def describe(self) -> list[tuple[str, str]]:
+        """The robot in a few ``(part, text)`` lines, as ``des-robot check`` prints it.
+
+        Examples
+        --------
+        >>> r = Robot("cube", body=Body.rectangle(0.4, 0.3),
+        ...           drive=Drive("synchro", speed=0.5, turn_rate=1.0, stop_time=0.2,
+        ...                       speeds={"slow": 0.1}, stop_before_change=True),
+        ...           sonar=SonarRing(poses=[(0.2, 0.1, 0.3), (0.2, -0.1, -0.3)]),
+        ...           bindings={"CREEP": "forward@slow"})
+        >>> for part, text in r.describe():
+        ...     print(f"{part:8} {text}")
+        body     0.4 x 0.3 m, 4 corners
+        drive    synchro, 0.5 m/s, 1 rad/s; stop 0.2 s before any change of motion (the \
+drive's declaration); start 0 s
+        levels   speeds slow 0.1 m/s
+        sonar    2 transducers at their own poses (x m, y m, heading deg): (0.2, 0.1, 17.2), \
+(0.2, -0.1, -17.2); cone 11 deg, 0.15-10.7 m, 1 firing group(s)
+        bumpers  front, back -> BUMP
+        bindings CREEP forward@slow
+        """
+        out: list[tuple[str, str]] = []
+        if self.body is not None:
+            b = self.body
+            out.append(("body", f"{b.length:.4g} x {b.width:.4g} m, {len(b.polygon)} corners"))
+        d = self.drive
+        if d is not None:
+            stop = ("before any change of motion (the drive's declaration)"
+                    if d.stop_before_change else
+                    "where the automaton routes a change of motion through its rest state")
+            track = "" if d.track is None else f", track {d.track:g} m"
+            out.append(("drive", f"{d.kind}, {d.speed:g} m/s, {d.turn_rate:.4g} rad/s{track}; "
+                                 f"stop {d.stop_time:g} s {stop}; start {d.start_time:g} s"))
+            levels = [f"speeds {k} {v:g} m/s" for k, v in d.speeds.items()]
+            levels += [f"turn_rates {k} {v:.4g} rad/s" for k, v in d.turn_rates.items()]
+            if levels:
+                out.append(("levels", ", ".join(levels)))
+        s = self.sonar
+        if s is not None:
+            if s.poses is not None:
+                where = "at their own poses (x m, y m, heading deg): " + ", ".join(
+                    f"({x:.4g}, {y:.4g}, {math.degrees(h):.1f})" for x, y, h in s.poses)
+            else:
+                axes = ("evenly spaced from " + f"{math.degrees(s.first_angle):.4g} deg"
+                        if s.even else "on axes (deg) " + ", ".join(
+                            f"{math.degrees(a):.4g}" for a in s.axes))
+                where = f"radial on a circle of {s.mount_radius:g} m, {axes}"
+            out.append(("sonar", f"{s.n} transducers {where}; cone "
+                                 f"{math.degrees(s.theta):.4g} deg, {s.y_min:g}-{s.y_max:g} m, "
+                                 f"{s.firing_groups} firing group(s)"))
+        out.append(("bumpers", f"{', '.join(str(x) for x in self.bumpers.sides) or 'none'} -> "
+                               f"{self.bumpers.event}"))
+        out.append(("bindings", ", ".join(f"{c} {self.binding(c)}" for c in self.bindings)
+                    or "none"))
+        return out
+
     def binding(self, command: str) -> str | None:
         """The binding of ``command`` as declared (``"forward@slow"``), or ``None``."""
         action = self.bindings.get(command)
