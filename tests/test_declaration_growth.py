@@ -85,7 +85,10 @@ def sender(plan):
     return process
 
 
-def simulate(model, plan, until, *, start=Pose(10.0, 10.0, 0.0), world=ROOM):
+START = Pose(10.0, 10.0, 0.0)
+
+
+def simulate(model, plan, until, *, start=START, world=ROOM):
     client = ClientDef(ClientSpec("c", ClientKind.GENERAL_CONTROLLER, 5), sender(plan))
     sim = Simulation(model, world, start, [client],
                      options=RunOptions(record_scans=False, stuck=None))
@@ -100,12 +103,15 @@ def motions(sim):
 # -- per-transducer poses -------------------------------------------------------------------
 def test_poses_are_the_mounts_and_the_headings_the_axes():
     ring = SonarRing(poses=FAN)
-    assert ring.n == 3 and not ring.even and not ring.radial
+    assert ring.n == 3
+    assert not ring.even
+    assert not ring.radial
     assert ring.mounts == FAN
     assert ring.axes == (1.0, 0.0, -1.0)
     assert ring.reach == pytest.approx(math.hypot(0.4, 0.25))
     radial = SonarRing(n=4, mount_radius=0.2)
-    assert radial.radial and radial.reach == 0.2
+    assert radial.radial
+    assert radial.reach == 0.2
 
 
 @pytest.mark.parametrize(("kwargs", "problems"), [
