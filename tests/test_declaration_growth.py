@@ -341,3 +341,13 @@ def test_check_names_a_bad_pose_in_one_line(tmp_path, capsys):
     assert_one_line_error(capsys.readouterr().err,
                           r"labmate\.py:\d+: .*SonarRing\.poses\[1\] must be an \(x, y, "
                           r"heading\) triple")
+
+
+def test_the_docs_front_fan_runs():
+    docs = (ROOT / "docs" / "robots.md").read_text(encoding="utf-8")
+    (fan,) = re.findall(r"```py\n(.*?)```", docs, re.S)
+    space: dict = {}
+    exec(compile(fan, "robots.md", "exec"), space)
+    ring = space["agv"].sonar
+    assert ring.n == 5
+    assert ring.mounts[0] == (0.4, 0.25, math.radians(60))

@@ -239,11 +239,14 @@ class Controller:
     def _drive(self, action: str, direction: int, cmd: Command) -> None:
         amount = cmd.si or 0.0
         rate = self.rates.get(cmd.name)
+        # a full-speed motion is the two-argument call every driver knows (one written
+        # before speed levels too); a level's speed is the third
+        level = () if rate is None else (rate,)
         self.motion = (action, direction)
         if action == "go":
-            self.driver.go(amount, direction, rate)
+            self.driver.go(amount, direction, *level)
         else:
-            self.driver.turn(amount, direction, rate)
+            self.driver.turn(amount, direction, *level)
 
     def emergency(self, source: str, cmd: Command | None, event: str) -> None:
         """An emergency exit: stop now and step ``event`` (e.g. ``BUMP``), bypassing the server.
