@@ -79,7 +79,7 @@ _RENAMED: dict[str, dict[str, str]] = {
 def _declaration(cls: type[_T]) -> type[_T]:
     """Make unknown keyword fields a :class:`DeclarationError` that suggests the right name."""
     init = cls.__init__
-    names = [f.name for f in fields(cls)]  # type: ignore[arg-type]
+    names = [f.name for f in fields(cls) if f.init]  # type: ignore[arg-type]
     renamed = _RENAMED.get(cls.__name__, {})
 
     @functools.wraps(init)
@@ -96,6 +96,25 @@ def _declaration(cls: type[_T]) -> type[_T]:
 
     cls.__init__ = checked  # type: ignore[method-assign]
     return cls
+
+
+_ON_BODY = 1e-3
+"""How far (m) a declared transducer pose may stand outside the body (rounding of a face)."""
+
+
+def _outside(polygon: Sequence[tuple[float, float]], x: float, y: float) -> float:
+    """How far ``(x, y)`` is outside the convex counter-clockwise ``polygon`` (0 if inside).
+
+    The largest signed distance to an edge's line: 0 on or inside, and a lower bound of the
+    distance to the polygon outside it.
+    """
+    worst = 0.0
+    n = len(polygon)
+    for i in range(n):
+        (ax, ay), (bx, by) = polygon[i], polygon[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        worst = max(worst, ((x - ax) * ey - (y - ay) * ex) / math.hypot(ex, ey))
+    return worst
 
 
 def _number(value: Any) -> bool:
@@ -232,9 +251,31 @@ class Drive:
         Dead time before a new motion starts moving (s), >= 0.
     track : float, optional
         Distance between the wheels (m), > 0; required for a differential drive.
+    speeds : mapping level -> float, optional
+        Named linear speeds (m/s, > 0) besides ``speed``, e.g. ``{"slow": 0.15}``: a command
+        bound to ``"forward@slow"`` (see :class:`Robot`) moves at that speed.
+    turn_rates : mapping level -> float, optional
+        Named turn rates (rad/s, > 0) besides ``turn_rate``, for ``"turn-left@slow"``.
+    stop_before_change : bool
+        Whether the drive must come to rest, taking ``stop_time``, before any change of
+        motion (of direction, or from translating to turning), whatever the automaton's
+        shape. ``False`` (the default): ``stop_time`` is taken only where the automaton
+        routes a change of motion through its rest state, as the LABMATE's does.
 
     Speeds are reached at once: accelerations are not modelled, the dead times
     ``stop_time`` and ``start_time`` stand for them.
+
+    Examples
+    --------
+    >>> d = Drive("differential", speed=0.5, turn_rate=1.0, track=0.4,
+    ...           speeds={"slow": 0.15}, turn_rates={"slow": 0.4})
+    >>> d.speeds["slow"], d.turn_rates["slow"], d.stop_before_change
+    (0.15, 0.4, False)
+    >>> Drive("synchro", speed=0.5, turn_rate=1.0, speeds={"slow": -1})
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.DeclarationError: invalid declaration in 'Drive': Drive.speeds['slow'] \
+must be > 0 m/s, got -1
     """
 
     kind: str
@@ -249,9 +290,33 @@ class Drive:
     """Seconds before a new motion starts moving."""
     track: float | None = None
     """Wheel separation of a differential drive (m)."""
+    speeds: Mapping[str, float] = field(default_factory=dict)
+    """Named linear speeds (m/s), e.g. ``{"slow": 0.15}``."""
+    turn_rates: Mapping[str, float] = field(default_factory=dict)
+    """Named turn rates (rad/s), e.g. ``{"slow": 0.4}``."""
+    stop_before_change: bool = False
+    """Whether the drive comes to rest (``stop_time``) before any change of motion."""
 
     def __post_init__(self) -> None:
         problems: list[str] = []
+        for name, unit in (("speeds", "m/s"), ("turn_rates", "rad/s")):
+            levels = getattr(self, name)
+            if not isinstance(levels, Mapping):
+                problems.append(f"Drive.{name} must map level names to {unit}, got "
+                                f"{levels!r}")
+                object.__setattr__(self, name, {})
+                continue
+            object.__setattr__(self, name, dict(levels))
+            for level, v in levels.items():
+                if not isinstance(level, str) or not level or "@" in level:
+                    problems.append(f"Drive.{name}: a level name must be a non-empty string "
+                                    f"without '@', got {level!r}")
+                else:
+                    _need(problems, "Drive", f"{name}[{level!r}]", v, lambda x: x > 0,
+                          f"> 0 {unit}")
+        if not isinstance(self.stop_before_change, bool):
+            problems.append(f"Drive.stop_before_change must be True or False, got "
+                            f"{self.stop_before_change!r}")
         if self.kind not in DRIVE_KINDS:
             problems.append(one_of("Drive.kind", self.kind, DRIVE_KINDS))
         _need(problems, "Drive", "speed", self.speed, lambda x: x > 0, "> 0 m/s")
@@ -264,20 +329,53 @@ class Drive:
             if self.track is None:
                 problems.append("Drive.track (the wheel separation, m) is required for a "
                                 "differential drive")
-            elif self.turn_rate > 2 * self.speed / self.track + 1e-12:
-                problems.append(f"Drive.turn_rate {self.turn_rate!r} rad/s exceeds what the "
-                                f"wheels allow, 2 speed / track = "
-                                f"{2 * self.speed / self.track:.4g} rad/s")
+            else:
+                wheels = max([self.speed, *(v for v in self.speeds.values() if _number(v))])
+                bound = 2 * wheels / self.track
+                rates = {"turn_rate": self.turn_rate, **{
+                    f"turn_rates[{k!r}]": v for k, v in self.turn_rates.items() if _number(v)}}
+                for name, w in rates.items():
+                    if w > bound + 1e-12:
+                        problems.append(f"Drive.{name} {w!r} rad/s exceeds what the wheels "
+                                        f"allow, 2 speed / track = {bound:.4g} rad/s")
         if problems:
             raise DeclarationError(problems, subject="Drive")
+
+    def rate(self, kind: str, level: str | None = None) -> float:
+        """The speed of a motion: ``kind`` ``"go"`` (m/s) or ``"turn"`` (rad/s), at ``level``.
+
+        ``level`` ``None`` is the full ``speed`` or ``turn_rate``.
+
+        Raises
+        ------
+        ValueError
+            If ``level`` is not one the drive declares for ``kind``.
+
+        Examples
+        --------
+        >>> Drive("synchro", speed=0.5, turn_rate=1.0, speeds={"slow": 0.1}).rate("go", "slow")
+        0.1
+        """
+        top, levels = ((self.speed, self.speeds) if kind == "go"
+                       else (self.turn_rate, self.turn_rates))
+        if level is None:
+            return top
+        if level not in levels:
+            field_name = "speeds" if kind == "go" else "turn_rates"
+            raise ValueError(one_of(f"speed level (Drive.{field_name})", level, levels))
+        return levels[level]
 
 
 @_declaration
 @dataclass(frozen=True)
 class SonarRing:
-    """The range sensors: ``n`` transducers on a circle, each pointing radially outward.
+    """The range sensors: ``n`` transducers, each at its own pose, or on a circle pointing out.
 
-    Transducer ``i`` points at ``angles[i]`` from the heading, counter-clockwise: either the
+    Transducer ``i`` sits at ``poses[i] = (x, y, heading)`` in the robot's frame (m, m, rad:
+    x forward, y to the left, the heading counter-clockwise from the robot's): its cone's
+    apex is the point and its axis the heading, so a fan can sit on a rectangle's front face.
+    Without ``poses``, the shorthands put every transducer on the circle of
+    ``mount_radius`` pointing radially outward at ``angles[i]`` from the heading: either the
     ``angles`` given, or ``first_angle + i * spacing`` (``spacing`` defaults to an even ring,
     ``2 pi / n``). Each returns the distance to the nearest obstacle in its cone of
     half-angle ``theta``, clipped to ``[y_min, y_max]``. The ring fires in
@@ -291,8 +389,11 @@ class SonarRing:
 
     Parameters
     ----------
-    n : int
-        Number of transducers, >= 1.
+    n : int, optional
+        Number of transducers, >= 1; by default the number of ``poses`` (required without).
+    poses : sequence of (x, y, heading), optional
+        Every transducer's pose in the robot's frame; excludes ``angles``, ``first_angle``,
+        ``spacing`` and ``mount_radius``.
     first_angle : float
         Axis of transducer 0 from the heading (rad).
     spacing : float, optional
@@ -309,10 +410,23 @@ class SonarRing:
         Groups fired one after another; must divide ``n``.
     speed_of_sound : float
         m/s, > 0.
+
+    Examples
+    --------
+    >>> fan = SonarRing(poses=[(0.4, 0.1, 0.35), (0.4, 0.0, 0.0), (0.4, -0.1, -0.35)])
+    >>> fan.n, fan.axes, fan.even
+    (3, (0.35, 0.0, -0.35), False)
+    >>> SonarRing(poses=[(0.4, 0.0, 0.0)], mount_radius=0.2)
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.DeclarationError: invalid declaration in 'SonarRing': SonarRing: give \
+either poses or mount_radius, not both (poses place every transducer)
     """
 
-    n: int
+    n: int = None  # type: ignore[assignment]  # the number of poses, when not given
     """Number of transducers."""
+    poses: tuple[tuple[float, float, float], ...] | None = None
+    """Every transducer's ``(x, y, heading)`` in the robot's frame, or ``None`` (a shorthand)."""
     first_angle: float = 0.0
     """Axis of transducer 0 from the heading (rad)."""
     spacing: float | None = None
@@ -334,11 +448,19 @@ class SonarRing:
 
     def __post_init__(self) -> None:
         problems: list[str] = []
+        if self.poses is not None:
+            self._check_poses(problems)
         n = self.n
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        if n is None and self.poses is None:
+            problems.append("SonarRing.n (the number of transducers) is required unless poses "
+                            "are given")
+            n = 0
+        elif isinstance(n, bool) or not isinstance(n, int) or n < 1:
             problems.append(f"SonarRing.n must be a whole number >= 1, got {n!r}")
             n = 0
-        if self.angles is not None:
+        if self.poses is not None:
+            pass  # checked above; the shorthands' fields are excluded there
+        elif self.angles is not None:
             if self.spacing is not None or self.first_angle != 0.0:
                 problems.append("SonarRing: give either angles or first_angle/spacing, not "
                                 "both")
@@ -375,14 +497,70 @@ class SonarRing:
         if problems:
             raise DeclarationError(problems, subject="SonarRing")
 
+    def _check_poses(self, problems: list[str]) -> None:
+        """Check ``poses`` (and what it excludes); set ``n`` from it when not given."""
+        for name, given in (("angles", self.angles is not None),
+                            ("first_angle", self.first_angle != 0.0),
+                            ("spacing", self.spacing is not None),
+                            ("mount_radius", self.mount_radius != 0.0)):
+            if given:
+                problems.append(f"SonarRing: give either poses or {name}, not both (poses "
+                                f"place every transducer)")
+        p = self.poses
+        if isinstance(p, str | bytes) or not isinstance(p, Sequence) or not p:
+            problems.append(f"SonarRing.poses must be a non-empty sequence of (x, y, heading) "
+                            f"triples (m, m, rad), got {p!r}")
+            object.__setattr__(self, "poses", None)
+            return
+        bad = [i for i, q in enumerate(p) if isinstance(q, str | bytes) or not (
+            isinstance(q, Sequence) and len(q) == 3 and all(map(_number, q)))]
+        for i in bad:
+            problems.append(f"SonarRing.poses[{i}] must be an (x, y, heading) triple of finite "
+                            f"numbers (m, m, rad), got {p[i]!r}")
+        if bad:
+            object.__setattr__(self, "poses", None)
+            if self.n is None:
+                object.__setattr__(self, "n", len(p))
+            return
+        object.__setattr__(self, "poses", tuple((float(x), float(y), float(h))
+                                                for x, y, h in p))
+        if self.n is None:
+            object.__setattr__(self, "n", len(p))
+        elif _number(self.n) and self.n != len(p):
+            problems.append(f"SonarRing.poses has {len(p)} poses for n={self.n!r}")
+
     @property
     def even(self) -> bool:
         """Whether the transducers are evenly spaced round the whole circle."""
-        return self.angles is None and self.spacing is None
+        return self.angles is None and self.spacing is None and self.poses is None
+
+    @property
+    def radial(self) -> bool:
+        """Whether every transducer sits on the mount circle pointing outward (no ``poses``)."""
+        return self.poses is None
+
+    @property
+    def reach(self) -> float:
+        """The farthest transducer's distance from the robot's centre (m).
+
+        ``mount_radius`` for a radial ring; with ``poses``, the farthest mount point's. A
+        cone's apex is never farther than this from the centre, so ``reach + y_max`` bounds
+        what the ring can see.
+
+        Examples
+        --------
+        >>> SonarRing(poses=[(0.3, 0.4, 0.0), (0.1, 0.0, 0.0)]).reach
+        0.5
+        """
+        if self.poses is None:
+            return self.mount_radius
+        return max(math.hypot(x, y) for x, y, _ in self.poses)
 
     @property
     def axes(self) -> tuple[float, ...]:
-        """Every transducer's axis from the heading (rad)."""
+        """Every transducer's axis from the heading (rad): its heading."""
+        if self.poses is not None:
+            return tuple(h for _, _, h in self.poses)
         if self.angles is not None:
             return self.angles
         step = 2 * math.pi / self.n if self.spacing is None else self.spacing
@@ -392,13 +570,16 @@ class SonarRing:
     def mounts(self) -> tuple[tuple[float, float, float], ...]:
         """Every transducer's ``(x, y, heading)`` in the robot's frame (m, m, rad).
 
-        Each sits on the mount circle on its own axis, pointing radially outward.
+        The declared ``poses``; for a shorthand ring, each sits on the mount circle on its
+        own axis, pointing radially outward.
 
         Examples
         --------
         >>> [tuple(round(v, 3) for v in m) for m in SonarRing(n=4, mount_radius=0.2).mounts][:2]
         [(0.2, 0.0, 0.0), (0.0, 0.2, 1.571)]
         """
+        if self.poses is not None:
+            return self.poses
         r = self.mount_radius
         return tuple((r * math.cos(a), r * math.sin(a), a) for a in self.axes)
 
@@ -478,7 +659,10 @@ class Robot:
         Contact switches.
     bindings : mapping command -> action
         Each command's drive action, one of :data:`ACTIONS` (``"forward"``, ``"turn-left"``,
-        ...); a command with no binding changes the automaton's state only.
+        ...); a command with no binding changes the automaton's state only. A motion may
+        name one of the drive's speed levels after an ``@``: ``"forward@slow"`` moves at
+        ``Drive.speeds["slow"]``, ``"turn-left@slow"`` at ``Drive.turn_rates["slow"]``
+        (kept apart in :attr:`levels`; :attr:`bindings` then holds the action alone).
     done_event : str, optional
         The uncontrollable event stepped when a bounded motion finishes (``DONE``).
     """
@@ -490,6 +674,8 @@ class Robot:
     bumpers: Bumpers = field(default_factory=Bumpers)
     bindings: Mapping[str, str] = field(default_factory=dict)
     done_event: str | None = "DONE"
+    levels: Mapping[str, str] = field(init=False, default_factory=dict)
+    """Command -> the speed level its binding names (``"CREEP": "slow"``), if any."""
 
     def __post_init__(self) -> None:
         problems: list[str] = []
@@ -506,16 +692,40 @@ class Robot:
             problems.append(f"Robot.drive must be a Drive, got {self.drive!r}")
         if self.sonar is not None and not isinstance(self.sonar, SonarRing):
             problems.append(f"Robot.sonar must be a SonarRing, got {self.sonar!r}")
+        elif self.sonar is not None and self.sonar.poses is not None and \
+                isinstance(self.body, Body):
+            for i, (x, y, _) in enumerate(self.sonar.poses):
+                out = _outside(self.body.polygon, x, y)
+                if out > _ON_BODY:
+                    problems.append(f"Robot.sonar.poses[{i}] ({x:g}, {y:g}) is {out:.3g} m "
+                                    f"outside the body; a transducer sits on or inside it")
         if not isinstance(self.bumpers, Bumpers):
             problems.append(f"Robot.bumpers must be Bumpers, got {self.bumpers!r}")
         if not isinstance(self.bindings, Mapping):
             problems.append(f"Robot.bindings must map command names to actions, got "
                             f"{self.bindings!r}")
         else:
-            object.__setattr__(self, "bindings", dict(self.bindings))
-            for cmd, action in self.bindings.items():
+            bindings, levels = {}, {}
+            for cmd, binding in self.bindings.items():
+                action, level = (binding.split("@", 1) if isinstance(binding, str)
+                                 and "@" in binding else (binding, None))
+                bindings[cmd] = action
                 if action not in ACTIONS:
                     problems.append(one_of(f"Robot.bindings[{cmd!r}]: action", action, ACTIONS))
+                elif level is not None:
+                    kind = ACTIONS[action][0]
+                    if kind not in ("go", "turn"):
+                        problems.append(f"Robot.bindings[{cmd!r}]: {binding!r}: only a motion "
+                                        f"(forward, backward, turn-left, turn-right) takes a "
+                                        f"speed level")
+                    elif isinstance(self.drive, Drive):
+                        try:
+                            self.drive.rate(kind, level)
+                        except ValueError as exc:
+                            problems.append(f"Robot.bindings[{cmd!r}]: {exc}")
+                    levels[cmd] = level
+            object.__setattr__(self, "bindings", bindings)
+            object.__setattr__(self, "levels", levels)
         if problems:
             raise DeclarationError(problems, subject=str(self.name))
 
@@ -523,13 +733,104 @@ class Robot:
         """Command name -> the controller's (action, direction)."""
         return {cmd: ACTIONS[a] for cmd, a in self.bindings.items()}
 
+    def rates(self) -> dict[str, float]:
+        """Command -> the speed it moves at (m/s or rad/s), for the commands bound at a level.
+
+        A motion command not in it moves at the drive's full ``speed`` or ``turn_rate``.
+
+        Examples
+        --------
+        >>> r = Robot("r", body=Body.rectangle(0.4, 0.3),
+        ...           drive=Drive("synchro", speed=0.5, turn_rate=1.0, speeds={"slow": 0.15}),
+        ...           bindings={"GO": "forward", "CREEP": "forward@slow"})
+        >>> r.bindings["CREEP"], r.levels, r.rates()
+        ('forward', {'CREEP': 'slow'}, {'CREEP': 0.15})
+        >>> Robot("r", body=Body.rectangle(0.4, 0.3),
+        ...       drive=Drive("synchro", speed=0.5, turn_rate=1.0, speeds={"slow": 0.15}),
+        ...       bindings={"CREEP": "forward@slw"})
+        Traceback (most recent call last):
+        ...
+        des_robot.errors.DeclarationError: invalid declaration in 'r': Robot.bindings['CREEP']: \
+speed level (Drive.speeds) 'slw' must be one of ['slow']
+        """
+        drive = self.drive
+        if drive is None:  # pragma: no cover - a Robot without a drive is refused
+            return {}
+        return {cmd: drive.rate(ACTIONS[self.bindings[cmd]][0], level)
+                for cmd, level in self.levels.items()}
+
+    def describe(self) -> list[tuple[str, str]]:
+        """The robot in a few ``(part, text)`` lines, as ``des-robot check`` prints it.
+
+        Examples
+        --------
+        >>> r = Robot("cube", body=Body.rectangle(0.4, 0.3),
+        ...           drive=Drive("synchro", speed=0.5, turn_rate=1.0, stop_time=0.2,
+        ...                       speeds={"slow": 0.1}, stop_before_change=True),
+        ...           sonar=SonarRing(poses=[(0.2, 0.1, 0.3), (0.2, -0.1, -0.3)]),
+        ...           bindings={"CREEP": "forward@slow"})
+        >>> for part, text in r.describe():
+        ...     print(f"{part:8} {text}")
+        body     0.4 x 0.3 m, 4 corners
+        drive    synchro, 0.5 m/s, 1 rad/s; stop 0.2 s before any change of motion (the \
+drive's declaration); start 0 s
+        levels   speeds slow 0.1 m/s
+        sonar    2 transducers at their own poses (x m, y m, heading deg): (0.2, 0.1, 17.2), \
+(0.2, -0.1, -17.2); cone 11 deg, 0.15-10.7 m, 1 firing group(s)
+        bumpers  front, back -> BUMP
+        bindings CREEP forward@slow
+        """
+        out: list[tuple[str, str]] = []
+        if self.body is not None:
+            b = self.body
+            out.append(("body", f"{b.length:.4g} x {b.width:.4g} m, {len(b.polygon)} corners"))
+        d = self.drive
+        if d is not None:
+            stop = ("before any change of motion (the drive's declaration)"
+                    if d.stop_before_change else
+                    "where the automaton routes a change of motion through its rest state")
+            track = "" if d.track is None else f", track {d.track:g} m"
+            out.append(("drive", f"{d.kind}, {d.speed:g} m/s, {d.turn_rate:.4g} rad/s{track}; "
+                                 f"stop {d.stop_time:g} s {stop}; start {d.start_time:g} s"))
+            levels = [f"speeds {k} {v:g} m/s" for k, v in d.speeds.items()]
+            levels += [f"turn_rates {k} {v:.4g} rad/s" for k, v in d.turn_rates.items()]
+            if levels:
+                out.append(("levels", ", ".join(levels)))
+        s = self.sonar
+        if s is not None:
+            if s.poses is not None:
+                where = "at their own poses (x m, y m, heading deg): " + ", ".join(
+                    f"({x:.4g}, {y:.4g}, {math.degrees(h):.1f})" for x, y, h in s.poses)
+            else:
+                axes = ("evenly spaced from " + f"{math.degrees(s.first_angle):.4g} deg"
+                        if s.even else "on axes (deg) " + ", ".join(
+                            f"{math.degrees(a):.4g}" for a in s.axes))
+                where = f"radial on a circle of {s.mount_radius:g} m, {axes}"
+            out.append(("sonar", f"{s.n} transducers {where}; cone "
+                                 f"{math.degrees(s.theta):.4g} deg, {s.y_min:g}-{s.y_max:g} m, "
+                                 f"{s.firing_groups} firing group(s)"))
+        out.append(("bumpers", f"{', '.join(str(x) for x in self.bumpers.sides) or 'none'} -> "
+                               f"{self.bumpers.event}"))
+        out.append(("bindings", ", ".join(f"{c} {self.binding(c)}" for c in self.bindings)
+                    or "none"))
+        return out
+
+    def binding(self, command: str) -> str | None:
+        """The binding of ``command`` as declared (``"forward@slow"``), or ``None``."""
+        action = self.bindings.get(command)
+        if action is None:
+            return None
+        level = self.levels.get(command)
+        return action if level is None else f"{action}@{level}"
+
     def command_for(self, action: str) -> str | None:
         """The command this robot binds to drive ``action``, or ``None`` if none is bound.
 
         The inverse of :attr:`bindings`: code that must make the robot do something (stop
         on a bump, ask the position, turn towards a goal) asks the robot for the command's
         name instead of assuming the LABMATE's. Where several commands are bound to one
-        action, the first declared is the one.
+        action, the first declared at full speed is the one (else the first at a speed
+        level).
 
         Raises
         ------
@@ -546,4 +847,5 @@ class Robot:
         """
         if action not in ACTIONS:
             raise ValueError(one_of("action", action, ACTIONS))
-        return next((c for c, a in self.bindings.items() if a == action), None)
+        bound = [c for c, a in self.bindings.items() if a == action]
+        return next((c for c in bound if c not in self.levels), bound[0] if bound else None)
