@@ -296,9 +296,10 @@ def labmate_run(tmp_path: Path, name: str, edit=None) -> bytes:
     if edit is not None:
         text = edit(text)
     (tmp_path / name / "models" / "labmate.py").write_text(text, encoding="utf-8")
+    for part in ("experiment2.py", "experiment1.py", "tuned.py"):  # 2 reads 1's figures
+        (tmp_path / name / "sim" / part).write_text(
+            (ROOT / "sim" / part).read_text(encoding="utf-8"), encoding="utf-8")
     scenario = tmp_path / name / "sim" / "experiment2.py"
-    scenario.write_text((ROOT / "sim" / "experiment2.py").read_text(encoding="utf-8"),
-                        encoding="utf-8")
     out = tmp_path / name / "out"
     assert main(["run", str(scenario), "--seed", "1", "--out", str(out)]) == 0
     return (out / "trace.jsonl").read_bytes()
