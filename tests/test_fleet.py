@@ -230,8 +230,10 @@ def test_the_run_s_seed_draws_the_fleet_s_starts_unless_set(tmp_path):
     assert [m.start for m in pinned.robots] == starts[0]
 
 
-def test_a_motion_stopped_by_a_touch_where_no_bumper_is_ends_as_done(model):
+def test_a_touch_where_no_bumper_is_stops_the_robot_without_done(model):
+    """Issue 21, finding 2: a touch with no bumper is not the normal end of the motion."""
     from des_robot.experiments.recipes import custom
+    from des_robot.geometry.contact import Touch
 
     def turner(ctx):
         msg = ctx.send("TURN-LEFT", 170)
@@ -243,11 +245,15 @@ def test_a_motion_stopped_by_a_touch_where_no_bumper_is_ends_as_done(model):
     def touch():
         yield fleet.env.timeout(1.0)
         assert sim.controller.state == "LEFT"
-        sim.driver.touch("left", "ghost")
+        sim.driver.touch(Touch("left", math.pi / 2), "ghost")
     fleet.env.process(touch())
     fleet.run(3.0)
     (hit,) = [r for r in sim.trace.records if r["kind"] == "collision"]
-    assert (hit["side"], hit["other"]) == ("left", "ghost")
-    # no bumper on the left: no FAULT, and the turn is over (not left running for ever)
-    assert sim.controller.state == "IDLE"
+    assert (hit["side"], hit["bumper"], hit["other"]) == ("left", None, "ghost")
+    # no bumper on the left and the LABMATE declares no touch event: no FAULT, no DONE (the
+    # turn did not run out), the robot at rest and no client's motion held any more
+    assert not [r for r in sim.trace.records if r["kind"] == "broadcast"
+                and r["command"] == "DONE"]
+    assert sim.controller.state == "LEFT"
+    assert sim.controller.mover is None
     assert not sim.driver.moving

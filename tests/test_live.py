@@ -213,7 +213,7 @@ def test_server_process_follows_the_robot_and_ignores_a_stale_done() -> None:
     nav.send(command_msg(ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9),
                          srv.node.setup.model.commands.make("GO-FRWD", 0), env.now, 2))
     env.run(until=0.3)
-    srv.handle(*at(1, wire.Contact(2, "front", 0.8, 5.0, 0.0, None)))
+    srv.handle(*at(1, wire.Contact(2, "front", 0.0, 0.8, 5.0, 0.0, None)))
     assert ctl.state == "FAULT"
     env.run(until=0.4)
     told = [m.message for m in tx.messages(wire.ToClient, 2, 3)]
@@ -261,7 +261,7 @@ ONE_OF_EACH = [wire.Ready(2, "host", 123), wire.Ping(1.5), wire.Pong(1.5), wire.
                wire.Stop(), wire.Records([{"t": 0.0, "kind": "start"}]),
                wire.Bye({"rank": 2, "latency": {}}), wire.Drive(4, "turn", (0.3, -1)),
                wire.Done(4), wire.SegmentMsg(0.1, 0.8, 5.0, 0.0, 0.3, 0.0),
-               wire.ScanMsg(0.25, [1.0] * 24), wire.Contact(4, "front", 0.8, 5.0, 0.0, None),
+               wire.ScanMsg(0.25, [1.0] * 24), wire.Contact(4, "front", 0.0, 0.8, 5.0, 0.0, None),
                wire.ToServer(LockMsg(NAVIGATOR, "steer", True, 0.5)),
                wire.ToClient(Reject(Command("GO-FRWD", 20.0), "FAULT", "not in FAULT")),
                wire.Failed("navigator", "exception", "client 'navigator' raised"),

@@ -42,7 +42,7 @@ def _without_bumpers():
 
 model = _without_bumpers()
 '''
-"""The LABMATE with no bumpers: a touch stops the drive and ends the motion, with no exit."""
+"""The LABMATE with no bumpers: a touch stops the drive and steps nothing (no exit, no DONE)."""
 
 SCENARIO = '''
 from des_robot import Scenario, custom, navigator
@@ -75,9 +75,10 @@ CASES = {
     # the front bumper fires: emergency, FAULT, RESET, again and again against the wall
     "bump": {"model": "labmate", "extra": "", "faults": "", "timing": {}, "until": 12.0,
              "states": 4},
-    # no bumper: the touch ends the motion (DONE), the navigator starts it again
+    # no bumper and no touch event: the touch steps nothing (never DONE: the state stays
+    # FORWARD), and the navigator's next GO-FRWD starts the robot again
     "touch without a bumper": {"model": "nobumpers", "extra": "", "faults": "", "timing": {},
-                               "until": 10.0, "states": 3},
+                               "until": 10.0, "states": 1},
     # a client that raises is isolated, in both, with a client_failed record
     "client raises": {"model": "labmate",
                       "extra": ', custom("crasher", crasher, priority=8)', "faults": "",
@@ -130,6 +131,12 @@ def test_the_simulator_and_a_live_run_give_the_same_records(tmp_path: Path, name
         assert "parity.py:" in failed["message"], "live names the user's file:line too"
     if name == "touch without a bumper":
         assert not [r for r in sim + live if r["kind"] == "emergency"]
+        for recs in (sim, live):
+            hits = [r for r in recs if r["kind"] == "collision"]
+            assert len(hits) >= 2
+            assert all(h["bumper"] is None for h in hits)
+            assert _states(recs) == [("IDLE", "FORWARD", "GO-FRWD")]
+            assert not [r for r in recs if r["kind"] == "broadcast" and r["command"] == "DONE"]
     if name == "stale commands":
         assert not _states(sim)
         assert not _states(live)

@@ -99,7 +99,7 @@ def test_robot_requires_body_and_drive_and_known_actions():
     assert "Robot.drive is missing" in text
     assert "Robot.bindings['GO']: action 'fly' must be one of" in text
     with pytest.raises(DeclarationError, match=r"Bumpers\.sides must be among"):
-        Bumpers(sides=("left",))
+        Bumpers(sides=("top",))  # left and right are sides too now; top is not
 
 
 # -- the LABMATE: one source of robot figures ------------------------------------------------

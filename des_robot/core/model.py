@@ -193,9 +193,11 @@ class Model:
                 problems.append(f"robot.bindings[{cmd!r}] names no command of the model; "
                                 f"commands: {list(self.commands)!r}")
         events = set(self.automaton.events) if isinstance(self.automaton, Automaton) else set()
-        if robot.bumpers.sides and robot.bumpers.event not in events:
-            problems.append(f"robot.bumpers.event {robot.bumpers.event!r} is not an event of "
-                            f"the automaton")
+        bumpers = robot.bumpers
+        if bumpers.sides or bumpers.arcs:
+            problems += self._uncontrollable("robot.bumpers.event", bumpers.event)
+        if robot.touch_event is not None:
+            problems += self._uncontrollable("robot.touch_event", robot.touch_event)
         if robot.done_event is not None and robot.done_event not in events:
             problems.append(f"robot.done_event {robot.done_event!r} is not an event of the "
                             f"automaton")
@@ -208,6 +210,20 @@ class Model:
         elif ring:
             object.__setattr__(self, "parameters", {**self.parameters, **ring})
         return problems
+
+    def _uncontrollable(self, what: str, event: str) -> list[str]:
+        """A problem unless ``event`` is an uncontrollable event of the automaton."""
+        aut = self.automaton
+        if not isinstance(aut, Automaton):
+            return []
+        if event not in aut.events:
+            return [f"{what} {event!r} is not an event of the automaton; events: "
+                    f"{sorted(aut.events)!r}"]
+        if aut.events[event].controllable:
+            return [f"{what} {event!r} must be an uncontrollable event of the automaton "
+                    f"(declare it Event({event!r}, controllable=False)): a contact is not "
+                    f"the controller's to cause or prevent"]
+        return []
 
     def _wiring_problems(self) -> list[str]:
         problems = []

@@ -406,37 +406,102 @@ class SonarRing:
 @_declaration
 @dataclass(frozen=True)
 class Bumpers:
-    """Contact switches: touching an obstacle stops the robot and steps the ``event``.
+    """Contact switches: touching an obstacle there stops the robot and steps the ``event``.
+
+    Where the body touches is found in its own frame (the outline's point nearest what it
+    touches): its side, by the body's extents (a corner counts as front or back), and its
+    bearing from the heading. A bumper covers a whole side, or an arc of bearings.
 
     Parameters
     ----------
-    sides : sequence of {"front", "back"}
-        Where the robot has bumpers; a contact on a side with none still stops the robot
-        (it is stuck) but no event is stepped.
+    sides : sequence of {"front", "back", "left", "right"}
+        The sides with a bumper along their whole length.
+    arcs : mapping name -> (start, end), optional
+        Bumpers on arcs of bearings: each runs counter-clockwise from ``start`` to ``end``
+        (radians in the body frame, 0 straight ahead, within [-2 pi, 2 pi]; ``end`` may be
+        below ``start``, the arc then passing behind, and ``(-pi, pi)`` is all round). A name
+        may not be a side's.
     event : str
         The uncontrollable event of the automaton a bumper hit steps (``BUMP``).
+
+    A touch where no bumper is stops the robot too; what it steps, if anything, is the
+    robot's ``touch_event`` (:class:`Robot`).
+
+    Examples
+    --------
+    >>> b = Bumpers(sides=("front",), arcs={"rear-left": (math.pi / 2, math.pi)})
+    >>> b.hit("front", 0.2), b.hit("left", 2.0), b.hit("right", -1.0)
+    ('front', 'rear-left', None)
     """
 
     sides: tuple[str, ...] = ("front", "back")
     """Sides with a bumper."""
+    arcs: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    """Arc bumpers: name -> (start, end) bearings (rad, counter-clockwise)."""
     event: str = "BUMP"
     """Event stepped on a hit."""
 
     def __post_init__(self) -> None:
         problems: list[str] = []
         sides = self.sides
+        allowed = ("front", "back", "left", "right")
         if isinstance(sides, str) or not isinstance(sides, Sequence):
-            problems.append(f"Bumpers.sides must be a sequence of 'front'/'back', got "
-                            f"{sides!r}")
+            problems.append(f"Bumpers.sides must be a sequence of sides among "
+                            f"{list(allowed)!r}, got {sides!r}")
         else:
             object.__setattr__(self, "sides", tuple(sides))
-            bad = [s for s in sides if s not in ("front", "back")]
+            bad = [s for s in sides if s not in allowed]
             if bad:
-                problems.append(f"Bumpers.sides must be among ['front', 'back'], got {bad!r}")
+                problems.append(f"Bumpers.sides must be among {list(allowed)!r}, got {bad!r}")
+            twice = sorted({s for s in sides if sides.count(s) > 1})
+            if twice:
+                problems.append(f"Bumpers.sides names {twice!r} more than once")
+        arcs = self.arcs
+        if not isinstance(arcs, Mapping):
+            problems.append(f"Bumpers.arcs must map arc names to (start, end) bearings in "
+                            f"radians, got {arcs!r}")
+        else:
+            clean: dict[str, tuple[float, float]] = {}
+            for name, arc in arcs.items():
+                where = f"Bumpers.arcs[{name!r}]"
+                if not isinstance(name, str) or not name:
+                    problems.append(f"Bumpers.arcs: an arc's name must be a non-empty string, "
+                                    f"got {name!r}")
+                    continue
+                if name in allowed:
+                    problems.append(f"{where}: {name!r} is a side's name; name the arc "
+                                    f"otherwise, or list the side in Bumpers.sides")
+                if isinstance(arc, str) or not isinstance(arc, Sequence) or len(arc) != 2 \
+                        or not all(map(_number, arc)):
+                    problems.append(f"{where} must be a (start, end) pair of finite bearings "
+                                    f"in radians, got {arc!r}")
+                    continue
+                start, end = float(arc[0]), float(arc[1])
+                if not all(-2 * math.pi <= x <= 2 * math.pi for x in (start, end)):
+                    problems.append(f"{where}: bearings must be within [-2 pi, 2 pi] radians, "
+                                    f"got {arc!r} (degrees? use math.radians)")
+                elif start == end:
+                    problems.append(f"{where}: start and end are the same bearing "
+                                    f"{start!r}: an empty arc")
+                clean[name] = (start, end)
+            object.__setattr__(self, "arcs", clean)
         if not isinstance(self.event, str) or not self.event:
             problems.append(f"Bumpers.event must be an event name, got {self.event!r}")
         if problems:
             raise DeclarationError(problems, subject="Bumpers")
+
+    def hit(self, side: str, bearing: float) -> str | None:
+        """The bumper a touch at ``side`` and ``bearing`` (rad) presses, or ``None``.
+
+        The first arc (in declaration order) that holds the bearing, else the side if it
+        has a bumper, else ``None`` (the body touched where it has no bumper).
+        """
+        turn = 2 * math.pi
+        for name, (start, end) in self.arcs.items():
+            span = (end - start) % turn or turn  # start == end mod 2 pi: all round
+            if (bearing - start) % turn <= span + 1e-12:
+                return name
+        return side if side in self.sides else None
 
 
 @_declaration
@@ -481,6 +546,10 @@ class Robot:
         ...); a command with no binding changes the automaton's state only.
     done_event : str, optional
         The uncontrollable event stepped when a bounded motion finishes (``DONE``).
+    touch_event : str, optional
+        The uncontrollable event stepped when the body touches something where it has no
+        bumper (the robot stops all the same). Without one (the default) such a touch
+        steps nothing: the automaton stays in its motion state, the robot at rest.
     """
 
     name: str
@@ -490,11 +559,16 @@ class Robot:
     bumpers: Bumpers = field(default_factory=Bumpers)
     bindings: Mapping[str, str] = field(default_factory=dict)
     done_event: str | None = "DONE"
+    touch_event: str | None = None
 
     def __post_init__(self) -> None:
         problems: list[str] = []
         if not isinstance(self.name, str) or not self.name:
             problems.append(f"Robot.name must be a non-empty string, got {self.name!r}")
+        if self.touch_event is not None and (not isinstance(self.touch_event, str)
+                                             or not self.touch_event):
+            problems.append(f"Robot.touch_event must be an event name or None, got "
+                            f"{self.touch_event!r}")
         if self.body is None:
             problems.append("Robot.body is missing (a Body: the outline the simulator sweeps "
                             "and the plots draw)")

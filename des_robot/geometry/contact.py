@@ -1,15 +1,18 @@
-"""Swept regions of the two motion primitives, first-contact times and random free poses.
+"""Swept regions, first-contact times, where a body touches, and random free poses.
 
 :func:`swept` gives a polygon covering every footprint position during a motion, and
 :func:`first_contact` uses it to find the first time the footprint touches an obstacle or a wall:
 a free swept region proves "no contact" at once; otherwise the interval is bisected, so that a
-thin wall can never be jumped over between two events.
+thin wall can never be jumped over between two events. :func:`touch_at` says where, in the
+body's own frame, a body touches something (a wall, an obstacle, another robot), and
+:func:`world_touch` does so against the world: the one rule for every contact of a run.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -32,7 +35,8 @@ from des_robot.geometry.kinematics import (
 if TYPE_CHECKING:
     from des_robot.geometry.world import World
 
-__all__ = ["first_contact", "first_hit", "random_free_poses", "swept"]
+__all__ = ["SIDES", "Touch", "first_contact", "first_hit", "random_free_poses", "side_of",
+           "swept", "touch_at", "world_touch"]
 
 _ARC_STEP = math.radians(5.0)
 
@@ -277,3 +281,115 @@ def first_hit(hits: Callable[[float, float], bool], duration: float, tol: float
         mid = 0.5 * (a + b)
         stack += [(mid, b), (a, mid)]  # earlier half on top: searched first
     return None
+
+
+# -- where a body touches ---------------------------------------------------------------------
+
+SIDES: tuple[str, ...] = ("front", "back", "left", "right")
+"""The four sides of a body, in the order the declarations list them."""
+
+_NEAR = 1e-9
+"""Points of the outline within this distance (m) of the nearest one touch as well (a face
+flat against a wall touches along its length, and at its middle)."""
+
+_CORNER = 1e-6
+"""A point this close (as a share of the half extents) to the corners' diagonal is a corner,
+which counts as front or back."""
+
+
+@dataclass(frozen=True)
+class Touch:
+    """Where a body touches something, in its own frame.
+
+    ``side`` is one of :data:`SIDES`; ``bearing`` is the direction of the contact point
+    from the robot's centre, in radians from the heading, counter-clockwise, in
+    ``(-pi, pi]``; ``x``, ``y`` is the contact point in the world (m).
+    """
+
+    side: str
+    """``front``, ``back``, ``left`` or ``right``, by the body's extents (:func:`side_of`)."""
+    bearing: float
+    """The contact point's bearing in the body frame (rad, counter-clockwise from ahead)."""
+    x: float = 0.0
+    """The contact point in the world (m)."""
+    y: float = 0.0
+
+
+def side_of(body: Body, lx: float, ly: float) -> str:
+    """The side of ``body`` that the point ``(lx, ly)`` of its frame lies on, by its extents.
+
+    The point is measured from the middle of the body's bounding box, each coordinate as a
+    share of the half extent: beyond the corners' diagonal along the heading it is on the
+    front or the back, otherwise on the left or the right. A corner counts as front or back.
+
+    Examples
+    --------
+    >>> b = Body.rectangle(0.8, 0.5)
+    >>> side_of(b, 0.4, 0.1), side_of(b, -0.4, 0.25), side_of(b, 0.1, -0.25)
+    ('front', 'back', 'right')
+    """
+    xs = [p[0] for p in body.polygon]
+    ys = [p[1] for p in body.polygon]
+    cx, cy = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
+    u = (lx - cx) / (body.length / 2)
+    v = (ly - cy) / (body.width / 2)
+    if abs(u) >= abs(v) - _CORNER:
+        return "front" if u >= 0 else "back"
+    return "left" if v > 0 else "right"
+
+
+def touch_at(pose: Pose, body: Body, other: shapely.Geometry) -> Touch:
+    """Where ``body`` at ``pose`` touches ``other`` (a wall, an obstacle, another footprint).
+
+    The contact point is the outline's point nearest ``other``; where a stretch of the
+    outline is as near (a face flat against a wall), the middle of that stretch. It is
+    taken into the body's frame, its side found by the body's extents (:func:`side_of`) and
+    its bearing measured from the heading. The body need not quite touch: the simulator
+    stops it a hair before the contact.
+
+    Examples
+    --------
+    >>> b = Body.rectangle(0.8, 0.5)
+    >>> wall = shapely.LineString([(-5.0, 0.3), (5.0, 0.3)])        # flat against the left
+    >>> t = touch_at(Pose(0.0, 0.0, 0.0), b, wall)
+    >>> t.side, round(t.bearing, 6)
+    ('left', 1.570796)
+    >>> post = shapely.Point(-0.5, -0.3).buffer(0.05)               # off the rear corner
+    >>> touch_at(Pose(0.0, 0.0, 0.0), b, post).side
+    'back'
+    """
+    fp = footprint(pose, body)
+    line = shapely.shortest_line(fp, other)
+    x, y = shapely.get_coordinates(line)[0]
+    d = float(shapely.length(line))
+    near = shapely.line_merge(shapely.intersection(fp.exterior,
+                                                   shapely.buffer(other, d + _NEAR)))
+    parts = [g for g in shapely.get_parts(near) if not g.is_empty]
+    if parts:
+        p0 = shapely.Point(x, y)
+        part = min(parts, key=lambda g: float(shapely.distance(g, p0)))
+        if part.geom_type in ("LineString", "LinearRing") and part.length > 0:
+            x, y = shapely.get_coordinates(part.interpolate(0.5, normalized=True))[0]
+    c, s = math.cos(pose.heading), math.sin(pose.heading)
+    dx, dy = float(x) - pose.x, float(y) - pose.y
+    lx, ly = c * dx + s * dy, -s * dx + c * dy
+    return Touch(side_of(body, lx, ly), math.atan2(ly, lx), float(x), float(y))
+
+
+def world_touch(world: World, pose: Pose, body: Body = LABMATE) -> Touch:
+    """Where ``body`` at ``pose`` touches the world: :func:`touch_at` its nearest walls.
+
+    The walls and obstacle edges nearest the footprint (within a micrometre of the nearest)
+    are what it touches.
+
+    Examples
+    --------
+    >>> from des_robot.geometry.world import World
+    >>> w = World("room", shapely.box(0.0, 0.0, 4.0, 3.0))
+    >>> world_touch(w, Pose(3.6, 1.5, 0.0)).side               # the LABMATE's front at x=3.981
+    'front'
+    """
+    fp = footprint(pose, body)
+    _, dist = world.tree.query_nearest(fp, return_distance=True, all_matches=False)
+    near = world.segments_near(fp, distance=float(dist[0]) + 1e-6)
+    return touch_at(pose, body, shapely.multilinestrings(world.segment_lines[near]))

@@ -1,4 +1,4 @@
-"""First contact of two moving robots, and which side of a body touches another.
+"""First contact of two moving robots.
 
 Each robot moves by one of the two motion primitives (:class:`~des_robot.geometry.Motion`):
 a translation along its heading or a rotation in place, so both poses are closed-form in
@@ -20,6 +20,8 @@ touch:
 
 In every case the answer is at most ``tol`` seconds (or, in the last, ``gap_tol`` metres)
 before the true contact, never after it, and the footprints are apart at that instant.
+Where each body is touched is :func:`~des_robot.geometry.contact.touch_at`, the rule a
+contact with the world follows too.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ from des_robot.geometry.kinematics import Motion, Pose, _corners, footprint, pos
 from des_robot.geometry.sonar.cone_jit import sweep_kernels
 from des_robot.geometry.sweep import _ray_hits
 
-__all__ = ["contact_side", "pair_contact", "point_speed"]
+__all__ = ["pair_contact", "point_speed"]
 
 _F = NDArray[np.float64]
 
@@ -137,20 +139,3 @@ def _advance(pa: Pose, ma: Motion, ba: Body, pb: Pose, mb: Motion, bb: Body,
             return None
         g = gap(t)
     return None
-
-
-def contact_side(pose: Pose, body: Body, other: shapely.Geometry) -> str:
-    """Which side of ``body`` at ``pose`` is nearest ``other``: front, back, left or right.
-
-    The nearest point of the body to ``other`` is taken in the body's frame and compared
-    with the body's half extents: beyond the corners' diagonal along the heading it is the
-    front or the back, otherwise the left or the right.
-    """
-    line = shapely.shortest_line(footprint(pose, body), other)
-    x, y = shapely.get_coordinates(line)[0]
-    c, s = math.cos(pose.heading), math.sin(pose.heading)
-    dx, dy = x - pose.x, y - pose.y
-    lx, ly = c * dx + s * dy, -s * dx + c * dy
-    if abs(lx) / (body.length / 2) >= abs(ly) / (body.width / 2):
-        return "front" if lx >= 0 else "back"
-    return "left" if ly > 0 else "right"

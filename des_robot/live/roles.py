@@ -34,6 +34,7 @@ from des_robot.experiments.recipes import Frame
 from des_robot.experiments.resolve import Overrides, Resolved, RunView, resolve
 from des_robot.experiments.scenario import Scenario, load_scenario
 from des_robot.geometry import FiringSchedule, Motion, Pose, pose_at
+from des_robot.geometry.contact import Touch
 from des_robot.geometry.robot import ring_for
 from des_robot.live import signals, wire
 from des_robot.live.clock import RealTime, stats
@@ -252,7 +253,8 @@ class RobotProcess:
     A real robot plugs in here: replace the simulated driver by one that implements the
     same :class:`~des_robot.runtime.driver.Driver` calls on the hardware (``go``, ``turn``,
     ``stop``, ``get_position``, ``read_sonars``), calls ``on_done`` when a bounded motion
-    ends and ``on_contact`` when a bumper fires, and send the ring's readings as they come
+    ends and ``on_contact`` when the body touches something (where: a
+    :class:`~des_robot.geometry.contact.Touch`), and send the ring's readings as they come
     (``docs/live.md``).
     """
 
@@ -276,10 +278,10 @@ class RobotProcess:
         self.node.send(SERVER, wire.SegmentMsg(seg.t0, p.x, p.y, p.heading, seg.motion.v,
                                                seg.motion.w))
 
-    def _contact(self, side: str, pose: Pose, other: str | None = None) -> None:
+    def _contact(self, touch: Touch, pose: Pose, other: str | None = None) -> None:
         # the server's arbiter records it and reacts, as in a simulated run
-        self.node.send(SERVER, wire.Contact(self.seq, side, pose.x, pose.y, pose.heading,
-                                            other))
+        self.node.send(SERVER, wire.Contact(self.seq, touch.side, touch.bearing, pose.x,
+                                            pose.y, pose.heading, other))
 
     def _scan(self, now: float, values: np.ndarray) -> None:
         rounded = np.round(values, 3).tolist()
@@ -506,8 +508,8 @@ class ServerProcess:
             case wire.Done(seq):
                 if seq == self.driver.seq:  # not a done that crossed a newer command
                     self.arbiter.done()
-            case wire.Contact(_seq, side, x, y, h, other):
-                self.arbiter.contact(side, Pose(x, y, h), other)
+            case wire.Contact(_seq, side, bearing, x, y, h, other):
+                self.arbiter.contact(Touch(side, bearing), Pose(x, y, h), other)
             case wire.Failed(_client, error, message):
                 self._client_failed(src, error, message)
             case wire.GoalMsg():

@@ -127,11 +127,14 @@ class ScanMsg:
 
 @dataclass(frozen=True)
 class Contact:
-    """The robot tells the server that a bumper fired (the robot has stopped already)."""
+    """The robot tells the server its body touched something (it has stopped already)."""
 
     seq: int
     """The number of the drive call the robot was executing."""
     side: str
+    """Where the body touched: ``front``, ``back``, ``left`` or ``right``."""
+    bearing: float
+    """The contact point's bearing in the body frame (rad, counter-clockwise from ahead)."""
     x: float
     y: float
     heading: float

@@ -3,9 +3,9 @@
 One :class:`Arbiter` holds the low-level controller that enforces the model's automaton and
 the server (multiplexer) in front of it, with its supervisors, and turns the robot's events
 into steps of the automaton and broadcasts: a bounded motion that finished, a contact
-(an emergency exit where a bumper is), the goal. The simulator and a live run's server
-process compose the same arbiter: they differ only in the driver behind it (the simulated
-robot itself, or the robot process over a transport).
+(an emergency exit where a bumper is, the robot's touch event elsewhere), the goal. The
+simulator and a live run's server process compose the same arbiter: they differ only in
+the driver behind it (the simulated robot itself, or the robot process over a transport).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import simpy
 from des_robot.core.commands import Command
 from des_robot.core.model import Model
 from des_robot.geometry import Pose
+from des_robot.geometry.contact import Touch
 from des_robot.geometry.robot import robot_of
 from des_robot.runtime.controller import Controller
 from des_robot.runtime.driver import Driver
@@ -86,23 +87,30 @@ class Arbiter:
         if done is not None and self.controller.event(done):
             self.broadcast_event(done)
 
-    def contact(self, side: str, pose: Pose, other: str | None = None) -> None:
-        """The body touched the world (or robot ``other``) on ``side``: record it, react.
+    def contact(self, touch: Touch, pose: Pose, other: str | None = None) -> None:
+        """The body touched the world (or robot ``other``) where ``touch`` says: record, react.
 
-        Where a bumper is, it is an emergency exit: the robot stops at once, bypassing the
-        server, and the bumper event steps the automaton. Elsewhere the driver has stopped,
-        so the motion is over as if it had run out (:meth:`done`); without this the state
-        (and the server's hold on the motion's priority) would stay on a motion that never
-        ends.
+        The driver has stopped the robot already. Where a bumper is (``Bumpers.hit``), it
+        is an emergency exit: the robot's stop, bypassing the server, and the bumper event
+        steps the automaton and is broadcast. Elsewhere the robot's ``touch_event``, if it
+        declares one, steps the automaton and is broadcast, as a bumper's; without one the
+        automaton is not stepped. Never the done event: the motion did not run out. Either
+        way no client's command moves the robot any more, so the server no longer holds
+        the dead motion's priority (:meth:`Server.held`).
         """
-        extra: dict[str, Any] = {} if other is None else {"other": other}
-        self.trace.emit(self.env.now, kinds.COLLISION, x=pose.x, y=pose.y, side=side, **extra)
         bumpers = self.robot.bumpers
-        if side in bumpers.sides:
-            self.controller.emergency(f"{side}-bumper", self._stop_command, bumpers.event)
+        bumper = bumpers.hit(touch.side, touch.bearing)
+        extra: dict[str, Any] = {} if other is None else {"other": other}
+        self.trace.emit(self.env.now, kinds.COLLISION, x=pose.x, y=pose.y, side=touch.side,
+                        bumper=bumper, bearing=touch.bearing, **extra)
+        if bumper is not None:
+            self.controller.emergency(f"{bumper}-bumper", self._stop_command, bumpers.event)
             self.broadcast_event(bumpers.event)
         else:
-            self.done()
+            event = self.robot.touch_event
+            if event is not None and self.controller.event(event):
+                self.broadcast_event(event)
+        self.controller.mover = None
 
     def goal(self, t: float) -> bool:
         """Record that the goal was reached at ``t`` (once); whether this was the first time."""

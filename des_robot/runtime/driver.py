@@ -21,6 +21,7 @@ from des_robot.geometry import (
     footprint,
     pose_at,
 )
+from des_robot.geometry.contact import Touch, world_touch
 
 __all__ = ["Driver", "Segment", "SimulatedDrive"]
 
@@ -63,7 +64,8 @@ class SimulatedDrive:
 
     The robot moves along segments (:class:`Segment`). Each new motion plans its segment: when the
     motion will finish (``on_done``) and, through :func:`first_contact`, when the footprint
-    would first touch an obstacle (``on_contact``, with the side of the robot that touched).
+    would first touch an obstacle (``on_contact``, with where the body touched: a
+    :class:`~des_robot.geometry.contact.Touch`, its side and bearing in the body frame).
     Unbounded motions are re-planned every ``horizon`` seconds, so contact is never missed.
 
     Parameters
@@ -106,11 +108,12 @@ class SimulatedDrive:
         """Seconds of path kept for :meth:`pose_at_time`."""
         self.on_done: Callable[[], None] = on_done or (lambda: None)
         """Called when a bounded motion has finished."""
-        self.on_contact: Callable[..., None] = on_contact or (lambda side, pose, other=None:
+        self.on_contact: Callable[..., None] = on_contact or (lambda touch, pose, other=None:
                                                               None)
-        """Called with ``"front"`` or ``"back"`` and the pose when the footprint touches the
-        world; with the side (``"left"`` and ``"right"`` too), the pose and the other robot's
-        name when it touches another robot (:meth:`touch`)."""
+        """Called with where the body touched (a :class:`Touch`: side and bearing in the
+        body frame, :func:`~des_robot.geometry.contact.touch_at`) and the pose when the
+        footprint touches the world; with the other robot's name too when it touches
+        another robot (:meth:`touch`). The robot has stopped already."""
         self.on_segment: Callable[[Segment], None] = on_segment or (lambda seg: None)
         """Called whenever a new segment starts (for the trace)."""
         self._gen = 0
@@ -212,18 +215,17 @@ class SimulatedDrive:
         self._new_segment(Segment(end, self.env.now, Motion.translate(0.0), math.inf))
         self.on_done()
 
-    def touch(self, side: str, other: str) -> None:
-        """Stop at once: the body has touched another robot, ``other``, on ``side``."""
+    def touch(self, touch: Touch, other: str) -> None:
+        """Stop at once: the body has touched another robot, ``other``, where ``touch`` says."""
         pose = self.get_position()
         self._gen += 1
         self._remaining = math.inf
         self._new_segment(Segment(pose, self.env.now, Motion.translate(0.0), math.inf))
-        self.on_contact(side, pose, other)
+        self.on_contact(touch, pose, other)
 
     def _contact(self) -> None:
-        seg = self.segment
         pose = self.get_position()
-        side = "back" if seg.motion.v < 0 else "front"
         self._gen += 1
+        self._remaining = math.inf
         self._new_segment(Segment(pose, self.env.now, Motion.translate(0.0), math.inf))
-        self.on_contact(side, pose)
+        self.on_contact(world_touch(self.world, pose, self.body), pose)

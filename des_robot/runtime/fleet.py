@@ -12,8 +12,10 @@ what the robots are to each other:
   is watched: its first contact is predicted from the two current segments
   (:func:`~des_robot.geometry.pair.pair_contact`) and re-predicted whenever either robot
   starts a new segment. At contact both robots stop, and each writes a ``collision`` record
-  naming the other and the side it was touched on; a touch on a bumper side steps the
-  model's bumper event, as a wall does.
+  naming the other and where it was touched (side, bearing, bumper), found by the rule a
+  wall contact follows (:func:`~des_robot.geometry.contact.touch_at`); a touch on a bumper
+  steps the model's bumper event, elsewhere its touch event if it declares one, as a wall
+  does.
 
 The index is a uniform grid of the robots' centres, rebuilt every ``refresh`` simulated
 seconds: no point of a robot moves faster than its fastest point speed (its top speed, or its
@@ -33,7 +35,8 @@ import simpy
 
 from des_robot.errors import DesRobotError, SimulationError
 from des_robot.geometry import Pose, World, footprint, pose_at
-from des_robot.geometry.pair import contact_side, pair_contact
+from des_robot.geometry.contact import touch_at
+from des_robot.geometry.pair import pair_contact
 from des_robot.geometry.robot import body_for
 from des_robot.runtime.driver import Segment
 from des_robot.runtime.system import Simulation
@@ -210,11 +213,11 @@ class Fleet:
         di, dj = self.sims[i].driver, self.sims[j].driver
         pi, pj = di.get_position(), dj.get_position()
         fi, fj = footprint(pi, self._bodies[i]), footprint(pj, self._bodies[j])
-        side_i = contact_side(pi, self._bodies[i], fj)
-        side_j = contact_side(pj, self._bodies[j], fi)
+        touch_i = touch_at(pi, self._bodies[i], fj)
+        touch_j = touch_at(pj, self._bodies[j], fi)
         self.contacts += 1
-        di.touch(side_i, self.names[j])
-        dj.touch(side_j, self.names[i])
+        di.touch(touch_i, self.names[j])
+        dj.touch(touch_j, self.names[i])
 
     # -- seeing --------------------------------------------------------------------------
     def _sightings(self, i: int, firings: list[tuple[float, Pose, Sequence[int]]],

@@ -19,6 +19,7 @@ from des_robot.core.model import Model
 from des_robot.core.sensors import ClientSpec
 from des_robot.errors import DesRobotError, RunStopped, SimulationError, one_line
 from des_robot.geometry import Pose, World
+from des_robot.geometry.contact import Touch
 from des_robot.geometry.robot import ring_for, robot_of
 from des_robot.runtime.arbiter import Arbiter
 from des_robot.runtime.context import ClientContext
@@ -217,8 +218,8 @@ class Simulation:
     def _on_done(self) -> None:
         self.arbiter.done()
 
-    def _on_contact(self, side: str, pose: Pose, other: str | None = None) -> None:
-        self.arbiter.contact(side, pose, other)
+    def _on_contact(self, touch: Touch, pose: Pose, other: str | None = None) -> None:
+        self.arbiter.contact(touch, pose, other)
 
     def _on_segment(self, seg: Segment) -> None:
         m = seg.motion
