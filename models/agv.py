@@ -83,6 +83,7 @@ fsm = Automaton(
 # Sonar axes from the heading, counter-clockwise (degrees): 0-4 the front fan, right to left,
 # 20 degrees apart; 5 looks left, 6 back, 7 right.
 AXES_DEG = (-40, -20, 0, 20, 40, 90, 180, -90)
+AXES = tuple(math.radians(a) for a in AXES_DEG)
 ROBOT = Robot(
     "agv",
     body=Body.rectangle(0.8, 0.5),
@@ -91,7 +92,7 @@ ROBOT = Robot(
                 start_time=0.1, track=0.45),
     # one mount radius for all: 0.4 m puts the middle of the fan on the front face (the
     # side and back transducers sit 0.15 m outside the body, reading short of it)
-    sonar=SonarRing(n=8, angles=tuple(math.radians(a) for a in AXES_DEG),  # poses: front fan on the front face
+    sonar=SonarRing(n=8, angles=AXES,  # poses: front fan on the front face
                     mount_radius=0.4, theta=math.radians(15.0), y_min=0.15, y_max=5.0,
                     firing_groups=2, speed_of_sound=343.0),
     bumpers=Bumpers(sides=("front",), event="E-STOP"),
@@ -109,30 +110,30 @@ SENSORS = {
     "LS-STBD": LogicalSensor("LS-STBD", (0, 7)),
     "LS-TAIL": LogicalSensor("LS-TAIL", (6,)),
 }
-# ahead: pivot below 0.7 m; a flank: tight below 0.35 m (a flank reading
-# is taken 0.15 m outside the body's side, see the ring above), open beyond 1.2 m (an aisle's
-# racks read "near" on both flanks)
+# ahead: pivot below 0.7 m (1.4 s at full speed); a flank: tight below 0.35 m (a flank reading
+# is taken 0.15 m outside the body's side, see the ring above), free beyond 1.2 m (in an
+# aisle the racks read "near" on both flanks)
 AHEAD_BANDS = Bands("ahead", [("stop", 0.15, 0.7), ("go", 0.7, 5.0)],
                     range=(0.15, 5.0), hysteresis=0.05)
-FLANK_BANDS = Bands("flank", [("tight", 0.15, 0.35), ("near", 0.35, 1.2), ("open", 1.2, 5.0)],
+FLANK_BANDS = Bands("flank", [("tight", 0.15, 0.35), ("near", 0.35, 1.2), ("free", 1.2, 5.0)],
                     range=(0.15, 5.0), hysteresis=0.05)
 
 # -- the reaction table, first match: turn away from the close side, as written ---------------
-S, G, T, N, O = "stop", "go", "tight", "near", "open"
+S, G, T, N, F = "stop", "go", "tight", "near", "free"
 react = DecisionTable(
     "react",
     description="AGV reaction table: state, ahead, port flank, starboard flank, tail",
-    inputs={"state": STATES, "ahead": (S, G), "port": (T, N, O), "stbd": (T, N, O),
-            "tail": (T, N, O)},
+    inputs={"state": STATES, "ahead": (S, G), "port": (T, N, F), "stbd": (T, N, F),
+            "tail": (T, N, F)},
     commands=COMMANDS,
     first_match=True,
     rows=[
         # state       ahead port stbd tail
         (("DRIVING", S, T, T, T), "HALT"),             # boxed in all round: wait
         (("DRIVING", S, T, T, ANY), "REVERSE 0.4"),    # boxed in ahead: back out
-        (("DRIVING", S, O, O, ANY), "PIVOT-L 90|PIVOT-R 90"),
-        (("DRIVING", S, O, ANY, ANY), "PIVOT-L 90"),   # blocked: to the open flank,
-        (("DRIVING", S, ANY, O, ANY), "PIVOT-R 90"),
+        (("DRIVING", S, F, F, ANY), "PIVOT-L 90|PIVOT-R 90"),
+        (("DRIVING", S, F, ANY, ANY), "PIVOT-L 90"),   # blocked: to the free flank,
+        (("DRIVING", S, ANY, F, ANY), "PIVOT-R 90"),
         (("DRIVING", S, T, ANY, ANY), "PIVOT-R 90"),   # else away from a tight one
         (("DRIVING", S, ANY, T, ANY), "PIVOT-L 90"),
         (("DRIVING", S, ANY, ANY, ANY), "PIVOT-L 90|PIVOT-R 90"),
