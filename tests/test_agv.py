@@ -1,0 +1,218 @@
+"""The third robot, models/agv.py, through every command: check, render, run, monitor,
+--supervise and live; its scenario sim/agv.py free of collisions over ten seeds in the
+warehouse (issue 21, item 7)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+from helpers import SilentTransport
+
+from des_robot.cli import main
+from des_robot.core.loader import load_model
+from des_robot.core.table import NO_COMMAND
+from des_robot.experiments.run import run_scenario
+from des_robot.geometry.robot import body_for, ring_for
+
+ROOT = Path(__file__).resolve().parent.parent
+AGV = ROOT / "models" / "agv.py"
+SCENARIO = ROOT / "sim" / "agv.py"
+WAREHOUSE = ROOT / "sim" / "worlds" / "warehouse.json"
+LABMATE = ROOT / "models" / "labmate.py"
+
+
+def _records(folder: Path) -> list[dict]:
+    lines = (folder / "trace.jsonl").read_text(encoding="utf-8").splitlines()
+    return [json.loads(line) for line in lines]
+
+
+def _client_scenario(tmp_path: Path, name: str, body: str, start: tuple[float, ...],
+                     until: float) -> Path:
+    """A scenario file of the AGV driven by one custom client ``body`` (its process ``run``)."""
+    path = tmp_path / f"{name}.py"
+    path.write_text(
+        "from des_robot import Scenario, custom\n\n" + body + "\n\n"
+        f"scenario = Scenario(name={name!r}, model={str(AGV)!r}, world={str(WAREHOUSE)!r},\n"
+        f"                    start={start!r}, clients=[custom({name!r}, run, priority=3)],\n"
+        f"                    until={until!r}, seed=0)\n", encoding="utf-8")
+    return path
+
+
+# -- the declaration ------------------------------------------------------------------------
+def test_agv_checks_and_renders(tmp_path, capsys):
+    assert main(["check", str(AGV)]) == 0
+    out = capsys.readouterr().out
+    assert "ESTOP is left only by ACK" in out
+    assert "12 of 12 checks passed" in out
+    assert main(["render", str(AGV), "--out", str(tmp_path), "--format", "dot,md"]) == 0
+    dot = (tmp_path / "agv.dot").read_text(encoding="utf-8")
+    assert "ESTOP" in dot
+    assert "ACK" in dot
+    assert "REVERSE 0.4" in (tmp_path / "react.md").read_text(encoding="utf-8")
+    assert (tmp_path / "back-off-after-estop.dot").is_file()
+
+
+def test_agv_is_its_own_robot():
+    m = load_model(AGV)
+    lab = load_model(LABMATE)
+    robot = m.robot
+    xs = [x for x, _ in robot.body.polygon]
+    ys = [y for _, y in robot.body.polygon]
+    assert (max(xs) - min(xs), max(ys) - min(ys)) == pytest.approx((0.8, 0.5))
+    assert robot.drive.kind == "differential"
+    assert robot.drive.start_time == pytest.approx(0.1)
+    assert robot.drive.turn_rate <= 2 * robot.drive.speed / robot.drive.track
+    assert robot.bumpers.sides == ("front",)
+    ring = ring_for(m)
+    assert ring.n == 8
+    gaps = sorted({round(math.degrees(b - a)) % 360
+                   for a, b in zip(ring.angles, ring.angles[1:], strict=False)})
+    assert len(gaps) > 1  # an uneven ring: 20 degrees across the fan, wider elsewhere
+    assert body_for(m).radius == pytest.approx(math.hypot(0.4, 0.25))
+    # none of the LABMATE's names
+    assert not set(m.commands) & set(lab.commands)
+    assert not set(m.automaton.states) & set(lab.automaton.states)
+    assert not set(m.sensors) & set(lab.sensors)
+    assert len(m.sensors) == 4
+    assert sorted(len(s.sensors) for s in m.sensors.values()) \
+        == [1, 2, 2, 3]
+
+
+@pytest.mark.parametrize(
+    ("ahead", "port", "stbd", "tail", "answer"),
+    [("stop", "tight", "near", "free", "PIVOT-R 90"),   # away from the close port flank
+     ("stop", "near", "tight", "free", "PIVOT-L 90"),   # away from the close starboard flank
+     ("stop", "free", "near", "free", "PIVOT-L 90"),    # towards the free flank
+     ("stop", "tight", "tight", "free", "REVERSE 0.4"),
+     ("go", "tight", "near", "near", "PIVOT-R 15"),
+     ("go", "near", "near", "near", NO_COMMAND)],
+)
+def test_the_table_turns_away_from_the_close_side_as_written(ahead, port, stbd, tail, answer):
+    table = load_model(AGV).tables["react"]
+    got = table.lookup({"state": "DRIVING", "ahead": ahead, "port": port, "stbd": stbd,
+                        "tail": tail})
+    assert got == answer if answer is NO_COMMAND else str(got) == answer
+
+
+# -- the simulator --------------------------------------------------------------------------
+def test_a_short_run_avoids_the_racks_and_stays_in_the_automaton(tmp_path, capsys):
+    result = run_scenario(SCENARIO, tmp_path, seed=0, until=90.0, plots=False)
+    s = result.summary
+    assert s["collisions"] == 0
+    assert s["distance"] > 20.0  # it drives, at 0.5 m/s, not spins in place
+    records = _records(tmp_path)
+    assert any(r["kind"] == "motion" and r.get("client") == "collision-avoidance"
+               for r in records)
+    spec = f"{AGV}:fsm"
+    assert main(["monitor", str(tmp_path / "trace.jsonl"), "--spec", spec]) == 0
+    assert "none leaves its language" in capsys.readouterr().out
+
+
+@pytest.mark.slow  # ten 300 s runs, 2-6 s each
+def test_agv_wanders_the_warehouse_without_collisions_over_ten_seeds(tmp_path):
+    for seed in range(10):
+        s = run_scenario(SCENARIO, tmp_path / str(seed), seed=seed, plots=False).summary
+        assert s["collisions"] == 0, seed
+        assert s["distance"] > 80.0, seed      # measured 114-133 m
+        assert s["cells_visited"] > 100, seed  # measured 150-196 cells of 0.5 m
+        assert s["stuck"] == 0, seed
+
+
+BLIND = '''
+MOVES = ("AHEAD", "AHEAD", "PIVOT-L", "PIVOT-R", "REVERSE", "HALT")
+
+
+def run(ctx):
+    """Random motions without a look at the sonar; ACK an e-stop after a second."""
+    while True:
+        if ctx.state == "ESTOP":
+            yield ctx.env.timeout(1.0)
+            cmd, arg = "ACK", None
+        else:
+            cmd = ctx.rng.choice(MOVES)
+            arg = 45 if cmd.startswith("PIVOT") else (None if cmd == "HALT" else 1.0)
+        ctx.send(cmd, arg)
+        yield ctx.env.timeout(ctx.rng.uniform(0.05, 1.5))
+'''
+
+
+def test_a_blind_driver_bumps_and_only_ack_leaves_the_estop(tmp_path, capsys):
+    """Commands selected just before a bump, executed after the 0.1 s start delay, must not
+    leave ESTOP (issue 21, finding 1): the model's check holds in the simulated trace."""
+    path = _client_scenario(tmp_path, "blind", BLIND, (6.0, 4.1, 90.0), 120.0)
+    run_scenario(path, tmp_path / "plain", seed=0, plots=False)
+    records = _records(tmp_path / "plain")
+    leaving = [r["cause"] for r in records if r["kind"] == "state" and r["from"] == "ESTOP"]
+    assert len(leaving) >= 5  # it did bump, and was acknowledged
+    assert set(leaving) == {"ACK"}
+    assert main(["monitor", str(tmp_path / "plain" / "trace.jsonl"), "--spec",
+                 f"{AGV}:fsm"]) == 0
+    # unsupervised, it drives ahead again right after the ACK: the specification sees it
+    assert main(["monitor", str(tmp_path / "plain" / "trace.jsonl"), "--spec",
+                 f"{AGV}:back-off-after-estop"]) == 1
+
+
+@pytest.mark.xfail(strict=True, reason="with a start delay, a motion that touches at once "
+                   "steps E-STOP before the server's supervisor has observed the motion "
+                   "command (runtime/server.py, _step_executed runs after the contact): the "
+                   "supervisor leaves its language ('unsupervised') and stops restricting")
+def test_a_supervised_blind_driver_backs_off_after_every_estop(tmp_path, capsys):
+    path = _client_scenario(tmp_path, "blind", BLIND, (6.0, 4.1, 90.0), 120.0)
+    assert main(["run", str(path), "--out", str(tmp_path / "sup"), "--supervise",
+                 "back-off-after-estop"]) == 0
+    capsys.readouterr()
+    assert not [r for r in _records(tmp_path / "sup") if r["kind"] == "unsupervised"]
+    assert main(["monitor", str(tmp_path / "sup" / "trace.jsonl"), "--spec",
+                 f"{AGV}:back-off-after-estop"]) == 0
+
+
+SWING = '''
+def run(ctx):
+    """Pivot left once, a rack close on the right: the rear corner swings into it."""
+    ctx.send("PIVOT-L", 90)
+    yield ctx.env.timeout(5.0)
+'''
+
+
+@pytest.mark.xfail(strict=True, reason="issue 21, finding 2: contacts are classified by the "
+                   "sign of the speed, so a rear corner touching while pivoting fires the "
+                   "front bumper (runtime/driver.py); remove this mark when contacts go by "
+                   "footprint")
+def test_a_rear_corner_touch_does_not_fire_the_front_bumper(tmp_path):
+    path = _client_scenario(tmp_path, "swing", SWING, (6.0, 3.3, 0.0), 5.0)
+    run_scenario(path, tmp_path / "out", seed=0, plots=False)
+    records = _records(tmp_path / "out")
+    assert any(r["kind"] == "collision" for r in records)  # the corner does touch the rack
+    assert not [r for r in records if r["kind"] == "state" and r["to"] == "ESTOP"]
+
+
+# -- live -------------------------------------------------------------------------------------
+def test_every_agv_client_builds_and_starts_in_a_live_client_process(tmp_path):
+    from des_robot.live.roles import ClientProcess, LiveOptions, Node, Setup
+    from des_robot.runtime.guard import guard
+
+    opts = LiveOptions(str(SCENARIO), str(tmp_path / "out"), transport="local")
+    setup = Setup.load(opts)
+    assert len(setup.names) == 4  # server, robot, collision avoidance, navigator
+    for rank in range(2, len(setup.names)):
+        client = ClientProcess(Node(SilentTransport(rank, len(setup.names)), setup, opts))
+        failures: list[str] = []
+        env = client.node.env
+        env.process(guard(env, client.spec.name, client.process(client.ctx),
+                          lambda _error, message, out=failures: out.append(message)))
+        env.run(until=1.0)
+        assert failures == []
+
+
+@pytest.mark.slow  # four processes in wall-clock time: about 15 s
+def test_agv_runs_live_over_the_local_transport(tmp_path, capsys):
+    out = tmp_path / "live"
+    assert main(["live", str(SCENARIO), "--transport", "local", "--until", "10",
+                 "--speed", "5", "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert s["collisions"] == 0
+    assert s["distance"] > 2.0
+    assert main(["monitor", str(out / "trace.jsonl"), "--spec", f"{AGV}:fsm"]) == 0
