@@ -216,3 +216,26 @@ def test_agv_runs_live_over_the_local_transport(tmp_path, capsys):
     assert s["collisions"] == 0
     assert s["distance"] > 2.0
     assert main(["monitor", str(out / "trace.jsonl"), "--spec", f"{AGV}:fsm"]) == 0
+
+
+# -- the paper report -------------------------------------------------------------------------
+@pytest.mark.slow  # the scout's two 600 s runs and the AGV's 300 s one
+def test_the_paper_shows_the_agv_beside_the_scout(tmp_path):
+    from des_robot.paper.another_robot import another_robot_entries
+
+    entries = another_robot_entries(tmp_path, 0)
+    titles = [e.title for e in entries]
+    assert titles.index("The same tool, another robot: the AGV") > titles.index(
+        "The same tool, another robot: the scout")
+    agv = [e for e in entries if "AGV" in e.title]
+    assert [e.title for e in agv] == ["The same tool, another robot: the AGV",
+                                      "The AGV's reaction table (react)",
+                                      "The AGV in the warehouse"]
+    assert all(not e.missing for e in agv)
+    assert "rectangular body 0.80 m x 0.50 m" in agv[0].text
+    assert "a bumper on its front only" in agv[0].text
+    assert "12 of 12 checks pass" in agv[0].text
+    assert " 0 collisions" in agv[2].text
+    for e in agv:
+        for image in e.images:
+            assert (tmp_path / image).is_file()
