@@ -1,9 +1,12 @@
 """Safety invariants on any robot: every trace is a string of the model's own automaton.
 
-Random robots (shape, drive, start and stop delays, bumper layout, whether the automaton
-routes a change of motion through rest) run random command streams among random obstacles;
-``monitor`` then reads each trace against the robot's automaton, and an uncontrollable event
-(a bumper's) is never lost: every bumper contact steps the bumper event at its instant.
+Random robots (shape, drive, start and stop delays, speed levels, whether the drive must
+stop before a change of motion, bumpers on any side or arc, a touch event or none, whether
+the automaton routes a change of motion through rest) run random command streams among
+random obstacles; ``monitor`` then reads each trace against the robot's automaton, and an
+uncontrollable event is never delayed or lost: every contact on a bumper steps the bumper
+event at its instant, every other one the touch event (if declared), and none ends the
+motion as if it had run out.
 
 Before the controller re-checked the state after its delays, a command selected just before a
 bump ran after the drive's start delay into the target computed before the bump, leaving the
@@ -17,6 +20,7 @@ import math
 
 import shapely
 from hypothesis import HealthCheck, given, settings
+from hypothesis import event as note_event
 from hypothesis import strategies as st
 
 from des_robot import (
@@ -51,20 +55,21 @@ COMMANDS = CommandSet([
 
 def automaton(through_rest: bool) -> Automaton:
     """REST, a state per motion, ESTOP (left only by ACK); changes of motion through REST or not."""
-    tr = [("REST", "HALT", "REST"), ("ESTOP", "ACK", "REST")]
-    states = ["REST", *(s for s, _ in MOTIONS.values()), "ESTOP"]
+    tr = [("REST", "HALT", "REST"), ("ESTOP", "ACK", "REST"), ("BLOCKED", "HALT", "REST")]
+    states = ["REST", *(s for s, _ in MOTIONS.values()), "ESTOP", "BLOCKED"]
     tr += [(s, "WHERE", s) for s in states]
     for cmd, (state, _) in MOTIONS.items():
         tr += [("REST", cmd, state), (state, cmd, state), (state, "HALT", "REST"),
-               (state, "FIN", "REST"), (state, "HIT", "ESTOP")]
+               (state, "FIN", "REST"), (state, "HIT", "ESTOP"), (state, "TOUCHED", "BLOCKED")]
         for other, (other_state, _) in MOTIONS.items():
             if other != cmd:
                 tr.append((state, other, "REST" if through_rest else other_state))
     return Automaton("agv", states={"REST": {"initial": True, "marked": True},
                                     **{s: {} for s, _ in MOTIONS.values()},
-                                    "ESTOP": {"fault": True}},
+                                    "ESTOP": {"fault": True}, "BLOCKED": {"fault": True}},
                      events=[*COMMANDS.events(), Event("FIN", controllable=False),
-                             Event("HIT", controllable=False)],
+                             Event("HIT", controllable=False),
+                             Event("TOUCHED", controllable=False)],
                      transitions=tr)
 
 
@@ -78,24 +83,35 @@ def robots(draw: st.DrawFn) -> Model:
     turn = draw(st.floats(0.3, 1.5))
     if kind == "differential":
         turn = min(turn, 2 * speed / track)
+    slow = draw(st.booleans())
     drive = Drive(kind, speed=speed, turn_rate=turn, stop_time=draw(st.floats(0.0, 0.5)),
                   start_time=draw(st.floats(0.0, 0.4)),
-                  track=track if kind == "differential" else None)
-    sides = draw(st.sampled_from([(), ("front",), ("back",), ("front", "back")]))
+                  track=track if kind == "differential" else None,
+                  speeds={"slow": speed / 3} if slow else {},
+                  turn_rates={"slow": turn / 3} if slow else {},
+                  stop_before_change=draw(st.booleans()))
+    sides = tuple(draw(st.lists(st.sampled_from(["front", "back", "left", "right"]),
+                                unique=True, max_size=3)))
+    arcs = {} if not draw(st.booleans()) else {
+        "arc": (draw(st.floats(-math.pi, math.pi)), draw(st.floats(-math.pi, math.pi)))}
+    if "arc" in arcs and abs(arcs["arc"][0] - arcs["arc"][1]) < 1e-3:
+        arcs = {}
     ring = SonarRing(n=draw(st.integers(4, 12)), mount_radius=min(length, width) / 2,
                      y_min=0.1, y_max=4.0)
     bindings = {c: action for c, (_, action) in MOTIONS.items()}
+    if slow:  # some motions at the drive's slow level
+        bindings.update({c: f"{a}@slow" for c, (_, a) in MOTIONS.items() if draw(st.booleans())})
     bindings.update({"HALT": "stop", "ACK": "reset", "WHERE": "get-position"})
     robot = Robot("agv", body=Body.rectangle(length, width), drive=drive, sonar=ring,
-                  bumpers=Bumpers(sides=sides, event="HIT"), bindings=bindings,
-                  done_event="FIN")
+                  bumpers=Bumpers(sides=sides, arcs=arcs, event="HIT"), bindings=bindings,
+                  done_event="FIN", touch_event=draw(st.sampled_from([None, "TOUCHED"])))
     return Model("agv", automaton=automaton(draw(st.booleans())), commands=COMMANDS,
                  robot=robot)
 
 
 commands = st.lists(st.tuples(st.floats(0.0, 6.0), st.sampled_from(
     ["AHEAD", "AHEAD", "BACK", "SPIN-L", "SPIN-R", "HALT", "ACK", "WHERE"]),
-    st.floats(0.05, 2.0)), min_size=5, max_size=40)
+    st.floats(0.3, 3.0)), min_size=5, max_size=40)
 """(time, command, amount) streams: distances in metres, angles scaled to degrees."""
 
 
@@ -124,7 +140,7 @@ def world(obstacles: list[tuple[float, float, float]]) -> World:
     return World("room", shapely.box(0.0, 0.0, 3.6, 3.6), obs)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(model=robots(), plans=st.lists(commands, min_size=1, max_size=3),
        obstacles=st.lists(st.tuples(st.floats(0, 2 * math.pi), st.floats(1.0, 1.4),
                                     st.floats(0.05, 0.2)), max_size=4),
@@ -135,7 +151,7 @@ def test_every_trace_of_any_robot_is_a_string_of_its_automaton(model, plans, obs
                          sender(plan)) for i, plan in enumerate(plans)]
     sim = Simulation(model, world(obstacles), Pose(1.8, 1.8, heading), clients, seed=seed,
                      options=RunOptions(record_scans=False, stuck=None))
-    sim.run(8.0)
+    sim.run(10.0)
     records = sim.trace.records
     aut = model.automaton
     events = [e for _, _, e in trace_events(records, aut.events)]
@@ -147,15 +163,27 @@ def test_every_trace_of_any_robot_is_a_string_of_its_automaton(model, plans, obs
             assert r["from"] == state
             assert aut.next_state(state, r["cause"]) == r["to"]
             state = r["to"]
-    # an uncontrollable event is never lost: a bumper contact steps HIT at its instant
-    bumpers = model.robot.bumpers.sides
+    # an uncontrollable event is never delayed or lost: a bumper contact steps HIT at its
+    # instant, a touch where no bumper is steps the touch event (if declared), never FIN
+    robot = model.robot
+    touches = [r for r in records if r["kind"] == "collision"]
+    # what the examples exercised (pytest --hypothesis-show-statistics): about 30 % touch,
+    # 5 % refuse a command whose source state a touch took away
+    note_event("touches: " + ("none" if not touches else "on a bumper" if any(
+        r["bumper"] for r in touches) else "none on a bumper"))
+    note_event(f"refused: {any(r['kind'] == 'refused' for r in records)}")
     for i, r in enumerate(records):
-        if r["kind"] == "collision" and r["side"] in bumpers:
-            after = [x for x in records[i:] if x["t"] == r["t"] and x["kind"] == "state"
-                     and x["cause"] == "HIT"]
-            before_state = _state_at(records[:i], aut.initial)
-            if aut.next_state(before_state, "HIT") is not None:
-                assert after, f"the bump at t={r['t']} stepped no HIT"
+        if r["kind"] != "collision":
+            continue
+        assert r["bumper"] == robot.bumpers.hit(r["side"], r["bearing"])
+        event = "HIT" if r["bumper"] is not None else robot.touch_event
+        same = [x for x in records[i:] if x["t"] == r["t"] and x["kind"] == "state"]
+        assert not [x for x in same if x["cause"] == "FIN"], f"a touch at t={r['t']} ended " \
+            "the motion as if it had run out"
+        before_state = _state_at(records[:i], aut.initial)
+        if event is not None and aut.next_state(before_state, event) is not None:
+            assert [x for x in same if x["cause"] == event], \
+                f"the touch at t={r['t']} stepped no {event}"
 
 
 def _state_at(records: list[dict], initial: str) -> str:
