@@ -126,8 +126,9 @@ def test_render_writes_one_file_per_object_and_format(tmp_path, capsys):
                        "--format", "mermaid,md")
     assert code == 0
     names = sorted(Path(p).name for p in out.split())
-    # the model's automaton, its table, and its two supervisors
+    # the model's automaton, its table, its two supervisors and its architecture (DOT only)
     assert names == sorted(["labmate.dot", "labmate.md", "labmate.mmd", "table1.md",
+                            "architecture.dot",
                             *(f"{s}.{x}" for s in ("at-most-two-turns", "no-back-after-bump")
                               for x in ("dot", "md", "mmd"))])
     assert all((tmp_path / n).exists() for n in names)
