@@ -147,7 +147,8 @@ def test_each_logical_sensor_colours_its_own_transducers():
         assert {d.cones[i].colour for i in ls.sensors} == {colour[name]}
         assert {d.cones[i].group for i in ls.sensors} == {name}
     # each group's name is written on its own side: LS-FRWD ahead, LS-LEFT to the left
-    at = {g.name: g.label_at for g in d.groups}
+    at = {g.name: g.labels_at[0] for g in d.groups}
+    assert all(len(g.labels_at) == 1 for g in d.groups)
     assert at["LS-FRWD"][0] > 0
     assert abs(at["LS-FRWD"][1]) < 1e-9
     assert at["LS-LEFT"][1] > 0
@@ -175,6 +176,11 @@ def test_a_rectangular_8_sonar_robot_draws_8_cones_at_the_declared_angles():
         assert (c[0][0] - cx, c[0][1] - cy) == pytest.approx(mount[:2], abs=0.005)
         reach = max(math.hypot(x - c[0][0], y - c[0][1]) for x, y in c)
         assert reach == pytest.approx(0.6, abs=0.005)  # drawn to the length asked for
+    # a group of both flanks is named on each flank, the centre once, ahead
+    labels = {g.name: g.labels_at for g in d.groups}
+    assert sorted(y > 0 for _, y in labels["FLANKS"]) == [False, True]
+    assert len(labels["CENTRE"]) == 1
+    assert labels["CENTRE"][0][0] > 0
     # the front bumper is the body's front face, and there is no other
     assert [(b.name, b.points) for b in d.bumpers] == [("front", ((0.4, -0.25), (0.4, 0.25)))]
     text = " ".join(t.text or "" for t in root.iter(f"{SVG}text"))

@@ -80,7 +80,9 @@ class Group:
     transducers: tuple[int, ...]
     fusion: str
     colour: str
-    label_at: Point
+    labels_at: tuple[Point, ...]
+    """Where its name is written: beyond each run of neighbouring cones it holds (a group of
+    both flanks is named on each flank)."""
 
 
 @dataclass(frozen=True)
@@ -116,7 +118,7 @@ class RobotDrawing:
         pts = [*self.footprint, *self.heading]
         for c in self.cones:
             pts += [*c.polygon, c.label_at]
-        pts += [g.label_at for g in self.groups]
+        pts += [p for g in self.groups for p in g.labels_at]
         xs, ys = [p[0] for p in pts], [p[1] for p in pts]
         return min(xs), min(ys), max(xs), max(ys)
 
@@ -212,6 +214,40 @@ def _cone(pose: tuple[float, float, float], theta: float, length: float) -> tupl
     return ((x, y), *arc)
 
 
+def _run_bearings(cones: Sequence[Cone], members: set[int], theta: float) -> list[float]:
+    """The mean bearing of each run of ``members`` among the cones ordered round the robot.
+
+    Two cones are neighbours when nothing lies between them and they are no further apart
+    than ``2 theta`` or 1.5 times the ring's median spacing, so a fan's two ends are not.
+    """
+    order = sorted(cones, key=lambda c: c.pose[2] % (2 * math.pi))
+    m = len(order)
+    gaps = [(order[k].pose[2] - order[k - 1].pose[2]) % (2 * math.pi) for k in range(m)]
+    limit = max(2 * theta, 1.5 * sorted(gaps)[m // 2]) + 1e-9
+    joined = [order[k].index in members and order[k - 1].index in members
+              and gaps[k] <= limit for k in range(m)]
+    inside = [c.index in members for c in order]
+    if not any(inside):
+        return []
+    if all(joined):
+        return [0.0]
+    start = next(k for k in range(m) if inside[k] and not joined[k])
+    runs: list[list[float]] = []
+    for k in range(m):
+        j = (start + k) % m
+        if inside[j]:
+            if not joined[j]:
+                runs.append([])
+            runs[-1].append(order[j].pose[2])
+    return [math.atan2(sum(map(math.sin, r)), sum(map(math.cos, r))) for r in runs]
+
+
+def _nice_length(value: float) -> float:
+    """``value`` rounded to a tenth of a metre (a hundredth below 0.1 m), for the legend."""
+    step = 0.1 if value >= 0.1 else 0.01
+    return max(step, round(value / step) * step)
+
+
 def robot_drawing(model: Model, *, cone_length: float | None = None) -> RobotDrawing:
     """The shapes of ``model``'s robot, in metres in the robot's frame.
 
@@ -220,8 +256,8 @@ def robot_drawing(model: Model, *, cone_length: float | None = None) -> RobotDra
     model : Model
         A model that declares a robot (``Model(robot=Robot(...))``).
     cone_length : float, optional
-        How far to draw each cone (m); by default twice the body's radius, or the ring's
-        ``y_max`` if that is shorter.
+        How far to draw each cone (m); by default twice the body's radius rounded to a
+        tenth of a metre, or the ring's ``y_max`` if that is shorter.
 
     Raises
     ------
@@ -244,8 +280,8 @@ def robot_drawing(model: Model, *, cone_length: float | None = None) -> RobotDra
     polygon = robot.body.polygon
     ring = robot.sonar
     if cone_length is None:
-        cone_length = 2 * robot.body.radius if ring is None else min(ring.y_max,
-                                                                      2 * robot.body.radius)
+        twice = _nice_length(2 * robot.body.radius)
+        cone_length = twice if ring is None else min(ring.y_max, twice)
     if isinstance(cone_length, bool) or not isinstance(cone_length, int | float) or \
             not math.isfinite(cone_length) or cone_length <= 0:
         raise ValueError(f"cone_length must be a positive number of metres, got "
@@ -277,14 +313,12 @@ def robot_drawing(model: Model, *, cone_length: float | None = None) -> RobotDra
                 + [robot.body.radius]) * 1.2
     groups = []
     for name, ls in model.sensors.items():
-        heads = [cones[i].pose[2] for i in ls.sensors if 0 <= i < n]
-        cx = sum(math.cos(h) for h in heads)
-        cy = sum(math.sin(h) for h in heads)
-        mean = math.atan2(cy, cx) if heads and math.hypot(cx, cy) > 1e-9 else 0.0
         fusion = ls.fusion if isinstance(ls.fusion, str) else getattr(
             ls.fusion, "__name__", "custom")
         groups.append(Group(name, tuple(ls.sensors), fusion, colours[name],
-                            (reach * math.cos(mean), reach * math.sin(mean))))
+                            tuple((reach * math.cos(a), reach * math.sin(a))
+                                  for a in _run_bearings(cones, set(ls.sensors),
+                                                         ring.theta if ring else 0.0))))
     bumpers = robot.bumpers
     drawn = [Bumper(side, face(polygon, side)) for side in bumpers.sides if side in SIDES]
     arcs = getattr(bumpers, "arcs", {}) or {}  # declared bumper arcs (issue 21), when present

@@ -100,9 +100,9 @@ def robot_svg(model: Model | RobotDrawing, *, cone_length: float | None = None) 
             f'r="2.5" fill="{c.colour}" stroke="#333333" stroke-width="0.5"/>' for c in d.cones]
     out += [text(c.label_at, str(c.index), 'font-size="8" text-anchor="middle" '
                  'dominant-baseline="central" fill="#333333"') for c in d.cones]
-    out += [text(g.label_at, g.name, f'class="group" font-size="12" font-weight="bold" '
+    out += [text(p, g.name, f'class="group" font-size="12" font-weight="bold" '
                  f'text-anchor="middle" dominant-baseline="central" fill="{g.colour}"')
-            for g in d.groups]
+            for g in d.groups for p in g.labels_at]
     bar = scale_length(xmax - xmin)
     bx, by = left, bottom + 14.0
     out.append(f'<line class="scale" x1="{bx:.2f}" y1="{by:.2f}" x2="{bx + bar * s:.2f}" '

@@ -48,8 +48,9 @@ def paint_robot(model: Model | RobotDrawing, paths: Iterable[str | Path], *,
         ax.text(*c.label_at, str(c.index), ha="center", va="center", fontsize=6,
                 color="#333333")
     for g in d.groups:
-        ax.text(*g.label_at, g.name, ha="center", va="center", fontsize=9,
-                fontweight="bold", color=g.colour)
+        for p in g.labels_at:
+            ax.text(*p, g.name, ha="center", va="center", fontsize=9, fontweight="bold",
+                    color=g.colour)
     bar = scale_length(xmax - xmin + 2 * pad)
     ax.plot([xmin, xmin + bar], [ymin - pad / 2] * 2, color="black", lw=2)
     ax.text(xmin + bar * 1.05, ymin - pad / 2, f"{metres(bar)} m", va="center", fontsize=8)
