@@ -20,7 +20,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from des_robot.core.model import Model
-from des_robot.errors import DeclarationError
+from des_robot.errors import DeclarationError, one_of
 
 __all__ = ["PALETTE", "SIDES", "Bumper", "Cone", "Group", "RobotDrawing", "face", "legend",
            "metres", "outline_arc", "robot_drawing", "scale_length"]
@@ -146,7 +146,7 @@ def face(polygon: Sequence[Point], side: str) -> tuple[Point, ...]:
     ((0.4, -0.25), (0.4, 0.25))
     """
     if side not in SIDES:
-        raise ValueError(f"side {side!r} must be one of {list(SIDES)!r}")
+        raise ValueError(one_of("side", side, SIDES))
     n = len(polygon)
     mine = []
     for i in range(n):
