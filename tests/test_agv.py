@@ -155,10 +155,10 @@ def test_a_blind_driver_bumps_and_only_ack_leaves_the_estop(tmp_path, capsys):
                  f"{AGV}:back-off-after-estop"]) == 1
 
 
-@pytest.mark.xfail(strict=True, reason="with a start delay, a motion that touches at once "
-                   "steps E-STOP before the server's supervisor has observed the motion "
-                   "command (runtime/server.py, _step_executed runs after the contact): the "
-                   "supervisor leaves its language ('unsupervised') and stops restricting")
+# with a start delay, a motion that touches at once used to step E-STOP before the server's
+# supervisor saw the motion command (it observed commands when their execution ended): the
+# supervisor left its language ('unsupervised') and stopped restricting; it now follows each
+# step as the controller takes it
 def test_a_supervised_blind_driver_backs_off_after_every_estop(tmp_path, capsys):
     path = _client_scenario(tmp_path, "blind", BLIND, (6.0, 4.1, 90.0), 120.0)
     assert main(["run", str(path), "--out", str(tmp_path / "sup"), "--supervise",
@@ -177,16 +177,15 @@ def run(ctx):
 '''
 
 
-@pytest.mark.xfail(strict=True, reason="issue 21, finding 2: contacts are classified by the "
-                   "sign of the speed, so a rear corner touching while pivoting fires the "
-                   "front bumper (runtime/driver.py); remove this mark when contacts go by "
-                   "footprint")
 def test_a_rear_corner_touch_does_not_fire_the_front_bumper(tmp_path):
     path = _client_scenario(tmp_path, "swing", SWING, (6.0, 3.3, 0.0), 5.0)
     run_scenario(path, tmp_path / "out", seed=0, plots=False)
     records = _records(tmp_path / "out")
-    assert any(r["kind"] == "collision" for r in records)  # the corner does touch the rack
+    (touch,) = [r for r in records if r["kind"] == "collision"]  # the corner touches the rack
+    assert (touch["side"], touch["bumper"]) == ("back", None)  # where it has no bumper
     assert not [r for r in records if r["kind"] == "state" and r["to"] == "ESTOP"]
+    # and the pivot is not over as if it had run out (issue 21, finding 2)
+    assert not [r for r in records if r["kind"] == "state" and r["t"] == touch["t"]]
 
 
 # -- live -------------------------------------------------------------------------------------

@@ -82,7 +82,10 @@ class Controller:
         self.mover: str | None = None
         """The client whose command is moving the robot (``None`` when at rest)."""
         self.event_observers: list[Callable[[str], None]] = []
-        """Called with each uncontrollable event applied (a supervisor follows them)."""
+        """Called with each event the automaton takes, at the instant it takes it: every
+        step of an executed command (two for one the automaton routes through a rest state)
+        and every uncontrollable event applied. A supervisor follows them, so that it sees a
+        command before a bump the command's own motion causes at the same instant."""
         self.busy = False
         self.executed = 0
         """Commands executed (selected or emergency, not refused)."""
@@ -94,6 +97,12 @@ class Controller:
                                                       "cause": cause})
             self.state = new
 
+    def _step(self, new: str, event: str) -> None:
+        """Take one step of the automaton on ``event`` and tell the observers."""
+        self._set(new, event)
+        for observer in self.event_observers:
+            observer(event)
+
     def event(self, name: str) -> bool:
         """Apply an uncontrollable event (``DONE``, ``BUMP``); return whether it was enabled."""
         target = self.aut.next_state(self.state, name)
@@ -101,9 +110,7 @@ class Controller:
             return False
         if self.aut.states[target].fault or target == self.aut.initial:
             self.mover = None
-        self._set(target, name)
-        for observer in self.event_observers:
-            observer(name)
+        self._step(target, name)
         return True
 
     # -- commands ------------------------------------------------------------------------
@@ -176,7 +183,7 @@ class Controller:
             rest = self.stops_first(cmd.name, target)
             self._halt()
             if rest:
-                self._set(target, cmd.name)
+                self._step(target, cmd.name)
             at = self.state
             yield self.env.timeout(self.timing.stop_time)
             later = self._still(msg, at, reply)
@@ -228,7 +235,7 @@ class Controller:
             reply(("position", (self.driver.get_position(), self.env.now)))
         elif action == "sonar":
             reply(("sonar", self.driver.read_sonars()))
-        self._set(target, cmd.name)
+        self._step(target, cmd.name)
 
     def _halt(self) -> None:
         """Stop the driver: the robot is at rest and nobody moves it."""

@@ -375,8 +375,7 @@ class Server:
             self._fail(exc)
 
     def _executed(self, accepted: bool) -> None:
-        if accepted and self.supervisors:
-            self._observe(self._winner.command.name)
+        # the supervisors have seen the command's steps as the controller took them
         self._accepted = accepted
         self._after(self._to_controller_latency, self._back)
 
@@ -448,14 +447,10 @@ class Server:
         self._tell(msg.sender.name, Reject(msg.command, self.controller.state, why))
 
     def _observe(self, event: str) -> None:
-        state = self.controller.state
+        """Each step the controller takes (:attr:`Controller.event_observers`), one at a time."""
         for sname, tracker in self.supervisors:
             if not tracker.observe(event):  # outside its language: it cannot follow any more
                 self.trace.emit(self.env.now, kinds.UNSUPERVISED, supervisor=sname, event=event)
-                continue
-            # the automaton may have taken two steps with this event (through IDLE)
-            if tracker.state is not None and tracker.state.split("|")[0] != state:
-                tracker.observe(event)
 
     def _fail(self, exc: BaseException) -> None:
         """A step raised: the server stops and the run fails one event later.
