@@ -84,17 +84,19 @@ fsm = Automaton(
 # 20 degrees apart; 5 looks left, 6 back, 7 right.
 AXES_DEG = (-40, -20, 0, 20, 40, 90, 180, -90)
 AXES = tuple(math.radians(a) for a in AXES_DEG)
+# Where each sits (m, robot frame): the fan across the front face, 0.1 m apart; the others in
+# the middle of their faces. Each points along its own axis, not away from the centre.
+MOUNTS = ((0.4, -0.2), (0.4, -0.1), (0.4, 0.0), (0.4, 0.1), (0.4, 0.2),
+          (0.0, 0.25), (-0.4, 0.0), (0.0, -0.25))
 ROBOT = Robot(
     "agv",
     body=Body.rectangle(0.8, 0.5),
     # track 0.45 m: the turn rate may be at most 2 * 0.5 / 0.45 = 2.2 rad/s; 60 deg/s is 1.05
     drive=Drive("differential", speed=0.5, turn_rate=math.radians(60.0), stop_time=0.2,
                 start_time=0.1, track=0.45),
-    # one mount radius for all: 0.4 m puts the middle of the fan on the front face (the
-    # side and back transducers sit 0.15 m outside the body, reading short of it)
-    sonar=SonarRing(n=8, angles=AXES,  # poses: front fan on the front face
-                    mount_radius=0.4, theta=math.radians(15.0), y_min=0.15, y_max=5.0,
-                    firing_groups=2, speed_of_sound=343.0),
+    sonar=SonarRing(poses=[(x, y, a) for (x, y), a in zip(MOUNTS, AXES, strict=True)],
+                    theta=math.radians(15.0), y_min=0.15, y_max=5.0, firing_groups=2,
+                    speed_of_sound=343.0),
     bumpers=Bumpers(sides=("front",), event="E-STOP"),
     bindings={"AHEAD": "forward", "REVERSE": "backward", "PIVOT-L": "turn-left",
               "PIVOT-R": "turn-right", "HALT": "stop", "ACK": "reset",

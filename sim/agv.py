@@ -5,8 +5,8 @@ own table as written and a navigator that drives ahead, as sim/scout.py does wit
     des-robot run sim/agv.py --seed 3 --until 120
     des-robot monitor out/agv/trace.jsonl --spec models/agv.py:fsm
 
-The table turns away from the close side as it is printed, so collision avoidance reads it
-as written: no mirror, no angles or bounds of its own (docs/agv.md).
+The table turns away from the close side as it is printed, and collision avoidance reads a
+table as written unless the model's Reaction declares otherwise (docs/agv.md).
 """
 
 from des_robot import Scenario, collision_avoidance, navigator
@@ -15,16 +15,12 @@ from des_robot.geometry.sonar import Dropout, ProportionalGaussian
 SONAR_NOISE = [ProportionalGaussian(0.01), Dropout(0.01)]
 """1 % range noise and 1 % lost echoes, as experiments 1-2 have."""
 
-AS_WRITTEN = {"mirror": False, "angle": None, "ahead_angle": None, "straight": None,
-              "open_side": None, "open_free": None}
-"""collision_avoidance()'s options that would otherwise rewrite the table (issue 21, finding 4)."""
-
 scenario = Scenario(
     name="agv",
     description="warehouse AGV: collision avoidance over its own table + a navigator",
     model="../models/agv.py",
     world="warehouse",
-    clients=[collision_avoidance(**AS_WRITTEN), navigator()],
+    clients=[collision_avoidance(), navigator()],
     start="start",
     noise=SONAR_NOISE,
     until=300.0,

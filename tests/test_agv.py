@@ -47,12 +47,17 @@ def test_agv_checks_and_renders(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "ESTOP is left only by ACK" in out
     assert "12 of 12 checks passed" in out
-    assert main(["render", str(AGV), "--out", str(tmp_path), "--format", "dot,md"]) == 0
+    assert main(["render", str(AGV), "--out", str(tmp_path), "--format", "dot,md,svg"]) == 0
     dot = (tmp_path / "agv.dot").read_text(encoding="utf-8")
     assert "ESTOP" in dot
     assert "ACK" in dot
     assert "REVERSE 0.4" in (tmp_path / "react.md").read_text(encoding="utf-8")
     assert (tmp_path / "back-off-after-estop.dot").is_file()
+    # the robot itself: its eight cones, and the architecture from its own parts
+    svg = (tmp_path / "robot.svg").read_text(encoding="utf-8")
+    assert svg.count("cone") >= 8
+    arch = (tmp_path / "architecture.dot").read_text(encoding="utf-8")
+    assert all(name in arch for name in ("LS-FAN", "LS-PORT", "LS-STBD", "LS-TAIL"))
 
 
 def test_agv_is_its_own_robot():
@@ -72,6 +77,10 @@ def test_agv_is_its_own_robot():
                    for a, b in zip(ring.angles, ring.angles[1:], strict=False)})
     assert len(gaps) > 1  # an uneven ring: 20 degrees across the fan, wider elsewhere
     assert body_for(m).radius == pytest.approx(math.hypot(0.4, 0.25))
+    # not radial: the fan sits on the front face, each transducer on its own axis
+    mounts = robot.sonar.mounts
+    assert [x for x, _, _ in mounts[:5]] == pytest.approx([0.4] * 5)
+    assert any(abs(math.atan2(y, x) - a) > 0.1 for x, y, a in mounts if (x, y) != (0, 0))
     # none of the LABMATE's names
     assert not set(m.commands) & set(lab.commands)
     assert not set(m.automaton.states) & set(lab.automaton.states)
@@ -186,6 +195,38 @@ def test_a_rear_corner_touch_does_not_fire_the_front_bumper(tmp_path):
     assert not [r for r in records if r["kind"] == "state" and r["to"] == "ESTOP"]
     # and the pivot is not over as if it had run out (issue 21, finding 2)
     assert not [r for r in records if r["kind"] == "state" and r["t"] == touch["t"]]
+
+
+# -- the studies ------------------------------------------------------------------------------
+def test_the_timing_study_compares_both_schemes_on_the_agv(tmp_path, capsys):
+    out = tmp_path / "timing"
+    assert main(["timing", str(ROOT / "sim" / "agv_timing.py"), "--vary",
+                 "scheme=centralized,distributed", "--replications", "2", "--until", "60",
+                 "--out", str(out)]) == 0
+    rows = [json.loads(line) for line in
+            (out / "results.jsonl").read_text(encoding="utf-8").splitlines()]
+    assert sorted({r["params"]["scheme"] for r in rows}) == ["centralized", "distributed"]
+    assert len(rows) == 4
+    assert all(r["collisions"] == 0 for r in rows)
+    for scheme in ("centralized", "distributed"):  # each reacted to the racks it met
+        assert sum(r["reaction_latency"]["n"] for r in rows
+                   if r["params"]["scheme"] == scheme) > 0
+    summary = (out / "summary.md").read_text(encoding="utf-8")
+    assert "LS-FAN (3), LS-PORT (2), LS-STBD (2), LS-TAIL (1)" in summary
+    assert main(["timing", str(ROOT / "sim" / "agv_timing.py"), "--vary", "sensors=8,16",
+                 "--out", str(tmp_path / "refused")]) == 2  # an uneven ring is not re-spaced
+    assert "agv_timing.py" in capsys.readouterr().err
+
+
+def test_the_tolerance_analysis_reads_the_agvs_own_ring(capsys):
+    assert main(["tolerance", "ring", "2.0", "--model", str(AGV), "--json"]) == 0
+    ring = json.loads(capsys.readouterr().out)
+    assert ring["robot"] == "agv"
+    phis = sorted(round(math.degrees(p["phi_rad"])) for p in ring["pairs"])
+    assert phis == [20, 20, 20, 20, 50, 50, 90, 90]  # the fan's pairs and the wide ones
+    for sub in (["region", "2.0"], ["plan", "2.0", "--tolerance", "0.2"]):
+        assert main(["tolerance", *sub, "--model", str(AGV), "--json"]) == 0
+        assert json.loads(capsys.readouterr().out)["robot"] == "agv"
 
 
 # -- live -------------------------------------------------------------------------------------
