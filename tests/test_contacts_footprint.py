@@ -25,7 +25,7 @@ from des_robot.experiments.build import build_simulation
 from des_robot.experiments.recipes import custom
 from des_robot.experiments.resolve import resolved_run
 from des_robot.geometry import Obstacle, Pose, World, footprint
-from des_robot.geometry.contact import Touch, side_of, touch_at, world_touch
+from des_robot.geometry.contact import Touch, touch_at, world_touch
 from des_robot.runtime import ClientDef, RunOptions, Simulation
 from des_robot.runtime.fleet import Fleet
 from des_robot.trace.records import RobotTrace, Trace
@@ -201,7 +201,7 @@ def test_touch_at_finds_sides_corners_faces_and_bearings():
     # a corner counts as front or back, whichever of its two sides
     for lx, ly, side in ((0.4, 0.25, "front"), (0.4, -0.25, "front"), (-0.4, 0.25, "back"),
                          (-0.4, -0.25, "back"), (0.1, 0.25, "left"), (0.1, -0.25, "right")):
-        assert side_of(BODY, lx, ly) == side
+        assert BODY.side_of(lx, ly) == side
         post = shapely.Point(1.0 - 1.01 * ly, 2.0 + 1.01 * lx).buffer(0.002)
         t = touch_at(at, BODY, post)
         assert t.side == side, (lx, ly)
@@ -212,8 +212,8 @@ def test_a_body_off_its_centre_is_sided_by_its_own_extents():
     # the turning centre 0.3 m behind the middle: a point 0.05 m ahead of the centre on the
     # left face is behind the middle of the body, and it is still the left side
     body = Body(((0.7, -0.25), (0.7, 0.25), (-0.1, 0.25), (-0.1, -0.25)))
-    assert side_of(body, 0.05, 0.25) == "left"
-    assert side_of(body, -0.1, 0.0) == "back"
+    assert body.side_of(0.05, 0.25) == "left"
+    assert body.side_of(-0.1, 0.0) == "back"
     wall = World("room", shapely.box(0.0, 0.0, 4.0, 4.0))
     t = world_touch(wall, Pose(3.3 - 1e-7, 2.0, 0.0), body)
     assert (t.side, t.bearing) == ("front", pytest.approx(0.0, abs=1e-9))

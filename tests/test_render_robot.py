@@ -6,6 +6,7 @@ writes, parsed back into metres with its own scale bar; the architecture through
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
 import xml.etree.ElementTree as ET
@@ -36,7 +37,7 @@ from des_robot import (
 from des_robot.cli import main
 from des_robot.core.loader import load_model
 from des_robot.diagram import architecture_dot, draw_robot, robot_drawing, robot_svg
-from des_robot.diagram.robot import face, outline_arc
+from des_robot.diagram.robot import outline_arc
 
 ROOT = Path(__file__).resolve().parent.parent
 LABMATE = ROOT / "models" / "labmate.py"
@@ -189,12 +190,20 @@ def test_a_rectangular_8_sonar_robot_draws_8_cones_at_the_declared_angles():
 
 
 def test_sides_are_faces_and_arcs_follow_the_outline():
-    rect = Body.rectangle(0.8, 0.5).polygon
-    assert face(rect, "back") == ((-0.4, 0.25), (-0.4, -0.25))
-    assert face(rect, "left") == ((0.4, 0.25), (-0.4, 0.25))
-    assert face(rect, "right") == ((-0.4, -0.25), (0.4, -0.25))
-    round_body = Body.regular(0.2, 16).polygon
-    assert len(face(round_body, "front")) == 5  # a quarter of a 16-gon: four edges
+    body = Body.rectangle(0.8, 0.5)
+    rect = body.polygon
+    assert body.face("back") == ((-0.4, 0.25), (-0.4, -0.25))
+    assert body.face("left") == ((0.4, 0.25), (-0.4, 0.25))
+    assert body.face("right") == ((-0.4, -0.25), (0.4, -0.25))
+    round_body = Body.regular(0.2, 16)
+    assert len(round_body.face("front")) == 5  # a quarter of a 16-gon: four edges
+    # the face is what the simulator calls that side: every point of it, and only those
+    for shape in (body, round_body, Body(((0.5, -0.1), (0.3, 0.3), (-0.3, 0.2), (-0.2, -0.3)))):
+        for side in ("front", "back", "left", "right"):
+            pts = shape.face(side)
+            for (ax, ay), (bx, by) in itertools.pairwise(pts):
+                mx, my = (ax + bx) / 2, (ay + by) / 2
+                assert shape.side_of(mx, my) == side
     arc = outline_arc(rect, math.radians(-45), math.radians(45))
     assert (0.4, 0.25) in [tuple(round(v, 12) for v in p) for p in arc]  # the corner is kept
     for x, y in arc:  # on the outline, within the bearings asked for
@@ -202,10 +211,14 @@ def test_sides_are_faces_and_arcs_follow_the_outline():
         assert -45.001 <= math.degrees(math.atan2(y, x)) <= 45.001
 
 
-def test_bumper_arcs_are_read_from_the_declaration_when_it_has_them():
-    # Bumpers grows `arcs` in another part of issue 21; the drawing reads it with getattr
+def test_bumper_arcs_are_drawn_from_the_declaration():
     model = agv(bumpers=())
-    object.__setattr__(model.robot.bumpers, "arcs", {"nose": (-0.3, 0.3)})
+    robot = model.robot
+    model = Model(model.name, automaton=model.automaton, commands=model.commands,
+                  robot=Robot(robot.name, body=robot.body, drive=robot.drive, sonar=robot.sonar,
+                              bumpers=Bumpers(sides=(), arcs={"nose": (-0.3, 0.3)},
+                                              event="BUMP"),
+                              bindings=robot.bindings, done_event=robot.done_event))
     d = robot_drawing(model)
     assert [b.name for b in d.bumpers] == ["nose"]
     assert all(math.isclose(x, 0.4) for x, _ in d.bumpers[0].points)

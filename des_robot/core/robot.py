@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import difflib
 import functools
+import itertools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
@@ -42,6 +43,7 @@ from des_robot.errors import DeclarationError, one_of
 
 __all__ = [
     "ACTIONS",
+    "BUMPER_SIDES",
     "DRIVE_KINDS",
     "Body",
     "Bumpers",
@@ -67,6 +69,25 @@ DRIVE_KINDS = ("synchro", "differential")
 """Drives the simulator knows: both translate along the heading or turn in place."""
 
 _T = TypeVar("_T")
+
+BUMPER_SIDES = ("front", "back", "left", "right")
+"""The sides of a body (:meth:`Body.side_of`), each of which may carry a bumper."""
+
+_CORNER = 1e-6
+"""A point this close (as a share of the half extents) to the corners' diagonal is a corner,
+which counts as front or back."""
+
+
+def _crossing(fa: float, fb: float) -> float | None:
+    """Where on ``[0, 1]`` a linear function from ``fa`` to ``fb`` is zero, strictly inside."""
+    if (fa > 0) == (fb > 0) or fa == fb:
+        return None
+    t = fa / (fa - fb)
+    return t if 0.0 < t < 1.0 else None
+
+
+def _lerp(a: tuple[float, float], b: tuple[float, float], t: float) -> tuple[float, float]:
+    return (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)
 
 
 _RENAMED: dict[str, dict[str, str]] = {
@@ -217,6 +238,75 @@ class Body:
     def radius(self) -> float:
         """Distance from the centre to the farthest corner (m), what a turn in place sweeps."""
         return max(math.hypot(x, y) for x, y in self.polygon)
+
+    def side_of(self, x: float, y: float) -> str:
+        """The side (``front``, ``back``, ``left``, ``right``) a point of the body's frame is on.
+
+        The one rule for where the body is touched (the simulator's contacts, walls and other
+        robots alike) and for what a side's bumper covers (the robot drawing): the point is
+        measured from the middle of the bounding box, each coordinate as a share of the half
+        extent; beyond the corners' diagonal along the heading it is on the front or the
+        back, otherwise on the left or the right. A corner counts as front or back.
+
+        Examples
+        --------
+        >>> b = Body.rectangle(0.8, 0.5)
+        >>> b.side_of(0.4, 0.1), b.side_of(-0.4, 0.25), b.side_of(0.1, -0.25)
+        ('front', 'back', 'right')
+        """
+        u, v = self._shares(x, y)
+        if abs(u) >= abs(v) - _CORNER:
+            return "front" if u >= 0 else "back"
+        return "left" if v > 0 else "right"
+
+    def _shares(self, x: float, y: float) -> tuple[float, float]:
+        xs = [p[0] for p in self.polygon]
+        ys = [p[1] for p in self.polygon]
+        cx, cy = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
+        return (x - cx) / (self.length / 2), (y - cy) / (self.width / 2)
+
+    def face(self, side: str) -> tuple[tuple[float, float], ...]:
+        """The stretch of the outline on ``side`` (by :meth:`side_of`), as a polyline.
+
+        Each edge is cut where it crosses a corners' diagonal, so the stretch is exactly the
+        outline a touch on ``side`` can be at; counter-clockwise, empty if none.
+
+        Examples
+        --------
+        >>> Body.rectangle(0.8, 0.5).face("front")
+        ((0.4, -0.25), (0.4, 0.25))
+        >>> Body.rectangle(0.8, 0.5).face("left")
+        ((0.4, 0.25), (-0.4, 0.25))
+        """
+        if side not in BUMPER_SIDES:
+            raise ValueError(one_of("side", side, BUMPER_SIDES))
+        pts = self.polygon
+        pieces: list[tuple[tuple[float, float], tuple[float, float], str]] = []
+        for i in range(len(pts)):
+            a, b = pts[i], pts[(i + 1) % len(pts)]
+            (ua, va), (ub, vb) = self._shares(*a), self._shares(*b)
+            cuts = sorted(t for t in (_crossing(ua - va, ub - vb), _crossing(ua + va, ub + vb))
+                          if t is not None)
+            at = [0.0, *cuts, 1.0]
+            for t0, t1 in itertools.pairwise(at):
+                if t1 - t0 <= 1e-12:
+                    continue
+                p0 = _lerp(a, b, t0)
+                p1 = _lerp(a, b, t1)
+                mid = _lerp(a, b, (t0 + t1) / 2)
+                pieces.append((p0, p1, self.side_of(*mid)))
+        mine = [k[2] == side for k in pieces]
+        if not any(mine):
+            return ()
+        n = len(pieces)
+        start = next((i for i in range(n) if mine[i] and not mine[i - 1]), 0)
+        out = [pieces[start][0]]
+        for k in range(n):
+            i = (start + k) % n
+            if not mine[i]:
+                break
+            out.append(pieces[i][1])
+        return tuple((round(x, 12) + 0.0, round(y, 12) + 0.0) for x, y in out)
 
     @property
     def length(self) -> float:
@@ -625,7 +715,7 @@ class Bumpers:
     def __post_init__(self) -> None:
         problems: list[str] = []
         sides = self.sides
-        allowed = ("front", "back", "left", "right")
+        allowed = BUMPER_SIDES
         if isinstance(sides, str) or not isinstance(sides, Sequence):
             problems.append(f"Bumpers.sides must be a sequence of sides among "
                             f"{list(allowed)!r}, got {sides!r}")

@@ -116,8 +116,8 @@ def architecture_dot(model: Model) -> str:
     if ring is not None:
         lines.append(_edge("robot", "ring", "the sensor space changes",
                            "style=dotted, constraint=false"))
-    if robot is not None and (robot.bumpers.sides or getattr(robot.bumpers, "arcs", None)):
-        where = [*robot.bumpers.sides, *getattr(robot.bumpers, "arcs", {})]
+    if robot is not None and (robot.bumpers.sides or robot.bumpers.arcs):
+        where = [*robot.bumpers.sides, *robot.bumpers.arcs]
         text = f"bumpers: {', '.join(where)}\nemergency exit"
         lines.append(f'  "bumpers" [label={_q(text)}, {EXIT_STYLE}];')
         lines.append(_edge("robot", "bumpers", "contact", "style=dotted, arrowhead=none"))

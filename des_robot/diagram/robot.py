@@ -20,9 +20,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from des_robot.core.model import Model
-from des_robot.errors import DeclarationError, one_of
+from des_robot.errors import DeclarationError
 
-__all__ = ["PALETTE", "SIDES", "Bumper", "Cone", "Group", "RobotDrawing", "face", "legend",
+__all__ = ["PALETTE", "Bumper", "Cone", "Group", "RobotDrawing", "legend",
            "metres", "outline_arc", "robot_drawing", "scale_length"]
 
 Point = tuple[float, float]
@@ -33,9 +33,6 @@ PALETTE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e
 
 UNGROUPED = "#9e9e9e"
 """Colour of a transducer no logical sensor reads."""
-
-SIDES = {"front": 0.0, "left": 90.0, "back": 180.0, "right": -90.0}
-"""The body's four sides and the bearing (degrees) of the direction each faces."""
 
 NICE = (0.05, 0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0)
 """Round lengths a scale bar may have (m)."""
@@ -121,48 +118,6 @@ class RobotDrawing:
         pts += [p for g in self.groups for p in g.labels_at]
         xs, ys = [p[0] for p in pts], [p[1] for p in pts]
         return min(xs), min(ys), max(xs), max(ys)
-
-
-def _bearing_deg(x: float, y: float) -> float:
-    return math.degrees(math.atan2(y, x))
-
-
-def _side_of(bearing: float) -> str:
-    """The side whose quadrant holds ``bearing`` (degrees): [-45, 45) is the front, and so on."""
-    b = (bearing + 45.0) % 360.0
-    return ("front", "left", "back", "right")[int(b // 90.0) % 4]
-
-
-def face(polygon: Sequence[Point], side: str) -> tuple[Point, ...]:
-    """The polyline of the body's edges that face ``side`` (their outward normal in its quadrant).
-
-    An edge faces the front when its outward normal points within 45 degrees of the heading
-    (``[-45, 45)``), the left within ``[45, 135)``, and so on round; for a rectangle each
-    side is one edge, for a round body a quarter of the outline.
-
-    Examples
-    --------
-    >>> face(((0.4, -0.25), (0.4, 0.25), (-0.4, 0.25), (-0.4, -0.25)), "front")
-    ((0.4, -0.25), (0.4, 0.25))
-    """
-    if side not in SIDES:
-        raise ValueError(one_of("side", side, SIDES))
-    n = len(polygon)
-    mine = []
-    for i in range(n):
-        (ax, ay), (bx, by) = polygon[i], polygon[(i + 1) % n]
-        mine.append(_side_of(_bearing_deg(by - ay, -(bx - ax))) == side)
-    if not any(mine):
-        return ()
-    # the edges of one side of a convex polygon are consecutive: start after one that is not
-    start = next((i for i in range(n) if mine[i] and not mine[i - 1]), 0)
-    pts = [polygon[start]]
-    for k in range(n):
-        i = (start + k) % n
-        if not mine[i]:
-            break
-        pts.append(polygon[(i + 1) % n])
-    return tuple(pts)
 
 
 def _ray_hit(polygon: Sequence[Point], bearing: float) -> Point:
@@ -320,10 +275,10 @@ def robot_drawing(model: Model, *, cone_length: float | None = None) -> RobotDra
                                   for a in _run_bearings(cones, set(ls.sensors),
                                                          ring.theta if ring else 0.0))))
     bumpers = robot.bumpers
-    drawn = [Bumper(side, face(polygon, side)) for side in bumpers.sides if side in SIDES]
-    arcs = getattr(bumpers, "arcs", {}) or {}  # declared bumper arcs (issue 21), when present
-    drawn += [Bumper(str(name), outline_arc(polygon, float(a), float(b)))
-              for name, (a, b) in arcs.items()]
+    # a side's bumper covers the outline a touch on that side can be at (Body.side_of: the
+    # simulator's rule), an arc the outline between its bearings
+    drawn = [Bumper(side, robot.body.face(side)) for side in bumpers.sides]
+    drawn += [Bumper(name, outline_arc(polygon, a, b)) for name, (a, b) in bumpers.arcs.items()]
     front = max(x for x, _ in polygon)
     return RobotDrawing(
         name=robot.name, footprint=polygon, heading=((0.0, 0.0), (0.7 * front, 0.0)),

@@ -19,7 +19,7 @@ import numpy as np
 import shapely
 from shapely import Polygon
 
-from des_robot.core.robot import Body
+from des_robot.core.robot import BUMPER_SIDES, Body
 from des_robot.geometry.kinematics import (
     LABMATE,
     Motion,
@@ -35,7 +35,7 @@ from des_robot.geometry.kinematics import (
 if TYPE_CHECKING:
     from des_robot.geometry.world import World
 
-__all__ = ["SIDES", "Touch", "first_contact", "first_hit", "random_free_poses", "side_of",
+__all__ = ["SIDES", "Touch", "first_contact", "first_hit", "random_free_poses",
            "swept", "touch_at", "world_touch"]
 
 _ARC_STEP = math.radians(5.0)
@@ -285,17 +285,12 @@ def first_hit(hits: Callable[[float, float], bool], duration: float, tol: float
 
 # -- where a body touches ---------------------------------------------------------------------
 
-SIDES: tuple[str, ...] = ("front", "back", "left", "right")
+SIDES: tuple[str, ...] = BUMPER_SIDES
 """The four sides of a body, in the order the declarations list them."""
 
 _NEAR = 1e-9
 """Points of the outline within this distance (m) of the nearest one touch as well (a face
 flat against a wall touches along its length, and at its middle)."""
-
-_CORNER = 1e-6
-"""A point this close (as a share of the half extents) to the corners' diagonal is a corner,
-which counts as front or back."""
-
 
 @dataclass(frozen=True)
 class Touch:
@@ -307,7 +302,8 @@ class Touch:
     """
 
     side: str
-    """``front``, ``back``, ``left`` or ``right``, by the body's extents (:func:`side_of`)."""
+    """``front``, ``back``, ``left`` or ``right``, by the body's extents
+    (:meth:`~des_robot.core.robot.Body.side_of`)."""
     bearing: float
     """The contact point's bearing in the body frame (rad, counter-clockwise from ahead)."""
     x: float = 0.0
@@ -315,35 +311,12 @@ class Touch:
     y: float = 0.0
 
 
-def side_of(body: Body, lx: float, ly: float) -> str:
-    """The side of ``body`` that the point ``(lx, ly)`` of its frame lies on, by its extents.
-
-    The point is measured from the middle of the body's bounding box, each coordinate as a
-    share of the half extent: beyond the corners' diagonal along the heading it is on the
-    front or the back, otherwise on the left or the right. A corner counts as front or back.
-
-    Examples
-    --------
-    >>> b = Body.rectangle(0.8, 0.5)
-    >>> side_of(b, 0.4, 0.1), side_of(b, -0.4, 0.25), side_of(b, 0.1, -0.25)
-    ('front', 'back', 'right')
-    """
-    xs = [p[0] for p in body.polygon]
-    ys = [p[1] for p in body.polygon]
-    cx, cy = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
-    u = (lx - cx) / (body.length / 2)
-    v = (ly - cy) / (body.width / 2)
-    if abs(u) >= abs(v) - _CORNER:
-        return "front" if u >= 0 else "back"
-    return "left" if v > 0 else "right"
-
-
 def touch_at(pose: Pose, body: Body, other: shapely.Geometry) -> Touch:
     """Where ``body`` at ``pose`` touches ``other`` (a wall, an obstacle, another footprint).
 
     The contact point is the outline's point nearest ``other``; where a stretch of the
     outline is as near (a face flat against a wall), the middle of that stretch. It is
-    taken into the body's frame, its side found by the body's extents (:func:`side_of`) and
+    taken into the body's frame, its side found by the body's extents (:meth:`Body.side_of`) and
     its bearing measured from the heading. The body need not quite touch: the simulator
     stops it a hair before the contact.
 
@@ -373,7 +346,7 @@ def touch_at(pose: Pose, body: Body, other: shapely.Geometry) -> Touch:
     c, s = math.cos(pose.heading), math.sin(pose.heading)
     dx, dy = float(x) - pose.x, float(y) - pose.y
     lx, ly = c * dx + s * dy, -s * dx + c * dy
-    return Touch(side_of(body, lx, ly), math.atan2(ly, lx), float(x), float(y))
+    return Touch(body.side_of(lx, ly), math.atan2(ly, lx), float(x), float(y))
 
 
 def world_touch(world: World, pose: Pose, body: Body = LABMATE) -> Touch:
