@@ -130,15 +130,17 @@ CLOSE_FAR = Bands("close-far", [("c", Y_MIN, 0.6), ("f", 0.6, Y_MAX)],
 # Body: Transitions Research Corporation's LABMATE, a square platform of about 30 in
 # (0.762 m) on a side (paper Section 5, Figures 11-12; the size is the manufacturer's).
 # Drive: it translates or turns in place and "has to stop first before changing direction"
-# (Section 5.1); the paper gives no speeds, so 0.3 m/s, 45 deg/s and the 0.3 s stop are ours
-# (docs/simulation.md). Sonar: 24 transducers (Section 5), cone half-angle 11 degrees
+# (Section 5.1), which the drive declares (stop_before_change) as well as the automaton's
+# shape (Figure 13 routes every change through IDLE); the paper gives no speeds, so 0.3 m/s,
+# 45 deg/s and the 0.3 s stop are ours (docs/simulation.md). Sonar: 24 transducers (Section 5), cone half-angle 11 degrees
 # (Section 4, Figure 4), Polaroid range 6 in to 35 ft (0.15-10.7 m); mounted 0.38 m from the
 # centre, at the platform's edge; fired in four groups of six, 60 degrees apart, against
 # crosstalk; t_m = 2 y_max / v_s (Section 3.4) with v_s = 343 m/s (dry air at 20 deg C).
 ROBOT = Robot(
     "labmate",
     body=Body.rectangle(0.762, 0.762),
-    drive=Drive("synchro", speed=0.3, turn_rate=math.radians(45.0), stop_time=0.3),
+    drive=Drive("synchro", speed=0.3, turn_rate=math.radians(45.0), stop_time=0.3,
+                stop_before_change=True),
     sonar=SonarRing(n=N_SONARS, first_angle=math.radians(FIRST_ANGLE_DEG),
                     mount_radius=0.38, theta=math.radians(11.0),
                     y_min=Y_MIN, y_max=Y_MAX, firing_groups=4,

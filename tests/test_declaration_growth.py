@@ -17,7 +17,17 @@ import pytest
 import shapely
 from helpers import assert_one_line_error
 
-from des_robot import Automaton, Body, CommandSet, Drive, Event, Model, Robot, SonarRing
+from des_robot import (
+    Automaton,
+    Body,
+    Bumpers,
+    CommandSet,
+    Drive,
+    Event,
+    Model,
+    Robot,
+    SonarRing,
+)
 from des_robot.cli import main
 from des_robot.core.commands import Arg, CommandSpec
 from des_robot.core.sensors import ClientKind, ClientSpec
@@ -308,18 +318,19 @@ def labmate_run(tmp_path: Path, name: str, edit=None) -> bytes:
 def test_the_labmate_declaring_its_stop_runs_byte_for_byte_as_before(tmp_path, capsys):
     """Its automaton routes every change of motion through IDLE (the paper's "has to stop
     first before changing direction"), so the drive's declaration adds no stop."""
-    before = labmate_run(tmp_path, "as-declared")
-    after = labmate_run(tmp_path, "declared-stop", lambda text: text.replace(
-        "stop_time=0.3)", "stop_time=0.3, stop_before_change=True)"))
-    assert b'"kind":"motion"' in before or b'"kind": "motion"' in before
-    assert before == after
+    declared = labmate_run(tmp_path, "as-declared")
+    assert "stop_before_change=True)" in (ROOT / "models" / "labmate.py").read_text("utf-8")
+    without = labmate_run(tmp_path, "undeclared", lambda text: text.replace(
+        "stop_before_change=True)", "stop_before_change=False)"))
+    assert b'"kind":"motion"' in declared or b'"kind": "motion"' in declared
+    assert declared == without
 
 
 # -- des-robot check --------------------------------------------------------------------------
 def test_check_shows_poses_levels_and_the_stop(tmp_path, capsys):
     text = (ROOT / "models" / "labmate.py").read_text(encoding="utf-8")
-    text = text.replace("stop_time=0.3)", "stop_time=0.3, speeds={'slow': 0.1}, "
-                                          "stop_before_change=True)")
+    text = text.replace("stop_before_change=True)", "speeds={'slow': 0.1}, "
+                                                    "stop_before_change=True)")
     text = text.replace('"GO-FRWD": "forward"', '"GO-FRWD": "forward@slow"')
     path = tmp_path / "labmate.py"
     path.write_text(text, encoding="utf-8")
@@ -352,3 +363,24 @@ def test_the_docs_front_fan_runs():
     ring = space["agv"].sonar
     assert ring.n == 5
     assert ring.mounts[0] == (0.4, 0.25, math.radians(60))
+
+
+# -- the studies read a transducer where it is declared ------------------------------------
+def test_the_request_studys_sensor_frame_is_the_declared_pose():
+    """The requests study puts a transducer's frame at its mount point along its heading
+    (a radial ring's formula would put a face-mounted fan's corner 5 cm off)."""
+    from des_robot.studies.requests.frames import Frame
+
+    robot = Robot("fan", body=Body.rectangle(0.8, 0.5),
+                  drive=Drive("synchro", speed=0.5, turn_rate=1.0),
+                  sonar=SonarRing(poses=[(0.4, 0.2, math.radians(40)), (0.4, -0.2, 0.0)]),
+                  bumpers=Bumpers(sides=()), done_event=None)
+    model = Model("fan", automaton=Automaton("a", states={"S": {"initial": True}},
+                                             events=[Event("E")], transitions=[]),
+                  commands=CommandSet([CommandSpec("E")]), robot=robot)
+    ring = ring_for(model)
+    pose = Pose(1.0, 2.0, math.pi / 2)
+    f = Frame.of(ring, pose, 0)
+    # (0.4, 0.2) in the robot's frame, turned by 90 degrees: (-0.2, 0.4) from the centre
+    assert (f.x, f.y) == pytest.approx((1.0 - 0.2, 2.0 + 0.4))
+    assert f.axis == pytest.approx(math.pi / 2 + math.radians(40))

@@ -28,8 +28,8 @@ def ring_parameters(robot: Robot) -> dict[str, Any]:
         return {}
     out: dict[str, Any] = {"n_sensors": s.n, "theta": s.theta,
                            "y_min": s.y_min, "y_max": s.y_max,
-                           "mount_radius": s.mount_radius}
-    if s.angles is None and s.spacing is None:
+                           "mount_radius": s.reach}
+    if s.even:
         out["first_angle"] = s.first_angle
     return out
 

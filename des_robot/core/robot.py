@@ -431,6 +431,20 @@ must be > 0 m/s, got -1
         if problems:
             raise DeclarationError(problems, subject="Drive")
 
+    @property
+    def fastest(self) -> tuple[float, float]:
+        """The fastest linear (m/s) and angular (rad/s) speed of any level, full speed included.
+
+        What bounds how far the robot can move in a given time (a fleet's contact watch).
+
+        Examples
+        --------
+        >>> Drive("synchro", speed=0.5, turn_rate=1.0, speeds={"fast": 0.8}).fastest
+        (0.8, 1.0)
+        """
+        return (max([self.speed, *self.speeds.values()]),
+                max([self.turn_rate, *self.turn_rates.values()]))
+
     def rate(self, kind: str, level: str | None = None) -> float:
         """The speed of a motion: ``kind`` ``"go"`` (m/s) or ``"turn"`` (rad/s), at ``level``.
 

@@ -112,7 +112,11 @@ class Fleet:
         self._radius.append(body.radius)
         self._angles.append(sim.ring.angles.tolist())
         self._local.append([(float(x), float(y)) for x, y in body.polygon])
-        self._speed.append(max(sim.timing.v_r, sim.timing.w_r * body.radius))
+        v, w = sim.timing.v_r, sim.timing.w_r  # the fastest speed level bounds the watch too
+        robot = sim.model.robot
+        if robot is not None and robot.drive is not None:
+            v, w = max(v, robot.drive.fastest[0]), max(w, robot.drive.fastest[1])
+        self._speed.append(max(v, w * body.radius))
         self._watch.append(set())
         self._seen.append([])
         trace_segment = sim.driver.on_segment

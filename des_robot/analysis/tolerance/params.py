@@ -148,7 +148,7 @@ class SonarParams:
                              f"{' and '.join(missing)}")
         values: dict[str, Any] = {"theta": s.theta, "y_min": s.y_min,
                                   "y_max": s.y_max, "v_s": s.speed_of_sound,
-                                  "v_r": d.speed, "w_r": d.turn_rate, "r": s.mount_radius}
+                                  "v_r": d.speed, "w_r": d.turn_rate, "r": s.reach}
         return cls(**{**values, **changes})
 
 

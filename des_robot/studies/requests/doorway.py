@@ -103,8 +103,13 @@ def placement(world: World, ring: SonarRing, jamb: str, distance: float, offset:
     ax = cx + offset if jamb == "west" else cx - offset
     axis = math.pi / 2
     heading = axis - float(ring.angles[transducer])
-    start = Pose(ax - ring.mount_radius * math.cos(axis),
-                 cy - distance - ring.mount_radius * math.sin(axis), heading)
+    if ring.mounts is not None:  # declared poses: put that transducer's mount point there
+        mx, my, _ = ring.mounts[transducer]
+        c, s = math.cos(heading), math.sin(heading)
+        start = Pose(ax - (c * mx - s * my), cy - distance - (s * mx + c * my), heading)
+    else:
+        start = Pose(ax - ring.mount_radius * math.cos(axis),
+                     cy - distance - ring.mount_radius * math.sin(axis), heading)
     if not world.contains_free(footprint(start)):
         raise ValueError(f"placement at ({start.x:.3g}, {start.y:.3g}) puts the robot inside an "
                          f"obstacle or outside world {world.name!r}")

@@ -38,8 +38,14 @@ class Frame:
 
     @classmethod
     def of(cls, ring: SonarRing, pose: Pose, transducer: int) -> Frame:
-        """The frame of ``transducer`` of ``ring`` when the robot is at ``pose``."""
+        """The frame of ``transducer`` of ``ring`` when the robot is at ``pose``.
+
+        Its origin is the transducer's apex (where it is mounted), its axis where it points.
+        """
         a = pose.heading + float(ring.angles[transducer])
+        if ring.mounts is not None:  # declared poses: the apex is the mount point
+            xy, _ = ring.apexes(pose)
+            return cls(float(xy[transducer, 0]), float(xy[transducer, 1]), a)
         return cls(pose.x + ring.mount_radius * math.cos(a),
                    pose.y + ring.mount_radius * math.sin(a), a)
 
