@@ -14,51 +14,16 @@ from des_robot.trace.figures import new_figure
 
 __all__ = ["plot_reaction_cases", "plot_sensor_groups", "plot_tolerance_curves"]
 
-GROUP_COLOURS = {"LS-FRWD": "#1f77b4", "LS-LEFT": "#2ca02c", "LS-BKWD": "#9467bd",
-                 "LS-RIGHT": "#d62728"}
-
-
 def plot_sensor_groups(model: Model, path: Path) -> Path:
-    """Figure 14: the ring's transducers, their cones, and the four logical sensors."""
-    from matplotlib.patches import Polygon, Wedge
+    """Figure 14: the ring's transducers, their cones, and the logical sensors.
 
-    from des_robot.geometry.robot import robot_of
+    The robot drawing of ``des-robot render`` (:func:`~des_robot.paper.robot_figure.
+    paint_robot`), so the report and the render show one picture of the robot.
+    """
+    from des_robot.paper.robot_figure import paint_robot
 
-    robot = robot_of(model)
-    ring = robot.sonar
-    if ring is None or robot.body is None:
-        raise ValueError(f"model {model.name!r}: the figure needs the robot's body and ring")
-    n, theta, r = ring.n, math.degrees(ring.theta), ring.mount_radius
-    owner = {i: name for name, s in model.sensors.items() for i in s.sensors}
-    palette = iter(("#ff7f0e", "#17becf", "#bcbd22", "#e377c2", "#8c564b", "#7f7f7f"))
-    colours = {name: GROUP_COLOURS.get(name) or next(palette, "#999999")
-               for name in model.sensors}
-    fig = new_figure(6.5, 6.5)
-    ax = fig.add_subplot()
-    ax.add_patch(Polygon(robot.body.polygon, closed=True, facecolor="#eeeeee",
-                         edgecolor="black"))
-    ax.annotate("", xy=(0.3, 0), xytext=(-0.1, 0), arrowprops={"arrowstyle": "->", "lw": 2})
-    for i, axis in enumerate(ring.axes):
-        a = math.degrees(axis)
-        colour = colours.get(owner.get(i, ""), "#999999")
-        x, y = r * math.cos(math.radians(a)), r * math.sin(math.radians(a))
-        ax.add_patch(Wedge((x, y), 1.4, a - theta, a + theta, alpha=0.25, color=colour))
-        ax.text(x * 1.15 + 1.5 * math.cos(math.radians(a)) * 0.0, y * 1.15, str(i),
-                ha="center", va="center", fontsize=7)
-    for name, colour in colours.items():
-        ax.plot([], [], color=colour, lw=6, alpha=0.5,
-                label=f"{name}: {list(model.sensors[name].sensors)}")
-    ax.legend(loc="lower center", bbox_to_anchor=(0.5, -0.2), fontsize=8, ncol=2)
-    ax.set_xlim(-2, 2)
-    ax.set_ylim(-2, 2)
-    ax.set_aspect("equal")
-    ax.set_axis_off()
-    ax.set_title(f"{n} sonars, cone half-angle {theta:g} degrees, grouped into "
-                 f"{len(model.sensors)} logical "
-                 f"sensors\n(the arrow is the heading)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path)
-    return path
+    (written,) = paint_robot(model, [path])
+    return written
 
 
 def _arrow(out: Any, state: str, mirror: bool) -> tuple[str, float]:
