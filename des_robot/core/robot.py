@@ -955,7 +955,7 @@ drive's declaration); start 0 s
         levels   speeds slow 0.1 m/s
         sonar    2 transducers at their own poses (x m, y m, heading deg): (0.2, 0.1, 17.2), \
 (0.2, -0.1, -17.2); cone 11 deg, 0.15-10.7 m, 1 firing group(s)
-        bumpers  front, back -> BUMP
+        bumpers  front, back -> BUMP; a touch elsewhere steps nothing
         bindings CREEP forward@slow
         """
         out: list[tuple[str, str]] = []
@@ -987,8 +987,12 @@ drive's declaration); start 0 s
             out.append(("sonar", f"{s.n} transducers {where}; cone "
                                  f"{math.degrees(s.theta):.4g} deg, {s.y_min:g}-{s.y_max:g} m, "
                                  f"{s.firing_groups} firing group(s)"))
-        out.append(("bumpers", f"{', '.join(str(x) for x in self.bumpers.sides) or 'none'} -> "
-                               f"{self.bumpers.event}"))
+        b = self.bumpers
+        where = [*b.sides, *(f"{name} ({math.degrees(lo):.4g} to {math.degrees(hi):.4g} deg)"
+                             for name, (lo, hi) in b.arcs.items())]
+        touch = (f"; a touch elsewhere steps {self.touch_event}" if self.touch_event else
+                 "; a touch elsewhere steps nothing" if where else "")
+        out.append(("bumpers", f"{', '.join(where) or 'none'} -> {b.event}{touch}"))
         out.append(("bindings", ", ".join(f"{c} {self.binding(c)}" for c in self.bindings)
                     or "none"))
         return out
