@@ -1,0 +1,287 @@
+"""The replay page of a trace: one self-contained HTML file that plays a run back.
+
+:func:`view_data` turns a run's records (one robot or a fleet) into the page's compact data:
+each robot's stretches of exact motion (the ``motion`` records and the ``end`` pose), its
+automaton states, its server windows (``select`` and ``held``), the events worth a mark
+(collisions, emergencies, disabled commands, rejects, stuck, deadlock, goal) and, for one
+robot, its scans; with the world's outline and obstacles, each robot's body and sonar ring
+from its model, and the model's state diagram (Graphviz SVG when ``dot`` is installed).
+:func:`view_html` inlines that data and the page's script (``view_page.html``, plain
+JavaScript, no network) into one string; :func:`write_view` writes it. docs/view.md
+describes the page.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Mapping
+from importlib.resources import files
+from pathlib import Path
+from typing import Any
+
+from des_robot.core.model import Model
+from des_robot.geometry.kinematics import Pose
+from des_robot.geometry.world import World
+from des_robot.trace.records import initial_state
+
+__all__ = ["EVENT_KINDS", "view_data", "view_html", "write_view"]
+
+EVENT_KINDS = ("collision", "emergency", "disabled", "reject", "refused", "stuck", "unstuck",
+               "deadlock", "goal", "client_failed", "stale", "masked")
+"""The record kinds the page marks on its timeline's event row (with one line of text)."""
+
+_T = 6
+"""Decimals kept for times (microseconds): fine enough to order every record of a window."""
+_XY = 5
+"""Decimals kept for lengths and angles (10 micrometres, 10 microradians)."""
+
+
+def _r(value: Any, digits: int) -> Any:
+    return None if value is None else round(float(value), digits)
+
+
+def _event_text(r: Mapping[str, Any]) -> str:
+    """One line naming what a marked record says."""
+    k = r["kind"]
+    if k == "collision":
+        where = f" with {r['other']}" if r.get("other") else ""
+        return f"collision{where}, {r.get('side')} side, bumper {r.get('bumper')}"
+    if k == "emergency":
+        return f"emergency {r.get('command')} from {r.get('source')} (bypasses the server)"
+    if k == "disabled":
+        return (f"{r.get('supervisor')} disabled {r.get('command')} of {r.get('client')} "
+                f"(state {r.get('state')})")
+    if k == "reject":
+        return f"rejected {r.get('command')} of {r.get('client')}: {r.get('reason')}"
+    if k == "refused":
+        return f"refused {r.get('command')} of {r.get('client')}: {r.get('reason')}"
+    if k == "stuck":
+        return f"stuck since {r.get('since')} s"
+    if k == "unstuck":
+        return "unstuck"
+    if k == "deadlock":
+        return f"deadlock seen by {r.get('client')} in {r.get('state')}"
+    if k == "goal":
+        return "goal reached"
+    if k in ("stale", "masked"):
+        return f"{k} {r.get('command')} of {r.get('client')}"
+    return f"{k} {r.get('client', '')}".strip()
+
+
+def _contender(c: Mapping[str, Any]) -> list[Any]:
+    return [c.get("client"), c.get("priority"), c.get("command"), c.get("arg")]
+
+
+class _Robot:
+    """One robot's records gathered into the page's columns."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.model: str | None = None
+        self.seg: dict[str, list[Any]] = {k: [] for k in ("t", "x", "y", "h", "v", "w", "c")}
+        self.state_t: list[float] = []
+        self.state_s: list[str] = []
+        self.state_cause: list[str] = []
+        self.windows: list[list[Any]] = []
+        self.events: list[list[Any]] = []
+        self.scan_t: list[float] = []
+        self.scans: list[list[float]] = []
+        self.first: list[dict[str, Any]] = []
+        self.end: float | None = None
+
+    def add(self, r: dict[str, Any], clients: dict[str, int]) -> None:
+        k, t = r["kind"], _r(r["t"], _T)
+        if len(self.first) < 400:
+            self.first.append(r)
+        if k == "start":
+            self.model = r.get("model")
+        elif k in ("motion", "end"):
+            self._segment(t, r, clients)
+            if k == "end":
+                self.end = t
+        elif k == "state":
+            self.state_t.append(t)
+            self.state_s.append(r["to"])
+            self.state_cause.append(r["cause"])
+        elif k == "select":
+            self.windows.append([t, "select", _contender(r),
+                                 [_contender(c) for c in r.get("losers", [])]])
+        elif k == "held":
+            self.windows.append([t, "held", _contender(r),
+                                 [_contender(c) for c in r.get("losers", [])]])
+        elif k == "scan":
+            self.scan_t.append(t)
+            self.scans.append(r["ranges"])
+        if k in EVENT_KINDS:
+            x, y = r.get("x"), r.get("y")
+            self.events.append([t, k, _event_text(r), _r(x, _XY), _r(y, _XY)])
+
+    def _segment(self, t: float, r: Mapping[str, Any], clients: dict[str, int]) -> None:
+        c = r.get("client")
+        s = self.seg
+        s["t"].append(t)
+        s["x"].append(_r(r["x"], _XY))
+        s["y"].append(_r(r["y"], _XY))
+        s["h"].append(_r(r["heading"], _XY))
+        s["v"].append(_r(r.get("v", 0.0), _XY))
+        s["w"].append(_r(r.get("w", 0.0), _XY))
+        s["c"].append(-1 if c is None else clients.setdefault(c, len(clients)))
+
+    def data(self, states: dict[str, int], scans: bool) -> dict[str, Any]:
+        init = initial_state(self.first) or (self.state_s[0] if self.state_s else "?")
+        st = [0.0, *self.state_t]
+        ss = [states.setdefault(s, len(states)) for s in (init, *self.state_s)]
+        out: dict[str, Any] = {"name": self.name, "model": self.model, "seg": self.seg,
+                               "st": st, "ss": ss, "cause": [None, *self.state_cause],
+                               "win": self.windows, "ev": self.events, "end": self.end}
+        if scans and self.scans:
+            out["scan_t"] = self.scan_t
+            out["scans"] = self.scans
+        return out
+
+
+def _polygon(poly: Any) -> list[list[float]]:
+    return [[_r(x, _XY), _r(y, _XY)] for x, y in list(poly.exterior.coords)[:-1]]
+
+
+def _world(world: World) -> dict[str, Any]:
+    return {"name": world.name, "bounds": [_r(v, _XY) for v in world.bounds],
+            "boundary": _polygon(world.boundary),
+            "obstacles": [{"name": o.name, "kind": o.kind, "pts": _polygon(o.polygon)}
+                          for o in world.obstacles]}
+
+
+def _robot_shape(model: Model) -> dict[str, Any]:
+    """The body outline and sonar ring (apex, axis, beam angle) of a model's robot."""
+    from des_robot.geometry.robot import body_for, ring_for
+
+    out: dict[str, Any] = {"model": model.name,
+                           "body": [[_r(x, _XY), _r(y, _XY)] for x, y in body_for(model).polygon]}
+    try:
+        ring = ring_for(model)
+    except Exception:  # a robot without a ring: no cones on the page
+        return out
+    xy, axes = ring.apexes(Pose(0.0, 0.0, 0.0))
+    out["ring"] = {"x": [_r(v, _XY) for v in xy[:, 0]], "y": [_r(v, _XY) for v in xy[:, 1]],
+                   "a": [_r(v, _XY) for v in axes], "theta": _r(ring.theta, _XY),
+                   "y_max": _r(ring.y_max, _XY)}
+    return out
+
+
+def _diagram(model: Model) -> str | None:
+    """The automaton's Graphviz SVG (the ``render`` diagram), or ``None`` without ``dot``."""
+    from des_robot.diagram.dot import render_svg
+
+    svg = render_svg(model.automaton)
+    if svg is None:
+        return None
+    start = svg.find("<svg")
+    return svg[start:] if start >= 0 else svg
+
+
+def view_data(records: Iterable[dict[str, Any]], *, world: World | None = None,
+              models: Model | Mapping[str, Model] | None = None, title: str = "",
+              diagram: bool = True) -> dict[str, Any]:
+    """The replay page's data, computed from a run's records.
+
+    Parameters
+    ----------
+    records : iterable of dict
+        The trace's records in order (one robot's, or a fleet's: each naming its ``robot``).
+    world : World, optional
+        The world the run used; without it the page draws no walls.
+    models : Model or mapping of robot name to Model, optional
+        The model of every robot (one model for all, or one per robot name); gives the body,
+        the sonar ring and the state diagram. Without it robots are drawn as a circle.
+    title : str
+        The page's title.
+    diagram : bool
+        Render the state diagram with Graphviz (when ``dot`` is installed).
+
+    Returns
+    -------
+    dict
+        ``robots`` (one entry per robot, in the order they first appear), ``clients`` and
+        ``states`` (the names the robots' columns index), ``shapes`` (per model name: body
+        and ring), ``world``, ``diagram`` (SVG text or ``None``), ``transitions`` and
+        ``title``. A robot's ``seg`` holds its motion stretches as columns ``t, x, y, h, v,
+        w, c`` (``c`` indexes ``clients``, -1 at rest), the last one the ``end`` pose.
+
+    Examples
+    --------
+    >>> recs = [{"t": 0.0, "kind": "start", "seed": 0, "world": "w", "x": 0.0, "y": 0.0,
+    ...          "heading": 0.0, "model": "m"},
+    ...         {"t": 0.0, "kind": "motion", "x": 0.0, "y": 0.0, "heading": 0.0, "v": 0.3,
+    ...          "w": 0.0, "client": "nav"},
+    ...         {"t": 2.0, "kind": "end", "state": "IDLE", "x": 0.6, "y": 0.0,
+    ...          "heading": 0.0}]
+    >>> d = view_data(recs)
+    >>> d["robots"][0]["seg"]["x"], d["clients"], d["states"]
+    ([0.0, 0.6], ['nav'], ['IDLE'])
+    """
+    robots: dict[str, _Robot] = {}
+    clients: dict[str, int] = {}
+    for r in records:
+        name = r.get("robot", "")
+        rob = robots.get(name)
+        if rob is None:
+            rob = robots[name] = _Robot(name)
+        rob.add(r, clients)
+    states: dict[str, int] = {}
+    one = len(robots) == 1
+    robot_data = [rob.data(states, scans=one) for rob in robots.values()]
+    by_name: dict[str, Model] = {}
+    if isinstance(models, Model):
+        by_name = {n: models for n in robots}
+    elif models is not None:
+        by_name = dict(models)
+    shapes: dict[str, Any] = {}
+    for rd in robot_data:
+        m = by_name.get(rd["name"])
+        if m is not None:
+            rd["model"] = m.name
+            if m.name not in shapes:
+                shapes[m.name] = _robot_shape(m)
+    first = next(iter(by_name.values()), None)
+    svg = _diagram(first) if (diagram and first is not None) else None
+    transitions: list[list[str]] = []
+    if first is not None:
+        for s in first.automaton.states:
+            states.setdefault(s, len(states))
+        transitions = [list(tr) for tr in first.automaton.transitions()]
+    return {"title": title, "robots": robot_data, "clients": list(clients),
+            "states": list(states), "shapes": shapes,
+            "world": _world(world) if world is not None else None,
+            "diagram": svg, "transitions": transitions}
+
+
+
+def view_html(records: Iterable[dict[str, Any]], *, world: World | None = None,
+              models: Model | Mapping[str, Model] | None = None, title: str = "",
+              diagram: bool = True) -> str:
+    """The replay page as one HTML string: the data of :func:`view_data` and the script inlined.
+
+    Examples
+    --------
+    >>> page = view_html([{"t": 0.0, "kind": "end", "state": "IDLE", "x": 0.0, "y": 0.0,
+    ...                    "heading": 0.0}], title="empty")
+    >>> page.startswith("<!DOCTYPE html>"), "http" in page.split("<script")[1]
+    (True, False)
+    """
+    data = view_data(records, world=world, models=models, title=title, diagram=diagram)
+    text = json.dumps(data, separators=(",", ":"), allow_nan=False)
+    text = text.replace("</", "<\\/")  # no "</script>" inside the data block
+    page = files("des_robot.trace").joinpath("view_page.html").read_text(encoding="utf-8")
+    safe_title = (title or "replay").replace("&", "&amp;").replace("<", "&lt;")
+    return page.replace("@TITLE@", safe_title).replace("@DATA@", text)
+
+
+def write_view(path: str | Path, records: Iterable[dict[str, Any]], *,
+               world: World | None = None,
+               models: Model | Mapping[str, Model] | None = None, title: str = "",
+               diagram: bool = True) -> Path:
+    """Write the replay page of ``records`` to ``path`` (see :func:`view_html`); return it."""
+    path = Path(path)
+    path.write_text(view_html(records, world=world, models=models, title=title,
+                              diagram=diagram), encoding="utf-8")
+    return path
