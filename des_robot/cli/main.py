@@ -7,7 +7,18 @@ import sys
 from collections.abc import Sequence
 
 from des_robot import __version__
-from des_robot.cli import check, live, monitor, paper, render, run, timing, tolerance, worlds
+from des_robot.cli import (
+    check,
+    live,
+    monitor,
+    paper,
+    render,
+    run,
+    timing,
+    tolerance,
+    view,
+    worlds,
+)
 from des_robot.cli.common import (
     EXIT_BAD_INPUT,
     Parser,
@@ -20,7 +31,7 @@ from des_robot.cli.common import (
 
 __all__ = ["build_parser", "main"]
 
-SUBCOMMANDS = (check, render, run, live, paper, timing, tolerance, worlds, monitor)
+SUBCOMMANDS = (check, render, run, view, live, paper, timing, tolerance, worlds, monitor)
 """The subcommand modules, in the order ``--help`` lists them; each has ``register(sub)``."""
 
 

@@ -49,7 +49,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             result = run_scenario(args.scenario, out, world=args.world, seed=args.seed,
                                   until=args.until, progress=bar, wall_limit=args.wall_limit,
                                   stall=stall, supervisors=args.supervise,
-                                  params=params)
+                                  params=params, view=not args.no_view)
     except RunStopped as exc:
         return error(f"run stopped at t={exc.t:.3f} s: {exc} (trace.jsonl, server.log and "
                      f"summary.json in {out})", EXIT_STOPPED.get(exc.reason, EXIT_FAILED))
@@ -71,8 +71,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
               f"distance {summary['distance']:.1f} m, {summary['robot_robot']} robot-robot "
               f"and {summary['robot_world']} robot-world contacts, "
               f"{summary['stuck_robots']} robots stuck")
-        print(f"outputs in {out}/: trace.jsonl summary.json trajectory.png trajectory.svg "
-              f"robots/<name>/server.log robots/<name>/summary.json")
+        view = "" if args.no_view else " view.html"
+        print(f"outputs in {out}/: trace.jsonl summary.json trajectory.png trajectory.svg"
+              f"{view} robots/<name>/server.log robots/<name>/summary.json")
         return EXIT_OK
     goal = (f"goal reached at {summary['goal_time']:.1f} s" if summary["goal_reached"]
             else "goal not reached")
@@ -80,7 +81,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
           f"simulated in {wall:.2f} s, distance {summary['distance']:.2f} m, "
           f"{summary['selections']} selections, {summary['collisions']} collisions, {goal}")
     print(f"outputs in {out}/: trace.jsonl server.log summary.json trajectory.png "
-          f"trajectory.svg")
+          f"trajectory.svg{'' if args.no_view else ' view.html'}")
     for path in extra:
         print(f"  and {path}")
     return EXIT_OK
@@ -91,8 +92,8 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "run", help="run a scenario file in the simulator and write trace, log, summary, plot",
         description="Run SCENARIO.py (a file defining scenario = Scenario(...)) and write "
-                    "trace.jsonl, server.log, summary.json, trajectory.png and trajectory.svg "
-                    "into --out. Exit 0: the run finished; 1: a client failed (the trace is "
+                    "trace.jsonl, server.log, summary.json, trajectory.png, trajectory.svg "
+                    "and view.html (the replay page; --no-view: not) into --out. Exit 0: the run finished; 1: a client failed (the trace is "
                     "kept up to the failure) or kept the run where it was (watchdog, "
                     "--stall); 2: the input could not be used; 124: --wall-limit reached; "
                     "130: SIGINT (Ctrl-C); 143: SIGTERM. A stopped run's trace ends with an "
@@ -119,4 +120,6 @@ def register(sub: Any) -> None:
                    help=f"stop the run when simulated time has not advanced for this many "
                         f"wall-clock seconds, naming the client on the stack (default "
                         f"{STALL:g}; 0 or off: never)")
+    p.add_argument("--no-view", action="store_true",
+                   help="do not write view.html, the trace's replay page (docs/view.md)")
     p.set_defaults(func=_cmd_run)

@@ -17,9 +17,10 @@ from des_robot.errors import RunStopped
 from des_robot.experiments.build import prepare
 from des_robot.experiments.scenario import load_scenario
 from des_robot.geometry.robot import body_for
-from des_robot.trace.records import Trace
+from des_robot.trace.records import Trace, read_trace
 from des_robot.trace.summary import server_log, summarize
 from des_robot.trace.trajectory import plot_trajectory
+from des_robot.trace.view import write_view
 
 __all__ = ["RunResult", "run_scenario"]
 
@@ -40,7 +41,7 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
                  plots: bool = True, wall_limit: float | None = None,
                  stall: float | None = None,
                  supervisors: Sequence[str] | None = None,
-                 params: Mapping[str, Any] | None = None) -> RunResult:
+                 params: Mapping[str, Any] | None = None, view: bool = False) -> RunResult:
     """Run a scenario file and write ``trace.jsonl``, ``server.log``, ``summary.json`` and plots.
 
     Returns a :class:`RunResult`. The trace is streamed while the run goes, so a failing run keeps
@@ -49,7 +50,9 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
     are wall-clock seconds for :meth:`~des_robot.runtime.system.Simulation.run`.
     ``supervisors`` names the model's supervisors to enforce, instead of the scenario's own.
     ``params`` sets a scenario function's declared parameters (Python values). A fleet
-    scenario (``robots=``) writes the fleet's outputs instead (docs/fleet.md).
+    scenario (``robots=``) writes the fleet's outputs instead (docs/fleet.md). ``view``
+    also writes ``view.html``, the trace's replay page (docs/view.md), when the run ends at
+    its horizon or goal.
 
     Raises
     ------
@@ -65,6 +68,8 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
         summary, wall = run_fleet(sc, out, world=world, seed=seed, until=until,
                                   progress=progress, plots=plots, wall_limit=wall_limit,
                                   stall=stall, supervisors=supervisors)
+        if view:
+            _fleet_view(sc, Path(out), world=world, seed=seed, supervisors=supervisors)
         return RunResult(summary, wall, [], Path(out))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -91,8 +96,22 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
         plot_trajectory(prep.world, trace.records,
                         [out / "trajectory.png", out / "trajectory.svg"], title=title,
                         goal=prep.goal, body=body_for(prep.model))
+    if view:
+        write_view(out / "view.html", trace.records, world=prep.world, models=prep.model,
+                   title=f"{sc.name} in {prep.world.name} (seed {summary['seed']})")
     extra = [str(p) for report in sc.reports for p in report(prep, out)]
     return RunResult(summary, wall, extra, out)
+
+
+def _fleet_view(sc: Any, out: Path, *, world: str | None, seed: int | None,
+                supervisors: Sequence[str] | None) -> None:
+    """A fleet's ``view.html``: its world and models resolved as the run resolved them."""
+    from des_robot.experiments.resolve import Overrides, resolve
+
+    run = resolve(sc, Overrides(world=world, supervisors=supervisors), seed=seed)
+    models = {str(r.name): r.model for r in run.robots}
+    write_view(out / "view.html", read_trace(out / "trace.jsonl"), world=run.world,
+               models=models, title=f"{sc.name}: {len(models)} robots in {run.world.name}")
 
 
 def _write_summary(out: Path, name: str, trace: Trace, prep: Any, horizon: float, *,
