@@ -87,14 +87,16 @@ def test_run_prints_a_summary_line(capsys, tmp_path):
     first, second = out.splitlines()[:2]
     assert first.startswith("experiment1 in lab: 10.0 s simulated in ")
     assert "goal not reached" in first
-    assert second == f"outputs in {tmp_path / 'o'}/: {' '.join(OUTPUTS)}"
+    assert second == f"outputs in {tmp_path / 'o'}/: {' '.join(OUTPUTS)} view.html"
+    assert (tmp_path / "o" / "view.html").is_file()
 
 
 def test_run_defaults_the_output_directory(capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, _, _ = run_cli(capsys, EXPERIMENT1, "--world", "hallway", "--until", "5")
     assert code == 0
-    assert all((tmp_path / "out" / "experiment1-hallway" / n).is_file() for n in OUTPUTS)
+    assert all((tmp_path / "out" / "experiment1-hallway" / n).is_file()
+               for n in (*OUTPUTS, "view.html"))
 
 
 def test_summary_fields_agree_with_the_trace(hallway_run):

@@ -1,0 +1,97 @@
+"""The replay page's data (des_robot.trace.view) against the trace it was made from."""
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from des_robot.cli.main import main
+from des_robot.experiments.run import run_scenario
+from des_robot.trace.records import initial_state, read_trace
+
+ROOT = Path(__file__).resolve().parent.parent
+EXPERIMENT1 = ROOT / "sim" / "experiment1.py"
+
+
+@pytest.fixture(scope="module")
+def hall(tmp_path_factory):
+    out = tmp_path_factory.mktemp("view") / "e1"
+    run_scenario(EXPERIMENT1, out, world="hallway", seed=3, until=30.0, plots=False, view=True)
+    return out
+
+
+def page_data(path):
+    text = Path(path).read_text(encoding="utf-8")
+    m = re.search(r'<script id="data" type="application/json">(.*?)</script>', text, re.S)
+    assert m is not None
+    return text, json.loads(m.group(1))
+
+
+def test_the_page_holds_the_trace_motion_states_and_windows(hall):
+    records = list(read_trace(hall / "trace.jsonl"))
+    _, d = page_data(hall / "view.html")
+    (rob,) = d["robots"]
+    motion = [r for r in records if r["kind"] in ("motion", "end")]
+    seg = rob["seg"]
+    assert seg["t"] == [round(r["t"], 6) for r in motion]
+    assert seg["x"] == pytest.approx([r["x"] for r in motion], abs=1e-5)
+    assert seg["h"] == pytest.approx([r["heading"] for r in motion], abs=1e-5)
+    assert [d["clients"][c] if c >= 0 else None for c in seg["c"]] == [
+        r.get("client") for r in motion]
+    states = [r for r in records if r["kind"] == "state"]
+    assert [d["states"][s] for s in rob["ss"]] == [initial_state(records),
+                                                   *(r["to"] for r in states)]
+    selects = [r for r in records if r["kind"] in ("select", "held")]
+    assert len(rob["win"]) == len(selects) > 0
+    for w, r in zip(rob["win"], selects, strict=True):
+        assert w[0] == round(r["t"], 6)
+        assert w[2][0] == r["client"]
+        assert [c[0] for c in w[3]] == [c["client"] for c in r["losers"]]
+    scans = [r for r in records if r["kind"] == "scan"]
+    assert rob["scans"] == [r["ranges"] for r in scans]
+    assert d["world"]["name"] == "hallway"
+    assert set(d["states"]) >= {"IDLE", "FORWARD"}
+
+
+def test_the_page_is_self_contained(hall):
+    text, d = page_data(hall / "view.html")
+    assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", text)
+    assert "<script src" not in text
+    assert d["diagram"] is None or d["diagram"].startswith("<svg")
+
+
+def test_view_command_rebuilds_the_run_page(hall, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    out = tmp_path / "again.html"
+    assert main(["view", str(hall / "trace.jsonl"), "--out", str(out)]) == 0
+    assert "wrote" in capsys.readouterr().out
+    assert page_data(out)[1]["robots"] == page_data(hall / "view.html")[1]["robots"]
+
+
+@pytest.mark.parametrize(("content", "message"), [
+    (None, "no such trace file"),
+    ("not json\n", "not a trace"),
+    ('{"a": 1}\n', "every line must be a record with t and kind"),
+])
+def test_view_bad_input_is_one_line(tmp_path, capsys, content, message):
+    path = tmp_path / "trace.jsonl"
+    if content is not None:
+        path.write_text(content, encoding="utf-8")
+    assert main(["view", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert message in err
+
+
+def test_view_unknown_world_is_named(hall, capsys):
+    assert main(["view", str(hall / "trace.jsonl"), "--world", "no-such-world"]) == 2
+    assert "no-such-world" in capsys.readouterr().err
+
+
+def test_run_no_view_writes_none(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert main(["run", str(EXPERIMENT1), "--world", "hallway", "--until", "2", "--out",
+                 str(out), "--no-view"]) == 0
+    assert not (out / "view.html").exists()
+    assert "view.html" not in capsys.readouterr().out
