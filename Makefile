@@ -1,7 +1,8 @@
 # The two set-up commands of the README: `make demo` and `make test`.
 # Each creates .venv if missing, installs the project and what it needs, and installs Debian's
 # graphviz when the `dot` program is missing and Debian's openmpi-bin when `mpirun` is missing
-# (for `des-robot live`), when we are root.
+# (for `des-robot live`), and Debian's chromium and chromium-driver when /usr/bin/chromedriver is
+# missing (for the replay page's browser tests), when we are root.
 
 PYTHON ?= python3
 VENV   ?= .venv
@@ -9,9 +10,9 @@ BIN    := $(VENV)/bin
 OUT    ?= out
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-slow setup graphviz openmpi lint bench clean
+.PHONY: demo test test-slow setup graphviz openmpi chromium lint bench clean
 
-setup: $(STAMP) graphviz openmpi
+setup: $(STAMP) graphviz openmpi chromium
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -38,6 +39,17 @@ openmpi:
 	      || echo "warning: could not install openmpi-bin; des-robot live --transport local still works"; \
 	  else \
 	    echo "note: Open MPI's 'mpirun' is missing; install it with 'sudo apt-get install openmpi-bin' for des-robot live over MPI (--transport local works without)"; \
+	  fi; \
+	fi
+
+chromium:
+	@if [ ! -x /usr/bin/chromedriver ] || [ ! -x /usr/bin/chromium ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing Debian's chromium and chromium-driver (for the replay page's browser tests)"; \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null) \
+	      || echo "warning: could not install chromium; the browser tests will skip"; \
+	  else \
+	    echo "note: Chromium is missing; install it with 'sudo apt-get install chromium chromium-driver' for the replay page's browser tests (they skip without)"; \
 	  fi; \
 	fi
 

@@ -3,6 +3,7 @@
 Screenshots go to the test's folder; with DES_ROBOT_SCREENSHOTS=1 also to docs/view-*.png.
 """
 
+import itertools
 import math
 import os
 import shutil
@@ -114,7 +115,7 @@ def test_replay_pose_state_and_window_panel(browser, hall_run, tmp_path):
     out, records = hall_run
     open_page(browser, out / "view.html")
     motions = [r for r in records if r["kind"] == "motion"]
-    times = [(a["t"] + b["t"]) / 2 for a, b in zip(motions, motions[1:], strict=False)
+    times = [(a["t"] + b["t"]) / 2 for a, b in itertools.pairwise(motions)
              if b["t"] - a["t"] > 0.01][::5][:12]
     assert times
     check_moments(browser, records, times)

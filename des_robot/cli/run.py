@@ -93,7 +93,8 @@ def register(sub: Any) -> None:
         "run", help="run a scenario file in the simulator and write trace, log, summary, plot",
         description="Run SCENARIO.py (a file defining scenario = Scenario(...)) and write "
                     "trace.jsonl, server.log, summary.json, trajectory.png, trajectory.svg "
-                    "and view.html (the replay page; --no-view: not) into --out. Exit 0: the run finished; 1: a client failed (the trace is "
+                    "and view.html (the replay page; --no-view: not) into --out. Exit 0: "
+                    "the run finished; 1: a client failed (the trace is "
                     "kept up to the failure) or kept the run where it was (watchdog, "
                     "--stall); 2: the input could not be used; 124: --wall-limit reached; "
                     "130: SIGINT (Ctrl-C); 143: SIGTERM. A stopped run's trace ends with an "

@@ -232,7 +232,7 @@ def view_data(records: Iterable[dict[str, Any]], *, world: World | None = None,
     robot_data = [rob.data(states, scans=one) for rob in robots.values()]
     by_name: dict[str, Model] = {}
     if isinstance(models, Model):
-        by_name = {n: models for n in robots}
+        by_name = dict.fromkeys(robots, models)
     elif models is not None:
         by_name = dict(models)
     shapes: dict[str, Any] = {}
