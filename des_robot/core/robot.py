@@ -988,11 +988,11 @@ drive's declaration); start 0 s
                                  f"{math.degrees(s.theta):.4g} deg, {s.y_min:g}-{s.y_max:g} m, "
                                  f"{s.firing_groups} firing group(s)"))
         bump = self.bumpers
-        where = [*bump.sides, *(f"{name} ({math.degrees(lo):.4g} to {math.degrees(hi):.4g} deg)"
+        covered = [*bump.sides, *(f"{name} ({math.degrees(lo):.4g} to {math.degrees(hi):.4g} deg)"
                                 for name, (lo, hi) in bump.arcs.items())]
         touch = (f"; a touch elsewhere steps {self.touch_event}" if self.touch_event else
-                 "; a touch elsewhere steps nothing" if where else "")
-        out.append(("bumpers", f"{', '.join(where) or 'none'} -> {bump.event}{touch}"))
+                 "; a touch elsewhere steps nothing" if covered else "")
+        out.append(("bumpers", f"{', '.join(covered) or 'none'} -> {bump.event}{touch}"))
         out.append(("bindings", ", ".join(f"{c} {self.binding(c)}" for c in self.bindings)
                     or "none"))
         return out
