@@ -20,7 +20,7 @@ from des_robot.core.automaton import Automaton
 from des_robot.core.check import Check
 from des_robot.errors import SupervisoryError
 
-__all__ = ["Supervisor", "Tracker", "Violation", "monitor", "trace_events"]
+__all__ = ["Supervisor", "Tracker", "Violation", "monitor", "trace_events", "trace_robots"]
 
 
 @dataclass(frozen=True)
@@ -154,7 +154,29 @@ def monitor(spec: Automaton, events: Iterable[str]) -> Violation | None:
     return None
 
 
-def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str]
+def trace_robots(records: Iterable[Mapping[str, Any]]) -> list[str]:
+    """The robots a trace's records name (a fleet's), in order of their first record.
+
+    A one-robot run's records name none: the list is empty.
+
+    Examples
+    --------
+    >>> trace_robots([{"t": 0.0, "kind": "start", "robot": "b"},
+    ...               {"t": 0.0, "kind": "start", "robot": "a"}])
+    ['b', 'a']
+    >>> trace_robots([{"t": 0.0, "kind": "start"}])
+    []
+    """
+    seen: dict[str, None] = {}
+    for rec in records:
+        name = rec.get("robot")
+        if isinstance(name, str):
+            seen.setdefault(name, None)
+    return list(seen)
+
+
+def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str], *,
+                 robot: str | None = None
                  ) -> Iterator[tuple[int, Mapping[str, Any], str]]:
     """The plant events a run's trace records show, in order: ``(index, record, event)``.
 
@@ -164,10 +186,27 @@ def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str]
     takes them. A ``broadcast`` record is an executed command; when no ``state`` record
     showed it (a command that keeps the state, e.g. ``READ-SONAR``) it counts at the
     broadcast. Only events in ``events`` are reported.
+
+    A fleet's trace interleaves its robots' records: ``robot`` names the robot whose events
+    are wanted, and a record naming another robot is skipped (its index still counts).
+    Without ``robot``, a record that names a robot is an error: the robots' events
+    interleaved are no robot's string.
+
+    Raises
+    ------
+    SupervisoryError
+        If ``robot`` is not given and a record names a robot.
     """
     alphabet = set(events)
     shown: set[str] = set()
     for i, rec in enumerate(records):
+        owner = rec.get("robot")
+        if robot is None and owner is not None:
+            raise SupervisoryError(
+                f"record {i} names robot {owner!r}: a fleet's trace is read one robot at a "
+                f"time (name the robot)")
+        if owner != robot:
+            continue
         kind = rec.get("kind")
         if kind == "state":
             cause = rec.get("cause")
