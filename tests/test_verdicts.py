@@ -108,3 +108,84 @@ def test_monitor_reads_a_trace_whose_last_line_was_cut(tmp_path, capsys):
     _write(trace, _turns(None, 1.0), tail=full[:25] + "\n")
     assert main(["monitor", str(trace), "--spec", SPEC]) == 2
     assert "line 3" in capsys.readouterr().err
+
+
+# -- finding 7: fleets enforce supervisors --------------------------------------------------
+STILL_MODEL = '''\
+"""The LABMATE with a supervisor that allows no motion at all."""
+import dataclasses
+
+from des_robot import Automaton
+from des_robot.core.loader import load_file
+from des_robot.supervisory import Supervisor
+
+_lab = load_file({labmate!r})
+_plant = _lab.model.automaton
+_moves = [e for e in _plant.events.values() if e.controllable
+          and any(x != y for x, n, y in _plant.transitions() if n == e.name)]
+_still = Automaton("still", states={{"S": {{"initial": True, "marked": True}}}},
+                   events=_moves, transitions=[])
+model = dataclasses.replace(_lab.model, supervisors={{
+    "still": Supervisor("still", _plant, _still, "no command that moves the robot")}})
+'''
+
+FLEET = '''\
+from des_robot import Scenario
+from des_robot.experiments.fleet import lab_fleet
+from des_robot.experiments.scenario import load_scenario
+from des_robot.geometry import load_world
+
+E1 = load_scenario({e1!r})
+world, members = lab_fleet(load_world({lab!r}), 3, per_lab=3, seed=0)
+scenario = Scenario(name="still-fleet", model="still.py", world=world,
+                    clients=E1.clients, noise=E1.noise, timing=E1.timing, robots=members,
+                    until=8.0, seed=0, supervisors={sups!r})
+'''
+
+
+def _still_fleet(tmp_path: Path, sups: list[str]) -> Path:
+    (tmp_path / "still.py").write_text(
+        STILL_MODEL.format(labmate=str(ROOT / "models" / "labmate.py")), encoding="utf-8")
+    path = tmp_path / "fleet.py"
+    path.write_text(FLEET.format(e1=str(ROOT / "sim" / "experiment1.py"),
+                                 lab=str(ROOT / "sim" / "worlds" / "lab.json"), sups=sups),
+                    encoding="utf-8")
+    return path
+
+
+def _robots_moved(out: Path) -> dict[str, float]:
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    return {n: s["distance"] for n, s in summary["per_robot"].items()}
+
+
+@pytest.mark.parametrize("how", ["scenario", "--supervise"])
+def test_a_supervisor_that_allows_no_motion_keeps_every_robot_of_a_fleet_still(
+        tmp_path, capsys, how):
+    scenario = _still_fleet(tmp_path, ["still"] if how == "scenario" else [])
+    extra = ["--supervise", "still"] if how == "--supervise" else []
+    out = tmp_path / "out"
+    assert main(["run", str(scenario), "--out", str(out), *extra]) == 0
+    moved = _robots_moved(out)
+    assert len(moved) == 3
+    assert moved == dict.fromkeys(moved, 0.0)
+    recs = [json.loads(line) for line in
+            (out / "trace.jsonl").read_text(encoding="utf-8").splitlines()]
+    refused = {r["robot"] for r in recs if r["kind"] == "disabled"}
+    assert refused == set(moved)
+    # and without it the same fleet drives
+    free = tmp_path / "free"
+    assert main(["run", str(_still_fleet(tmp_path, [])), "--out", str(free)]) == 0
+    assert all(d > 0.5 for d in _robots_moved(free).values())
+
+
+def test_a_fleet_refuses_a_supervisor_its_model_does_not_declare(tmp_path, capsys):
+    scenario = _still_fleet(tmp_path, [])
+    assert main(["run", str(scenario), "--out", str(tmp_path / "o"),
+                 "--supervise", "nowhere"]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1
+    assert "supervisor 'nowhere'" in err[0]
+    assert "fleet.py" in err[0]
+    _still_fleet(tmp_path, ["nowhere"])
+    assert main(["run", str(scenario), "--out", str(tmp_path / "p")]) == 2
+    assert "supervisor 'nowhere'" in capsys.readouterr().err
