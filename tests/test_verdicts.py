@@ -189,3 +189,57 @@ def test_a_fleet_refuses_a_supervisor_its_model_does_not_declare(tmp_path, capsy
     _still_fleet(tmp_path, ["nowhere"])
     assert main(["run", str(scenario), "--out", str(tmp_path / "p")]) == 2
     assert "supervisor 'nowhere'" in capsys.readouterr().err
+
+
+# -- finding 11: refusals counted per client, and a client refused everything said so -------
+SINGLE = '''\
+from des_robot import Scenario
+from des_robot.experiments.scenario import load_scenario
+
+E1 = load_scenario({e1!r})
+scenario = Scenario(name="still-one", model="still.py", world={lab!r}, start="start",
+                    clients=E1.clients, noise=E1.noise, timing=E1.timing, until=6.0,
+                    seed=0, supervisors=["still"])
+'''
+
+
+def test_a_client_whose_every_command_is_disabled_is_named_in_summary_and_log(
+        tmp_path, capsys):
+    _still_fleet(tmp_path, [])  # writes still.py
+    path = tmp_path / "one.py"
+    path.write_text(SINGLE.format(e1=str(ROOT / "sim" / "experiment1.py"),
+                                  lab=str(ROOT / "sim" / "worlds" / "lab.json")),
+                    encoding="utf-8")
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    recs = [json.loads(line) for line in
+            (out / "trace.jsonl").read_text(encoding="utf-8").splitlines()]
+    by_client: dict[str, int] = {}
+    for r in recs:
+        if r["kind"] == "disabled":
+            by_client[r["client"]] = by_client.get(r["client"], 0) + 1
+    assert by_client  # the supervisor did refuse
+    assert {n: d["disabled"] for n, d in summary["clients"].items() if d["disabled"]} \
+        == by_client
+    assert summary["disabled"] == sum(by_client.values())
+    assert summary["distance"] == 0.0
+    everything = [n for n, d in summary["clients"].items() if d["sent"] == d["disabled"] > 0]
+    assert everything
+    assert summary["all_disabled"] == everything
+    log = (out / "server.log").read_text(encoding="utf-8")
+    for name in everything:
+        sent = summary["clients"][name]["sent"]
+        assert f"every command {name} sent was disabled by a supervisor ({sent} of {sent})" \
+            in log
+    assert "DISABLED " in log
+    assert f"disabled {by_client[everything[0]]}" in log
+
+
+def test_a_fleet_summary_counts_each_robot_s_refusals(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["run", str(_still_fleet(tmp_path, ["still"])), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    per = summary["per_robot"]
+    assert all(p["disabled"] > 0 and p["all_disabled"] for p in per.values())
+    assert summary["disabled"] == sum(p["disabled"] for p in per.values())

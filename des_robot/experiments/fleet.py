@@ -143,8 +143,10 @@ def write_fleet_outputs(prep: PreparedFleet, out: Path, horizon: float, *,
              "seed": next(iter(per_robot.values()))["seed"] if per_robot else None,
              "simulated_time": prep.fleet.env.now, "until": horizon,
              **fleet_summary(per_robot, records),
+             "disabled": sum(s["disabled"] for s in per_robot.values()),
              "per_robot": {n: {k: s[k] for k in ("distance", "robot_robot", "robot_world",
-                                                   "stuck_time", "selections")}
+                                                   "stuck_time", "selections", "disabled",
+                                                   "all_disabled")}
                            for n, s in per_robot.items()}}
     if stopped is not None:
         total["stopped"] = stopped

@@ -11,6 +11,7 @@ from des_robot.geometry import LABMATE, Body, Motion, Pose, World, footprint, sw
 
 __all__ = [
     "CELL",
+    "all_disabled",
     "cells_visited",
     "centre_offsets",
     "client_diagnostics",
@@ -21,7 +22,7 @@ __all__ = [
     "summarize",
 ]
 
-DIAGNOSTICS = ("sent", "won", "lost", "stale", "masked", "refused", "dropped")
+DIAGNOSTICS = ("sent", "won", "lost", "stale", "masked", "disabled", "refused", "dropped")
 """The per-client counters of :func:`client_diagnostics`, besides ``last_seen`` and
 ``failed``."""
 CELL = 0.5
@@ -60,15 +61,22 @@ def server_log(records: Sequence[dict[str, Any]]) -> str:
             what = (f"EMERGENCY {r['command']} from {r['source']}" if r["kind"] == "emergency"
                     else f"COLLISION at ({r['x']:.3f}, {r['y']:.3f}), {r['side']}")
             lines.append(f"{r['t']:>10.3f}  {what}")
+        elif r["kind"] == "disabled":
+            lines.append(f"{r['t']:>10.3f}  DISABLED {r['command']} from {r['client']}: "
+                         f"supervisor {r['supervisor']} in state {r['state']}")
         elif r["kind"] in _FAULT_LINES:
             lines.append(f"{r['t']:>10.3f}  {_FAULT_LINES[r['kind']](r)}")
-    lines += ["", "clients (sent, won, lost in a window, stale, masked by a lock, refused, "
-                  "dropped on the way; last command seen)"]
-    for name, d in client_diagnostics(records).items():
+    lines += ["", "clients (sent, won, lost in a window, stale, masked by a lock, disabled by "
+                  "a supervisor, refused, dropped on the way; last command seen)"]
+    diagnostics = client_diagnostics(records)
+    for name, d in diagnostics.items():
         counts = "  ".join(f"{k} {d[k]}" for k in DIAGNOSTICS)
         seen = "never" if d["last_seen"] is None else f"{d['last_seen']:.3f}"
         failed = "" if d["failed"] is None else f"  FAILED at {d['failed']:.3f}"
         lines.append(f"  {name:<20} {counts}  last seen {seen}{failed}")
+    for name in all_disabled(diagnostics):
+        lines.append(f"  every command {name} sent was disabled by a supervisor "
+                     f"({diagnostics[name]['sent']} of {diagnostics[name]['sent']})")
     return "\n".join(lines) + "\n"
 
 
@@ -87,8 +95,9 @@ def client_diagnostics(records: Sequence[dict[str, Any]]) -> dict[str, dict[str,
     """Per client, as a multiplexer's diagnostics list its inputs (ROS ``twist_mux``).
 
     ``sent`` commands, ``won`` selections, ``lost`` (notices: another command was executed
-    instead), ``stale`` and ``masked`` (dropped by the server's fault options), ``refused``
-    (by the controller, or by the server for staleness or a lock), ``dropped`` (commands
+    instead), ``stale`` and ``masked`` (dropped by the server's fault options), ``disabled``
+    (by a supervisor the server enforces), ``refused`` (by the controller, or by the server
+    for staleness, a lock or a supervisor), ``dropped`` (commands
     lost on the way to the server), ``last_seen`` (time of its last command) and
     ``failed`` (time it was isolated, or ``None``). Clients are sorted by name.
     """
@@ -111,7 +120,7 @@ def client_diagnostics(records: Sequence[dict[str, Any]]) -> dict[str, dict[str,
             of(r["client"])["won"] += 1
         elif kind == "notice":
             of(r["client"])["lost"] += 1
-        elif kind in ("stale", "masked"):
+        elif kind in ("stale", "masked", "disabled"):
             d = of(r["client"])
             d[kind] += 1
             d["refused"] += 1
@@ -123,6 +132,18 @@ def client_diagnostics(records: Sequence[dict[str, Any]]) -> dict[str, dict[str,
         elif kind == "client_failed":
             of(r["client"])["failed"] = r["t"]
     return dict(sorted(out.items()))
+
+
+def all_disabled(diagnostics: dict[str, dict[str, Any]]) -> list[str]:
+    """The clients that sent commands and had every one disabled by a supervisor.
+
+    Examples
+    --------
+    >>> all_disabled({"a": {"sent": 3, "disabled": 3}, "b": {"sent": 3, "disabled": 1},
+    ...               "c": {"sent": 0, "disabled": 0}})
+    ['a']
+    """
+    return [n for n, d in diagnostics.items() if d["sent"] and d["disabled"] == d["sent"]]
 
 
 def min_clearance(world: World, records: Sequence[dict[str, Any]],
@@ -255,6 +276,7 @@ def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None,
         elif r["kind"] == "select":
             selected[r["client"]] = selected.get(r["client"], 0) + 1
     goal = next((r for r in records if r["kind"] == "goal"), None)
+    diagnostics = client_diagnostics(records)
     faults = sum(1 for r in records if r["kind"] == "state" and r["to"] in fault_states)
     out: dict[str, Any] = {
         "seed": start["seed"],
@@ -272,7 +294,9 @@ def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None,
         "goal_reached": goal is not None,
         "goal_time": goal["t"] if goal is not None else None,
         "final_state": end.get("state"),
-        "clients": client_diagnostics(records),
+        "clients": diagnostics,
+        "disabled": sum(d["disabled"] for d in diagnostics.values()),
+        "all_disabled": all_disabled(diagnostics),
         "contested": sum(1 for r in records if r["kind"] == "select" and r["losers"]),
         "held_windows": sum(1 for r in records if r["kind"] == "held"),
         "held_off": sum(len(r["losers"]) for r in records if r["kind"] == "held"),
