@@ -243,3 +243,83 @@ def test_a_fleet_summary_counts_each_robot_s_refusals(tmp_path, capsys):
     per = summary["per_robot"]
     assert all(p["disabled"] > 0 and p["all_disabled"] for p in per.values())
     assert summary["disabled"] == sum(p["disabled"] for p in per.values())
+
+
+# -- finding 9: a fleet that did not finish says so -----------------------------------------
+FAILING = FLEET.replace("clients=E1.clients", "clients=[*E1.clients, custom('flaky', flaky, priority=4)]"
+                        ).replace("from des_robot import Scenario", '''\
+from des_robot import Scenario, custom
+
+
+def flaky(ctx):
+    yield ctx.env.timeout(2.0)
+    raise RuntimeError("sensor unplugged")
+''')
+
+
+def test_a_fleet_whose_client_fails_writes_a_stopped_summary_and_no_plots(tmp_path, capsys):
+    _still_fleet(tmp_path, [])  # still.py
+    path = tmp_path / "failing.py"
+    path.write_text(FAILING.format(e1=str(ROOT / "sim" / "experiment1.py"),
+                                   lab=str(ROOT / "sim" / "worlds" / "lab.json"), sups=[]),
+                    encoding="utf-8")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "trajectory.png").write_bytes(b"an earlier run's plot")
+    assert main(["run", str(path), "--out", str(out)]) == 1
+    assert "sensor unplugged" in capsys.readouterr().err
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["stopped"] == "error"
+    assert "sensor unplugged" in summary["why"]
+    assert summary["robots"] == 3
+    assert not (out / "trajectory.png").exists()
+    assert not (out / "trajectory.svg").exists()
+
+
+def test_sigterm_during_a_fleet_s_build_leaves_an_end_record_and_a_summary(
+        tmp_path, capsys, monkeypatch):
+    import des_robot.experiments.fleet as fleet_run
+    from des_robot.errors import StopSignal
+
+    built = fleet_run.build_simulation
+    calls = []
+
+    def build(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 3:  # the signal's handler raises this where the build is
+            raise StopSignal("SIGTERM", "stopped by SIGTERM")
+        return built(*args, **kwargs)
+
+    monkeypatch.setattr(fleet_run, "build_simulation", build)
+    out = tmp_path / "out"
+    assert main(["run", str(_still_fleet(tmp_path, [])), "--out", str(out)]) == 143
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1
+    assert err[0].startswith("error: run stopped at t=0.000 s: stopped by SIGTERM")
+    recs = [json.loads(line) for line in
+            (out / "trace.jsonl").read_text(encoding="utf-8").splitlines()]
+    ends = [r for r in recs if r["kind"] == "end"]
+    assert [(r["robot"], r["reason"]) for r in ends] == [("r0000", "SIGTERM"),
+                                                        ("r0001", "SIGTERM")]
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert (summary["stopped"], summary["robots"]) == ("SIGTERM", 2)
+    assert summary["why"] == "stopped by SIGTERM"
+    assert not (out / "trajectory.png").exists()
+
+
+def test_sigterm_before_a_fleet_s_first_robot_still_ends_the_trace(
+        tmp_path, capsys, monkeypatch):
+    import des_robot.experiments.fleet as fleet_run
+    from des_robot.errors import StopSignal
+
+    def build(*args, **kwargs):
+        raise StopSignal("SIGINT", "interrupted (SIGINT)")
+
+    monkeypatch.setattr(fleet_run, "build_simulation", build)
+    out = tmp_path / "out"
+    assert main(["run", str(_still_fleet(tmp_path, [])), "--out", str(out)]) == 130
+    recs = [json.loads(line) for line in
+            (out / "trace.jsonl").read_text(encoding="utf-8").splitlines()]
+    assert recs[-1] == {"t": 0.0, "kind": "end", "reason": "SIGINT"}
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert (summary["stopped"], summary["robots"]) == ("SIGINT", 0)

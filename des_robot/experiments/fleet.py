@@ -8,6 +8,7 @@ holding its ``server.log`` and ``summary.json``. docs/fleet.md describes them.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import time
@@ -22,13 +23,14 @@ import simpy
 from des_robot.core.model import Model
 from des_robot.errors import DesRobotError, ModelLoadError, RunStopped, one_line
 from des_robot.experiments.build import build_simulation
-from des_robot.experiments.resolve import Overrides, resolve, robot_seed
+from des_robot.experiments.resolve import Overrides, Resolved, resolve, robot_seed
 from des_robot.experiments.scenario import Member, Scenario, _shown
 from des_robot.geometry import Pose, World, footprint, random_free_poses
 from des_robot.geometry.robot import body_for
 from des_robot.geometry.tiling import tile_origin, tiled
-from des_robot.runtime.fleet import Fleet
+from des_robot.runtime.fleet import Fleet, stopped_unbuilt
 from des_robot.runtime.system import Simulation
+from des_robot.runtime.watchdog import StopSignal
 from des_robot.trace.fleet import fleet_summary, plot_fleet
 from des_robot.trace.records import RobotTrace, Trace
 from des_robot.trace.summary import server_log, summarize
@@ -45,6 +47,8 @@ class PreparedFleet:
     fleet: Fleet
     models: dict[str, Model]
     goals: dict[str, tuple[float, float] | None]
+    run: Resolved | None = None
+    """The resolved scenario the robots were built from."""
 
     @property
     def sims(self) -> dict[str, Simulation]:
@@ -62,24 +66,35 @@ def prepare_fleet(sc: Scenario, *, world: str | None = None, seed: int | None = 
     ModelLoadError
         Naming the scenario file (and the robot) when a robot cannot be built.
     """
+    prep = _fleet_of(sc, world=world, seed=seed, trace=trace, supervisors=supervisors)
+    _build_robots(prep)
+    return prep
+
+
+def _fleet_of(sc: Scenario, *, world: str | None, seed: int | None, trace: Trace | None,
+              supervisors: Sequence[str] | None) -> PreparedFleet:
+    """The resolved scenario and its fleet, with no robot built yet (:func:`_build_robots`)."""
     run = resolve(sc, Overrides(world=world, supervisors=supervisors), seed=seed)
-    shared = trace or Trace()
-    env = simpy.Environment()
-    fleet = Fleet(run.world, env=env, trace=shared)
-    models: dict[str, Model] = {}
-    goals: dict[str, tuple[float, float] | None] = {}
-    for robot in run.robots:
+    fleet = Fleet(run.world, env=simpy.Environment(), trace=trace or Trace())
+    return PreparedFleet(sc, run.world, fleet, {}, {}, run)
+
+
+def _build_robots(prep: PreparedFleet) -> None:
+    """Build each resolved robot on the fleet's environment and add it to the fleet."""
+    sc, fleet = prep.scenario, prep.fleet
+    assert prep.run is not None
+    for robot in prep.run.robots:
         name = str(robot.name)
         try:
-            sim = build_simulation(run, robot, trace=RobotTrace(name, shared), env=env)
+            sim = build_simulation(prep.run, robot, trace=RobotTrace(name, fleet.trace),
+                                   env=fleet.env)
             fleet.add(name, sim)
         except ModelLoadError:
             raise
         except (DesRobotError, ValueError, TypeError) as exc:
             raise _named(sc, name, exc) from exc
-        models[name] = robot.model
-        goals[name] = robot.goal
-    return PreparedFleet(sc, run.world, fleet, models, goals)
+        prep.models[name] = robot.model
+        prep.goals[name] = robot.goal
 
 
 def _named(sc: Scenario, robot: str | None, exc: BaseException) -> BaseException:
@@ -93,34 +108,88 @@ def run_fleet(sc: Scenario, out: str | Path, *, world: str | None = None,
               progress: Callable[[float, float], None] | None = None, plots: bool = True,
               wall_limit: float | None = None, stall: float | None = None,
               supervisors: Sequence[str] | None = None) -> tuple[dict[str, Any], float]:
-    """Run a fleet scenario and write its outputs; return (the fleet summary, wall seconds)."""
+    """Run a fleet scenario and write its outputs; return (the fleet summary, wall seconds).
+
+    A run that does not finish (stopped from outside, during the build too, or failed: a
+    client that raises, a full disk) still writes ``summary.json`` with ``stopped`` (the
+    reason, or ``"error"``) and ``why`` (one line); its trace ends with ``end`` records
+    when it was stopped; no plots are drawn for it (old ones are removed).
+
+    Raises
+    ------
+    RunStopped
+        When the run (or the build of its robots) was stopped from outside.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     shared = Trace(out / "trace.jsonl")
+    horizon = sc.until if until is None else until
+    prep: PreparedFleet | None = None
     try:
-        prep = prepare_fleet(sc, world=world, seed=seed, trace=shared, supervisors=supervisors)
+        prep = _fleet_of(sc, world=world, seed=seed, trace=shared, supervisors=supervisors)
+        _build_robots(prep)
+    except (StopSignal, KeyboardInterrupt) as exc:
+        if prep is not None:
+            error = prep.fleet.stopped(exc)
+            write_fleet_outputs(prep, out, horizon, stopped=error.reason, why=str(error),
+                                plots=False)
+        else:  # stopped while resolving: no world, no robot yet
+            error = stopped_unbuilt(shared, 0.0, exc)
+            _write_json(out / "summary.json", {
+                "scenario": sc.name, "robots": 0, "simulated_time": 0.0, "until": horizon,
+                "stopped": error.reason, "why": str(error)})
+            _remove_plots(out)
+        shared.close()
+        raise error from None
     except BaseException:
         shared.close()
         raise
-    horizon = sc.until if until is None else until
     tick = None if progress is None else (lambda now: progress(now, horizon))
     wall = time.perf_counter()
     stopped: str | None = None
+    why = ""
     try:
         prep.fleet.run(horizon, progress=tick, wall_limit=wall_limit, stall=stall)
     except RunStopped as exc:
-        stopped = exc.reason
+        stopped, why = exc.reason, str(exc)
+        raise
+    except BaseException as exc:
+        stopped, why = "error", one_line(exc)
         raise
     finally:
         wall = time.perf_counter() - wall
-        summary = write_fleet_outputs(prep, out, horizon, stopped=stopped,
-                                      plots=plots and stopped is None)
+        if stopped is None:
+            summary = write_fleet_outputs(prep, out, horizon, plots=plots)
+        else:  # the run's own error is the one to report, even if the disk is full
+            with contextlib.suppress(OSError):
+                write_fleet_outputs(prep, out, horizon, stopped=stopped, why=why,
+                                    plots=False)
     return summary, wall
 
 
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+
+
+PLOTS = ("trajectory.png", "trajectory.svg")
+"""The fleet's plots, drawn only for a run that finished."""
+
+
+def _remove_plots(out: Path) -> None:
+    """Remove an earlier run's plots: a stopped run's folder must not look finished."""
+    for name in PLOTS:
+        (out / name).unlink(missing_ok=True)
+
+
 def write_fleet_outputs(prep: PreparedFleet, out: Path, horizon: float, *,
-                        stopped: str | None = None, plots: bool = True) -> dict[str, Any]:
-    """``summary.json``, ``robots/<name>/{server.log,summary.json}`` and the plot."""
+                        stopped: str | None = None, why: str = "",
+                        plots: bool = True) -> dict[str, Any]:
+    """``summary.json``, ``robots/<name>/{server.log,summary.json}`` and the plot.
+
+    ``stopped`` (why the run did not finish: a stop reason or ``"error"``) and ``why`` (one
+    line) go into ``summary.json``; a stopped run's summary gets no plot, and an earlier
+    run's plots are removed.
+    """
     per_robot: dict[str, dict[str, Any]] = {}
     records: dict[str, list[dict[str, Any]]] = {}
     for name, sim in prep.sims.items():
@@ -150,9 +219,12 @@ def write_fleet_outputs(prep: PreparedFleet, out: Path, horizon: float, *,
                            for n, s in per_robot.items()}}
     if stopped is not None:
         total["stopped"] = stopped
-    (out / "summary.json").write_text(json.dumps(total, indent=2) + "\n", encoding="utf-8")
-    if plots:
-        plot_fleet(prep.world, records, [out / "trajectory.png", out / "trajectory.svg"],
+        total["why"] = why
+    _write_json(out / "summary.json", total)
+    if stopped is not None:
+        _remove_plots(out)
+    elif plots:
+        plot_fleet(prep.world, records, [out / name for name in PLOTS],
                    title=f"{prep.scenario.name}: {len(records)} robots in "
                          f"{prep.world.name} (seed {total['seed']})")
     return total

@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 import simpy
 
-from des_robot.errors import DesRobotError, SimulationError
+from des_robot.errors import DesRobotError, RunStopped, SimulationError
 from des_robot.geometry import Pose, World, footprint, pose_at
 from des_robot.geometry.contact import touch_at
 from des_robot.geometry.pair import pair_contact
@@ -44,7 +44,7 @@ from des_robot.runtime.watchdog import StopSignal, wall_clock
 from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
-__all__ = ["Fleet"]
+__all__ = ["Fleet", "stopped_unbuilt"]
 
 
 class Fleet:
@@ -280,6 +280,16 @@ class Fleet:
         return [(*pts[k], *pts[(k + 1) % len(pts)]) for k in range(len(pts))]
 
     # -- running -------------------------------------------------------------------------
+    def stopped(self, exc: BaseException) -> RunStopped:
+        """Write the ``end`` records of a fleet stopped from outside; the error to raise.
+
+        Each robot built so far writes its own (as a one-robot run does); a fleet stopped
+        before its first robot was built writes one ``end`` record naming no robot. Used
+        when the run is stopped and when the build is (a signal while robots are added).
+        """
+        errors = [sim._stopped(exc) for sim in self.sims]
+        return errors[0] if errors else stopped_unbuilt(self.trace, self.env.now, exc)
+
     def run(self, until: float, *, progress: Callable[[float], None] | None = None,
             chunk: float = 1.0, wall_limit: float | None = None,
             stall: float | None = None) -> None:
@@ -320,8 +330,7 @@ class Fleet:
                 sim.trace.emit(self.env.now, kinds.END, state=sim.controller.state, x=p.x,
                                y=p.y, heading=p.heading)
         except (StopSignal, KeyboardInterrupt) as exc:
-            stopped = [sim._stopped(exc) for sim in self.sims]
-            raise stopped[0] from None
+            raise self.stopped(exc) from None
         except SimulationError:
             raise
         finally:
@@ -330,3 +339,15 @@ class Fleet:
                 sim.trace.close()
             self.trace.close()
 
+
+def stopped_unbuilt(trace: Trace, t: float, exc: BaseException) -> RunStopped:
+    """Write the ``end`` record of a fleet stopped before any robot was built; the error.
+
+    The record names no robot: the signal came while the scenario was being resolved or
+    its first robot built.
+    """
+    signal = exc if isinstance(exc, StopSignal) else None
+    reason = signal.reason if signal is not None else "SIGINT"
+    trace.emit(t, kinds.END, reason=reason)
+    return RunStopped(signal.message if signal is not None else "interrupted (SIGINT)",
+                      reason=reason, t=t)
