@@ -323,3 +323,33 @@ def test_sigterm_before_a_fleet_s_first_robot_still_ends_the_trace(
     assert recs[-1] == {"t": 0.0, "kind": "end", "reason": "SIGINT"}
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert (summary["stopped"], summary["robots"]) == ("SIGINT", 0)
+
+
+# -- finding 6: a crowded lab's start draws give up and say how many fit -------------------
+def test_a_lab_with_no_room_for_per_lab_robots_says_how_many_fit(monkeypatch):
+    import re
+
+    import des_robot.experiments.fleet as fleet_run
+    from des_robot.geometry import load_world
+
+    monkeypatch.setattr(fleet_run, "START_DRAWS", 300)  # the limit itself, made quick
+    lab = load_world(ROOT / "sim" / "worlds" / "lab.json")
+    with pytest.raises(ValueError, match=r"per_lab=20: only \d+ robots fit in lab 0") as err:
+        fleet_run.lab_fleet(lab, 20, per_lab=20, seed=0)
+    fit = int(re.search(r"use per_lab <= (\d+)", str(err.value)).group(1))
+    assert 2 <= fit < 20
+    _, members = fleet_run.lab_fleet(lab, fit, per_lab=fit, seed=0)  # and that many do
+    assert len(members) == fit
+
+
+def test_des_robot_run_refuses_a_crowded_lab_in_one_line(tmp_path, capsys, monkeypatch):
+    import des_robot.experiments.fleet as fleet_run
+
+    monkeypatch.setattr(fleet_run, "START_DRAWS", 300)
+    code = main(["run", str(ROOT / "sim" / "fleet.py"), "--set", "robots=20", "--set",
+                 "per_lab=20", "--until", "1", "--out", str(tmp_path / "o")])
+    assert code == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1
+    assert "sim/fleet.py" in err[0]
+    assert "robots fit in lab 0" in err[0]

@@ -241,6 +241,12 @@ navigator starts it again, a few millimetres each time), which is the start's fa
 the crowd's."""
 
 
+START_DRAWS = 2000
+"""Draws in a row that may find no room for a lab's next robot before :func:`lab_fleet`
+gives up, saying how many fit (a crowded lab's tenth robot takes about a hundred; each
+draw takes a millisecond or two)."""
+
+
 def lab_fleet(lab: World, robots: int, *, per_lab: int = 1, seed: int = 0
               ) -> tuple[World, list[Member]]:
     """Tiled labs for ``robots`` robots, ``per_lab`` to a lab, and their members.
@@ -249,6 +255,13 @@ def lab_fleet(lab: World, robots: int, *, per_lab: int = 1, seed: int = 0
     their lab drawn with ``seed`` (heading drawn too) whose footprints are at least
     :data:`START_CLEARANCE` from the furniture and walls and whose centres are more than
     two radii and 0.2 m from every other robot's.
+
+    Raises
+    ------
+    ValueError
+        If ``robots`` or ``per_lab`` is below 1, or a lab has no room for ``per_lab``
+        robots: :data:`START_DRAWS` draws in a row found none for the next one (the message
+        says how many fit).
     """
     if robots < 1 or per_lab < 1:
         raise ValueError(f"robots and per_lab must be >= 1, got {robots!r}, {per_lab!r}")
@@ -264,12 +277,22 @@ def lab_fleet(lab: World, robots: int, *, per_lab: int = 1, seed: int = 0
         first = lab.pose("start")
         poses.append(first)
         want = min(per_lab, robots - k * per_lab)
+        misses = 0
         while len(poses) < want:
+            if misses >= START_DRAWS:
+                raise ValueError(
+                    f"per_lab={per_lab}: only {len(poses)} robots fit in lab {k} of "
+                    f"{lab.name!r} ({START_CLEARANCE:g} m from its furniture and walls, "
+                    f"centres {2 * body_r + 0.2:g} m apart): {START_DRAWS} draws in a row "
+                    f"found no room for another; use per_lab <= {len(poses)}")
             cand = random_free_poses(lab, 1, rng)[0]
             apart = all(math.hypot(cand.x - p.x, cand.y - p.y) > 2 * body_r + 0.2
                         for p in poses)
             if apart and lab.clearance(footprint(cand)) >= START_CLEARANCE:
                 poses.append(cand)
+                misses = 0
+            else:
+                misses += 1
         for n, p in enumerate(poses):
             members.append(Member(f"r{k * per_lab + n:04d}",
                                   (p.x + dx, p.y + dy, math.degrees(p.heading))))
