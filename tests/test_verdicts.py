@@ -246,7 +246,8 @@ def test_a_fleet_summary_counts_each_robot_s_refusals(tmp_path, capsys):
 
 
 # -- finding 9: a fleet that did not finish says so -----------------------------------------
-FAILING = FLEET.replace("clients=E1.clients", "clients=[*E1.clients, custom('flaky', flaky, priority=4)]"
+FAILING = FLEET.replace("clients=E1.clients",
+                        "clients=[*E1.clients, custom('flaky', flaky, priority=4)]"
                         ).replace("from des_robot import Scenario", '''\
 from des_robot import Scenario, custom
 
