@@ -287,9 +287,10 @@ def test_sigterm_during_a_fleet_s_build_leaves_an_end_record_and_a_summary(
 
     def build(*args, **kwargs):
         calls.append(1)
+        sim = built(*args, **kwargs)
         if len(calls) == 3:  # the signal's handler raises this where the build is
-            raise StopSignal("SIGTERM", "stopped by SIGTERM")
-        return built(*args, **kwargs)
+            raise StopSignal("SIGTERM", "stopped by SIGTERM")  # robot 3 half built
+        return sim
 
     monkeypatch.setattr(fleet_run, "build_simulation", build)
     out = tmp_path / "out"
@@ -300,8 +301,9 @@ def test_sigterm_during_a_fleet_s_build_leaves_an_end_record_and_a_summary(
     recs = [json.loads(line) for line in
             (out / "trace.jsonl").read_text(encoding="utf-8").splitlines()]
     ends = [r for r in recs if r["kind"] == "end"]
-    assert [(r["robot"], r["reason"]) for r in ends] == [("r0000", "SIGTERM"),
-                                                        ("r0001", "SIGTERM")]
+    assert sorted((r["robot"], r["reason"]) for r in ends) == [
+        ("r0000", "SIGTERM"), ("r0001", "SIGTERM"), ("r0002", "SIGTERM")]
+    assert {r["robot"] for r in recs if r["kind"] == "start"} == {"r0000", "r0001", "r0002"}
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert (summary["stopped"], summary["robots"]) == ("SIGTERM", 2)
     assert summary["why"] == "stopped by SIGTERM"

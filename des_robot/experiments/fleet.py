@@ -31,6 +31,7 @@ from des_robot.geometry.tiling import tile_origin, tiled
 from des_robot.runtime.fleet import Fleet, stopped_unbuilt
 from des_robot.runtime.system import Simulation
 from des_robot.runtime.watchdog import StopSignal
+from des_robot.trace import kinds
 from des_robot.trace.fleet import fleet_summary, plot_fleet
 from des_robot.trace.records import RobotTrace, Trace
 from des_robot.trace.summary import server_log, summarize
@@ -85,10 +86,15 @@ def _build_robots(prep: PreparedFleet) -> None:
     assert prep.run is not None
     for robot in prep.run.robots:
         name = str(robot.name)
+        trace = RobotTrace(name, fleet.trace)
         try:
-            sim = build_simulation(prep.run, robot, trace=RobotTrace(name, fleet.trace),
-                                   env=fleet.env)
+            sim = build_simulation(prep.run, robot, trace=trace, env=fleet.env)
             fleet.add(name, sim)
+        except (StopSignal, KeyboardInterrupt) as exc:
+            if trace.records:  # stopped half built: its records end too
+                reason = exc.reason if isinstance(exc, StopSignal) else "SIGINT"
+                trace.emit(fleet.env.now, kinds.END, reason=reason)
+            raise
         except ModelLoadError:
             raise
         except (DesRobotError, ValueError, TypeError) as exc:
