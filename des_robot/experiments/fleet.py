@@ -33,8 +33,9 @@ from des_robot.runtime.system import Simulation
 from des_robot.runtime.watchdog import StopSignal
 from des_robot.trace import kinds
 from des_robot.trace.fleet import fleet_summary, plot_fleet
-from des_robot.trace.records import RobotTrace, Trace
+from des_robot.trace.records import RobotTrace, Trace, read_trace
 from des_robot.trace.summary import server_log, summarize
+from des_robot.trace.view import write_view
 
 __all__ = ["PreparedFleet", "lab_fleet", "prepare_fleet", "robot_seed", "run_fleet"]
 
@@ -113,8 +114,12 @@ def run_fleet(sc: Scenario, out: str | Path, *, world: str | None = None,
               seed: int | None = None, until: float | None = None,
               progress: Callable[[float, float], None] | None = None, plots: bool = True,
               wall_limit: float | None = None, stall: float | None = None,
-              supervisors: Sequence[str] | None = None) -> tuple[dict[str, Any], float]:
+              supervisors: Sequence[str] | None = None,
+              view: bool = False) -> tuple[dict[str, Any], float]:
     """Run a fleet scenario and write its outputs; return (the fleet summary, wall seconds).
+
+    ``view`` also writes ``view.html``, the trace's replay page (docs/view.md), from the
+    world and models the robots were built from, for a run that finished.
 
     A run that does not finish (stopped from outside, during the build too, or failed: a
     client that raises, a full disk) still writes ``summary.json`` with ``stopped`` (the
@@ -166,6 +171,10 @@ def run_fleet(sc: Scenario, out: str | Path, *, world: str | None = None,
         wall = time.perf_counter() - wall
         if stopped is None:
             summary = write_fleet_outputs(prep, out, horizon, plots=plots)
+            if view:
+                write_view(out / "view.html", read_trace(out / "trace.jsonl"),
+                           world=prep.world, models=prep.models,
+                           title=f"{sc.name}: {len(prep.models)} robots in {prep.world.name}")
         else:  # the run's own error is the one to report, even if the disk is full
             with contextlib.suppress(OSError):
                 write_fleet_outputs(prep, out, horizon, stopped=stopped, why=why,

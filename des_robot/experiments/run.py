@@ -17,7 +17,7 @@ from des_robot.errors import RunStopped
 from des_robot.experiments.build import prepare
 from des_robot.experiments.scenario import load_scenario
 from des_robot.geometry.robot import body_for
-from des_robot.trace.records import Trace, read_trace
+from des_robot.trace.records import Trace
 from des_robot.trace.summary import server_log, summarize
 from des_robot.trace.trajectory import plot_trajectory
 from des_robot.trace.view import write_view
@@ -67,9 +67,7 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
 
         summary, wall = run_fleet(sc, out, world=world, seed=seed, until=until,
                                   progress=progress, plots=plots, wall_limit=wall_limit,
-                                  stall=stall, supervisors=supervisors)
-        if view:
-            _fleet_view(sc, Path(out), world=world, seed=seed, supervisors=supervisors)
+                                  stall=stall, supervisors=supervisors, view=view)
         return RunResult(summary, wall, [], Path(out))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -101,17 +99,6 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
                    title=f"{sc.name} in {prep.world.name} (seed {summary['seed']})")
     extra = [str(p) for report in sc.reports for p in report(prep, out)]
     return RunResult(summary, wall, extra, out)
-
-
-def _fleet_view(sc: Any, out: Path, *, world: str | None, seed: int | None,
-                supervisors: Sequence[str] | None) -> None:
-    """A fleet's ``view.html``: its world and models resolved as the run resolved them."""
-    from des_robot.experiments.resolve import Overrides, resolve
-
-    run = resolve(sc, Overrides(world=world, supervisors=supervisors), seed=seed)
-    models = {str(r.name): r.model for r in run.robots}
-    write_view(out / "view.html", read_trace(out / "trace.jsonl"), world=run.world,
-               models=models, title=f"{sc.name}: {len(models)} robots in {run.world.name}")
 
 
 def _write_summary(out: Path, name: str, trace: Trace, prep: Any, horizon: float, *,
