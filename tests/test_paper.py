@@ -33,6 +33,18 @@ def test_every_entry_names_its_section_and_its_images_exist(report):
 
 
 @pytest.mark.slow  # builds the whole paper (about 30 s)
+def test_each_experiment_links_its_replay_page(report):
+    out, html_text, md = report
+    links = re.findall(r"\[replay: [^\]]+\]\(([^)]+)\)", md)
+    assert sorted(links) == ["experiment1-hallway/view.html", "experiment1-lab/view.html",
+                             "experiment2-hallway/view.html", "experiment2-lab/view.html"]
+    for link in links:
+        page = (out / link).read_text(encoding="utf-8")
+        assert page.lower().startswith("<!doctype html>")
+        assert f'href="{link}"' in html_text
+
+
+@pytest.mark.slow  # builds the whole paper (about 30 s)
 def test_the_report_carries_measured_numbers_not_placeholders(report):
     _, _, md = report
     # 8 model checks, 4 per LABMATE supervisor, and the scout's 6 ("another robot")

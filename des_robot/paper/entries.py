@@ -105,7 +105,8 @@ def run_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[E
     for title, name, world in runs:
         progress(f"{name} in the {world}")
         folder = out / f"{name}-{world}"
-        result = run_scenario(input_file("sim", f"{name}.py"), folder, world=world, seed=seed)
+        result = run_scenario(input_file("sim", f"{name}.py"), folder, world=world, seed=seed,
+                              view=True)
         s = result.summary
         goal = (f" The goal was reached at {s['goal_time']:.0f} s." if s["goal_reached"]
                 else "")
@@ -118,9 +119,11 @@ def run_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[E
             f"{s['cells_visited']} cells of 0.5 m visited, {s['contested']} contested and "
             f"{s['held_windows']} held windows, {s['stuck']} stuck episodes."
             f"{goal} The path is coloured by the client whose command was moving the robot; "
-            f"circles mark where collision avoidance took over. The server's printout "
-            f"begins:",
+            f"circles mark where collision avoidance took over. The replay page below plays "
+            f"the run with its decisions (each window's contenders, the winner, the state; "
+            f"docs/view.md). The server's printout begins:",
             images=[f"{folder.name}/trajectory.png"],
+            links=[(f"replay: {name} in the {world}", f"{folder.name}/view.html")],
             markdown="```\n" + "\n".join(log[:12]) + "\n```\n"))
     return entries
 

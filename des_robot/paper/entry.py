@@ -17,3 +17,5 @@ class Entry:
     images: list[str] = field(default_factory=list)
     markdown: str = ""
     missing: str = ""
+    links: list[tuple[str, str]] = field(default_factory=list)
+    """(text, relative path) of pages beside the report, e.g. a run's replay page."""

@@ -25,6 +25,8 @@ def to_markdown(entries: list[Entry], elapsed: float) -> str:
         lines += [f"![{e.title}]({img})" for img in e.images]
         if e.images:
             lines.append("")
+        if e.links:
+            lines += [" · ".join(f"[{text}]({path})" for text, path in e.links), ""]
         if e.markdown:
             lines += [e.markdown, ""]
     return "\n".join(lines) + "\n"
@@ -45,6 +47,9 @@ def to_html(entries: list[Entry], elapsed: float) -> str:
             body.append(f"<p>{html.escape(e.text)}</p>")
         body += [f'<p><img src="{html.escape(img)}" alt="{html.escape(e.title)}" '
                  f'style="max-width:100%"></p>' for img in e.images]
+        if e.links:
+            body.append("<p>" + " · ".join(f'<a href="{html.escape(path)}">{html.escape(text)}</a>'
+                                           for text, path in e.links) + "</p>")
         if e.markdown:
             body.append(_md_block(e.markdown))
     style = ("body{font-family:sans-serif;max-width:72em;margin:2em auto;line-height:1.4}"
