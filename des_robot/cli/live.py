@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 from typing import Any
 
 from des_robot.cli.common import EXIT_BAD_INPUT, error, positive
@@ -16,29 +17,40 @@ _positive = positive()
 
 
 def _cmd_live(args: argparse.Namespace) -> int:
-    from des_robot.live import signals, transport
+    from des_robot.live import signals
 
-    if args.rank is not None or transport.under_mpirun():  # a worker: stop signals first
-        signals.install()
+    # stop signals first, the launcher's too: a stop while the scenario loads is not lost
+    former = signals.install()
+    try:
+        return _live(args)
+    finally:  # given back (to a caller from Python, say: the tests)
+        signals.restore(former)
+        signals.PENDING.clear()
+
+
+def _live(args: argparse.Namespace) -> int:
+    # every rank of an mpirun loads the scenario: only rank 0 says what is wrong with it
+    quiet = _rank(args) not in (None, 0)
     from des_robot.experiments.scenario import load_scenario
     from des_robot.live import launch
+    from des_robot.live.roles import ServerLost
 
     try:
         sc = load_scenario(args.scenario)
     except (DesRobotError, ValueError, TypeError) as exc:
-        return error(exc)
+        return EXIT_BAD_INPUT if quiet else error(exc)
     out = args.out or f"out/{sc.name}-live"
     opts = launch.options(scenario=args.scenario, out=out, speed=args.speed,
                           until=args.until, transport=args.transport,
                           on_client_error=args.on_client_error, silence=args.silence,
-                          seed=args.seed, world=args.world)
+                          seed=args.seed, world=args.world, slack=args.slack)
     try:
         if args.rank is None and not launch.is_rank():
             # the launcher resolves the scenario as every rank will, so that a field a live
             # run cannot honour is refused here, once, before any process starts
             from des_robot.live.roles import Setup
 
-            size = len(Setup.load(opts).names)
+            setup = Setup.load(opts)
         if args.rank is not None:  # a worker of --transport local
             return launch.run_here(opts, rank=args.rank, size=args.size,
                                    sockets=args.sockets)
@@ -50,11 +62,23 @@ def _cmd_live(args: argparse.Namespace) -> int:
             if why is not None:
                 return error(f"--transport mpi: {why}", EXIT_BAD_INPUT)
             return launch.run_here(opts)
-        return launch.launch(opts, size)
+        return launch.launch(opts, setup)
+    except ServerLost as exc:  # raised by the robot's rank alone: one line for the run
+        return error(exc, 1)
     except launch.LaunchError as exc:
-        return error(exc, EXIT_BAD_INPUT)
+        return EXIT_BAD_INPUT if quiet else error(exc, EXIT_BAD_INPUT)
     except (DesRobotError, ValueError, TypeError) as exc:
-        return error(exc)
+        return EXIT_BAD_INPUT if quiet else error(exc)
+
+
+def _rank(args: argparse.Namespace) -> int | None:
+    """The rank of this process (``None``: the launcher), as its arguments or mpirun say."""
+    if args.rank is not None:
+        return int(args.rank)
+    for var in ("OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"):
+        if os.environ.get(var, "").isdigit():
+            return int(os.environ[var])
+    return None
 
 
 def register(sub: Any) -> None:
@@ -91,6 +115,9 @@ def register(sub: Any) -> None:
     p.add_argument("--silence", type=_positive, default=2.0, metavar="SECONDS",
                    help="wall seconds without a word from a client process before it "
                         "counts as dead or hung (default 2)")
+    p.add_argument("--slack", type=_positive, default=1.0, metavar="SECONDS",
+                   help="simulated seconds a process may fall behind the wall clock times "
+                        "--speed before the run stops: it does not keep up (default 1)")
     p.add_argument("--rank", type=int, help=argparse.SUPPRESS)
     p.add_argument("--size", type=int, help=argparse.SUPPRESS)
     p.add_argument("--sockets", help=argparse.SUPPRESS)

@@ -10,7 +10,10 @@ This is :class:`simpy.rt.RealtimeEnvironment`'s idea, with one change: between t
 the loop waits on the transport rather than sleeping, so a message is delivered when it
 arrives, not when the next event is due. Like ``RealtimeEnvironment(strict=False)``, a loop
 that falls behind processes the late events at once and goes on: the *slip* (how late the
-first due event of each pass was processed, wall seconds) is measured, not hidden.
+first due event of each pass was processed, wall seconds) is measured, not hidden. But a
+loop that falls behind by more than ``slack`` simulated seconds no longer runs the scenario
+it was given (a robot's reactions come late by as much): it calls ``on_behind`` once, and
+by default stops (``stopped = "behind"``).
 """
 
 from __future__ import annotations
@@ -54,10 +57,17 @@ class RealTime:
         The run's common start (``time.time()`` seconds, the same on every process).
     speed : float
         Simulated seconds per wall second.
+    slack : float
+        Simulated seconds the loop may fall behind (``math.inf``: no check).
+    on_behind : callable, optional
+        ``on_behind(late)`` (simulated seconds), called once, the first time a pass is later
+        than ``slack``; by default the loop stops with ``stopped = "behind"``.
     """
 
     def __init__(self, env: simpy.Environment, transport: Transport,
-                 handle: Callable[[int, Any], None], t0: float, speed: float) -> None:
+                 handle: Callable[[int, Any], None], t0: float, speed: float, *,
+                 slack: float = math.inf,
+                 on_behind: Callable[[float], None] | None = None) -> None:
         self.env = env
         self.transport = transport
         self.handle = handle
@@ -71,6 +81,10 @@ class RealTime:
         """Passes of the loop so far."""
         self.ticks: list[Callable[[], None]] = []
         """Called once per pass, after the messages (heartbeats, flushes)."""
+        self.slack = slack
+        self.on_behind = on_behind
+        self.behind: float | None = None
+        """How late (simulated seconds) the first pass later than ``slack`` was."""
 
     def now(self) -> float:
         """The simulated time of the wall clock now."""
@@ -88,6 +102,12 @@ class RealTime:
         nxt = env.peek()
         if nxt <= s:
             self.slip.append((s - nxt) / self.speed)
+            if s - nxt > self.slack and self.behind is None:
+                self.behind = s - nxt
+                if self.on_behind is not None:
+                    self.on_behind(s - nxt)
+                elif self.stopped is None:
+                    self.stopped = "behind"
         if s > env.now:  # a marker event, so that the clock reaches s (a message's arrival)
             env.timeout(s - env.now)
         # step, not run(until=s): SimPy 4.1 leaves run's own until event in the queue,

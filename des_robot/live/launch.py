@@ -11,7 +11,12 @@ The launcher starts its processes in a session of their own and forwards Ctrl-C 
 SIGTERM as SIGUSR2 and SIGUSR1 (``mpirun`` forwards those to every rank, where SIGINT and
 SIGTERM would make it kill them at once): every rank stops its loop, rank 0 writes the
 ``end`` record and the outputs, and the launcher waits for them all, killing (SIGKILL) any
-left after :data:`GRACE` seconds, so no process is left behind.
+left after :data:`GRACE` seconds, so no process is left behind. A stop that comes before
+rank 0 has given the start (``ranks.json``), while the launcher loads the scenario or the
+processes are still starting, ends them at once and the launcher writes the outputs
+itself: the ``start`` record and the ``end`` at 0 (:func:`stop_before_start`). If rank 0
+dies without writing its outputs, the launcher says so in one line: the trace streamed
+until then is kept.
 """
 
 from __future__ import annotations
@@ -32,7 +37,9 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.errors import DesRobotError
-from des_robot.live.roles import LiveOptions, run_rank
+from des_robot.live import signals
+from des_robot.live.outcome import LiveOutcome
+from des_robot.live.roles import LiveOptions, Setup, run_rank, stopped_before_start
 from des_robot.live.transport import (
     LocalTransport,
     MpiTransport,
@@ -40,12 +47,14 @@ from des_robot.live.transport import (
     under_mpirun,
 )
 
-__all__ = ["EXIT", "GRACE", "launch", "mpirun_command", "run_here"]
+__all__ = ["EXIT", "GRACE", "launch", "mpirun_command", "report", "run_here",
+           "stop_before_start"]
 
 GRACE = 15.0
 """Wall seconds the launcher waits for its processes after asking them to stop."""
 
-EXIT = {"until": 0, "goal": 0, "SIGTERM": 143, "SIGINT": 130, "client-failed": 1}
+EXIT = {"until": 0, "goal": 0, "SIGTERM": 143, "SIGINT": 130, "client-failed": 1,
+        "robot-lost": 1, "behind": 1, "error": 1}
 """Exit code of a live run by how it ended."""
 
 
@@ -73,7 +82,7 @@ def mpirun_command(size: int, argv: Sequence[str]) -> list[str]:
 def _worker_argv(opts: LiveOptions, transport: str) -> list[str]:
     argv = [sys.executable, "-m", "des_robot.cli", "live", opts.scenario,
             "--transport", transport, "--speed", repr(opts.speed), "--out", opts.out,
-            "--silence", repr(opts.silence)]
+            "--silence", repr(opts.silence), "--slack", repr(opts.slack)]
     if opts.until is not None:
         argv += ["--until", repr(opts.until)]
     if opts.on_client_error is not None:
@@ -85,24 +94,32 @@ def _worker_argv(opts: LiveOptions, transport: str) -> list[str]:
     return argv
 
 
-def launch(opts: LiveOptions, size: int) -> int:
+def stop_before_start(setup: Setup, opts: LiveOptions, reason: str) -> int:
+    """Write the outputs of a run stopped before its start; the exit code of ``reason``."""
+    return report(stopped_before_start(setup, opts, reason), opts)
+
+
+def launch(opts: LiveOptions, setup: Setup) -> int:
     """Start the run's processes, wait for them, and return the exit code.
 
     The code is rank 0's, read from the ``summary.json`` it wrote (``mpirun`` with
     ``--enable-recovery`` does not pass a rank's exit code on), else the process's own.
     """
+    size = len(setup.names)
     began = time.time()
-    if opts.transport == "mpi":
-        cmd = mpirun_command(size, _worker_argv(opts, "mpi"))
-        procs = [subprocess.Popen(cmd, start_new_session=True)]
-        folder = None
-    else:
-        folder = tempfile.mkdtemp(prefix="des-live-")
-        base = _worker_argv(opts, "local")
-        procs = [subprocess.Popen([*base, "--rank", str(r), "--size", str(size),
-                                   "--sockets", folder], start_new_session=True)
-                 for r in range(size)]
+    ranks = Path(opts.out) / "ranks.json"
+
+    def started() -> bool:  # rank 0 has given the start
+        return ranks.exists() and ranks.stat().st_mtime >= began
+
     got: list[str] = []
+    procs: list[subprocess.Popen[Any]] = []
+    mpi = opts.transport == "mpi"
+
+    def end_early() -> None:  # nothing ran yet: end the processes now, write the outputs here
+        for p in procs:
+            if p.poll() is None:  # mpirun ends its ranks on SIGTERM (not on SIGKILL)
+                p.terminate() if mpi else p.kill()
 
     def forward(sig: int, _frame: Any) -> None:
         name = "SIGINT" if sig == signal.SIGINT else "SIGTERM"
@@ -112,24 +129,48 @@ def launch(opts: LiveOptions, size: int) -> int:
                     p.kill()
             return
         got.append(name)
+        if not started():
+            end_early()
+            return
         for p in procs:
             if p.poll() is None:
                 p.send_signal(signal.SIGUSR2 if name == "SIGINT" else signal.SIGUSR1)
 
+    # taken before any process starts: a stop from here on is forwarded or ends them
     old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
     summary = Path(opts.out) / "summary.json"
 
     def written() -> bool:  # rank 0 has written its outputs: the run is over
         return summary.exists() and summary.stat().st_mtime >= began
 
+    folder = None
     try:
-        code = _wait(procs, got, written)
+        if signals.PENDING:  # a stop while the scenario was loaded
+            got.append(signals.PENDING[0])
+        if got:
+            pass
+        elif mpi:
+            procs.append(subprocess.Popen(mpirun_command(size, _worker_argv(opts, "mpi")),
+                                          start_new_session=True))
+        else:
+            folder = tempfile.mkdtemp(prefix="des-live-")
+            base = _worker_argv(opts, "local")
+            for r in range(size):
+                if got:  # stopped while they start
+                    break
+                procs.append(subprocess.Popen([*base, "--rank", str(r), "--size", str(size),
+                                               "--sockets", folder], start_new_session=True))
+        if got:
+            end_early()
+        code = _wait(procs, got, written) if procs else 0
     finally:
         for s, h in old.items():
             signal.signal(s, h)
         if folder is not None:
             shutil.rmtree(folder, ignore_errors=True)
     if got:
+        if not written() and not started():
+            return stop_before_start(setup, opts, got[0])
         return EXIT[got[0]]
     if written():
         try:
@@ -137,7 +178,13 @@ def launch(opts: LiveOptions, size: int) -> int:
         except ValueError:
             return code or 1
         return EXIT.get(stopped or "until", 1)
-    return code or 1  # rank 0 wrote no outputs: the run failed
+    # rank 0 wrote no outputs: the run failed
+    how = f"with signal {code - 128}" if code > 128 else f"with exit code {code}"
+    kept = ("the trace streamed until then is in " + str(Path(opts.out) / "trace.jsonl")
+            if (Path(opts.out) / "trace.jsonl").exists() else "it wrote no trace")
+    print(f"error: live run: the server process (rank 0) ended {how} before writing its "
+          f"outputs; {kept}", file=sys.stderr)
+    return 1
 
 
 def _wait(procs: list[subprocess.Popen[Any]], got: list[str],
@@ -175,8 +222,6 @@ def _wait(procs: list[subprocess.Popen[Any]], got: list[str],
 def run_here(opts: LiveOptions, *, rank: int | None = None, size: int | None = None,
              sockets: str | None = None) -> int:
     """Run the rank of this process (a local worker, or a rank under ``mpirun``)."""
-    from des_robot.live.outputs import write_outputs
-
     if rank is not None:
         assert size is not None
         assert sockets is not None
@@ -194,7 +239,13 @@ def run_here(opts: LiveOptions, *, rank: int | None = None, size: int | None = N
             transport.close()
     if result is None:
         return 0
-    result = replace(result, wall=round(time.perf_counter() - wall, 3))
+    return report(replace(result, wall=round(time.perf_counter() - wall, 3)), opts)
+
+
+def report(result: LiveOutcome, opts: LiveOptions) -> int:
+    """Write the outputs of rank 0's ``result``, say what the run did; the exit code."""
+    from des_robot.live.outputs import write_outputs
+
     summary = write_outputs(result, Path(opts.out))
     reason = result.reason
     print(f"{summary['scenario']} live over {opts.transport} ({summary['live']['ranks']} "

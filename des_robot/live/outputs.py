@@ -8,11 +8,20 @@ summary adds a ``live`` section: the message latencies per channel, the transpor
 latency (round trips between rank 0 and rank 1 before the start), each process's
 real-time slip and CPU seconds, and the reaction latency and response time distributions.
 A live run is not reproducible byte for byte: its times are measured.
+
+During the run rank 0 streams the trace to ``trace.jsonl`` (:class:`TraceStream`): the
+records older than ``roles.HOLD`` wall seconds, in time order, flushed as they are written,
+so a run killed outright (SIGKILL of rank 0, a crash of its host) keeps all but its last
+second or so. At the end :func:`write_outputs` writes the whole merged trace in its place
+(through a temporary file renamed over it), with the records that came too late for the
+stream and the ``end`` record.
 """
 
 from __future__ import annotations
 
 import json
+import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -26,7 +35,7 @@ from des_robot.trace.records import Trace
 from des_robot.trace.summary import server_log, summarize
 from des_robot.trace.trajectory import plot_trajectory
 
-__all__ = ["merge", "write_outputs"]
+__all__ = ["TraceStream", "merge", "write_outputs"]
 
 
 def merge(records: list[dict[str, Any]]) -> tuple[list[dict[str, Any]], int]:
@@ -42,19 +51,83 @@ def merge(records: list[dict[str, Any]]) -> tuple[list[dict[str, Any]], int]:
     return [*before, ordered[end]], after
 
 
+def _write(trace: Trace, r: dict[str, Any]) -> None:
+    """Write one received record (a plain dict) to ``trace`` as the simulator writes it."""
+    if r["kind"] == "scan":
+        trace.write_raw(r["t"], kinds.SCAN, "ranges", r["ranges"])
+    else:
+        trace.emit(r["t"], r["kind"], **{k: v for k, v in r.items() if k not in ("t", "kind")})
+
+
+class TraceStream:
+    """Rank 0's trace on disk during the run: records in time order, as they become final.
+
+    Parameters
+    ----------
+    path : Path
+        The run's ``trace.jsonl``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "trace.jsonl"
+    >>> stream = TraceStream(path)
+    >>> stream.add([{"t": 2.0, "kind": "b"}, {"t": 0.5, "kind": "a"}])
+    >>> stream.write_upto(1.0)
+    >>> [json.loads(line)["kind"] for line in path.read_text().splitlines()]
+    ['a']
+    >>> stream.add([{"t": 0.7, "kind": "late"}])  # older than what is on disk: left out
+    >>> stream.write_upto(3.0); stream.late
+    1
+    >>> stream.close()
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.trace = Trace(path, keep=False, flush_every=math.inf)
+        self.pending: list[dict[str, Any]] = []
+        self.last = -math.inf
+        """The time of the last record written."""
+        self.late = 0
+        """Records that came after a later one was written (left for the final trace)."""
+
+    def add(self, records: list[dict[str, Any]]) -> None:
+        """Take records (any order) to write once they are old enough."""
+        self.pending.extend(records)
+
+    def write_upto(self, t: float) -> None:
+        """Write, in time order, the records taken so far up to simulated time ``t``; flush."""
+        ready = sorted((r for r in self.pending if r["t"] <= t), key=lambda r: r["t"])
+        if not ready:
+            return
+        self.pending = [r for r in self.pending if r["t"] > t]
+        for r in ready:
+            if r["t"] < self.last:
+                self.late += 1
+                continue
+            _write(self.trace, r)
+            self.last = r["t"]
+        self.trace.flush()
+
+    def close(self) -> None:
+        """Close the file (what is pending is not written: the final trace has it)."""
+        self.trace.close()
+
+
 def write_outputs(result: LiveOutcome, out: Path, *, plots: bool = True) -> dict[str, Any]:
-    """Write trace, log, summary and plots into ``out``; return the summary."""
+    """Write trace, log, summary and plots into ``out``; return the summary.
+
+    The trace goes to a temporary file renamed over ``trace.jsonl`` (the streamed one) once
+    complete, so a stop while it is written leaves the streamed trace.
+    """
     setup = result.setup
     out.mkdir(parents=True, exist_ok=True)
     records, late = merge(result.records)
-    trace = Trace(out / "trace.jsonl", keep=False)
+    part = out / "trace.jsonl.part"
+    trace = Trace(part, keep=False)
     for r in records:
-        if r["kind"] == "scan":
-            trace.write_raw(r["t"], kinds.SCAN, "ranges", r["ranges"])
-        else:
-            trace.emit(r["t"], r["kind"], **{k: v for k, v in r.items()
-                                             if k not in ("t", "kind")})
+        _write(trace, r)
     trace.close()
+    os.replace(part, out / "trace.jsonl")
     (out / "server.log").write_text(server_log(records), encoding="utf-8")
     aut = setup.model.automaton
     summary: dict[str, Any] = {
@@ -64,6 +137,8 @@ def write_outputs(result: LiveOutcome, out: Path, *, plots: bool = True) -> dict
         "until": result.until}
     if result.reason not in ("until", "goal"):
         summary["stopped"] = result.reason
+        if result.message:
+            summary["stop_message"] = result.message
     summary["live"] = live_section(result, records, late)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     if plots:

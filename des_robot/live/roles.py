@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 import simpy
 
+from des_robot.errors import DesRobotError
 from des_robot.experiments.recipes import Frame
 from des_robot.experiments.resolve import Overrides, Resolved, RunView, resolve
 from des_robot.experiments.scenario import Scenario, load_scenario
@@ -40,6 +41,7 @@ from des_robot.live import signals, wire
 from des_robot.live.clock import RealTime, stats
 from des_robot.live.context import LiveBus, LiveContext, Outbox
 from des_robot.live.outcome import LiveOutcome
+from des_robot.live.outputs import TraceStream
 from des_robot.live.transport import Transport
 from des_robot.runtime.arbiter import Arbiter
 from des_robot.runtime.faults import FaultOptions
@@ -48,11 +50,16 @@ from des_robot.runtime.plant import Plant
 from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
-__all__ = ["LiveOptions", "RemoteDriver", "RobotProcess", "run_rank"]
+__all__ = ["LiveOptions", "RemoteDriver", "RobotProcess", "ServerLost", "run_rank",
+           "stopped_before_start"]
 
 SERVER, ROBOT = 0, 1
 FLUSH = 0.25
-"""Wall seconds between two batches of trace records (and signs of life) to rank 0."""
+"""Wall seconds between two batches of trace records (and signs of life) to rank 0, and
+between two signs of life of rank 0 to the others."""
+HOLD = 1.0
+"""Wall seconds rank 0 holds the records back before it streams them to disk: a batch
+comes every FLUSH s, so a record older than that has arrived and can be written in order."""
 PINGS = 200
 """Round trips between rank 0 and rank 1 before the start: the transport's own latency."""
 
@@ -69,7 +76,11 @@ class LiveOptions:
     on_client_error: str | None = None
     """``"stop"`` or ``"isolate"`` (``None``: the scenario's faults)."""
     silence: float = 2.0
-    """Wall seconds without a word from a client before the server counts it failed."""
+    """Wall seconds without a word from a process (a client, the robot, the server) before
+    it counts as dead or hung."""
+    slack: float = 1.0
+    """Simulated seconds a process's clock may fall behind the wall clock times ``speed``
+    before the run stops (``"behind"``)."""
     seed: int | None = None
     world: str | None = None
 
@@ -80,6 +91,10 @@ class Stop(Exception):
     def __init__(self, reason: str) -> None:
         super().__init__(reason)
         self.reason = reason
+
+
+class ServerLost(DesRobotError):
+    """The server process (rank 0) went silent: this rank stopped (exit 1)."""
 
 
 class ClientHung(Exception):
@@ -130,6 +145,10 @@ class Node:
         self.latency: dict[str, list[float]] = {}
         self.clock: RealTime | None = None
         self.dead: set[int] = set()
+        self.heard: dict[int, float] = {}
+        """Per rank, the ``time.monotonic()`` of its last message."""
+        self.server_lost = False
+        """Whether this rank (not the server) stopped because the server went silent."""
 
     def send(self, dest: int, message: wire.Message) -> None:
         """Send ``message``, stamped with the wall time now, to rank ``dest`` (if not dead)."""
@@ -142,6 +161,7 @@ class Node:
         """The message that arrived from ``src``, its latency noted on its channel."""
         envelope = wire.unpack(data)
         message = envelope.message
+        self.heard[src] = time.monotonic()
         if src >= 0 and type(message) not in wire.UNTIMED:
             channel = f"{self.setup.names[src]}->{self.name}"
             self.latency.setdefault(channel, []).append(time.time() - envelope.sent)
@@ -149,8 +169,28 @@ class Node:
 
     def start_clock(self, t0: float, handle: Callable[[int, Any], None]) -> RealTime:
         """The real-time loop of this rank from the common start ``t0``."""
-        self.clock = RealTime(self.env, self.tx, handle, t0, self.opts.speed)
+        self.clock = RealTime(self.env, self.tx, handle, t0, self.opts.speed,
+                              slack=self.opts.slack,
+                              on_behind=None if self.rank == SERVER else self._behind)
+        if self.rank != SERVER:
+            self.heard[SERVER] = time.monotonic()
+            self.clock.ticks.append(self._watch_server)
         return self.clock
+
+    def _behind(self, late: float) -> None:
+        """Tell rank 0 that this rank fell behind (it stops the run)."""
+        self.send(SERVER, wire.Behind(self.name, late))
+
+    def _watch_server(self) -> None:
+        """Stop this rank's loop once the server is silent for ``silence`` wall seconds.
+
+        The server sends :class:`~des_robot.live.wire.Alive` every :data:`FLUSH` s.
+        """
+        clock = self.clock
+        if clock is not None and clock.stopped is None and \
+                time.monotonic() - self.heard.get(SERVER, 0.0) > self.opts.silence:
+            self.server_lost = True
+            clock.stopped = "server-lost"
 
     def stats(self) -> dict[str, Any]:
         """What this rank measured: slip, CPU seconds, latencies (raw samples)."""
@@ -251,8 +291,12 @@ class RemoteDriver:
 
     def get_position(self) -> Pose:
         """The pose now, on the robot's latest reported segment."""
+        return self.get_position_at(self.node.env.now)
+
+    def get_position_at(self, t: float) -> Pose:
+        """The pose at simulated time ``t``, on the robot's latest reported segment."""
         pose, t0, motion = self.segment
-        return pose_at(pose, motion, max(0.0, self.node.env.now - t0))
+        return pose_at(pose, motion, max(0.0, t - t0))
 
 
 class RobotProcess:
@@ -449,6 +493,10 @@ class ServerProcess:
         self.failed: dict[int, str] = {}
         self.stop_reason: str | None = None
         self.baseline: list[float] = []
+        self.stream: TraceStream | None = None
+        """The trace as it is streamed to disk during the run (opened at the start)."""
+        self._own = 0
+        """How many of rank 0's own records went to the stream so far."""
 
     def _to_client(self, rank: int, message: Any) -> None:
         self.node.send(rank, wire.ToClient(message))
@@ -491,6 +539,7 @@ class ServerProcess:
              "ranks": [{"rank": r, "name": names[r], "host": m.host, "pid": m.pid}
                        for r, m in sorted(ready.items())]}, indent=2) + "\n",
             encoding="utf-8")
+        self.stream = TraceStream(out / "trace.jsonl")
         for r in range(1, node.tx.size):
             node.send(r, wire.Go(t0))
         return t0
@@ -508,6 +557,10 @@ class ServerProcess:
                     box.send(message)
             case wire.Records(batch):
                 self.records.extend(batch)
+                if self.stream is not None:
+                    self.stream.add(batch)
+            case wire.Behind(name, late):
+                self._behind(name, late)
             case wire.SegmentMsg(t0, x, y, h, v, w):
                 self.driver.segment = (Pose(x, y, h), t0, Motion(v, w))
                 node.trace.emit(t0, kinds.MOTION, x=x, y=y, heading=h, v=v, w=w,
@@ -551,10 +604,62 @@ class ServerProcess:
             node.clock.stopped = "client-failed"
             self.stop_reason = message
 
+    def _behind(self, name: str, late: float) -> None:
+        """A process fell more than ``--slack`` behind: the run no longer keeps up; stop it."""
+        clock = self.node.clock
+        if clock is None or clock.stopped not in (None, "until"):
+            return
+        opts = self.node.opts
+        clock.stopped = "behind"
+        self.stop_reason = (f"the {name} process fell {late:.2f} simulated s behind the wall "
+                            f"clock at --speed {opts.speed:g} (allowed: --slack {opts.slack:g}"
+                            f" s): this machine does not keep up; lower --speed")
+
+    def _robot_lost(self, limit: float, heard: float) -> None:
+        """The robot went silent: stop commanding it, hold its last known pose, stop the run."""
+        node = self.node
+        node.dead.add(ROBOT)  # no more drive commands to it
+        driver = self.driver
+        t_heard = max(0.0, node.env.now - (time.monotonic() - heard) * node.opts.speed)
+        driver.segment = (driver.get_position_at(t_heard), t_heard, Motion.translate(0.0))
+        self.failed[ROBOT] = "lost"
+        if node.clock is not None and node.clock.stopped is None:
+            node.clock.stopped = "robot-lost"
+            self.stop_reason = (f"the robot process (rank 1) sent nothing for {limit:g} s "
+                                f"(wall clock): its process died or hangs; the server "
+                                f"stopped commanding it (last heard at t={t_heard:.1f} s)")
+
+    def _alive(self) -> Callable[[], None]:
+        """A tick that tells every rank, every FLUSH wall seconds, that the server is there."""
+        last = [0.0]
+
+        def tick() -> None:
+            now = time.monotonic()
+            if now - last[0] >= FLUSH:
+                last[0] = now
+                for r in range(1, self.node.tx.size):
+                    self.node.send(r, wire.Alive())
+                self._stream()
+
+        return tick
+
+    def _stream(self) -> None:
+        """Write to disk the records older than :data:`HOLD` (those no batch can precede)."""
+        node = self.node
+        if self.stream is None or node.clock is None:
+            return
+        own = node.trace.records
+        self.stream.add(own[self._own:])
+        self._own = len(own)
+        self.stream.write_upto(node.clock.now() - HOLD * node.opts.speed)
+
     def _watch(self) -> None:
-        """A client silent for ``silence`` wall seconds has died or hangs."""
+        """A client, or the robot, silent for ``silence`` wall seconds has died or hangs."""
         now = time.monotonic()
         limit = self.node.opts.silence
+        heard = self.heard.get(ROBOT, now)
+        if ROBOT not in self.failed and now - heard > limit:
+            self._robot_lost(limit, heard)
         for rank in range(2, self.node.tx.size):
             if rank not in self.failed and now - self.heard.get(rank, now) > limit:
                 self._client_failed(rank, "lost", f"client {self.node.setup.names[rank]!r} "
@@ -567,7 +672,8 @@ class ServerProcess:
         now = time.monotonic()
         self.heard = dict.fromkeys(range(1, node.tx.size), now)
         clock = node.start_clock(t0, self.handle)
-        clock.ticks.append(self._watch)
+        clock.on_behind = functools.partial(self._behind, "server")
+        clock.ticks += [self._watch, self._alive()]
         try:
             clock.run(until)
         except Exception as exc:  # the server or controller failed: end the run, say why
@@ -595,6 +701,8 @@ class ServerProcess:
                        and not (r in self.failed and self.failed[r] == "lost")}
             node.tx.wait(0.02)
         self.byes[SERVER] = node.stats()
+        if self.stream is not None:  # the outputs write the whole trace in its place
+            self.stream.close()
 
 
 def run_rank(transport: Transport, opts: LiveOptions) -> LiveOutcome | None:
@@ -638,4 +746,41 @@ def run_rank(transport: Transport, opts: LiveOptions) -> LiveOutcome | None:
     if start is not None and not pending:
         role.run(start)
     _finish(node)
+    if node.server_lost and node.rank == ROBOT:  # one line for the run, not one per rank
+        raise ServerLost(f"live run: the server process (rank 0) sent nothing for "
+                         f"{opts.silence:g} s (wall clock): it died or hangs; the robot "
+                         f"stopped, and the records streamed so far are in {opts.out}/"
+                         f"trace.jsonl")
     return None
+
+
+class _Nowhere:
+    """A transport to ranks that never started: every send fails, nothing arrives."""
+
+    def __init__(self, size: int) -> None:
+        self.rank, self.size = SERVER, size
+
+    def send(self, dest: int, obj: Any) -> bool:
+        return False
+
+    def poll(self) -> list[tuple[int, Any]]:
+        return []
+
+    def wait(self, timeout: float) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def stopped_before_start(setup: Setup, opts: LiveOptions, reason: str) -> LiveOutcome:
+    """The outcome of a run stopped (``reason``) before its processes started or gave word.
+
+    What rank 0 would have written: the ``start`` record and the ``end`` at 0 with the
+    reason, so that a stop at any moment leaves the outputs (the launcher writes them).
+    """
+    node = Node(_Nowhere(len(setup.names)), setup, opts)  # type: ignore[arg-type]
+    srv = ServerProcess(node)
+    srv.end(reason)
+    return LiveOutcome(node.trace.records, srv.byes, [], reason, setup, {}, setup.run.until,
+                       None, opts.transport, opts.speed)

@@ -13,7 +13,7 @@ import signal
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["PENDING", "install", "on_stop"]
+__all__ = ["PENDING", "install", "on_stop", "restore"]
 
 PENDING: list[str] = []
 """The reasons received so far, oldest first."""
@@ -30,10 +30,15 @@ def _handler(sig: int, _frame: Any) -> None:
         cb(reason)
 
 
-def install() -> None:
-    """Take SIGTERM, SIGINT, SIGUSR1 and SIGUSR2 from now on."""
-    for sig in _NAMES:
-        signal.signal(sig, _handler)
+def install() -> dict[int, Any]:
+    """Take SIGTERM, SIGINT, SIGUSR1 and SIGUSR2 from now on; return the former handlers."""
+    return {sig: signal.signal(sig, _handler) for sig in _NAMES}
+
+
+def restore(former: dict[int, Any]) -> None:
+    """Give the signals back to the handlers :func:`install` returned."""
+    for sig, handler in former.items():
+        signal.signal(sig, handler)
 
 
 def on_stop(callback: Callable[[str], None]) -> None:

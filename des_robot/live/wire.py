@@ -21,9 +21,10 @@ from typing import Any
 
 from des_robot.runtime.messages import CommandMsg, LockMsg
 
-__all__ = ["KINDS", "UNTIMED", "Bye", "Contact", "Done", "Drive", "Envelope", "Failed", "Go",
-           "GoalMsg", "Message", "Ping", "Pong", "Ready", "Records", "ScanMsg", "SegmentMsg",
-           "Stop", "ToClient", "ToServer", "pack", "unpack"]
+__all__ = ["KINDS", "UNTIMED", "Alive", "Behind", "Bye", "Contact", "Done", "Drive",
+           "Envelope", "Failed", "Go", "GoalMsg", "Message", "Ping", "Pong", "Ready",
+           "Records", "ScanMsg", "SegmentMsg", "Stop", "ToClient", "ToServer", "pack",
+           "unpack"]
 
 
 # -- setting up and ending the run -----------------------------------------------------------
@@ -79,6 +80,24 @@ class Bye:
 
     stats: dict[str, Any]
     """Rank, name, host, real-time slip, passes, CPU seconds and latencies per channel."""
+
+
+@dataclass(frozen=True)
+class Alive:
+    """Rank 0 tells every rank it is there, every ``FLUSH`` wall seconds.
+
+    The ranks watch the server as the server watches them (``--silence``).
+    """
+
+
+@dataclass(frozen=True)
+class Behind:
+    """A rank tells rank 0 its clock fell behind the wall clock by more than ``--slack``."""
+
+    name: str
+    """The rank's name (``"robot"``, a client's)."""
+    late: float
+    """How late its most late event was processed, simulated seconds."""
 
 
 # -- the server and the robot --------------------------------------------------------------
@@ -177,17 +196,17 @@ class GoalMsg:
 
 
 Message = (Ready | Ping | Pong | Go | Stop | Records | Bye | Drive | Done | SegmentMsg
-           | ScanMsg | Contact | ToServer | ToClient | Failed | GoalMsg)
+           | ScanMsg | Contact | ToServer | ToClient | Failed | GoalMsg | Alive | Behind)
 """Any message of a live run."""
 
 KINDS: tuple[type[Any], ...] = (Ready, Ping, Pong, Go, Stop, Records, Bye, Drive, Done,
                                 SegmentMsg, ScanMsg, Contact, ToServer, ToClient, Failed,
-                                GoalMsg)
+                                GoalMsg, Alive, Behind)
 """Every message class; its index is its number on the wire."""
 
-UNTIMED: frozenset[type[Any]] = frozenset({Ready, Ping, Pong, Records, Bye})
+UNTIMED: frozenset[type[Any]] = frozenset({Ready, Ping, Pong, Records, Bye, Alive})
 """The messages whose latency is not measured: the set-up, the transport's own round trips
-(measured apart), and the batches of records and measurements."""
+(measured apart), the batches of records and measurements, and the server's signs of life."""
 
 _CODE = {cls: i for i, cls in enumerate(KINDS)}
 _FIELDS = tuple(tuple(f.name for f in fields(cls)) for cls in KINDS)
