@@ -317,7 +317,8 @@ def test_a_killed_server_keeps_the_streamed_trace(tmp_path: Path) -> None:
             proc.kill()
     assert proc.returncode == 1
     assert "Traceback" not in stderr
-    assert "server process (rank 0)" in stderr
+    assert_one_line_error(stderr, r"server process \(rank 0\) ended with signal 9 before "
+                                  r"writing its outputs; the trace streamed until then is in")
     recs = list(read_trace(out / "trace.jsonl"))
     times = [r["t"] for r in recs]
     assert times == sorted(times)
@@ -347,3 +348,42 @@ def test_live_options_carry_the_slack_to_the_workers() -> None:
     argv = _worker_argv(dataclasses.replace(
         LiveOptions(str(EXPERIMENT1), "o", transport="local"), slack=0.5), "local")
     assert argv[argv.index("--slack") + 1] == "0.5"
+
+
+USER_CODE = '''
+def boom(*_args, **_kw):
+    raise ValueError("a value the user's code refuses")
+'''
+
+
+def _user_boom(tmp_path: Path):
+    import importlib.util
+
+    path = tmp_path / "userbad.py"
+    path.write_text(USER_CODE, encoding="utf-8")
+    spec = importlib.util.spec_from_file_location("userbad", path)
+    assert spec is not None
+    assert spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.boom
+
+
+def test_a_live_error_in_user_code_names_its_file_and_line(tmp_path: Path,
+                                                          monkeypatch: pytest.MonkeyPatch,
+                                                          capsys: pytest.CaptureFixture
+                                                          ) -> None:
+    boom = _user_boom(tmp_path)
+    monkeypatch.setattr(Setup, "load", classmethod(lambda cls, opts: boom()))
+    assert main(["live", str(EXPERIMENT1), "--transport", "local"]) == 2
+    assert_one_line_error(capsys.readouterr().err,
+                          r"userbad\.py:3: ValueError: a value the user's code refuses")
+
+
+def test_a_server_failing_in_user_code_names_its_file_and_line(tmp_path: Path) -> None:
+    srv, _tx = _server()
+    srv._watch = _user_boom(tmp_path)  # type: ignore[method-assign]
+    assert srv.run(time.time(), 5.0) == "error"
+    assert srv.stop_reason is not None
+    assert "ValueError: a value the user's code refuses (in boom, " in srv.stop_reason
+    assert "userbad.py:3)" in srv.stop_reason

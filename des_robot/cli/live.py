@@ -7,7 +7,8 @@ import os
 from typing import Any
 
 from des_robot.cli.common import EXIT_BAD_INPUT, error, positive
-from des_robot.errors import DesRobotError
+from des_robot.cli.common import _user_frame as user_frame
+from des_robot.errors import DesRobotError, one_line
 
 __all__ = ["register"]
 
@@ -64,11 +65,14 @@ def _live(args: argparse.Namespace) -> int:
             return launch.run_here(opts)
         return launch.launch(opts, setup)
     except ServerLost as exc:  # raised by the robot's rank alone: one line for the run
-        return error(exc, 1)
+        return 1 if args.launched else error(exc, 1)  # (else the launcher says it)
     except launch.LaunchError as exc:
         return EXIT_BAD_INPUT if quiet else error(exc, EXIT_BAD_INPUT)
     except (DesRobotError, ValueError, TypeError) as exc:
-        return EXIT_BAD_INPUT if quiet else error(exc)
+        if quiet:
+            return EXIT_BAD_INPUT
+        where = "" if isinstance(exc, DesRobotError) else user_frame(exc)
+        return error(f"{where}: {type(exc).__name__}: {one_line(exc)}" if where else exc)
 
 
 def _rank(args: argparse.Namespace) -> int | None:
@@ -119,6 +123,7 @@ def register(sub: Any) -> None:
                    help="simulated seconds a process may fall behind the wall clock times "
                         "--speed before the run stops: it does not keep up (default 1)")
     p.add_argument("--rank", type=int, help=argparse.SUPPRESS)
+    p.add_argument("--launched", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--size", type=int, help=argparse.SUPPRESS)
     p.add_argument("--sockets", help=argparse.SUPPRESS)
     p.set_defaults(func=_cmd_live)

@@ -82,7 +82,7 @@ def mpirun_command(size: int, argv: Sequence[str]) -> list[str]:
 def _worker_argv(opts: LiveOptions, transport: str) -> list[str]:
     argv = [sys.executable, "-m", "des_robot.cli", "live", opts.scenario,
             "--transport", transport, "--speed", repr(opts.speed), "--out", opts.out,
-            "--silence", repr(opts.silence), "--slack", repr(opts.slack)]
+            "--silence", repr(opts.silence), "--slack", repr(opts.slack), "--launched"]
     if opts.until is not None:
         argv += ["--until", repr(opts.until)]
     if opts.on_client_error is not None:

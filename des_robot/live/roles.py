@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 import simpy
 
-from des_robot.errors import DesRobotError
+from des_robot.errors import DesRobotError, one_line
 from des_robot.experiments.recipes import Frame
 from des_robot.experiments.resolve import Overrides, Resolved, RunView, resolve
 from des_robot.experiments.scenario import Scenario, load_scenario
@@ -45,7 +45,7 @@ from des_robot.live.outputs import TraceStream
 from des_robot.live.transport import Transport
 from des_robot.runtime.arbiter import Arbiter
 from des_robot.runtime.faults import FaultOptions
-from des_robot.runtime.guard import guard, start_client
+from des_robot.runtime.guard import guard, start_client, user_summary
 from des_robot.runtime.plant import Plant
 from des_robot.trace import kinds
 from des_robot.trace.records import Trace
@@ -678,8 +678,13 @@ class ServerProcess:
             clock.run(until)
         except Exception as exc:  # the server or controller failed: end the run, say why
             clock.stopped = "error"
+            # name the user's code where it failed, as the simulator does
+            cause = exc.__cause__ if isinstance(exc.__cause__, type(exc)) else exc
+            frame = user_summary(cause, fallback=False)
+            where = "" if frame is None else f" (in {frame.name}, {frame.filename}:" \
+                                             f"{frame.lineno})"
             self.stop_reason = f"the server process failed at t={node.env.now:.3f} s: " \
-                               f"{type(exc).__name__}: {exc}"
+                               f"{type(cause).__name__}: {one_line(cause)}{where}"
         return clock.stopped or "until"
 
     def end(self, reason: str) -> None:
