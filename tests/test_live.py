@@ -265,7 +265,7 @@ ONE_OF_EACH = [wire.Ready(2, "host", 123), wire.Ping(1.5), wire.Pong(1.5), wire.
                wire.ToServer(LockMsg(NAVIGATOR, "steer", True, 0.5)),
                wire.ToClient(Reject(Command("GO-FRWD", 20.0), "FAULT", "not in FAULT")),
                wire.Failed("navigator", "exception", "client 'navigator' raised"),
-               wire.GoalMsg(12.0)]
+               wire.GoalMsg(12.0), wire.Alive(), wire.Behind("robot", 1.5)]
 
 
 def test_every_wire_message_crosses_a_pickling_transport_unchanged() -> None:
