@@ -96,8 +96,9 @@ def register(sub: Any) -> None:
                     "wall-clock time scaled by --speed. Writes trace.jsonl, server.log, "
                     "summary.json (with measured latencies) and trajectory plots into "
                     "--out. Exit 0: done; 1: a client failed (without "
-                    "--on-client-error isolate); 2: bad input or MPI missing; 130: Ctrl-C; "
-                    "143: SIGTERM. See docs/live.md.",
+                    "--on-client-error isolate), the robot or the server process was lost, "
+                    "or a process fell more than --slack behind; 2: bad input or MPI "
+                    "missing; 130: Ctrl-C; 143: SIGTERM. See docs/live.md.",
         epilog="examples:\n  des-robot live sim/experiment1.py --until 30 --speed 5\n"
                "  des-robot live sim/experiment1.py --transport local --until 20\n"
                "  mpirun -host a,b -n 4 des-robot live sim/experiment1.py --until 60",
@@ -117,8 +118,8 @@ def register(sub: Any) -> None:
                         "isolated (client_failed record) while the others go on (default: "
                         "the scenario's faults, else stop)")
     p.add_argument("--silence", type=_positive, default=2.0, metavar="SECONDS",
-                   help="wall seconds without a word from a client process before it "
-                        "counts as dead or hung (default 2)")
+                   help="wall seconds without a word from a client, the robot or the "
+                        "server process before it counts as dead or hung (default 2)")
     p.add_argument("--slack", type=_positive, default=1.0, metavar="SECONDS",
                    help="simulated seconds a process may fall behind the wall clock times "
                         "--speed before the run stops: it does not keep up (default 1)")
