@@ -103,3 +103,15 @@ class SilentTransport:
 
     def close(self) -> None:
         pass
+
+
+def replay_data(path):
+    """The data a replay page (``view.html``, docs/view.md) embeds: ``(html text, data)``."""
+    import json as _json
+    import re as _re
+    from pathlib import Path as _Path
+
+    text = _Path(path).read_text(encoding="utf-8")
+    m = _re.search(r'<script id="data" type="application/json">(.*?)</script>', text, _re.S)
+    assert m is not None, f"{path} embeds no replay data"
+    return text, _json.loads(m.group(1))

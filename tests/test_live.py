@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 import pytest
-from helpers import SilentTransport, assert_one_line_error
+from helpers import SilentTransport, assert_one_line_error, replay_data
 
 from des_robot.cli import main
 from des_robot.core.commands import Command
@@ -426,8 +426,13 @@ def test_same_client_code_live(tmp_path: Path) -> None:
                                                  "navigator", "probe"}
     assert summary["commands_sent"]["navigator"] >= 5
     assert summary["collisions"] == 0
-    for name in ("server.log", "trajectory.png", "trajectory.svg"):
+    for name in ("server.log", "trajectory.png", "trajectory.svg", "view.html"):
         assert (out / name).stat().st_size > 0
+    # the replay page holds the live trace's own motion (docs/view.md)
+    _, page = replay_data(out / "view.html")
+    (robot,) = page["robots"]
+    assert robot["seg"]["t"] == [round(r["t"], 6) for r in recs
+                                 if r["kind"] in ("motion", "end")]
 
 
 @pytest.mark.slow

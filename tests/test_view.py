@@ -1,10 +1,10 @@
 """The replay page's data (des_robot.trace.view) against the trace it was made from."""
 
-import json
 import re
 from pathlib import Path
 
 import pytest
+from helpers import replay_data
 
 from des_robot.cli.main import main
 from des_robot.experiments.run import run_scenario
@@ -21,11 +21,7 @@ def hall(tmp_path_factory):
     return out
 
 
-def page_data(path):
-    text = Path(path).read_text(encoding="utf-8")
-    m = re.search(r'<script id="data" type="application/json">(.*?)</script>', text, re.S)
-    assert m is not None
-    return text, json.loads(m.group(1))
+page_data = replay_data
 
 
 def test_the_page_holds_the_trace_motion_states_and_windows(hall):

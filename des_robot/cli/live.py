@@ -44,7 +44,8 @@ def _live(args: argparse.Namespace) -> int:
     opts = launch.options(scenario=args.scenario, out=out, speed=args.speed,
                           until=args.until, transport=args.transport,
                           on_client_error=args.on_client_error, silence=args.silence,
-                          seed=args.seed, world=args.world, slack=args.slack)
+                          seed=args.seed, world=args.world, slack=args.slack,
+                          view=not args.no_view)
     try:
         if args.rank is None and not launch.is_rank():
             # the launcher resolves the scenario as every rank will, so that a field a live
@@ -123,6 +124,8 @@ def register(sub: Any) -> None:
     p.add_argument("--slack", type=_positive, default=1.0, metavar="SECONDS",
                    help="simulated seconds a process may fall behind the wall clock times "
                         "--speed before the run stops: it does not keep up (default 1)")
+    p.add_argument("--no-view", action="store_true",
+                   help="do not write view.html, the trace's replay page (docs/view.md)")
     p.add_argument("--rank", type=int, help=argparse.SUPPRESS)
     p.add_argument("--launched", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--size", type=int, help=argparse.SUPPRESS)

@@ -91,6 +91,8 @@ def _worker_argv(opts: LiveOptions, transport: str) -> list[str]:
         argv += ["--seed", str(opts.seed)]
     if opts.world is not None:
         argv += ["--world", opts.world]
+    if not opts.view:
+        argv.append("--no-view")
     return argv
 
 
@@ -246,7 +248,7 @@ def report(result: LiveOutcome, opts: LiveOptions) -> int:
     """Write the outputs of rank 0's ``result``, say what the run did; the exit code."""
     from des_robot.live.outputs import write_outputs
 
-    summary = write_outputs(result, Path(opts.out))
+    summary = write_outputs(result, Path(opts.out), view=opts.view)
     reason = result.reason
     print(f"{summary['scenario']} live over {opts.transport} ({summary['live']['ranks']} "
           f"processes, speed {opts.speed:g}): {summary['simulated_time']:.1f} s, distance "
@@ -254,7 +256,7 @@ def report(result: LiveOutcome, opts: LiveOptions) -> int:
           f"{summary['collisions']} collisions"
           + ("" if reason in ("until", "goal") else f", stopped ({reason})"))
     print(f"outputs in {opts.out}/: trace.jsonl server.log summary.json trajectory.png "
-          f"trajectory.svg")
+          f"trajectory.svg{' view.html' if opts.view else ''}")
     if result.message:
         print(f"error: {result.message}", file=sys.stderr)
     return EXIT.get(reason, 1)

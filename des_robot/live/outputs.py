@@ -34,6 +34,7 @@ from des_robot.trace.metrics import broadcast_intervals, scan_to_broadcast
 from des_robot.trace.records import Trace
 from des_robot.trace.summary import server_log, summarize
 from des_robot.trace.trajectory import plot_trajectory
+from des_robot.trace.view import write_view
 
 __all__ = ["TraceStream", "merge", "write_outputs"]
 
@@ -113,8 +114,12 @@ class TraceStream:
         self.trace.close()
 
 
-def write_outputs(result: LiveOutcome, out: Path, *, plots: bool = True) -> dict[str, Any]:
+def write_outputs(result: LiveOutcome, out: Path, *, plots: bool = True,
+                  view: bool = False) -> dict[str, Any]:
     """Write trace, log, summary and plots into ``out``; return the summary.
+
+    ``view`` also writes ``view.html``, the trace's replay page (docs/view.md), as
+    ``des-robot run`` does.
 
     The trace goes to a temporary file renamed over ``trace.jsonl`` (the streamed one) once
     complete, so a stop while it is written leaves the streamed trace.
@@ -145,6 +150,10 @@ def write_outputs(result: LiveOutcome, out: Path, *, plots: bool = True) -> dict
         title = f"{setup.sc.name} in {setup.world.name} (live, speed {result.speed:g})"
         plot_trajectory(setup.world, records, [out / "trajectory.png", out / "trajectory.svg"],
                         title=title, goal=setup.goal, body=body_for(setup.model))
+    if view:
+        write_view(out / "view.html", records, world=setup.world, models=setup.model,
+                   title=f"{setup.sc.name} in {setup.world.name} (live, speed "
+                         f"{result.speed:g})")
     return summary
 
 

@@ -83,6 +83,8 @@ class LiveOptions:
     before the run stops (``"behind"``)."""
     seed: int | None = None
     world: str | None = None
+    view: bool = True
+    """Whether rank 0 writes ``view.html``, the trace's replay page, with the outputs."""
 
 
 class Stop(Exception):
