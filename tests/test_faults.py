@@ -159,6 +159,24 @@ def test_the_wall_limit_stops_a_run_with_exit_124(capsys, tmp_path):
     assert summary(out)["stopped"] == "wall-limit"
 
 
+@pytest.mark.parametrize(("option", "value", "code", "reason"), [
+    ("--wall-limit", "1e-9", 124, "wall-limit"), ("--wall-limit", "1e-4", 124, "wall-limit"),
+    ("--stall", "1e-9", 1, "stall"), ("--stall", "1e-4", 1, "stall")])
+def test_a_tiny_watch_period_stops_the_run_once_and_keeps_its_outputs(tmp_path, option, value,
+                                                                       code, reason):
+    """Issue 25, finding 5: the watch's timer fires once and is disarmed, and its period is at
+    least a millisecond; it used to be armed at the tiny period and raise again on every tick
+    while the run unwound, so SIGALRM killed the process (exit 142, an empty trace)."""
+    out = tmp_path / "o"
+    run = subprocess.run([sys.executable, "-m", "des_robot.cli", "run",
+                          str(ROOT / "sim" / "experiment1.py"), "--until", "60", option, value,
+                          "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert run.returncode == code, run.stderr
+    assert_one_line_error(run.stderr, r"^error: run stopped at t=")
+    assert records(out)[-1]["reason"] == reason
+    assert summary(out)["stopped"] == reason
+
+
 @pytest.mark.parametrize("value", ["0", "-1", "abc", "inf"])
 def test_a_bad_wall_limit_is_refused(capsys, tmp_path, value):
     assert main(["run", str(tmp_path / "x.py"), "--wall-limit", value]) == 2

@@ -42,6 +42,10 @@ REASONS = ("watchdog", "stall", "wall-limit", "SIGINT", "SIGTERM")
 TICK = 0.25
 """Wall-clock seconds between two looks of :func:`wall_clock` at the simulated clock."""
 
+MIN_TICK = 0.001
+"""The shortest period of the watch's timer (s): a smaller ``--wall-limit`` or ``--stall``
+is judged at the first look, a millisecond in."""
+
 
 def _main_thread() -> bool:
     return threading.current_thread() is threading.main_thread()
@@ -82,21 +86,35 @@ def wall_clock(env: simpy.Environment, *, limit: float | None = None,
             raise ValueError(f"{name} must be a positive number of seconds, got {value!r}")
     started = time.monotonic()
     seen = [env.now, started]  # the simulated time last seen, and since when
+    fired = [False]
+
+    def disarm() -> None:
+        # fire once: disarm before anything else, so that no tick lands while the handler
+        # looks for the client or while the stopped run unwinds and writes its outputs (a
+        # tiny period used to raise again and again)
+        fired[0] = True
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
 
     def look(_signum: int, frame: FrameType | None) -> None:
+        if fired[0]:
+            return
         now = time.monotonic()
         if limit is not None and now - started >= limit:
+            disarm()
             raise StopSignal("wall-limit", f"wall-clock limit of {limit:g} s reached")
         if env.now != seen[0]:
             seen[0], seen[1] = env.now, now
         elif stall is not None and now - seen[1] >= stall:
+            disarm()
             client, where = locate(frame) if locate is not None else (None, "?")
             who = f"client {client!r}" if client is not None else "the run"
             raise StopSignal("stall", f"{who} kept simulated time at t={env.now:.3f} s for "
                                    f"{stall:g} s of wall-clock time ({where})", client)
 
     previous = signal.signal(signal.SIGALRM, look)
-    tick = min(TICK, *(v for v in (limit, stall) if v is not None))
+    # look every TICK s, or sooner for a shorter limit, but not more often than MIN_TICK:
+    # a timer of a microsecond would spend the run in its handler
+    tick = max(MIN_TICK, min(TICK, *(v for v in (limit, stall) if v is not None)))
     signal.setitimer(signal.ITIMER_REAL, tick, tick)
     try:
         yield
