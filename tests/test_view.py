@@ -91,3 +91,31 @@ def test_run_no_view_writes_none(tmp_path, capsys):
                  str(out), "--no-view"]) == 0
     assert not (out / "view.html").exists()
     assert "view.html" not in capsys.readouterr().out
+
+
+def test_the_page_holds_each_logical_sensors_band_by_the_models_own_T(hall):
+    from des_robot.core.loader import load_model
+
+    model = load_model(ROOT / "models" / "labmate.py")
+    scans = [r["ranges"] for r in read_trace(hall / "trace.jsonl") if r["kind"] == "scan"]
+    _, d = page_data(hall / "view.html")
+    (rob,) = d["robots"]
+    names = [s["name"] for s in rob["ls"]]
+    assert names == list(model.sensors)
+    assert len(rob["band"]) == len(scans) > 10
+    # the model's own fusion and interpretation, walked scan by scan with its hysteresis
+    for j, name in enumerate(names):
+        logical, bands = model.sensors[name], model.bands_for(name)
+        assert rob["ls"][j]["labels"] == list(bands.labels)
+        assert rob["ls"][j]["sensors"] == list(logical.sensors)
+        tracker = bands.tracker()
+        expected = [tracker.update(logical.read(s)) for s in scans]
+        got = [rob["ls"][j]["labels"][row[j]] for row in rob["band"]]
+        assert got == expected, name
+    # the bands change over the run: some sensor reads close at one scan and far at another
+    assert any(len({row[j] for row in rob["band"]}) >= 2 for j in range(len(names)))
+    front = names.index("LS-FRWD")
+    # the sector spans the group's cones: LS-FRWD's is centred ahead
+    s = rob["ls"][front]
+    assert (s["a0"] + s["a1"]) / 2 == pytest.approx(0.0, abs=0.2)
+    assert s["r"] > model.bands_for("LS-FRWD").bands[0].high

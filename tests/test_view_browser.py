@@ -150,6 +150,26 @@ def test_replay_pose_state_and_window_panel(browser, hall_run, tmp_path):
     errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
     assert errors == []
     screenshot(browser, tmp_path, "hallway")
+    check_bands(browser, records)
+
+
+def check_bands(browser, records):
+    """At scrubbed times, the drawn bands are the embedded ones of the last scan before."""
+    scans = [r["t"] for r in records if r["kind"] == "scan"]
+    rob = browser.execute_script("return window.replay.data.robots[0]")
+    names = [s["name"] for s in rob["ls"]]
+    # scans where some band differs from the scan before, and one where none does
+    changed = [k for k in range(1, len(scans)) if rob["band"][k] != rob["band"][k - 1]]
+    assert changed, "no band changes in the run"
+    picks = [*changed[:3], changed[-1], 0]
+    for k in picks:
+        t = scans[k] + 0.4 * ((scans[k + 1] if k + 1 < len(scans) else scans[k] + 0.5)
+                              - scans[k])
+        drawn = scrub(browser, t)["bands"]
+        assert [b["scan"] for b in drawn] == [k] * len(names), (t, drawn)
+        assert [b["name"] for b in drawn] == names
+        assert [b["label"] for b in drawn] == [
+            rob["ls"][j]["labels"][rob["band"][k][j]] for j in range(len(names))]
 
 
 @pytest.mark.slow

@@ -4,8 +4,10 @@
 each robot's stretches of exact motion (the ``motion`` records and the ``end`` pose), its
 automaton states, its server windows (``select`` and ``held``), the events worth a mark
 (collisions, emergencies, disabled commands, rejects, stuck, deadlock, goal) and, for one
-robot, its scans; with the world's outline and obstacles, each robot's body and sonar ring
-from its model, and the model's state diagram (Graphviz SVG when ``dot`` is installed).
+robot, its scans and each logical sensor's band at every scan (the model's own fusion and
+interpretation T, :func:`sensor_bands`); with the world's outline and obstacles, each
+robot's body and sonar ring from its model, and the model's state diagram (Graphviz SVG
+when ``dot`` is installed).
 :func:`view_html` inlines that data and the page's script (``view_page.html``, plain
 JavaScript, no network) into one string; :func:`write_view` writes it. docs/view.md
 describes the page.
@@ -14,17 +16,22 @@ describes the page.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Iterable, Mapping
 from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from des_robot.core.interpretation import Bands
 from des_robot.core.model import Model
+from des_robot.core.robot import Feed
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import World
 from des_robot.trace.records import initial_state
 
-__all__ = ["EVENT_KINDS", "view_data", "view_html", "write_view"]
+__all__ = ["EVENT_KINDS", "sensor_bands", "view_data", "view_html", "write_view"]
 
 EVENT_KINDS = ("collision", "emergency", "disabled", "reject", "refused", "stuck", "unstuck",
                "deadlock", "goal", "client_failed", "stale", "masked")
@@ -168,6 +175,98 @@ def _robot_shape(model: Model) -> dict[str, Any]:
     return out
 
 
+def _bands_of(model: Model, sensor: str) -> Bands | None:
+    """The interpretation a client reads ``sensor`` through (None if it has none).
+
+    The one a wiring feed of it names, else :meth:`Model.bands_for` of the sensor (its own,
+    else the default). The trace layer may not import the runtime, whose
+    ``interpretations`` says the same.
+    """
+    for feeds in model.wiring.values():
+        for feed in feeds.values():
+            if isinstance(feed, Feed) and feed.sensor == sensor and feed.interpretation:
+                return model.bands_for(feed)
+    return model.bands_for(sensor)
+
+
+def sensor_bands(model: Model, scans: Iterable[Iterable[float | None]]
+                 ) -> tuple[list[dict[str, Any]], list[list[int]]]:
+    """Each logical sensor's band at every scan, through the model's own fusion and T.
+
+    Each logical sensor of ``model`` that has an interpretation (its own, the one the wiring
+    names for it, else the model's default: what a client's ``ctx.event`` reads it through)
+    is read out of every scan by :meth:`LogicalSensor.read <des_robot.core.sensors.
+    LogicalSensor.read>` and classified by one :class:`~des_robot.core.interpretation.
+    BandTracker` per sensor fed the scans in order, so the hysteresis applies as it does to a
+    client reading after every scan. A lost reading (``null`` in the trace) reads as NaN.
+
+    Parameters
+    ----------
+    model : Model
+        The robot's model: ``sensors`` and ``interpretations``.
+    scans : iterable of sequences of float
+        The ``ranges`` of the trace's ``scan`` records, in order.
+
+    Returns
+    -------
+    sensors : list of dict
+        Per logical sensor: ``name``, ``sensors`` (transducer indices), ``interpretation``
+        (its name) and ``labels`` (the band labels, low to high).
+    bands : list of list of int
+        Per scan, per sensor (in the order of ``sensors``): the band, as an index into that
+        sensor's ``labels`` (0: the lowest band, e.g. close).
+
+    Examples
+    --------
+    >>> from des_robot.core.loader import load_model
+    >>> m = load_model("models/labmate.py")
+    >>> far = [5.0] * 24
+    >>> near = far[:1] + [0.3] + far[2:]  # transducer 1 is in LS-FRWD
+    >>> ls, b = sensor_bands(m, [far, near])
+    >>> [s["name"] for s in ls], ls[0]["labels"], b
+    (['LS-FRWD', 'LS-LEFT', 'LS-BKWD', 'LS-RIGHT'], ['c', 'f'], [[1, 1, 1, 1], [0, 1, 1, 1]])
+    """
+    chosen = []
+    for name, logical in model.sensors.items():
+        bands = _bands_of(model, name)
+        if bands is not None:
+            chosen.append((name, logical, bands, bands.tracker(), bands.labels))
+    out = [{"name": name, "sensors": list(logical.sensors), "interpretation": bands.name,
+            "labels": list(labels)} for name, logical, bands, _, labels in chosen]
+    rows: list[list[int]] = []
+    for ranges in scans:
+        values = np.array(list(ranges), dtype=float)  # None -> NaN
+        rows.append([labels.index(tracker.update(logical.read(values)))
+                     for _, logical, _, tracker, labels in chosen])
+    return out, rows
+
+
+def _sectors(shape: Mapping[str, Any], sensors: list[dict[str, Any]],
+             model: Model) -> None:
+    """Add to each logical sensor its sector: the span of its cones, out to its lowest band.
+
+    ``a0``/``a1`` are the sector's start and end angles (radians, robot frame, counter-
+    clockwise), ``r`` its radius: the farthest apex of its transducers plus the upper edge
+    of its lowest band (the LABMATE's close, 0.6 m).
+    """
+    ring = shape.get("ring")
+    if ring is None:
+        return
+    for s in sensors:
+        idx = s["sensors"]
+        base = ring["a"][idx[0]]
+        rel = [math.remainder(ring["a"][i] - base, 2 * math.pi) for i in idx]
+        half = ring["theta"] / 2
+        bands = _bands_of(model, s["name"])
+        low = bands.bands[0].high if bands is not None else ring["y_max"]
+        reach = max(math.hypot(ring["x"][i], ring["y"][i]) for i in idx)
+        mid = base + (min(rel) + max(rel)) / 2
+        shift = math.remainder(mid, 2 * math.pi) - mid  # the sector's middle in [-pi, pi]
+        s["a0"] = _r(base + shift + min(rel) - half, _XY)
+        s["a1"] = _r(base + shift + max(rel) + half, _XY)
+        s["r"] = _r(reach + min(low, ring["y_max"]), _XY)
+
+
 def _diagram(model: Model) -> str | None:
     """The automaton's Graphviz SVG (the ``render`` diagram), or ``None`` without ``dot``."""
     from des_robot.diagram.dot import render_svg
@@ -205,7 +304,11 @@ def view_data(records: Iterable[dict[str, Any]], *, world: World | None = None,
         ``states`` (the names the robots' columns index), ``shapes`` (per model name: body
         and ring), ``world``, ``diagram`` (SVG text or ``None``), ``transitions`` and
         ``title``. A robot's ``seg`` holds its motion stretches as columns ``t, x, y, h, v,
-        w, c`` (``c`` indexes ``clients``, -1 at rest), the last one the ``end`` pose.
+        w, c`` (``c`` indexes ``clients``, -1 at rest), the last one the ``end`` pose. A
+        robot with scans and a model with logical sensors also has ``ls`` (per logical
+        sensor: name, transducers, band labels and its sector ``a0``, ``a1``, ``r``) and
+        ``band`` (per scan, per sensor: the band's index into its labels), from
+        :func:`sensor_bands`.
 
     Examples
     --------
@@ -242,6 +345,11 @@ def view_data(records: Iterable[dict[str, Any]], *, world: World | None = None,
             rd["model"] = m.name
             if m.name not in shapes:
                 shapes[m.name] = _robot_shape(m)
+            if "scans" in rd and m.sensors:
+                sensors, rows = sensor_bands(m, rd["scans"])
+                if sensors:
+                    _sectors(shapes[m.name], sensors, m)
+                    rd["ls"], rd["band"] = sensors, rows
     first = next(iter(by_name.values()), None)
     svg = _diagram(first) if (diagram and first is not None) else None
     transitions: list[list[str]] = []
