@@ -221,3 +221,34 @@ def test_a_command_selected_just_before_a_bump_does_not_leave_the_estop():
     assert refused["state"] == "ESTOP"
     events = [e for _, _, e in trace_events(records, model.automaton.events)]
     assert monitor(model.automaton, events) is None
+
+
+def test_a_command_that_keeps_the_state_counts_before_a_bump_during_its_broadcasts_latency():
+    """Found by the property test: a second AHEAD (a self-loop: no ``state`` record) executed
+    after the start delay, then the front bumper 1.5 ms later, before the broadcast of the
+    AHEAD came back from the server: read at its broadcast, the AHEAD seemed to leave ESTOP.
+    The broadcast now says ``late`` (the steps between the command and it) and the monitor
+    puts the command before them."""
+    robot = Robot("agv", body=Body.rectangle(0.3984375, 0.5),
+                  drive=Drive("synchro", speed=0.671875, turn_rate=1.0, start_time=0.1875),
+                  sonar=SonarRing(n=4, mount_radius=0.19921875, y_min=0.1, y_max=4.0),
+                  bumpers=Bumpers(sides=("front",), event="HIT"),
+                  bindings={**{c: a for c, (_, a) in MOTIONS.items()}, "HALT": "stop",
+                            "ACK": "reset", "WHERE": "get-position"}, done_event="FIN")
+    model = Model("agv", automaton=automaton(through_rest=False), commands=COMMANDS,
+                  robot=robot)
+    plan = [(0.0, "AHEAD", 0.30078125), (0.0, "AHEAD", 0.30078125), (1.0, "AHEAD", 0.30078125),
+            (2.375, "AHEAD", 1.0), (2.5, "AHEAD", 1.0)]
+    sim = Simulation(model, world([(0.0, 1.0, 0.05078125)]), Pose(1.8, 1.8, 0.0),
+                     [ClientDef(ClientSpec("c0", ClientKind.GENERAL_CONTROLLER, 1),
+                                sender(plan))], seed=0,
+                     options=RunOptions(record_scans=False, stuck=None))
+    sim.run(10.0)
+    records = sim.trace.records
+    (late,) = [r for r in records if r["kind"] == "broadcast" and "late" in r]
+    (hit,) = [r for r in records if r["kind"] == "state" and r["cause"] == "HIT"]
+    assert (late["command"], late["late"], late["state"]) == ("AHEAD", 1, "ESTOP")
+    assert late["t"] > hit["t"]  # the broadcast came after the bump ...
+    events = [e for _, _, e in trace_events(records, model.automaton.events)]
+    assert events[-2:] == ["AHEAD", "HIT"]  # ... but the command was before it
+    assert monitor(model.automaton, events) is None

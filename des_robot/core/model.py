@@ -302,6 +302,31 @@ class Model:
             problems += found
         return problems
 
+    def sensor_interpretations(self) -> dict[str, Bands]:
+        """The interpretation (T) of every logical sensor a client may read, by name.
+
+        The model's own interpretations (per logical sensor, else its default), and where a
+        table's wiring names an interpretation for a sensor that has none of its own, that
+        one (the first such feed). :meth:`reading_bands` picks one sensor's.
+        """
+        interp = dict(self.interpretations)
+        for feeds in self.wiring.values():  # the wiring names a sensor's own T
+            for feed in feeds.values():
+                if isinstance(feed, Feed) and feed.interpretation is not None:
+                    interp.setdefault(feed.sensor, interp[feed.interpretation])
+        return interp
+
+    def reading_bands(self, sensor: str) -> Bands | None:
+        """The interpretation a client's ``ctx.event(sensor)`` reads ``sensor`` through.
+
+        Its own (:meth:`sensor_interpretations`), else the model's default (the first
+        interpretation not named after a logical sensor); ``None`` if there is neither.
+        """
+        interp = self.sensor_interpretations()
+        if sensor in interp and sensor in self.sensors:
+            return interp[sensor]
+        return next((b for k, b in interp.items() if k not in self.sensors), None)
+
     def bands_for(self, feed: Feed | str) -> Bands | None:
         """The interpretation that reads ``feed``: its own, the sensor's, else the default."""
         if isinstance(feed, str):

@@ -77,7 +77,7 @@ class TraceStream:
     >>> stream.write_upto(1.0)
     >>> [json.loads(line)["kind"] for line in path.read_text().splitlines()]
     ['a']
-    >>> stream.add([{"t": 0.7, "kind": "late"}])  # older than what is on disk: left out
+    >>> stream.add([{"t": 0.3, "kind": "late"}])  # older than what is on disk: left out
     >>> stream.write_upto(3.0); stream.late
     1
     >>> stream.close()

@@ -13,7 +13,6 @@ import simpy
 from des_robot.core.commands import Command, CommandSet
 from des_robot.core.interpretation import Bands, BandTracker
 from des_robot.core.model import Model
-from des_robot.core.robot import Feed
 from des_robot.core.sensors import ClientSpec, LogicalSensor
 from des_robot.errors import one_of
 from des_robot.runtime.channel import Channel
@@ -29,8 +28,7 @@ from des_robot.runtime.messages import (
 from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
-__all__ = ["DRIVE_ACTIONS", "ClientContext", "Context", "SensorBus", "interpretations",
-           "motion_states"]
+__all__ = ["DRIVE_ACTIONS", "ClientContext", "Context", "SensorBus", "motion_states"]
 
 
 class SensorBus:
@@ -114,20 +112,6 @@ def motion_states(model: Model) -> dict[str, str]:
             if target is not None and target != rest:
                 out.setdefault(target, action)
     return out
-
-
-def interpretations(model: Model) -> dict[str, Bands]:
-    """The interpretation (T) of every logical sensor a client may read, by name.
-
-    The model's own interpretations (per logical sensor, else its default), and where a
-    table's wiring names an interpretation for a sensor that has none of its own, that one.
-    """
-    interp = dict(model.interpretations)
-    for feeds in model.wiring.values():  # the wiring names a sensor's own T
-        for feed in feeds.values():
-            if isinstance(feed, Feed) and feed.interpretation is not None:
-                interp.setdefault(feed.sensor, interp[feed.interpretation])
-    return interp
 
 
 @runtime_checkable
@@ -233,7 +217,7 @@ class ClientContext:
         rng = random.Random(f"{seed}:{signature.name}")
         commands = model.commands
         sensors = dict(model.sensors)
-        interpretation = interpretations(model)
+        interpretation = model.sensor_interpretations()
         initial = model.rest_state
         actions = model.robot.bindings if model.robot is not None else {}
         self.env = env

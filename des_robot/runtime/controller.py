@@ -86,6 +86,8 @@ class Controller:
         step of an executed command (two for one the automaton routes through a rest state)
         and every uncontrollable event applied. A supervisor follows them, so that it sees a
         command before a bump the command's own motion causes at the same instant."""
+        self.steps = 0
+        """Steps of the automaton taken so far (commands' and uncontrollable events')."""
         self.busy = False
         self.executed = 0
         """Commands executed (selected or emergency, not refused)."""
@@ -99,6 +101,7 @@ class Controller:
 
     def _step(self, new: str, event: str) -> None:
         """Take one step of the automaton on ``event`` and tell the observers."""
+        self.steps += 1
         self._set(new, event)
         for observer in self.event_observers:
             observer(event)

@@ -182,14 +182,19 @@ class Server:
         if inbox is not None:
             inbox.send(message)
 
-    def broadcast(self, message: Broadcast) -> None:
-        """Send ``message`` to every client and record it."""
+    def broadcast(self, message: Broadcast, *, late: int = 0) -> None:
+        """Send ``message`` to every client and record it.
+
+        ``late``: the automaton's steps taken after the command's own and before this
+        broadcast (recorded only when there are some; docs/trace.md).
+        """
         c = message.command
         self.last_state = message.state
         trace = self.trace
         if trace.recording:
+            extra = {"late": late} if late else {}
             trace.emit(self.env.now, kinds.BROADCAST, command=c.name, arg=c.arg,
-                       state=message.state, sender=message.sender)
+                       state=message.state, sender=message.sender, **extra)
         else:
             trace.count(kinds.BROADCAST)
         if self._links:  # each link loses and delays on its own
@@ -377,6 +382,7 @@ class Server:
     def _executed(self, accepted: bool) -> None:
         # the supervisors have seen the command's steps as the controller took them
         self._accepted = accepted
+        self._steps_at = self.controller.steps
         self._after(self._to_controller_latency, self._back)
 
     def _back(self) -> None:
@@ -389,8 +395,11 @@ class Server:
                     and (self.hold == "motion"
                          or winner.sender.kind is ClientKind.COMMANDING_SENSOR):
                 self._held = (winner, self.priority(winner))
+            # steps the automaton took between this command's and its broadcast (a bump
+            # during the latency back): the trace says so, to order its events right
             self.broadcast(make_broadcast(winner.command, winner.sender.name,
-                                          self.controller.state, self.env.now))
+                                          self.controller.state, self.env.now),
+                           late=self.controller.steps - self._steps_at)
         if self.stale == "clear" and self.pending:
             # they were decided on before this command changed the state: clear them,
             # telling each sender what was executed, as for the losers

@@ -24,9 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from des_robot.core.interpretation import Bands
 from des_robot.core.model import Model
-from des_robot.core.robot import Feed
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import World
 from des_robot.trace.records import initial_state
@@ -175,20 +173,6 @@ def _robot_shape(model: Model) -> dict[str, Any]:
     return out
 
 
-def _bands_of(model: Model, sensor: str) -> Bands | None:
-    """The interpretation a client reads ``sensor`` through (None if it has none).
-
-    The one a wiring feed of it names, else :meth:`Model.bands_for` of the sensor (its own,
-    else the default). The trace layer may not import the runtime, whose
-    ``interpretations`` says the same.
-    """
-    for feeds in model.wiring.values():
-        for feed in feeds.values():
-            if isinstance(feed, Feed) and feed.sensor == sensor and feed.interpretation:
-                return model.bands_for(feed)
-    return model.bands_for(sensor)
-
-
 def sensor_bands(model: Model, scans: Iterable[Iterable[float | None]]
                  ) -> tuple[list[dict[str, Any]], list[list[int]]]:
     """Each logical sensor's band at every scan, through the model's own fusion and T.
@@ -228,7 +212,7 @@ def sensor_bands(model: Model, scans: Iterable[Iterable[float | None]]
     """
     chosen = []
     for name, logical in model.sensors.items():
-        bands = _bands_of(model, name)
+        bands = model.reading_bands(name)
         if bands is not None:
             chosen.append((name, logical, bands, bands.tracker(), bands.labels))
     out = [{"name": name, "sensors": list(logical.sensors), "interpretation": bands.name,
@@ -257,7 +241,7 @@ def _sectors(shape: Mapping[str, Any], sensors: list[dict[str, Any]],
         base = ring["a"][idx[0]]
         rel = [math.remainder(ring["a"][i] - base, 2 * math.pi) for i in idx]
         half = ring["theta"] / 2
-        bands = _bands_of(model, s["name"])
+        bands = model.reading_bands(s["name"])
         low = bands.bands[0].high if bands is not None else ring["y_max"]
         reach = max(math.hypot(ring["x"][i], ring["y"][i]) for i in idx)
         mid = base + (min(rel) + max(rel)) / 2

@@ -9,6 +9,7 @@ events and reports the first one that leaves its language.
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -175,6 +176,11 @@ def trace_robots(records: Iterable[Mapping[str, Any]]) -> list[str]:
     return list(seen)
 
 
+_HOLD = 64
+"""Events :func:`trace_events` holds back before giving them out, so that a command whose
+broadcast came ``late`` steps after it can still be put before them."""
+
+
 def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str], *,
                  robot: str | None = None
                  ) -> Iterator[tuple[int, Mapping[str, Any], str]]:
@@ -185,7 +191,9 @@ def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str], *,
     that the automaton routes through a rest state is two such steps, as the controller
     takes them. A ``broadcast`` record is an executed command; when no ``state`` record
     showed it (a command that keeps the state, e.g. ``READ-SONAR``) it counts at the
-    broadcast. Only events in ``events`` are reported.
+    broadcast, or, when the broadcast says the automaton took ``late`` steps between the
+    command and it (a bump during the latency back to the server), before those steps.
+    Only events in ``events`` are reported.
 
     A fleet's trace interleaves its robots' records: ``robot`` names the robot whose events
     are wanted, and a record naming another robot is skipped (its index still counts).
@@ -199,7 +207,10 @@ def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str], *,
     """
     alphabet = set(events)
     shown: set[str] = set()
+    held: deque[tuple[int, Mapping[str, Any], str]] = deque()  # events not yet given out
     for i, rec in enumerate(records):
+        while len(held) > _HOLD:
+            yield held.popleft()
         owner = rec.get("robot")
         if robot is None and owner is not None:
             raise SupervisoryError(
@@ -212,11 +223,17 @@ def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str], *,
             cause = rec.get("cause")
             if isinstance(cause, str) and cause in alphabet:
                 shown.add(cause)
-                yield i, rec, cause
+                held.append((i, rec, cause))
         elif kind == "broadcast":
             cmd = rec.get("command")
             if isinstance(cmd, str) and cmd in alphabet:
                 if cmd in shown:  # its steps were shown (a BUMP's broadcast too, say)
                     shown.discard(cmd)
                 else:
-                    yield i, rec, cmd
+                    # a command that kept the state counts at its broadcast; where the
+                    # automaton took ``late`` steps between the command and its broadcast
+                    # (a bump during the latency back), it came before those steps
+                    late = rec.get("late", 0)
+                    late = late if isinstance(late, int) and late > 0 else 0
+                    held.insert(max(0, len(held) - late), (i, rec, cmd))
+    yield from held
