@@ -61,7 +61,9 @@ demo: setup
 	@echo
 	@echo "The paper, regenerated: $(OUT)/paper/index.html (Markdown twin: $(OUT)/paper/index.md)"
 	@echo "State diagram, Table 1: $(OUT)/labmate.svg $(OUT)/labmate.dot $(OUT)/labmate.mmd $(OUT)/table1.md"
+	@echo "The robot, its scheme:  $(OUT)/robot.svg $(OUT)/architecture.dot"
 	@echo "Trajectories:           $(OUT)/paper/experiment{1,2}-{lab,hallway}/trajectory.png"
+	@echo "Replays (open in a browser): $(OUT)/paper/experiment{1,2}-{lab,hallway}/view.html"
 	@echo "Server timeline:        $(OUT)/server-timeline.png"
 
 # the default suite over every core (pytest-xdist); the slow tests are a separate target
