@@ -47,10 +47,11 @@ def test_each_experiment_links_its_replay_page(report):
 @pytest.mark.slow  # builds the whole paper (about 30 s)
 def test_the_report_carries_measured_numbers_not_placeholders(report):
     _, _, md = report
-    # 8 model checks, 4 per LABMATE supervisor, and the scout's 6 ("another robot")
-    assert md.count("| pass |") == 22
+    # 8 model checks, 4 per LABMATE supervisor, the scout's 6 and the AGV's 12 ("another
+    # robot")
+    assert md.count("| pass |") == 34
     runs = re.findall(r"(\d+) simulated seconds, ([\d.]+) m travelled", md)
-    assert len(runs) == 6  # experiments 1-2 in two worlds, and the scout in two
+    assert len(runs) == 7  # experiments 1-2 in two worlds, the scout in two, the AGV in one
     assert all(float(d) > 1.0 for _, d in runs)
     assert "0 collisions" in md
     assert "TURN-LEFT 45 / TURN-RIGHT 45" in md  # Table 1 rendered from the model
