@@ -132,10 +132,11 @@ CLOSE_FAR = Bands("close-far", [("c", Y_MIN, 0.6), ("f", 0.6, Y_MAX)],
 # Drive: it translates or turns in place and "has to stop first before changing direction"
 # (Section 5.1), which the drive declares (stop_before_change) as well as the automaton's
 # shape (Figure 13 routes every change through IDLE); the paper gives no speeds, so 0.3 m/s,
-# 45 deg/s and the 0.3 s stop are ours (docs/simulation.md). Sonar: 24 transducers (Section 5), cone half-angle 11 degrees
-# (Section 4, Figure 4), Polaroid range 6 in to 35 ft (0.15-10.7 m); mounted 0.38 m from the
-# centre, at the platform's edge; fired in four groups of six, 60 degrees apart, against
-# crosstalk; t_m = 2 y_max / v_s (Section 3.4) with v_s = 343 m/s (dry air at 20 deg C).
+# 45 deg/s and the 0.3 s stop are ours (docs/simulation.md). Sonar: 24 transducers
+# (Section 5), cone half-angle 11 degrees (Section 4, Figure 4), Polaroid range 6 in to
+# 35 ft (0.15-10.7 m); mounted 0.38 m from the centre, at the platform's edge; fired in four
+# groups of six, 60 degrees apart, against crosstalk; t_m = 2 y_max / v_s (Section 3.4) with
+# v_s = 343 m/s (dry air at 20 deg C).
 ROBOT = Robot(
     "labmate",
     body=Body.rectangle(0.762, 0.762),
