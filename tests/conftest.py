@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from des_robot.core.loader import load_file
 from des_robot.core.model import Model
+
+# CI draws the property tests' examples from a fixed seed, so that a submission is judged on
+# the same examples every time; a run on a developer's machine draws new ones each time and
+# is where new counterexamples are found (then kept as deterministic tests).
+settings.register_profile("ci", derandomize=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 pytest_plugins = ["pytester"]
 
