@@ -35,6 +35,7 @@ __all__ = [
     "guarded",
     "positive",
     "progress_bar",
+    "user_frame",
 ]
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -91,7 +92,7 @@ def check_common_options(args: argparse.Namespace) -> None:
         raise UsageError(f"--until must be a positive number of seconds, got {until:g}")
 
 
-def _user_frame(exc: BaseException) -> str:
+def user_frame(exc: BaseException) -> str:
     """``file:line`` of the last frame outside des-robot and Python's own libraries, or ``""``."""
     lib_dirs = {Path(p).resolve() for p in (sys.prefix, sys.base_prefix, sys.exec_prefix)}
     seen: set[int] = set()
@@ -149,11 +150,11 @@ def guarded(func: Callable[[argparse.Namespace], int], args: argparse.Namespace,
     except OSError as exc:
         return error(_os_message(exc))
     except SystemExit as exc:
-        where = _user_frame(exc)
+        where = user_frame(exc)
         return error(f"{where + ': ' if where else ''}sys.exit({exc.code!r}) was called while "
                      f"des-robot ran user code; a model or scenario must not exit")
     except BaseException as exc:
-        where = _user_frame(exc)
+        where = user_frame(exc)
         hint = "" if debug else f" (run with --debug or {DEBUG_ENV}=1 for the traceback)"
         return error(f"{where + ': ' if where else ''}{type(exc).__name__}: {exc}{hint}")
     finally:

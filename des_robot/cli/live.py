@@ -6,8 +6,7 @@ import argparse
 import os
 from typing import Any
 
-from des_robot.cli.common import EXIT_BAD_INPUT, error, positive
-from des_robot.cli.common import _user_frame as user_frame
+from des_robot.cli.common import EXIT_BAD_INPUT, error, positive, user_frame
 from des_robot.errors import DesRobotError, one_line
 
 __all__ = ["register"]
