@@ -119,3 +119,45 @@ def test_the_page_holds_each_logical_sensors_band_by_the_models_own_T(hall):
     s = rob["ls"][front]
     assert (s["a0"] + s["a1"]) / 2 == pytest.approx(0.0, abs=0.2)
     assert s["r"] > model.bands_for("LS-FRWD").bands[0].high
+
+
+def test_the_firing_schedule_is_the_runs_own(tmp_path):
+    """The schedule the page derives from the scans is the one the run's plant fired on,
+    also when the run's timing changes the number of groups."""
+    import shapely
+
+    from des_robot.core.loader import load_model
+    from des_robot.geometry import Pose, World
+    from des_robot.runtime import Simulation, Timing
+    from des_robot.trace.view import firing_schedule
+
+    model = load_model(ROOT / "models" / "labmate.py")
+    room = World("room", shapely.box(0.0, 0.0, 10.0, 10.0))
+    for timing in (None, Timing.for_robot(model.robot, n_groups=2)):
+        sim = Simulation(model, room, Pose(5.0, 5.0, 0.0), timing=timing)
+        sim.run(3.0)
+        times = [r["t"] for r in sim.trace.of("scan")]
+        assert len(times) > 5
+        assert firing_schedule(model, times) == sim.plant.schedule
+    # scans that keep no schedule's time: none (the page then draws whole scans)
+    assert firing_schedule(model, [0.3, 0.61, 0.9]) is None
+
+
+def test_the_page_holds_each_emergency_with_its_contact_and_transition(tmp_path):
+    out = tmp_path / "restless"
+    run_scenario(ROOT / "sim" / "restless.py", out, until=64.0, plots=False, view=True)
+    records = list(read_trace(out / "trace.jsonl"))
+    _, d = page_data(out / "view.html")
+    (rob,) = d["robots"]
+    ems = [r for r in records if r["kind"] == "emergency"]
+    assert len(rob["em"]) == len(ems) >= 1
+    for entry, em in zip(rob["em"], ems, strict=True):
+        assert entry["t"] == round(em["t"], 6)
+        assert (entry["source"], entry["command"]) == (em["source"], em["command"])
+        (contact,) = [r for r in records if r["kind"] == "collision" and r["t"] == em["t"]]
+        assert entry["side"] == contact["side"]
+        assert (entry["x"], entry["y"]) == pytest.approx((contact["x"], contact["y"]), abs=1e-5)
+        (step,) = [r for r in records if r["kind"] == "state" and r["t"] == em["t"]]
+        assert (entry["from"], entry["to"], entry["cause"]) == (
+            step["from"], step["to"], step["cause"])
+    assert rob["fire"]["groups"][1] == [1, 5, 9, 13, 17, 21]

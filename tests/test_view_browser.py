@@ -210,3 +210,101 @@ def test_fleet_of_100_plays_at_30_fps(browser, tmp_path):
     print(f"fleet of 100: {fps:.1f} frames per second")
     assert fps >= 30
     screenshot(browser, tmp_path, "fleet")
+
+
+def read_last(records, schedule, t):
+    """The firing the ring read last by ``t``, from the trace's scans by brute force.
+
+    Each ``scan`` record at ``T`` ends a cycle that began at ``T - cycle``; its slot ``s``
+    fired at ``T - cycle + s t_m`` and was read ``t_m`` later. Returns ``(slot, scan index,
+    fired)`` of the latest read at or before ``t``, or ``None``.
+    """
+    best = None
+    scans = [r for r in records if r["kind"] == "scan"]
+    for k, r in enumerate(scans):
+        for s in range(len(schedule.groups)):
+            fired = r["t"] - schedule.cycle + s * schedule.t_m
+            read = fired + schedule.t_m
+            if read <= t and (best is None or read > best[3]):
+                best = (s, k, fired, read)
+    return None if best is None else best[:3]
+
+
+def test_the_sonar_group_read_last_is_drawn_at_its_firing_pose(browser, hall_run, tmp_path):
+    from des_robot.core.loader import load_model
+    from des_robot.geometry.robot import ring_for
+    from des_robot.geometry.sonar.firing import FiringSchedule
+    from des_robot.runtime.params import Timing
+
+    out, records = hall_run
+    model = load_model(ROOT / "models" / "labmate.py")
+    timing = Timing.for_robot(model.robot)
+    schedule = FiringSchedule.for_ring(ring_for(model), n_groups=timing.n_groups,
+                                       v_s=timing.v_s)
+    scans = [r for r in records if r["kind"] == "scan"]
+    open_page(browser, out / "view.html")
+    # before the first echo nothing was read; then, in each slot of a few cycles (the last
+    # slot's time lies after the scan record, so the next cycle's first groups come from the
+    # record after), the group read last
+    assert scrub(browser, 0.5 * schedule.t_m)["sonar"] is None
+    times = [scans[k]["t"] - schedule.cycle + (s + 1.5) * schedule.t_m
+             for k in (0, 5, len(scans) // 2, len(scans) - 2)
+             for s in range(len(schedule.groups))]
+    seen = set()
+    for t in times:
+        slot, k, fired = read_last(records, schedule, t)
+        sonar = scrub(browser, t)["sonar"]
+        assert sonar["group"] == slot, (t, sonar)
+        assert sonar["sensors"] == list(schedule.groups[slot])
+        assert sonar["scan"] == k
+        assert sonar["ranges"] == [scans[k]["ranges"][i] for i in schedule.groups[slot]]
+        assert sonar["fired"] == pytest.approx(fired, abs=2e-6)
+        p = trace_pose(records, max(fired, 0.0))
+        assert math.hypot(sonar["x"] - p.x, sonar["y"] - p.y) < 0.01
+        seen.add(slot)
+    assert seen == set(range(len(schedule.groups)))
+    screenshot(browser, tmp_path, "sonar")
+
+
+@pytest.fixture(scope="module")
+def bumped_run(tmp_path_factory):
+    """sim/restless.py (seed 0) bumps its back into the lab's wall at 61.87 s."""
+    out = tmp_path_factory.mktemp("browser") / "restless"
+    run_scenario(ROOT / "sim" / "restless.py", out, until=64.0, plots=False, view=True)
+    return out, list(read_trace(out / "trace.jsonl"))
+
+
+def test_clicking_a_bumper_emergency_names_it_and_no_window(browser, bumped_run, tmp_path):
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    out, records = bumped_run
+    ems = [r for r in records if r["kind"] == "emergency"]
+    assert ems, "the run has no emergency"
+    em = ems[0]
+    after = [r for r in records if r["kind"] == "state" and r["t"] == em["t"]]
+    open_page(browser, out / "view.html")
+    tl = browser.find_element("id", "timeline")
+    x = browser.execute_script("return window.replay.timelineX(arguments[0])", em["t"])
+    size = tl.size
+    ActionChains(browser).move_to_element_with_offset(
+        tl, round(x - size["width"] / 2), round(121 - size["height"] / 2)).click().perform()
+    shown = browser.execute_script("return window.replay.windowShown")
+    assert shown["kind"] == "emergency"
+    assert shown["t"] == pytest.approx(em["t"], abs=1e-6)
+    panel = browser.find_element("id", "window-emergency")
+    assert panel.get_attribute("data-source") == em["source"]
+    assert f"{em['source']} \u2192 controller, no window" in panel.text
+    assert em["command"] in panel.text
+    assert browser.find_element("id", "window-transition").text == (
+        f"automaton: {after[0]['from']} \u2192 {after[0]['to']} on {after[0]['cause']}")
+    state = browser.find_element("id", "state")
+    assert state.get_attribute("data-state") == after[0]["to"]
+    assert state.get_attribute("data-emergency") == em["source"]
+    errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    assert errors == []
+    screenshot(browser, tmp_path, "bumper")
+    # selecting a server window deselects the emergency; the panel is the window's again
+    browser.find_element("id", "prev").click()
+    assert browser.execute_script("return window.replay.emergency") == -1
+    assert browser.execute_script("return window.replay.windowShown.kind") == "select"
+    assert not browser.find_elements("id", "window-emergency")

@@ -26,10 +26,12 @@ import numpy as np
 
 from des_robot.core.model import Model
 from des_robot.geometry.kinematics import Pose
+from des_robot.geometry.sonar.firing import FiringSchedule
 from des_robot.geometry.world import World
 from des_robot.trace.records import initial_state
 
-__all__ = ["EVENT_KINDS", "sensor_bands", "view_data", "view_html", "write_view"]
+__all__ = ["EVENT_KINDS", "firing_schedule", "sensor_bands", "view_data", "view_html",
+           "write_view"]
 
 EVENT_KINDS = ("collision", "emergency", "disabled", "reject", "refused", "stuck", "unstuck",
                "deadlock", "goal", "client_failed", "stale", "masked")
@@ -93,6 +95,8 @@ class _Robot:
         self.scans: list[list[float]] = []
         self.first: list[dict[str, Any]] = []
         self.end: float | None = None
+        self.emergencies: list[dict[str, Any]] = []
+        self._contact: dict[str, Any] | None = None
 
     def add(self, r: dict[str, Any], clients: dict[str, int]) -> None:
         k, t = r["kind"], _r(r["t"], _T)
@@ -108,6 +112,13 @@ class _Robot:
             self.state_t.append(t)
             self.state_s.append(r["to"])
             self.state_cause.append(r["cause"])
+            em = self.emergencies[-1] if self.emergencies else None
+            if em is not None and em["t"] == t and em["to"] is None:
+                em["from"], em["to"], em["cause"] = r["from"], r["to"], r["cause"]
+        elif k == "collision":
+            self._contact = r
+        elif k == "emergency":
+            self.emergencies.append(self._emergency(t, r))
         elif k == "select":
             self.windows.append([t, "select", _contender(r),
                                  [_contender(c) for c in r.get("losers", [])]])
@@ -120,6 +131,20 @@ class _Robot:
         if k in EVENT_KINDS:
             x, y = r.get("x"), r.get("y")
             self.events.append([t, k, _event_text(r), _r(x, _XY), _r(y, _XY)])
+
+    def _emergency(self, t: float, r: Mapping[str, Any]) -> dict[str, Any]:
+        """An emergency exit's entry for the page's bumper lane.
+
+        Its source and command, the contact that pressed it (the ``collision`` record at the
+        same time, if any) and the transition it caused (the next ``state`` record at the same
+        time, filled in when it comes).
+        """
+        c = self._contact if (self._contact is not None
+                              and _r(self._contact["t"], _T) == t) else None
+        return {"t": t, "source": r.get("source"), "command": r.get("command"),
+                "side": c.get("side") if c else None, "other": c.get("other") if c else None,
+                "x": _r(c.get("x"), _XY) if c else None, "y": _r(c.get("y"), _XY) if c else None,
+                "from": None, "to": None, "cause": None}
 
     def _segment(self, t: float, r: Mapping[str, Any], clients: dict[str, int]) -> None:
         c = r.get("client")
@@ -138,7 +163,8 @@ class _Robot:
         ss = [states.setdefault(s, len(states)) for s in (init, *self.state_s)]
         out: dict[str, Any] = {"name": self.name, "model": self.model, "seg": self.seg,
                                "st": st, "ss": ss, "cause": [None, *self.state_cause],
-                               "win": self.windows, "ev": self.events, "end": self.end}
+                               "win": self.windows, "ev": self.events, "em": self.emergencies,
+                               "end": self.end}
         if scans and self.scans:
             out["scan_t"] = self.scan_t
             out["scans"] = self.scans
@@ -223,6 +249,67 @@ def sensor_bands(model: Model, scans: Iterable[Iterable[float | None]]
         rows.append([labels.index(tracker.update(logical.read(values)))
                      for _, logical, _, tracker, labels in chosen])
     return out, rows
+
+
+def firing_schedule(model: Model, scan_times: Iterable[float]) -> FiringSchedule | None:
+    """The ring's firing schedule, as the trace's ``scan`` records confirm it, or ``None``.
+
+    The trace records one ``scan`` per completed cycle, not its groups; but the ring fires on
+    a fixed schedule (:meth:`Plant.sonar <des_robot.runtime.plant.Plant.sonar>`): a cycle
+    that ends at a scan's ``t`` began one ``cycle`` earlier, and its group in slot ``k``
+    fired ``k t_m`` after that and read ``t_m`` later. The schedule is the model's (its
+    robot's firing groups and speed of sound, :meth:`Timing.for_robot`, and its ring's
+    ``y_max``), kept only if every scan lies a whole number of cycles after the start (within
+    a microsecond): a run whose timing changed the groups is matched by the number of
+    groups its scans' spacing gives, and one whose scans do not keep time (a live run's, a
+    changed speed of sound) gets ``None``: its page draws whole scans.
+
+    Parameters
+    ----------
+    model : Model
+        The robot's model (its robot's ``sonar``).
+    scan_times : iterable of float
+        The ``t`` of the trace's ``scan`` records, in order.
+
+    Returns
+    -------
+    FiringSchedule or None
+        ``groups`` (transducers per slot, in firing order), ``t_m`` and ``cycle``.
+
+    Examples
+    --------
+    >>> from des_robot.core.loader import load_model
+    >>> m = load_model("models/labmate.py")
+    >>> fs = firing_schedule(m, [0.249562682 * k for k in range(1, 5)])
+    >>> fs.groups[0], round(fs.t_m, 6)
+    ((0, 4, 8, 12, 16, 20), 0.062391)
+    >>> firing_schedule(m, [0.3, 0.6]) is None
+    True
+    """
+    from des_robot.geometry.robot import ring_for
+    from des_robot.runtime.params import Timing
+
+    times = np.asarray(list(scan_times), dtype=float)
+    try:
+        ring = ring_for(model)
+    except Exception:  # no robot or no ring: nothing fired
+        return None
+    if times.size == 0:
+        return None
+    timing = Timing.for_robot(model.robot)
+    tm = timing.t_m(ring.y_max)
+    counts = [timing.n_groups]
+    spacing = float(np.median(np.diff(times))) if times.size > 1 else float(times[0])
+    guess = round(spacing / tm)
+    if guess != timing.n_groups and guess >= 1 and ring.n % guess == 0:
+        counts.append(guess)
+    for n_groups in counts:
+        sched = FiringSchedule.for_ring(ring, n_groups=n_groups, v_s=timing.v_s)
+        cycles = times / sched.cycle
+        if np.all(np.abs(cycles - np.round(cycles)) * sched.cycle < 1e-6) and \
+                np.all(np.round(cycles) >= 1):
+            return sched
+    return None
 
 
 def _sectors(shape: Mapping[str, Any], sensors: list[dict[str, Any]],
@@ -329,6 +416,11 @@ def view_data(records: Iterable[dict[str, Any]], *, world: World | None = None,
             rd["model"] = m.name
             if m.name not in shapes:
                 shapes[m.name] = _robot_shape(m)
+            if "scans" in rd:
+                sched = firing_schedule(m, rd["scan_t"])
+                if sched is not None:
+                    rd["fire"] = {"tm": _r(sched.t_m, 9), "cycle": _r(sched.cycle, 9),
+                                  "groups": [list(g) for g in sched.groups]}
             if "scans" in rd and m.sensors:
                 sensors, rows = sensor_bands(m, rd["scans"])
                 if sensors:
