@@ -161,3 +161,34 @@ def test_the_page_holds_each_emergency_with_its_contact_and_transition(tmp_path)
         assert (entry["from"], entry["to"], entry["cause"]) == (
             step["from"], step["to"], step["cause"])
     assert rob["fire"]["groups"][1] == [1, 5, 9, 13, 17, 21]
+
+
+def test_a_fleets_emergencies_go_to_the_robot_that_bumped():
+    """Two robots touch: each one's page entry names its own bumper and the other robot."""
+    from des_robot.trace.view import view_data
+
+    def rec(t, kind, robot, **f):
+        return {"t": t, "kind": kind, "robot": robot, **f}
+
+    recs = []
+    for name in ("r0", "r1"):
+        recs += [rec(0.0, "start", name, seed=0, world="w", x=0.0, y=0.0, heading=0.0,
+                     model="m"),
+                 rec(0.0, "motion", name, x=0.0, y=0.0, heading=0.0, v=0.3, w=0.0,
+                     client="nav")]
+    recs += [rec(2.0, "collision", "r0", x=0.6, y=0.0, side="front", bumper="front",
+                 bearing=0.0, other="r1"),
+             rec(2.0, "collision", "r1", x=1.6, y=0.0, side="back", bumper="back",
+                 bearing=3.14, other="r0"),
+             rec(2.0, "emergency", "r0", source="front-bumper", command="STOP"),
+             rec(2.0, "state", "r0", **{"from": "FORWARD", "to": "FAULT", "cause": "BUMP"}),
+             rec(2.0, "emergency", "r1", source="back-bumper", command="STOP"),
+             rec(2.0, "state", "r1", **{"from": "FORWARD", "to": "FAULT", "cause": "BUMP"}),
+             rec(3.0, "state", "r0", **{"from": "FAULT", "to": "IDLE", "cause": "RESET"})]
+    d = view_data(recs)
+    (e0,), (e1,) = (r["em"] for r in d["robots"])
+    assert (e0["source"], e0["side"], e0["other"], e0["to"]) == ("front-bumper", "front",
+                                                                 "r1", "FAULT")
+    assert (e1["source"], e1["side"], e1["other"], e1["x"]) == ("back-bumper", "back",
+                                                                "r0", 1.6)
+    assert "fire" not in d["robots"][0]  # no scans in a fleet's trace

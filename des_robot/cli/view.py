@@ -76,10 +76,12 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "view", help="write a trace's replay page (one self-contained HTML file)",
         description="Write an HTML page that plays TRACE.jsonl back: the world, the robot's "
-                    "footprint, heading, path and sonar cones, a timeline of the automaton's "
-                    "state, the server windows and the marked events, the window panel and "
-                    "the state diagram. The page needs no network. The world and the model "
-                    "are the ones the trace's start record names, unless given.",
+                    "footprint, heading, path, the sonar group read last over the rest of the "
+                    "ring, each logical sensor's band, a timeline of the automaton's state, "
+                    "the server windows, the marked events and the bumper's emergency exits, "
+                    "the window panel and the state diagram. The page needs no network. "
+                    "The world and the model are the ones the trace's start record names, "
+                    "unless given.",
         epilog="examples:\n  des-robot view out/experiment1/trace.jsonl\n"
                "  des-robot view out/fleet/trace.jsonl --model models/labmate.py "
                "--out fleet.html",

@@ -3,9 +3,12 @@
 :func:`view_data` turns a run's records (one robot or a fleet) into the page's compact data:
 each robot's stretches of exact motion (the ``motion`` records and the ``end`` pose), its
 automaton states, its server windows (``select`` and ``held``), the events worth a mark
-(collisions, emergencies, disabled commands, rejects, stuck, deadlock, goal) and, for one
-robot, its scans and each logical sensor's band at every scan (the model's own fusion and
-interpretation T, :func:`sensor_bands`); with the world's outline and obstacles, each
+(collisions, emergencies, disabled commands, rejects, stuck, deadlock, goal), its emergency
+exits with the contact that pressed them and the transition they caused (the bumper lane)
+and, for one robot, its scans, the ring's firing schedule the scans keep
+(:func:`firing_schedule`: which group was read last at any time) and each logical sensor's
+band at every scan (the model's own fusion and interpretation T, :func:`sensor_bands`);
+with the world's outline and obstacles, each
 robot's body and sonar ring from its model, and the model's state diagram (Graphviz SVG
 when ``dot`` is installed).
 :func:`view_html` inlines that data and the page's script (``view_page.html``, plain
@@ -379,7 +382,11 @@ def view_data(records: Iterable[dict[str, Any]], *, world: World | None = None,
         robot with scans and a model with logical sensors also has ``ls`` (per logical
         sensor: name, transducers, band labels and its sector ``a0``, ``a1``, ``r``) and
         ``band`` (per scan, per sensor: the band's index into its labels), from
-        :func:`sensor_bands`.
+        :func:`sensor_bands`, and ``fire`` (``tm``, ``cycle`` and ``groups`` in firing
+        order) when :func:`firing_schedule` finds the scans on the ring's schedule. ``em``
+        lists a robot's emergency exits: ``t``, ``source``, ``command``, the contact's
+        ``side``, ``other`` robot, ``x``, ``y`` and the transition ``from``, ``to``,
+        ``cause`` (``None`` where the trace has none).
 
     Examples
     --------
