@@ -264,8 +264,8 @@ def firing_schedule(model: Model, scan_times: Iterable[float]) -> FiringSchedule
     robot's firing groups and speed of sound, :meth:`Timing.for_robot`, and its ring's
     ``y_max``), kept only if every scan lies a whole number of cycles after the start (within
     a microsecond): a run whose timing changed the groups is matched by the number of
-    groups its scans' spacing gives, and one whose scans do not keep time (a live run's, a
-    changed speed of sound) gets ``None``: its page draws whole scans.
+    groups its scans' spacing gives, and one whose scans do not keep time (a changed speed
+    of sound, a trace written by other means) gets ``None``: its page draws whole scans.
 
     Parameters
     ----------
