@@ -13,6 +13,7 @@ from typing import Any
 from des_robot.analysis import queries
 from des_robot.analysis import supervisory as sv
 from des_robot.core.check import Check, CheckResult, assert_check, valid
+from des_robot.errors import DeclarationError
 
 __all__ = [
     "Check",
@@ -70,6 +71,14 @@ def left_only_by(aut: Any, state: str, events: Iterable[str], *, name: str | Non
 def leads_to(aut: Any, states: Iterable[str], event: str, target: str, *,
              name: str | None = None) -> Check:
     """Check that ``event`` takes each of ``states`` to ``target``."""
+    if not isinstance(target, str) or isinstance(states, str):
+        # the sets of passes_through beside it invite a set here: say which argument is which
+        raise DeclarationError([
+            f"leads_to(aut, states, event, target): target must be one state name, got "
+            f"{target!r}; states is the set of states it starts from"
+            if not isinstance(target, str) else
+            f"leads_to(aut, states, event, target): states must be a set of state names, "
+            f"got the string {states!r}"])
     srcs = sorted(states)
 
     def run() -> tuple[str, Any] | None:
