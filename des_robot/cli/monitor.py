@@ -153,6 +153,8 @@ def register(sub: Any) -> None:
                    help="a fleet's trace: monitor this robot only (default: each robot, "
                         "one verdict per robot)")
     p.add_argument("--spec", required=True, metavar="MODEL.py:NAME",
-                   help="a supervisor of the model (its specification), an automaton of the "
-                        "file, or a libFAUDES .gen file")
+                   help="NAME is looked up first as a supervisor, by its key in a Model's "
+                        "supervisors mapping (its specification is run), then as an "
+                        "Automaton, by the module-level variable that holds it (not the "
+                        "automaton's name); or a libFAUDES .gen file")
     p.set_defaults(func=_cmd_monitor)
