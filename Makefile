@@ -10,7 +10,7 @@ BIN    := $(VENV)/bin
 OUT    ?= out
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-slow setup graphviz openmpi chromium lint bench clean
+.PHONY: demo test test-slow setup graphviz openmpi chromium lint bench clean docs docs-inventories
 
 setup: $(STAMP) graphviz openmpi chromium
 
@@ -73,6 +73,30 @@ test: setup
 test-slow: setup
 	@$(BIN)/python -m pytest -q -n auto -m slow
 
+# the site: docs/_build/html/index.html, warnings as errors. Intersphinx reads local
+# inventories only (docs/conf.py says why): Debian's Python and SimPy documentation, installed
+# here when we are root
+DOCS_STAMP := $(VENV)/.docs-installed
+
+$(DOCS_STAMP): $(STAMP) pyproject.toml
+	@$(BIN)/python -m pip install --quiet -e '.[test,dask,dev,live,docs]'
+	@touch $(DOCS_STAMP)
+
+docs-inventories:
+	@if [ ! -f /usr/share/doc/python3.11/html/objects.inv ] || [ ! -f /usr/share/doc/python-simpy3-doc/html/objects.inv ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing Debian's python3.11-doc and python-simpy3-doc (their objects.inv, for intersphinx)"; \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3.11-doc python-simpy3-doc >/dev/null) \
+	      || echo "warning: could not install them; Python's and SimPy's names are not linked"; \
+	  else \
+	    echo "note: install Debian's python3.11-doc and python-simpy3-doc to link Python's and SimPy's names"; \
+	  fi; \
+	fi
+
+docs: setup $(DOCS_STAMP) docs-inventories
+	@$(BIN)/python -m sphinx -b html -W --keep-going -q docs docs/_build/html
+	@echo "The site: docs/_build/html/index.html"
+
 lint: setup
 	@$(BIN)/ruff check .
 	@$(BIN)/mypy
@@ -82,4 +106,4 @@ bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
 
 clean:
-	rm -rf $(OUT) .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(OUT) .pytest_cache .mypy_cache .ruff_cache docs/_build
