@@ -65,7 +65,9 @@ myst_heading_anchors = 4
 myst_enable_extensions = ["colon_fence", "deflist"]
 
 # -- autodoc + numpydoc -------------------------------------------------------------------------
-autodoc_default_options = {"members": True, "show-inheritance": False}
+# undoc-members: a public name without a docstring is listed all the same (the imported
+# constants of an __all__ are listed by the desrobot-layer directive, docs/_ext)
+autodoc_default_options = {"members": True, "undoc-members": True, "show-inheritance": False}
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # the numpydoc sections say the types; signatures stay readable
 numpydoc_show_class_members = False  # autodoc lists the members; no second autosummary table

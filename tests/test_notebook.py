@@ -38,4 +38,5 @@ def test_the_tour_runs_and_draws_inline(monkeypatch):
     assert sum("image/png" in k for k in kinds) >= 2     # the trajectory and the sonar plot
     assert sum("image/svg+xml" in k for k in kinds) >= 1  # the robot drawing
     checks_out = outputs[1]["data"]["text/plain"]
-    assert checks_out.count("True") == 3 and "False" not in checks_out
+    assert checks_out.count("True") == 3
+    assert "False" not in checks_out

@@ -59,7 +59,8 @@ def test_every_command_of_the_tutorial(tmp_path):
         assert done.returncode == expected, (cmd, done.stdout[-2000:], done.stderr[-2000:])
         if expected == 2:  # a mistake: one error line naming the file or the option
             lines = done.stderr.strip().splitlines()
-            assert len(lines) == 1 and lines[0].startswith("error: "), (cmd, done.stderr)
+            assert len(lines) == 1, (cmd, done.stderr)
+            assert lines[0].startswith("error: "), (cmd, done.stderr)
             named = [a for a in argv[2:] if a.endswith(".py") or a.startswith("--")]
             assert any(a.split("=")[0] in lines[0] for a in named[:2]), (cmd, lines[0])
         else:

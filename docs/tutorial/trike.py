@@ -90,19 +90,19 @@ CLOSE_OPEN = Bands("close-open", [("close", 0.1, 0.6), ("open", 0.6, 4.0)],
                    range=(0.1, 4.0), hysteresis=0.05)
 
 # -- the reaction table F, first match: veer away from the close side while rolling ----------
-C, O = "close", "open"
+CL, OP = "close", "open"
 react = DecisionTable(
     "react",
     description="the trike's reaction table: state, nose, port face, starboard face",
-    inputs={"state": STATES, "nose": (C, O), "port": (C, O), "stbd": (C, O)},
+    inputs={"state": STATES, "nose": (CL, OP), "port": (CL, OP), "stbd": (CL, OP)},
     commands=COMMANDS,
     first_match=True,
     rows=[
-        (("ROLLING", C, C, C), "HOLD"),
-        (("ROLLING", C, O, ANY), "VEER-LEFT 90"),
-        (("ROLLING", C, C, O), "VEER-RIGHT 90"),
-        (("ROLLING", O, C, O), "VEER-RIGHT 30"),
-        (("ROLLING", O, O, C), "VEER-LEFT 30"),
+        (("ROLLING", CL, CL, CL), "HOLD"),
+        (("ROLLING", CL, OP, ANY), "VEER-LEFT 90"),
+        (("ROLLING", CL, CL, OP), "VEER-RIGHT 90"),
+        (("ROLLING", OP, CL, OP), "VEER-RIGHT 30"),
+        (("ROLLING", OP, OP, CL), "VEER-LEFT 30"),
         ((ANY, ANY, ANY, ANY), "-"),
     ],
 )
