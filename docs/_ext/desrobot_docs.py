@@ -12,7 +12,8 @@ import importlib
 import inspect
 import re
 import types
-from typing import Any
+from collections.abc import Callable
+from typing import Any, ClassVar
 
 from docutils import nodes
 from docutils.statemachine import StringList
@@ -107,7 +108,8 @@ class Layer(SphinxDirective):
     """``automodule`` of a layer, with the imported constants of its ``__all__`` too."""
 
     required_arguments = 1
-    option_spec = {"exclude-members": lambda text: text}
+    option_spec: ClassVar[dict[str, Callable[[str], Any]]] = {
+        "exclude-members": lambda text: text}
 
     def run(self) -> list[nodes.Node]:
         """Parse the generated reStructuredText into this page."""
