@@ -33,3 +33,17 @@ EXPERIMENTS_1_2 = {**TUNED, "close": {"d_left": 0.5, "d_right": 0.5}, "balance_b
 """Experiments 1 and 2 add, tuned under sonar noise (seeds 100-139): a side is close below
 0.5 m (the front and back keep the model's 0.6 m), and a balancing answer is given once per
 answer rather than once per row."""
+
+EXTRAS = {
+    "turns of 20 and 35 degrees": ("angle", "ahead_angle"),
+    "straight moves bounded to 20 inches": ("straight",),
+    "a balancing answer given once": ("balance_once", "balance_by"),
+    "TURN-L/R towards the open side": ("open_side",),
+    "TURN-L/R towards a free transducer": ("open_free",),
+    "sides close below 0.5 m": ("close",),
+}
+"""The tuned extras of ``EXPERIMENTS_1_2``, grouped as the ablations add them back to Table 1
+alone, one group at a time (the report's "Ablation: Table 1 alone and each extra",
+docs/ablations.md): each label names the options of ``collision_avoidance()`` it keeps. The
+figures stay those above; ``ahead_angle`` only acts with ``balance_once`` (without it every
+turn takes ``angle``), and ``balance_by`` only with ``balance_once``."""

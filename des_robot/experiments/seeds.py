@@ -8,6 +8,7 @@ on experiments 1 and 2 and the report's seed tables and ablations are made with 
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -18,6 +19,7 @@ from des_robot.errors import one_of
 from des_robot.experiments.build import prepare
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.experiments.scenario import load_scenario
+from des_robot.trace.metrics import window_wins
 from des_robot.trace.records import Trace
 from des_robot.trace.summary import centre_offsets, summarize
 
@@ -40,8 +42,11 @@ class Variant:
 
 
 ABLATIONS = ("paper", "equal-priorities", "no-hold", "reaction-hold", "no-avoidance",
-             "printed-table")
-"""The named variants of :func:`ablation`."""
+             "printed-table", "only:OPTIONS")
+"""The named variants of :func:`ablation` (``only:`` takes a comma-separated list)."""
+STRUCTURAL = ("table", "mirror", "sides", "ahead", "name", "priority", "reply_timeout")
+"""Collision avoidance's arguments that an ``only:`` variant keeps: which table, read how
+(mirrored or not), and who the client is; every other argument is a tuned option."""
 
 
 def ablation(name: str, clients: Sequence[ClientRecipe]) -> Variant:
@@ -54,8 +59,14 @@ def ablation(name: str, clients: Sequence[ClientRecipe]) -> Variant:
     ``reaction-hold``: only collision avoidance's running motions are held
     (``hold="reaction"``). ``no-avoidance``: without the collision-avoidance client.
     ``printed-table``: Table 1's turns as printed (towards the close side) instead of
-    mirrored. The variants change the scenario's own recipes (:meth:`ClientRecipe.with_args`),
-    so every other figure (turn angles, close band, periods) stays the scenario's.
+    mirrored. ``only:OPTIONS`` (say ``only:straight`` or ``only:angle,ahead_angle``;
+    ``only:`` alone): collision avoidance with every tuned option set back to its default
+    (the table as the model writes it:
+    :func:`~des_robot.experiments.recipes.collision_avoidance`) except the comma-separated
+    ``OPTIONS``, which keep the scenario's figures; the :data:`STRUCTURAL` arguments are
+    always kept. The variants change the scenario's own recipes
+    (:meth:`ClientRecipe.with_args`), so every other figure (turn angles, close band,
+    periods) stays the scenario's.
 
     Raises
     ------
@@ -75,7 +86,23 @@ def ablation(name: str, clients: Sequence[ClientRecipe]) -> Variant:
         return Variant(name, [c for c in clients if c not in avoid])
     if name == "printed-table":
         return Variant(name, [c.with_args(mirror=False) if c in avoid else c for c in clients])
+    if name.startswith("only:"):
+        keep = [k for k in name[len("only:"):].split(",") if k]
+        return Variant(name, [_only(c, keep) if c in avoid else c for c in clients])
     raise ValueError(one_of("ablation", name, ABLATIONS))
+
+
+def _only(recipe: ClientRecipe, keep: Sequence[str]) -> ClientRecipe:
+    """``recipe`` with its tuned options back at their defaults, except those in ``keep``."""
+    options = sorted(k for k in recipe.args if k not in STRUCTURAL)
+    unknown = [k for k in keep if k not in options]
+    if unknown:
+        raise ValueError(f"ablation 'only:': {', '.join(unknown)} "
+                         f"{'is not an option' if len(unknown) == 1 else 'are not options'} "
+                         f"of client {recipe.name!r}; its options are {options!r}")
+    assert recipe.factory is not None  # args are only set by stock recipes
+    params = inspect.signature(recipe.factory).parameters
+    return recipe.with_args(**{k: params[k].default for k in options if k not in keep})
 
 
 def _one(job: tuple[str, str, int, str | None, float | None]) -> dict[str, Any]:
@@ -117,7 +144,10 @@ def run_seeds(path: str | Path, world: str, seeds: Iterable[int], *,
               ) -> list[dict[str, Any]]:
     """Run the scenario file ``path`` in ``world`` once per seed; one row of figures each.
 
-    Each row holds ``seed`` and the :data:`FIGURES`. Nothing is written to disk.
+    Each row holds ``seed``, the :data:`FIGURES`, and ``wins`` and ``held_wins``: the
+    windows in which each client beat each other one by selection and by the hold, keyed
+    ``"winner>loser"`` (:func:`~des_robot.trace.metrics.window_wins`). Nothing is written
+    to disk.
     """
     sc = load_scenario(path)
     if variant is not None:
@@ -132,7 +162,9 @@ def run_seeds(path: str | Path, world: str, seeds: Iterable[int], *,
         summary = summarize(trace.records, fault_states=prep.model.fault_states)
         offsets = centre_offsets(prep.world, trace.records)
         summary["centre_offset"] = round(sum(offsets) / len(offsets), 4) if offsets else None
-        rows.append({"seed": seed, **figures(summary)})
+        wins = {f"{w}>{lo}": n for (w, lo), n in window_wins(trace.records).items()}
+        held = {f"{w}>{lo}": n for (w, lo), n in window_wins(trace.records, "held").items()}
+        rows.append({"seed": seed, **figures(summary), "wins": wins, "held_wins": held})
     return rows
 
 

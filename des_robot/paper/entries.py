@@ -149,6 +149,10 @@ def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> l
     from des_robot.paper.fleet import fleet_entries
 
     entries += fleet_entries(out, seed, progress)
+    # issue 23, items 4-7: the ablation of the tuned extras (ten seeds)
+    from des_robot.paper.ablations import ablation_entries
+
+    entries += ablation_entries(progress)
     return entries
 
 

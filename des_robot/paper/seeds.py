@@ -14,6 +14,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from des_robot.experiments.seeds import run_many, spread
+from des_robot.paper.arbitration import wins_markdown
 from des_robot.paper.entries import Entry
 from des_robot.paper.inputs import input_file
 
@@ -81,6 +82,13 @@ def _noise(name: str) -> str:
 
     models = load_scenario(input_file("sim", f"{name}.py")).noise
     return ("with " + " and ".join(repr(m) for m in models)) if models else "without noise"
+
+
+def _clients(name: str) -> list[str]:
+    """The names of the scenario's clients, in its order."""
+    from des_robot.experiments.scenario import load_scenario
+
+    return [c.name for c in load_scenario(input_file("sim", f"{name}.py")).clients]
 
 
 def _say(counts: dict[str, Any], world: str) -> str:
@@ -156,8 +164,11 @@ def seed_entries(progress: Callable[[str], None] = lambda step: None, *,
                                                   "arbitration targets."))
             + " Contested windows held two commands or more; held windows are those where "
             "the server cleared a lower-priority command because a higher-priority motion "
-            "was running (docs/simulation.md).",
-            images=[f"{name}-{world}/trajectory.png"], markdown=_table(rows)))
+            "was running (docs/simulation.md). Below the figures: in how many windows each "
+            "client beat each other one, summed over the seeds (by selection, + by the hold; "
+            "docs/ablations.md).",
+            images=[f"{name}-{world}/trajectory.png"],
+            markdown=_table(rows) + "\n" + wins_markdown(rows, _clients(name))))
     e2 = {w: by[("experiment2", w, "paper")] for w in WORLDS}
     cases = [("priorities 1, 5, 9, held while a motion runs (the paper's)", w, e2[w])
              for w in WORLDS]

@@ -16,6 +16,8 @@ Two latencies, measured between different instants, and two ways of timing the c
   :class:`Decision` s (a decision is a ``select`` closed by its broadcast or refusal), with
   :func:`server_metrics`, the server's load.
 
+* :func:`window_wins`: who beat whom in the server's windows, client by client.
+
 Their summaries are made by :func:`des_robot.trace.distribution.distribution`.
 """
 
@@ -39,6 +41,7 @@ __all__ = [
     "onset_to_reaction",
     "scan_to_broadcast",
     "server_metrics",
+    "window_wins",
 ]
 
 Record = Mapping[str, Any]
@@ -249,3 +252,39 @@ def onset_to_reaction(onsets: Sequence[Onset], reactions: Sequence[Decision],
     summary = distribution(lat, SAMPLE_STATS, percentile="linear", unit=1.0, digits=9)
     return {**summary, "onsets": len(onsets), "lapsed": lapsed,
             "max_exposure": round(exposure, 9), "worst": worst}
+
+
+def window_wins(records: Sequence[Record], kind: str = "select") -> dict[tuple[str, str], int]:
+    """In how many windows each client beat each other one: ``{(winner, loser): windows}``.
+
+    A ``select`` record (``kind="select"``) names a window's winner and its losers; a
+    ``held`` record (``kind="held"``) names the running motion's client and the commands the
+    server cleared because that motion outranked them. A window counts once for a pair,
+    however many commands the loser had in it; a client's own commands do not count against
+    it. Windows without a loser count for no pair.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is neither ``"select"`` nor ``"held"``.
+
+    Examples
+    --------
+    >>> recs = [{"kind": "select", "client": "ca", "losers": [{"client": "nav"},
+    ...          {"client": "nav"}, {"client": "goal"}]},
+    ...         {"kind": "select", "client": "nav", "losers": []},
+    ...         {"kind": "held", "client": "ca", "losers": [{"client": "nav"}]}]
+    >>> window_wins(recs)
+    {('ca', 'goal'): 1, ('ca', 'nav'): 1}
+    >>> window_wins(recs, "held")
+    {('ca', 'nav'): 1}
+    """
+    if kind not in ("select", "held"):
+        raise ValueError(f"window_wins: kind {kind!r} must be one of ['held', 'select']")
+    out: dict[tuple[str, str], int] = {}
+    for r in records:
+        if r["kind"] != kind:
+            continue
+        for loser in sorted({lo["client"] for lo in r.get("losers", ())} - {r["client"]}):
+            out[(r["client"], loser)] = out.get((r["client"], loser), 0) + 1
+    return out
