@@ -19,7 +19,7 @@ from des_robot.core.commands import Command
 from des_robot.core.interpretation import Bands
 from des_robot.core.model import Model
 from des_robot.core.reaction import Reaction
-from des_robot.core.sensors import ClientKind, ClientSpec
+from des_robot.core.sensors import ClientKind, ClientSpec, check_priority
 from des_robot.core.table import OneOf
 from des_robot.geometry import FiringSchedule, Pose, SonarRing, World
 from des_robot.geometry.kinematics import wrap_angle
@@ -443,14 +443,31 @@ GOAL_ACTIONS = ("get-position", "turn-left", "turn-right", "stop")
 def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
                   tolerance: float = GOAL_TOLERANCE_DEG, step: float | None = None,
                   name: str = "goal-directed",
-                  priority: int | None = None) -> ClientRecipe:
+                  priority: int | None = None, near: float | None = None,
+                  near_priority: int | None = None) -> ClientRecipe:
     """The goal-directed client of experiment 2 (needs the scenario's goal).
 
     Every ``period`` seconds it turns the robot towards the goal when the bearing is more
     than ``tolerance`` degrees off: by the whole bearing, or by at most ``step`` degrees when
     given; it never reads the sonar. It sends the commands the robot binds to
-    :data:`GOAL_ACTIONS`.
+    :data:`GOAL_ACTIONS`. With ``near`` (metres) and ``near_priority``, it sends with
+    ``near_priority`` while the robot is within ``near`` of the goal, with its own priority
+    farther away (a dynamic priority: sim/priorities.py).
+
+    Raises
+    ------
+    ValueError
+        If only one of ``near`` and ``near_priority`` is given, ``near`` is not a positive
+        number, or ``near_priority`` is outside 1..10.
     """
+    if (near is None) != (near_priority is None):
+        raise ValueError(f"client {name!r}: give near and near_priority together, got "
+                         f"near={near!r}, near_priority={near_priority!r}")
+    if near is not None:
+        if isinstance(near, bool) or not isinstance(near, (int, float)) or not near > 0:
+            raise ValueError(f"client {name!r}: near must be a positive number of metres, "
+                             f"got {near!r}")
+        check_priority(near_priority, f"client {name!r}: near_priority")
 
     def make(frame: Frame) -> ClientProcess:
         if frame.goal is None:
@@ -465,7 +482,8 @@ def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
         return functools.partial(builtin.goal_directed, goal=frame.goal, reach=reach,
                                  period=period, tolerance=math.radians(tolerance),
                                  step=None if step is None else math.radians(step),
-                                 on_goal=frame.report_goal)
+                                 on_goal=frame.report_goal, near=near,
+                                 near_priority=near_priority)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority,
                         factory=goal_directed, args=_given(locals(), make))

@@ -149,10 +149,12 @@ def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> l
     from des_robot.paper.fleet import fleet_entries
 
     entries += fleet_entries(out, seed, progress)
-    # issue 23, items 4-7: the ablation of the tuned extras (ten seeds)
+    # issue 23, items 4-7: the ablation of the tuned extras and the dynamic priorities
     from des_robot.paper.ablations import ablation_entries
+    from des_robot.paper.priorities import priority_entries
 
     entries += ablation_entries(progress)
+    entries += priority_entries(out, progress)
     return entries
 
 

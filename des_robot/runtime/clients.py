@@ -238,7 +238,8 @@ def free_direction(ranges: np.ndarray, angles: np.ndarray, desired: float, *,
 def goal_directed(ctx: Context, goal: tuple[float, float], *, reach: float = 0.5,
                   tolerance: float = math.radians(20.0), period: float = 4.0,
                   step: float | None = None,
-                  on_goal: Callable[[float], None] | None = None) -> Process:
+                  on_goal: Callable[[float], None] | None = None,
+                  near: float | None = None, near_priority: int | None = None) -> Process:
     """The goal-directed client of experiment 2: updates the direction towards ``goal``.
 
     Every ``period`` seconds it asks for the position with the command the robot binds to
@@ -250,8 +251,13 @@ def goal_directed(ctx: Context, goal: tuple[float, float], *, reach: float = 0.5
     the sonar and never drives forward (the navigator moves the robot). Avoiding the
     obstacles on the way is left to collision avoidance, whose higher priority the server
     holds while its reaction runs (the paper's "burden" lifted).
+
+    With ``near`` and ``near_priority`` its priority changes with the robot's state: within
+    ``near`` metres of the goal (by the last position) it sends with ``near_priority``,
+    farther away with its own (:meth:`Context.set_priority`).
     """
     gx, gy = goal
+    own = ctx.signature.priority
     where, halt = ctx.bound("get-position"), ctx.bound("stop")
     left, right = ctx.bound("turn-left"), ctx.bound("turn-right")
     while True:
@@ -265,6 +271,8 @@ def goal_directed(ctx: Context, goal: tuple[float, float], *, reach: float = 0.5
             if on_goal is not None:
                 on_goal(ctx.env.now)
             return
+        if near is not None and near_priority is not None:
+            ctx.set_priority(near_priority if dist <= near else own)
         bearing = math.atan2(gy - pos.y, gx - pos.x) - pos.heading
         bearing = wrap_angle(bearing)
         yield ctx.decide()

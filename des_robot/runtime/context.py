@@ -5,6 +5,7 @@ from __future__ import annotations
 import random
 from collections import deque
 from collections.abc import Callable, Generator, Mapping, Sequence
+from dataclasses import replace
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
@@ -13,7 +14,7 @@ import simpy
 from des_robot.core.commands import Command, CommandSet
 from des_robot.core.interpretation import Bands, BandTracker
 from des_robot.core.model import Model
-from des_robot.core.sensors import ClientSpec, LogicalSensor
+from des_robot.core.sensors import ClientSpec, LogicalSensor, check_priority
 from des_robot.errors import one_of
 from des_robot.runtime.channel import Channel
 from des_robot.runtime.messages import (
@@ -164,6 +165,9 @@ class Context(Protocol):
 
     def send(self, command: str | Command, arg: float | None = None) -> CommandMsg:
         """Send a command to the server."""
+
+    def set_priority(self, priority: int) -> None:
+        """Send the next commands with ``priority`` (1..10, 1 highest)."""
 
     def lock(self, name: str, *, held: bool = True) -> None:
         """Take or release a declared lock of the server."""
@@ -381,6 +385,22 @@ class ClientContext:
         self.outbox.send(msg)
         self.sent += 1
         return msg
+
+    def set_priority(self, priority: int) -> None:
+        """Send the next commands with ``priority`` (1..10, 1 highest).
+
+        The paper lets each client set its priority with each command: the priority travels
+        in the command's message and its ``command`` record, and the server selects and holds
+        by it (a server-side function of :class:`~des_robot.runtime.options.RunOptions`
+        ``priorities`` still overrides it).
+
+        Raises
+        ------
+        ValueError, TypeError
+            If ``priority`` is not an int in 1..10.
+        """
+        self.signature = replace(self.signature, priority=check_priority(
+            priority, f"client {self.name!r}"))
 
     def lock(self, name: str, *, held: bool = True) -> None:
         """Take (or, with ``held=False``, release) the server's declared lock ``name``.
