@@ -324,7 +324,10 @@ def geometry_entries(out: Path, model: Model, params: SonarParams | None = None
     """Figures 3-10 as report entries, each captioned with its section, then the scenes."""
     p = params or SonarParams()
     deg = math.degrees(p.theta)
-    a, s, r = approach(p, Y, DY), sideways(p, Y, DX), rotate(p, Y, PHI)
+    robot_name = model.robot.name if model.robot is not None else "model"
+    robot_p = (SonarParams.for_robot(model.robot, t_d=p.t_d)
+               if model.robot is not None and model.robot.sonar is not None
+               and model.robot.drive is not None else p)
     return [
         _entry("Figure 3: the control scheme", "Section 3.2",
                "Drawn from the model's declarations: the physical and logical sensors, the "
@@ -339,44 +342,79 @@ def geometry_entries(out: Path, model: Model, params: SonarParams | None = None
                f"{2 * half_width(p, Y):.3f} m. Assumes no noise and no crosstalk, and the "
                f"reading as the point's depth along the axis (docs/tolerance.md, Section 2).",
                plot_one_sensor(p, out / "figure04-sonar.png").name),
-        _entry("Figure 5: translation in the y direction", "Section 4.1",
+        # each of Figures 5-10 twice: the analysis's defaults, then the model's robot
+        *(e for pair in zip(
+            _figures_5_10(out, p, DEFAULT_WHO, ""),
+            _figures_5_10(out, robot_p, f"The simulated robot ({robot_name}: "
+                          f"{_params(robot_p)}, from the model)", f"-{robot_name}"),
+            strict=True) for e in pair),
+        scene_entry(out, p),
+    ]
+
+
+DEFAULT_WHO = ("The analysis's default parameters (SonarParams(): the paper's theta = 11 deg with "
+               "our r = 0.30 m, v_r = 0.3 m/s and w_r = 0.5 rad/s, docs/tolerance.md)")
+"""Whose parameters the first drawing of Figures 5-10 uses, as its caption says."""
+
+
+def _params(p: SonarParams) -> str:
+    return (f"r = {p.r:g} m, v_r = {p.v_r:g} m/s, w_r = {math.degrees(p.w_r):g} deg/s, "
+            f"theta = {math.degrees(p.theta):g} deg")
+
+
+def _figures_5_10(out: Path, p: SonarParams, who: str, suffix: str) -> list[Entry]:
+    """Figures 5-10 drawn for ``p``, each caption beginning with ``who``.
+
+    ``suffix`` tells the drawings' files apart; a non-empty one also marks the titles as the
+    simulated robot's (the report draws the figures for the analysis's defaults and for the
+    model's robot).
+    """
+    a, s, r = approach(p, Y, DY), sideways(p, Y, DX), rotate(p, Y, PHI)
+    tag = " for the simulated robot" if suffix else ""
+    return [
+        _entry(f"Figure 5{tag}: translation in the y direction", "Section 4.1",
+               f"{who}: "
                f"Moving dy = {DY:g} m towards the point narrows the region by dx = dy "
                f"tan(theta) = {a.shrink:.3f} m on each side, to {a.width:.3f} m, in "
                f"dy / v_r + t_d = {a.move_time:.2f} s. Certain (probability 1) in a static "
-               f"scene.", plot_approach(p, out / "figure05-approach.png").name),
-        _entry("Figure 6: different situations when moving in the y direction", "Section 4.1",
+               f"scene.", plot_approach(p, out / f"figure05-approach{suffix}.png").name),
+        _entry(f"Figure 6{tag}: different situations when moving in the y direction", "Section 4.1",
+               f"{who}: "
                "A second reading farther than y - dy: the wall seen first does not reach the "
                "narrower cone, so its edge is in one of the two strips of width dx (cases 1 "
                "and 3) or the wall has an edge in each (case 2, a door way). The strips are "
                "`approach_regions`' own. A nearer reading cannot happen in a static scene.",
-               plot_edge_cases(p, out / "figure06-edges.png").name),
-        _entry("Figure 7: translation in the x direction", "Section 4.1",
+               plot_edge_cases(p, out / f"figure06-edges{suffix}.png").name),
+        _entry(f"Figure 7{tag}: translation in the x direction", "Section 4.1",
+               f"{who}: "
                f"Two parallel cones dx = {DX:g} m apart: at y = {Y:g} m they overlap over "
                f"2z - dx = {s.overlap:.3f} m of a union 2z + dx = {s.union:.3f} m (the "
                f"printed y tan(theta) - 2 dx is corrected in docs/tolerance.md). The turn, "
                f"drive and turn back take {s.move_time:.2f} s.",
-               plot_sideways(p, out / "figure07-sideways.png").name),
-        _entry("Figure 8: moving in the x direction with y' = y", "Section 4.1",
+               plot_sideways(p, out / f"figure07-sideways{suffix}.png").name),
+        _entry(f"Figure 8{tag}: moving in the x direction with y' = y", "Section 4.1",
+               f"{who}: "
                f"Same reading: one point in the overlap, probability (2z - dx) / (2z + dx) = "
                f"{s.probability:.3f}, or one point per cone outside it. The probability "
                f"assumes the echoing point uniform over the union of the two footprints; "
                f"the scene-model entry below measures it under other scenes.",
-               plot_same_reading(p, out / "figure08-same.png").name),
-        _entry("Figure 9: moving in the x direction with y' != y", "Section 4.1",
+               plot_same_reading(p, out / f"figure08-same{suffix}.png").name),
+        _entry(f"Figure 9{tag}: moving in the x direction with y' != y", "Section 4.1",
+               f"{who}: "
                "A farther second reading: the first point is in the strip of width dx the "
                "second cone left (the left dx region); a nearer one: an object in the strip "
                "only the second cone covers, at the new depth (the right dx region). Both "
                "certain in a static scene without noise.",
-               plot_different_readings(p, out / "figure09-different.png").name),
-        _entry("Figure 10: rotating the robot phi degrees", "Sections 4.1 and 4.2",
+               plot_different_readings(p, out / f"figure09-different{suffix}.png").name),
+        _entry(f"Figure 10{tag}: rotating the robot phi degrees", "Sections 4.1 and 4.2",
+               f"{who}: "
                f"The sensor on the ring (radius r = {p.r:g} m) turned by phi = "
                f"{math.degrees(PHI):g} deg about the robot's centre: the exact footprints "
                f"overlap over {r.overlap:.3f} m at {Y:g} m (probability {r.probability:.3f}, "
                f"the union assumption), and only beyond d_o = {r.d_o:.3f} m (the printed "
                f"d_o is corrected in docs/tolerance.md). Neighbours on the ring (Section "
                f"4.2) are the same picture with phi = 360 / N.",
-               plot_rotation(p, out / "figure10-rotation.png").name),
-        scene_entry(out, p),
+               plot_rotation(p, out / f"figure10-rotation{suffix}.png").name),
     ]
 
 
