@@ -67,3 +67,36 @@ def test_the_scene_entry_tabulates_every_scene_model(entries):
     assert freq["point scatterers, 1 per m^2"] > 0.95
     assert abs(freq["plane at up to 5 deg"] - 0.5) < 0.03
     assert re.search(r"ranges from 0\.\d\d to 1\.00", scene.text)
+
+
+# Figures 5-10 drawn twice (issue 23, item 7): for the analysis's defaults and for the
+# model's robot, each caption saying whose parameters it uses
+
+def test_each_of_figures_5_to_10_is_drawn_for_both_and_says_which(entries):
+    out, es = entries
+    model = load_model(ROOT / "models" / "labmate.py")
+    for n in range(5, 11):
+        ours = [e for e in es if e.title.startswith(f"Figure {n}:")]
+        robot = [e for e in es if e.title.startswith(f"Figure {n} for the simulated robot:")]
+        assert len(ours) == len(robot) == 1, n
+        assert ours[0].text.startswith("The analysis's default parameters")
+        assert "r = 0.30 m" in ours[0].text
+        assert robot[0].text.startswith(f"The simulated robot ({model.robot.name}: r = 0.38 m")
+        assert "w_r = 45 deg/s" in robot[0].text
+        assert ours[0].images != robot[0].images
+        assert (out / robot[0].images[0]).stat().st_size > 5000
+
+
+def test_the_robots_captions_carry_the_robots_numbers(entries):
+    _, es = entries
+    model = load_model(ROOT / "models" / "labmate.py")
+    text = {e.title.split(":")[0]: e.text for e in es}
+    p = SonarParams.for_robot(model.robot)
+    assert p.r == pytest.approx(0.38)
+    assert p.w_r == pytest.approx(math.radians(45.0))
+    robot_time = sideways(p, Y, DX).move_time
+    assert f"take {robot_time:.2f} s" in text["Figure 7 for the simulated robot"]
+    assert "take 4.72 s" in text["Figure 7 for the simulated robot"]  # the issue's figure
+    assert "take 7.00 s" in text["Figure 7"]  # the defaults' 0.5 rad/s
+    assert f"d_o = {rotate(p, Y, PHI).d_o:.3f} m" in text["Figure 10 for the simulated robot"]
+    assert rotate(p, Y, PHI).d_o != rotate(SonarParams(), Y, PHI).d_o
