@@ -29,6 +29,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+from des_robot.errors import one_of
 from des_robot.trace.distribution import SAMPLE_STATS, distribution
 from des_robot.trace.records import initial_state
 
@@ -280,7 +281,7 @@ def window_wins(records: Sequence[Record], kind: str = "select") -> dict[tuple[s
     {('ca', 'nav'): 1}
     """
     if kind not in ("select", "held"):
-        raise ValueError(f"window_wins: kind {kind!r} must be one of ['held', 'select']")
+        raise ValueError(one_of("window_wins: kind", kind, ("select", "held")))
     out: dict[tuple[str, str], int] = {}
     for r in records:
         if r["kind"] != kind:
