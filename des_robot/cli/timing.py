@@ -29,11 +29,17 @@ scheme, io (serial: one link shared by every reader; parallel: one per transduce
 for both schemes), world, read_time, interpret_time (seconds per transducer) or any Timing
 parameter (e.g. decision_time). Intervals are 95 % (Student's t); with one replication
 the summary gives the means only and no verdict on the paper's claim. Run the same command
-again after an interruption: the runs already in DIR/results.jsonl are skipped. A DIR
+again after an interruption: the runs already in DIR/results.jsonl are skipped (Ctrl-C or
+SIGTERM stops a sweep within a few seconds, dropping the runs under way, exit 130 / 143;
+a damaged line of the file is named and its run made again). A DIR
 holding runs made with other scenario, model or world files (or
 another des-robot version) is refused; --force starts it afresh. Two sweeps cannot
 write into one DIR at once.
 """
+
+
+WARNINGS = 3
+"""Damaged lines of a results file named one by one; the rest are counted in one line."""
 
 
 def _progress(enabled: bool) -> tuple[Callable[[int, int], None], Callable[[], None]]:
@@ -129,46 +135,84 @@ def _maybe_dask(address: str | None) -> Iterator[Executor | None]:
 
 
 def _cmd_timing(args: argparse.Namespace) -> int:
+    from des_robot.runtime.watchdog import stop_on_signals
+
+    # the run's own handlers, installed whatever the parent did with SIGINT (a script's
+    # background job inherits it ignored): SIGINT and SIGTERM raise StopSignal here
+    with stop_on_signals():
+        return _timing(args)
+
+
+def _timing(args: argparse.Namespace) -> int:
+    from des_robot.cli.run import EXIT_STOPPED
+    from des_robot.errors import StopSignal
     from des_robot.studies.timing.sweep import (
         ExecutorUnavailable,
         SweepError,
         SweepRefused,
+        SweepStopped,
         sweep,
     )
 
+    out = Path(args.out) if args.out else Path("out") / f"timing-{Path(args.scenario).stem}"
+    kept = f"{out}/results.jsonl"
     try:
         study, grid = _grid(args)
     except ModelLoadError as exc:
         return _error(str(exc))
     except (ValueError, TypeError, DesRobotError) as exc:
         return _error(exc)
-    out = Path(args.out) if args.out else Path("out") / f"timing-{Path(args.scenario).stem}"
+    except StopSignal as exc:
+        return _error(f"{exc} before the sweep started; nothing was run",
+                      EXIT_STOPPED.get(exc.reason, 1))
     tick, stop = _progress(sys.stderr.isatty())
+
+    skipped: list[str] = []
+
+    def damaged(message: str) -> None:  # the first few named, the rest counted
+        skipped.append(message)
+        if len(skipped) <= WARNINGS:
+            print(f"warning: {message}", file=sys.stderr)
+
     try:
         with _maybe_dask(args.dask) as ex:
             result = sweep(grid, out, executor=ex, workers=args.workers, progress=tick,
-                           force=args.force)
+                           force=args.force, damaged=damaged)
     except SweepRefused as exc:
         stop()
         return _error(str(exc))
     except ExecutorUnavailable as exc:
         stop()
         return _error(str(exc))
+    except SweepStopped as exc:
+        stop()
+        return _error(f"{exc}; the runs under way were dropped, the {exc.done} finished "
+                      f"runs are in {kept}; run the same command again to resume",
+                      EXIT_STOPPED.get(exc.reason, 1))
     except SweepError as exc:
         stop()
-        return _error(f"{exc}; the {exc.done} finished runs are in {out}/results.jsonl, run "
+        return _error(f"{exc}; the {exc.done} finished runs are in {kept}, run "
                       f"the same command again to resume", 1)
-    except KeyboardInterrupt:
+    except (StopSignal, KeyboardInterrupt) as exc:  # between two runs' worth of work
         stop()
-        return _error(f"interrupted; finished runs are in {out}/results.jsonl, run the same "
-                      f"command again to resume", 130)
+        reason = exc.reason if isinstance(exc, StopSignal) else "SIGINT"
+        return _error(f"sweep stopped by {reason}; the finished runs are in {kept}, run "
+                      f"the same command again to resume", EXIT_STOPPED.get(reason, 1))
     except DesRobotError as exc:
         stop()
         return _error(str(exc))
     stop()
+    if len(skipped) > WARNINGS:
+        print(f"warning: {len(skipped) - WARNINGS} more damaged lines of {kept} skipped; "
+              f"their runs were made again", file=sys.stderr)
     from des_robot.studies.timing.report import write_report
 
-    paths = write_report(study, grid, result.rows, out)
+    try:
+        paths = write_report(study, grid, result.rows, out)
+    except StopSignal as exc:
+        return _error(f"{exc} while the summary was written; all {len(result.rows)} runs "
+                      f"are in {kept}; run the same command again to write it",
+                      EXIT_STOPPED.get(exc.reason, 1))
     print(f"{result.ran} runs made, {result.skipped} already in {result.path}")
     print((out / "summary.md").read_text(encoding="utf-8"))
     print(f"outputs in {out}/: " + " ".join(p.name for p in [result.path, *paths]))
@@ -184,7 +228,8 @@ def register(sub: Any) -> None:
                     "cluster, appending each finished run to DIR/results.jsonl, then write "
                     "DIR/summary.md, DIR/summary.json, DIR/response_time.png and "
                     "DIR/reaction_latency.png. Exit 0: done; 1: a run failed (finished "
-                    "runs are kept); 2: the input could not be used.",
+                    "runs are kept); 2: the input could not be used; 130: SIGINT "
+                    "(Ctrl-C); 143: SIGTERM (finished runs are kept).",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenario", help="path of a scenario file (e.g. sim/timing.py)")
     p.add_argument("--vary", action="append", metavar="NAME=V1,V2,...",

@@ -11,6 +11,16 @@ contents, the sensor costs and schemes, the des-robot version), and its key incl
 folder holding rows of another configuration is refused (``force=True`` starts it afresh). A
 lock file (``.sweep.lock``, held with ``flock`` while the sweep runs) refuses a second sweep
 into the same folder, and the local worker processes exit when the sweep's process dies.
+
+A sweep stopped from outside (Ctrl-C, or the :class:`~des_robot.errors.StopSignal` that
+``des-robot timing``'s signal handlers raise) ends its local worker processes at once,
+dropping the runs under way, and raises :class:`SweepStopped`; every row written before
+stays in the file, and the same sweep run again resumes from there.
+
+The results file is read as a stream of lines, each at most :data:`MAX_LINE` bytes, so a
+huge or endless file does not fill memory; a path that is not a regular file (a FIFO, a
+device, a folder) is refused before it is opened. A damaged line (not UTF-8, not JSON, not
+a row, or longer than :data:`MAX_LINE`) is skipped, and named, so its run is made again.
 """
 
 from __future__ import annotations
@@ -19,6 +29,8 @@ import hashlib
 import json
 import multiprocessing
 import os
+import signal
+import stat
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -29,12 +41,18 @@ from multiprocessing.context import BaseContext
 from pathlib import Path
 from typing import Any
 
-from des_robot.errors import ExecutorUnavailable, SweepError, SweepRefused, one_line
+from des_robot.errors import (
+    ExecutorUnavailable,
+    StopSignal,
+    SweepError,
+    SweepRefused,
+    one_line,
+)
 from des_robot.studies.timing.grid import Grid
 from des_robot.studies.timing.runner import RunSpec, Study, load_study, run, study_world
 
-__all__ = ["ExecutorUnavailable", "SweepError", "SweepRefused", "SweepResult", "configuration",
-           "dask_executor", "read_results", "sweep"]
+__all__ = ["ExecutorUnavailable", "SweepError", "SweepRefused", "SweepResult", "SweepStopped",
+           "configuration", "dask_executor", "iter_results", "read_results", "sweep"]
 
 RESULTS = "results.jsonl"
 LOCK = ".sweep.lock"
@@ -43,6 +61,27 @@ PARENT_POLL = 0.5
 """Seconds between a local worker's checks that the sweep's process is still alive."""
 DASK_TIMEOUT = 10.0
 """Seconds to wait for a Dask scheduler to answer."""
+MAX_LINE = 1 << 20
+"""The longest line of a results file that is read as a row (bytes; a row is a few KB)."""
+
+
+class SweepStopped(SweepError):
+    """A sweep stopped from outside (a signal, Ctrl-C); the rows written before are kept.
+
+    Parameters
+    ----------
+    message : str
+        What happened, in one line.
+    reason : str
+        ``"SIGINT"`` or ``"SIGTERM"`` (as a stopped run's ``end`` record says it).
+    done, total : int
+        Runs of the grid in the results file when the sweep stopped, and runs in the grid.
+    """
+
+    def __init__(self, message: str, *, reason: str, done: int, total: int) -> None:
+        self.reason = reason
+        self.total = total
+        super().__init__(message, done=done)
 
 
 @dataclass(frozen=True)
@@ -55,20 +94,100 @@ class SweepResult:
     path: Path
 
 
-def read_results(path: Path) -> list[dict[str, Any]]:
-    """The rows of a results file; a line cut short by an interruption is ignored."""
-    if not path.exists():
-        return []
-    rows = []
-    with open(path, encoding="utf-8") as fh:
-        for line in fh:
-            try:
-                row = json.loads(line)
-            except json.JSONDecodeError:
-                continue
-            if isinstance(row, dict) and "key" in row:
-                rows.append(row)
-    return rows
+_KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+          (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+          (stat.S_ISSOCK, "a socket"))
+
+
+def _regular(path: Path) -> bool:
+    """Whether ``path`` exists, as a regular file (a symbolic link to one counts).
+
+    Raises
+    ------
+    SweepRefused
+        If it exists and is not a regular file: reading a FIFO waits for a writer for ever,
+        and a device such as ``/dev/full`` or ``/dev/zero`` never ends.
+    """
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        return False
+    if stat.S_ISREG(mode):
+        return True
+    kind = next((k for test, k in _KINDS if test(mode)), "not a regular file")
+    raise SweepRefused(f"{path}: is {kind}, not a regular file; a sweep keeps its results "
+                       f"in a file it reads and appends to; give another --out")
+
+
+def iter_results(path: Path, damaged: Callable[[str], None] | None = None
+                 ) -> Iterator[dict[str, Any]]:
+    r"""The rows of a results file, read one line at a time (at most :data:`MAX_LINE` bytes).
+
+    A line that is not a row (not UTF-8, not JSON, not an object with a ``key``, longer
+    than :data:`MAX_LINE` bytes, or cut short by an interruption) is skipped; ``damaged``,
+    if given, is called with one line naming the file and the line's number and why.
+
+    Raises
+    ------
+    SweepRefused
+        If ``path`` exists and is not a regular file (see :func:`_regular`).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> _ = (folder / "r.jsonl").write_bytes(b'{"key": "a"}\n\xff\xfe\n{"key"')
+    >>> seen = []
+    >>> [r["key"] for r in iter_results(folder / "r.jsonl", seen.append)]
+    ['a']
+    >>> [s.split(": ", 1)[1] for s in seen]  # doctest: +NORMALIZE_WHITESPACE
+    ['line 2 skipped (not UTF-8); its run is made again',
+     'line 3 skipped (not JSON; the last line, cut short); its run is made again']
+    """
+    if not _regular(path):
+        return
+    with open(path, "rb") as fh:
+        number = 0
+        while True:
+            raw = fh.readline(MAX_LINE + 1)
+            if not raw:
+                return
+            number += 1
+            if len(raw) > MAX_LINE and not raw.endswith(b"\n"):
+                why = f"longer than {MAX_LINE} bytes"
+                while raw and not raw.endswith(b"\n"):  # skip the rest of it, in pieces
+                    raw = fh.readline(MAX_LINE)
+            else:
+                row = _row(raw)
+                if isinstance(row, dict):
+                    yield row
+                    continue
+                if not raw.strip():
+                    continue  # a blank line
+                why = row if raw.endswith(b"\n") else f"{row}; the last line, cut short"
+            if damaged is not None:
+                damaged(f"{path}: line {number} skipped ({why}); its run is made again")
+
+
+def _row(raw: bytes) -> dict[str, Any] | str:
+    """The row a line holds, or why it holds none."""
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        return "not UTF-8"
+    try:
+        row = json.loads(text)
+    except json.JSONDecodeError:
+        return "not JSON"
+    if not (isinstance(row, dict) and "key" in row):
+        return "not a row: an object with a key"
+    return row
+
+
+def read_results(path: Path, damaged: Callable[[str], None] | None = None
+                 ) -> list[dict[str, Any]]:
+    """The rows of a results file (:func:`iter_results`, as a list)."""
+    return list(iter_results(path, damaged))
 
 
 class _Appender:
@@ -76,8 +195,11 @@ class _Appender:
 
     def __init__(self, path: Path) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
-        needs_newline = path.exists() and path.stat().st_size > 0 and \
-            path.read_bytes()[-1:] != b"\n"
+        needs_newline = False
+        if _regular(path) and path.stat().st_size > 0:
+            with open(path, "rb") as fh:  # the last byte only
+                fh.seek(-1, os.SEEK_END)
+                needs_newline = fh.read(1) != b"\n"
         self._fh = open(path, "a", encoding="utf-8")  # noqa: SIM115 - closed in close()
         if needs_newline:
             self._fh.write("\n")
@@ -166,7 +288,7 @@ def _describe(spec: RunSpec) -> str:
 def sweep(grid: Grid, out: str | Path, *, executor: Executor | None = None,
           workers: int | None = None, progress: Callable[[int, int], None] | None = None,
           runner: Callable[[RunSpec], dict[str, Any]] = run,
-          force: bool = False) -> SweepResult:
+          force: bool = False, damaged: Callable[[str], None] | None = None) -> SweepResult:
     """Run every run of ``grid`` not yet in ``out/results.jsonl``, appending each as it ends.
 
     Parameters
@@ -187,44 +309,56 @@ def sweep(grid: Grid, out: str | Path, *, executor: Executor | None = None,
         :func:`des_robot.studies.timing.runner.run`).
     force : bool
         Delete the folder's results file first (whatever configuration made it).
+    damaged : callable, optional
+        ``damaged(message)`` for each line of the results file that holds no row (see
+        :func:`iter_results`); such lines are skipped and their runs made again.
 
     Raises
     ------
     SweepRefused
         Before any run, if ``out/results.jsonl`` holds rows of another configuration (see
-        :func:`configuration`) and ``force`` is false, or if another sweep holds the
-        folder's lock.
+        :func:`configuration`) and ``force`` is false, if it is not a regular file, or if
+        another sweep holds the folder's lock.
     SweepError
         When a run raises: the runs not yet started are cancelled, the ones under way are
         waited for and kept, and the error names the failed run.
+    SweepStopped
+        When a :class:`~des_robot.errors.StopSignal` or Ctrl-C comes while runs are under
+        way: the runs not started are cancelled, the local workers ended at once (the runs
+        under way are dropped), and the rows written so far stay in the file.
     """
     folder = Path(out)
     lock = _FolderLock(folder)
     try:
-        return _sweep(grid, folder, executor, workers, progress, runner, force)
+        return _sweep(grid, folder, executor, workers, progress, runner, force, damaged)
     finally:
         lock.release()
 
 
 def _sweep(grid: Grid, folder: Path, executor: Executor | None, workers: int | None,
            progress: Callable[[int, int], None] | None,
-           runner: Callable[[RunSpec], dict[str, Any]], force: bool) -> SweepResult:
+           runner: Callable[[RunSpec], dict[str, Any]], force: bool,
+           damaged: Callable[[str], None] | None) -> SweepResult:
     path = folder / RESULTS
     study = load_study(grid.scenario)
     name = study.scenario.name
     config = configuration(grid, study)
-    if force and path.exists():
+    if force and _regular(path):
         path.unlink()
-    rows_there = read_results(path)
-    foreign = sorted({str(r.get("config")) for r in rows_there} - {config})
-    if foreign:
-        raise SweepRefused(
-            f"{folder}: holds results of another configuration (digest {foreign[0]}, now "
-            f"{config}: the scenario, model or world files, or the des-robot version, "
-            f"differ); give another --out, or --force to start afresh")
     specs = grid.specs()
     wanted = {_run_key(config, s, name): s for s in specs}
-    have = {r["key"]: r for r in rows_there if r["key"] in wanted}
+    have: dict[str, dict[str, Any]] = {}
+    foreign: set[str] = set()
+    for r in iter_results(path, damaged):  # streamed: only this grid's rows are kept
+        if r.get("config") != config:
+            foreign.add(str(r.get("config")))
+        elif r["key"] in wanted:
+            have[r["key"]] = r
+    if foreign:
+        raise SweepRefused(
+            f"{folder}: holds results of another configuration (digest {min(foreign)}, now "
+            f"{config}: the scenario, model or world files, or the des-robot version, "
+            f"differ); give another --out, or --force to start afresh")
     todo = [s for k, s in wanted.items() if k not in have]
     total, done = len(wanted), len(have)
     if progress is not None:
@@ -233,10 +367,10 @@ def _sweep(grid: Grid, folder: Path, executor: Executor | None, workers: int | N
     failure: tuple[RunSpec, BaseException] | None = None
     if todo:
         appender = _Appender(path)
+        pending: dict[Future[dict[str, Any]], RunSpec] = {}
         try:
             with _executor(executor, workers, len(todo)) as ex:
-                pending: dict[Future[dict[str, Any]], RunSpec] = {
-                    ex.submit(runner, s): s for s in todo}
+                pending.update({ex.submit(runner, s): s for s in todo})
                 while pending:
                     finished, _ = wait(pending, return_when=FIRST_COMPLETED)
                     for fut in finished:
@@ -258,6 +392,12 @@ def _sweep(grid: Grid, folder: Path, executor: Executor | None, workers: int | N
                         done += 1
                         if progress is not None:
                             progress(done, total)
+        except (StopSignal, KeyboardInterrupt) as stopped:
+            for fut in pending:  # a given executor's too (the local pool is ended)
+                fut.cancel()
+            reason = stopped.reason if isinstance(stopped, StopSignal) else "SIGINT"
+            raise SweepStopped(f"sweep stopped by {reason} after {done} of {total} runs",
+                               reason=reason, done=done, total=total) from None
         finally:
             appender.close()
     if failure is not None:
@@ -312,9 +452,24 @@ def _executor(given: Executor | None, workers: int | None, jobs: int) -> Iterato
         try:
             yield ex
         except BaseException:
+            _end_workers(ex)
             ex.shutdown(wait=False, cancel_futures=True)
             raise
         ex.shutdown(wait=True)
+
+
+def _end_workers(ex: ProcessPoolExecutor) -> None:
+    """End a local pool's worker processes now, dropping the runs under way.
+
+    ``shutdown(cancel_futures=True)`` cancels only the runs not started; the pool's exit
+    (and the interpreter's, which joins it) would still wait for the runs under way, up to a
+    run's length. SIGTERM ends them at once: a worker takes no handler of its own for it.
+    """
+    for proc in list((getattr(ex, "_processes", None) or {}).values()):
+        if proc.is_alive():
+            proc.terminate()
+    for proc in list((getattr(ex, "_processes", None) or {}).values()):
+        proc.join(timeout=2.0)
 
 
 def _alive(pid: int) -> bool:
@@ -329,10 +484,13 @@ def _alive(pid: int) -> bool:
 
 
 def _watch_parent(pid: int) -> None:
-    """In a local worker: exit at once when process ``pid`` (the sweep's) is gone.
+    """In a local worker: ignore Ctrl-C, and exit at once when process ``pid`` is gone.
 
-    A worker of a ``ProcessPoolExecutor`` waits on its task queue, whose pipe it holds both
-    ends of, so it would never learn that the sweep died; this daemon thread checks every
+    Ctrl-C at a terminal goes to every process of the foreground group; the sweep's process
+    (``pid``) decides what a stop does, and ends its workers, so a worker must not turn it
+    into a failed run of its own. A worker of a ``ProcessPoolExecutor`` waits on its task
+    queue, whose pipe it holds both ends of, so it would never learn that the sweep died;
+    this daemon thread checks every
     :data:`PARENT_POLL` seconds instead.
     """
 
@@ -341,6 +499,7 @@ def _watch_parent(pid: int) -> None:
             time.sleep(PARENT_POLL)
         os._exit(1)
 
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     threading.Thread(target=watch, name="des-robot-parent-watch", daemon=True).start()
 
 
