@@ -43,6 +43,14 @@ def _prepare(case: dict[str, Any], tmp: Path) -> tuple[list[str], str]:
     elif kind == "unreadable":
         (tmp / name).write_text("X = 1\n", encoding="utf-8")
         (tmp / name).chmod(0)
+    elif kind in ("fifo", "device"):  # a sweep folder whose results file is not a file
+        (tmp / name).mkdir()
+        if kind == "fifo" and hasattr(os, "mkfifo"):
+            os.mkfifo(tmp / name / "results.jsonl")
+        elif kind == "device" and Path("/dev/full").exists():
+            (tmp / name / "results.jsonl").symlink_to("/dev/full")
+        else:
+            pytest.skip(f"no {kind} on this system")
     elif setup:
         raise AssertionError(f"unknown setup {setup!r}")
 

@@ -283,11 +283,15 @@ def load_scenario(path: str | Path, params: Mapping[str, Any] | None = None, *,
             text = one_line(exc)
             call = ", ".join(f"{k}={v!r}" for k, v in args.items())
             raise ModelLoadError(f"{path}: scenario({call}): {text}") from None
+        if not isinstance(sc, Scenario):
+            raise ModelLoadError(f"{path}: scenario() returned {type(sc).__name__}, not a "
+                                 f"Scenario")
     elif params:
         raise ModelLoadError(f"{path}: its scenario is a Scenario, not a function of "
                              f"parameters (given {sorted(params)!r})")
     if not isinstance(sc, Scenario):
-        raise ModelLoadError(f"{path}: defines no `scenario = Scenario(...)`")
+        raise ModelLoadError(f"{path}: defines no `scenario = Scenario(...)` (nor a "
+                             f"function `scenario` returning one)")
     return dataclasses.replace(sc, source=Path(path).resolve())
 
 
