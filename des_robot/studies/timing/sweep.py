@@ -453,7 +453,6 @@ def _executor(given: Executor | None, workers: int | None, jobs: int) -> Iterato
             yield ex
         except BaseException:
             _end_workers(ex)
-            ex.shutdown(wait=False, cancel_futures=True)
             raise
         ex.shutdown(wait=True)
 
@@ -470,6 +469,13 @@ def _end_workers(ex: ProcessPoolExecutor) -> None:
             proc.terminate()
     for proc in list((getattr(ex, "_processes", None) or {}).values()):
         proc.join(timeout=2.0)
+    manager = getattr(ex, "_executor_manager_thread", None)
+    ex.shutdown(wait=False, cancel_futures=True)
+    if manager is not None:
+        # the pool's thread sees its workers gone and closes its wake-up pipe; the
+        # interpreter's exit (concurrent.futures' _python_exit, 3.11) writes to that pipe
+        # without a lock, and raced with the closing ("Bad file descriptor" at exit)
+        manager.join(timeout=5.0)
 
 
 def _alive(pid: int) -> bool:
