@@ -463,19 +463,19 @@ def _end_workers(ex: ProcessPoolExecutor) -> None:
     ``shutdown(cancel_futures=True)`` cancels only the runs not started; the pool's exit
     (and the interpreter's, which joins it) would still wait for the runs under way, up to a
     run's length. SIGTERM ends them at once: a worker takes no handler of its own for it.
+    The workers are found with :func:`multiprocessing.active_children` (public API; the pool's
+    workers are this process's only children while a sweep runs), not the pool's own
+    attributes. ``shutdown(wait=True)`` then joins the pool's thread, which sees its workers
+    gone: the interpreter's exit would otherwise race with that thread closing its wake-up
+    pipe (Python 3.11 printed "Bad file descriptor" at exit).
     """
-    for proc in list((getattr(ex, "_processes", None) or {}).values()):
+    workers = multiprocessing.active_children()
+    for proc in workers:
         if proc.is_alive():
             proc.terminate()
-    for proc in list((getattr(ex, "_processes", None) or {}).values()):
+    for proc in workers:
         proc.join(timeout=2.0)
-    manager = getattr(ex, "_executor_manager_thread", None)
-    ex.shutdown(wait=False, cancel_futures=True)
-    if manager is not None:
-        # the pool's thread sees its workers gone and closes its wake-up pipe; the
-        # interpreter's exit (concurrent.futures' _python_exit, 3.11) writes to that pipe
-        # without a lock, and raced with the closing ("Bad file descriptor" at exit)
-        manager.join(timeout=5.0)
+    ex.shutdown(wait=True, cancel_futures=True)
 
 
 def _alive(pid: int) -> bool:
