@@ -290,16 +290,53 @@ class Automaton:
                 yield (src, ev, dst)
 
     def targets(self, state: str, event: str) -> tuple[str, ...]:
-        """Targets of ``event`` in ``state`` (empty when the event is not enabled there)."""
+        """Targets of ``event`` in ``state`` (empty when the event is not enabled there).
+
+        Parameters
+        ----------
+        state : str
+            A state's name.
+        event : str
+            An event's name.
+
+        Returns
+        -------
+        tuple of str
+            The target states, in declaration order; several on a nondeterministic model.
+        """
         return self._delta.get((state, event), ())
 
     def step(self, state: str, event: str) -> str | None:
         """The one target of ``event`` in ``state``, or ``None`` if not enabled.
 
+        Parameters
+        ----------
+        state : str
+            A declared state.
+        event : str
+            A declared event.
+
+        Returns
+        -------
+        str or None
+            The target state.
+
         Raises
         ------
         ValueError
             If the state or event is undeclared, or the step is nondeterministic.
+
+        Examples
+        --------
+        >>> door = Automaton("door", states={"CLOSED": {"initial": True}, "OPEN": {}},
+        ...                  events=["open", "close"],
+        ...                  transitions=[("CLOSED", "open", "OPEN"), ("OPEN", "close", "CLOSED")])
+        >>> door.step("CLOSED", "open"), door.step("CLOSED", "close")
+        ('OPEN', None)
+        >>> door.step("CLOSED", "slam")
+        Traceback (most recent call last):
+        ...
+        ValueError: unknown event 'slam' in automaton 'door'
         """
         if state not in self._states:
             raise ValueError(f"unknown state {state!r} in automaton {self.name!r}")
@@ -316,16 +353,58 @@ class Automaton:
 
         :meth:`step` without the checks, for hot paths that only use declared names on a
         deterministic model.
+
+        Parameters
+        ----------
+        state : str
+            A declared state.
+        event : str
+            A declared event.
+
+        Returns
+        -------
+        str or None
+            The first declared target, ``None`` if ``event`` is not enabled in ``state``.
         """
         targets = self._delta.get((state, event))
         return targets[0] if targets else None
 
     def enabled(self, state: str) -> list[str]:
-        """Events with at least one transition out of ``state``, in alphabet order."""
+        """Events with at least one transition out of ``state``, in alphabet order.
+
+        Parameters
+        ----------
+        state : str
+            A state's name.
+
+        Returns
+        -------
+        list of str
+            The enabled events, in the order the alphabet declares them.
+        """
         return [e for e in self._events if (state, e) in self._delta]
 
     def by_flag(self, flag: str) -> list[str]:
-        """Names of the states whose boolean attribute ``flag`` is set (e.g. ``"marked"``)."""
+        """Names of the states whose boolean attribute ``flag`` is set (e.g. ``"marked"``).
+
+        Parameters
+        ----------
+        flag : {"initial", "marked", "fault", "terminal"}
+            A boolean attribute of :class:`State`.
+
+        Returns
+        -------
+        list of str
+            The states with the flag set, in declaration order.
+
+        Examples
+        --------
+        >>> door = Automaton("door", states={"CLOSED": {"initial": True, "marked": True},
+        ...                                  "OPEN": {}},
+        ...                  events=["open"], transitions=[("CLOSED", "open", "OPEN")])
+        >>> door.by_flag("marked"), door.enabled("CLOSED"), door.enabled("OPEN")
+        (['CLOSED'], ['open'], [])
+        """
         return [s.name for s in self._states.values() if getattr(s, flag)]
 
     # -- checks and export -------------------------------------------------------------
@@ -340,7 +419,19 @@ class Automaton:
         validate_rules(self)
 
     def to_graphml(self, path: str | None = None) -> str:
-        """Write GraphML (to ``path`` if given) and return its text."""
+        """Write GraphML (to ``path`` if given) and return its text.
+
+        Parameters
+        ----------
+        path : str, optional
+            A file to write the text to (UTF-8); by default nothing is written.
+
+        Returns
+        -------
+        str
+            The GraphML document: the states with their flags and data (data that is not a
+            string or number as its ``repr``), the transitions with their event and flags.
+        """
         g = nx.MultiDiGraph(self._graph)
         for node in g.nodes:
             for key in [k for k, v in g.nodes[node].items() if not isinstance(v, (str, int,

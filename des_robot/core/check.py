@@ -19,7 +19,7 @@ __all__ = ["Check", "CheckResult", "assert_check", "valid"]
 class CheckResult:
     """The outcome of one check.
 
-    Attributes
+    Parameters
     ----------
     subject : str
         Name of the object checked (an automaton or a decision table).
@@ -32,6 +32,12 @@ class CheckResult:
     witness : object
         The counterexample (a :class:`~des_robot.analysis.queries.Path`, a list of rows,
         ...) or None.
+
+    Examples
+    --------
+    >>> r = CheckResult("door", "OPEN is reachable", True)
+    >>> r.passed, r.detail, r.witness
+    (True, '', None)
     """
 
     subject: str
@@ -45,7 +51,24 @@ class CheckResult:
 class Check:
     """A property of one object, to be run later.
 
-    ``func`` returns ``None`` when the property holds, else ``(detail, witness)``.
+    The checks of :mod:`des_robot.analysis.checks` build these; a model file lists them in
+    its ``CHECKS`` (or a model's ``checks``), and ``des-robot check`` and pytest run them.
+
+    Parameters
+    ----------
+    name : str
+        What the property says, in a few words (shown in reports).
+    subject : object
+        The object checked; its ``name`` attribute (or its ``str``) names it in the result.
+    func : callable
+        Takes no argument; returns ``None`` when the property holds, else
+        ``(detail, witness)``: why it failed and the counterexample.
+
+    Examples
+    --------
+    >>> c = Check("is even", 3, lambda: None if 3 % 2 == 0 else ("3 is odd", 3))
+    >>> c.run()
+    CheckResult(subject='3', check='is even', passed=False, detail='3 is odd', witness=3)
     """
 
     name: str
@@ -69,6 +92,22 @@ class Check:
 def assert_check(check: Check) -> CheckResult:
     """Run ``check``; raise :class:`CheckFailed` (an AssertionError) with the witness if it fails.
 
+    Parameters
+    ----------
+    check : Check
+        The check to run.
+
+    Returns
+    -------
+    CheckResult
+        The result, when the property holds.
+
+    Raises
+    ------
+    CheckFailed
+        When it does not: the message says the subject, the check and why; ``witness``
+        holds the counterexample.
+
     Examples
     --------
     >>> from des_robot import Automaton
@@ -86,7 +125,31 @@ def assert_check(check: Check) -> CheckResult:
 
 
 def valid(obj: Any) -> Check:
-    """The object's own validation (automaton rules or table checks) as one check."""
+    """The object's own validation (automaton rules or table checks) as one check.
+
+    Parameters
+    ----------
+    obj : object
+        Anything with a ``validate()`` that raises :class:`InvalidModel`: an
+        :class:`~des_robot.core.automaton.Automaton`, a
+        :class:`~des_robot.core.table.DecisionTable`, a :class:`~des_robot.core.model.Model`.
+
+    Returns
+    -------
+    Check
+        Named ``"valid"``; when it fails, the detail joins the problems and the witness
+        lists them.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton
+    >>> a = Automaton("a", states={"A": {"initial": True}, "B": {}}, events=["e"],
+    ...               transitions=[("A", "e", "B")])
+    >>> for problem in valid(a).run().witness:
+    ...     print(problem)
+    [trap] States with no way out (declare terminal=True if meant): ['B']
+    [blocking] No marked state: mark at least one state (marked=True) or switch off 'blocking'
+    """
 
     def run() -> tuple[str, Any] | None:
         try:

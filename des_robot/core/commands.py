@@ -60,7 +60,22 @@ class Arg:
 class Command:
     """One command instance: a name and an argument in the user's unit.
 
-    Use :meth:`CommandSpec.__call__` to make validated instances.
+    Use :meth:`CommandSpec.__call__` (or :meth:`CommandSet.make`) to make validated
+    instances.
+
+    Parameters
+    ----------
+    name : str
+        The command's name (its automaton event).
+    arg : float, optional
+        The argument in its declared unit, ``None`` for a command without one.
+    si : float, optional
+        The same argument in SI (metres, radians).
+
+    Examples
+    --------
+    >>> str(Command("STOP")), str(Command("GO", 12.0, 0.3048))
+    ('STOP', 'GO 12')
     """
 
     name: str
@@ -138,10 +153,28 @@ class CommandSpec:
 class CommandSet(Mapping[str, CommandSpec]):
     """The commands of a model, by name.
 
+    A read-only mapping name -> :class:`CommandSpec`, in declaration order.
+
+    Parameters
+    ----------
+    specs : iterable of CommandSpec
+        The commands, each name once.
+
     Raises
     ------
     DeclarationError
         If a name is declared twice or an entry is not a :class:`CommandSpec`.
+
+    Examples
+    --------
+    >>> cmds = CommandSet([CommandSpec("GO", Arg("d", "m", minimum=0)), CommandSpec("STOP")])
+    >>> list(cmds), str(cmds.make("GO", 2))
+    (['GO', 'STOP'], 'GO 2')
+    >>> CommandSet([CommandSpec("STOP"), CommandSpec("STOP")])
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.DeclarationError: invalid declaration in 'commands': command 'STOP' is \
+declared twice
     """
 
     def __init__(self, specs: Iterable[CommandSpec]) -> None:
@@ -170,7 +203,30 @@ class CommandSet(Mapping[str, CommandSpec]):
         return len(self._specs)
 
     def make(self, name: str, value: float | None = None) -> Command:
-        """A validated command by name."""
+        """A validated command by name.
+
+        Parameters
+        ----------
+        name : str
+            A declared command.
+        value : float, optional
+            Its argument, in the argument's unit; the argument's default when ``None``.
+
+        Returns
+        -------
+        Command
+            The command, its argument also converted to SI.
+
+        Raises
+        ------
+        KeyError
+            If no command has that name (the message lists those that do).
+        ValueError
+            If the value is missing, not finite, below the minimum, or given to a command
+            without an argument.
+        TypeError
+            If the value is not a number.
+        """
         return self[name](value)
 
     def events(self) -> list[Event]:

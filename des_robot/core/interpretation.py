@@ -14,7 +14,20 @@ __all__ = ["Band", "BandTracker", "Bands"]
 
 @dataclass(frozen=True)
 class Band:
-    """A half-open interval ``[low, high)`` of readings that maps to one event label."""
+    """A half-open interval ``[low, high)`` of readings that maps to one event label.
+
+    Parameters
+    ----------
+    label : str
+        The event label of the readings in the band (``"close"``, ``"far"``).
+    low, high : float
+        The band's limits (m), ``low < high``; checked by :class:`Bands`.
+
+    Examples
+    --------
+    >>> Band("close", 0.15, 0.9)
+    Band(label='close', low=0.15, high=0.9)
+    """
 
     label: str
     low: float
@@ -39,6 +52,12 @@ class Bands:
     hysteresis : float
         Width (metres) a reading must pass beyond a boundary before a tracker changes its
         label; 0 disables it. Must be smaller than half of every band.
+
+    Raises
+    ------
+    DeclarationError
+        Listing every problem: bands out of order, overlapping or leaving a gap, not
+        covering ``range``, repeated labels, a hysteresis too wide.
 
     Examples
     --------
@@ -105,7 +124,24 @@ class Bands:
         return tuple(b.label for b in self.bands)
 
     def classify(self, reading: float) -> str:
-        """The label of ``reading`` (no memory); readings are clipped into the range."""
+        """The label of ``reading`` (no memory); readings are clipped into the range.
+
+        Parameters
+        ----------
+        reading : float
+            A raw reading (m).
+
+        Returns
+        -------
+        str
+            The label of the band holding it; the last band includes its upper end.
+
+        Examples
+        --------
+        >>> t = Bands("d", [("c", 0.15, 0.9), ("f", 0.9, 10.7)], range=(0.15, 10.7))
+        >>> t.classify(0.0), t.classify(0.9), t.classify(99.0)
+        ('c', 'f', 'f')
+        """
         x = min(max(reading, self.range[0]), self.range[1])
         for b in self.bands:
             if x < b.high:
@@ -122,7 +158,23 @@ class Bands:
 
 
 class BandTracker:
-    """Remembers the last label and changes it only once a reading is clearly past a boundary."""
+    """Remembers the last label and changes it only once a reading is clearly past a boundary.
+
+    Made by :meth:`Bands.tracker`.
+
+    Parameters
+    ----------
+    bands : Bands
+        The interpretation, with its hysteresis width.
+
+    Examples
+    --------
+    >>> t = Bands("d", [("c", 0.15, 0.9), ("f", 0.9, 10.7)], range=(0.15, 10.7),
+    ...           hysteresis=0.1)
+    >>> tr = t.tracker()
+    >>> [tr.update(r) for r in (0.5, 0.95, 1.05, 0.85, 0.75)]
+    ['c', 'c', 'f', 'f', 'c']
+    """
 
     def __init__(self, bands: Bands) -> None:
         self.bands = bands
@@ -131,7 +183,19 @@ class BandTracker:
         """The current label (``None`` before the first reading)."""
 
     def update(self, reading: float) -> str:
-        """Feed one reading, return the (possibly unchanged) label."""
+        """Feed one reading, return the (possibly unchanged) label.
+
+        Parameters
+        ----------
+        reading : float
+            A raw reading (m).
+
+        Returns
+        -------
+        str
+            The band's label, kept while the reading stays within the hysteresis width of
+            the current band.
+        """
         new = self.bands.classify(reading)
         h = self.bands.hysteresis
         if self.label is None or h == 0.0 or new == self.label:

@@ -321,6 +321,16 @@ class Model:
 
         Its own (:meth:`sensor_interpretations`), else the model's default (the first
         interpretation not named after a logical sensor); ``None`` if there is neither.
+
+        Parameters
+        ----------
+        sensor : str
+            A logical sensor's name.
+
+        Returns
+        -------
+        Bands or None
+            The interpretation T its readings are classified by.
         """
         interp = self.sensor_interpretations()
         if sensor in interp and sensor in self.sensors:
@@ -328,7 +338,19 @@ class Model:
         return next((b for k, b in interp.items() if k not in self.sensors), None)
 
     def bands_for(self, feed: Feed | str) -> Bands | None:
-        """The interpretation that reads ``feed``: its own, the sensor's, else the default."""
+        """The interpretation that reads ``feed``: its own, the sensor's, else the default.
+
+        Parameters
+        ----------
+        feed : Feed or str
+            A table input's feed, or a logical sensor's name (a feed of its own T).
+
+        Returns
+        -------
+        Bands or None
+            The feed's named interpretation, else the one named after its sensor, else the
+            model's default (the first not named after a logical sensor); ``None`` if none.
+        """
         if isinstance(feed, str):
             feed = Feed(feed)
         interp = self.interpretations
@@ -339,7 +361,18 @@ class Model:
         return next((b for k, b in interp.items() if k not in self.sensors), None)
 
     def inputs_of(self, table: str) -> dict[str, str]:
-        """Table input -> logical sensor, as the model wires ``table`` (empty if it does not)."""
+        """Table input -> logical sensor, as the model wires ``table`` (empty if it does not).
+
+        Parameters
+        ----------
+        table : str
+            A decision table's name.
+
+        Returns
+        -------
+        dict of str to str
+            Each wired input's logical sensor.
+        """
         return {col: f.sensor for col, f in self.wiring.get(table, {}).items()
                 if isinstance(f, Feed)}
 

@@ -109,9 +109,30 @@ class Reaction:
                  ) -> list[str]:
         """What is wrong with this declaration in a model with ``tables`` and ``states``.
 
-        ``tables`` maps a name to a :class:`~des_robot.core.table.DecisionTable` and
-        ``states`` holds the automaton's states; ``client`` names the reaction in the
-        messages.
+        Parameters
+        ----------
+        tables : mapping of str to DecisionTable
+            The model's tables by name (:class:`~des_robot.core.table.DecisionTable`).
+        states : collection of str
+            The automaton's states.
+        client : str
+            The reaction's key in the model's ``reactions``, named in the messages.
+
+        Returns
+        -------
+        list of str
+            One sentence per problem (an unknown table, input or state, a state the table
+            does not react in); empty when the declaration fits the model.
+
+        Examples
+        --------
+        >>> Reaction("avoid", left="ls").problems({}, ["IDLE"], "ca")
+        Traceback (most recent call last):
+        ...
+        des_robot.errors.DeclarationError: invalid declaration in 'Reaction': Reaction \
+'avoid': give both left and right, or neither (got left='ls', right=None)
+        >>> Reaction("avoid").problems({}, ["IDLE"], "ca")
+        ["reactions['ca']: no table 'avoid'; tables: []"]
         """
         where = f"reactions[{client!r}]"
         table = tables.get(self.table)

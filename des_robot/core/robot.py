@@ -209,7 +209,30 @@ class Body:
 
     @classmethod
     def rectangle(cls, length: float, width: float) -> Body:
-        """A ``length`` (along the heading) by ``width`` rectangle centred on the robot."""
+        """A ``length`` (along the heading) by ``width`` rectangle centred on the robot.
+
+        Parameters
+        ----------
+        length : float
+            Extent along the heading (m), > 0.
+        width : float
+            Extent across the heading (m), > 0.
+
+        Returns
+        -------
+        Body
+            The rectangle, its first corner at the front right.
+
+        Raises
+        ------
+        DeclarationError
+            If ``length`` or ``width`` is not a positive number.
+
+        Examples
+        --------
+        >>> Body.rectangle(0.8, 0.5).polygon
+        ((0.4, -0.25), (0.4, 0.25), (-0.4, 0.25), (-0.4, -0.25))
+        """
         problems: list[str] = []
         for name, v in (("length", length), ("width", width)):
             _need(problems, "Body.rectangle", name, v, lambda x: x > 0, "> 0")
@@ -224,6 +247,30 @@ class Body:
 
         A round robot is this with enough sides; the corners lie on the circle, so the
         polygon is inside it by at most ``radius * (1 - cos(pi / sides))``.
+
+        Parameters
+        ----------
+        radius : float
+            Radius of the circle the corners lie on (m), > 0.
+        sides : int, default 16
+            Number of corners, >= 3.
+
+        Returns
+        -------
+        Body
+            The polygon, its first corner at ``(radius, 0)``.
+
+        Raises
+        ------
+        DeclarationError
+            If ``radius`` is not positive or ``sides`` is not a whole number >= 3.
+
+        Examples
+        --------
+        >>> Body.regular(0.2, 4).polygon[0]
+        (0.2, 0.0)
+        >>> len(Body.regular(0.2).polygon)
+        16
         """
         problems: list[str] = []
         _need(problems, "Body.regular", "radius", radius, lambda x: x > 0, "> 0")
@@ -248,6 +295,16 @@ class Body:
         extent; beyond the corners' diagonal along the heading it is on the front or the
         back, otherwise on the left or the right. A corner counts as front or back.
 
+        Parameters
+        ----------
+        x, y : float
+            The point, in the robot's frame (m).
+
+        Returns
+        -------
+        str
+            One of ``"front"``, ``"back"``, ``"left"``, ``"right"``.
+
         Examples
         --------
         >>> b = Body.rectangle(0.8, 0.5)
@@ -270,6 +327,21 @@ class Body:
 
         Each edge is cut where it crosses a corners' diagonal, so the stretch is exactly the
         outline a touch on ``side`` can be at; counter-clockwise, empty if none.
+
+        Parameters
+        ----------
+        side : {"front", "back", "left", "right"}
+            The side, as :meth:`side_of` names it.
+
+        Returns
+        -------
+        tuple of (x, y)
+            The polyline's points (m), counter-clockwise.
+
+        Raises
+        ------
+        ValueError
+            If ``side`` is not one of the four sides.
 
         Examples
         --------
@@ -352,6 +424,8 @@ class Drive:
         shape. ``False`` (the default): ``stop_time`` is taken only where the automaton
         routes a change of motion through its rest state, as the LABMATE's does.
 
+    Notes
+    -----
     Speeds are reached at once: accelerations are not modelled, the dead times
     ``stop_time`` and ``start_time`` stand for them.
 
@@ -448,7 +522,18 @@ must be > 0 m/s, got -1
     def rate(self, kind: str, level: str | None = None) -> float:
         """The speed of a motion: ``kind`` ``"go"`` (m/s) or ``"turn"`` (rad/s), at ``level``.
 
-        ``level`` ``None`` is the full ``speed`` or ``turn_rate``.
+        Parameters
+        ----------
+        kind : {"go", "turn"}
+            A translation or a turn in place.
+        level : str, optional
+            A level the drive declares in ``speeds`` (for ``"go"``) or ``turn_rates`` (for
+            ``"turn"``); ``None`` (the default) is the full ``speed`` or ``turn_rate``.
+
+        Returns
+        -------
+        float
+            The speed, m/s for ``"go"`` and rad/s for ``"turn"``.
 
         Raises
         ------
@@ -709,6 +794,14 @@ class Bumpers:
     event : str
         The uncontrollable event of the automaton a bumper hit steps (``BUMP``).
 
+    Raises
+    ------
+    DeclarationError
+        Listing every problem: an unknown or repeated side, an arc that is not a pair of
+        bearings within [-2 pi, 2 pi] or is empty, an arc named like a side, no event.
+
+    Notes
+    -----
     A touch where no bumper is stops the robot too; what it steps, if anything, is the
     robot's ``touch_event`` (:class:`Robot`).
 
@@ -780,6 +873,23 @@ class Bumpers:
 
         The first arc (in declaration order) that holds the bearing, else the side if it
         has a bumper, else ``None`` (the body touched where it has no bumper).
+
+        Parameters
+        ----------
+        side : {"front", "back", "left", "right"}
+            The side touched, as :meth:`Body.side_of` finds it.
+        bearing : float
+            The touch's bearing from the heading (rad, counter-clockwise).
+
+        Returns
+        -------
+        str or None
+            The name of the side or arc pressed.
+
+        Examples
+        --------
+        >>> Bumpers(sides=("front",)).hit("front", 0.0), Bumpers(sides=()).hit("front", 0.0)
+        ('front', None)
         """
         turn = 2 * math.pi
         for name, (start, end) in self.arcs.items():
@@ -838,6 +948,28 @@ class Robot:
         The uncontrollable event stepped when the body touches something where it has no
         bumper (the robot stops all the same). Without one (the default) such a touch
         steps nothing: the automaton stays in its motion state, the robot at rest.
+
+    Raises
+    ------
+    DeclarationError
+        Listing every problem: a missing body or drive, a part of the wrong type, a binding
+        to no action or to an undeclared speed level, a transducer outside the body.
+
+    Examples
+    --------
+    >>> r = Robot("cart", body=Body.rectangle(0.6, 0.4),
+    ...           drive=Drive("differential", speed=0.5, turn_rate=1.0, track=0.35),
+    ...           sonar=SonarRing(n=8, mount_radius=0.25),
+    ...           bindings={"AHEAD": "forward", "LEFT": "turn-left", "HALT": "stop"})
+    >>> r.command_for("turn-left"), r.bumpers.sides
+    ('LEFT', ('front', 'back'))
+    >>> Robot("cart", drive=Drive("synchro", speed=0.5, turn_rate=1.0),
+    ...       bindings={"AHEAD": "forwards"})  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.DeclarationError: 2 invalid declaration in 'cart':
+      - Robot.body is missing (a Body: the outline the simulator sweeps and the plots draw)
+      - Robot.bindings['AHEAD']: action 'forwards' must be one of ['forward', ...]
     """
 
     name: str
@@ -998,7 +1130,19 @@ drive's declaration); start 0 s
         return out
 
     def binding(self, command: str) -> str | None:
-        """The binding of ``command`` as declared (``"forward@slow"``), or ``None``."""
+        """The binding of ``command`` as declared (``"forward@slow"``), or ``None``.
+
+        Parameters
+        ----------
+        command : str
+            A command name.
+
+        Returns
+        -------
+        str or None
+            The action, with ``@level`` when the command is bound at a speed level; ``None``
+            for a command with no binding.
+        """
         action = self.bindings.get(command)
         if action is None:
             return None
@@ -1013,6 +1157,16 @@ drive's declaration); start 0 s
         name instead of assuming the LABMATE's. Where several commands are bound to one
         action, the first declared at full speed is the one (else the first at a speed
         level).
+
+        Parameters
+        ----------
+        action : str
+            One of :data:`ACTIONS` (``"forward"``, ``"stop"``, ``"get-position"``, ...).
+
+        Returns
+        -------
+        str or None
+            The command's name.
 
         Raises
         ------

@@ -59,6 +59,22 @@ def check_priority(priority: object, who: str) -> int:
 class ClientSpec:
     """A client's signature: name, kind and priority (1..10, 1 highest).
 
+    Parameters
+    ----------
+    name : str
+        The client's name.
+    kind : ClientKind
+        What the paper's Figure 2 calls it (a general controller, an emergency client, ...).
+    priority : int
+        1..10, 1 highest: the server grants the command of the highest priority.
+
+    Raises
+    ------
+    TypeError
+        If ``kind`` is not a :class:`ClientKind` or ``priority`` not an int.
+    ValueError
+        If ``priority`` is outside 1..10.
+
     Examples
     --------
     >>> ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9).priority
@@ -92,6 +108,19 @@ class LogicalSensor:
         Indices of the physical sensors (e.g. transducers of the sonar ring).
     fusion : str or callable
         One of :data:`FUSIONS` or a function from an array of readings to one value.
+
+    Raises
+    ------
+    ValueError
+        If it groups no sensors or ``fusion`` is an unknown name.
+
+    Examples
+    --------
+    >>> front = LogicalSensor("LS-FRWD", sensors=(0, 1, 23))
+    >>> front.read([2.0, 0.7, 5.0] + [9.0] * 20 + [1.5])
+    0.7
+    >>> LogicalSensor("LS-FRWD", sensors=(0, 1), fusion="mean").read([1.0, 2.0])
+    1.5
     """
 
     name: str
@@ -108,7 +137,18 @@ class LogicalSensor:
                                     sorted(FUSIONS), alternative="a callable"))
 
     def read(self, physical: Sequence[float] | np.ndarray) -> float:
-        """Fuse the group's readings out of the full array of physical readings."""
+        """Fuse the group's readings out of the full array of physical readings.
+
+        Parameters
+        ----------
+        physical : sequence of float or numpy.ndarray
+            Every physical sensor's reading (m), indexed as :attr:`sensors` indexes them.
+
+        Returns
+        -------
+        float
+            The fused reading of the group.
+        """
         values = np.asarray(physical, dtype=float)[self._index]  # type: ignore[attr-defined]
         if self.fusion == "min":  # the common case, without the table lookup
             return float(values.min())
@@ -118,7 +158,18 @@ class LogicalSensor:
 
 @dataclass(frozen=True)
 class DumbSensor:
-    """Returns raw data without interpretation (feedback for controllers, map building)."""
+    """Returns raw data without interpretation (feedback for controllers, map building).
+
+    Parameters
+    ----------
+    source : LogicalSensor
+        The logical sensor read.
+
+    Examples
+    --------
+    >>> DumbSensor(LogicalSensor("LS", sensors=(0, 1))).read([0.4, 0.9])
+    0.4
+    """
 
     source: LogicalSensor
 
@@ -128,13 +179,38 @@ class DumbSensor:
         return self.source.name
 
     def read(self, physical: Sequence[float] | np.ndarray) -> float:
-        """The raw (fused) reading."""
+        """The raw (fused) reading.
+
+        Parameters
+        ----------
+        physical : sequence of float or numpy.ndarray
+            Every physical sensor's reading (m).
+
+        Returns
+        -------
+        float
+            The logical sensor's fused reading.
+        """
         return self.source.read(physical)
 
 
 @dataclass(frozen=True)
 class IntelligentSensor:
-    """Interprets raw data into an event through T (e.g. a distance into close/far)."""
+    """Interprets raw data into an event through T (e.g. a distance into close/far).
+
+    Parameters
+    ----------
+    source : LogicalSensor
+        The logical sensor read.
+    interpretation : Bands
+        The interpretation T its reading is classified by.
+
+    Examples
+    --------
+    >>> t = Bands("d", [("close", 0.15, 0.9), ("far", 0.9, 10.7)], range=(0.15, 10.7))
+    >>> IntelligentSensor(LogicalSensor("LS", sensors=(0, 1)), t).read([0.4, 2.0])
+    'close'
+    """
 
     source: LogicalSensor
     interpretation: Bands
@@ -145,7 +221,18 @@ class IntelligentSensor:
         return self.source.name
 
     def read(self, physical: Sequence[float] | np.ndarray) -> str:
-        """The event label of the current reading (memoryless; use a tracker for hysteresis)."""
+        """The event label of the current reading (memoryless; use a tracker for hysteresis).
+
+        Parameters
+        ----------
+        physical : sequence of float or numpy.ndarray
+            Every physical sensor's reading (m).
+
+        Returns
+        -------
+        str
+            The label of the band the fused reading falls in.
+        """
         return self.interpretation.classify(self.source.read(physical))
 
 
@@ -179,10 +266,50 @@ class ControllingSensor:
                                  f"{bad!r}, outside column {col!r}'s domain")
 
     def events(self, physical: Sequence[float] | np.ndarray) -> dict[str, str]:
-        """The event of each input column for the current physical readings."""
+        """The event of each input column for the current physical readings.
+
+        Parameters
+        ----------
+        physical : sequence of float or numpy.ndarray
+            Every physical sensor's reading (m).
+
+        Returns
+        -------
+        dict of str to str
+            Input column -> its intelligent sensor's label.
+        """
         return {col: s.read(physical) for col, s in self.inputs.items()}
 
     def decide(self, physical: Sequence[float] | np.ndarray, context: Mapping[str, str], *,
                rng: random.Random | None = None) -> Command | None:
-        """The command for these readings in this context (``None``: no command)."""
+        """The command for these readings in this context (``None``: no command).
+
+        Parameters
+        ----------
+        physical : sequence of float or numpy.ndarray
+            Every physical sensor's reading (m).
+        context : mapping of str to str
+            The table's other inputs (such as ``state``).
+        rng : random.Random, optional
+            Resolves alternatives under the table's ``choice="random"``.
+
+        Returns
+        -------
+        Command or None
+            What :meth:`DecisionTable.decide` answers for the context and the events.
+
+        Examples
+        --------
+        >>> from des_robot import NO_COMMAND
+        >>> t = Bands("d", [("close", 0.15, 0.9), ("far", 0.9, 10.7)], range=(0.15, 10.7))
+        >>> table = DecisionTable("avoid",
+        ...                       inputs={"state": ("GO",), "front": ("close", "far")},
+        ...                       rows=[(("GO", "close"), Command("STOP")),
+        ...                             (("GO", "far"), NO_COMMAND)])
+        >>> ca = ControllingSensor(ClientSpec("ca", ClientKind.GENERAL_CONTROLLER, 3),
+        ...                        {"front": IntelligentSensor(LogicalSensor("LS", (0,)), t)},
+        ...                        table)
+        >>> ca.decide([0.5], {"state": "GO"}), ca.decide([3.0], {"state": "GO"})
+        (Command(name='STOP', arg=None, si=None), None)
+        """
         return self.table.decide({**context, **self.events(physical)}, rng=rng)

@@ -72,7 +72,18 @@ NO_COMMAND: Final = NoCommand()
 
 @dataclass(frozen=True)
 class OneOf:
-    """A set of alternative commands (the paper's ``TURN-L/R``), resolved by a choice policy."""
+    """A set of alternative commands (the paper's ``TURN-L/R``), resolved by a choice policy.
+
+    Parameters
+    ----------
+    options : tuple of Command
+        The alternatives, in declaration order (``"first"`` picks the first).
+
+    Examples
+    --------
+    >>> str(OneOf((Command("TURN-LEFT"), Command("TURN-RIGHT"))))
+    'TURN-LEFT / TURN-RIGHT'
+    """
 
     options: tuple[Command, ...]
 
@@ -99,13 +110,40 @@ CHOICE_POLICIES: Final = ("random", "first")
 
 @dataclass(frozen=True)
 class Row:
-    """One row: a value (or ``ANY``, or a set of values) per input column, and an output."""
+    """One row: a value (or ``ANY``, or a set of values) per input column, and an output.
+
+    :class:`DecisionTable` builds its rows from the declaration; a model file does not.
+
+    Parameters
+    ----------
+    values : tuple
+        Per input column: a value, :data:`ANY` (don't care) or a frozenset (any of them).
+    output : Command or NoCommand or OneOf
+        What the row answers.
+
+    Examples
+    --------
+    >>> r = Row(("c", ANY), NO_COMMAND)
+    >>> r.matches(("c", "f")), r.matches(("f", "f"))
+    (True, False)
+    """
 
     values: tuple[Any, ...]
     output: Output
 
     def matches(self, combo: Sequence[str]) -> bool:
-        """Whether the row covers one full combination of input values."""
+        """Whether the row covers one full combination of input values.
+
+        Parameters
+        ----------
+        combo : sequence of str
+            One value per input column, in column order.
+
+        Returns
+        -------
+        bool
+            Whether every column's value is the row's, in its set, or a don't care.
+        """
         return all(v is ANY or (c in v if isinstance(v, frozenset) else c == v)
                    for v, c in zip(self.values, combo, strict=True))
 
@@ -306,6 +344,42 @@ class DecisionTable:
 
         Each row gives the input values (for the columns of ``inputs``) followed by one
         output per entry of ``values``; the table gets ``split`` as its first input column.
+
+        Parameters
+        ----------
+        name : str
+            Name of the table.
+        inputs : mapping column -> sequence of values
+            The input columns other than ``split``, with their domains.
+        split : str
+            The column whose values head the output columns (the state, in Table 1).
+        values : sequence of str
+            The domain of ``split``, in the order of the output columns.
+        rows : iterable of sequence
+            Each row: one value per column of ``inputs``, then one output per entry of
+            ``values`` (as :class:`DecisionTable` takes outputs).
+        **kwargs
+            The other options of :class:`DecisionTable` (``commands``, ``choice``, ...);
+            ``layout`` is ``split``.
+
+        Returns
+        -------
+        DecisionTable
+            The long table, one row per row and entry of ``values``.
+
+        Raises
+        ------
+        DeclarationError
+            If a row has the wrong number of cells, or the table is refused.
+
+        Examples
+        --------
+        >>> t = DecisionTable.wide("t", inputs={"d": ("c", "f")}, split="state",
+        ...                        values=("FWD", "BWD"),
+        ...                        rows=[("c", Command("STOP"), NO_COMMAND),
+        ...                              ("f", NO_COMMAND, Command("STOP"))])
+        >>> t.columns, t.lookup(state="BWD", d="f")
+        (('state', 'd'), Command(name='STOP', arg=None, si=None))
         """
         long_rows: list[tuple[Any, Any]] = []
         k = len(inputs)
@@ -336,11 +410,41 @@ class DecisionTable:
         return key
 
     def row_for(self, values: Mapping[str, str] | None = None, **kw: str) -> int | None:
-        """Index of the row that answers this combination (first match), or ``None``."""
+        """Index of the row that answers this combination (first match), or ``None``.
+
+        Parameters
+        ----------
+        values : mapping column -> value, optional
+            Input values; merged with ``kw``.
+        **kw : str
+            Input values by column name.
+
+        Returns
+        -------
+        int or None
+            The 0-based index into :attr:`rows`, ``None`` where no row covers it.
+
+        Raises
+        ------
+        ValueError
+            If a value is missing or outside its domain.
+        """
         return self._compiled.get(self._key({**(values or {}), **kw}))
 
     def lookup(self, values: Mapping[str, str] | None = None, **kw: str) -> Output:
         """The output for one full combination of input values.
+
+        Parameters
+        ----------
+        values : mapping column -> value, optional
+            Input values; merged with ``kw``.
+        **kw : str
+            Input values by column name.
+
+        Returns
+        -------
+        Command or NoCommand or OneOf
+            The first matching row's output, alternatives unresolved.
 
         Raises
         ------
@@ -362,6 +466,37 @@ class DecisionTable:
 
         With ``choice="random"`` an ``rng`` (a seeded :class:`random.Random`) is required so
         that runs are reproducible.
+
+        Parameters
+        ----------
+        values : mapping column -> value, optional
+            Input values; merged with ``kw``.
+        rng : random.Random, optional
+            The generator that resolves a :class:`OneOf` under ``choice="random"``.
+        **kw : str
+            Input values by column name.
+
+        Returns
+        -------
+        Command or None
+            The command, ``None`` for no command.
+
+        Raises
+        ------
+        ValueError
+            If a value is missing or outside its domain, or an alternative must be chosen
+            at random without ``rng``.
+        LookupError
+            If no row covers the combination.
+
+        Examples
+        --------
+        >>> import random
+        >>> t = DecisionTable("t", inputs={"d": ("c", "f")},
+        ...                   rows=[(("c",), OneOf((Command("L"), Command("R")))),
+        ...                         (("f",), NO_COMMAND)])
+        >>> t.decide(d="f") is None, t.decide(d="c", rng=random.Random(1)).name
+        (True, 'L')
         """
         out = self.lookup(values, **kw)
         if isinstance(out, NoCommand):
