@@ -130,9 +130,8 @@ def test_the_parameters_section_names_the_signature(name: str) -> None:
     undocumented = [p.name for p in signature if not _spelled(p) & set(names)]
     allowed = set().union(*(_spelled(p) for p in signature))
     stale = [n for n in names if n not in allowed]
-    assert not undocumented and not stale, (
-        f"{name}: signature parameters not documented: {undocumented}; "
-        f"documented but not in the signature: {stale}")
+    assert not undocumented, f"{name}: signature parameters not documented: {undocumented}"
+    assert not stale, f"{name}: documented but not in the signature: {stale}"
 
 
 def test_the_checks_catch_a_stale_section() -> None:
