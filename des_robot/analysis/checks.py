@@ -31,7 +31,35 @@ __all__ = [
 
 
 def reachable(aut: Any, target: str, *, name: str | None = None) -> Check:
-    """Check that ``target`` is reachable from the initial state."""
+    """Check that ``target`` is reachable from the initial state.
+
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton checked (a :class:`~des_robot.core.automaton.Automaton`).
+    target : str
+        A state's name.
+    name : str, optional
+        The check's name in reports; by default one that says the property.
+
+    Returns
+    -------
+    Check
+        Run it with :meth:`Check.run` or :func:`assert_check`, or list it in the model
+        file's ``CHECKS``.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton, Event
+    >>> robot = Automaton(
+    ...     "robot", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}, "LEFT": {}},
+    ...     events=["go", "left", "stop", Event("bump", controllable=False)],
+    ...     transitions=[("IDLE", "go", "FWD"), ("IDLE", "left", "LEFT"),
+    ...                  ("FWD", "left", "LEFT"), ("FWD", "stop", "IDLE"), ("LEFT", "stop", "IDLE"),
+    ...                  ("FWD", "bump", "IDLE"), ("LEFT", "bump", "IDLE")])
+    >>> reachable(robot, "LEFT").run().passed
+    True
+    """
 
     def run() -> tuple[str, Any] | None:
         path = queries.reachable(aut, target)
@@ -43,7 +71,48 @@ def reachable(aut: Any, target: str, *, name: str | None = None) -> Check:
 
 def passes_through(aut: Any, sources: Iterable[str], targets: Iterable[str],
                    via: Iterable[str], *, name: str | None = None) -> Check:
-    """Check that every path between two different states of the sets passes ``via``."""
+    """Check that every path between two different states of the sets passes ``via``.
+
+    The paper's "every change of direction passes IDLE": every path from a state of
+    ``sources`` to a *different* state of ``targets`` passes a state of ``via``. The
+    witness of a failure is the shortest path that bypasses them
+    (:func:`des_robot.analysis.queries.passes_through`).
+
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton checked (a :class:`~des_robot.core.automaton.Automaton`).
+    sources, targets : iterable of str
+        Sets of state names (a set, a list or a tuple; not a single name).
+    via : iterable of str
+        The states every such path must pass, a set of names too.
+    name : str, optional
+        The check's name in reports; by default one that says the property.
+
+    Returns
+    -------
+    Check
+        Run it with :meth:`Check.run` or :func:`assert_check`, or list it in the model
+        file's ``CHECKS``.
+
+    Raises
+    ------
+    ValueError
+        When run, if a set names an undeclared state.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton, Event
+    >>> robot = Automaton(
+    ...     "robot", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}, "LEFT": {}},
+    ...     events=["go", "left", "stop", Event("bump", controllable=False)],
+    ...     transitions=[("IDLE", "go", "FWD"), ("IDLE", "left", "LEFT"),
+    ...                  ("FWD", "left", "LEFT"), ("FWD", "stop", "IDLE"), ("LEFT", "stop", "IDLE"),
+    ...                  ("FWD", "bump", "IDLE"), ("LEFT", "bump", "IDLE")])
+    >>> check = passes_through(robot, {"FWD", "LEFT"}, {"FWD", "LEFT"}, via={"IDLE"})
+    >>> check.run().detail
+    'FWD --left--> LEFT bypasses IDLE'
+    """
     src, dst, mid = sorted(sources), sorted(targets), sorted(via)
     label = "/".join(mid)
 
@@ -56,7 +125,43 @@ def passes_through(aut: Any, sources: Iterable[str], targets: Iterable[str],
 
 def left_only_by(aut: Any, state: str, events: Iterable[str], *, name: str | None = None
                  ) -> Check:
-    """Check that ``state`` is left only by the given events."""
+    """Check that ``state`` is left only by the given events.
+
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton checked (a :class:`~des_robot.core.automaton.Automaton`).
+    state : str
+        A state's name.
+    events : iterable of str
+        The events that may take ``state`` to another state; self-loops of other events
+        are allowed.
+    name : str, optional
+        The check's name in reports; by default one that says the property.
+
+    Returns
+    -------
+    Check
+        Run it with :meth:`Check.run` or :func:`assert_check`, or list it in the model
+        file's ``CHECKS``.
+
+    Raises
+    ------
+    ValueError
+        When run, if ``state`` or an event is undeclared.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton, Event
+    >>> robot = Automaton(
+    ...     "robot", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}, "LEFT": {}},
+    ...     events=["go", "left", "stop", Event("bump", controllable=False)],
+    ...     transitions=[("IDLE", "go", "FWD"), ("IDLE", "left", "LEFT"),
+    ...                  ("FWD", "left", "LEFT"), ("FWD", "stop", "IDLE"), ("LEFT", "stop", "IDLE"),
+    ...                  ("FWD", "bump", "IDLE"), ("LEFT", "bump", "IDLE")])
+    >>> left_only_by(robot, "FWD", ["stop", "bump"]).run().detail
+    "FWD --left--> LEFT leaves FWD by another event than ['bump', 'stop']"
+    """
     evs = sorted(events)
 
     def run() -> tuple[str, Any] | None:
@@ -69,7 +174,44 @@ def left_only_by(aut: Any, state: str, events: Iterable[str], *, name: str | Non
 
 def leads_to(aut: Any, states: Iterable[str], event: str, target: str, *,
              name: str | None = None) -> Check:
-    """Check that ``event`` takes each of ``states`` to ``target``."""
+    """Check that ``event`` takes each of ``states`` to ``target``.
+
+    Unlike :func:`passes_through`, whose arguments are all sets, ``target`` is one state:
+    the check holds when ``event`` is enabled in each of ``states`` and leads only there.
+
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton checked (a :class:`~des_robot.core.automaton.Automaton`).
+    states : iterable of str
+        The states it starts from, a set of names (a single name is not a set).
+    event : str
+        The event's name.
+    target : str
+        The one state it must lead to.
+    name : str, optional
+        The check's name in reports; by default one that says the property.
+
+    Returns
+    -------
+    Check
+        Run it with :meth:`Check.run` or :func:`assert_check`, or list it in the model
+        file's ``CHECKS``.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton, Event
+    >>> robot = Automaton(
+    ...     "robot", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}, "LEFT": {}},
+    ...     events=["go", "left", "stop", Event("bump", controllable=False)],
+    ...     transitions=[("IDLE", "go", "FWD"), ("IDLE", "left", "LEFT"),
+    ...                  ("FWD", "left", "LEFT"), ("FWD", "stop", "IDLE"), ("LEFT", "stop", "IDLE"),
+    ...                  ("FWD", "bump", "IDLE"), ("LEFT", "bump", "IDLE")])
+    >>> leads_to(robot, {"FWD", "LEFT"}, "stop", "IDLE").run().passed
+    True
+    >>> leads_to(robot, {"IDLE", "FWD"}, "stop", "IDLE").run().detail
+    "stop from ['IDLE'] does not lead (only) to IDLE: {'IDLE': []}"
+    """
     srcs = sorted(states)
 
     def run() -> tuple[str, Any] | None:
@@ -83,7 +225,35 @@ def leads_to(aut: Any, states: Iterable[str], event: str, target: str, *,
 
 
 def enabled_everywhere(aut: Any, events: Iterable[str], *, name: str | None = None) -> Check:
-    """Check that each event is accepted in every state."""
+    """Check that each event is accepted in every state.
+
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton checked (a :class:`~des_robot.core.automaton.Automaton`).
+    events : iterable of str
+        The events that must be enabled in every state (a bump, an emergency stop).
+    name : str, optional
+        The check's name in reports; by default one that says the property.
+
+    Returns
+    -------
+    Check
+        Run it with :meth:`Check.run` or :func:`assert_check`, or list it in the model
+        file's ``CHECKS``.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton, Event
+    >>> robot = Automaton(
+    ...     "robot", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}, "LEFT": {}},
+    ...     events=["go", "left", "stop", Event("bump", controllable=False)],
+    ...     transitions=[("IDLE", "go", "FWD"), ("IDLE", "left", "LEFT"),
+    ...                  ("FWD", "left", "LEFT"), ("FWD", "stop", "IDLE"), ("LEFT", "stop", "IDLE"),
+    ...                  ("FWD", "bump", "IDLE"), ("LEFT", "bump", "IDLE")])
+    >>> enabled_everywhere(robot, ["bump"]).run().detail
+    "not accepted: ['bump in IDLE']"
+    """
     evs = sorted(events)
 
     def run() -> tuple[str, Any] | None:
@@ -104,6 +274,33 @@ def controllable(plant: Any, spec: Any, *, name: str | None = None) -> Check:
 
     Fails with the shortest string after which the plant can do an uncontrollable event the
     spec disables (the witness is that string, the event appended).
+
+    Parameters
+    ----------
+    plant : Automaton
+        The plant (or a :class:`~des_robot.analysis.supervisory.ArrayAutomaton`).
+    spec : Automaton
+        The specification or supervisor, over the plant's events.
+    name : str, optional
+        The check's name in reports; by default one that says the property.
+
+    Returns
+    -------
+    Check
+        A check of ``spec``.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton, Event
+    >>> events = ["go", "stop", Event("bump", controllable=False)]
+    >>> states = {"IDLE": {"initial": True, "marked": True}, "FWD": {}}
+    >>> plant = Automaton("plant", states=states, events=events,
+    ...                   transitions=[("IDLE", "go", "FWD"), ("FWD", "stop", "IDLE"),
+    ...                                ("FWD", "bump", "IDLE")])
+    >>> spec = Automaton("no-bump", states=states, events=events,
+    ...                  transitions=[("IDLE", "go", "FWD"), ("FWD", "stop", "IDLE")])
+    >>> controllable(plant, spec).run().detail
+    'after go the plant can do the uncontrollable bump, which no-bump disables'
     """
 
     def run() -> tuple[str, Any] | None:
@@ -121,6 +318,31 @@ def nonblocking(aut: Any, *, name: str | None = None) -> Check:
     """Check that every reachable state of ``aut`` can still reach a marked state.
 
     Fails with the shortest string to a state from which no marked state is reachable.
+
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton checked (a :class:`~des_robot.core.automaton.Automaton`).
+    name : str, optional
+        The check's name in reports; by default one that says the property.
+
+    Returns
+    -------
+    Check
+        Run it with :meth:`Check.run` or :func:`assert_check`, or list it in the model
+        file's ``CHECKS``.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton, Event
+    >>> robot = Automaton(
+    ...     "robot", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}, "LEFT": {}},
+    ...     events=["go", "left", "stop", Event("bump", controllable=False)],
+    ...     transitions=[("IDLE", "go", "FWD"), ("IDLE", "left", "LEFT"),
+    ...                  ("FWD", "left", "LEFT"), ("FWD", "stop", "IDLE"), ("LEFT", "stop", "IDLE"),
+    ...                  ("FWD", "bump", "IDLE"), ("LEFT", "bump", "IDLE")])
+    >>> nonblocking(robot).run().passed
+    True
     """
 
     def run() -> tuple[str, Any] | None:
@@ -136,6 +358,34 @@ def equivalent(a: Any, b: Any, *, closed: bool = False, name: str | None = None)
     """Check that ``a`` and ``b`` have the same marked language (``closed``: closed language).
 
     Fails with a shortest string in one language and not in the other.
+
+    Parameters
+    ----------
+    a, b : Automaton
+        The automata compared, over the same events; the check's subject is ``a``.
+    closed : bool, default False
+        Compare the closed languages (every string the automata can do) instead of the
+        marked ones.
+    name : str, optional
+        The check's name in reports; by default one that says the property.
+
+    Returns
+    -------
+    Check
+        Run it with :meth:`Check.run` or :func:`assert_check`, or list it in the model
+        file's ``CHECKS``.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton, Event
+    >>> robot = Automaton(
+    ...     "robot", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}, "LEFT": {}},
+    ...     events=["go", "left", "stop", Event("bump", controllable=False)],
+    ...     transitions=[("IDLE", "go", "FWD"), ("IDLE", "left", "LEFT"),
+    ...                  ("FWD", "left", "LEFT"), ("FWD", "stop", "IDLE"), ("LEFT", "stop", "IDLE"),
+    ...                  ("FWD", "bump", "IDLE"), ("LEFT", "bump", "IDLE")])
+    >>> equivalent(robot, robot).run().passed
+    True
     """
 
     def run() -> tuple[str, Any] | None:

@@ -15,7 +15,22 @@ __all__ = ["Path", "Step", "left_only_by", "passes_through", "reachable", "short
 
 @dataclass(frozen=True)
 class Step:
-    """One transition of a path."""
+    """One transition of a path.
+
+    Parameters
+    ----------
+    source : str
+        The state it leaves.
+    event : str
+        The event taken.
+    target : str
+        The state it enters.
+
+    Examples
+    --------
+    >>> print(Step("IDLE", "go", "FWD"))
+    IDLE --go--> FWD
+    """
 
     source: str
     event: str
@@ -26,7 +41,25 @@ class Step:
 
 
 class Path(tuple[Step, ...]):
-    """A sequence of steps; prints as ``A --e--> B --f--> C``."""
+    """A sequence of steps; prints as ``A --e--> B --f--> C``.
+
+    A tuple: the queries return one as a witness, ``None`` where there is none.
+
+    Parameters
+    ----------
+    iterable : iterable of Step, optional
+        The steps, each starting where the one before ends; empty by default.
+
+    Examples
+    --------
+    >>> p = Path([Step("IDLE", "go", "FWD"), Step("FWD", "stop", "IDLE")])
+    >>> print(p)
+    IDLE --go--> FWD --stop--> IDLE
+    >>> p.states
+    ['IDLE', 'FWD', 'IDLE']
+    >>> print(Path())
+    (empty path)
+    """
 
     __slots__ = ()
 
@@ -81,7 +114,25 @@ def _bfs(aut: Automaton, source: str, goal: set[str], *, avoid: Set[str] = froze
 def reachable(aut: Automaton, target: str, *, source: str | None = None) -> Path | None:
     """A shortest witness path from ``source`` (default: the initial state) to ``target``.
 
-    Returns ``None`` when ``target`` cannot be reached.
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton searched (a :class:`~des_robot.core.automaton.Automaton`).
+    target : str
+        The state to reach.
+    source : str, optional
+        The state to start from; the initial state by default.
+
+    Returns
+    -------
+    Path or None
+        The shortest path (empty when ``source`` is ``target``); ``None`` when ``target``
+        cannot be reached.
+
+    Raises
+    ------
+    ValueError
+        If ``source`` or ``target`` is not a state of ``aut``.
 
     Examples
     --------
@@ -99,10 +150,36 @@ def reachable(aut: Automaton, target: str, *, source: str | None = None) -> Path
 def shortest_path(aut: Automaton, source: str, target: str) -> Path:
     """The shortest path from ``source`` to ``target``.
 
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton searched (a :class:`~des_robot.core.automaton.Automaton`).
+    source : str
+        The state to start from.
+    target : str
+        The state to reach.
+
+    Returns
+    -------
+    Path
+        A path with the fewest steps (empty when ``source`` is ``target``).
+
     Raises
     ------
     ValueError
         If a state is unknown or there is no path.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton
+    >>> a = Automaton("a", states={"A": {"initial": True}, "B": {}, "C": {}},
+    ...               events=["e", "f"], transitions=[("A", "e", "B"), ("B", "f", "C")])
+    >>> print(shortest_path(a, "A", "C"))
+    A --e--> B --f--> C
+    >>> shortest_path(a, "C", "A")
+    Traceback (most recent call last):
+    ...
+    ValueError: no path from 'C' to 'A' in automaton 'a'
     """
     _check_states(aut, [source, target])
     path = _bfs(aut, source, {target})
@@ -118,6 +195,25 @@ def passes_through(aut: Automaton, sources: Iterable[str], targets: Iterable[str
     Every path from a state of ``sources`` to a *different* state of ``targets`` must pass
     through a state of ``via``. Returns ``None`` when the property holds, else the shortest
     counterexample path.
+
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton searched (a :class:`~des_robot.core.automaton.Automaton`).
+    sources, targets : iterable of str
+        Sets of state names (a set, a list or a tuple; not a single name).
+    via : iterable of str
+        The states every such path must pass, a set of names too.
+
+    Returns
+    -------
+    Path or None
+        ``None`` when the property holds, else a shortest path that bypasses ``via``.
+
+    Raises
+    ------
+    ValueError
+        If a set names a state ``aut`` does not have.
 
     Examples
     --------
@@ -143,7 +239,34 @@ def passes_through(aut: Automaton, sources: Iterable[str], targets: Iterable[str
 def left_only_by(aut: Automaton, state: str, events: Iterable[str]) -> Path | None:
     """Check that ``state`` is left (to another state) only by the given events.
 
-    Returns ``None`` when it holds, else the first offending transition as a one-step path.
+    Parameters
+    ----------
+    aut : Automaton
+        The automaton searched (a :class:`~des_robot.core.automaton.Automaton`).
+    state : str
+        The state's name.
+    events : iterable of str
+        The events allowed to take ``state`` to another state.
+
+    Returns
+    -------
+    Path or None
+        ``None`` when it holds, else the first offending transition as a one-step path.
+
+    Raises
+    ------
+    ValueError
+        If ``state`` or one of ``events`` is undeclared.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton
+    >>> a = Automaton("a", states={"A": {"initial": True}, "B": {}}, events=["e", "f"],
+    ...               transitions=[("A", "e", "B"), ("A", "f", "B"), ("B", "e", "A")])
+    >>> print(left_only_by(a, "A", ["e"]))
+    A --f--> B
+    >>> left_only_by(a, "B", ["e"]) is None
+    True
     """
     _check_states(aut, [state])
     allowed = set(events)
