@@ -114,6 +114,31 @@ class Model:
     supervisors : mapping name -> Supervisor
         Supervisors on this robot (:class:`des_robot.supervisory.Supervisor`): ``check``
         runs their checks, the runtime can enforce them.
+
+    Raises
+    ------
+    DeclarationError
+        Listing every problem found across the parts: a command missing from the
+        automaton's alphabet, a table output that is not a command, a binding, wiring or
+        reaction naming what the model lacks, a sensor index outside the ring.
+
+    Examples
+    --------
+    >>> from des_robot import (Automaton, ClientKind, ClientSpec, CommandSet, CommandSpec,
+    ...                        Model)
+    >>> cmds = CommandSet([CommandSpec("GO"), CommandSpec("STOP")])
+    >>> aut = Automaton("cart", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}},
+    ...                 events=cmds.events(),
+    ...                 transitions=[("IDLE", "GO", "FWD"), ("FWD", "STOP", "IDLE")])
+    >>> nav = ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9)
+    >>> cart = Model("cart", aut, cmds, clients={"navigator": nav})
+    >>> cart.rest_state, [r.passed for r in cart.run_checks()]
+    ('IDLE', [True])
+    >>> Model("cart", cart.automaton, CommandSet([CommandSpec("GO"), CommandSpec("JUMP")]))
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.DeclarationError: invalid declaration in 'cart': commands missing from \
+the automaton's alphabet: ['JUMP']
     """
 
     name: str

@@ -88,7 +88,39 @@ class Frame:
 
 @dataclass(frozen=True)
 class ClientRecipe:
-    """How to make one client: its name, kind, default priority and process factory."""
+    """How to make one client: its name, kind, default priority and process factory.
+
+    A scenario's ``clients`` holds these; the recipe functions (:func:`navigator`,
+    :func:`collision_avoidance`, :func:`goal_directed`, :func:`custom`) make them, and a
+    scenario file rarely calls this constructor itself.
+
+    Parameters
+    ----------
+    name : str
+        The client's name (its key in the model's ``clients``, if declared there).
+    kind : ClientKind
+        Its kind in the paper's Figure 2.
+    make : callable
+        ``make(frame)``: the client's process function, from the run's :class:`Frame`.
+    priority : int, optional
+        1..10 (1 highest); by default the model's declared priority, else
+        ``fallback_priority``.
+    decision_time : float, optional
+        Seconds the client takes to decide; by default ``Timing.decision_time``.
+    fallback_priority : int, optional
+        The priority when neither ``priority`` is given nor the model declares the client.
+    factory : callable, optional
+        The stock recipe function that made the recipe (``None`` for :func:`custom`), so
+        that :meth:`with_args` can make a variant.
+    args : mapping, optional
+        The keyword arguments ``factory`` was given.
+
+    Examples
+    --------
+    >>> r = navigator(period=2.0)
+    >>> r.name, r.kind.value, r.args["period"]
+    ('navigator', 'general controller', 2.0)
+    """
 
     name: str
     kind: ClientKind
@@ -105,10 +137,26 @@ class ClientRecipe:
     def with_args(self, **changes: Any) -> ClientRecipe:
         """The same stock recipe with some of its arguments changed (the ablations' variants).
 
+        Parameters
+        ----------
+        **changes
+            Arguments of the recipe function that made this recipe, with their new values.
+
+        Returns
+        -------
+        ClientRecipe
+            A new recipe from the same function and the merged arguments.
+
         Raises
         ------
         TypeError
-            If the recipe was not made by a stock recipe function (a :func:`custom` one).
+            If the recipe was not made by a stock recipe function (a :func:`custom` one),
+            or a change names an argument the function does not take.
+
+        Examples
+        --------
+        >>> navigator(period=2.0).with_args(period=0.5).args["period"]
+        0.5
         """
         if self.factory is None:
             raise TypeError(f"client {self.name!r}: a custom recipe cannot be varied; "
@@ -116,7 +164,36 @@ class ClientRecipe:
         return self.factory(**{**self.args, **changes})
 
     def spec(self, model: Model) -> ClientSpec:
-        """The signature: a given priority, else the model's declared one, else the fallback."""
+        """The signature: a given priority, else the model's declared one, else the fallback.
+
+        Parameters
+        ----------
+        model : Model
+            The run's model; its ``clients`` may declare this client.
+
+        Returns
+        -------
+        ClientSpec
+            The client's name, kind and priority.
+
+        Raises
+        ------
+        ValueError
+            If there is no priority at all: none given, none declared, no fallback.
+
+        Examples
+        --------
+        >>> from des_robot import (Automaton, ClientKind, ClientSpec, CommandSet, CommandSpec,
+        ...                        Model)
+        >>> cmds = CommandSet([CommandSpec("GO"), CommandSpec("STOP")])
+        >>> aut = Automaton("cart", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}},
+        ...                 events=cmds.events(),
+        ...                 transitions=[("IDLE", "GO", "FWD"), ("FWD", "STOP", "IDLE")])
+        >>> nav = ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9)
+        >>> cart = Model("cart", aut, cmds, clients={"navigator": nav})
+        >>> navigator().spec(cart).priority, navigator(priority=3).spec(cart).priority
+        (9, 3)
+        """
         if self.priority is not None:
             return ClientSpec(self.name, self.kind, self.priority)
         declared = model.clients.get(self.name)
@@ -415,8 +492,30 @@ def navigator(*, period: float | None = None, name: str = "navigator",
               priority: int | None = None, command: str | None = None) -> ClientRecipe:
     """The simple navigator: sends a forward command every ``period`` s, whatever the state.
 
-    ``period`` is ``Timing.navigator_period`` if omitted. It sends ``command``, else the
-    command the model's robot binds to ``forward`` (GO-FRWD on the LABMATE).
+    Parameters
+    ----------
+    period : float, optional
+        Seconds between commands; ``Timing.navigator_period`` if omitted.
+    name : str, default "navigator"
+        The client's name.
+    priority : int, optional
+        1..10 (1 highest); by default the model's declared priority.
+    command : str, optional
+        The command sent; by default the one the model's robot binds to ``forward``
+        (GO-FRWD on the LABMATE).
+
+    Returns
+    -------
+    ClientRecipe
+        The recipe, for a scenario's ``clients``. When the run is built it is refused
+        (``ValueError``) if the robot binds no command to ``forward`` and none is given, or
+        ``command`` is not a command of the model.
+
+    Examples
+    --------
+    >>> r = navigator(period=0.5, priority=9)
+    >>> r.name, r.priority, r.args["period"]
+    ('navigator', 9, 0.5)
     """
 
     def make(frame: Frame) -> ClientProcess:
@@ -450,6 +549,33 @@ def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
     than ``tolerance`` degrees off: by the whole bearing, or by at most ``step`` degrees when
     given; it never reads the sonar. It sends the commands the robot binds to
     :data:`GOAL_ACTIONS`.
+
+    Parameters
+    ----------
+    reach : float, default 0.5
+        Distance to the goal (m) at which the goal counts as reached and the run ends.
+    period : float, default 12.0
+        Seconds between its updates of the direction (:data:`GOAL_PERIOD`).
+    tolerance : float, default 20.0
+        Degrees off the goal's bearing let pass without a turn (:data:`GOAL_TOLERANCE_DEG`).
+    step : float, optional
+        The largest turn (degrees) of one update; by default the whole bearing.
+    name : str, default "goal-directed"
+        The client's name.
+    priority : int, optional
+        1..10 (1 highest); by default the model's declared priority.
+
+    Returns
+    -------
+    ClientRecipe
+        The recipe. When the run is built it is refused (``ValueError``) if the scenario has
+        no goal or the robot binds no command to one of :data:`GOAL_ACTIONS`.
+
+    Examples
+    --------
+    >>> r = goal_directed(reach=0.3, step=30)
+    >>> r.name, r.args["reach"], r.args["step"], r.args["tolerance"]
+    ('goal-directed', 0.3, 30, 20.0)
     """
 
     def make(frame: Frame) -> ClientProcess:
@@ -481,11 +607,46 @@ def custom(name: str, process: ClientProcess, *, priority: int,
            decision_time: float | None = None) -> ClientRecipe:
     """A client of your own: ``process(ctx)`` is a generator that yields SimPy events.
 
+    Parameters
+    ----------
+    name : str
+        The client's name.
+    process : callable
+        ``process(ctx)``, a generator function: ``ctx`` is the client's
+        :class:`~des_robot.runtime.context.ClientContext` (``ctx.decide()``,
+        ``ctx.send(command, arg)``, ``ctx.env``, the logical sensors' readings).
+    priority : int
+        1..10 (1 highest).
+    kind : ClientKind, default ClientKind.GENERAL_CONTROLLER
+        Its kind in the paper's Figure 2.
+    decision_time : float, optional
+        Seconds it takes to decide; by default ``Timing.decision_time``.
+
+    Returns
+    -------
+    ClientRecipe
+        The recipe; it cannot be varied with :meth:`ClientRecipe.with_args`.
+
     Raises
     ------
     TypeError
         If ``name`` is not a string or ``process`` is not callable (refused here, in the
         scenario file, rather than when the run starts).
+
+    Examples
+    --------
+    >>> def forward_every_second(ctx):
+    ...     while True:
+    ...         yield ctx.decide()
+    ...         ctx.send(ctx.bound("forward"), 0)
+    ...         yield ctx.env.timeout(1.0)
+    >>> custom("pusher", forward_every_second, priority=8).priority
+    8
+    >>> custom("pusher", "forward", priority=8)
+    Traceback (most recent call last):
+    ...
+    TypeError: custom client 'pusher': process must be a generator function process(ctx), \
+got 'forward' (str)
     """
     if not isinstance(name, str) or not name:
         raise TypeError(f"custom client: name must be a non-empty string, got {name!r}")
