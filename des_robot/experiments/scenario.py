@@ -78,8 +78,47 @@ class Scenario:
         The run's seed.
     timing : mapping
         Overrides of :class:`~des_robot.runtime.params.Timing`.
+    description : str
+        One line for documentation.
+    stale : {"keep", "clear"}
+        What the server does with commands arriving during one of its decisions.
+    hold : {"motion", "reaction", "none"}
+        Whether a running motion's priority is held against lower ones: any motion's,
+        only a commanding sensor's, or none.
+    noise : sequence
+        Sonar noise models (:mod:`des_robot.geometry.sonar.noise`), seeded by the run.
     reports : sequence of callables
-        Scenario-specific outputs written after the run.
+        Scenario-specific outputs: ``f(prepared, out_dir) -> paths``, called after a run.
+    faults : FaultOptions, optional
+        The server's fault tolerance and the message faults
+        (:class:`~des_robot.runtime.faults.FaultOptions`); none: the paper's server.
+    supervisors : sequence of str
+        Names of the model's supervisors (``Model.supervisors``) the server enforces.
+    robots : sequence of Member
+        A fleet sharing the world, each robot with its own server, controller and clients;
+        none (the default): the one robot of ``model``, ``start`` and ``clients``.
+    source : pathlib.Path, optional
+        The scenario file; set by :func:`load_scenario` (relative paths are from its folder).
+
+    Raises
+    ------
+    DeclarationError
+        Listing every problem: a client that is not a recipe, two clients of one name, a
+        seed, horizon, timing, report or supervisor list of the wrong kind, a bad member.
+
+    Examples
+    --------
+    >>> from des_robot import Scenario, navigator, collision_avoidance
+    >>> sc = Scenario("hallway", model="../models/labmate.py", world="hallway",
+    ...               clients=[navigator(), collision_avoidance(mirror=True)], until=60)
+    >>> [c.name for c in sc.clients], sc.seed
+    (['navigator', 'collision-avoidance'], 0)
+    >>> Scenario("x", model="m.py", clients=[navigator(), navigator()], seed=-1)
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.DeclarationError: 2 invalid declaration in 'scenario x':
+      - two clients are named 'navigator' (clients[1])
+      - seed must be a whole number >= 0, got -1
     """
 
     name: str
@@ -258,11 +297,41 @@ def load_scenario(path: str | Path, params: Mapping[str, Any] | None = None, *,
     ``params`` does not set it, so that one seed draws whatever the function draws (a
     fleet's start poses) as well as the run's own randomness.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The scenario file.
+    params : mapping, optional
+        Keyword arguments of a scenario function (``des-robot run --param NAME=VALUE``).
+    seed : int, optional
+        The run's seed, passed to a scenario function that declares ``seed``.
+
+    Returns
+    -------
+    Scenario
+        The scenario, its ``source`` set to the file's resolved path.
+
     Raises
     ------
     ModelLoadError
         If the file cannot be loaded or defines no ``Scenario`` named ``scenario``, or a
         parameter is not declared or has a value of the wrong kind.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (folder / "sc.py").write_text(
+    ...     "from des_robot import Scenario, navigator\\n"
+    ...     "def scenario(until: float = 60.0):\\n"
+    ...     "    return Scenario('short', model='m.py', clients=[navigator()], until=until)\\n")
+    >>> load_scenario(folder / "sc.py", {"until": 5}).until
+    5.0
+    >>> load_scenario(folder / "sc.py", {"untl": 5})  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.ModelLoadError: .../sc.py: scenario() declares no parameter 'untl' (it \
+declares ['until'])
     """
     module = load_file(path)
     sc = getattr(module, "scenario", None)
