@@ -78,6 +78,27 @@ def prepare(sc: Scenario, *, world: str | None = None, seed: int | None = None,
     ``world``, ``seed``, ``timing`` and ``supervisors`` are as for
     :func:`~des_robot.experiments.resolve.resolve` (the command line's overrides).
 
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario, as :func:`~des_robot.experiments.scenario.load_scenario` returns it.
+    world : str, optional
+        A world name or file instead of the scenario's.
+    seed : int, optional
+        The run's seed instead of the scenario's.
+    trace : Trace, optional
+        Where the run's records go (:class:`~des_robot.trace.records.Trace`); by default
+        a trace kept in memory.
+    timing : mapping, optional
+        Overrides of :class:`~des_robot.runtime.params.Timing` on top of the scenario's.
+    supervisors : sequence of str, optional
+        Names of the model's supervisors to enforce instead of the scenario's own.
+
+    Returns
+    -------
+    Prepared
+        The resolved run and its simulation; run it with ``prepared.sim.run(until)``.
+
     Raises
     ------
     ModelLoadError

@@ -44,15 +44,42 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
                  params: Mapping[str, Any] | None = None, view: bool = False) -> RunResult:
     """Run a scenario file and write ``trace.jsonl``, ``server.log``, ``summary.json`` and plots.
 
-    Returns a :class:`RunResult`. The trace is streamed while the run goes, so a failing run keeps
-    every record up to the failure. ``progress(now, horizon)``, if given, is called as the
-    simulated clock advances (about every 5 simulated seconds). ``wall_limit`` and ``stall``
-    are wall-clock seconds for :meth:`~des_robot.runtime.system.Simulation.run`.
-    ``supervisors`` names the model's supervisors to enforce, instead of the scenario's own.
-    ``params`` sets a scenario function's declared parameters (Python values). A fleet
-    scenario (``robots=``) writes the fleet's outputs instead (docs/fleet.md). ``view``
-    also writes ``view.html``, the trace's replay page (docs/view.md), when the run ends at
-    its horizon or goal.
+    The trace is streamed while the run goes, so a failing run keeps every record up to the
+    failure. A fleet scenario (``robots=``) writes the fleet's outputs instead
+    (docs/fleet.md).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The scenario file.
+    out : str or pathlib.Path
+        The output folder, made if missing.
+    world : str, optional
+        A world name or file instead of the scenario's.
+    seed : int, optional
+        The run's seed instead of the scenario's.
+    until : float, optional
+        Simulated seconds instead of the scenario's ``until``.
+    progress : callable, optional
+        ``progress(now, horizon)``, called as the simulated clock advances (about every 5
+        simulated seconds).
+    plots : bool, default True
+        Whether to draw the trajectory and timeline plots.
+    wall_limit, stall : float, optional
+        Wall-clock seconds for :meth:`~des_robot.runtime.system.Simulation.run`: the most
+        the run may take, and the longest the simulated clock may stand still.
+    supervisors : sequence of str, optional
+        Names of the model's supervisors to enforce, instead of the scenario's own.
+    params : mapping, optional
+        A scenario function's declared parameters (Python values).
+    view : bool, default False
+        Also write ``view.html``, the trace's replay page (docs/view.md), when the run
+        ends at its horizon or goal.
+
+    Returns
+    -------
+    RunResult
+        The summary, the wall time, the extra report files and the output folder.
 
     Raises
     ------

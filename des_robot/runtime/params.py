@@ -19,7 +19,50 @@ class Timing:
     The paper gives the cone half-angle (11 degrees), the 24-transducer ring and the form
     t_m = 2 y_max / v_s; it gives no figures for latencies or speeds, so the defaults below
     are ours, chosen to be plausible for a LABMATE driven over a LAN, and documented in
-    ``docs/simulation.md``.
+    ``docs/simulation.md``. A scenario's ``timing`` overrides them by name.
+
+    Parameters
+    ----------
+    message_latency : float, default 0.005
+        Seconds a message takes on any channel.
+    server_window : float, default 0.02
+        Selection window (s): commands arriving within it of the first one compete.
+    server_latency : float, default 0.002
+        Seconds the server needs to select, after the window closes.
+    decision_time : float, default 0.05
+        t_d: default seconds a client takes to decide after reading its sensors.
+    v_s : float, default 343.0
+        Speed of sound (m/s), > 0.
+    n_groups : int, default 4
+        Groups the ring fires in, one after another; whole, > 0.
+    v_r : float, default 0.3
+        Robot linear speed (m/s), > 0.
+    w_r : float, default pi / 4
+        Robot angular speed (rad/s), > 0.
+    stop_time : float, default 0.3
+        Seconds to come to rest before a change of direction.
+    start_time : float, default 0.0
+        Seconds before a new motion starts moving.
+    navigator_period : float, default 1.0
+        Seconds between the simple navigator's commands, > 0.
+    processors : int, default 0
+        Processors the clients share for their decisions; 0: one each (no contention).
+
+    Raises
+    ------
+    ValueError
+        If a parameter is not a finite number >= 0, or one that must be positive (or
+        whole) is not.
+
+    Examples
+    --------
+    >>> t = Timing(v_r=0.5)
+    >>> t.v_r, round(t.t_m(10.7), 4)
+    (0.5, 0.0624)
+    >>> Timing(v_r=0)
+    Traceback (most recent call last):
+    ...
+    ValueError: timing parameters must be > 0 (and whole for counts): ['v_r']
     """
 
     message_latency: float = 0.005
@@ -70,6 +113,23 @@ class Timing:
         A run reads the robot's speed, turn rate, stop and start times, firing groups and
         speed of sound from the model; the defaults above stand only where a model declares
         no robot (or no ring).
+
+        Parameters
+        ----------
+        robot : Robot or None
+            The model's robot (:class:`~des_robot.core.robot.Robot`); ``None``: the defaults.
+        **changes
+            Parameters to set after the robot's figures, as for :meth:`with_`.
+
+        Returns
+        -------
+        Timing
+            The time constants of a run of the robot.
+
+        Raises
+        ------
+        ValueError
+            If a change names no parameter or gives an invalid value.
         """
         base = cls()
         if robot is not None and robot.drive is not None:
@@ -82,11 +142,47 @@ class Timing:
         return base.with_(**changes)
 
     def t_m(self, y_max: float) -> float:
-        """Time of one sonar firing, 2 y_max / v_s (paper Section 3.4)."""
+        """Time of one sonar firing, 2 y_max / v_s (paper Section 3.4).
+
+        Parameters
+        ----------
+        y_max : float
+            The longest measurable distance (m).
+
+        Returns
+        -------
+        float
+            Seconds one firing listens for its echo.
+        """
         return 2.0 * y_max / self.v_s
 
     def with_(self, **changes: Any) -> Timing:
-        """A copy with some parameters changed (validated)."""
+        """A copy with some parameters changed (validated).
+
+        Parameters
+        ----------
+        **changes
+            New values by parameter name.
+
+        Returns
+        -------
+        Timing
+            The copy.
+
+        Raises
+        ------
+        ValueError
+            If a name is not a parameter (the message lists them) or a value is invalid.
+
+        Examples
+        --------
+        >>> Timing().with_(decision_time=0.1).decision_time
+        0.1
+        >>> Timing().with_(latency=0.1)  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: unknown timing parameters ['latency']; must be among [...]
+        """
         unknown = sorted(set(changes) - {f.name for f in fields(self)})
         if unknown:
             raise ValueError(f"unknown timing parameters {unknown!r}; must be among "
