@@ -109,7 +109,25 @@ class FaultOptions:
                              f"{self.watchdog_events!r}")
 
     def channel(self, name: str) -> tuple[float, float]:
-        """``(loss, jitter)`` of the channel called ``name``."""
+        """``(loss, jitter)`` of the channel called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A channel's name.
+
+        Returns
+        -------
+        tuple of (float, float)
+            Its own loss probability and jitter (s) if ``channels`` names it, else the
+            options' ``loss`` and ``jitter``.
+
+        Examples
+        --------
+        >>> f = FaultOptions(loss=0.1, channels={"commands": (0.0, 0.01)})
+        >>> f.channel("commands"), f.channel("notices")
+        ((0.0, 0.01), (0.1, 0.0))
+        """
         pair = self.channels.get(name)
         return (self.loss, self.jitter) if pair is None else (float(pair[0]), float(pair[1]))
 

@@ -39,7 +39,20 @@ ClientProcess = Callable[[ClientContext], Generator[simpy.Event, Any, None]]
 
 @dataclass(frozen=True)
 class ClientDef:
-    """A client to start: its signature, its process function and its decision time."""
+    """A client to start: its signature, its process function and its decision time.
+
+    A scenario's recipes become these when the run is built; a study adds one with
+    :meth:`Simulation.add_client`.
+
+    Parameters
+    ----------
+    spec : ClientSpec
+        The client's name, kind and priority.
+    process : callable
+        ``process(ctx)``, a generator function yielding SimPy events.
+    decision_time : float, optional
+        Seconds the client takes to decide; by default ``Timing.decision_time``.
+    """
 
     spec: ClientSpec
     process: ClientProcess
@@ -138,7 +151,18 @@ class Simulation:
 
     # -- wiring --------------------------------------------------------------------------
     def add_client(self, cdef: ClientDef) -> None:
-        """Connect a client to the server and start its process."""
+        """Connect a client to the server and start its process.
+
+        Parameters
+        ----------
+        cdef : ClientDef
+            The client.
+
+        Raises
+        ------
+        ValueError
+            If a client of that name is already connected.
+        """
         spec = cdef.spec
         if spec.name in self.contexts:
             raise ValueError(f"two clients are named {spec.name!r}")
@@ -233,7 +257,13 @@ class Simulation:
 
     # -- running -------------------------------------------------------------------------
     def goal_reached(self, t: float) -> None:
-        """Record that the goal was reached and end the run."""
+        """Record that the goal was reached and end the run.
+
+        Parameters
+        ----------
+        t : float
+            The simulated time the goal was reached at.
+        """
         self.arbiter.goal(t)
 
     def run(self, until: float, *, progress: Callable[[float], None] | None = None,
@@ -241,8 +271,18 @@ class Simulation:
             stall: float | None = None) -> None:
         """Run to simulated time ``until`` (or the goal), calling ``progress(t)`` per chunk.
 
-        ``wall_limit`` and ``stall`` (wall-clock seconds) arm the wall-clock watch of
-        :func:`des_robot.runtime.watchdog.wall_clock` (main thread, POSIX only).
+        Parameters
+        ----------
+        until : float
+            The simulated horizon (s).
+        progress : callable, optional
+            ``progress(t)``, called after each chunk with the simulated time.
+        chunk : float, default 5.0
+            Simulated seconds between calls of ``progress``.
+        wall_limit, stall : float, optional
+            Wall-clock seconds that arm the watch of
+            :func:`des_robot.runtime.watchdog.wall_clock` (main thread, POSIX only): the
+            most the run may take, and the longest the simulated clock may stand still.
 
         Raises
         ------
