@@ -113,6 +113,20 @@ class Trace:
     flush_every : float
         Simulated seconds between flushes of the file (``math.inf``: only at ``end`` and
         :meth:`close`).
+
+    Raises
+    ------
+    ValueError
+        If ``flush_every`` is not > 0.
+
+    Examples
+    --------
+    >>> trace = Trace()
+    >>> trace.emit(0.1234567891, "command", name="GO")
+    {'t': 0.123456789, 'kind': 'command', 'name': 'GO'}
+    >>> _ = trace.emit(0.5, "command", name="STOP")
+    >>> [r["name"] for r in trace.of("command")], trace.counts
+    (['GO', 'STOP'], {'command': 2})
     """
 
     def __init__(self, path: str | Path | None = None, *, keep: bool = True,
@@ -149,7 +163,22 @@ class Trace:
         return r
 
     def emit(self, t: float, kind: str, **fields: Any) -> dict[str, Any]:
-        """Record one happening and return the record."""
+        """Record one happening and return the record.
+
+        Parameters
+        ----------
+        t : float
+            Simulated time (s).
+        kind : str
+            The record's kind (:mod:`des_robot.trace.kinds`).
+        **fields
+            The record's other fields; floats are rounded, other values made JSON-ready.
+
+        Returns
+        -------
+        dict
+            The record: ``t``, ``kind``, then ``fields`` in order.
+        """
         t = float(t)
         memo = self._memo
         r = memo.get(t, _MISS)
@@ -182,7 +211,14 @@ class Trace:
         return rec
 
     def flush(self, t: float | None = None) -> None:
-        """Write what is buffered to the file now (``t``: the simulated time it is done at)."""
+        """Write what is buffered to the file now (``t``: the simulated time it is done at).
+
+        Parameters
+        ----------
+        t : float, optional
+            The simulated time of the flush; the next automatic flush is ``flush_every``
+            after it. ``None`` leaves the schedule as it is.
+        """
         if self._fh is not None:
             self._fh.flush()
             if t is not None:
@@ -199,12 +235,30 @@ class Trace:
             getattr(self.emit, "__func__", None) is not Trace.emit
 
     def count(self, kind: str) -> None:
-        """Count a record of ``kind`` without making it (see :attr:`recording`)."""
+        """Count a record of ``kind`` without making it (see :attr:`recording`).
+
+        Parameters
+        ----------
+        kind : str
+            The record's kind.
+        """
         counts = self.counts
         counts[kind] = counts.get(kind, 0) + 1
 
     def write_raw(self, t: float, kind: str, key: str, values: list[float]) -> None:
-        """Record ``{t, kind, key: values}`` for values already rounded (the scan fast path)."""
+        """Record ``{t, kind, key: values}`` for values already rounded (the scan fast path).
+
+        Parameters
+        ----------
+        t : float
+            Simulated time (s).
+        kind : str
+            The record's kind.
+        key : str
+            The one field's name.
+        values : list of float
+            Its value, written as it is.
+        """
         rec = {"t": _clean(float(t)), "kind": kind, key: values}
         self.counts[kind] = self.counts.get(kind, 0) + 1
         if self.keep:
@@ -215,7 +269,18 @@ class Trace:
                 self.flush(float(t))
 
     def of(self, kind: str) -> list[dict[str, Any]]:
-        """The kept records of one kind."""
+        """The kept records of one kind.
+
+        Parameters
+        ----------
+        kind : str
+            The record's kind.
+
+        Returns
+        -------
+        list of dict
+            The records of that kind, in order (empty unless the trace keeps records).
+        """
         return [r for r in self.records if r["kind"] == kind]
 
     def close(self) -> None:
@@ -264,7 +329,28 @@ class RobotTrace(Trace):
 
 
 def read_trace(path: str | Path) -> Iterator[dict[str, Any]]:
-    """Read a ``trace.jsonl`` file record by record."""
+    """Read a ``trace.jsonl`` file record by record.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The JSON Lines file a :class:`Trace` wrote.
+
+    Yields
+    ------
+    dict
+        Each record, in file order (blank lines skipped).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "trace.jsonl"
+    >>> trace = Trace(path)
+    >>> _ = trace.emit(1.0, "end", state="IDLE")
+    >>> trace.close()
+    >>> list(read_trace(path))
+    [{'t': 1.0, 'kind': 'end', 'state': 'IDLE'}]
+    """
     with open(path, encoding="utf-8") as fh:
         for line in fh:
             if line.strip():
