@@ -80,6 +80,18 @@ def _finite(owner: str, **values: float) -> None:
 class Pose:
     """Position (m) and heading (rad, 0 = +x, counter-clockwise positive; not wrapped).
 
+    Parameters
+    ----------
+    x, y : float
+        Position in the world (m), finite.
+    heading : float, default 0.0
+        Heading (rad), finite; 0 along +x, counter-clockwise positive.
+
+    Raises
+    ------
+    ValueError
+        If a value is not finite.
+
     Examples
     --------
     >>> Pose(1.0, 2.0, math.pi / 2).heading_deg

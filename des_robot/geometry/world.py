@@ -131,7 +131,23 @@ class World:
         return (xmin, ymin, xmax, ymax)
 
     def obstacle(self, name: str) -> Obstacle:
-        """Return the obstacle called ``name``; ValueError listing the known names otherwise."""
+        """Return the obstacle called ``name``; ValueError listing the known names otherwise.
+
+        Parameters
+        ----------
+        name : str
+            An obstacle's name.
+
+        Returns
+        -------
+        Obstacle
+            The first obstacle of that name.
+
+        Raises
+        ------
+        ValueError
+            If the world has no obstacle of that name.
+        """
         for item in self.obstacles:
             if item.name == name:
                 return item
@@ -139,7 +155,23 @@ class World:
         raise ValueError(f"world {self.name!r} has no obstacle {name!r}; known: {known}")
 
     def pose(self, name: str) -> Pose:
-        """Return the named pose; ValueError listing the known pose names otherwise."""
+        """Return the named pose; ValueError listing the known pose names otherwise.
+
+        Parameters
+        ----------
+        name : str
+            A pose's name (``"start"``, ``"goal"``, ...).
+
+        Returns
+        -------
+        Pose
+            The pose.
+
+        Raises
+        ------
+        ValueError
+            If the world has no pose of that name.
+        """
         if name not in self.poses:
             raise ValueError(f"world {self.name!r} has no pose {name!r}; "
                              f"known: {sorted(self.poses)}")
@@ -153,6 +185,19 @@ class World:
         A geometry selects the segments it intersects, or, with ``distance > 0``, those within
         ``distance`` of it. A box ``(xmin, ymin, xmax, ymax)`` selects, from the STRtree alone,
         the segments whose bounding boxes meet it (a fast superset, used by the sonar).
+
+        Parameters
+        ----------
+        geometry : shapely geometry or (xmin, ymin, xmax, ymax)
+            What to search near.
+        distance : float, default 0.0
+            With a geometry: select the segments within this distance (m) instead of those
+            it intersects. Ignored for a box.
+
+        Returns
+        -------
+        numpy.ndarray of int
+            Sorted indices into :attr:`segments`.
 
         Examples
         --------
@@ -172,11 +217,32 @@ class World:
         return np.sort(found)
 
     def collides(self, polygon: BaseGeometry) -> bool:
-        """Return True if ``polygon`` touches an obstacle or a wall, or leaves the boundary."""
+        """Return True if ``polygon`` touches an obstacle or a wall, or leaves the boundary.
+
+        Parameters
+        ----------
+        polygon : shapely geometry
+            A footprint (or any geometry) in world coordinates.
+
+        Returns
+        -------
+        bool
+            Whether it is not properly inside free space.
+        """
         return not bool(shapely.contains_properly(self.free, polygon))
 
     def contains_free(self, geometry: Any) -> Any:
         """Return True where a geometry (or each of an array) lies in free space, untouching.
+
+        Parameters
+        ----------
+        geometry : shapely geometry or array_like of geometries
+            What to test.
+
+        Returns
+        -------
+        bool or numpy.ndarray of bool
+            One answer per geometry.
 
         Examples
         --------
@@ -188,6 +254,16 @@ class World:
 
     def clearance(self, polygon: BaseGeometry) -> float:
         """Return the smallest distance from ``polygon`` to any wall or obstacle (0 if it collides).
+
+        Parameters
+        ----------
+        polygon : shapely geometry
+            A footprint (or any geometry) in world coordinates.
+
+        Returns
+        -------
+        float
+            The distance (m).
 
         Examples
         --------
