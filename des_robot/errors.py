@@ -112,19 +112,64 @@ class _ProblemList(DesRobotError):
 
 
 class DeclarationError(_ProblemList, ValueError):
-    """A declaration that cannot be a model (undeclared names, two initial states, ...)."""
+    """A declaration that cannot be a model (undeclared names, two initial states, ...).
+
+    Also a ``ValueError``. Its message lists every problem, one a line; :meth:`one_line`
+    puts them on one line for the command line.
+
+    Parameters
+    ----------
+    problems : iterable of str
+        Every problem found, one readable sentence each (kept in ``problems``).
+    subject : str, optional
+        The name of the object the problems belong to (kept in ``subject``).
+
+    Examples
+    --------
+    >>> err = DeclarationError(["no initial state", "event 'go' is declared twice"],
+    ...                        subject="door")
+    >>> print(err)
+    2 invalid declaration in 'door':
+      - no initial state
+      - event 'go' is declared twice
+    >>> err.problems[0], err.subject
+    ('no initial state', 'door')
+    """
 
     heading = "invalid declaration"
 
 
 class InvalidModel(_ProblemList):
-    """A model that builds but breaks one or more validation rules."""
+    """A model that builds but breaks one or more validation rules.
+
+    Parameters
+    ----------
+    problems : iterable of str
+        Every problem found, one readable sentence each (kept in ``problems``).
+    subject : str, optional
+        The name of the object the problems belong to (kept in ``subject``).
+
+    Examples
+    --------
+    >>> InvalidModel(["[trap] States with no way out: ['B']"], subject="a").one_line()
+    "invalid model in 'a': [trap] States with no way out: ['B']"
+    """
 
     heading = "invalid model"
 
 
 class CheckFailed(DesRobotError, AssertionError):
-    """A declared property check failed; ``witness`` holds the counterexample path."""
+    """A declared property check failed; ``witness`` holds the counterexample path.
+
+    Also an ``AssertionError``, so that pytest reports it as a failed test.
+
+    Parameters
+    ----------
+    message : str
+        What failed and why.
+    witness : object, optional
+        The counterexample (kept in ``witness``).
+    """
 
     def __init__(self, message: str, *, witness: object = None) -> None:
         self.witness = witness
@@ -137,7 +182,15 @@ class ModelLoadError(DesRobotError):
 
 
 class SimulationError(DesRobotError):
-    """A simulation run could not go on; carries the simulated time ``t`` when known."""
+    """A simulation run could not go on; carries the simulated time ``t`` when known.
+
+    Parameters
+    ----------
+    message : str
+        What happened.
+    t : float, optional
+        The simulated time at which the run stopped (kept in ``t``).
+    """
 
     def __init__(self, message: str, *, t: float | None = None) -> None:
         self.t = t
@@ -146,7 +199,17 @@ class SimulationError(DesRobotError):
 
 
 class InvalidWorld(_ProblemList, ValueError):
-    """A world (file or objects) that breaks one or more rules; ``problems`` lists them all."""
+    """A world (file or objects) that breaks one or more rules; ``problems`` lists them all.
+
+    Also a ``ValueError``.
+
+    Parameters
+    ----------
+    problems : iterable of str
+        Every problem found, one readable sentence each (kept in ``problems``).
+    subject : str, optional
+        The name of the object the problems belong to (kept in ``subject``).
+    """
 
     heading = "invalid world"
 
@@ -193,8 +256,17 @@ class RunStopped(SimulationError):
 
     The public error a :class:`StopSignal` becomes when the run's driver has caught it.
 
-    ``reason`` is one of :data:`des_robot.runtime.watchdog.REASONS` (``"watchdog"``,
-    ``"stall"``, ``"wall-limit"``, ``"SIGINT"``, ``"SIGTERM"``).
+    Parameters
+    ----------
+    message : str
+        What happened, in one line.
+    reason : str
+        One of :data:`des_robot.runtime.watchdog.REASONS` (``"watchdog"``, ``"stall"``,
+        ``"wall-limit"``, ``"SIGINT"``, ``"SIGTERM"``).
+    client : str, optional
+        The client that kept the run where it was, when one is known.
+    t : float, optional
+        The simulated time at which the run stopped.
     """
 
     def __init__(self, message: str, *, reason: str, client: str | None = None,
