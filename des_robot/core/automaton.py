@@ -36,6 +36,12 @@ class State:
         Declared as having no way out on purpose, so the trap rule leaves it alone.
     data : Mapping
         Free-form attributes carried into the networkx graph.
+
+    Examples
+    --------
+    >>> s = State("IDLE", initial=True, marked=True)
+    >>> s.initial, s.fault
+    (True, False)
     """
 
     name: str
@@ -60,6 +66,11 @@ class Event:
         Whether the controller sees it happen.
     description : str
         One line for documentation and diagrams.
+
+    Examples
+    --------
+    >>> Event("BUMP", controllable=False, description="a bumper is pressed")
+    Event(name='BUMP', controllable=False, observable=True, description='a bumper is pressed')
     """
 
     name: str

@@ -41,6 +41,12 @@ class Arg:
         Value when the argument is omitted; ``None`` makes it required.
     meaning : str
         One line, e.g. ``"distance; 0 means until another command"``.
+
+    Examples
+    --------
+    >>> d = Arg("d", "in", minimum=0, default=0, meaning="distance; 0: until stopped")
+    >>> round(d.si_factor, 4)
+    0.0254
     """
 
     name: str

@@ -65,6 +65,13 @@ class Reaction:
     ------
     DeclarationError
         Naming every field that is not a name, or a side given without the other.
+
+    Examples
+    --------
+    >>> r = Reaction("table1", left="d_left", right="d_right",
+    ...              ahead={"FORWARD": "d_frwd", "BACKWARD": "d_bkwd"}, mirror=True)
+    >>> r.sides, r.ahead["FORWARD"]
+    (('d_left', 'd_right'), 'd_frwd')
     """
 
     table: str

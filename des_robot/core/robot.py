@@ -911,6 +911,11 @@ class Feed:
     interpretation : str, optional
         A band set of the model (T); by default the one named after the sensor, else the
         model's default.
+
+    Examples
+    --------
+    >>> Feed("LS-FRWD", interpretation="distance")
+    Feed(sensor='LS-FRWD', interpretation='distance')
     """
 
     sensor: str

@@ -36,7 +36,15 @@ PRIORITY_RANGE = range(1, 11)
 
 
 class ClientKind(Enum):
-    """The three kinds of client of the paper's Section 3.2."""
+    """The three kinds of client of the paper's Section 3.2.
+
+    Examples
+    --------
+    >>> ClientKind.COMMANDING_SENSOR.value
+    'commanding sensor'
+    >>> ClientKind("emergency exit") is ClientKind.EMERGENCY_EXIT
+    True
+    """
 
     COMMANDING_SENSOR = "commanding sensor"
     """Reaction control, usually collision avoidance."""
@@ -248,6 +256,26 @@ class ControllingSensor:
         Which intelligent sensor feeds each input column of ``table``.
     table : DecisionTable
         The reaction function F; its other columns (e.g. ``state``) come from the context.
+
+    Raises
+    ------
+    ValueError
+        If an input is not a column of ``table``, or its sensor yields a label outside the
+        column's domain.
+
+    Examples
+    --------
+    >>> from des_robot import NO_COMMAND
+    >>> t = Bands("d", [("close", 0.15, 0.9), ("far", 0.9, 10.7)], range=(0.15, 10.7))
+    >>> table = DecisionTable("avoid",
+    ...                       inputs={"state": ("GO",), "front": ("close", "far")},
+    ...                       rows=[(("GO", "close"), Command("STOP")),
+    ...                             (("GO", "far"), NO_COMMAND)])
+    >>> ca = ControllingSensor(ClientSpec("ca", ClientKind.COMMANDING_SENSOR, 3),
+    ...                        {"front": IntelligentSensor(LogicalSensor("LS", (0,)), t)},
+    ...                        table)
+    >>> ca.decide([0.5], {"state": "GO"}), ca.decide([3.0], {"state": "GO"})
+    (Command(name='STOP', arg=None, si=None), None)
     """
 
     client: ClientSpec
@@ -297,19 +325,5 @@ class ControllingSensor:
         -------
         Command or None
             What :meth:`DecisionTable.decide` answers for the context and the events.
-
-        Examples
-        --------
-        >>> from des_robot import NO_COMMAND
-        >>> t = Bands("d", [("close", 0.15, 0.9), ("far", 0.9, 10.7)], range=(0.15, 10.7))
-        >>> table = DecisionTable("avoid",
-        ...                       inputs={"state": ("GO",), "front": ("close", "far")},
-        ...                       rows=[(("GO", "close"), Command("STOP")),
-        ...                             (("GO", "far"), NO_COMMAND)])
-        >>> ca = ControllingSensor(ClientSpec("ca", ClientKind.GENERAL_CONTROLLER, 3),
-        ...                        {"front": IntelligentSensor(LogicalSensor("LS", (0,)), t)},
-        ...                        table)
-        >>> ca.decide([0.5], {"state": "GO"}), ca.decide([3.0], {"state": "GO"})
-        (Command(name='STOP', arg=None, si=None), None)
         """
         return self.table.decide({**context, **self.events(physical)}, rng=rng)

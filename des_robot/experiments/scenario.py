@@ -46,6 +46,14 @@ class Member:
         Its clients (default: the scenario's).
     goal : str or tuple, optional
         Its goal, for clients that need one (default: the scenario's).
+
+    Examples
+    --------
+    >>> from des_robot import Scenario, navigator
+    >>> sc = Scenario("pair", model="m.py", clients=[navigator()],
+    ...               robots=[Member("r1", start=(1.0, 1.0)), Member("r2", start=(3.0, 1.0, 180))])
+    >>> [m.name for m in sc.robots]
+    ['r1', 'r2']
     """
 
     name: str

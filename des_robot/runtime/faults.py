@@ -70,6 +70,18 @@ class FaultOptions:
         Seconds between re-broadcasts of the last broadcast state (a ``broadcast`` of the
         command ``STATE`` from ``server``), so that a client that missed a broadcast on a
         lossy link learns the state again. ``None``: only the paper's broadcasts.
+
+    Raises
+    ------
+    ValueError
+        If an option is out of range (a probability outside [0, 1], negative seconds, an
+        unknown policy).
+
+    Examples
+    --------
+    >>> f = FaultOptions(max_age=0.5, loss=0.05, on_client_error="isolate")
+    >>> f.message_faults, f.on_client_error
+    (True, 'isolate')
     """
 
     max_age: float | None = None
@@ -124,8 +136,8 @@ class FaultOptions:
 
         Examples
         --------
-        >>> f = FaultOptions(loss=0.1, channels={"commands": (0.0, 0.01)})
-        >>> f.channel("commands"), f.channel("notices")
+        >>> f = FaultOptions(loss=0.1, channels={"navigator->server": (0.0, 0.01)})
+        >>> f.channel("navigator->server"), f.channel("server->navigator")
         ((0.0, 0.01), (0.1, 0.0))
         """
         pair = self.channels.get(name)
