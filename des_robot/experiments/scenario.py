@@ -297,7 +297,7 @@ def declared_parameters(path: str | Path) -> dict[str, Any] | None:
 
 def load_scenario(path: str | Path, params: Mapping[str, Any] | None = None, *,
                   seed: int | None = None) -> Scenario:
-    """Load the ``scenario`` a file defines (a ``Scenario``, or a function returning one).
+    r"""Load the ``scenario`` a file defines (a ``Scenario``, or a function returning one).
 
     ``params`` are passed to a scenario function as keyword arguments, each checked against
     the type of the parameter's default (a float parameter takes an int too). ``seed`` (the
@@ -330,16 +330,17 @@ def load_scenario(path: str | Path, params: Mapping[str, Any] | None = None, *,
     >>> import pathlib, tempfile
     >>> folder = pathlib.Path(tempfile.mkdtemp())
     >>> _ = (folder / "sc.py").write_text(
-    ...     "from des_robot import Scenario, navigator\\n"
-    ...     "def scenario(until: float = 60.0):\\n"
-    ...     "    return Scenario('short', model='m.py', clients=[navigator()], until=until)\\n")
+    ...     "from des_robot import Scenario, navigator\n"
+    ...     "def scenario(until: float = 60.0):\n"
+    ...     "    return Scenario('short', model='m.py', clients=[navigator()], until=until)\n")
     >>> load_scenario(folder / "sc.py", {"until": 5}).until
     5.0
-    >>> load_scenario(folder / "sc.py", {"untl": 5})  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    des_robot.errors.ModelLoadError: .../sc.py: scenario() declares no parameter 'untl' (it \
-declares ['until'])
+    >>> from des_robot import ModelLoadError
+    >>> try:
+    ...     load_scenario(folder / "sc.py", {"untl": 5})
+    ... except ModelLoadError as exc:
+    ...     print(str(exc).split(": ", 1)[1])
+    scenario() declares no parameter 'untl' (it declares ['until'])
     """
     module = load_file(path)
     sc = getattr(module, "scenario", None)
