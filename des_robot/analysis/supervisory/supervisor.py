@@ -39,6 +39,33 @@ class Supervisor:
         The specification, over events of the plant.
     description : str
         One line: what the specification asks, in words.
+
+    Raises
+    ------
+    SupervisoryError
+        If the plant and the specification cannot be composed (an event controllable in
+        one and uncontrollable in the other, a specification event the plant lacks).
+
+    Examples
+    --------
+    A robot that must not back up after a bump until it has gone forward again:
+
+    >>> from des_robot import Automaton, Event
+    >>> bump = Event("bump", controllable=False)
+    >>> plant = Automaton(
+    ...     "robot", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}, "BWD": {}},
+    ...     events=["go", "back", "stop", bump],
+    ...     transitions=[("IDLE", "go", "FWD"), ("IDLE", "back", "BWD"), ("FWD", "stop", "IDLE"),
+    ...                  ("BWD", "stop", "IDLE"), ("FWD", "bump", "IDLE")])
+    >>> spec = Automaton(
+    ...     "no-back-after-bump",
+    ...     states={"OK": {"initial": True, "marked": True}, "BUMPED": {"marked": True}},
+    ...     events=["back", "go", bump],
+    ...     transitions=[("OK", "back", "OK"), ("OK", "go", "OK"), ("OK", "bump", "BUMPED"),
+    ...                  ("BUMPED", "bump", "BUMPED"), ("BUMPED", "go", "OK")])
+    >>> sup = Supervisor("no-back-after-bump", plant, spec)
+    >>> [c.run().passed for c in sup.checks()], sup.disabled("IDLE|BUMPED")
+    ([True, True, True, True], ['back'])
     """
 
     name: str
@@ -59,7 +86,18 @@ class Supervisor:
         return not bool((_c.accessible_mask(a) & a.marked).any())
 
     def disabled(self, state: str) -> list[str]:
-        """The plant's events the supervisor disables in ``state``, in alphabet order."""
+        """The plant's events the supervisor disables in ``state``, in alphabet order.
+
+        Parameters
+        ----------
+        state : str
+            A state of the supervisor (``"plant|spec"``, as :attr:`automaton` names them).
+
+        Returns
+        -------
+        list of str
+            The events enabled in the plant's state but not in the supervisor's.
+        """
         on = set(self.automaton.enabled(state))
         plant_state = state.split("|")[0]
         return [e for e in self.plant.enabled(plant_state) if e not in on]
@@ -100,6 +138,20 @@ class Tracker:
 
     Events outside its alphabet leave the state alone; an event of its alphabet that is not
     enabled is a violation (the state is then ``None``, and everything is allowed).
+
+    Parameters
+    ----------
+    automaton : Automaton
+        The automaton followed (a supervisor's :attr:`Supervisor.automaton`, a spec).
+
+    Examples
+    --------
+    >>> from des_robot import Automaton
+    >>> spec = Automaton("once", states={"A": {"initial": True}, "B": {"marked": True}},
+    ...                  events=["e"], transitions=[("A", "e", "B")])
+    >>> t = Tracker(spec)
+    >>> t.allows("e"), t.allows("e", times=2), t.observe("e"), t.observe("e"), t.state
+    (True, False, True, False, None)
     """
 
     def __init__(self, automaton: Automaton) -> None:
@@ -109,7 +161,21 @@ class Tracker:
         """The current state, or ``None`` once the run has left the automaton's language."""
 
     def allows(self, event: str, times: int = 1) -> bool:
-        """Whether ``event`` may happen now (``times`` times in a row)."""
+        """Whether ``event`` may happen now (``times`` times in a row).
+
+        Parameters
+        ----------
+        event : str
+            An event's name; one outside the alphabet is always allowed.
+        times : int, default 1
+            How many times in a row it must be allowed.
+
+        Returns
+        -------
+        bool
+            Whether the automaton can take it that often from its current state (always,
+            once the run has left its language).
+        """
         if self.state is None or event not in self.alphabet:
             return True
         state: str | None = self.state
@@ -118,7 +184,18 @@ class Tracker:
         return state is not None
 
     def observe(self, event: str) -> bool:
-        """Step on ``event``; return False if it left the language."""
+        """Step on ``event``; return False if it left the language.
+
+        Parameters
+        ----------
+        event : str
+            An event that happened; one outside the alphabet leaves the state alone.
+
+        Returns
+        -------
+        bool
+            False if this event was not enabled (the state becomes ``None``).
+        """
         if self.state is None or event not in self.alphabet:
             return True
         self.state = self.automaton.next_state(self.state, event)
