@@ -1,8 +1,9 @@
 """The public API's docstrings: every callable that takes parameters documents them (numpydoc).
 
 The public callables are what ``des_robot`` exports (its ``__all__``, and the ``__all__`` of
-every module it exports, such as :mod:`des_robot.analysis.checks`) and the public methods of
-the exported classes (names not starting with ``_``, defined in ``des_robot``, inherited ones
+every module it exports, such as :mod:`des_robot.analysis.checks`), what
+:mod:`des_robot.supervisory` exports (model files import ``Supervisor`` from it), and the
+public methods of the exported classes (names not starting with ``_``, defined in ``des_robot``, inherited ones
 included). A class's parameters are its constructor's, documented in the class docstring.
 Each one that takes parameters (beyond ``self``/``cls``) must have a numpydoc ``Parameters``
 section naming exactly the signature's parameters, so that the section cannot go stale.
@@ -19,6 +20,7 @@ from typing import Any
 import pytest
 
 import des_robot
+import des_robot.supervisory
 
 docscrape = pytest.importorskip("numpydoc.docscrape")
 
@@ -37,8 +39,9 @@ def _exports() -> Iterator[tuple[str, Any]]:
             else:
                 yield f"{module.__name__}.{name}", value
 
-    seen.add(des_robot.__name__)
-    yield from walk(des_robot)
+    for root in (des_robot, des_robot.supervisory):
+        seen.add(root.__name__)
+        yield from walk(root)
 
 
 def _ours(obj: Any) -> bool:
@@ -108,7 +111,8 @@ def test_the_collection_is_what_the_package_exports() -> None:
     # file uses, a scenario recipe, a check and a method are all in it
     for name in ("des_robot.Automaton", "des_robot.Robot", "des_robot.DecisionTable",
                  "des_robot.navigator", "des_robot.analysis.checks.leads_to",
-                 "des_robot.Automaton.step", "des_robot.Simulation.run"):
+                 "des_robot.Automaton.step", "des_robot.Simulation.run",
+                 "des_robot.supervisory.supcon", "des_robot.supervisory.Supervisor.disabled"):
         assert name in WITH_PARAMETERS, name
     assert len(WITH_PARAMETERS) > 100
 

@@ -74,6 +74,18 @@ def parallel(*automata: Automaton, name: str | None = None) -> ArrayAutomaton:
     A composed state is named ``"a|b|..."`` after its components' states and is marked when
     every component's is. Only the accessible part is built.
 
+    Parameters
+    ----------
+    *automata : Automaton
+        The components.
+    name : str, optional
+        The result's name; by default one made from the inputs'.
+
+    Returns
+    -------
+    ArrayAutomaton
+        The accessible part of the composition.
+
     Raises
     ------
     SupervisoryError
@@ -83,28 +95,86 @@ def parallel(*automata: Automaton, name: str | None = None) -> ArrayAutomaton:
 
 
 def product(*automata: Automaton, name: str | None = None) -> ArrayAutomaton:
-    """Product: only the events common to every alphabet occur, all synchronised."""
+    """Product: only the events common to every alphabet occur, all synchronised.
+
+    Parameters
+    ----------
+    *automata : Automaton
+        The components.
+    name : str, optional
+        The result's name; by default one made from the inputs'.
+
+    Returns
+    -------
+    ArrayAutomaton
+        The accessible part of the product.
+
+    Raises
+    ------
+    SupervisoryError
+        If two automata disagree on an event's controllability.
+    """
     return build(_c.compose([arrays_of(a) for a in automata], shared_only=True,
                             name=name).result)
 
 
 def accessible(a: Automaton) -> ArrayAutomaton:
-    """The part of ``a`` reachable from its initial state."""
+    """The part of ``a`` reachable from its initial state.
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+
+    Returns
+    -------
+    ArrayAutomaton
+    """
     return build(_c.accessible(arrays_of(a)))
 
 
 def coaccessible(a: Automaton) -> ArrayAutomaton:
-    """The part of ``a`` from which a marked state can be reached."""
+    """The part of ``a`` from which a marked state can be reached.
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+
+    Returns
+    -------
+    ArrayAutomaton
+    """
     return build(_c.coaccessible(arrays_of(a)))
 
 
 def trim(a: Automaton) -> ArrayAutomaton:
-    """The accessible and coaccessible part (the empty automaton when nothing is left)."""
+    """The accessible and coaccessible part (the empty automaton when nothing is left).
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+
+    Returns
+    -------
+    ArrayAutomaton
+    """
     return build(_c.trim(arrays_of(a)))
 
 
 def is_trim(a: Automaton) -> bool:
-    """Whether every state is accessible and coaccessible."""
+    """Whether every state is accessible and coaccessible.
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+
+    Returns
+    -------
+    bool
+    """
     arr = arrays_of(a)
     return bool((_c.accessible_mask(arr) & _c.coaccessible_mask(arr)).all())
 
@@ -114,12 +184,32 @@ def is_nonblocking(a: Automaton) -> Verdict:
 
     When not, the witness is a shortest string to a state from which no marked state is
     reachable.
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+
+    Returns
+    -------
+    Verdict
+        Truthy when it holds; else with the witness string.
     """
     return _c.nonblocking(arrays_of(a))
 
 
 def is_empty(a: Automaton) -> bool:
-    """Whether the marked language is empty (no accessible marked state)."""
+    """Whether the marked language is empty (no accessible marked state).
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+
+    Returns
+    -------
+    bool
+    """
     arr = arrays_of(a)
     return not bool((_c.accessible_mask(arr) & arr.marked).any())
 
@@ -131,6 +221,18 @@ def is_controllable(plant: Automaton, spec: Automaton) -> Verdict:
     uncontrollable event the plant allows and the spec does not. The spec may leave plant
     events out (they are unconstrained). The witness is the shortest such string; ``event``
     names the uncontrollable event.
+
+    Parameters
+    ----------
+    plant : Automaton
+        The plant.
+    spec : Automaton
+        The specification, over events of the plant.
+
+    Returns
+    -------
+    Verdict
+        Truthy when controllable; else the witness string and the uncontrollable ``event``.
 
     Raises
     ------
@@ -148,6 +250,20 @@ def supcon(plant: Automaton, spec: Automaton, *, name: str | None = None) -> Arr
     language the prefixes of that. When that language is empty, the result is one unmarked
     initial state with no transitions, and :func:`is_empty` says so.
 
+    Parameters
+    ----------
+    plant : Automaton
+        The plant; its uncontrollable events cannot be disabled.
+    spec : Automaton
+        The specification, over events of the plant.
+    name : str, optional
+        The result's name; by default one made from the inputs'.
+
+    Returns
+    -------
+    ArrayAutomaton
+        The supervisor; its states are ``"plant|spec"`` pairs.
+
     Raises
     ------
     SupervisoryError
@@ -158,12 +274,37 @@ def supcon(plant: Automaton, spec: Automaton, *, name: str | None = None) -> Arr
 
 def project(a: Automaton, events: Iterable[str], *, name: str | None = None
             ) -> ArrayAutomaton:
-    """Natural projection onto ``events``, determinised (subset construction)."""
+    """Natural projection onto ``events``, determinised (subset construction).
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+    events : iterable of str
+        The events kept; the others are erased.
+    name : str, optional
+        The result's name; by default one made from the inputs'.
+
+    Returns
+    -------
+    ArrayAutomaton
+        A deterministic automaton over ``events``.
+    """
     return build(projection(arrays_of(a), events, name=name))
 
 
 def deterministic(a: Automaton) -> ArrayAutomaton:
-    """An equivalent deterministic automaton (accessible subsets of states)."""
+    """An equivalent deterministic automaton (accessible subsets of states).
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+
+    Returns
+    -------
+    ArrayAutomaton
+    """
     return build(determinise(arrays_of(a)))
 
 
@@ -172,6 +313,15 @@ def minimize(a: Automaton) -> ArrayAutomaton:
 
     Hopcroft's partition refinement on the accessible, determinised input; for a trim
     deterministic input the state count is the minimal one (as libFAUDES ``StateMin``).
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+
+    Returns
+    -------
+    ArrayAutomaton
     """
     return build(minimal(arrays_of(a)))
 
@@ -180,12 +330,37 @@ def language_included(a: Automaton, b: Automaton, *, closed: bool = False) -> Ve
     """Whether the marked (``closed``: closed) language of ``a`` is included in ``b``'s.
 
     When not, the witness is a shortest string in ``a``'s language and not in ``b``'s.
+
+    Parameters
+    ----------
+    a, b : Automaton
+        The automata compared.
+    closed : bool, default False
+        Compare the closed languages instead of the marked ones.
+
+    Returns
+    -------
+    Verdict
+        Truthy when it holds; else with the witness string.
     """
     return included(arrays_of(a), arrays_of(b), closed=closed)
 
 
 def language_equal(a: Automaton, b: Automaton, *, closed: bool = False) -> Verdict:
-    """Whether ``a`` and ``b`` have the same marked (``closed``: closed) language."""
+    """Whether ``a`` and ``b`` have the same marked (``closed``: closed) language.
+
+    Parameters
+    ----------
+    a, b : Automaton
+        The automata compared.
+    closed : bool, default False
+        Compare the closed languages instead of the marked ones.
+
+    Returns
+    -------
+    Verdict
+        Truthy when equal; else a shortest string in one language and not the other.
+    """
     one = language_included(a, b, closed=closed)
     return one if not one else language_included(b, a, closed=closed)
 
@@ -195,6 +370,35 @@ def rename(a: Automaton, events: Callable[[str], str], *, states: Callable[[str]
     """A copy of ``a`` with every event (and optionally state) renamed by a function.
 
     Used to make copies of one plant, e.g. ``rename(labmate, lambda e: f"{e}.1")``.
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+    events : callable
+        ``events(name) -> new name``, for every event.
+    states : callable, optional
+        ``states(name) -> new name``, for every state; by default states keep their names.
+    name : str, optional
+        The result's name; by default ``a``'s.
+
+    Returns
+    -------
+    ArrayAutomaton
+        The renamed copy (controllability and observability kept).
+
+    Raises
+    ------
+    SupervisoryError
+        If the renaming merges two events.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton
+    >>> a = Automaton("a", states={"A": {"initial": True, "marked": True}}, events=["e"],
+    ...               transitions=[("A", "e", "A")])
+    >>> list(rename(a, lambda e: f"{e}.1").events)
+    ['e.1']
     """
     arr = arrays_of(a)
     evs = [Event(events(e.name), e.controllable, e.observable, e.description)
@@ -209,7 +413,20 @@ def rename(a: Automaton, events: Callable[[str], str], *, states: Callable[[str]
 
 
 def to_gen(a: Automaton, path: str | Path | None = None) -> str:
-    """The libFAUDES ``.gen`` text of ``a`` (written to ``path`` if given)."""
+    """The libFAUDES ``.gen`` text of ``a`` (written to ``path`` if given).
+
+    Parameters
+    ----------
+    a : Automaton
+        The automaton (an :class:`Automaton` or an :class:`ArrayAutomaton`).
+    path : str or pathlib.Path, optional
+        A file to write the text to (UTF-8).
+
+    Returns
+    -------
+    str
+        The ``.gen`` text; :func:`from_gen` reads it back.
+    """
     text = write_gen(arrays_of(a))
     if path is not None:
         Path(path).write_text(text, encoding="utf-8")
@@ -219,10 +436,29 @@ def to_gen(a: Automaton, path: str | Path | None = None) -> str:
 def from_gen(source: str | Path) -> ArrayAutomaton:
     """Read a libFAUDES ``.gen`` file (a path) or text (a string holding ``<Generator``).
 
+    Parameters
+    ----------
+    source : str or pathlib.Path
+        A path, or the text itself.
+
+    Returns
+    -------
+    ArrayAutomaton
+        The automaton.
+
     Raises
     ------
     GenFormatError
         With the file and line of what cannot be read.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton
+    >>> a = Automaton("a", states={"A": {"initial": True, "marked": True}, "B": {}},
+    ...               events=["e"], transitions=[("A", "e", "B"), ("B", "e", "A")])
+    >>> b = from_gen(to_gen(a))
+    >>> sorted(b.states), bool(language_equal(a, b))
+    (['A', 'B'], True)
     """
     if isinstance(source, str) and "<Generator" in source:
         return build(parse_gen(source))

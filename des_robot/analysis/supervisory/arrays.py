@@ -269,6 +269,13 @@ class ArrayAutomaton(Automaton):
 
     It behaves as any automaton (``states``, ``transitions()``, ``step``, ``graph``,
     ``validate()``), but builds its name tables and networkx graph on first use.
+
+    Parameters
+    ----------
+    arrays : Arrays
+        The automaton's integer arrays.
+    description : str
+        One line for documentation.
     """
 
     derived = True

@@ -50,6 +50,17 @@ class Verdict:
     Truthy when the property holds. ``witness`` is the shortest string of events that shows
     the failure; ``event`` the event that completes it, when there is one (the
     uncontrollable event a specification disables); ``reason`` one sentence.
+
+    Parameters
+    ----------
+    holds : bool
+        Whether the property holds.
+    witness : tuple of str, optional
+        The shortest string of events that shows a failure.
+    event : str, optional
+        The event that completes the witness, when there is one.
+    reason : str
+        One sentence saying why it fails (empty when it holds).
     """
 
     holds: bool

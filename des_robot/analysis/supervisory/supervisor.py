@@ -204,7 +204,21 @@ class Tracker:
 
 @dataclass(frozen=True)
 class Violation:
-    """The first event of a string that leaves a specification's language."""
+    """The first event of a string that leaves a specification's language.
+
+    :func:`monitor` returns one.
+
+    Parameters
+    ----------
+    index : int
+        Position of the event in the string (0-based).
+    event : str
+        The event.
+    state : str
+        The specification's state in which it is not enabled.
+    prefix : tuple of str
+        The string before it (over the specification's alphabet).
+    """
 
     index: int
     """Position of the event in the string (0-based)."""
@@ -217,7 +231,34 @@ class Violation:
 
 
 def monitor(spec: Automaton, events: Iterable[str]) -> Violation | None:
-    """Run ``spec`` over ``events`` (others ignored); the first violation, or ``None``."""
+    """Run ``spec`` over ``events`` (others ignored); the first violation, or ``None``.
+
+    Parameters
+    ----------
+    spec : Automaton
+        The specification.
+    events : iterable of str
+        A string of events (a run's, say); those outside ``spec``'s alphabet are skipped.
+
+    Returns
+    -------
+    Violation or None
+        The first event ``spec`` does not enable, ``None`` when the string stays in its
+        language.
+
+    Raises
+    ------
+    SupervisoryError
+        If ``spec`` has no events.
+
+    Examples
+    --------
+    >>> from des_robot import Automaton
+    >>> once = Automaton("once", states={"A": {"initial": True}, "B": {"marked": True}},
+    ...                  events=["e"], transitions=[("A", "e", "B")])
+    >>> monitor(once, ["x", "e", "x", "e"])
+    Violation(index=3, event='e', state='B', prefix=('e',))
+    """
     if not spec.events:
         raise SupervisoryError(f"specification {spec.name!r} has no events")
     t = Tracker(spec)
