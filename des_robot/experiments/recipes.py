@@ -507,8 +507,8 @@ def navigator(*, period: float | None = None, name: str = "navigator",
     Returns
     -------
     ClientRecipe
-        The recipe, for a scenario's ``clients``. When the run is built it is refused
-        (``ValueError``) if the robot binds no command to ``forward`` and none is given, or
+        The recipe, for a scenario's ``clients``. Building the run refuses it, naming the
+        client, if the robot binds no command to ``forward`` and none is given, or
         ``command`` is not a command of the model.
 
     Examples
@@ -568,8 +568,8 @@ def goal_directed(*, reach: float = 0.5, period: float = GOAL_PERIOD,
     Returns
     -------
     ClientRecipe
-        The recipe. When the run is built it is refused (``ValueError``) if the scenario has
-        no goal or the robot binds no command to one of :data:`GOAL_ACTIONS`.
+        The recipe. Building the run refuses it, naming the client, if the scenario has no
+        goal or the robot binds no command to one of :data:`GOAL_ACTIONS`.
 
     Examples
     --------
