@@ -3,8 +3,9 @@
 The public callables are what ``des_robot`` exports (its ``__all__``, and the ``__all__`` of
 every module it exports, such as :mod:`des_robot.analysis.checks`), what
 :mod:`des_robot.supervisory` exports (model files import ``Supervisor`` from it), and the
-public methods of the exported classes (names not starting with ``_``, defined in ``des_robot``, inherited ones
-included). A class's parameters are its constructor's, documented in the class docstring.
+public methods of the exported classes (names not starting with ``_``, defined in
+``des_robot``, inherited ones included). A class's parameters are its constructor's,
+documented in the class docstring; an enumeration's constructor is the standard library's.
 Each one that takes parameters (beyond ``self``/``cls``) must have a numpydoc ``Parameters``
 section naming exactly the signature's parameters, so that the section cannot go stale.
 """
