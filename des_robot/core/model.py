@@ -114,6 +114,31 @@ class Model:
     supervisors : mapping name -> Supervisor
         Supervisors on this robot (:class:`des_robot.supervisory.Supervisor`): ``check``
         runs their checks, the runtime can enforce them.
+
+    Raises
+    ------
+    DeclarationError
+        Listing every problem found across the parts: a command missing from the
+        automaton's alphabet, a table output that is not a command, a binding, wiring or
+        reaction naming what the model lacks, a sensor index outside the ring.
+
+    Examples
+    --------
+    >>> from des_robot import (Automaton, ClientKind, ClientSpec, CommandSet, CommandSpec,
+    ...                        Model)
+    >>> cmds = CommandSet([CommandSpec("GO"), CommandSpec("STOP")])
+    >>> aut = Automaton("cart", states={"IDLE": {"initial": True, "marked": True}, "FWD": {}},
+    ...                 events=cmds.events(),
+    ...                 transitions=[("IDLE", "GO", "FWD"), ("FWD", "STOP", "IDLE")])
+    >>> nav = ClientSpec("navigator", ClientKind.GENERAL_CONTROLLER, 9)
+    >>> cart = Model("cart", aut, cmds, clients={"navigator": nav})
+    >>> cart.rest_state, [r.passed for r in cart.run_checks()]
+    ('IDLE', [True])
+    >>> Model("cart", cart.automaton, CommandSet([CommandSpec("GO"), CommandSpec("JUMP")]))
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.DeclarationError: invalid declaration in 'cart': commands missing from \
+the automaton's alphabet: ['JUMP']
     """
 
     name: str
@@ -321,6 +346,16 @@ class Model:
 
         Its own (:meth:`sensor_interpretations`), else the model's default (the first
         interpretation not named after a logical sensor); ``None`` if there is neither.
+
+        Parameters
+        ----------
+        sensor : str
+            A logical sensor's name.
+
+        Returns
+        -------
+        Bands or None
+            The interpretation T its readings are classified by.
         """
         interp = self.sensor_interpretations()
         if sensor in interp and sensor in self.sensors:
@@ -328,7 +363,19 @@ class Model:
         return next((b for k, b in interp.items() if k not in self.sensors), None)
 
     def bands_for(self, feed: Feed | str) -> Bands | None:
-        """The interpretation that reads ``feed``: its own, the sensor's, else the default."""
+        """The interpretation that reads ``feed``: its own, the sensor's, else the default.
+
+        Parameters
+        ----------
+        feed : Feed or str
+            A table input's feed, or a logical sensor's name (a feed of its own T).
+
+        Returns
+        -------
+        Bands or None
+            The feed's named interpretation, else the one named after its sensor, else the
+            model's default (the first not named after a logical sensor); ``None`` if none.
+        """
         if isinstance(feed, str):
             feed = Feed(feed)
         interp = self.interpretations
@@ -339,7 +386,18 @@ class Model:
         return next((b for k, b in interp.items() if k not in self.sensors), None)
 
     def inputs_of(self, table: str) -> dict[str, str]:
-        """Table input -> logical sensor, as the model wires ``table`` (empty if it does not)."""
+        """Table input -> logical sensor, as the model wires ``table`` (empty if it does not).
+
+        Parameters
+        ----------
+        table : str
+            A decision table's name.
+
+        Returns
+        -------
+        dict of str to str
+            Each wired input's logical sensor.
+        """
         return {col: f.sensor for col, f in self.wiring.get(table, {}).items()
                 if isinstance(f, Feed)}
 

@@ -70,6 +70,18 @@ class FaultOptions:
         Seconds between re-broadcasts of the last broadcast state (a ``broadcast`` of the
         command ``STATE`` from ``server``), so that a client that missed a broadcast on a
         lossy link learns the state again. ``None``: only the paper's broadcasts.
+
+    Raises
+    ------
+    ValueError
+        If an option is out of range (a probability outside [0, 1], negative seconds, an
+        unknown policy).
+
+    Examples
+    --------
+    >>> f = FaultOptions(max_age=0.5, loss=0.05, on_client_error="isolate")
+    >>> f.message_faults, f.on_client_error
+    (True, 'isolate')
     """
 
     max_age: float | None = None
@@ -109,7 +121,25 @@ class FaultOptions:
                              f"{self.watchdog_events!r}")
 
     def channel(self, name: str) -> tuple[float, float]:
-        """``(loss, jitter)`` of the channel called ``name``."""
+        """``(loss, jitter)`` of the channel called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A channel's name.
+
+        Returns
+        -------
+        tuple of (float, float)
+            Its own loss probability and jitter (s) if ``channels`` names it, else the
+            options' ``loss`` and ``jitter``.
+
+        Examples
+        --------
+        >>> f = FaultOptions(loss=0.1, channels={"navigator->server": (0.0, 0.01)})
+        >>> f.channel("navigator->server"), f.channel("server->navigator")
+        ((0.0, 0.01), (0.1, 0.0))
+        """
         pair = self.channels.get(name)
         return (self.loss, self.jitter) if pair is None else (float(pair[0]), float(pair[1]))
 
