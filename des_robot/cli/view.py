@@ -22,14 +22,12 @@ def _model_file(name: str, trace: Path) -> Path | None:
 
 
 def _cmd_view(args: argparse.Namespace) -> int:
-    from des_robot.core.loader import load_model
+    from des_robot.core.loader import load_model, regular_file
     from des_robot.errors import DesRobotError
     from des_robot.geometry.world_io import load_world
     from des_robot.trace.view import write_view
 
-    trace = Path(args.trace)
-    if not trace.is_file():
-        return error(f"{trace}: no such trace file")
+    trace = regular_file(args.trace, "trace file")
     try:
         from des_robot.trace.records import read_trace
 

@@ -1,21 +1,192 @@
-"""Loading model and scenario files by path, with clear errors instead of tracebacks."""
+"""Loading model and scenario files by path, with clear errors instead of tracebacks.
+
+Every user file des-robot reads (a model, a scenario, a world, a specification, a trace) is
+first passed to :func:`regular_file`, which refuses what is not a regular file (a FIFO would
+block the read for ever, a device would be read for ever). Importing a model or scenario
+file runs the user's code; :func:`load_watch` stops it, naming the file and line where it
+is, when it has not returned after :data:`LOAD_LIMIT` seconds (``DES_ROBOT_LOAD_LIMIT``).
+"""
 
 from __future__ import annotations
 
 import importlib.util
 import itertools
+import math
+import os
+import signal
+import stat
 import sys
+import threading
 import traceback
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
-from types import ModuleType
+from types import FrameType, ModuleType
 
 from des_robot.core.check import Check, valid
 from des_robot.core.model import Model, collect
 from des_robot.errors import DesRobotError, ModelLoadError, StopSignal, one_line
 
-__all__ = ["checks_in", "load_checks", "load_file", "load_model"]
+__all__ = ["LOAD_LIMIT", "LOAD_LIMIT_ENV", "checks_in", "load_checks", "load_file",
+           "load_limit", "load_model", "load_watch", "regular_file"]
 
 _COUNTER = itertools.count()
+
+LOAD_LIMIT = 60.0
+"""Wall-clock seconds that importing a model or scenario file (or calling its scenario
+function) may take before :func:`load_watch` stops it."""
+
+LOAD_LIMIT_ENV = "DES_ROBOT_LOAD_LIMIT"
+"""Environment variable that sets the load limit in seconds (``0`` or ``off``: no watch)."""
+
+_RETRY = 1.0
+"""Seconds between two further stops of a load whose code swallowed the first one."""
+
+_KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"),
+          (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+          (stat.S_ISSOCK, "a socket"))
+
+
+def regular_file(path: str | Path, what: str = "file", *,
+                 error: type[Exception] = ModelLoadError) -> Path:
+    """``path`` as a :class:`~pathlib.Path`, once it is known to name a regular file.
+
+    The one check every reader of a user's file makes before opening it: a FIFO would
+    block the reading for ever and a device (``/dev/zero``) would be read for ever.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (a symbolic link to a regular file is one).
+    what : str
+        What the file should be, for the message (``"trace file"``).
+    error : exception class
+        What to raise (the caller's own error class, so its callers catch what they did).
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    ModelLoadError
+        (or ``error``) naming the path: no such file, a folder, a FIFO, a device, a socket.
+
+    Examples
+    --------
+    >>> regular_file("models/labmate.py").name
+    'labmate.py'
+    >>> regular_file("/dev/null", "trace file")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    des_robot.errors.ModelLoadError: /dev/null: a character device, not a trace file ...
+    """
+    p = Path(path)
+    try:
+        mode = p.stat().st_mode
+    except FileNotFoundError:
+        raise error(f"{p}: no such {what}") from None
+    except OSError as exc:
+        raise error(f"{p}: cannot be read: {exc.strerror or exc}") from None
+    if stat.S_ISREG(mode):
+        return p
+    kind = next((name for test, name in _KINDS if test(mode)), "not a regular file")
+    raise error(f"{p}: {kind}, not a {what} (des-robot reads regular files only)")
+
+
+def load_limit() -> float | None:
+    """The load limit in seconds: :data:`LOAD_LIMIT`, or what ``DES_ROBOT_LOAD_LIMIT`` says.
+
+    ``None`` when the variable is ``0`` or ``off`` (no watch).
+
+    Raises
+    ------
+    ModelLoadError
+        If the variable is set to something else than a positive number, 0 or off.
+    """
+    text = os.environ.get(LOAD_LIMIT_ENV, "").strip()
+    if not text:
+        return LOAD_LIMIT
+    if text.lower() in ("0", "off"):
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (value > 0 and math.isfinite(value)):
+        raise ModelLoadError(f"{LOAD_LIMIT_ENV}={text!r} must be a number of seconds > 0, "
+                             f"or 0 or off (no load watch)")
+    return value
+
+
+class _LoadStuck(BaseException):
+    """Raised by the load watch's handler (so that the user's ``except Exception`` passes it)."""
+
+
+def _where(frame: FrameType | None, path: Path) -> str:
+    """``file:line`` of ``path``'s last frame on the stack that ends at ``frame``.
+
+    The innermost user frame is added when it is in another file (a module the file imports).
+    """
+    stack = traceback.extract_stack(frame) if frame is not None else []
+    resolved = path.resolve()
+    mine = [f for f in stack if Path(f.filename).resolve() == resolved]
+    here = f"{path}:{mine[-1].lineno}" if mine else f"{path}:?"
+    package = Path(__file__).resolve().parent.parent
+    libs = {Path(d).resolve() for d in (sys.prefix, sys.base_prefix, sys.exec_prefix)}
+    user = [f for f in stack if not f.filename.startswith("<")
+            and not any(d in Path(f.filename).resolve().parents for d in (package, *libs))]
+    if user and Path(user[-1].filename).resolve() != resolved:
+        return f"{here} (in {user[-1].filename}:{user[-1].lineno})"
+    return here
+
+
+@contextmanager
+def load_watch(path: str | Path, what: str = "loading") -> Iterator[None]:
+    """Stop the block, naming ``path``'s line it is at, once it has run :func:`load_limit` s.
+
+    The block runs a user's file (its import, its scenario function); one that loops for
+    ever would hang ``check``, ``render``, ``run`` with nothing said. When the limit is
+    reached, the code is interrupted where it is (a ``SIGALRM`` handler, which Python runs
+    in the main thread between two bytecodes, gets that frame) and :class:`ModelLoadError`
+    is raised: ``"{path}:{line}: still {what} after 60 s ..."``. Code that swallows the
+    stop is stopped again every second.
+
+    The watch is armed only in the main thread of a POSIX process, and only when nothing
+    else uses ``SIGALRM`` (no handler of another's, no timer pending: a run's or a live
+    client's watch, or an enclosing load's, covers the block then); elsewhere (worker
+    threads, Windows) the block runs unwatched. It is disarmed, and the previous handler
+    put back, before the block's exit goes on.
+
+    Raises
+    ------
+    ModelLoadError
+        When the limit is reached, or ``DES_ROBOT_LOAD_LIMIT`` is not a number.
+    """
+    limit = load_limit()
+    if (limit is None or threading.current_thread() is not threading.main_thread()
+            or not hasattr(signal, "setitimer")
+            or signal.getsignal(signal.SIGALRM) is not signal.SIG_DFL
+            or signal.getitimer(signal.ITIMER_REAL)[0] > 0):
+        yield
+        return
+    p = Path(path)
+
+    def stuck(_signum: int, frame: FrameType | None) -> None:
+        raise _LoadStuck(f"{_where(frame, p)}: still {what} after {limit:g} s (stopped by "
+                         f"the load watch; {LOAD_LIMIT_ENV}=SECONDS sets the limit, 0 "
+                         f"turns it off)")
+
+    previous = signal.signal(signal.SIGALRM, stuck)
+    signal.setitimer(signal.ITIMER_REAL, limit, _RETRY)
+    try:
+        yield
+    except _LoadStuck as exc:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        raise ModelLoadError(str(exc)) from None
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 def load_file(path: str | Path) -> ModuleType:
@@ -24,14 +195,14 @@ def load_file(path: str | Path) -> ModuleType:
     Raises
     ------
     ModelLoadError
-        If the file is missing, is not Python, has a syntax error or raises on import
-        (the message names the file and line).
+        If the file is missing, is not a regular file (:func:`regular_file`), is not
+        Python, has a syntax error, raises on import or is still importing after the load
+        limit (:func:`load_watch`); the message names the file and line.
     """
     p = Path(path)
-    if not p.exists():
-        raise ModelLoadError(f"{p}: no such file")
-    if p.is_dir() or p.suffix != ".py":
+    if p.is_dir() or (p.exists() and p.suffix != ".py"):
         raise ModelLoadError(f"{p}: not a Python model file (expected a .py file)")
+    regular_file(p)
     try:
         with p.open("rb") as f:
             f.read(1)
@@ -43,14 +214,15 @@ def load_file(path: str | Path) -> ModuleType:
         raise ModelLoadError(f"{p}: cannot be imported")
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
-    try:
-        spec.loader.exec_module(module)
-    except (KeyboardInterrupt, StopSignal):  # Ctrl-C, or a signal that stops a run
-        sys.modules.pop(name, None)
-        raise
-    except BaseException as exc:
-        sys.modules.pop(name, None)
-        raise ModelLoadError(_import_failure(exc, p)) from None
+    with load_watch(p):
+        try:
+            spec.loader.exec_module(module)
+        except (KeyboardInterrupt, StopSignal, _LoadStuck):  # Ctrl-C, a stop, the watch
+            sys.modules.pop(name, None)
+            raise
+        except BaseException as exc:
+            sys.modules.pop(name, None)
+            raise ModelLoadError(_import_failure(exc, p)) from None
     return module
 
 

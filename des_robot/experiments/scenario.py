@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from des_robot.core.loader import load_file
+from des_robot.core.loader import load_file, load_watch
 from des_robot.errors import DeclarationError, DesRobotError, ModelLoadError, one_line
 from des_robot.experiments.recipes import ClientRecipe
 from des_robot.geometry import Body, Pose, World, footprint, load_world
@@ -277,12 +277,13 @@ def load_scenario(path: str | Path, params: Mapping[str, Any] | None = None, *,
                 raise ModelLoadError(f"{path}: scenario() declares no parameter {name!r} (it "
                                      f"declares {sorted(declared)!r})")
             args[name] = _checked(path, name, value, declared[name])
-        try:
-            sc = sc(**args)
-        except (DesRobotError, ValueError, TypeError) as exc:
-            text = one_line(exc)
-            call = ", ".join(f"{k}={v!r}" for k, v in args.items())
-            raise ModelLoadError(f"{path}: scenario({call}): {text}") from None
+        with load_watch(path, "running scenario()"):  # a draw that never ends, say
+            try:
+                sc = sc(**args)
+            except (DesRobotError, ValueError, TypeError) as exc:
+                text = one_line(exc)
+                call = ", ".join(f"{k}={v!r}" for k, v in args.items())
+                raise ModelLoadError(f"{path}: scenario({call}): {text}") from None
     elif params:
         raise ModelLoadError(f"{path}: its scenario is a Scenario, not a function of "
                              f"parameters (given {sorted(params)!r})")

@@ -42,6 +42,7 @@ from typing import Any
 
 from shapely import Polygon
 
+from des_robot.core.loader import regular_file
 from des_robot.errors import one_of
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import InvalidWorld, Obstacle, World, _check_geometry
@@ -329,8 +330,9 @@ def load_world(
     text = str(name_or_path)
     if text.endswith(".json") or "/" in text or "\\" in text:
         path = Path(name_or_path)
-        if not path.is_file():
+        if not path.exists():
             raise ValueError(f"world file {text!r} does not exist")
+        regular_file(path, "world file", error=ValueError)  # a FIFO would block the read
     else:
         dirs = world_dirs(search_path, scenario=scenario)
         found = [d / f"{text}.json" for d, _ in dirs if (d / f"{text}.json").is_file()]

@@ -38,6 +38,7 @@ from des_robot.analysis.supervisory.languages import included, minimal
 from des_robot.analysis.supervisory.subsets import determinise, projection
 from des_robot.analysis.supervisory.supervisor import Supervisor, Tracker, Violation, monitor
 from des_robot.core.automaton import Automaton, Event
+from des_robot.core.loader import regular_file
 from des_robot.errors import GenFormatError, SupervisoryError
 
 __all__ = [
@@ -226,11 +227,9 @@ def from_gen(source: str | Path) -> ArrayAutomaton:
     """
     if isinstance(source, str) and "<Generator" in source:
         return build(parse_gen(source))
-    p = Path(source)
+    p = regular_file(source, error=GenFormatError)  # a FIFO would block the read
     try:
         text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise GenFormatError(f"{p}: no such file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise GenFormatError(f"{p}: cannot be read ({exc})") from None
     return build(parse_gen(text, str(p)))
