@@ -20,7 +20,13 @@ from des_robot.analysis.supervisory.arrays import Arrays
 from des_robot.core.automaton import Event
 from des_robot.errors import GenFormatError, SupervisoryError
 
-__all__ = ["parse_gen", "write_gen"]
+__all__ = ["MAX_STATES", "parse_gen", "write_gen"]
+
+MAX_STATES = 100_000
+"""The most states a section's ``<Consecutive>`` ranges may name together (the tokens before
+them counted too): ``<Consecutive> 1 9999999999 </Consecutive>`` would otherwise fill the
+memory before anything is said. Reading 100,000 states takes about 10 s and 130 MB; a
+million took 90 s and 840 MB."""
 
 _SYMBOL = re.compile(r'[!-~]+')
 _TOKEN = re.compile(r'%[^\n]*|<[^>]*>|"(?:[^"\\]|\\.)*"|[^\s<>"%]+|\S')
@@ -120,6 +126,10 @@ def _expand(r: _Reader, toks: list[tuple[str, int]], what: str) -> list[tuple[st
             lo, hi = toks[i + 1][0], toks[i + 2][0]
             if not (lo.isdigit() and hi.isdigit()):
                 raise r.fail(f"{what}: <Consecutive> must hold two indices", pos)
+            count = max(0, int(hi) - int(lo) + 1)
+            if len(out) + count > MAX_STATES:
+                raise r.fail(f"{what}: <Consecutive> {lo} {hi} names {count} states; "
+                             f"des-robot reads at most {MAX_STATES} states", pos)
             out += [(str(k), pos) for k in range(int(lo), int(hi) + 1)]
             i += 4
             continue
