@@ -5,15 +5,19 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import queue
 import sys
+import threading
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from des_robot.analysis.supervisory import from_gen
-from des_robot.analysis.supervisory.supervisor import monitor, trace_events, trace_robots
+from des_robot.analysis.supervisory.supervisor import Violation, monitor, trace_events
 from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error
 from des_robot.core.automaton import Automaton
-from des_robot.core.loader import load_file
+from des_robot.core.loader import load_file, regular_file
 from des_robot.core.model import Model
 from des_robot.errors import DesRobotError, ModelLoadError
 
@@ -46,18 +50,27 @@ def resolve_spec(text: str) -> Automaton:
                          f"{sups!r}, automata: {autos!r}")
 
 
-def _records(path: str) -> tuple[list[dict[str, Any]], int | None]:
-    """The trace's records, checked; and the number of a cut-short last line, if any.
+GROUP = 64
+"""Robots of a fleet's trace monitored in one reading of it (a thread each); a trace of more
+robots is read once more for each further group of them."""
 
-    Refused, naming the file: no such file, not JSON lines (a bad line other than a last line
-    with no newline, which a run killed while writing leaves), a record that is not an
-    object with a ``kind`` and a numeric ``t``, time going backwards, no records at all.
+_CHUNK = 512
+"""Records handed to a robot's thread at a time."""
+
+_QUEUED = 8
+"""Chunks that may wait for a robot's thread: what bounds the memory a reading takes."""
+
+
+def _records(path: Path, info: dict[str, int | None]) -> Iterator[dict[str, Any]]:
+    """The trace's records one by one, checked.
+
+    At the end ``info`` holds ``"records"`` (how many) and ``"cut"`` (the number of a
+    cut-short last line, or ``None``). Refused, naming the file: not JSON lines (a bad line
+    other than a last line with no newline, which a run killed while writing leaves), a
+    record that is not an object with a ``kind`` and a numeric ``t``, time going backwards,
+    no records at all.
     """
-    if not Path(path).is_file():
-        raise ModelLoadError(f"{path}: no such trace file")
-    records: list[dict[str, Any]] = []
-    cut: int | None = None
-    last = -math.inf
+    count, cut, last = 0, None, -math.inf
     try:
         with open(path, encoding="utf-8") as fh:
             for n, line in enumerate(fh, 1):
@@ -82,19 +95,127 @@ def _records(path: str) -> tuple[list[dict[str, Any]], int | None]:
                     raise ModelLoadError(f"{path}: line {n}: time goes backwards (t={t} "
                                          f"after t={last}): not one run's trace")
                 last = t
-                records.append(rec)
+                count += 1
+                yield rec
     except UnicodeDecodeError as exc:
         raise ModelLoadError(f"{path}: not a trace (JSON lines): {exc}") from None
-    if not records:
+    if not count:
         raise ModelLoadError(f"{path}: the trace holds no records")
-    return records, cut
+    info["records"], info["cut"] = count, cut
+
+
+@dataclass
+class _Verdict:
+    """What running the specification over one robot's events found."""
+
+    events: int = 0
+    """Events of the specification the records showed (up to the violation, if any)."""
+    violation: Violation | None = None
+    record: Mapping[str, Any] | None = None
+    """The record of the violating event."""
+
+
+class _Robot(threading.Thread):
+    """One robot's monitor, fed its records in chunks by the thread that reads the trace.
+
+    ``monitor`` and ``trace_events`` pull their input; a thread each lets one reading of
+    the trace feed every robot's, with only a few chunks per robot in memory.
+    """
+
+    def __init__(self, spec: Automaton, robot: str | None) -> None:
+        super().__init__(name=f"monitor {robot}", daemon=True)
+        self.spec, self.robot = spec, robot
+        self.verdict = _Verdict()
+        self.failure: BaseException | None = None
+        self._inbox: queue.Queue[list[dict[str, Any]] | None] = queue.Queue(_QUEUED)
+        self._chunk: list[dict[str, Any]] = []
+        self._ended = False
+
+    def feed(self, record: dict[str, Any]) -> None:
+        """Hand over one record (in chunks of :data:`_CHUNK`)."""
+        self._chunk.append(record)
+        if len(self._chunk) >= _CHUNK:
+            self._inbox.put(self._chunk)
+            self._chunk = []
+
+    def finish(self) -> None:
+        """Hand over the last records and the end; wait for the verdict."""
+        if self._chunk:
+            self._inbox.put(self._chunk)
+            self._chunk = []
+        self._inbox.put(None)
+        self.join()
+
+    def _source(self) -> Iterator[dict[str, Any]]:
+        for chunk in iter(self._inbox.get, None):
+            yield from chunk
+        self._ended = True
+
+    def run(self) -> None:
+        verdict = self.verdict
+
+        def events() -> Iterator[str]:
+            for _, record, event in trace_events(self._source(), self.spec.events,
+                                                 robot=self.robot):
+                verdict.events += 1
+                verdict.record = record  # monitor stops at the violating event: the last
+                yield event
+
+        try:
+            verdict.violation = monitor(self.spec, events())
+        except BaseException as exc:  # given to the reading thread, which raises it
+            self.failure = exc
+        finally:
+            while not self._ended:  # a verdict found early: take the rest, so that the
+                self._ended = self._inbox.get() is None  # reader is never kept waiting
+
+
+def _verdicts(spec: Automaton, path: Path, only: str | None
+              ) -> tuple[dict[str | None, _Verdict], list[str], dict[str, int | None]]:
+    """Every robot's verdict, the robots the trace names, and what :func:`_records` counted.
+
+    The verdict of ``None`` is that of the records that name no robot; the robots are in
+    the order of their first record. The trace is read once for each :data:`GROUP` robots,
+    in bounded memory.
+    """
+    info: dict[str, int | None] = {}
+    robots: dict[str, None] = {}
+    done: dict[str | None, _Verdict] = {}
+    while True:
+        workers: dict[str | None, _Robot] = {}
+        more = False
+        try:
+            for rec in _records(path, info):
+                owner = rec.get("robot")
+                key = owner if isinstance(owner, str) else None
+                if key is not None:
+                    robots.setdefault(key)
+                if (only is not None and key != only) or key in done:
+                    continue
+                worker = workers.get(key)
+                if worker is None:
+                    if len(workers) >= GROUP:
+                        more = True
+                        continue
+                    worker = workers[key] = _Robot(spec, key)
+                    worker.start()
+                worker.feed(rec)
+        finally:
+            for worker in workers.values():
+                worker.finish()
+        for key, worker in workers.items():
+            done[key] = worker.verdict
+            if worker.failure is not None and (key is not None or not robots):
+                raise worker.failure
+        if not more:
+            return done, list(robots), info
 
 
 def _cmd_monitor(args: argparse.Namespace) -> int:
     try:
         spec = resolve_spec(args.spec)
-        records, cut = _records(args.trace)
-        robots = trace_robots(records)
+        path = regular_file(args.trace, "trace file")
+        done, robots, info = _verdicts(spec, path, args.robot)
         if args.robot is not None and args.robot not in robots:
             raise ModelLoadError(
                 f"--robot {args.robot!r}: {args.trace} names no such robot (it names "
@@ -103,8 +224,8 @@ def _cmd_monitor(args: argparse.Namespace) -> int:
                 f"robot); drop --robot")
         wanted: list[str | None] = ([args.robot] if args.robot is not None
                                     else list(robots) or [None])
-        strings = {r: list(trace_events(records, spec.events, robot=r)) for r in wanted}
-        if not any(strings.values()):
+        verdicts = {r: done.get(r, _Verdict()) for r in wanted}
+        if not any(v.events for v in verdicts.values()):
             shown = sorted(spec.events)
             raise ModelLoadError(
                 f"{args.trace}: the trace shows none of the {len(shown)} events of "
@@ -112,22 +233,23 @@ def _cmd_monitor(args: argparse.Namespace) -> int:
                 f"not a trace of this specification's plant")
     except DesRobotError as exc:
         return error(exc)
-    if cut is not None:
-        print(f"warning: {args.trace}: line {cut}, the last, is cut short (a run stopped "
-              f"while writing it); read the {len(records)} records before it",
+    if info["cut"] is not None:
+        print(f"warning: {args.trace}: line {info['cut']}, the last, is cut short (a run "
+              f"stopped while writing it); read the {info['records']} records before it",
               file=sys.stderr)
     failed = False
-    for robot, events in strings.items():
+    for robot, verdict in verdicts.items():
         who = args.trace if robot is None else f"{args.trace}: robot {robot}"
-        violation = monitor(spec, (e for _, _, e in events))
+        violation = verdict.violation
         if violation is None:
-            print(f"{who}: {len(events)} events of {spec.name!r}, none leaves its language")
+            print(f"{who}: {verdict.events} events of {spec.name!r}, none leaves its "
+                  f"language")
             continue
         failed = True
-        _, record, event = events[violation.index]
+        record = verdict.record or {}
         so_far = " ".join(violation.prefix) if violation.prefix else "(empty string)"
-        print(f"{who}: violation of {spec.name!r} at t={record.get('t')}: {event} is not "
-              f"allowed in state {violation.state}")
+        print(f"{who}: violation of {spec.name!r} at t={record.get('t')}: "
+              f"{violation.event} is not allowed in state {violation.state}")
         print(f"record: {json.dumps(record)}")
         print(f"string so far ({len(violation.prefix)} events): {so_far}")
     return EXIT_FAILED if failed else EXIT_OK
