@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
 from typing import Any
 
 __all__ = [
@@ -17,8 +19,10 @@ __all__ = [
     "StopSignal",
     "SupervisoryError",
     "SweepRefused",
+    "named",
     "one_line",
     "one_of",
+    "writing",
 ]
 
 
@@ -77,6 +81,41 @@ def one_line(exc: BaseException) -> str:
     """
     text = exc.one_line() if isinstance(exc, DesRobotError) else str(exc)
     return text.replace("\n", " ")
+
+
+def named(exc: OSError, path: str | Path | None) -> OSError:
+    """``exc`` naming ``path`` when it names no file; returned, to be raised.
+
+    A write that fails on a full disk raises ``OSError: No space left on device`` naming no
+    file (the file was opened long before); the command line's one line needs the name.
+
+    Examples
+    --------
+    >>> str(named(OSError(28, "No space left on device"), "out/trace.jsonl"))
+    "[Errno 28] No space left on device: 'out/trace.jsonl'"
+    """
+    if exc.filename is None and path is not None:
+        exc.filename = str(path)
+    return exc
+
+
+@contextmanager
+def writing(path: str | Path) -> Iterator[None]:
+    """Let an OSError raised in the block name ``path`` (see :func:`named`).
+
+    Examples
+    --------
+    >>> try:
+    ...     with writing("out/summary.json"):
+    ...         raise OSError(28, "No space left on device")
+    ... except OSError as exc:
+    ...     print(exc.filename)
+    out/summary.json
+    """
+    try:
+        yield
+    except OSError as exc:
+        raise named(exc, path) from None
 
 
 class DesRobotError(Exception):

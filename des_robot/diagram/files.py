@@ -14,7 +14,7 @@ from des_robot.diagram.engine import have_dot, pipe
 from des_robot.diagram.mermaid import to_mermaid
 from des_robot.diagram.svg import robot_svg
 from des_robot.diagram.tables import table_markdown
-from des_robot.errors import one_of
+from des_robot.errors import one_of, writing
 from des_robot.supervisory import Supervisor
 
 __all__ = ["FORMATS", "draw_robot", "have_dot", "pipe", "write", "write_architecture"]
@@ -77,9 +77,12 @@ def _write_dot_or_text(text: str, path: Path, fmt: str) -> Path:
         if not have_dot():
             raise RuntimeError("Graphviz's 'dot' program is missing (install it with "
                                "'apt-get install graphviz'); DOT and Mermaid still work")
-        path.write_bytes(pipe(text, fmt))
+        data = pipe(text, fmt)
+        with writing(path):
+            path.write_bytes(data)
     else:
-        path.write_text(text, encoding="utf-8")
+        with writing(path):
+            path.write_text(text, encoding="utf-8")
     return path
 
 
@@ -124,5 +127,6 @@ def draw_robot(model: Model, path: str | Path, *, cone_length: float | None = No
                          f"des_robot.paper.robot_figure.paint_robot)")
     text = robot_svg(model, cone_length=cone_length)
     p.parent.mkdir(parents=True, exist_ok=True)
-    p.write_text(text, encoding="utf-8")
+    with writing(p):
+        p.write_text(text, encoding="utf-8")
     return p

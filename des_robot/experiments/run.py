@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from des_robot.errors import RunStopped
+from des_robot.errors import RunStopped, writing
 from des_robot.experiments.build import prepare
 from des_robot.experiments.scenario import load_scenario
 from des_robot.geometry.robot import body_for
@@ -86,7 +86,8 @@ def run_scenario(path: str | Path, out: str | Path, *, world: str | None = None,
         _write_summary(out, sc.name, trace, prep, horizon, stopped=exc.reason)
         raise
     finally:
-        (out / "server.log").write_text(server_log(trace.records), encoding="utf-8")
+        with writing(out / "server.log"):
+            (out / "server.log").write_text(server_log(trace.records), encoding="utf-8")
     wall = time.perf_counter() - wall
     summary = _write_summary(out, sc.name, trace, prep, horizon)
     if plots:
@@ -110,5 +111,7 @@ def _write_summary(out: Path, name: str, trace: Trace, prep: Any, horizon: float
                "until": horizon}
     if stopped is not None:
         summary["stopped"] = stopped
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    with writing(out / "summary.json"):
+        (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
+                                          encoding="utf-8")
     return summary

@@ -13,6 +13,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+from des_robot.errors import writing
 from des_robot.paper.another_robot import another_robot_entries
 from des_robot.paper.entries import Entry, model_entries, optional_entries, run_entries
 from des_robot.paper.page import to_html, to_markdown
@@ -37,7 +38,9 @@ def build(out: str | Path, *, seed: int = 0,
     entries += another_robot_entries(folder, seed, progress)
     entries += supervisor_entries(folder, seed)
     elapsed = time.perf_counter() - start
-    (folder / "index.md").write_text(to_markdown(entries, elapsed), encoding="utf-8")
+    with writing(folder / "index.md"):
+        (folder / "index.md").write_text(to_markdown(entries, elapsed), encoding="utf-8")
     index = folder / "index.html"
-    index.write_text(to_html(entries, elapsed), encoding="utf-8")
+    with writing(index):
+        index.write_text(to_html(entries, elapsed), encoding="utf-8")
     return index

@@ -10,6 +10,7 @@ import numpy as np
 
 from des_robot.core.model import Model
 from des_robot.core.table import Command, NoCommand, OneOf
+from des_robot.errors import writing
 from des_robot.trace.figures import new_figure
 
 __all__ = ["plot_reaction_cases", "plot_sensor_groups", "plot_tolerance_curves"]
@@ -83,7 +84,8 @@ def plot_reaction_cases(model: Model, table_name: str, path: Path, *, mirror: bo
     fig.suptitle(f"Table 1 case by case ({how}); red = close, green = far; forward is up",
                  fontsize=9)
     fig.tight_layout()
-    fig.savefig(path)
+    with writing(path):
+        fig.savefig(path)
     return path
 
 
@@ -121,5 +123,6 @@ def plot_tolerance_curves(path: Path, params: Any = None) -> Path:
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path)
+    with writing(path):
+        fig.savefig(path)
     return path

@@ -33,6 +33,7 @@ from des_robot.analysis.tolerance.scenes import ASSUMPTIONS, scene_frequency
 from des_robot.core.model import Model
 from des_robot.core.sensors import ClientKind
 from des_robot.diagram import query_events
+from des_robot.errors import writing
 from des_robot.paper.entry import Entry
 from des_robot.trace.figures import new_figure
 
@@ -77,7 +78,8 @@ def _finish(ax: Any, fig: Any, title: str, path: Path, *, legend: bool = True) -
     if legend:
         ax.legend(fontsize=6.5, loc="lower left")
     fig.tight_layout()
-    fig.savefig(path)
+    with writing(path):
+        fig.savefig(path)
     return path
 
 
@@ -151,7 +153,8 @@ def plot_scheme(model: Model, path: Path) -> Path:
     ax.set_title(f"The control scheme (paper Figure 3), drawn from model {model.name!r}: "
                  f"its logical sensors, clients and automaton", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path)
+    with writing(path):
+        fig.savefig(path)
     return path
 
 
@@ -221,7 +224,8 @@ def plot_edge_cases(p: SonarParams, path: Path, y: float = Y, dy: float = DY) ->
                          f"{a.y_new:g} m", path, legend=i == 0)
         ax.set_xlim(-1.6 * z, 1.6 * z)
     fig.tight_layout()
-    fig.savefig(path)
+    with writing(path):
+        fig.savefig(path)
     return path
 
 
@@ -267,7 +271,8 @@ def plot_same_reading(p: SonarParams, path: Path, y: float = Y, dx: float = DX) 
     fig.suptitle("P assumes the echoing point uniform over the union of the two footprints "
                  "(see the scene-model entry)", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path)
+    with writing(path):
+        fig.savefig(path)
     return path
 
 
@@ -295,7 +300,8 @@ def plot_different_readings(p: SonarParams, path: Path, y: float = Y, dx: float 
         _finish(ax, fig, f"y' = {y2:g} m {'>' if y2 > y else '<'} y = {y:g} m:\n{where}",
                 path)
     fig.tight_layout()
-    fig.savefig(path)
+    with writing(path):
+        fig.savefig(path)
     return path
 
 
@@ -424,7 +430,8 @@ def plot_scenes(p: SonarParams, path: Path, y: float = Y, trials: int = 3000) ->
     ax.set_title("The sideways promise depends on the scene (Monte Carlo, 2 s.e. bars; no bar "
                  "where no reading agreed)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path)
+    with writing(path):
+        fig.savefig(path)
     return path
 
 

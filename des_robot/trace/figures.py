@@ -6,6 +6,8 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from des_robot.errors import writing
+
 __all__ = ["new_figure", "save_figure", "save_plan"]
 
 
@@ -33,7 +35,8 @@ def save_figure(fig: Any, paths: Iterable[str | Path]) -> list[Path]:
     written = []
     with rc_context({"svg.hashsalt": "des-robot"}):  # restored on exit: no global state kept
         for p in paths:
-            fig.savefig(p, metadata={"Date": None} if str(p).endswith(".svg") else None)
+            with writing(p):
+                fig.savefig(p, metadata={"Date": None} if str(p).endswith(".svg") else None)
             written.append(Path(p))
     return written
 

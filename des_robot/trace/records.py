@@ -10,6 +10,8 @@ from typing import IO, Any
 
 import orjson
 
+from des_robot.errors import named, writing
+
 __all__ = ["RobotTrace", "Trace", "initial_state", "read_trace"]
 
 
@@ -176,7 +178,10 @@ class Trace:
             self.records.append(rec)
         fh = self._fh
         if fh is not None:
-            fh.write(_line(rec) if plain and type(kind) is str else _dumps(rec) + "\n")
+            try:
+                fh.write(_line(rec) if plain and type(kind) is str else _dumps(rec) + "\n")
+            except OSError as exc:  # a full disk: name the file
+                raise named(exc, self.path) from None
             if t >= self._flush_at or kind == "end":
                 self.flush(t)
         return rec
@@ -184,7 +189,8 @@ class Trace:
     def flush(self, t: float | None = None) -> None:
         """Write what is buffered to the file now (``t``: the simulated time it is done at)."""
         if self._fh is not None:
-            self._fh.flush()
+            with writing(self.path or "trace"):
+                self._fh.flush()
             if t is not None:
                 self._flush_at = t + self.flush_every
 
@@ -221,8 +227,9 @@ class Trace:
     def close(self) -> None:
         """Flush and close the file, if any."""
         if self._fh is not None:
-            self._fh.close()
-            self._fh = None
+            fh, self._fh = self._fh, None
+            with writing(self.path or "trace"):
+                fh.close()
 
 
 class RobotTrace(Trace):

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from des_robot.core.model import Model
+from des_robot.errors import writing
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.world import World
 from des_robot.trace.records import initial_state
@@ -374,6 +375,7 @@ def write_view(path: str | Path, records: Iterable[dict[str, Any]], *,
                diagram: bool = True) -> Path:
     """Write the replay page of ``records`` to ``path`` (see :func:`view_html`); return it."""
     path = Path(path)
-    path.write_text(view_html(records, world=world, models=models, title=title,
-                              diagram=diagram), encoding="utf-8")
+    text = view_html(records, world=world, models=models, title=title, diagram=diagram)
+    with writing(path):
+        path.write_text(text, encoding="utf-8")
     return path
