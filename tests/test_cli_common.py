@@ -43,6 +43,15 @@ def _prepare(case: dict[str, Any], tmp: Path) -> tuple[list[str], str]:
     elif kind == "unreadable":
         (tmp / name).write_text("X = 1\n", encoding="utf-8")
         (tmp / name).chmod(0)
+    elif kind == "fifo":
+        if not hasattr(os, "mkfifo"):
+            pytest.skip("no FIFOs here")
+        os.mkfifo(tmp / name)
+    elif kind == "full":
+        if not Path("/dev/full").exists():
+            pytest.skip("no /dev/full here")
+        (tmp / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp / name).symlink_to("/dev/full")
     elif setup:
         raise AssertionError(f"unknown setup {setup!r}")
 
@@ -82,8 +91,10 @@ def test_the_corpus_covers_every_class_and_each_file_is_used():
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c["id"] for c in CASES])
-def test_bad_input_gets_one_error_line(case, tmp_path, capsys):
+def test_bad_input_gets_one_error_line(case, tmp_path, capsys, monkeypatch):
     _skip_if_needed(case)
+    for name, value in case.get("env", {}).items():
+        monkeypatch.setenv(name, value)
     args, names = _prepare(case, tmp_path)
     code = main(args)
     out, err = capsys.readouterr()
