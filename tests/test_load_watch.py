@@ -6,6 +6,7 @@ from __future__ import annotations
 import errno
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -22,7 +23,6 @@ from des_robot.cli import main
 from des_robot.cli import monitor as monitor_cli
 from des_robot.core.loader import LOAD_LIMIT_ENV, load_file, load_model, regular_file
 from des_robot.errors import GenFormatError, ModelLoadError, writing
-from des_robot.experiments.scenario import load_scenario
 from des_robot.trace.records import Trace
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -53,23 +53,60 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
 # -- the load watch --------------------------------------------------------------------------
 
 
+def _cli_with(argv: tuple[str, ...] | list[str], env: dict[str, str]
+              ) -> subprocess.CompletedProcess[str]:
+    """The command line in a fresh process: a read that blocks fails by the timeout."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), **env}
+    env.pop("DES_ROBOT_DEBUG", None)
+    return subprocess.run([sys.executable, "-m", "des_robot.cli", *argv], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120, env=env)
+
+
+def _in_child(code: str, limit: str = "0.3") -> subprocess.CompletedProcess[str]:
+    """Run ``code`` in a fresh Python with the load limit set; a load that is never stopped
+    fails the test by the timeout instead of hanging the suite."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), LOAD_LIMIT_ENV: limit}
+    env.pop("DES_ROBOT_DEBUG", None)
+    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=60, env=env)
+
+
+_LOAD = """\
+    import signal, sys
+    from des_robot.errors import ModelLoadError
+    from des_robot.core.loader import load_file
+    from des_robot.experiments.scenario import load_scenario
+    try:
+        {call}({path!r})
+    except ModelLoadError as exc:
+        print(exc)
+    # disarmed, the handler put back
+    print(signal.getsignal(signal.SIGALRM) is signal.SIG_DFL,
+          signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0))
+    """
+
+
 @POSIX
-def test_check_of_a_model_that_loops_at_import_stops_naming_its_line(tmp_path, capsys,
-                                                                     monkeypatch):
-    monkeypatch.setenv(LOAD_LIMIT_ENV, "0.3")
+def test_check_of_a_model_that_loops_at_import_stops_naming_its_line(tmp_path):
     path = write(tmp_path, "loops.py", """\
         x = 1
         while True:
             x += 1
         """)
-    code, _, err = run(capsys, "check", path)
-    line = one_error(err)
-    assert code == 2
+    done = _cli_with(("check", str(path)), {LOAD_LIMIT_ENV: "0.3"})
+    line = one_error(done.stderr)
+    assert done.returncode == 2
     # the loop's test or its body, as the interpreter reports the line it was interrupted at
     assert any(f"{path}:{n}: still loading after 0.3 s" in line for n in (2, 3)), line
     assert LOAD_LIMIT_ENV in line
-    assert signal.getsignal(signal.SIGALRM) is signal.SIG_DFL  # disarmed, handler put back
-    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+
+
+@POSIX
+def test_a_stopped_load_leaves_no_timer_and_the_old_handler(tmp_path):
+    path = write(tmp_path, "loops.py", "while True:\n    pass\n")
+    done = _in_child(_LOAD.format(call="load_file", path=str(path)))
+    assert done.stdout.splitlines()[-1] == "True True", done.stdout + done.stderr
+    assert "loops.py:" in done.stdout
 
 
 @POSIX
@@ -81,8 +118,7 @@ def test_a_normal_load_is_not_stopped_and_leaves_no_timer(monkeypatch):
 
 
 @POSIX
-def test_a_load_that_swallows_the_stop_is_stopped_again(tmp_path, monkeypatch):
-    monkeypatch.setenv(LOAD_LIMIT_ENV, "0.2")
+def test_a_load_that_swallows_the_stop_is_stopped_again(tmp_path):
     path = write(tmp_path, "stubborn.py", """\
         try:
             while True:
@@ -92,13 +128,12 @@ def test_a_load_that_swallows_the_stop_is_stopped_again(tmp_path, monkeypatch):
         while True:
             pass
         """)
-    with pytest.raises(ModelLoadError, match=r"stubborn\.py:[67]: still loading"):
-        load_file(path)
+    done = _in_child(_LOAD.format(call="load_file", path=str(path)), limit="0.2")
+    assert re.search(r"stubborn\.py:[67]: still loading", done.stdout), done.stdout
 
 
 @POSIX
-def test_a_loop_in_a_module_the_file_imports_names_both_lines(tmp_path, monkeypatch):
-    monkeypatch.setenv(LOAD_LIMIT_ENV, "0.2")
+def test_a_loop_in_a_module_the_file_imports_names_both_lines(tmp_path):
     write(tmp_path, "helper_loop.py", "def spin():\n    while True:\n        pass\n")
     path = write(tmp_path, "uses_helper.py", f"""\
         import sys
@@ -106,25 +141,21 @@ def test_a_loop_in_a_module_the_file_imports_names_both_lines(tmp_path, monkeypa
         import helper_loop
         helper_loop.spin()
         """)
-    try:
-        with pytest.raises(ModelLoadError, match=r"uses_helper\.py:4 \(in \S*helper_loop\.py:"
-                                                 r"[23]\): still loading after 0\.2 s"):
-            load_file(path)
-    finally:
-        sys.modules.pop("helper_loop", None)
+    done = _in_child(_LOAD.format(call="load_file", path=str(path)), limit="0.2")
+    assert re.search(r"uses_helper\.py:4 \(in \S*helper_loop\.py:[23]\): still loading "
+                     r"after 0\.2 s", done.stdout), done.stdout
 
 
 @POSIX
-def test_a_scenario_function_that_never_returns_is_stopped(tmp_path, monkeypatch):
-    monkeypatch.setenv(LOAD_LIMIT_ENV, "0.2")
+def test_a_scenario_function_that_never_returns_is_stopped(tmp_path):
     path = write(tmp_path, "draws.py", """\
         def scenario(n: int = 1):
             while True:
                 n += 1
         """)
-    with pytest.raises(ModelLoadError, match=r"draws\.py:[23]: still running scenario\(\) "
-                                             r"after 0\.2 s"):
-        load_scenario(path)
+    done = _in_child(_LOAD.format(call="load_scenario", path=str(path)), limit="0.2")
+    assert re.search(r"draws\.py:[23]: still running scenario\(\) after 0\.2 s",
+                     done.stdout), done.stdout
 
 
 @POSIX
@@ -173,12 +204,6 @@ def fifo(tmp_path):
     return path
 
 
-def _cli(*argv: str) -> subprocess.CompletedProcess[str]:
-    """The command line in a fresh process: a read that blocks fails by the timeout."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    env.pop("DES_ROBOT_DEBUG", None)
-    return subprocess.run([sys.executable, "-m", "des_robot.cli", *argv], cwd=ROOT,
-                          capture_output=True, text=True, timeout=120, env=env)
 
 
 @pytest.mark.parametrize("command", ["check", "monitor", "gen", "world", "view"])
@@ -193,7 +218,7 @@ def test_every_reader_refuses_a_fifo_instead_of_blocking(tmp_path, fifo, command
             "world": ["run", str(ROOT / "sim" / "experiment2.py"), "--world", str(named),
                       "--out", str(tmp_path / "o")],
             "view": ["view", str(named)]}[command]
-    done = _cli(*argv)
+    done = _cli_with(argv, {})
     line = one_error(done.stderr)
     assert done.returncode == 2
     assert f"{named}: a FIFO, not a" in line, line
