@@ -186,13 +186,13 @@ def test_a_fifo_results_file_is_refused_without_opening_it(tmp_path):
     with pytest.raises(SweepRefused, match=r"results\.jsonl: is a FIFO \(named pipe\), not a "
                                            r"regular file"):
         read_results(out / RESULTS)
-    with pytest.raises(SweepRefused, match="not a regular file"):
+    with pytest.raises(SweepRefused, match="not a results file"):
         sweep(_grid(1), out, workers=1)
 
 
 def test_a_folder_or_device_results_file_is_refused(tmp_path):
     (tmp_path / "a" / RESULTS).mkdir(parents=True)
-    with pytest.raises(SweepRefused, match="is a folder, not a regular file"):
+    with pytest.raises(SweepRefused, match="a folder, not a results file"):
         read_results(tmp_path / "a" / RESULTS)
     if Path("/dev/full").exists():
         (tmp_path / "b").mkdir()

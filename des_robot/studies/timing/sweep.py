@@ -30,7 +30,6 @@ import json
 import multiprocessing
 import os
 import signal
-import stat
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -41,6 +40,7 @@ from multiprocessing.context import BaseContext
 from pathlib import Path
 from typing import Any
 
+from des_robot.core.loader import regular_file
 from des_robot.errors import (
     ExecutorUnavailable,
     StopSignal,
@@ -94,11 +94,6 @@ class SweepResult:
     path: Path
 
 
-_KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
-          (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-          (stat.S_ISSOCK, "a socket"))
-
-
 def _regular(path: Path) -> bool:
     """Whether ``path`` exists, as a regular file (a symbolic link to one counts).
 
@@ -106,17 +101,19 @@ def _regular(path: Path) -> bool:
     ------
     SweepRefused
         If it exists and is not a regular file: reading a FIFO waits for a writer for ever,
-        and a device such as ``/dev/full`` or ``/dev/zero`` never ends.
+        and a device such as ``/dev/full`` or ``/dev/zero`` never ends. The kinds are named
+        by the one check of every reader, :func:`~des_robot.core.loader.regular_file`.
     """
     try:
-        mode = path.stat().st_mode
+        path.stat()
     except FileNotFoundError:
         return False
-    if stat.S_ISREG(mode):
-        return True
-    kind = next((k for test, k in _KINDS if test(mode)), "not a regular file")
-    raise SweepRefused(f"{path}: is {kind}, not a regular file; a sweep keeps its results "
-                       f"in a file it reads and appends to; give another --out")
+    try:
+        regular_file(path, "results file", error=SweepRefused)
+    except SweepRefused as exc:
+        raise SweepRefused(f"{exc}; a sweep keeps its results in a file it reads and appends "
+                           f"to; give another --out") from None
+    return True
 
 
 def iter_results(path: Path, damaged: Callable[[str], None] | None = None
