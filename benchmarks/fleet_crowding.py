@@ -9,13 +9,15 @@ total: robot-robot contacts (each once) with the sides that touched and the numb
 pairs of robots that touched (a pinned pair touches again at every command), robot-world contacts,
 the collision-avoidance client's ``deadlock`` records (all sides close: the paper's
 deadlock), robots counted stuck (docs/simulation.md's rule) and their stuck time.
-docs/fleet.md reports and explains the figures.
+``--supervise hold-stop`` (or ``hold-deadlock``) enforces that sensor-event supervisor of
+``sim/hold_stop.py`` on every robot (issue 23). docs/fleet.md reports and explains the figures.
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -23,6 +25,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from des_robot.core.loader import load_file  # noqa: E402
 from des_robot.experiments.fleet import prepare_fleet  # noqa: E402
 from des_robot.experiments.scenario import load_scenario  # noqa: E402
 from des_robot.trace import Trace  # noqa: E402
@@ -36,15 +39,21 @@ def _seeds(text: str) -> list[int]:
     return [int(s) for s in text.split(",")]
 
 
-def crowd(n: int, per_lab: int, seed: int, until: float) -> dict[str, object]:
-    """One crowded run: its contacts, deadlocks and stuck robots."""
+def crowd(n: int, per_lab: int, seed: int, until: float, supervise: str | None = None
+          ) -> dict[str, object]:
+    """One crowded run: its contacts, deadlocks and stuck robots (``supervise``: the name of a
+    supervisor of ``sim/hold_stop.py`` every robot's server enforces)."""
     sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": n, "per_lab": per_lab, "seed": seed})
+    if supervise is not None:
+        held = load_file(ROOT / "sim" / "hold_stop.py")
+        sup = {s.name: s for s in (held.HOLD_STOP, held.HOLD_DEADLOCK)}[supervise]
+        sc = dataclasses.replace(sc, supervisors=[sup])
     prep = prepare_fleet(sc, trace=Trace())
     t0 = time.perf_counter()
     prep.fleet.run(until)
     wall = time.perf_counter() - t0
     sides: collections.Counter[str] = collections.Counter()
-    world_hits = deadlocks = stuck = 0
+    world_hits = deadlocks = stuck = disabled = 0
     pairs: set[tuple[str, str]] = set()
     stuck_time = 0.0
     for name, sim in prep.sims.items():
@@ -62,6 +71,8 @@ def crowd(n: int, per_lab: int, seed: int, until: float) -> dict[str, object]:
                     sides["-".join(sorted((r["side"], theirs["side"])))] += 1
             elif r["kind"] == "deadlock":
                 deadlocks += 1
+            elif r["kind"] == "disabled":
+                disabled += 1
         episodes = stuck_episodes(recs)
         if episodes:
             stuck += 1
@@ -69,6 +80,7 @@ def crowd(n: int, per_lab: int, seed: int, until: float) -> dict[str, object]:
     return {"robot_robot": prep.fleet.contacts, "pairs": len(pairs),
             "sides": dict(sorted(sides.items())),
             "robot_world": world_hits, "deadlocks": deadlocks, "stuck": stuck,
+            "disabled": disabled,
             "stuck_time": round(stuck_time, 1), "wall": wall}
 
 
@@ -78,19 +90,21 @@ def main() -> int:
     parser.add_argument("--per-lab", type=int, default=10)
     parser.add_argument("--seeds", type=_seeds, default=list(range(10)))
     parser.add_argument("--until", type=float, default=600.0)
+    parser.add_argument("--supervise", choices=["hold-stop", "hold-deadlock"], default=None)
     args = parser.parse_args()
     for n in args.robots:
         total: collections.Counter[str] = collections.Counter()
         sides: collections.Counter[str] = collections.Counter()
         for seed in args.seeds:
-            r = crowd(n, args.per_lab, seed, args.until)
+            r = crowd(n, args.per_lab, seed, args.until, args.supervise)
             for key in ("robot_robot", "pairs", "robot_world", "deadlocks", "stuck"):
                 total[key] += int(r[key])  # type: ignore[call-overload]
             sides.update(r["sides"])  # type: ignore[arg-type]
             print(f"N={n} per_lab={args.per_lab} seed={seed}: {r['robot_robot']} robot-robot "
                   f"{r['sides']} between {r['pairs']} pairs, {r['robot_world']} robot-world, "
                   f"{r['deadlocks']} deadlock "
-                  f"records, {r['stuck']} robots stuck ({r['stuck_time']} s), "
+                  f"records, {r['disabled']} disabled, {r['stuck']} robots stuck "
+                  f"({r['stuck_time']} s), "
                   f"wall {r['wall']:.1f} s", flush=True)
         print(f"N={n}, {len(args.seeds)} seeds, {args.until:g} s: {total['robot_robot']} "
               f"robot-robot contacts between {total['pairs']} pairs of robots (sides "

@@ -214,10 +214,18 @@ class RunView:
 def _options(sc: Scenario, model: Model, names: Sequence[str], *, scans: bool,
              faults: FaultOptions | None) -> RunOptions:
     sups = []
+    own = {s.name: s for s in sc.supervisors if not isinstance(s, str)}
     for name in names:
+        if not isinstance(name, str):  # a Supervisor the scenario declares
+            sups.append(name)
+            continue
+        if name in own:
+            sups.append(own[name])
+            continue
         if name not in model.supervisors:
             raise ValueError(f"supervisor {name!r}: the model declares none of that name "
-                             f"(it declares {sorted(model.supervisors)!r})")
+                             f"(it declares {sorted(model.supervisors)!r}"
+                             + (f"; the scenario {sorted(own)!r}" if own else "") + ")")
         sups.append(model.supervisors[name])
     return RunOptions(stale=sc.stale, hold=sc.hold,
                       faults=faults if faults is not None else (sc.faults or FaultOptions()),

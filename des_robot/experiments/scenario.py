@@ -104,9 +104,10 @@ class Scenario:
     faults: FaultOptions | None = None
     """The server's fault tolerance and the message faults
     (:class:`~des_robot.runtime.faults.FaultOptions`; none: the paper's server)."""
-    supervisors: Sequence[str] = ()
-    """Names of the model's supervisors the server enforces in the run (``Model.supervisors``;
-    see ``docs/supervisory.md``)."""
+    supervisors: Sequence[Any] = ()
+    """The supervisors the server enforces in the run: names of the model's
+    (``Model.supervisors``) or :class:`~des_robot.supervisory.Supervisor` objects the scenario
+    declares itself (a sensor-event supervisor, say); see ``docs/supervisory.md``."""
     robots: Sequence[Member] = ()
     """A fleet: the robots sharing the world, each with its own server, controller and
     clients (none: the one robot of ``model``, ``start`` and ``clients``; docs/fleet.md)."""
@@ -144,13 +145,19 @@ class Scenario:
                          enumerate(self.reports) if not callable(r)]
         sups = self.supervisors
         if isinstance(sups, (str, bytes)) or not isinstance(sups, Sequence) \
-                or not all(isinstance(n, str) for n in sups):
-            problems.append(f"supervisors must be a list of supervisor names, got "
-                            f"{self.supervisors!r}")
+                or not all(isinstance(n, str) or _is_supervisor(n) for n in sups):
+            problems.append(f"supervisors must be a list of supervisor names or Supervisor "
+                            f"objects, got {self.supervisors!r}")
         problems += _member_problems(self.robots)
         if problems:
             name = self.name if isinstance(self.name, str) else ""
             raise DeclarationError(problems, subject=f"scenario {name}" if name else "scenario")
+
+
+def _is_supervisor(obj: Any) -> bool:
+    """Whether ``obj`` is a declared :class:`~des_robot.supervisory.Supervisor`."""
+    from des_robot.analysis.supervisory.supervisor import Supervisor
+    return isinstance(obj, Supervisor)
 
 
 def _client_problems(clients: Any) -> list[str]:

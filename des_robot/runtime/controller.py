@@ -86,6 +86,10 @@ class Controller:
         step of an executed command (two for one the automaton routes through a rest state)
         and every uncontrollable event applied. A supervisor follows them, so that it sees a
         command before a bump the command's own motion causes at the same instant."""
+        self.step_guards: list[Callable[[str], str | None]] = []
+        """Asked, after a delay of a command's execution (a stop, a start), whether its
+        remaining step may still be taken: a reason if not (a supervisor that an event
+        during the delay, a sensor's band change, has made disable it), else ``None``."""
         self.steps = 0
         """Steps of the automaton taken so far (commands' and uncontrollable events')."""
         self.busy = False
@@ -211,15 +215,20 @@ class Controller:
         While the drive stopped or started, an uncontrollable event (a bumper) may have
         stepped the automaton: the command was accepted in ``at``, and is applied only if
         the state it finds now accepts it too, so that every trace stays a string of the
-        automaton (an e-stop is never left by a command decided before the bump). A command
-        the state now refuses gets a ``refused`` record and a refusal to its sender.
+        automaton (an e-stop is never left by a command decided before the bump), and only
+        if no :attr:`step_guards` (the enforced supervisors) now refuses it. A command
+        refused gets a ``refused`` record and a refusal to its sender.
         """
         name = msg.command.name
         target = self.aut.next_state(self.state, name)
+        reason = None
         if target is not None:
-            return target
-        reason = (f"{name} was accepted in state {at}, but the state became {self.state} "
-                  f"before it could be executed")
+            reason = next((why for why in (g(name) for g in self.step_guards) if why), None)
+            if reason is None:
+                return target
+        else:
+            reason = (f"{name} was accepted in state {at}, but the state became {self.state} "
+                      f"before it could be executed")
         self.trace.emit(self.env.now, kinds.REFUSED, client=msg.sender.name, command=name,
                         accepted_in=at, state=self.state, reason=reason)
         reply(("reject", reason))

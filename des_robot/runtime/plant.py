@@ -82,6 +82,9 @@ class Plant:
         self.bus = SensorBus(env, ring.n, ring.y_max, self.readings)
         self.sightings: Sightings | None = None
         """What else the ring sees besides the world (a fleet sets it)."""
+        self.echo_observers: list[Callable[[Any], None]] = []
+        """Called at each firing group's echo time, once its readings are visible (the
+        sensor events of :mod:`~des_robot.runtime.sensed`); none: no event is scheduled."""
 
     def warm(self, start: Pose) -> None:
         """Load (or, on a machine's first run, compile) the sonar kernel before the clock runs.
@@ -133,10 +136,13 @@ class Plant:
         groups = [tuple(int(i) for i in g) for g in self.schedule.groups]
         cycle = t_m * len(groups)
         bus = self.bus
+        echoes = self.echo_observers
         while True:
             t0 = self.env.now
             for k, g in enumerate(groups):
                 bus.fire(t0 + k * t_m, g, t0 + (k + 1) * t_m)
+                if echoes:  # at the echo's own instant (the same sum as the bus's)
+                    self.env.timeout((k + 1) * t_m).callbacks.extend(echoes)
             yield self.env.timeout(cycle)
             values = bus.current()
             if on_scan is not None:

@@ -435,6 +435,18 @@ class Server:
         self.supervisors.append((supervisor.name, tracker))
         if len(self.supervisors) == 1:
             self.controller.event_observers.append(self._observe)
+            self.controller.step_guards.append(self._guard)
+
+    def _guard(self, name: str) -> str | None:
+        """Why a command's remaining step is disabled now, after a delay of its execution.
+
+        An event during the delay (a sensor's band change) may have moved a supervisor to
+        a state that disables it: the reason, else ``None``.
+        """
+        for sname, tracker in self.supervisors:
+            if not tracker.allows(name):
+                return f"{name} is disabled by supervisor {sname} in state {tracker.state}"
+        return None
 
     def _disabled(self, msg: CommandMsg, tell: Callable[[CommandMsg, str], None]) -> bool:
         name = msg.command.name
@@ -454,6 +466,13 @@ class Server:
 
     def _tell_disabled(self, msg: CommandMsg, why: str) -> None:
         self._tell(msg.sender.name, Reject(msg.command, self.controller.state, why))
+
+    def sensor_event(self, event: str) -> None:
+        """A logical sensor's band changed (:mod:`~des_robot.runtime.sensed`).
+
+        The supervisors step on its event at once, as on the controller's steps.
+        """
+        self._observe(event)
 
     def _observe(self, event: str) -> None:
         """Each step the controller takes (:attr:`Controller.event_observers`), one at a time."""

@@ -28,6 +28,7 @@ from des_robot.runtime.guard import guard, start_client, user_of, user_summary
 from des_robot.runtime.options import RunOptions, StuckRule
 from des_robot.runtime.params import Timing
 from des_robot.runtime.plant import Plant, Sightings
+from des_robot.runtime.sensed import SensorEventSource, unique_sensors
 from des_robot.runtime.watchdog import StopSignal, wall_clock
 from des_robot.trace import kinds
 from des_robot.trace.records import Trace
@@ -115,6 +116,14 @@ class Simulation:
         self.trace.emit(0.0, kinds.START, seed=seed, world=world.name, x=start.x, y=start.y,
                         heading=start.heading, model=model.name)
         self._on_segment(self.driver.segment)
+        declared = unique_sensors(options.supervisors)
+        self.sensor_events: SensorEventSource | None = None
+        """The sensor events the enforced supervisors need (``None``: they need none)."""
+        if declared:
+            self.sensor_events = SensorEventSource(env, self.bus, model.sensors, declared,
+                                                   self.trace, self.server.sensor_event,
+                                                   state=lambda: self.controller.state)
+            self.plant.echo_observers.append(self.sensor_events.on_echo)
         env.process(self.plant.sonar(self._on_scan if options.record_scans else None))
         self.stuck = options.stuck
         if self.stuck is not None:

@@ -46,6 +46,7 @@ __all__ = [
     "RUN_KINDS",
     "SCAN",
     "SELECT",
+    "SENSOR",
     "STALE",
     "START",
     "STATE",
@@ -107,6 +108,8 @@ DISABLED = "disabled"
 """A supervisor the server enforces disabled a command before selection."""
 UNSUPERVISED = "unsupervised"
 """An event left an enforced supervisor's language; it stops restricting."""
+SENSOR = "sensor"
+"""A logical sensor's band changed: the uncontrollable event a supervisor's plant knows."""
 
 # -- the studies' clients: logical-sensor requests (experiment 4) and the map (experiment 3)
 
@@ -132,7 +135,7 @@ MAP_SCAN = "map_scan"
 RUN_KINDS: tuple[str, ...] = (
     START, MOTION, SCAN, COMMAND, SELECT, NOTICE, BROADCAST, HELD, STUCK, UNSTUCK,
     EMERGENCY, STATE, REJECT, REFUSED, COLLISION, DEADLOCK, GOAL, END, STALE, MASKED, LOCK,
-    CLIENT_FAILED, DROPPED, DISABLED, UNSUPERVISED,
+    CLIENT_FAILED, DROPPED, DISABLED, UNSUPERVISED, SENSOR,
 )
 """The kinds any run may write (the simulator, a fleet, live), in docs/trace.md's order."""
 

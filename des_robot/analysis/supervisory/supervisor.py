@@ -39,16 +39,22 @@ class Supervisor:
         The specification, over events of the plant.
     description : str
         One line: what the specification asks, in words.
+    sensors : sequence of SensorEvents
+        The logical sensors whose band changes are events of ``plant``
+        (:mod:`~des_robot.analysis.supervisory.sensed`); a run that enforces the supervisor
+        emits them. Empty for a plant of commands and robot events only.
     """
 
     name: str
     plant: Automaton
     spec: Automaton
     description: str = ""
+    sensors: tuple[Any, ...] = ()
     automaton: ArrayAutomaton = field(init=False, repr=False)
     """The synthesised supervisor (trim; its states are ``plant|spec`` pairs)."""
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "sensors", tuple(self.sensors))
         sup = _c.supcon(arrays_of(self.plant), arrays_of(self.spec), name=self.name)
         object.__setattr__(self, "automaton", build(sup))
 
@@ -61,7 +67,9 @@ class Supervisor:
     def disabled(self, state: str) -> list[str]:
         """The plant's events the supervisor disables in ``state``, in alphabet order."""
         on = set(self.automaton.enabled(state))
-        plant_state = state.split("|")[0]
+        # the plant's own state names may be compositions too (a plant with sensor events)
+        parts = len(self.plant.initial.split("|"))
+        plant_state = "|".join(state.split("|")[:parts])
         return [e for e in self.plant.enabled(plant_state) if e not in on]
 
     def checks(self) -> list[Check]:

@@ -1,0 +1,48 @@
+"""Experiment 1 with a supervisor on sensor events (issue 23): STOP holds while the front is close.
+
+The LABMATE's front logical sensor (``LS-FRWD``), read through the model's own interpretation
+(``close-far``: close below 0.6 m), emits the uncontrollable events ``LS-FRWD-c`` and
+``LS-FRWD-f`` into the discrete-event model at the instant its band changes; the
+specification "no forward motion while the front is close" is synthesised with ``supcon`` on
+the plant (the automaton in parallel with the sensor's bands), and the server enforces it:
+the navigator's GO-FRWD is refused while the front reads close (``disabled`` records), so
+collision avoidance's STOP is not undone by a creep. docs/supervisory.md, "Sensor events".
+
+    des-robot run sim/hold_stop.py
+    des-robot monitor out/hold_stop/trace.jsonl --spec sim/hold_stop.py:HOLD_STOP
+"""
+
+from pathlib import Path
+
+from des_robot import Scenario
+from des_robot.analysis.supervisory.sensed import no_motion_while
+from des_robot.core.loader import load_model
+from des_robot.experiments.scenario import load_scenario
+
+HERE = Path(__file__).parent
+LABMATE = load_model(HERE.parent / "models" / "labmate.py")
+EXPERIMENT1 = load_scenario(HERE / "experiment1.py")
+
+HOLD_STOP = no_motion_while(LABMATE, "hold-stop", {"LS-FRWD": "forward"},
+                            description="no forward motion while the front reads close")
+"""The supervisor: no GO-FRWD while LS-FRWD reads close (its plant has the sensor events)."""
+SIDES = ("LS-FRWD", "LS-BKWD", "LS-LEFT", "LS-RIGHT")
+HOLD_DEADLOCK = no_motion_while(LABMATE, "hold-deadlock",
+                                {"LS-FRWD": "forward", "LS-BKWD": "backward"}, when=SIDES,
+                                description="no forward or backward motion while all four "
+                                            "sides read close (the paper's deadlock)")
+"""The paper's deadlock held: no GO-FRWD or GO-BKWD while every side reads close."""
+
+
+scenario = Scenario(
+    name="hold_stop",
+    description="experiment 1 with a supervisor on the front's sensor events",
+    model="../models/labmate.py",
+    world="lab",
+    clients=EXPERIMENT1.clients,
+    noise=EXPERIMENT1.noise,
+    timing=EXPERIMENT1.timing,
+    supervisors=[HOLD_STOP],
+    until=600.0,
+    seed=0,
+)
