@@ -241,3 +241,16 @@ def _timing_entry(folder: Path) -> list[Entry]:
                       f"{more_folder.name}/reaction_latency.png"],
               markdown=(more_folder / "summary.md").read_text(encoding="utf-8")),
     ]
+
+
+# -- issue 23: the paper's deadlock held by a supervisor on sensor events (paper/deadlock.py);
+# its entry follows the optional ones (the fleet's), in one block here.
+_optional_before_deadlock = optional_entries
+
+
+def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[Entry]:  # type: ignore[no-redef]
+    """Experiments 3 and 4, the timing comparison, the fleet and the deadlock sections."""
+    from des_robot.paper.deadlock import deadlock_entries
+
+    return _optional_before_deadlock(out, seed, progress) + deadlock_entries(out, seed,
+                                                                              progress)

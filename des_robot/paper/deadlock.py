@@ -1,0 +1,159 @@
+"""The report's deadlock section (issue 23): the paper's all-sides-close deadlock, held.
+
+"When the distance is c in all sides, the robot will not be able to move anywhere ... a
+deadlock which requires external help by moving at least one of the obstacles." The robot of
+``sim/deadlock.py`` starts boxed in on all four sides. Without a supervisor, Table 1's STOP
+does not last (in IDLE the table is not consulted, the navigator's GO-FRWD creeps the robot
+a few centimetres a period) and it creeps into the crate ahead; with the sensor-event
+supervisor ``hold-deadlock`` (``sim/hold_stop.py``) it stays where it stopped. The crowding
+figures with and without the supervisor are those of ``benchmarks/fleet_crowding.py``
+(docs/fleet.md), too slow to re-run for the report.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from des_robot.experiments.build import prepare
+from des_robot.experiments.run import run_scenario
+from des_robot.experiments.scenario import load_scenario
+from des_robot.paper.entry import Entry
+from des_robot.paper.inputs import input_file
+
+__all__ = ["DEADLOCK_SEEDS", "DEADLOCK_UNTIL", "deadlock_entries", "deadlock_run",
+           "displacement"]
+
+DEADLOCK_SEEDS = range(10)
+"""The seeds of the section's table (the suite's ten)."""
+DEADLOCK_UNTIL = 30.0
+"""Simulated seconds of each of the table's runs (the creep reaches the crate in about 5 s)."""
+
+
+def displacement(records: Iterable[Mapping[str, Any]], since: float = 0.0
+                 ) -> tuple[float, tuple[float, float] | None]:
+    """How far the robot's centre got from where it was at ``since``: ``(metres, origin)``.
+
+    Read from a run's ``motion`` records (each starts a straight or turning stretch at its
+    pose) and its ``end`` record; the distance from a point is largest at a stretch's ends,
+    so those poses suffice. ``origin`` is the pose at ``since`` (``None``: no record).
+
+    Examples
+    --------
+    >>> recs = [{"t": 0.0, "kind": "motion", "x": 0.0, "y": 0.0, "v": 0.3},
+    ...         {"t": 1.0, "kind": "motion", "x": 0.3, "y": 0.0, "v": 0.0},
+    ...         {"t": 9.0, "kind": "end", "x": 0.3, "y": 0.0}]
+    >>> displacement(recs)
+    (0.3, (0.0, 0.0))
+    >>> displacement(recs, since=2.0)
+    (0.0, (0.3, 0.0))
+    """
+    poses = [(r["t"], r["x"], r["y"], r.get("v", 0.0)) for r in records
+             if r["kind"] in ("motion", "end")]
+    origin: tuple[float, float] | None = None
+    prev = None
+    for t, x, y, v in poses:
+        if t > since:
+            break
+        prev = (t, x, y, v)
+    if prev is not None:
+        t0, x0, y0, v0 = prev
+        # on a straight stretch that began before ``since``, the centre moved on since then
+        nxt = next(((x, y) for t, x, y, _ in poses if t > since), None)
+        if v0 and nxt is not None:
+            later = next(t for t, *_ in poses if t > since)
+            f = (since - t0) / (later - t0) if later > t0 else 0.0
+            origin = (x0 + f * (nxt[0] - x0), y0 + f * (nxt[1] - y0))
+        else:
+            origin = (x0, y0)
+    if origin is None:
+        return 0.0, None
+    far = max((math.hypot(x - origin[0], y - origin[1]) for t, x, y, _ in poses if t > since),
+              default=0.0)
+    return round(far, 6), origin
+
+
+def deadlock_run(seed: int, supervised: bool, until: float = DEADLOCK_UNTIL) -> dict[str, Any]:
+    """One run of ``sim/deadlock.py``: the creep, the contacts, and how still it stayed.
+
+    ``crept`` is the farthest the centre got from the start; ``held`` the farthest it got
+    from where it was at the first ``deadlock`` record (``None`` without one).
+    """
+    sc = load_scenario(input_file("sim", "deadlock.py"),
+                       {"supervised": supervised, "until": until, "seed": seed})
+    p = prepare(sc, seed=seed)
+    p.sim.run(until)
+    recs = p.sim.trace.records
+    deadlocks = [r for r in recs if r["kind"] == "deadlock"]
+    contacts = [r for r in recs if r["kind"] == "collision"]
+    crept, _ = displacement(recs)
+    held = displacement(recs, deadlocks[0]["t"])[0] if deadlocks else None
+    return {"seed": seed, "supervised": supervised, "crept": crept, "held": held,
+            "contacts": len(contacts),
+            "first_contact": contacts[0]["t"] if contacts else None,
+            "deadlocks": len(deadlocks),
+            "first_deadlock": deadlocks[0]["t"] if deadlocks else None,
+            "disabled": sum(1 for r in recs if r["kind"] == "disabled"),
+            "sensor_events": sum(1 for r in recs if r["kind"] == "sensor"),
+            "end_state": recs[-1].get("state")}
+
+
+def _table(rows: Sequence[Mapping[str, Any]]) -> str:
+    lines = ["| seed | supervisor | crept (cm) | contacts | first contact (s) | `deadlock` "
+             "records | moved after the first (cm) | `disabled` | end state |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        first = f"{r['first_contact']:.1f}" if r["first_contact"] is not None else "-"
+        held = f"{100 * r['held']:.2f}" if r["held"] is not None else "-"
+        lines.append(f"| {r['seed']} | {'hold-deadlock' if r['supervised'] else 'none'} | "
+                     f"{100 * r['crept']:.1f} | {r['contacts']} | {first} | {r['deadlocks']} "
+                     f"| {held} | {r['disabled']} | {r['end_state']} |")
+    return "\n".join(lines) + "\n"
+
+
+def deadlock_entries(out: Path, seed: int, progress: Callable[[str], None],
+                     *, seeds: Iterable[int] = DEADLOCK_SEEDS) -> list[Entry]:
+    """The deadlock boxed in, with and without the supervisor: trajectories, printouts, table."""
+    progress("the paper's deadlock (with and without the sensor-event supervisor)")
+    path = input_file("sim", "deadlock.py")
+    shown = []
+    for supervised in (True, False):
+        folder = out / ("deadlock" if supervised else "deadlock-unsupervised")
+        result = run_scenario(path, folder, seed=seed, params={"supervised": supervised})
+        log = (folder / "server.log").read_text(encoding="utf-8").splitlines()
+        shown.append((folder, result.summary, log))
+    rows = [deadlock_run(s, sup) for sup in (False, True) for s in seeds]
+    free = [r for r in rows if not r["supervised"]]
+    held = [r for r in rows if r["supervised"]]
+    n = len(held)
+    text = (
+        "The paper's deadlock (Section 5.2): the robot boxed in by four crates, every side "
+        "reading close, with experiment 1's clients (sim/deadlock.py, sim/worlds/deadlock.json"
+        "). Without a supervisor, Table 1's all-close STOP does not last: in IDLE the table is "
+        "not consulted and the navigator's GO-FRWD creeps the robot forward "
+        f"{min(100 * r['crept'] for r in free):.1f}-{max(100 * r['crept'] for r in free):.1f} "
+        f"cm, into the crate ahead ({sum(r['contacts'] for r in free)} contacts in "
+        f"{len(free)} runs, the first after "
+        f"{min(r['first_contact'] or math.inf for r in free):.1f} s). With the sensor-event "
+        "supervisor hold-deadlock (the four logical sensors' band changes are uncontrollable "
+        "events of the plant; no GO-FRWD or GO-BKWD while all four read close, synthesised "
+        "with supcon and enforced by the server: `disabled` records) the robot stays where "
+        f"it stopped: in {n} runs it moved at most "
+        f"{max(100 * (r['held'] or 0.0) for r in held):.2f} cm after the `deadlock` record, "
+        f"with {sum(r['contacts'] for r in held)} contacts. Seeds "
+        f"{min(seeds, default=0)}-{max(seeds, default=0)}, {DEADLOCK_UNTIL:g} simulated s each. "
+        "The crate ahead (`helper`) is the obstacle that will move away (external help) "
+        "once worlds have moving obstacles. In the crowding study (ten robots to a lab, "
+        "600 s, seeds 0-9; benchmarks/fleet_crowding.py, docs/fleet.md) the same supervisor "
+        "is measured against the robot-world contacts of the creep. The supervised run's "
+        "server printout begins (the unsupervised one's below the table):")
+    (sfolder, _, slog), (ufolder, _, ulog) = shown
+    md = ("```\n" + "\n".join(slog[:12]) + "\n```\n\n" + _table(rows)
+          + "\nWithout the supervisor, the server printout begins:\n\n```\n"
+          + "\n".join(ulog[:12]) + "\n```\n")
+    return [Entry("The paper's deadlock, held by a supervisor on sensor events",
+                  "Section 5.2 (ours: supervisory control)", text,
+                  images=[f"{sfolder.name}/trajectory.png", f"{ufolder.name}/trajectory.png"],
+                  markdown=md)]
