@@ -9,7 +9,12 @@ the navigator's GO-FRWD is refused while the front reads close (``disabled`` rec
 collision avoidance's STOP is not undone by a creep. docs/supervisory.md, "Sensor events".
 
     des-robot run sim/hold_stop.py
-    des-robot monitor out/hold_stop/trace.jsonl --spec sim/hold_stop.py:HOLD_STOP
+    des-robot run sim/hold_stop.py --supervise hold-deadlock   # only while all sides are close
+
+With hold-stop the robot, once at rest facing something, stays there: collision avoidance
+consults Table 1 only in motion states and the navigator only sends GO-FRWD, which is refused
+(docs/supervisory.md measures it). ``des-robot monitor`` does not read ``sensor`` records yet,
+so it cannot check these specifications on a trace.
 """
 
 from pathlib import Path
