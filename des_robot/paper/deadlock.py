@@ -147,7 +147,8 @@ def deadlock_entries(out: Path, seed: int, progress: Callable[[str], None],
         "The crate ahead (`helper`) is the obstacle that will move away (external help) "
         "once worlds have moving obstacles. In the crowding study (ten robots to a lab, "
         "600 s, seeds 0-9; benchmarks/fleet_crowding.py, docs/fleet.md) the same supervisor "
-        "is measured against the robot-world contacts of the creep. The supervised run's "
+        "is measured against the robot-world contacts of the creep; it does not bring them "
+        "to zero there (docs/fleet.md has the figures). The supervised run's "
         "server printout begins (the unsupervised one's below the table):")
     (sfolder, _, slog), (ufolder, _, ulog) = shown
     md = ("```\n" + "\n".join(slog[:12]) + "\n```\n\n" + _table(rows)
