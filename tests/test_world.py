@@ -305,7 +305,8 @@ def test_unknown_name_lists_known_worlds(tmp_path):
     write(tmp_path, "alpha", {"boundary": SQUARE})
     write(tmp_path, "beta", {"boundary": SQUARE})
     # the shipped worlds are searched after the given folder, and listed too
-    known = r"unknown world 'gamma'; known worlds: \['alpha', 'beta', 'doorway', 'hallway'"
+    known = (r"unknown world 'gamma'; known worlds: "
+             r"\['alpha', 'beta', 'deadlock', 'doorway', 'hallway'")
     with pytest.raises(ValueError, match=known):
         load_world("gamma", tmp_path)
 
