@@ -43,7 +43,8 @@ def _prepare(case: dict[str, Any], tmp: Path) -> tuple[list[str], str]:
     elif kind == "unreadable":
         (tmp / name).write_text("X = 1\n", encoding="utf-8")
         (tmp / name).chmod(0)
-    elif kind in ("fifo-results", "device-results"):  # a sweep folder whose results file is not a file
+    # a sweep folder whose results file is not a file
+    elif kind in ("fifo-results", "device-results"):
         (tmp / name).mkdir()
         if kind == "fifo-results" and hasattr(os, "mkfifo"):
             os.mkfifo(tmp / name / "results.jsonl")
