@@ -129,7 +129,8 @@ def run_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[E
 
 
 def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[Entry]:
-    """Experiments 3 and 4, the timing comparison and the fleet section."""
+    """Experiments 3 and 4, the timing comparison, the fleet, the ablations, the dynamic
+    priorities and the deadlock sections."""
     entries = []
     for name, title, section in [
             ("experiment3", "Experiment 3: monitoring and map building", "Section 5.4 (lost)"),
@@ -155,6 +156,10 @@ def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> l
 
     entries += ablation_entries(progress)
     entries += priority_entries(out, progress)
+    # issue 23, item 3: the paper's deadlock held by a supervisor on sensor events
+    from des_robot.paper.deadlock import deadlock_entries
+
+    entries += deadlock_entries(out, seed, progress)
     return entries
 
 
@@ -247,16 +252,3 @@ def _timing_entry(folder: Path) -> list[Entry]:
                       f"{more_folder.name}/reaction_latency.png"],
               markdown=(more_folder / "summary.md").read_text(encoding="utf-8")),
     ]
-
-
-# -- issue 23: the paper's deadlock held by a supervisor on sensor events (paper/deadlock.py);
-# its entry follows the optional ones (the fleet's), in one block here.
-_optional_before_deadlock = optional_entries
-
-
-def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[Entry]:  # type: ignore[no-redef]
-    """Experiments 3 and 4, the timing comparison, the fleet and the deadlock sections."""
-    from des_robot.paper.deadlock import deadlock_entries
-
-    return _optional_before_deadlock(out, seed, progress) + deadlock_entries(out, seed,
-                                                                              progress)
