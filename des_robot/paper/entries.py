@@ -129,8 +129,7 @@ def run_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[E
 
 
 def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> list[Entry]:
-    """Experiments 3 and 4, the timing comparison, the fleet, the ablations, the dynamic
-    priorities and the deadlock sections."""
+    """Experiments 3-4, timing, fleet, ablations, dynamic priorities and the deadlock."""
     entries = []
     for name, title, section in [
             ("experiment3", "Experiment 3: monitoring and map building", "Section 5.4 (lost)"),
