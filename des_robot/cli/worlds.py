@@ -1,4 +1,5 @@
-"""``des-robot worlds``: the worlds a bare name finds, and the folder each comes from."""
+"""``des-robot worlds``: the worlds a bare name finds, the folder each comes from, and what
+each holds (its size, obstacles and movers)."""
 
 from __future__ import annotations
 
@@ -26,6 +27,9 @@ def _cmd_worlds(args: argparse.Namespace) -> int:
             w = load_world(path)
             x0, y0, x1, y1 = w.bounds
             size, note = f"{x1 - x0:g} x {y1 - y0:g} m", f"{len(w.obstacles)} obstacles"
+            if w.movers:
+                note += (f", {len(w.movers)} movers "
+                         f"({', '.join(m.name for m in w.movers)})")
         except (InvalidWorld, ValueError) as exc:
             size, note = "-", f"invalid: {str(exc).splitlines()[0]}"
         rows.append((name, origin, str(path), size, note))

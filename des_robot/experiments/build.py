@@ -49,6 +49,9 @@ def build_simulation(run: Resolved, robot: ResolvedRobot | None = None, *, trace
     frame = frame_of(sim, r.goal)
     for recipe in r.clients:
         sim.add_client(ClientDef(recipe.spec(r.model), recipe.make(frame), recipe.decision_time))
+    if robot is None and run.world.movers:  # a single run with movers: a fleet of one
+        from des_robot.runtime.fleet import with_movers
+        sim.movers = with_movers(sim)
     return sim
 
 

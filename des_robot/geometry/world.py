@@ -1,6 +1,8 @@
-"""Static worlds: outer walls and named obstacles as shapely polygons, indexed for fast queries.
+"""Worlds: outer walls and named obstacles as shapely polygons, indexed for fast queries.
 
-Worlds are usually read from JSON files (:mod:`des_robot.geometry.world_io` documents the format).
+The walls and obstacles are static; a world may also carry movers (moving obstacles,
+:mod:`des_robot.geometry.movers`), which the run moves and its sonar sees. Worlds are
+usually read from JSON files (:mod:`des_robot.geometry.world_io` documents the format).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from shapely.geometry.base import BaseGeometry
 
 from des_robot.errors import InvalidWorld
 from des_robot.geometry.kinematics import Pose
+from des_robot.geometry.movers import Mover
 
 __all__ = ["Obstacle", "World"]
 
@@ -52,14 +55,19 @@ class World:
         Obstacles, each covered by the boundary, with unique names.
     poses : mapping of str to Pose, optional
         Named poses (start, goal, ...), each at a free point.
+    movers : sequence of Mover, optional
+        Moving obstacles (:class:`~des_robot.geometry.movers.Mover`); their paths stay in
+        free space, they do not start on a named pose or on one another, and their names
+        are unique among the movers and the obstacles. Not part of :attr:`free`,
+        :attr:`segments` or any static query: the run moves them.
 
     Raises
     ------
     TypeError
         If ``boundary`` is not a polygon or an obstacle is not an :class:`Obstacle`.
     InvalidWorld
-        Listing every invalid polygon, duplicate name, obstacle outside the boundary and pose
-        outside free space.
+        Listing every invalid polygon, duplicate name, obstacle outside the boundary, pose
+        outside free space and mover whose path leaves free space.
 
     Examples
     --------
@@ -77,6 +85,7 @@ class World:
         boundary: Polygon,
         obstacles: Sequence[Obstacle] = (),
         poses: Mapping[str, Pose] | None = None,
+        movers: Sequence[Mover] = (),
     ) -> None:
         if not isinstance(boundary, Polygon):
             raise TypeError(f"world {name!r}: boundary must be a shapely Polygon, "
@@ -85,8 +94,12 @@ class World:
             if not isinstance(item, Obstacle):
                 raise TypeError(f"world {name!r}: obstacles must be Obstacle objects, "
                                 f"got {type(item).__name__}")
+        for m in movers:
+            if not isinstance(m, Mover):
+                raise TypeError(f"world {name!r}: movers must be Mover objects, "
+                                f"got {type(m).__name__}")
         poses = dict(poses or {})
-        problems = _check_geometry(boundary, obstacles, poses)
+        problems = _check_geometry(boundary, obstacles, poses, movers)
         if problems:
             raise InvalidWorld(problems, subject=name)
         self.name = name
@@ -97,6 +110,8 @@ class World:
         """The obstacles, in file order."""
         self.poses: Mapping[str, Pose] = MappingProxyType(poses)
         """Named poses (read-only mapping)."""
+        self.movers: tuple[Mover, ...] = tuple(movers)
+        """The moving obstacles, in file order (empty for a static world)."""
         polys = [boundary] + [o.polygon for o in self.obstacles]
         parts = [_ring_segments(p) for p in polys]
         self.segments: NDArray[np.float64] = np.vstack(parts)
@@ -212,8 +227,30 @@ class World:
                 entry["kind"] = o.kind
             obstacles.append(entry)
         poses = {k: [p.x, p.y, p.heading_deg] for k, p in self.poses.items()}
-        return {"name": self.name, "units": "m", "boundary": ring(self.boundary),
-                "obstacles": obstacles, "poses": poses}
+        out: dict[str, Any] = {"name": self.name, "units": "m",
+                               "boundary": ring(self.boundary), "obstacles": obstacles,
+                               "poses": poses}
+        if self.movers:
+            out["movers"] = [_mover_dict(m) for m in self.movers]
+        return out
+
+
+def _mover_dict(m: Mover) -> dict[str, Any]:
+    """A mover in the JSON file format (its outline as a polygon)."""
+    entry: dict[str, Any] = {"name": m.name}
+    if m.kind:
+        entry["kind"] = m.kind
+    entry["polygon"] = [list(p) for p in m.body.polygon]
+    entry["path"] = [list(p) for p in m.path]
+    entry["speed"] = list(m.speeds)
+    if m.start:
+        entry["start"] = m.start
+    if m.stop is not None:
+        entry["stop"] = m.stop
+    if m.loop:
+        entry["loop"] = True
+    entry["on_contact"] = m.on_contact
+    return entry
 
 
 def _ring_segments(polygon: Polygon) -> NDArray[np.float64]:
@@ -228,7 +265,8 @@ def _ring_segments(polygon: Polygon) -> NDArray[np.float64]:
 
 
 def _check_geometry(
-    boundary: Polygon, obstacles: Sequence[Obstacle], poses: Mapping[str, Pose]
+    boundary: Polygon, obstacles: Sequence[Obstacle], poses: Mapping[str, Pose],
+    movers: Sequence[Mover] = (),
 ) -> list[str]:
     problems = []
     boundary_ok = bool(boundary.is_valid) and not boundary.is_empty
@@ -250,6 +288,32 @@ def _check_geometry(
         for key, p in poses.items():
             if not free.contains(shapely.Point(p.x, p.y)):
                 problems.append(f"pose {key!r} at ({p.x:g}, {p.y:g}) is not in free space")
+    if movers:
+        problems += _check_movers(boundary if boundary_ok else None, obstacles, poses, movers)
+    return problems
+
+
+def _check_movers(boundary: Polygon | None, obstacles: Sequence[Obstacle],
+                  poses: Mapping[str, Pose], movers: Sequence[Mover]) -> list[str]:
+    """Movers' names, paths in free space, starts clear of poses and of one another."""
+    problems = []
+    names = [o.name for o in obstacles]
+    seen: dict[str, int] = {}
+    for m in movers:
+        seen[m.name] = seen.get(m.name, 0) + 1
+    problems += [f"mover name {k!r} is used {n} times" for k, n in seen.items() if n > 1]
+    problems += [f"mover name {m.name!r} is also an obstacle's" for m in movers
+                 if m.name in names]
+    if boundary is not None:
+        valid = [o.polygon for o in obstacles if o.polygon.is_valid]
+        free = boundary.difference(shapely.union_all(valid))
+        spots = [(k, p.x, p.y) for k, p in poses.items()]
+        for m in movers:
+            problems += m.check_in(boundary, free, spots)
+    for a, m in enumerate(movers):
+        for other in movers[a + 1:]:
+            if m.outline(*m.path[0]).intersects(other.outline(*other.path[0])):
+                problems.append(f"movers {m.name!r} and {other.name!r} start on each other")
     return problems
 
 

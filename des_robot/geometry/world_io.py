@@ -12,6 +12,22 @@ A world file is JSON::
       "poses": {"start": [1.0, 4.0, 0.0], "goal": [9.0, 4.0]}
     }
 
+An optional ``movers`` list declares moving obstacles (:mod:`des_robot.geometry.movers`)::
+
+      "movers": [
+        {"name": "cart", "kind": "cart", "box": [0.8, 0.5],
+         "path": [[1, 7], [6, 7], [6, 2]], "speed": [0.4, 0.3],
+         "start": 5.0, "stop": 60.0, "loop": false, "on_contact": "stop"}
+      ]
+
+Its outline is exactly one of ``polygon`` (convex, around the mover's reference point, which
+it must contain), ``circle`` (a radius: a 16-sided regular polygon) or ``box`` (``[length,
+width]`` centred on the point); ``path`` gives the point's waypoints (at least two);
+``speed`` is one speed (units per second) for every leg or a list of one per leg (with
+``loop``, one more for the leg back to the first waypoint); ``start`` (s, default 0) is
+when it leaves its first waypoint, ``stop`` (s, optional) when it stops for good;
+``on_contact`` is ``"stop"`` (default) or ``"continue"``.
+
 ``boundary`` is the polygon inside which the robot must stay (the outer walls); ``obstacles`` are
 named polygons (``kind`` is an optional free label such as ``"table"``); ``poses`` are optional
 named poses ``[x, y]`` or ``[x, y, heading_deg]`` (heading in degrees, 0 = +x, counter-clockwise;
@@ -42,8 +58,10 @@ from typing import Any
 
 from shapely import Polygon
 
-from des_robot.errors import one_of
+from des_robot.core.robot import Body
+from des_robot.errors import DeclarationError, one_of
 from des_robot.geometry.kinematics import Pose
+from des_robot.geometry.movers import CONTACT_RULES, Mover
 from des_robot.geometry.world import InvalidWorld, Obstacle, World, _check_geometry
 
 __all__ = [
@@ -68,8 +86,11 @@ MAX_NUMBER = 1e6
 MAX_DEPTH = 32
 """The deepest nesting of arrays and objects a world file may have (it needs four)."""
 
-_TOP_KEYS = {"name", "units", "boundary", "obstacles", "poses", "description"}
+_TOP_KEYS = {"name", "units", "boundary", "obstacles", "poses", "description", "movers"}
 _OBSTACLE_KEYS = {"name", "kind", "polygon"}
+_MOVER_KEYS = {"name", "kind", "polygon", "circle", "box", "path", "speed", "start", "stop",
+               "loop", "on_contact"}
+_SHAPES = ("polygon", "circle", "box")
 
 
 def _number(value: Any) -> bool:
@@ -170,11 +191,12 @@ a polygon needs at least 3
     boundary = _points(data.get("boundary"), "boundary", scale, problems)
     obstacles = _parse_obstacles(data.get("obstacles", []), scale, problems)
     poses = _parse_poses(data.get("poses", {}), scale, problems)
+    movers = _parse_movers(data.get("movers", []), scale, problems)
     if boundary:
-        problems += _check_geometry(Polygon(boundary), obstacles, poses)
+        problems += _check_geometry(Polygon(boundary), obstacles, poses, movers)
     if problems:
         raise InvalidWorld(problems, subject=subject)
-    return World(wname, Polygon(boundary), obstacles, poses)
+    return World(wname, Polygon(boundary), obstacles, poses, movers)
 
 
 def _parse_obstacles(value: Any, scale: float, problems: list[str]) -> list[Obstacle]:
@@ -198,6 +220,111 @@ def _parse_obstacles(value: Any, scale: float, problems: list[str]) -> list[Obst
         if pts:
             result.append(Obstacle(item["name"], Polygon(pts), kind))
     return result
+
+
+def _parse_movers(value: Any, scale: float, problems: list[str]) -> list[Mover]:
+    if not isinstance(value, list):
+        problems.append(f"movers: must be a list, got {type(value).__name__}")
+        return []
+    result = []
+    for i, item in enumerate(value):
+        where = f"movers[{i}]"
+        if not isinstance(item, dict) or not isinstance(item.get("name"), str):
+            problems.append(f"{where}: must be an object with a string 'name'")
+            continue
+        before = len(problems)
+        name = item["name"]
+        where = f"{where} ({name!r})"
+        if extra := sorted(set(item) - _MOVER_KEYS):
+            problems.append(f"{where}: unknown keys {extra}; allowed: {sorted(_MOVER_KEYS)}")
+        kind = item.get("kind", "")
+        if not isinstance(kind, str):
+            problems.append(f"{where}.kind: must be a string, got {_short(kind)}")
+        body = _mover_body(item, where, scale, problems)
+        path = _waypoints(item.get("path"), f"{where}.path", scale, problems)
+        speeds = _speeds(item.get("speed"), f"{where}.speed", scale,
+                         len(path) - 1 + (1 if item.get("loop") is True else 0), problems)
+        start = item.get("start", 0.0)
+        if not _number(start) or start < 0:
+            problems.append(f"{where}.start: must be a number of seconds >= 0, "
+                            f"got {_short(start)}")
+        stop = item.get("stop")
+        if stop is not None and not _number(stop):
+            problems.append(f"{where}.stop: must be a number of seconds, got {_short(stop)}")
+        loop = item.get("loop", False)
+        if not isinstance(loop, bool):
+            problems.append(f"{where}.loop: must be true or false, got {_short(loop)}")
+        rule = item.get("on_contact", "stop")
+        if rule not in CONTACT_RULES:
+            problems.append(one_of(f"{where}.on_contact", rule, list(CONTACT_RULES)))
+        if len(problems) > before or body is None:
+            continue
+        try:
+            result.append(Mover(name, body, tuple(path), tuple(speeds), start=float(start),
+                                stop=None if stop is None else float(stop), loop=loop,
+                                on_contact=rule, kind=kind))
+        except InvalidWorld as exc:
+            problems += [f"movers[{i}]: {p}" for p in exc.problems]
+    return result
+
+
+def _mover_body(item: dict[str, Any], where: str, scale: float,
+                problems: list[str]) -> Body | None:
+    """The mover's outline from exactly one of ``polygon``, ``circle`` and ``box``."""
+    given = [k for k in _SHAPES if k in item]
+    if len(given) != 1:
+        problems.append(f"{where}: give exactly one outline of {list(_SHAPES)}, got "
+                        f"{given or 'none'}")
+        return None
+    shape, value = given[0], item[given[0]]
+    try:
+        if shape == "circle":
+            if not _number(value) or value <= 0:
+                problems.append(f"{where}.circle: must be a radius > 0, got {_short(value)}")
+                return None
+            return Body.regular(value * scale, 16)
+        if shape == "box":
+            if not (isinstance(value, list) and len(value) == 2
+                    and all(_number(v) and v > 0 for v in value)):
+                problems.append(f"{where}.box: must be [length, width] > 0, "
+                                f"got {_short(value)}")
+                return None
+            return Body.rectangle(value[0] * scale, value[1] * scale)
+        pts = _points(value, f"{where}.polygon", scale, problems)
+        return Body(tuple(pts)) if pts else None
+    except DeclarationError as exc:
+        problems += [f"{where}.{shape}: {p}" for p in exc.problems]
+        return None
+
+
+def _waypoints(value: Any, what: str, scale: float,
+               problems: list[str]) -> list[tuple[float, float]]:
+    if not isinstance(value, list) or len(value) < 2:
+        problems.append(f"{what}: must be a list of at least 2 [x, y] waypoints, "
+                        f"got {_short(value)}")
+        return []
+    pts = []
+    for i, p in enumerate(value):
+        if isinstance(p, list) and len(p) == 2 and all(map(_number, p)):
+            pts.append((p[0] * scale, p[1] * scale))
+        else:
+            problems.append(f"{what}[{i}]: must be an [x, y] pair of finite numbers, "
+                            f"got {_short(p)}")
+    return pts if len(pts) == len(value) else []
+
+
+def _speeds(value: Any, what: str, scale: float, legs: int,
+            problems: list[str]) -> list[float]:
+    values = value if isinstance(value, list) else [value] * max(legs, 1)
+    if isinstance(value, list) and legs > 0 and len(value) != legs:
+        problems.append(f"{what}: {len(value)} speeds for {legs} legs (one per leg, or one "
+                        f"number for all)")
+        return []
+    bad = [v for v in values if not (_number(v) and v > 0)]
+    if bad:
+        problems.append(f"{what}: must be > 0 (units per second), got {_short(bad[0])}")
+        return []
+    return [v * scale for v in values]
 
 
 def _parse_poses(value: Any, scale: float, problems: list[str]) -> dict[str, Pose]:

@@ -21,6 +21,18 @@ The index is a uniform grid of the robots' centres, rebuilt every ``refresh`` si
 seconds: no point of a robot moves faster than its fastest point speed (its top speed, or its
 turn rate times its radius), so a robot farther than the watch distance cannot be reached
 before the next rebuild, and nothing is ever compared with every other robot.
+
+The world's **movers** (:mod:`des_robot.geometry.movers`) are in the same index, seen and
+touched by the same code: each is a :class:`MoverTrack` whose segments (a translation along
+its leg, or standing) are closed-form like a robot's, so the ring sees its outline at the
+firing's instant and :func:`~des_robot.geometry.pair.pair_contact` predicts its contact
+with each robot near it, re-predicted whenever either starts a new segment. At contact the
+robot stops and writes its ``collision`` record naming the mover, as for another robot; the
+mover stops for good (``on_contact="stop"``) or keeps to its path (``"continue"``: the pair
+is not touched again while the outlines still touch or overlap, :data:`TOUCHING`; it walks
+through the standing robot). Each mover writes a ``mover`` record
+whenever it starts a segment (docs/trace.md). Movers do not see or touch each other. A single
+run in a world with movers is a fleet of one (:func:`with_movers`).
 """
 
 from __future__ import annotations
@@ -31,11 +43,14 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
+import shapely
 import simpy
 
 from des_robot.errors import DesRobotError, RunStopped, SimulationError
-from des_robot.geometry import Pose, World, footprint, pose_at
+from des_robot.core.robot import Body
+from des_robot.geometry import Motion, Pose, World, footprint, pose_at
 from des_robot.geometry.contact import touch_at
+from des_robot.geometry.movers import Leg, Mover
 from des_robot.geometry.pair import pair_contact
 from des_robot.geometry.robot import body_for
 from des_robot.runtime.driver import Segment
@@ -44,7 +59,116 @@ from des_robot.runtime.watchdog import StopSignal, wall_clock
 from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
-__all__ = ["Fleet", "stopped_unbuilt"]
+__all__ = ["TOUCHING", "Fleet", "MoverTrack", "stopped_unbuilt", "with_movers"]
+
+TOUCHING = 1e-3
+"""Metres: a robot and a mover that keeps going (``on_contact="continue"``) nearer than this
+after their contact are still in it, and are not touched again until they are apart."""
+
+
+class MoverTrack:
+    """A mover in a run: its segments so far, its pose at any recent instant, its process.
+
+    Entity ``index`` of its fleet's index (after every robot). Its segments are driver
+    :class:`~des_robot.runtime.driver.Segment` objects whose pose's heading is the leg's
+    direction of travel (so :func:`pair_contact` sees a translation); its outline keeps the
+    world axes (:meth:`body_for`).
+    """
+
+    def __init__(self, fleet: Fleet, index: int, mover: Mover) -> None:
+        self.fleet = fleet
+        self.index = index
+        self.mover = mover
+        self.name = mover.name
+        self._legs = mover.legs()
+        self._gen = 0
+        self._bodies: dict[float, Body] = {}
+        self.history: list[Segment] = []
+        self.halted: str | None = None
+        """Who stopped it (the robot it touched), or ``None``."""
+        self.segment = self._segment(next(self._legs))
+
+    @staticmethod
+    def _segment(leg: Leg) -> Segment:
+        return Segment(Pose(leg.x, leg.y, leg.heading), leg.t0, Motion.translate(leg.speed),
+                       leg.duration)
+
+    def body_for(self, seg: Segment) -> Body:
+        """The outline in the frame of ``seg``'s pose (turned back by its heading)."""
+        h = seg.pose.heading
+        body = self._bodies.get(h)
+        if body is None:
+            c, s = math.cos(-h), math.sin(-h)
+            body = self._bodies[h] = Body(tuple((c * x - s * y, s * x + c * y)
+                                                for x, y in self.mover.body.polygon))
+        return body
+
+    def position(self, t: float) -> tuple[float, float]:
+        """Where its reference point is at ``t`` (its segments so far; ``t`` not before 0)."""
+        for seg in reversed(self.history):
+            if seg.t0 <= t:
+                p = pose_at(seg.pose, seg.motion, t - seg.t0)
+                return (p.x, p.y)
+        return (self.segment.pose.x, self.segment.pose.y)
+
+    def pose_at_time(self, t: float) -> Pose:
+        """Its outline's pose at ``t``: the reference point, heading 0 (world axes)."""
+        x, y = self.position(t)
+        return Pose(x, y, 0.0)
+
+    def footprint_at(self, t: float) -> Any:
+        """Its outline at ``t``."""
+        return self.mover.outline(*self.position(t))
+
+    def _enter(self, seg: Segment, **extra: Any) -> None:
+        self.segment = seg
+        hist = self.history
+        if hist and hist[-1].t0 == seg.t0:
+            hist[-1] = seg
+        else:
+            hist.append(seg)
+        while len(hist) > 2 and hist[1].t0 < seg.t0 - 60.0:
+            del hist[0]
+        p, v = seg.pose, seg.motion.v
+        self.fleet.trace.emit(self.fleet.env.now, kinds.MOVER, mover=self.name, x=p.x, y=p.y,
+                              heading=p.heading if v else 0.0, v=v, **extra)
+        self.fleet._mover_moved(self.index)
+
+    def run(self) -> Any:
+        """The process: each leg in turn, a ``mover`` record as each begins."""
+        gen = self._gen
+        self._enter(self.segment)
+        while math.isfinite(self.segment.duration):
+            yield self.fleet.env.timeout(self.segment.t0 + self.segment.duration
+                                         - self.fleet.env.now)
+            if gen != self._gen:
+                return
+            self._enter(self._segment(next(self._legs)))
+
+    def halt(self, robot: str) -> None:
+        """Stop for good where it is now: it touched ``robot`` (``on_contact="stop"``)."""
+        now = self.fleet.env.now
+        x, y = self.position(now)
+        self._gen += 1
+        self.halted = robot
+        self._enter(Segment(Pose(x, y, 0.0), now, Motion.translate(0.0), math.inf),
+                    other=robot)
+
+
+def with_movers(sim: Simulation, name: str = "robot") -> Fleet | None:
+    """Make a single run in a world with movers a fleet of one robot and its movers.
+
+    ``sim`` (built, not run) is added as robot ``name`` (what the movers' records and the
+    robot's collision records call it) and the fleet's index and movers are started on its
+    environment; its records go to ``sim``'s trace. A world without movers leaves the run
+    as it is and gives ``None``.
+    """
+    if not sim.world.movers:
+        return None
+    fleet = Fleet(sim.world, env=sim.env, trace=sim.trace)
+    fleet.add(name, sim)
+    fleet.start()
+    return fleet
 
 
 class Fleet:
@@ -83,8 +207,13 @@ class Fleet:
         self._gen: dict[tuple[int, int], int] = {}
         self._started = False
         self._outlines: dict[float, dict[int, Pose]] = {}
+        self.tracks: list[MoverTrack] = []
+        """The world's movers, once the fleet runs (entities ``len(sims)`` on)."""
+        self._touching: set[tuple[int, int]] = set()
         self.contacts = 0
         """Robot-robot contacts so far (each pair's touch once)."""
+        self.mover_contacts = 0
+        """Robot-mover contacts so far."""
         self.pair_checks = 0
         """Pair predictions made (for the benchmark's account of where the time goes)."""
 
@@ -131,11 +260,13 @@ class Fleet:
 
     # -- the index -----------------------------------------------------------------------
     def _positions(self) -> np.ndarray:
-        return np.array([(p.x, p.y) for p in (s.driver.get_position() for s in self.sims)])
+        now = self.env.now
+        return np.array([(p.x, p.y) for p in (s.driver.get_position() for s in self.sims)]
+                        + [track.position(now) for track in self.tracks])
 
     def _reach(self) -> tuple[float, float]:
         """(watch distance for contact, seeing distance for the sonar) between centres."""
-        r = max(b.radius for b in self._bodies)
+        r = max(self._radius)
         s = max(self._speed)
         watch = 2 * r + 2 * s * self.refresh
         cycle = max(sim.schedule.cycle for sim in self.sims)
@@ -168,7 +299,8 @@ class Fleet:
     def _rebuild(self) -> None:
         xy = self._positions()
         watch, seen = self._reach()
-        near = self._near(xy, watch)
+        n = len(self.sims)
+        near = self._near(xy, watch)[:n]  # movers are watched from their robots
         for i, now in enumerate(near):
             keep = set(now)
             for j in self._watch[i] - keep:  # out of reach until the next rebuild
@@ -178,7 +310,7 @@ class Fleet:
                 if j > i:  # the pair's other robot finds it too (the distance is symmetric)
                     self._plan(i, j)
             self._watch[i] = keep
-        self._seen = self._near(xy, seen)
+        self._seen = self._near(xy, seen)[:n]
 
     def _index(self) -> Any:
         while True:
@@ -190,10 +322,28 @@ class Fleet:
         for j in sorted(self._watch[i]):
             self._plan(min(i, j), max(i, j))
 
+    def _mover_moved(self, j: int) -> None:
+        """Mover ``j`` started a segment: re-predict its contacts with the robots near it."""
+        for i, watched in enumerate(self._watch):
+            if j in watched:
+                self._plan(i, j)
+
     def _plan(self, i: int, j: int) -> None:
         key = (i, j)
         gen = self._gen[key] = self._gen.get(key, 0) + 1
-        a, b = self.sims[i].driver.segment, self.sims[j].driver.segment
+        n = len(self.sims)
+        a = self.sims[i].driver.segment
+        if j < n:
+            b, body_j = self.sims[j].driver.segment, self._bodies[j]
+        else:
+            track = self.tracks[j - n]
+            b = track.segment
+            body_j = track.body_for(b)
+            if key in self._touching:  # a mover that keeps going: not while they touch
+                fi = footprint(self.sims[i].driver.get_position(), self._bodies[i])
+                if shapely.distance(fi, track.footprint_at(self.env.now)) <= TOUCHING:
+                    return
+                self._touching.discard(key)
         still_a = a.motion.v == 0.0 and a.motion.w == 0.0
         still_b = b.motion.v == 0.0 and b.motion.w == 0.0
         if still_a and still_b:
@@ -205,8 +355,7 @@ class Fleet:
         self.pair_checks += 1
         pa = pose_at(a.pose, a.motion, now - a.t0)
         pb = pose_at(b.pose, b.motion, now - b.t0)
-        hit = pair_contact(pa, a.motion, self._bodies[i], pb, b.motion, self._bodies[j],
-                           left)
+        hit = pair_contact(pa, a.motion, self._bodies[i], pb, b.motion, body_j, left)
         if hit is None:
             return
         ev = self.env.timeout(hit)
@@ -214,6 +363,9 @@ class Fleet:
                             else None)
 
     def _touch(self, i: int, j: int) -> None:
+        if j >= len(self.sims):
+            self._touch_mover(i, self.tracks[j - len(self.sims)])
+            return
         di, dj = self.sims[i].driver, self.sims[j].driver
         pi, pj = di.get_position(), dj.get_position()
         fi, fj = footprint(pi, self._bodies[i]), footprint(pj, self._bodies[j])
@@ -222,6 +374,23 @@ class Fleet:
         self.contacts += 1
         di.touch(touch_i, self.names[j])
         dj.touch(touch_j, self.names[i])
+
+    def _touch_mover(self, i: int, track: MoverTrack) -> None:
+        """Robot ``i`` and a mover touch: the robot stops as for a robot; the mover's rule."""
+        di = self.sims[i].driver
+        pi = di.get_position()
+        touch = touch_at(pi, self._bodies[i], track.footprint_at(self.env.now))
+        self.mover_contacts += 1
+        if track.mover.on_contact == "stop":
+            track.halt(self.names[i])
+        else:
+            self._touching.add((i, track.index))
+        di.touch(touch, track.name)
+
+    def _pose_of(self, j: int, t: float) -> Pose:
+        n = len(self.sims)
+        return self.sims[j].driver.pose_at_time(t) if j < n else \
+            self.tracks[j - n].pose_at_time(t)
 
     # -- seeing --------------------------------------------------------------------------
     def _sightings(self, i: int, firings: list[tuple[float, Pose, Sequence[int]]],
@@ -247,7 +416,7 @@ class Fleet:
             for j in seen:
                 pj = memo.get(j)
                 if pj is None:
-                    pj = memo[j] = self.sims[j].driver.pose_at_time(t)
+                    pj = memo[j] = self._pose_of(j, t)
                 dx, dy = pj.x - pose.x, pj.y - pose.y
                 d = math.hypot(dx, dy)
                 rj = radius[j]
@@ -274,12 +443,49 @@ class Fleet:
                 ring.lower_into(np.array(rows), pose, group, values)
 
     def _outline(self, j: int, p: Pose) -> list[tuple[float, float, float, float]]:
-        """Robot ``j``'s outline at pose ``p``: its edges (x1, y1, x2, y2)."""
+        """Entity ``j``'s outline (a robot's, a mover's) at pose ``p``: edges (x1, y1, x2, y2)."""
         c, s = math.cos(p.heading), math.sin(p.heading)
         pts = [(p.x + c * x - s * y, p.y + s * x + c * y) for x, y in self._local[j]]
         return [(*pts[k], *pts[(k + 1) % len(pts)]) for k in range(len(pts))]
 
     # -- running -------------------------------------------------------------------------
+    def start(self) -> None:
+        """Start the index and the world's movers (:meth:`run` does; once only).
+
+        Raises
+        ------
+        ValueError
+            If no robot was added, or a mover starts on a robot (naming both).
+        """
+        if self._started:
+            return
+        if not self.sims:
+            raise ValueError("a fleet needs at least one robot")
+        n = len(self.sims)
+        for k, mover in enumerate(self.world.movers):
+            shape = mover.outline(*mover.path[0])
+            for j, sim in enumerate(self.sims):
+                if footprint(sim.driver.get_position(), self._bodies[j]).intersects(shape):
+                    raise ValueError(f"mover {mover.name!r} starts on robot "
+                                     f"{self.names[j]!r}")
+            self.tracks.append(MoverTrack(self, n + k, mover))
+            self._radius.append(mover.body.radius)
+            self._local.append([(float(x), float(y)) for x, y in mover.body.polygon])
+            self._speed.append(mover.top_speed)
+        self._started = True
+        if self.tracks:  # the movers are seen from the first firing on
+            self._rebuild()
+        self.env.process(self._index())
+        for track in self.tracks:
+            self.env.process(track.run())
+
+    def mover(self, name: str) -> MoverTrack:
+        """The running mover called ``name`` (ValueError naming the known ones)."""
+        for track in self.tracks:
+            if track.name == name:
+                return track
+        raise ValueError(f"no mover {name!r}; known: {[t.name for t in self.tracks]}")
+
     def stopped(self, exc: BaseException) -> RunStopped:
         """Write the ``end`` records of a fleet stopped from outside; the error to raise.
 
@@ -305,9 +511,7 @@ class Fleet:
             raise ValueError("a fleet needs at least one robot")
         if not until > 0 or not math.isfinite(until):
             raise ValueError(f"until must be a positive number of seconds, got {until!r}")
-        if not self._started:
-            self._started = True
-            self.env.process(self._index())
+        self.start()
         # the simulations built so far live as long as the run: the collector need not
         # walk them again and again while the records pile up (undone at the end)
         gc.freeze()

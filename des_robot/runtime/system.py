@@ -116,6 +116,8 @@ class Simulation:
                         heading=start.heading, model=model.name)
         self._on_segment(self.driver.segment)
         env.process(self.plant.sonar(self._on_scan if options.record_scans else None))
+        self.movers: Any = None
+        """The fleet of one that moves the world's movers (``with_movers``), or ``None``."""
         self.stuck = options.stuck
         if self.stuck is not None:
             env.process(self._watch(self.stuck))

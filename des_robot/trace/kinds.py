@@ -35,6 +35,7 @@ __all__ = [
     "MEASURE",
     "MONITOR",
     "MOTION",
+    "MOVER",
     "NOTICE",
     "PLAN",
     "PLAN_STEP",
@@ -107,6 +108,8 @@ DISABLED = "disabled"
 """A supervisor the server enforces disabled a command before selection."""
 UNSUPERVISED = "unsupervised"
 """An event left an enforced supervisor's language; it stops restricting."""
+MOVER = "mover"
+"""A mover (a moving obstacle) starts a stretch of its path, or stands: pose and speed."""
 
 # -- the studies' clients: logical-sensor requests (experiment 4) and the map (experiment 3)
 
@@ -132,7 +135,7 @@ MAP_SCAN = "map_scan"
 RUN_KINDS: tuple[str, ...] = (
     START, MOTION, SCAN, COMMAND, SELECT, NOTICE, BROADCAST, HELD, STUCK, UNSTUCK,
     EMERGENCY, STATE, REJECT, REFUSED, COLLISION, DEADLOCK, GOAL, END, STALE, MASKED, LOCK,
-    CLIENT_FAILED, DROPPED, DISABLED, UNSUPERVISED,
+    CLIENT_FAILED, DROPPED, DISABLED, UNSUPERVISED, MOVER,
 )
 """The kinds any run may write (the simulator, a fleet, live), in docs/trace.md's order."""
 

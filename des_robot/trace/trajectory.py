@@ -1,8 +1,13 @@
-"""Trajectory plots: the world, the path coloured by the client moving the robot, events."""
+"""Trajectory plots: the world, the path coloured by the client moving the robot, events.
+
+A world's movers (moving obstacles) are drawn from their ``mover`` records: each one's
+path as it was walked (dashed), its outline where it ended.
+"""
 
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -10,7 +15,7 @@ from typing import Any
 from des_robot.geometry import Body, Pose, World, footprint
 from des_robot.trace.figures import new_figure, save_plan
 
-__all__ = ["path_segments", "plot_trajectory"]
+__all__ = ["mover_paths", "path_segments", "plot_trajectory"]
 
 COLOURS = {"collision-avoidance": "#d62728", "goal-directed": "#1f77b4", "navigator": "#2ca02c"}
 OTHER = ("#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf")
@@ -28,6 +33,43 @@ def path_segments(records: Iterable[dict[str, Any]]) -> list[tuple[float, float,
     for a, b in itertools.pairwise(moves):
         if (a["x"], a["y"]) != (b["x"], b["y"]):
             out.append((a["x"], a["y"], b["x"], b["y"], a.get("client")))
+    return out
+
+
+def mover_paths(records: Iterable[dict[str, Any]]) -> dict[str, list[tuple[float, float]]]:
+    """Each mover's walked path: its corner points, from its ``mover`` records, in order.
+
+    A mover walks in a straight line at constant speed between two of its records, so the
+    points are exact; the last is where it was at the run's ``end`` record (or its last
+    record, if there is no end).
+
+    Examples
+    --------
+    >>> recs = [{"t": 0.0, "kind": "mover", "mover": "cart", "x": 0.0, "y": 0.0,
+    ...          "heading": 0.0, "v": 0.5},
+    ...         {"t": 4.0, "kind": "end", "state": "IDLE", "x": 9.0, "y": 9.0}]
+    >>> mover_paths(recs)
+    {'cart': [(0.0, 0.0), (2.0, 0.0)]}
+    """
+    last: dict[str, dict[str, Any]] = {}
+    out: dict[str, list[tuple[float, float]]] = {}
+    end = None
+    for r in records:
+        if r["kind"] == "mover":
+            pts = out.setdefault(r["mover"], [])
+            if not pts or pts[-1] != (r["x"], r["y"]):
+                pts.append((r["x"], r["y"]))
+            last[r["mover"]] = r
+        elif r["kind"] == "end":
+            end = r["t"]
+    if end is not None:
+        for name, r in last.items():
+            if r.get("v"):
+                dt = end - r["t"]
+                h = float(r.get("heading", 0.0))
+                p = (r["x"] + r["v"] * dt * math.cos(h), r["y"] + r["v"] * dt * math.sin(h))
+                if p != out[name][-1]:
+                    out[name].append(p)
     return out
 
 
@@ -73,6 +115,17 @@ def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iter
         ax.scatter([p[0] for p in takeovers], [p[1] for p in takeovers], marker="o",
                    s=16, facecolors="none", edgecolors="#d62728", linewidths=0.8, alpha=0.7,
                    zorder=4)
+    walked = mover_paths(records)
+    outlines = {m.name: m for m in getattr(world, "movers", ())}
+    for name, pts in walked.items():
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], color="#555555", lw=1.2, ls="--",
+                zorder=2)
+        mover = outlines.get(name)
+        if mover is not None:
+            ax.add_patch(MplPolygon(list(mover.outline(*pts[-1]).exterior.coords),
+                                    closed=True, facecolor="#d9c9a3", edgecolor="#555555",
+                                    lw=0.8, zorder=2))
+            ax.annotate(name, pts[-1], fontsize=7, ha="center", va="center", zorder=6)
     hits = [r for r in records if r["kind"] == "collision"]
     if hits:
         ax.scatter([r["x"] for r in hits], [r["y"] for r in hits], marker="X", s=120,
@@ -92,6 +145,9 @@ def plot_trajectory(world: World, records: Sequence[dict[str, Any]], paths: Iter
                               label="goal"))
     if hits:
         handles.append(Line2D([0], [0], marker="X", ls="", color="black", label="collision"))
+    if walked:
+        handles.append(Line2D([0], [0], color="#555555", lw=1.2, ls="--",
+                              label="mover's path (outline where it ended)"))
     ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.9)
     return save_plan(fig, ax, title, paths)
 
