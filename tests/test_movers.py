@@ -45,8 +45,8 @@ def _cart(**kw) -> Mover:
     return Mover(**args)
 
 
-def _sim(model, world, start=Pose(3.0, 3.0, 0.0)) -> Simulation:
-    sim = Simulation(model, world, start)
+def _sim(model, world) -> Simulation:
+    sim = Simulation(model, world, Pose(3.0, 3.0, 0.0))
     sim.movers = with_movers(sim)
     return sim
 
@@ -65,13 +65,18 @@ DOC = {"name": "aisle", "boundary": [[0, 0], [12, 0], [12, 4], [0, 4]],
 def test_movers_load_from_the_world_format_and_walk_their_paths():
     w = world_from_dict(DOC)
     cart, person = w.movers
-    assert cart.kind == "cart" and cart.on_contact == "continue" and cart.stop == 30.0
-    assert cart.speeds == (0.8, 0.5) and person.speeds == (1.2, 1.2)  # one speed, every leg
+    assert cart.kind == "cart"
+    assert cart.on_contact == "continue"
+    assert cart.stop == 30.0
+    assert cart.speeds == (0.8, 0.5)
+    assert person.speeds == (1.2, 1.2)
     assert cart.position_at(0.5) == (0.6, 2.0)  # waits for its start
     x, y = cart.position_at(1.0 + 4.7 / 0.8)
-    assert math.isclose(x, 5.3) and y == 2.0
-    assert cart.position_at(29.0)[0] == 10.0 and cart.position_at(100.0) == \
-        cart.position_at(30.0)  # stands from its stop on
+    assert math.isclose(x, 5.3)
+    assert y == 2.0
+    assert cart.position_at(29.0)[0] == 10.0
+    assert cart.position_at(100.0) == \
+        cart.position_at(30.0)
     # the loop walks back to its first waypoint and round again
     lap = 2 * 3.0 / 1.2
     assert np.allclose(person.position_at(lap + 1.0), person.position_at(1.0))
@@ -88,7 +93,8 @@ def test_units_scale_a_movers_lengths_and_speeds():
     doc["movers"] = [{"name": "cart", "box": [80, 60], "path": [[60, 200], [1000, 200]],
                       "speed": 80}]
     cart = world_from_dict(doc).movers[0]
-    assert cart.path == ((0.6, 2.0), (10.0, 2.0)) and cart.speeds == (0.8,)
+    assert cart.path == ((0.6, 2.0), (10.0, 2.0))
+    assert cart.speeds == (0.8,)
     assert math.isclose(cart.body.radius, 0.5)
 
 
@@ -229,11 +235,14 @@ def test_contact_with_a_mover_is_at_the_time_pair_contact_predicts(model):
     # the cart's front (0.6 + 0.4) meets the robot's back (3 - 0.381) after 1.619 m
     assert math.isclose(expected, 1.0 + (3.0 - 0.381 - 1.0) / 0.8, abs_tol=1e-5)
     assert math.isclose(hit[0]["t"], expected, abs_tol=1e-6)
-    assert hit[0]["other"] == "cart" and hit[0]["side"] == "back"
+    assert hit[0]["other"] == "cart"
+    assert hit[0]["side"] == "back"
     assert hit[0]["bumper"] == "back"
     assert any(r["kind"] == "emergency" and r["t"] == hit[0]["t"] for r in sim.trace.records)
     stop = [r for r in sim.trace.records if r["kind"] == "mover"][-1]
-    assert stop["v"] == 0.0 and stop["other"] == "robot" and stop["t"] == hit[0]["t"]
+    assert stop["v"] == 0.0
+    assert stop["other"] == "robot"
+    assert stop["t"] == hit[0]["t"]
     # it stopped where it touched: it stays there
     assert math.isclose(sim.movers.mover("cart").position(9.0)[0], 0.6 + 0.8 * (
         hit[0]["t"] - 1.0), abs_tol=1e-9)
@@ -245,7 +254,9 @@ def test_a_mover_that_keeps_going_touches_once_on_the_side(model):
     sim = _sim(model, _room([person]))
     sim.env.run(until=12.0)
     hit = [r for r in sim.trace.records if r["kind"] == "collision"]
-    assert len(hit) == 1 and hit[0]["side"] == "right" and hit[0]["bumper"] is None
+    assert len(hit) == 1
+    assert hit[0]["side"] == "right"
+    assert hit[0]["bumper"] is None
     # it walked on to the end of its path, through where the robot stands
     assert sim.movers.mover("person").position(11.0) == (3.0, 5.5)
     assert sim.movers.mover_contacts == 1
@@ -270,12 +281,14 @@ def test_a_fleet_of_two_robots_and_a_mover(model):
     hits = [r for sim in fleet.sims for r in sim.trace.records if r["kind"] == "collision"]
     assert [(r["robot"], r["other"]) for r in hits] == [("r0", "cart")]
     assert [r["mover"] for r in shared.records if r["kind"] == "mover"] == ["cart"] * 3
-    assert fleet.mover_contacts == 1 and fleet.contacts == 0
+    assert fleet.mover_contacts == 1
+    assert fleet.contacts == 0
 
 
 def test_without_movers_a_single_run_is_untouched(model):
     sim = Simulation(model, _room(), Pose(3.0, 3.0, 0.0))
-    assert with_movers(sim) is None and sim.sightings is None
+    assert with_movers(sim) is None
+    assert sim.sightings is None
 
 
 def test_the_trajectory_draws_the_walked_path(model, tmp_path):
@@ -283,7 +296,8 @@ def test_the_trajectory_draws_the_walked_path(model, tmp_path):
     sim = _sim(model, _room([cart]))
     sim.run(10.0)
     walked = mover_paths(sim.trace.records)
-    assert walked["cart"][0] == (0.6, 3.0) and math.isclose(walked["cart"][-1][0],
+    assert walked["cart"][0] == (0.6, 3.0)
+    assert math.isclose(walked["cart"][-1][0],
                                                             3.0 - 0.381 - 0.4, abs_tol=1e-5)
     drawn = plot_trajectory(sim.world, sim.trace.records, [tmp_path / "with.svg"])[0]
     static = [r for r in sim.trace.records if r["kind"] != "mover"]

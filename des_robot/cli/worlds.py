@@ -1,5 +1,7 @@
-"""``des-robot worlds``: the worlds a bare name finds, the folder each comes from, and what
-each holds (its size, obstacles and movers)."""
+"""``des-robot worlds``: the worlds a bare name finds, where each comes from, what it holds.
+
+Each row gives the world's size, its obstacles and its movers (by name).
+"""
 
 from __future__ import annotations
 

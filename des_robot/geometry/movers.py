@@ -25,6 +25,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
@@ -136,7 +137,7 @@ class Mover:
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
                 out.append(f"{who}: speed of leg {k} must be > 0 m/s, got {v!r}")
         pts = list(self.path) + ([self.path[0]] if self.loop and self.path else [])
-        for k, (a, b) in enumerate(zip(pts, pts[1:], strict=False)):
+        for k, (a, b) in enumerate(itertools.pairwise(pts)):
             if a == b:
                 out.append(f"{who}: leg {k} goes nowhere (waypoints {k} and "
                            f"{(k + 1) % len(self.path)} are both ({a[0]:g}, {a[1]:g}))")
@@ -208,7 +209,7 @@ class Mover:
         """
         pts = list(self.path) + ([self.path[0]] if self.loop else [])
         out = []
-        for k, (a, b) in enumerate(zip(pts, pts[1:], strict=False)):
+        for k, (a, b) in enumerate(itertools.pairwise(pts)):
             hull = shapely.convex_hull(shapely.union(self.outline(*a), self.outline(*b)))
             out.append((k, hull))
         return out

@@ -149,6 +149,10 @@ def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> l
     from des_robot.paper.fleet import fleet_entries
 
     entries += fleet_entries(out, seed, progress)
+    # issue 23: the emergency exit fires (a mover runs into the robot's back)
+    from des_robot.paper.emergency import emergency_entries
+
+    entries += emergency_entries(out, seed, progress)
     return entries
 
 

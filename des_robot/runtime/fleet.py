@@ -46,8 +46,8 @@ import numpy as np
 import shapely
 import simpy
 
-from des_robot.errors import DesRobotError, RunStopped, SimulationError
 from des_robot.core.robot import Body
+from des_robot.errors import DesRobotError, RunStopped, SimulationError
 from des_robot.geometry import Motion, Pose, World, footprint, pose_at
 from des_robot.geometry.contact import touch_at
 from des_robot.geometry.movers import Leg, Mover
