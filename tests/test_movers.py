@@ -303,3 +303,31 @@ def test_the_trajectory_draws_the_walked_path(model, tmp_path):
     static = [r for r in sim.trace.records if r["kind"] != "mover"]
     bare = plot_trajectory(sim.world, static, [tmp_path / "without.svg"])[0]
     assert drawn.read_bytes() != bare.read_bytes()
+
+
+def test_a_script_moves_a_mover_while_the_run_goes(model):
+    """The scenario hook: ``go`` replaces a mover's path from now on."""
+    cart = _cart(path=((8.0, 1.0), (8.0, 5.0)), speeds=(0.5,), start=100.0)  # it waits
+    sim = _sim(model, _room([cart]))
+    track = sim.movers.mover("cart")
+
+    def script():
+        yield sim.env.timeout(2.0)
+        track.go([(6.0, 3.0), (3.0, 3.0)], 1.0)  # round to the robot's front, then into it
+
+    sim.env.process(script())
+    sim.env.run(until=12.0)
+    recs = [r for r in sim.trace.records if r["kind"] == "mover"]
+    assert [(r["t"], r["v"]) for r in recs[:2]] == [(0.0, 0.0), (2.0, 1.0)]
+    assert math.isclose(recs[2]["t"], 2.0 + math.hypot(2.0, 2.0))
+    assert (recs[2]["x"], recs[2]["y"]) == (6.0, 3.0)
+    assert math.isclose(recs[2]["heading"], math.pi, abs_tol=1e-9)
+    hit = [r for r in sim.trace.records if r["kind"] == "collision"]
+    assert len(hit) == 1
+    # its left end (x - 0.4) meets the robot's front (3.381) after 6 - 3.781 m
+    assert math.isclose(hit[0]["t"], recs[2]["t"] + (6.0 - 0.4 - 3.381), abs_tol=1e-5)
+    assert hit[0]["other"] == "cart"
+    assert hit[0]["side"] == "front"  # the box's left end meets the robot's front
+    assert track.halted == "robot"
+    with pytest.raises(InvalidWorld, match="must be > 0"):
+        track.go([(5.0, 1.0)], 0.0)

@@ -145,6 +145,34 @@ class MoverTrack:
                 return
             self._enter(self._segment(next(self._legs)))
 
+    def go(self, path: Sequence[tuple[float, float]], speeds: float | Sequence[float]) -> None:
+        """Walk from where it is now through ``path`` (waypoints) at ``speeds``, then stand.
+
+        The hook a script moves a mover by, while the run goes (from a process on the
+        run's environment, say): its scripted path is replaced from now on, a ``mover``
+        record is written and its contacts are predicted again. ``speeds`` is one speed
+        for every leg or one per leg. A mover stopped by a contact may be sent on again.
+
+        Raises
+        ------
+        InvalidWorld
+            If the new path is not one a mover may walk (a speed not > 0, a leg that goes
+            nowhere; the world's obstacles are not checked).
+        """
+        now = self.fleet.env.now
+        here = self.position(now)
+        legs = len(path)
+        v = tuple(speeds) if isinstance(speeds, Sequence) else (float(speeds),) * legs
+        points = tuple((float(x), float(y)) for x, y in path)
+        route = Mover(self.name, self.mover.body, (here, *points), v,
+                      on_contact=self.mover.on_contact, kind=self.mover.kind)
+        self._gen += 1
+        self.halted = None
+        self._legs = (Leg(leg.t0 + now, leg.x, leg.y, leg.vx, leg.vy, leg.duration)
+                      for leg in route.legs())
+        self.segment = self._segment(next(self._legs))
+        self.fleet.env.process(self.run())
+
     def halt(self, robot: str) -> None:
         """Stop for good where it is now: it touched ``robot`` (``on_contact="stop"``)."""
         now = self.fleet.env.now
