@@ -16,7 +16,7 @@ SCENARIO = ROOT / "sim" / "emergency.py"
 
 
 def _records(seed: int) -> list[dict]:
-    prep = prepare(load_scenario(SCENARIO), seed=seed)
+    prep = prepare(load_scenario(SCENARIO, seed=seed), seed=seed)
     prep.sim.run(30.0)
     return prep.sim.trace.records
 

@@ -81,7 +81,8 @@ def emergency_entries(out: Path, seed: int,
     at = next((k for k, line in enumerate(log) if "EMERGENCY" in line), 0)
     excerpt = log[:1] + log[max(1, at - 3):at + 8]
     text = (
-        f"A cart (a mover of the workshop world, 0.8 m/s) overtakes the LABMATE from behind "
+        f"A cart (a mover of the workshop world, setting off and walking at the time and "
+        f"speed the seed draws) overtakes the LABMATE from behind "
         f"while experiment 1's clients drive it along the aisle, and touches its "
         f"{shown['bumper']} bumper at {shown['t']:.2f} s. The bumper's {shown['command']} "
         f"is the robot's own: no selection window chose it (the printout shows the "
