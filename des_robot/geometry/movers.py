@@ -34,6 +34,7 @@ import shapely
 from shapely import Polygon
 
 from des_robot.core.robot import Body
+from des_robot.errors import InvalidWorld, one_of
 
 __all__ = ["CONTACT_RULES", "Leg", "Mover"]
 
@@ -114,7 +115,6 @@ class Mover:
     def __post_init__(self) -> None:
         problems = self.problems()
         if problems:
-            from des_robot.errors import InvalidWorld
             raise InvalidWorld(problems, subject=f"mover {self.name!r}")
         pts = list(self.path) + ([self.path[0]] if self.loop else [])
         legs = []
@@ -148,8 +148,7 @@ class Mover:
             out.append(f"{who}: stop must be after start ({self.start:g} s), "
                        f"got {self.stop!r}")
         if self.on_contact not in CONTACT_RULES:
-            out.append(f"{who}: on_contact must be one of {list(CONTACT_RULES)}, "
-                       f"got {self.on_contact!r}")
+            out.append(one_of(f"{who}: on_contact", self.on_contact, list(CONTACT_RULES)))
         return out
 
     # -- time --------------------------------------------------------------------------
