@@ -159,6 +159,10 @@ def optional_entries(out: Path, seed: int, progress: Callable[[str], None]) -> l
     from des_robot.paper.deadlock import deadlock_entries
 
     entries += deadlock_entries(out, seed, progress)
+    # issue 23: the emergency exit fires (a mover runs into the robot's back)
+    from des_robot.paper.emergency import emergency_entries
+
+    entries += emergency_entries(out, seed, progress)
     return entries
 
 

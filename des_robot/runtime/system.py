@@ -138,6 +138,8 @@ class Simulation:
                                                    state=lambda: self.controller.state)
             self.plant.echo_observers.append(self.sensor_events.on_echo)
         env.process(self.plant.sonar(self._on_scan if options.record_scans else None))
+        self.movers: Any = None
+        """The fleet of one that moves the world's movers (``with_movers``), or ``None``."""
         self.stuck = options.stuck
         if self.stuck is not None:
             env.process(self._watch(self.stuck))

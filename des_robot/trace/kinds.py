@@ -35,6 +35,7 @@ __all__ = [
     "MEASURE",
     "MONITOR",
     "MOTION",
+    "MOVER",
     "NOTICE",
     "PLAN",
     "PLAN_STEP",
@@ -110,6 +111,8 @@ UNSUPERVISED = "unsupervised"
 """An event left an enforced supervisor's language; it stops restricting."""
 SENSOR = "sensor"
 """A logical sensor's band changed: the uncontrollable event a supervisor's plant knows."""
+MOVER = "mover"
+"""A mover (a moving obstacle) starts a stretch of its path, or stands: pose and speed."""
 
 # -- the studies' clients: logical-sensor requests (experiment 4) and the map (experiment 3)
 
@@ -135,7 +138,7 @@ MAP_SCAN = "map_scan"
 RUN_KINDS: tuple[str, ...] = (
     START, MOTION, SCAN, COMMAND, SELECT, NOTICE, BROADCAST, HELD, STUCK, UNSTUCK,
     EMERGENCY, STATE, REJECT, REFUSED, COLLISION, DEADLOCK, GOAL, END, STALE, MASKED, LOCK,
-    CLIENT_FAILED, DROPPED, DISABLED, UNSUPERVISED, SENSOR,
+    CLIENT_FAILED, DROPPED, DISABLED, UNSUPERVISED, SENSOR, MOVER,
 )
 """The kinds any run may write (the simulator, a fleet, live), in docs/trace.md's order."""
 
