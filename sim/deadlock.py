@@ -8,8 +8,9 @@ not consulted and the navigator's next GO-FRWD creeps the robot forward a few ce
 period until its front touches the crate. With a supervisor on sensor events
 (``sim/hold_stop.py``: ``hold-deadlock``, no forward or backward motion while all four sides
 read close) the STOP holds: the robot stops and stays stopped (``deadlock`` records while all
-sides read close, ``disabled`` records for every GO-FRWD). The crate ahead, ``helper``, is the
-obstacle that will move away (external help) once worlds have moving obstacles.
+sides read close, ``disabled`` records for every GO-FRWD), until the external help: the crate
+ahead, ``helper``, is a mover that is pushed 1.9 m north at t = 30 s, the front clears (a
+sensor event), the supervisor enables forward motion again and the robot travels on.
 
     des-robot run sim/deadlock.py                          # supervised: stays stopped
     des-robot run sim/deadlock.py --set supervised=false   # the creep, into the crate
@@ -24,7 +25,7 @@ HERE = Path(__file__).parent
 HOLD = load_file(HERE / "hold_stop.py")
 EXPERIMENT1 = HOLD.EXPERIMENT1
 HELPER = "helper"
-"""The obstacle of the world that will move away (external help)."""
+"""The mover of the world pushed out of the way at 30 s (external help)."""
 
 
 def scenario(supervised: bool = True, until: float = 60.0, seed: int = 0) -> Scenario:

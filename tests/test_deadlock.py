@@ -2,8 +2,9 @@
 
 ``sim/deadlock.py`` on ten seeds. With the sensor-event supervisor (``hold-deadlock``) every
 run has a ``deadlock`` record (all four logical sensors entered close) and, from then on, the
-robot's centre stays within 1 cm of where it was; without it, the navigator's GO-FRWD creeps
-the robot into the crate ahead in every run (the ablation).
+robot's centre stays within 1 cm of where it was until the crate ahead (a mover) is pushed out
+of the way at 30 s, and then it travels on; without it, the navigator's GO-FRWD creeps the
+robot into the crate ahead in every run (the ablation).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ def test_supervised_robot_stays_within_a_centimetre(seed):
     assert r["held"] < 0.01
     assert r["contacts"] == 0
     assert r["disabled"] > 0  # the navigator kept asking, and was refused
+    assert r["travelled"] > 0.5  # the external help: the front cleared and it went on
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -36,12 +38,17 @@ def test_without_the_supervisor_the_robot_creeps_into_the_crate(seed):
     assert r["end_state"] == "FAULT"  # the front bumper fired
 
 
-def test_the_obstacle_that_will_move_is_named_in_the_world():
+def test_the_obstacle_that_moves_is_a_mover_that_waits():
     from des_robot.geometry import load_world
+    from des_robot.paper.deadlock import help_time
 
     module = load_file(input_file("sim", "deadlock.py"))
     world = load_world(input_file("sim", "worlds", "deadlock.json"))
-    assert module.HELPER in [o.name for o in world.obstacles]
+    [helper] = [m for m in world.movers if m.name == module.HELPER]
+    assert helper.start == help_time() == 30.0
+    # it boxes the robot in until then, and has left the front when it stops
+    assert helper.footprint_at(0.0).equals(helper.footprint_at(29.9))
+    assert helper.footprint_at(60.0).bounds[1] > 3.0 + 0.38
 
 
 def test_displacement_reads_where_the_robot_was_at_a_time():

@@ -20,25 +20,31 @@ from typing import Any
 from des_robot.experiments.build import prepare
 from des_robot.experiments.run import run_scenario
 from des_robot.experiments.scenario import load_scenario
+from des_robot.geometry import load_world
 from des_robot.paper.entry import Entry
 from des_robot.paper.inputs import input_file
 
-__all__ = ["DEADLOCK_SEEDS", "DEADLOCK_UNTIL", "deadlock_entries", "deadlock_run",
-           "displacement"]
+__all__ = ["DEADLOCK_SEEDS", "DEADLOCK_UNTIL", "HELPER", "deadlock_entries", "deadlock_run",
+           "displacement", "help_time"]
+
+HELPER = "helper"
+"""The mover of ``sim/worlds/deadlock.json`` pushed out of the way: the external help."""
 
 DEADLOCK_SEEDS = range(10)
 """The seeds of the section's table (the suite's ten)."""
-DEADLOCK_UNTIL = 30.0
-"""Simulated seconds of each of the table's runs (the creep reaches the crate in about 5 s)."""
+DEADLOCK_UNTIL = 60.0
+"""Simulated seconds of each of the table's runs (the creep reaches the crate in about 5 s;
+the helper sets off at 30 s)."""
 
 
-def displacement(records: Iterable[Mapping[str, Any]], since: float = 0.0
-                 ) -> tuple[float, tuple[float, float] | None]:
+def displacement(records: Iterable[Mapping[str, Any]], since: float = 0.0,
+                 until: float | None = None) -> tuple[float, tuple[float, float] | None]:
     """How far the robot's centre got from where it was at ``since``: ``(metres, origin)``.
 
     Read from a run's ``motion`` records (each starts a straight or turning stretch at its
     pose) and its ``end`` record; the distance from a point is largest at a stretch's ends,
-    so those poses suffice. ``origin`` is the pose at ``since`` (``None``: no record).
+    so those poses suffice, and the pose at ``until`` (the end of the span looked at; by
+    default the run's end). ``origin`` is the pose at ``since`` (``None``: no record).
 
     Examples
     --------
@@ -49,37 +55,55 @@ def displacement(records: Iterable[Mapping[str, Any]], since: float = 0.0
     (0.3, (0.0, 0.0))
     >>> displacement(recs, since=2.0)
     (0.0, (0.3, 0.0))
+    >>> displacement(recs, until=0.5)
+    (0.15, (0.0, 0.0))
     """
     poses = [(r["t"], r["x"], r["y"], r.get("v", 0.0)) for r in records
              if r["kind"] in ("motion", "end")]
-    origin: tuple[float, float] | None = None
-    prev = None
-    for t, x, y, v in poses:
-        if t > since:
-            break
-        prev = (t, x, y, v)
-    if prev is not None:
-        t0, x0, y0, v0 = prev
-        # on a straight stretch that began before ``since``, the centre moved on since then
-        nxt = next(((x, y) for t, x, y, _ in poses if t > since), None)
-        if v0 and nxt is not None:
-            later = next(t for t, *_ in poses if t > since)
-            f = (since - t0) / (later - t0) if later > t0 else 0.0
-            origin = (x0 + f * (nxt[0] - x0), y0 + f * (nxt[1] - y0))
-        else:
-            origin = (x0, y0)
+    origin = _centre_at(poses, since)
     if origin is None:
         return 0.0, None
-    far = max((math.hypot(x - origin[0], y - origin[1]) for t, x, y, _ in poses if t > since),
-              default=0.0)
+    span = [(x, y) for t, x, y, _ in poses if t > since and (until is None or t <= until)]
+    if until is not None and until > since:
+        last = _centre_at(poses, until)
+        if last is not None:
+            span.append(last)
+    far = max((math.hypot(x - origin[0], y - origin[1]) for x, y in span), default=0.0)
     return round(far, 6), origin
+
+
+def _centre_at(poses: Sequence[tuple[float, float, float, float]], at: float
+               ) -> tuple[float, float] | None:
+    """The centre at time ``at`` from ``(t, x, y, v)`` stretch starts (``None``: none yet)."""
+    prev = None
+    for p in poses:
+        if p[0] > at:
+            break
+        prev = p
+    if prev is None:
+        return None
+    t0, x0, y0, v0 = prev
+    later = next((p for p in poses if p[0] > at), None)
+    if v0 and later is not None and later[0] > t0:
+        # on a straight stretch that began before ``at``, the centre moved on since then
+        f = (at - t0) / (later[0] - t0)
+        return (x0 + f * (later[1] - x0), y0 + f * (later[2] - y0))
+    return (x0, y0)
+
+
+def help_time() -> float:
+    """When the helper (``sim/deadlock.py``'s ``HELPER``) sets off: its ``start`` in the world."""
+    world = load_world(input_file("sim", "worlds", "deadlock.json"))
+    return next(m.start for m in world.movers if m.name == HELPER)
 
 
 def deadlock_run(seed: int, supervised: bool, until: float = DEADLOCK_UNTIL) -> dict[str, Any]:
     """One run of ``sim/deadlock.py``: the creep, the contacts, and how still it stayed.
 
-    ``crept`` is the farthest the centre got from the start; ``held`` the farthest it got
-    from where it was at the first ``deadlock`` record (``None`` without one).
+    ``crept`` is the farthest the centre got from the start before the help came; ``held``
+    the farthest it got from where it was at the first ``deadlock`` record until the helper
+    set off (``None`` without one); ``travelled`` the farthest it got after that, from where
+    it was when the helper set off.
     """
     sc = load_scenario(input_file("sim", "deadlock.py"),
                        {"supervised": supervised, "until": until, "seed": seed})
@@ -88,9 +112,12 @@ def deadlock_run(seed: int, supervised: bool, until: float = DEADLOCK_UNTIL) -> 
     recs = p.sim.trace.records
     deadlocks = [r for r in recs if r["kind"] == "deadlock"]
     contacts = [r for r in recs if r["kind"] == "collision"]
-    crept, _ = displacement(recs)
-    held = displacement(recs, deadlocks[0]["t"])[0] if deadlocks else None
+    help_at = help_time()
+    crept, _ = displacement(recs, until=help_at)
+    held = displacement(recs, deadlocks[0]["t"], until=help_at)[0] if deadlocks else None
+    travelled, _ = displacement(recs, since=help_at)
     return {"seed": seed, "supervised": supervised, "crept": crept, "held": held,
+            "travelled": travelled, "help_at": help_at,
             "contacts": len(contacts),
             "first_contact": contacts[0]["t"] if contacts else None,
             "deadlocks": len(deadlocks),
@@ -102,14 +129,15 @@ def deadlock_run(seed: int, supervised: bool, until: float = DEADLOCK_UNTIL) -> 
 
 def _table(rows: Sequence[Mapping[str, Any]]) -> str:
     lines = ["| seed | supervisor | crept (cm) | contacts | first contact (s) | `deadlock` "
-             "records | moved after the first (cm) | `disabled` | end state |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "records | moved after the first, until the help (cm) | travelled after the help "
+             "(m) | `disabled` | end state |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         first = f"{r['first_contact']:.1f}" if r["first_contact"] is not None else "-"
         held = f"{100 * r['held']:.2f}" if r["held"] is not None else "-"
         lines.append(f"| {r['seed']} | {'hold-deadlock' if r['supervised'] else 'none'} | "
                      f"{100 * r['crept']:.1f} | {r['contacts']} | {first} | {r['deadlocks']} "
-                     f"| {held} | {r['disabled']} | {r['end_state']} |")
+                     f"| {held} | {r['travelled']:.2f} | {r['disabled']} | {r['end_state']} |")
     return "\n".join(lines) + "\n"
 
 
@@ -142,10 +170,14 @@ def deadlock_entries(out: Path, seed: int, progress: Callable[[str], None],
         "with supcon and enforced by the server: `disabled` records) the robot stays where "
         f"it stopped: in {n} runs it moved at most "
         f"{max(100 * (r['held'] or 0.0) for r in held):.2f} cm after the `deadlock` record, "
-        f"with {sum(r['contacts'] for r in held)} contacts. Seeds "
-        f"{min(seeds, default=0)}-{max(seeds, default=0)}, {DEADLOCK_UNTIL:g} simulated s each. "
-        "The crate ahead (`helper`) is the obstacle that will move away (external help) "
-        "once worlds have moving obstacles. In the crowding study (ten robots to a lab, "
+        f"with {sum(r['contacts'] for r in held)} contacts, until the external help: at "
+        f"{held[0]['help_at'] if held else help_time():g} s the crate ahead (`helper`, a "
+        "mover) is pushed out of the way and the robot travels on, "
+        f"{min((r['travelled'] for r in held), default=0.0):.2f}-"
+        f"{max((r['travelled'] for r in held), default=0.0):.2f} m in the rest of the run. "
+        f"Seeds {min(seeds, default=0)}-{max(seeds, default=0)}, {DEADLOCK_UNTIL:g} "
+        "simulated s each. "
+        "In the crowding study (ten robots to a lab, "
         "600 s, seeds 0-9; benchmarks/fleet_crowding.py, docs/fleet.md) the same supervisor "
         "is measured against the robot-world contacts of the creep; it does not bring them "
         "to zero there (docs/fleet.md has the figures). The supervised run's "
