@@ -197,6 +197,6 @@ def test_a_folder_or_device_results_file_is_refused(tmp_path):
     if Path("/dev/full").exists():
         (tmp_path / "b").mkdir()
         (tmp_path / "b" / RESULTS).symlink_to("/dev/full")
-        with pytest.raises(SweepRefused, match="is a character device"):
+        with pytest.raises(SweepRefused, match="a character device, not a results file"):
             sweep(_grid(1), tmp_path / "b", workers=1, force=True)
         assert (tmp_path / "b" / RESULTS).is_symlink()  # --force removes files only
