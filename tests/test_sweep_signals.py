@@ -183,8 +183,7 @@ def test_a_fifo_results_file_is_refused_without_opening_it(tmp_path):
     out.mkdir()
     os.mkfifo(out / RESULTS)
     # opened for reading, a FIFO without a writer blocks for ever: the refusal comes first
-    with pytest.raises(SweepRefused, match=r"results\.jsonl: is a FIFO \(named pipe\), not a "
-                                           r"regular file"):
+    with pytest.raises(SweepRefused, match=r"results\.jsonl: a FIFO, not a results file"):
         read_results(out / RESULTS)
     with pytest.raises(SweepRefused, match="not a results file"):
         sweep(_grid(1), out, workers=1)
