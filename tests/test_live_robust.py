@@ -387,3 +387,19 @@ def test_a_server_failing_in_user_code_names_its_file_and_line(tmp_path: Path) -
     assert srv.stop_reason is not None
     assert "ValueError: a value the user's code refuses (in boom, " in srv.stop_reason
     assert "userbad.py:3)" in srv.stop_reason
+
+
+def test_a_full_disk_under_a_live_run_names_the_file_in_one_error_line(tmp_path: Path) -> None:
+    if not Path("/dev/full").exists():
+        pytest.skip("no /dev/full here")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "summary.json").symlink_to("/dev/full")  # a disk that fills at the summary
+    run = subprocess.run([sys.executable, "-m", "des_robot.cli", "live", str(EXPERIMENT1),
+                          "--transport", "local", "--until", "2", "--out", str(out)],
+                         capture_output=True, text=True, timeout=180, check=False)
+    assert run.returncode == 1
+    errors = [ln for ln in run.stderr.splitlines() if ln.startswith("error:")]
+    assert errors == [f"error: {out / 'summary.json'}: no space left on device"], run.stderr
+    assert "Traceback" not in run.stderr
+    assert (out / "trace.jsonl").stat().st_size > 0  # the streamed trace is kept

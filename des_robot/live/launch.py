@@ -184,7 +184,10 @@ def launch(opts: LiveOptions, setup: Setup) -> int:
     how = f"with signal {code - 128}" if code > 128 else f"with exit code {code}"
     kept = ("the trace streamed until then is in " + str(Path(opts.out) / "trace.jsonl")
             if (Path(opts.out) / "trace.jsonl").exists() else "it wrote no trace")
-    print(f"error: live run: the server process (rank 0) ended {how} before writing its "
+    # exit code 2: the rank printed its own one `error:` line (bad input, a full disk), so
+    # this is a note beside it; a crash or a signal printed nothing, so this is the error
+    lead = "note" if code == 2 else "error"
+    print(f"{lead}: live run: the server process (rank 0) ended {how} before writing its "
           f"outputs; {kept}", file=sys.stderr)
     return 1
 

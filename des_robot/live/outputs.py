@@ -25,6 +25,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from des_robot.errors import writing
 from des_robot.geometry.robot import body_for
 from des_robot.live.clock import stats
 from des_robot.live.outcome import LiveOutcome
@@ -132,8 +133,10 @@ def write_outputs(result: LiveOutcome, out: Path, *, plots: bool = True,
     for r in records:
         _write(trace, r)
     trace.close()
-    os.replace(part, out / "trace.jsonl")
-    (out / "server.log").write_text(server_log(records), encoding="utf-8")
+    with writing(out / "trace.jsonl"):
+        os.replace(part, out / "trace.jsonl")
+    with writing(out / "server.log"):
+        (out / "server.log").write_text(server_log(records), encoding="utf-8")
     aut = setup.model.automaton
     summary: dict[str, Any] = {
         "scenario": setup.sc.name,
@@ -145,7 +148,9 @@ def write_outputs(result: LiveOutcome, out: Path, *, plots: bool = True,
         if result.message:
             summary["stop_message"] = result.message
     summary["live"] = live_section(result, records, late)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    with writing(out / "summary.json"):
+        (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
+                                          encoding="utf-8")
     if plots:
         title = f"{setup.sc.name} in {setup.world.name} (live, speed {result.speed:g})"
         plot_trajectory(setup.world, records, [out / "trajectory.png", out / "trajectory.svg"],
