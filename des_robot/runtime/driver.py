@@ -23,8 +23,33 @@ from des_robot.geometry import (
 )
 from des_robot.geometry.contact import Touch, world_touch
 
-__all__ = ["Driver", "Segment", "SimulatedDrive"]
+__all__ = ["Driver", "Segment", "SimulatedDrive", "keep_segment"]
 
+
+
+def keep_segment(history: list[Segment], seg: Segment, keep: float) -> None:
+    """Append ``seg`` to a driver's (or a mover's) segment history, keeping ``keep`` seconds.
+
+    A segment that began at the same instant as ``seg`` is replaced; the segments that
+    ended more than ``keep`` seconds before ``seg`` began are dropped, but the one that
+    covers that instant stays, so a pose at any time since can still be read.
+
+    Parameters
+    ----------
+    history : list of Segment
+        The history, oldest first; changed in place.
+    seg : Segment
+        The segment that begins now.
+    keep : float
+        Seconds of history to keep before ``seg`` begins.
+    """
+    if history and history[-1].t0 == seg.t0:
+        history[-1] = seg
+    else:
+        history.append(seg)
+    horizon = seg.t0 - keep
+    while len(history) > 1 and history[1].t0 <= horizon:
+        del history[0]
 
 class Driver(Protocol):
     """What the low-level controller needs from a robot, simulated or real.
@@ -193,14 +218,7 @@ class SimulatedDrive:
     # -- planning ------------------------------------------------------------------------
     def _new_segment(self, seg: Segment) -> None:
         self.segment = seg
-        hist = self.history
-        if hist and hist[-1].t0 == seg.t0:
-            hist[-1] = seg
-        else:
-            hist.append(seg)
-        horizon = seg.t0 - self.keep_history
-        while len(hist) > 1 and hist[1].t0 <= horizon:
-            del hist[0]
+        keep_segment(self.history, seg, self.keep_history)
         self.on_segment(seg)
 
     def _start(self, motion: Motion, duration: float) -> None:

@@ -53,7 +53,7 @@ from des_robot.geometry.contact import touch_at
 from des_robot.geometry.movers import Leg, Mover
 from des_robot.geometry.pair import pair_contact
 from des_robot.geometry.robot import body_for
-from des_robot.runtime.driver import Segment
+from des_robot.runtime.driver import Segment, keep_segment
 from des_robot.runtime.system import Simulation
 from des_robot.runtime.watchdog import StopSignal, wall_clock
 from des_robot.trace import kinds
@@ -122,13 +122,7 @@ class MoverTrack:
 
     def _enter(self, seg: Segment, **extra: Any) -> None:
         self.segment = seg
-        hist = self.history
-        if hist and hist[-1].t0 == seg.t0:
-            hist[-1] = seg
-        else:
-            hist.append(seg)
-        while len(hist) > 2 and hist[1].t0 < seg.t0 - 60.0:
-            del hist[0]
+        keep_segment(self.history, seg, 60.0)
         p, v = seg.pose, seg.motion.v
         self.fleet.trace.emit(self.fleet.env.now, kinds.MOVER, mover=self.name, x=p.x, y=p.y,
                               heading=p.heading if v else 0.0, v=v, **extra)
