@@ -102,6 +102,22 @@ def test_check_of_a_model_that_loops_at_import_stops_naming_its_line(tmp_path):
 
 
 @POSIX
+def test_run_wall_limit_bounds_the_loading_too(tmp_path):
+    # the load watch's own limit is far off (60 s): --wall-limit stops the load, exit 124
+    path = write(tmp_path, "loops.py", """\
+        x = 1
+        while True:
+            x += 1
+        """)
+    done = _cli_with(("run", str(path), "--wall-limit", "0.5", "--out", str(tmp_path / "o")),
+                     {})
+    line = one_error(done.stderr)
+    assert done.returncode == 124
+    assert any(f"{path}:{n}: still loading after 0.5 s (stopped by --wall-limit 0.5)" in line
+               for n in (2, 3)), line
+
+
+@POSIX
 def test_a_stopped_load_leaves_no_timer_and_the_old_handler(tmp_path):
     path = write(tmp_path, "loops.py", "while True:\n    pass\n")
     done = _in_child(_LOAD.format(call="load_file", path=str(path)))

@@ -7,8 +7,16 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error, positive, progress_bar
+from des_robot.cli.common import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_OK,
+    error,
+    positive,
+    progress_bar,
+)
 from des_robot.cli.settings import parse_set, scenario_settings
+from des_robot.core.loader import LoadTimeout, loads_limited
 from des_robot.errors import DesRobotError, RunStopped, SimulationError
 
 __all__ = ["EXIT_STOPPED", "register"]
@@ -42,9 +50,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         texts = parse_set(args.set)
     except ValueError as exc:
         return error(str(exc))
-    params = scenario_settings(args.scenario, texts)
     try:
-        with stop_on_signals(), \
+        # --wall-limit bounds the loading of the files too (a scenario that loops at import)
+        with loads_limited(args.wall_limit):
+            params = scenario_settings(args.scenario, texts)
+        with loads_limited(args.wall_limit), stop_on_signals(), \
                 progress_bar("simulating", enabled=sys.stderr.isatty()) as bar:
             result = run_scenario(args.scenario, out, world=args.world, seed=args.seed,
                                   until=args.until, progress=bar, wall_limit=args.wall_limit,
@@ -59,6 +69,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except SimulationError as exc:
         when = f"t={exc.t:.3f} s" if exc.t is not None else "an unknown time"
         return error(f"run stopped at {when}: {exc} (trace kept in {out})", 1)
+    except LoadTimeout as exc:
+        return error(exc, EXIT_STOPPED["wall-limit"] if exc.option else EXIT_BAD_INPUT)
     except (DesRobotError, ValueError, TypeError) as exc:
         return error(exc)
     wall, extra = result.wall_seconds, result.extra

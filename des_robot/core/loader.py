@@ -27,8 +27,8 @@ from des_robot.core.check import Check, valid
 from des_robot.core.model import Model, collect
 from des_robot.errors import DesRobotError, ModelLoadError, StopSignal, one_line
 
-__all__ = ["LOAD_LIMIT", "LOAD_LIMIT_ENV", "checks_in", "load_checks", "load_file",
-           "load_limit", "load_model", "load_watch", "regular_file"]
+__all__ = ["LOAD_LIMIT", "LOAD_LIMIT_ENV", "LoadTimeout", "checks_in", "load_checks", "load_file",
+           "load_limit", "load_model", "load_watch", "loads_limited", "regular_file"]
 
 _COUNTER = itertools.count()
 
@@ -119,6 +119,61 @@ def load_limit() -> float | None:
     return value
 
 
+_LIMITS: list[tuple[float, str]] = []
+"""Limits set by :func:`loads_limited` (innermost last), with the option that set each."""
+
+
+@contextmanager
+def loads_limited(seconds: float | None, option: str = "--wall-limit") -> Iterator[None]:
+    """Let the loads of the block take at most ``seconds`` (a command's ``--wall-limit``).
+
+    The load watch then stops a load at the smaller of this and :func:`load_limit`, and its
+    message names ``option``. ``None`` leaves the limit as it is.
+
+    Parameters
+    ----------
+    seconds : float or None
+        The wall-clock limit of the whole command, which its loading is part of.
+    option : str
+        The option that gave it, for the message.
+
+    Examples
+    --------
+    >>> with loads_limited(5.0):
+    ...     _limit_and_source()[0]
+    5.0
+    >>> _limit_and_source()[0] == load_limit()
+    True
+    """
+    if seconds is None:
+        yield
+        return
+    _LIMITS.append((float(seconds), option))
+    try:
+        yield
+    finally:
+        _LIMITS.pop()
+
+
+def _limit_and_source() -> tuple[float | None, str, str | None]:
+    """The load limit now, what set it (for the watch's message) and the option, if one."""
+    limit = load_limit()
+    source = (f"the load watch; {LOAD_LIMIT_ENV}=SECONDS sets the limit, 0 turns it off")
+    if _LIMITS and (limit is None or _LIMITS[-1][0] < limit):
+        limit, option = _LIMITS[-1]
+        return limit, f"{option} {limit:g}", option
+    return limit, source, None
+
+
+class LoadTimeout(ModelLoadError):
+    """The load watch stopped a load; ``option`` is the command's option whose limit it was
+    (``--wall-limit``), or ``None`` for the load watch's own limit."""
+
+    def __init__(self, message: str, option: str | None = None) -> None:
+        super().__init__(message)
+        self.option = option
+
+
 class _LoadStuck(BaseException):
     """Raised by the load watch's handler (so that the user's ``except Exception`` passes it)."""
 
@@ -163,7 +218,7 @@ def load_watch(path: str | Path, what: str = "loading") -> Iterator[None]:
     ModelLoadError
         When the limit is reached, or ``DES_ROBOT_LOAD_LIMIT`` is not a number.
     """
-    limit = load_limit()
+    limit, source, option = _limit_and_source()
     if (limit is None or threading.current_thread() is not threading.main_thread()
             or not hasattr(signal, "setitimer")
             or signal.getsignal(signal.SIGALRM) is not signal.SIG_DFL
@@ -174,8 +229,7 @@ def load_watch(path: str | Path, what: str = "loading") -> Iterator[None]:
 
     def stuck(_signum: int, frame: FrameType | None) -> None:
         raise _LoadStuck(f"{_where(frame, p)}: still {what} after {limit:g} s (stopped by "
-                         f"the load watch; {LOAD_LIMIT_ENV}=SECONDS sets the limit, 0 "
-                         f"turns it off)")
+                         f"{source})")
 
     previous = signal.signal(signal.SIGALRM, stuck)
     signal.setitimer(signal.ITIMER_REAL, limit, _RETRY)
@@ -183,7 +237,7 @@ def load_watch(path: str | Path, what: str = "loading") -> Iterator[None]:
         yield
     except _LoadStuck as exc:
         signal.setitimer(signal.ITIMER_REAL, 0.0)
-        raise ModelLoadError(str(exc)) from None
+        raise LoadTimeout(str(exc), option) from None
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0.0)
         signal.signal(signal.SIGALRM, previous)
