@@ -18,6 +18,8 @@ sensor event), the supervisor enables forward motion again and the robot travels
 
 from pathlib import Path
 
+import numpy as np
+
 from des_robot import Scenario
 from des_robot.core.loader import load_file
 
@@ -29,13 +31,23 @@ HELPER = "helper"
 
 
 def scenario(supervised: bool = True, until: float = 60.0, seed: int = 0) -> Scenario:
-    """Experiment 1's clients boxed in; ``supervised``: with ``hold-deadlock`` enforced."""
+    """Experiment 1's clients boxed in; ``supervised``: with ``hold-deadlock`` enforced.
+
+    The seed draws the start within the box (the centre up to 3 cm from the room's, the
+    heading up to 8 degrees off east), so that the ten seeds are ten different boxings-in:
+    at 0.34 m the sonar's 1 % noise alone never changes a band, and a fixed start made every
+    seed the same run.
+    """
+    rng = np.random.default_rng(seed)
+    x, y = 3.0 + rng.uniform(-0.03, 0.03), 3.0 + rng.uniform(-0.03, 0.03)
+    heading = rng.uniform(-8.0, 8.0)
     return Scenario(
         name="deadlock" if supervised else "deadlock_unsupervised",
         description="boxed in on all four sides"
                     + (", with the sensor-event supervisor" if supervised else ""),
         model="../models/labmate.py",
         world="deadlock",
+        start=(round(x, 4), round(y, 4), round(heading, 2)),
         clients=EXPERIMENT1.clients,
         noise=EXPERIMENT1.noise,
         timing=EXPERIMENT1.timing,
