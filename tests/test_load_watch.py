@@ -21,7 +21,13 @@ from des_robot.analysis.supervisory.gen import MAX_STATES, parse_gen
 from des_robot.analysis.supervisory.supervisor import monitor, trace_events
 from des_robot.cli import main
 from des_robot.cli import monitor as monitor_cli
-from des_robot.core.loader import LOAD_LIMIT_ENV, load_file, load_model, regular_file
+from des_robot.core.loader import (
+    LOAD_FLOOR,
+    LOAD_LIMIT_ENV,
+    load_file,
+    load_model,
+    regular_file,
+)
 from des_robot.errors import GenFormatError, ModelLoadError, writing
 from des_robot.trace.records import Trace
 
@@ -113,8 +119,14 @@ def test_run_wall_limit_bounds_the_loading_too(tmp_path):
                      {})
     line = one_error(done.stderr)
     assert done.returncode == 124
-    assert any(f"{path}:{n}: still loading after 0.5 s (stopped by --wall-limit 0.5)" in line
-               for n in (2, 3)), line
+    # a limit below the floor leaves the loads the floor
+    assert any(f"{path}:{n}: still loading after {LOAD_FLOOR:g} s (stopped by --wall-limit; "
+               f"loading gets at least {LOAD_FLOOR:g} s)" in line for n in (2, 3)), line
+    # and one above it is the load's limit
+    done = _cli_with(("run", str(path), "--wall-limit", "5.5", "--out", str(tmp_path / "o")),
+                     {})
+    assert done.returncode == 124
+    assert "still loading after 5.5 s (stopped by --wall-limit" in one_error(done.stderr)
 
 
 @POSIX

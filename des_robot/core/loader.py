@@ -27,7 +27,7 @@ from des_robot.core.check import Check, valid
 from des_robot.core.model import Model, collect
 from des_robot.errors import DesRobotError, ModelLoadError, StopSignal, one_line
 
-__all__ = ["LOAD_LIMIT", "LOAD_LIMIT_ENV", "LoadTimeout", "checks_in", "load_checks", "load_file",
+__all__ = ["LOAD_FLOOR", "LOAD_LIMIT", "LOAD_LIMIT_ENV", "LoadTimeout", "checks_in", "load_checks", "load_file",
            "load_limit", "load_model", "load_watch", "loads_limited", "regular_file"]
 
 _COUNTER = itertools.count()
@@ -35,6 +35,9 @@ _COUNTER = itertools.count()
 LOAD_LIMIT = 60.0
 """Wall-clock seconds that importing a model or scenario file (or calling its scenario
 function) may take before :func:`load_watch` stops it."""
+
+LOAD_FLOOR = 5.0
+"""The least a command's ``--wall-limit`` leaves its loads (:func:`loads_limited`)."""
 
 LOAD_LIMIT_ENV = "DES_ROBOT_LOAD_LIMIT"
 """Environment variable that sets the load limit in seconds (``0`` or ``off``: no watch)."""
@@ -127,8 +130,11 @@ _LIMITS: list[tuple[float, str]] = []
 def loads_limited(seconds: float | None, option: str = "--wall-limit") -> Iterator[None]:
     """Let the loads of the block take at most ``seconds`` (a command's ``--wall-limit``).
 
-    The load watch then stops a load at the smaller of this and :func:`load_limit`, and its
-    message names ``option``. ``None`` leaves the limit as it is.
+    The load watch then stops a load at the smaller of this (but at least
+    :data:`LOAD_FLOOR` s) and :func:`load_limit`, and its message names ``option``. ``None``
+    leaves the limit as it is. The floor keeps a small limit meant for the run (a test of
+    the run's own watch, ``--wall-limit 1e-4``) from stopping a load that is only slow:
+    importing numpy, shapely and the model takes about a second.
 
     Parameters
     ----------
@@ -139,16 +145,19 @@ def loads_limited(seconds: float | None, option: str = "--wall-limit") -> Iterat
 
     Examples
     --------
-    >>> with loads_limited(5.0):
+    >>> with loads_limited(12.0):
     ...     _limit_and_source()[0]
-    5.0
+    12.0
+    >>> with loads_limited(1e-4):
+    ...     _limit_and_source()[0] == LOAD_FLOOR
+    True
     >>> _limit_and_source()[0] == load_limit()
     True
     """
     if seconds is None:
         yield
         return
-    _LIMITS.append((float(seconds), option))
+    _LIMITS.append((max(float(seconds), LOAD_FLOOR), option))
     try:
         yield
     finally:
@@ -161,13 +170,14 @@ def _limit_and_source() -> tuple[float | None, str, str | None]:
     source = (f"the load watch; {LOAD_LIMIT_ENV}=SECONDS sets the limit, 0 turns it off")
     if _LIMITS and (limit is None or _LIMITS[-1][0] < limit):
         limit, option = _LIMITS[-1]
-        return limit, f"{option} {limit:g}", option
+        return limit, f"{option}; loading gets at least {LOAD_FLOOR:g} s", option
     return limit, source, None
 
 
 class LoadTimeout(ModelLoadError):
     """The load watch stopped a load; ``option`` is the command's option whose limit it was
-    (``--wall-limit``), or ``None`` for the load watch's own limit."""
+    (``--wall-limit``), or ``None`` for the load watch's own limit.
+    """
 
     def __init__(self, message: str, option: str | None = None) -> None:
         super().__init__(message)
@@ -232,8 +242,8 @@ def load_watch(path: str | Path, what: str = "loading") -> Iterator[None]:
                          f"{source})")
 
     previous = signal.signal(signal.SIGALRM, stuck)
-    signal.setitimer(signal.ITIMER_REAL, limit, _RETRY)
-    try:
+    try:  # the timer is armed inside: a limit that has passed by the next bytecode is caught
+        signal.setitimer(signal.ITIMER_REAL, limit, _RETRY)
         yield
     except _LoadStuck as exc:
         signal.setitimer(signal.ITIMER_REAL, 0.0)
