@@ -27,8 +27,9 @@ from des_robot.core.check import Check, valid
 from des_robot.core.model import Model, collect
 from des_robot.errors import DesRobotError, ModelLoadError, StopSignal, one_line
 
-__all__ = ["LOAD_FLOOR", "LOAD_LIMIT", "LOAD_LIMIT_ENV", "LoadTimeout", "checks_in", "load_checks", "load_file",
-           "load_limit", "load_model", "load_watch", "loads_limited", "regular_file"]
+__all__ = ["LOAD_FLOOR", "LOAD_LIMIT", "LOAD_LIMIT_ENV", "LoadTimeout", "checks_in",
+           "load_checks", "load_file", "load_limit", "load_model", "load_watch",
+           "loads_limited", "regular_file"]
 
 _COUNTER = itertools.count()
 
@@ -175,8 +176,10 @@ def _limit_and_source() -> tuple[float | None, str, str | None]:
 
 
 class LoadTimeout(ModelLoadError):
-    """The load watch stopped a load; ``option`` is the command's option whose limit it was
-    (``--wall-limit``), or ``None`` for the load watch's own limit.
+    """The load watch stopped a load.
+
+    ``option`` is the command's option whose limit it was (``--wall-limit``), or ``None``
+    for the load watch's own limit.
     """
 
     def __init__(self, message: str, option: str | None = None) -> None:
