@@ -393,6 +393,10 @@ def _sweep(grid: Grid, folder: Path, executor: Executor | None, workers: int | N
             for fut in pending:  # a given executor's too (the local pool is ended)
                 fut.cancel()
             reason = stopped.reason if isinstance(stopped, StopSignal) else "SIGINT"
+            # the stop may land between a row's write and its count: count what the file holds
+            appender.close()
+            done = len({r["key"] for r in iter_results(path)
+                        if r.get("config") == config and r["key"] in wanted})
             raise SweepStopped(f"sweep stopped by {reason} after {done} of {total} runs",
                                reason=reason, done=done, total=total) from None
         finally:
