@@ -36,7 +36,9 @@ def test_every_entry_names_its_section_and_its_images_exist(report):
 def test_each_experiment_links_its_replay_page(report):
     out, html_text, md = report
     links = re.findall(r"\[replay: [^\]]+\]\(([^)]+)\)", md)
-    assert sorted(links) == ["experiment1-hallway/view.html", "experiment1-lab/view.html",
+    # experiments 1-2 in both worlds, and the emergency exit (issue 23)
+    assert sorted(links) == ["emergency/view.html",
+                             "experiment1-hallway/view.html", "experiment1-lab/view.html",
                              "experiment2-hallway/view.html", "experiment2-lab/view.html"]
     for link in links:
         page = (out / link).read_text(encoding="utf-8")
