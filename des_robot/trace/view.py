@@ -291,7 +291,6 @@ def firing_schedule(model: Model, scan_times: Iterable[float]) -> FiringSchedule
     True
     """
     from des_robot.geometry.robot import ring_for
-    from des_robot.runtime.params import Timing
 
     times = np.asarray(list(scan_times), dtype=float)
     try:
@@ -300,15 +299,20 @@ def firing_schedule(model: Model, scan_times: Iterable[float]) -> FiringSchedule
         return None
     if times.size == 0:
         return None
-    timing = Timing.for_robot(model.robot)
-    tm = timing.t_m(ring.y_max)
-    counts = [timing.n_groups]
+    # the robot's own firing figures, as the run's Timing.for_robot reads them (the trace
+    # layer may not import the runtime's); a model that declares no ring: nothing to derive
+    sonar = model.robot.sonar if model.robot is not None else None
+    if sonar is None:
+        return None
+    v_s, n_declared = sonar.speed_of_sound, sonar.firing_groups
+    tm = 2.0 * ring.y_max / v_s  # one firing, 2 y_max / v_s (paper Section 3.4)
+    counts = [n_declared]
     spacing = float(np.median(np.diff(times))) if times.size > 1 else float(times[0])
     guess = round(spacing / tm)
-    if guess != timing.n_groups and guess >= 1 and ring.n % guess == 0:
+    if guess != n_declared and guess >= 1 and ring.n % guess == 0:
         counts.append(guess)
     for n_groups in counts:
-        sched = FiringSchedule.for_ring(ring, n_groups=n_groups, v_s=timing.v_s)
+        sched = FiringSchedule.for_ring(ring, n_groups=n_groups, v_s=v_s)
         cycles = times / sched.cycle
         if np.all(np.abs(cycles - np.round(cycles)) * sched.cycle < 1e-6) and \
                 np.all(np.round(cycles) >= 1):
