@@ -269,6 +269,7 @@ def collision_avoidance(*, table: str | None = None, mirror: bool | None = None,
                         sides: tuple[str, str] | None = None,
                         ahead: Mapping[str, str] | None = None,
                         close: float | Mapping[str, float] | None = None,
+                        at_rest: str | None = None,
                         name: str = "collision-avoidance",
                         priority: int | None = None,
                         reply_timeout: float = 2.0) -> ClientRecipe:
@@ -326,6 +327,13 @@ def collision_avoidance(*, table: str | None = None, mirror: bool | None = None,
         Metres: moves the upper edge of the lowest band of each input's interpretation for
         this client only (hysteresis kept); a mapping moves it for those inputs only.
         ``None``: the model's bands as they are.
+    at_rest : str, optional
+        A state of the table's ``state`` column (``"FORWARD"`` on the LABMATE): at rest,
+        while that state's look-ahead input (``ahead``, else the model's ``Reaction``)
+        reads close, the table's rows of that state answer, so that a robot at rest facing
+        something turns or backs away (a stop is not sent: it is at rest already).
+        ``None``: no reaction at rest (the paper's). Meant beside a supervisor that
+        refuses the forward command while the front is close (``sim/hold_stop.py``).
     name : str
         The client's name.
     priority : int, optional
@@ -375,13 +383,20 @@ def collision_avoidance(*, table: str | None = None, mirror: bool | None = None,
         if swap is True and turns:
             raise ValueError(f"client {name!r}: mirror swaps the turns, but the robot binds no "
                              f"command to {turns!r} (Robot.bindings); give mirror=False")
+        rest = None
+        if at_rest is not None:
+            if at_rest not in look:
+                raise ValueError(f"client {name!r}: at_rest={at_rest!r} needs the input that "
+                                 f"looks ahead in it (ahead=, or the model's Reaction); it "
+                                 f"has them for {sorted(look)!r}")
+            rest = (at_rest, look[at_rest])
         try:
             config = AvoidanceConfig(
                 model.tables[tname], model.inputs_of(tname), mirror=swap, angle=angle,
                 ahead_angle=ahead_angle, straight=straight, reply_timeout=reply_timeout,
                 close=labels, ahead=look if balance_once and look else None,
                 balance_by=balance_by, sides=side, open_side=open_side, open_free=open_free,
-                open_order=order, bands=own or None)
+                open_order=order, bands=own or None, at_rest=rest)
         except ValueError as exc:
             raise ValueError(f"client {name!r}: {exc}") from None
         return functools.partial(builtin.avoid_collisions, config=config)

@@ -111,6 +111,12 @@ class AvoidanceConfig:
     bands : mapping input -> Bands, optional
         Interpretations of the client's own (with their hysteresis) for those inputs,
         instead of the model's.
+    at_rest : (state, input), optional
+        At rest (the model's rest state), while ``input`` reads close, answer the table's
+        rows of ``state`` as if the robot moved in it: a robot at rest facing something
+        turns or backs away instead of waiting for a forward command that a supervisor
+        refuses (docs/supervisory.md, "Sensor events"). ``None``: no reaction at rest, as
+        in the paper.
 
     Raises
     ------
@@ -133,6 +139,7 @@ class AvoidanceConfig:
     open_free: float | None = None
     open_order: Mapping[str, tuple[Sequence[int], Sequence[int]]] | None = None
     bands: Mapping[str, Bands] | None = None
+    at_rest: tuple[str, str] | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.table, DecisionTable):
@@ -155,6 +162,13 @@ class AvoidanceConfig:
                 and all(s in self.inputs for s in self.sides)):
             raise ValueError(f"{_WHO}: sides must be (left input, right input), two inputs "
                              f"of {sorted(self.inputs)!r}, got {self.sides!r}")
+        if self.at_rest is not None and not (
+                isinstance(self.at_rest, tuple) and len(self.at_rest) == 2
+                and self.at_rest[0] in self.table.domains.get("state", ())
+                and self.at_rest[1] in self.inputs):
+            raise ValueError(f"{_WHO}: at_rest must be (a state of the table's state column "
+                             f"{list(self.table.domains.get('state', ()))!r}, an input of "
+                             f"{sorted(self.inputs)!r}), got {self.at_rest!r}")
         if self.bands is not None and not all(
                 isinstance(b, Bands) for b in dict(self.bands).values()):
             raise ValueError(f"{_WHO}: bands must map inputs to Bands, got {self.bands!r}")

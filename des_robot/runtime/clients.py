@@ -97,7 +97,8 @@ def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
     (at most ``config.reply_timeout`` seconds: on a lossy link the command or its answer may
     never come; see ``docs/reliability.md``) before reacting again. States outside the
     table's ``state`` column (the LABMATE's IDLE, turning, FAULT) get no reaction, as in the
-    paper ("always enough space to rotate").
+    paper ("always enough space to rotate"), unless ``config.at_rest`` names a state whose
+    rows answer at rest while its look-ahead input reads close.
 
     Alternatives (TURN-L/R) are drawn with the client's seeded generator and then kept
     while the same row keeps answering, so that a blocked front is turned away from in one
@@ -153,24 +154,29 @@ def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
     sticky: Sticky = None
     answered: tuple[str, int | str | None] | None = None  # the balancing row (or answer)
     seen = ctx.state  # the state of the last look
+    rest_look = config.at_rest
     while True:
         scan, news = ctx.next_scan(), ctx.next_broadcast()
         yield ctx.env.any_of([scan, news])
-        state = ctx.state
+        state = now = ctx.state
         if not scan.triggered and state == seen:
             continue  # news that changed nothing: wait for the readings
         seen = state
         if state not in states:
-            continue
+            if rest_look is None or state != ctx.rest:
+                continue
+            state = rest_look[0]  # at rest: answered as if moving in that state
         if own is None:
             events = ctx.events(inputs)
         else:
             ring = ctx.bus.current()
             events = {k: own[k].update(ctx.sensors[inputs[k]].read(ring)) if k in own
                       else ctx.event(inputs[k]) for k in inputs}
+        if now != state and events[rest_look[1]] != close[rest_look[1]]:  # type: ignore[index]
+            continue  # at rest with nothing close ahead: the other clients start it
         all_close = all(v == close[k] for k, v in events.items())
         if all_close and not stuck:  # the paper's deadlock: close on every side
-            ctx.trace.emit(ctx.env.now, kinds.DEADLOCK, client=ctx.name, state=state)
+            ctx.trace.emit(ctx.env.now, kinds.DEADLOCK, client=ctx.name, state=now)
         stuck = all_close
         turn = angle
         if ahead is not None:
@@ -187,8 +193,10 @@ def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
         yield ctx.decide()
         cmd, sticky = table1_reaction(ctx, table, state, events, sticky, mirror=mirror,
                                       angle=turn, prefer=prefer)
-        if cmd is None or ctx.state != state:  # nothing to do, or the news overtook us
+        if cmd is None or ctx.state != now:  # nothing to do, or the news overtook us
             continue
+        if now != state and ctx.actions.get(cmd.name) == "stop":
+            continue  # at rest already: a stop would only take the server's window
         if config.straight is not None and cmd.name in straight and not cmd.arg:
             cmd = ctx.commands.make(cmd.name, config.straight)
         # one reaction at a time: scans that arrive before the server has answered describe

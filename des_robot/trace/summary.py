@@ -254,6 +254,16 @@ def centre_offsets(world: World, records: Sequence[dict[str, Any]], *,
     return out
 
 
+def travelled(records: Sequence[dict[str, Any]]) -> float:
+    """Metres the robot's centre moved: between its ``motion`` records and to its ``end``."""
+    end = next((r for r in reversed(records) if r["kind"] == "end"), None)
+    moves = [r for r in records if r["kind"] == "motion"]
+    if end is not None and "x" in end:
+        moves.append(end)  # the stretch still under way when the run ended
+    return sum(math.hypot(b["x"] - a["x"], b["y"] - a["y"])
+               for a, b in itertools.pairwise(moves))
+
+
 def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None,
               body: Body | None = None, fault_states: Sequence[str]) -> dict[str, Any]:
     """The summary of one run: time, distance, commands per client, selections, faults...
@@ -263,11 +273,7 @@ def summarize(records: Sequence[dict[str, Any]], *, world: World | None = None,
     """
     start = next(r for r in records if r["kind"] == "start")
     end = next((r for r in reversed(records) if r["kind"] == "end"), records[-1])
-    moves = [r for r in records if r["kind"] == "motion"]
-    if "x" in end and end["kind"] == "end":
-        moves.append(end)  # the stretch still under way when the run ended
-    distance = sum(math.hypot(b["x"] - a["x"], b["y"] - a["y"])
-                   for a, b in itertools.pairwise(moves))
+    distance = travelled(records)
     sent: dict[str, int] = {}
     selected: dict[str, int] = {}
     for r in records:
