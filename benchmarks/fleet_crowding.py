@@ -25,11 +25,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from des_robot import collision_avoidance  # noqa: E402
 from des_robot.core.loader import load_file  # noqa: E402
 from des_robot.experiments.fleet import prepare_fleet  # noqa: E402
 from des_robot.experiments.scenario import load_scenario  # noqa: E402
 from des_robot.trace import Trace  # noqa: E402
-from des_robot.trace.summary import stuck_episodes  # noqa: E402
+from des_robot.trace.summary import cells_visited, stuck_episodes, travelled  # noqa: E402
 
 
 def _seeds(text: str) -> list[int]:
@@ -39,15 +40,20 @@ def _seeds(text: str) -> list[int]:
     return [int(s) for s in text.split(",")]
 
 
-def crowd(n: int, per_lab: int, seed: int, until: float, supervise: str | None = None
-          ) -> dict[str, object]:
+def crowd(n: int, per_lab: int, seed: int, until: float, supervise: str | None = None,
+          at_rest: str | None = None) -> dict[str, object]:
     """One crowded run: its contacts, deadlocks and stuck robots (``supervise``: the name of a
-    supervisor of ``sim/hold_stop.py`` every robot's server enforces)."""
+    supervisor of ``sim/hold_stop.py`` every robot's server enforces; ``at_rest``: collision
+    avoidance's ``at_rest`` state, :func:`des_robot.collision_avoidance`)."""
     sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": n, "per_lab": per_lab, "seed": seed})
     if supervise is not None:
         held = load_file(ROOT / "sim" / "hold_stop.py")
-        sup = {s.name: s for s in (held.HOLD_STOP, held.HOLD_DEADLOCK)}[supervise]
+        sup = {s.name: s for s in held.SUPERVISORS}[supervise]
         sc = dataclasses.replace(sc, supervisors=[sup])
+    if at_rest is not None:
+        sc = dataclasses.replace(sc, clients=[
+            c.with_args(at_rest=at_rest) if c.factory is collision_avoidance else c
+            for c in sc.clients])
     prep = prepare_fleet(sc, trace=Trace())
     t0 = time.perf_counter()
     prep.fleet.run(until)
@@ -55,9 +61,12 @@ def crowd(n: int, per_lab: int, seed: int, until: float, supervise: str | None =
     sides: collections.Counter[str] = collections.Counter()
     world_hits = deadlocks = stuck = disabled = 0
     pairs: set[tuple[str, str]] = set()
-    stuck_time = 0.0
+    stuck_time = distance = 0.0
+    cells = 0
     for name, sim in prep.sims.items():
         recs = sim.trace.records
+        distance += travelled(recs)
+        cells += cells_visited(recs)
         for r in recs:
             if r["kind"] == "collision":
                 other = r.get("other")
@@ -81,7 +90,8 @@ def crowd(n: int, per_lab: int, seed: int, until: float, supervise: str | None =
             "sides": dict(sorted(sides.items())),
             "robot_world": world_hits, "deadlocks": deadlocks, "stuck": stuck,
             "disabled": disabled,
-            "stuck_time": round(stuck_time, 1), "wall": wall}
+            "stuck_time": round(stuck_time, 1), "distance": round(distance, 1),
+            "cells": cells, "wall": wall}
 
 
 def main() -> int:
@@ -90,27 +100,33 @@ def main() -> int:
     parser.add_argument("--per-lab", type=int, default=10)
     parser.add_argument("--seeds", type=_seeds, default=list(range(10)))
     parser.add_argument("--until", type=float, default=600.0)
-    parser.add_argument("--supervise", choices=["hold-stop", "hold-deadlock"], default=None)
+    parser.add_argument("--supervise", choices=["hold-stop", "hold-ahead", "hold-deadlock"],
+                        default=None)
+    parser.add_argument("--at-rest", default=None, metavar="STATE",
+                        help="collision avoidance answers STATE's rows at rest while its "
+                             "look-ahead reads close (e.g. FORWARD)")
     args = parser.parse_args()
     for n in args.robots:
         total: collections.Counter[str] = collections.Counter()
         sides: collections.Counter[str] = collections.Counter()
         for seed in args.seeds:
-            r = crowd(n, args.per_lab, seed, args.until, args.supervise)
-            for key in ("robot_robot", "pairs", "robot_world", "deadlocks", "stuck"):
+            r = crowd(n, args.per_lab, seed, args.until, args.supervise, args.at_rest)
+            for key in ("robot_robot", "pairs", "robot_world", "deadlocks", "stuck", "cells",
+                        "disabled"):
                 total[key] += int(r[key])  # type: ignore[call-overload]
             sides.update(r["sides"])  # type: ignore[arg-type]
             print(f"N={n} per_lab={args.per_lab} seed={seed}: {r['robot_robot']} robot-robot "
                   f"{r['sides']} between {r['pairs']} pairs, {r['robot_world']} robot-world, "
                   f"{r['deadlocks']} deadlock "
                   f"records, {r['disabled']} disabled, {r['stuck']} robots stuck "
-                  f"({r['stuck_time']} s), "
+                  f"({r['stuck_time']} s), {r['distance']} m travelled, {r['cells']} cells, "
                   f"wall {r['wall']:.1f} s", flush=True)
         print(f"N={n}, {len(args.seeds)} seeds, {args.until:g} s: {total['robot_robot']} "
               f"robot-robot contacts between {total['pairs']} pairs of robots (sides "
               f"{dict(sorted(sides.items()))}), "
               f"{total['robot_world']} robot-world, {total['deadlocks']} deadlock records, "
-              f"{total['stuck']} robot-runs stuck", flush=True)
+              f"{total['disabled']} disabled, {total['stuck']} robot-runs stuck, "
+              f"{total['cells']} cells", flush=True)
     return 0
 
 

@@ -37,6 +37,11 @@ HOLD_DEADLOCK = no_motion_while(LABMATE, "hold-deadlock",
                                 description="no forward or backward motion while all four "
                                             "sides read close (the paper's deadlock)")
 """The paper's deadlock held: no GO-FRWD or GO-BKWD while every side reads close."""
+HOLD_AHEAD = no_motion_while(LABMATE, "hold-ahead", {"LS-FRWD": "forward", "LS-BKWD": "backward"},
+                             description="no motion towards a side that reads close")
+"""No GO-FRWD while the front reads close, no GO-BKWD while the back does."""
+SUPERVISORS = (HOLD_STOP, HOLD_AHEAD, HOLD_DEADLOCK)
+"""The three, for the studies that choose one by name."""
 
 
 scenario = Scenario(
