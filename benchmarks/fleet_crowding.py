@@ -17,20 +17,16 @@ from __future__ import annotations
 
 import argparse
 import collections
-import dataclasses
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from des_robot import collision_avoidance  # noqa: E402
 from des_robot.core.loader import load_file  # noqa: E402
-from des_robot.experiments.fleet import prepare_fleet  # noqa: E402
 from des_robot.experiments.scenario import load_scenario  # noqa: E402
-from des_robot.trace import Trace  # noqa: E402
-from des_robot.trace.summary import cells_visited, stuck_episodes, travelled  # noqa: E402
+from des_robot.studies.crowding import crowd as run_crowd  # noqa: E402
+from des_robot.studies.crowding import with_at_rest  # noqa: E402
 
 
 def _seeds(text: str) -> list[int]:
@@ -42,56 +38,15 @@ def _seeds(text: str) -> list[int]:
 
 def crowd(n: int, per_lab: int, seed: int, until: float, supervise: str | None = None,
           at_rest: str | None = None) -> dict[str, object]:
-    """One crowded run: its contacts, deadlocks and stuck robots (``supervise``: the name of a
-    supervisor of ``sim/hold_stop.py`` every robot's server enforces; ``at_rest``: collision
-    avoidance's ``at_rest`` state, :func:`des_robot.collision_avoidance`)."""
+    """One crowded run (``des_robot.studies.crowding.crowd``): ``supervise`` names a supervisor
+    of ``sim/hold_stop.py`` every robot's server enforces, ``at_rest`` collision avoidance's
+    ``at_rest`` state (:func:`des_robot.collision_avoidance`)."""
     sc = load_scenario(ROOT / "sim" / "fleet.py", {"robots": n, "per_lab": per_lab, "seed": seed})
+    sups = None
     if supervise is not None:
         held = load_file(ROOT / "sim" / "hold_stop.py")
-        sup = {s.name: s for s in held.SUPERVISORS}[supervise]
-        sc = dataclasses.replace(sc, supervisors=[sup])
-    if at_rest is not None:
-        sc = dataclasses.replace(sc, clients=[
-            c.with_args(at_rest=at_rest) if c.factory is collision_avoidance else c
-            for c in sc.clients])
-    prep = prepare_fleet(sc, trace=Trace())
-    t0 = time.perf_counter()
-    prep.fleet.run(until)
-    wall = time.perf_counter() - t0
-    sides: collections.Counter[str] = collections.Counter()
-    world_hits = deadlocks = stuck = disabled = 0
-    pairs: set[tuple[str, str]] = set()
-    stuck_time = distance = 0.0
-    cells = 0
-    for name, sim in prep.sims.items():
-        recs = sim.trace.records
-        distance += travelled(recs)
-        cells += cells_visited(recs)
-        for r in recs:
-            if r["kind"] == "collision":
-                other = r.get("other")
-                if other is None:
-                    world_hits += 1
-                elif name < other:
-                    pairs.add((name, other))
-                    theirs = next(q for q in prep.sims[other].trace.records
-                                  if q["kind"] == "collision" and q.get("other") == name
-                                  and q["t"] == r["t"])
-                    sides["-".join(sorted((r["side"], theirs["side"])))] += 1
-            elif r["kind"] == "deadlock":
-                deadlocks += 1
-            elif r["kind"] == "disabled":
-                disabled += 1
-        episodes = stuck_episodes(recs)
-        if episodes:
-            stuck += 1
-            stuck_time += sum(b - a for a, b in episodes)
-    return {"robot_robot": prep.fleet.contacts, "pairs": len(pairs),
-            "sides": dict(sorted(sides.items())),
-            "robot_world": world_hits, "deadlocks": deadlocks, "stuck": stuck,
-            "disabled": disabled,
-            "stuck_time": round(stuck_time, 1), "distance": round(distance, 1),
-            "cells": cells, "wall": wall}
+        sups = [{s.name: s for s in held.SUPERVISORS}[supervise]]
+    return run_crowd(with_at_rest(sc, at_rest), until, supervisors=sups)
 
 
 def main() -> int:

@@ -9,11 +9,14 @@ the navigator's GO-FRWD is refused while the front reads close (``disabled`` rec
 collision avoidance's STOP is not undone by a creep. docs/supervisory.md, "Sensor events".
 
     des-robot run sim/hold_stop.py
+    des-robot run sim/hold_stop.py --set at_rest=FORWARD        # and turn away at rest
     des-robot run sim/hold_stop.py --supervise hold-deadlock   # only while all sides are close
 
-With hold-stop the robot, once at rest facing something, stays there: collision avoidance
-consults Table 1 only in motion states and the navigator only sends GO-FRWD, which is refused
-(docs/supervisory.md measures it). ``des-robot monitor`` does not read ``sensor`` records yet,
+With hold-stop alone the robot, once at rest facing something, stays there: collision
+avoidance consults Table 1 only in motion states and the navigator only sends GO-FRWD, which
+is refused. With ``at_rest=FORWARD`` collision avoidance answers Table 1's FORWARD rows at rest
+while the front reads close, and the robot turns or backs away (docs/supervisory.md measures
+both). ``des-robot monitor`` does not read ``sensor`` records yet,
 so it cannot check these specifications on a trace.
 """
 
@@ -23,6 +26,7 @@ from des_robot import Scenario
 from des_robot.analysis.supervisory.sensed import no_motion_while
 from des_robot.core.loader import load_model
 from des_robot.experiments.scenario import load_scenario
+from des_robot.studies.crowding import with_at_rest
 
 HERE = Path(__file__).parent
 LABMATE = load_model(HERE.parent / "models" / "labmate.py")
@@ -44,15 +48,20 @@ SUPERVISORS = (HOLD_STOP, HOLD_AHEAD, HOLD_DEADLOCK)
 """The three, for the studies that choose one by name."""
 
 
-scenario = Scenario(
-    name="hold_stop",
-    description="experiment 1 with a supervisor on the front's sensor events",
-    model="../models/labmate.py",
-    world="lab",
-    clients=EXPERIMENT1.clients,
-    noise=EXPERIMENT1.noise,
-    timing=EXPERIMENT1.timing,
-    supervisors=[HOLD_STOP],
-    until=600.0,
-    seed=0,
-)
+def scenario(at_rest: str | None = None) -> Scenario:
+    """Experiment 1 with hold-stop; ``at_rest="FORWARD"``: collision avoidance answers Table 1's
+    FORWARD rows at rest while the front reads close (``collision_avoidance(at_rest=...)``), so
+    that a robot the supervisor holds facing something turns away instead of waiting."""
+    return with_at_rest(Scenario(
+        name="hold_stop" if at_rest is None else "hold_stop_at_rest",
+        description="experiment 1 with a supervisor on the front's sensor events"
+                    + ("" if at_rest is None else f", collision avoidance at rest ({at_rest})"),
+        model="../models/labmate.py",
+        world="lab",
+        clients=EXPERIMENT1.clients,
+        noise=EXPERIMENT1.noise,
+        timing=EXPERIMENT1.timing,
+        supervisors=[HOLD_STOP],
+        until=600.0,
+        seed=0,
+    ), at_rest)

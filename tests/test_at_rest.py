@@ -62,9 +62,13 @@ def test_with_at_rest_it_turns_away_from_rest_and_travels(seed):
 
 
 def test_at_rest_is_checked_against_the_table_and_the_model():
-    with pytest.raises(ModelLoadError, match="at_rest='IDLE' needs the input that looks ahead"):
+    with pytest.raises(ModelLoadError, match="at_rest='IDLE' is not a state table 'table1' "
+                                             "reacts in"):
         prepare(dataclasses.replace(HOLD_STOP, until=1.0, clients=[
             collision_avoidance(at_rest="IDLE")]), seed=0)
+    no_look = collision_avoidance(at_rest="FORWARD", ahead={"BACKWARD": "d_bkwd"})
+    with pytest.raises(ModelLoadError, match="needs the input that looks ahead in it"):
+        prepare(dataclasses.replace(HOLD_STOP, until=1.0, clients=[no_look]), seed=0)
     sim = prepare(dataclasses.replace(HOLD_STOP, until=1.0), seed=0).sim
     t1 = sim.model.tables["table1"]
     with pytest.raises(ValueError, match="at_rest must be"):

@@ -385,6 +385,10 @@ def collision_avoidance(*, table: str | None = None, mirror: bool | None = None,
                              f"command to {turns!r} (Robot.bindings); give mirror=False")
         rest = None
         if at_rest is not None:
+            reacting = list(model.tables[tname].domains.get("state", ()))
+            if at_rest not in reacting:
+                raise ValueError(f"client {name!r}: at_rest={at_rest!r} is not a state table "
+                                 f"{tname!r} reacts in ({reacting!r})")
             if at_rest not in look:
                 raise ValueError(f"client {name!r}: at_rest={at_rest!r} needs the input that "
                                  f"looks ahead in it (ahead=, or the model's Reaction); it "

@@ -141,6 +141,20 @@ def _table(rows: Sequence[Mapping[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _excerpt(log: Sequence[str], *, head: int = 4, tail: int = 8) -> list[str]:
+    """The printout's header and first lines, then the last refusals and what followed them.
+
+    A held deadlock's printout is one ``DISABLED`` line per navigator period until the help
+    comes; the lines that matter are its first ones and those where the robot goes on.
+    """
+    last = max((i for i, line in enumerate(log) if "DISABLED" in line), default=-1)
+    if last < head + 1 + 3:
+        return list(log[:1 + head + tail])
+    skipped = last - 2 - (1 + head)
+    return [*log[:1 + head], f"    ... {skipped} more lines ...",
+            *log[last - 2:last + 1 + tail]]
+
+
 def deadlock_entries(out: Path, seed: int, progress: Callable[[str], None],
                      *, seeds: Iterable[int] = DEADLOCK_SEEDS) -> list[Entry]:
     """The deadlock boxed in, with and without the supervisor: trajectories, printouts, table."""
@@ -180,10 +194,13 @@ def deadlock_entries(out: Path, seed: int, progress: Callable[[str], None],
         "In the crowding study (ten robots to a lab, "
         "600 s, seeds 0-9; benchmarks/fleet_crowding.py, docs/fleet.md) the same supervisor "
         "is measured against the robot-world contacts of the creep; it does not bring them "
-        "to zero there (docs/fleet.md has the figures). The supervised run's "
-        "server printout begins (the unsupervised one's below the table):")
+        "to zero there, because most creeps there happen with one side open; hold-stop (no "
+        "GO-FRWD while the front reads close) with collision avoidance answering at rest "
+        "(`at_rest`) does (docs/fleet.md has the figures). The supervised run's "
+        "server printout, its first lines and those where the robot goes on (the "
+        "unsupervised one's below the table):")
     (sfolder, _, slog), (ufolder, _, ulog) = shown
-    md = ("```\n" + "\n".join(slog[:12]) + "\n```\n\n" + _table(rows)
+    md = ("```\n" + "\n".join(_excerpt(slog)) + "\n```\n\n" + _table(rows)
           + "\nWithout the supervisor, the server printout begins:\n\n```\n"
           + "\n".join(ulog[:12]) + "\n```\n")
     return [Entry("The paper's deadlock, held by a supervisor on sensor events",
