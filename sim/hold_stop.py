@@ -16,8 +16,8 @@ With hold-stop alone the robot, once at rest facing something, stays there: coll
 avoidance consults Table 1 only in motion states and the navigator only sends GO-FRWD, which
 is refused. With ``at_rest=FORWARD`` collision avoidance answers Table 1's FORWARD rows at rest
 while the front reads close, and the robot turns or backs away (docs/supervisory.md measures
-both). ``des-robot monitor`` does not read ``sensor`` records yet,
-so it cannot check these specifications on a trace.
+both). ``des-robot monitor --spec sim/hold_stop.py:hold-stop out/hold_stop/trace.jsonl`` checks a
+run's trace against the specification, its ``sensor`` records as the uncontrollable events.
 """
 
 from pathlib import Path

@@ -127,3 +127,44 @@ def test_check_reports_supervisory_bad_input_in_one_line(tmp_path, capsys, call,
     assert len(err.strip().splitlines()) == 1
     assert err.startswith("error: ")
     assert message in err
+
+
+# -- sensor events (issue 23): ``sensor`` records are the plant's uncontrollable events ---------
+
+def _sensor(t, band):
+    return {"t": t, "kind": "sensor", "sensor": "LS-FRWD", "band": band,
+            "event": f"LS-FRWD-{band}", "reading": 0.5 if band == "c" else 0.9}
+
+
+HOLD_STOP_FILE = str(ROOT / "sim" / "hold_stop.py")
+
+
+def test_monitor_reads_sensor_records_against_a_supervisor_made_in_a_file(tmp_path, capsys):
+    """A GO-FRWD while the front reads close leaves hold-stop's language; one after the
+    front cleared does not. The supervisor is found in sim/hold_stop.py by its own name."""
+    creep = [_sensor(0.5, "c"), state(1.0, "IDLE", "FORWARD", "GO-FRWD"),
+             broadcast(1.01, "GO-FRWD", "FORWARD")]
+    code, out, _ = run(capsys, "monitor", "--spec", f"{HOLD_STOP_FILE}:hold-stop",
+                       trace(tmp_path, creep))
+    assert code == 1
+    assert "GO-FRWD is not allowed in state" in out and "t=1.0" in out
+    assert "string so far (1 events): LS-FRWD-c" in out
+    cleared = [_sensor(0.5, "c"), _sensor(0.8, "f"), state(1.0, "IDLE", "FORWARD", "GO-FRWD"),
+               broadcast(1.01, "GO-FRWD", "FORWARD")]
+    code, out, _ = run(capsys, "monitor", "--spec", f"{HOLD_STOP_FILE}:HOLD_STOP",
+                       trace(tmp_path, cleared, "cleared.jsonl"))
+    assert code == 0, out
+    assert "3 events of 'hold-stop-spec', none leaves its language" in out
+
+
+def test_a_supervised_run_stays_within_its_specification(tmp_path, capsys):
+    """The run's own trace, sensor records and all, is within hold-stop: the server enforced it."""
+    code = main(["run", HOLD_STOP_FILE, "--set", "at_rest=FORWARD", "--until", "60",
+                 "--out", str(tmp_path / "run")])
+    capsys.readouterr()
+    assert code == 0
+    path = tmp_path / "run" / "trace.jsonl"
+    assert '"kind":"sensor"' in path.read_text().replace(" ", "")
+    code, out, _ = run(capsys, "monitor", "--spec", f"{HOLD_STOP_FILE}:hold-stop", str(path))
+    assert code == 0, out
+    assert "none leaves its language" in out

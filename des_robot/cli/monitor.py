@@ -14,7 +14,12 @@ from pathlib import Path
 from typing import Any
 
 from des_robot.analysis.supervisory import from_gen
-from des_robot.analysis.supervisory.supervisor import Violation, monitor, trace_events
+from des_robot.analysis.supervisory.supervisor import (
+    Supervisor,
+    Violation,
+    monitor,
+    trace_events,
+)
 from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error
 from des_robot.core.automaton import Automaton
 from des_robot.core.loader import load_file, regular_file
@@ -27,8 +32,9 @@ __all__ = ["register", "resolve_spec"]
 def resolve_spec(text: str) -> Automaton:
     """The specification ``MODEL.py:NAME`` names, or the one a ``.gen`` file holds.
 
-    ``NAME`` is a supervisor of the file's model (its specification is used), or an
-    automaton at the file's module level.
+    ``NAME`` is a supervisor of the file's model (its specification is used), a
+    :class:`~des_robot.analysis.supervisory.supervisor.Supervisor` at the file's module level
+    (by its variable or its own name: ``sim/hold_stop.py:hold-stop``), or an automaton there.
     """
     if text.endswith(".gen"):
         return from_gen(text)
@@ -43,6 +49,9 @@ def resolve_spec(text: str) -> Automaton:
     found = namespace.get(name)
     if isinstance(found, Automaton):
         return found
+    for key, value in namespace.items():  # a supervisor made in the file (sim/hold_stop.py)
+        if isinstance(value, Supervisor) and name in (key, value.name):
+            return value.spec
     sups = sorted({s for v in namespace.values() if isinstance(v, Model)
                    for s in v.supervisors})
     autos = sorted(k for k, v in namespace.items() if isinstance(v, Automaton))

@@ -315,10 +315,13 @@ def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str], *,
     A ``state`` record is one step of the automaton with its cause (a command or an
     uncontrollable event such as ``BUMP``), at the instant it happened; a direction change
     that the automaton routes through a rest state is two such steps, as the controller
-    takes them. A ``broadcast`` record is an executed command; when no ``state`` record
-    showed it (a command that keeps the state, e.g. ``READ-SONAR``) it counts at the
-    broadcast, or, when the broadcast says the automaton took ``late`` steps between the
-    command and it (a bump during the latency back to the server), before those steps.
+    takes them. A ``sensor`` record is its ``event`` (a logical sensor's band change, the
+    uncontrollable events of a plant with sensor events,
+    :mod:`des_robot.analysis.supervisory.sensed`). A ``broadcast`` record is an executed
+    command; when no ``state`` record showed it (a command that keeps the state, e.g.
+    ``READ-SONAR``) it counts at the broadcast, or, when the broadcast says the automaton
+    took ``late`` steps between the command and it (a bump during the latency back to the
+    server), before those steps.
     Only events in ``events`` are reported.
 
     A fleet's trace interleaves its robots' records: ``robot`` names the robot whose events
@@ -350,6 +353,10 @@ def trace_events(records: Iterable[Mapping[str, Any]], events: Iterable[str], *,
             if isinstance(cause, str) and cause in alphabet:
                 shown.add(cause)
                 held.append((i, rec, cause))
+        elif kind == "sensor":  # a logical sensor's band change: an uncontrollable event
+            event = rec.get("event")
+            if isinstance(event, str) and event in alphabet:
+                held.append((i, rec, event))
         elif kind == "broadcast":
             cmd = rec.get("command")
             if isinstance(cmd, str) and cmd in alphabet:
