@@ -35,7 +35,8 @@ from des_robot.geometry import Pose
 from des_robot.runtime.context import Context
 from des_robot.runtime.messages import Position
 from des_robot.studies.requests.compile import Action, command_for, compile_plan
-from des_robot.studies.requests.frames import Frame
+from des_robot.studies.requests.edge import SideTest, approach_distance, side_test
+from des_robot.studies.requests.frames import Frame, classify
 from des_robot.studies.requests.fusion import Claim, Reading, fuse
 from des_robot.studies.requests.motion import duration, execute, moved, rest, where
 from des_robot.studies.requests.rig import Rig
@@ -143,9 +144,19 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
         raise _Lost(f"{req.describe()}: transducer {k} has no echo within y_max = "
                     f"{ring.y_max:g} m", retry=False, cause="no echo")
     offset = float(ring.angles[k])
+    start = pose
+
+    def side_cost(p: Plan) -> float:
+        """Worst-case time of the side test, should the plan's approach meet an edge."""
+        dy = approach_distance(p) if req.edge_side else 0.0
+        if dy <= 0.0:
+            return 0.0
+        test = _predicted_side_test(rig, start, k, readings[0], dy)
+        return test.time(rig.params, command=rig.command_time, query=rig.query_time,
+                         read=rig.schedule.cycle + measurement_time(rig.params))
 
     def overhead(p: Plan) -> float:
-        return rig.overhead(p, compile_plan(p, offset))
+        return rig.overhead(p, compile_plan(p, offset)) + side_cost(p)
 
     # time gone beyond the first reading's t_m (its firing slot, the position query)
     spent = env.now - t_request - measurement_time(rig.params)
@@ -157,11 +168,15 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
         raise _Lost(f"{req.describe()}: {exc}", retry=False, cause="infeasible") from None
     actions = compile_plan(the_plan, offset)
     expected = spent + the_plan.time + overhead(the_plan)
+    dy = approach_distance(the_plan) if req.edge_side else 0.0
+    edge_tolerance = dy * math.tan(rig.params.theta) if dy > 0.0 else None
     trace.emit(env.now, kinds.PLAN, request=req.label or req.describe(), attempt=attempt,
                transducer=k, y=y0, strategy=the_plan.strategy, time=the_plan.time,
                tolerance=the_plan.tolerance, probability=the_plan.probability,
+               edge_tolerance=edge_tolerance,
                expected_time=expected, steps=[_step_dict(s) for s in the_plan.steps],
                actions=[a.describe() for a in actions])
+    edge = False
     if actions:
         yield ctx.decide()  # deciding the first move (the plan's t_d)
     for n, act in enumerate(actions):
@@ -177,6 +192,11 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
                        attempt=attempt, index=n, steps=list(act.steps), action="read",
                        started=began, transducer=kk, range=y, fired=fired, commands=[],
                        status="done")
+            if dy > 0.0 and len(readings) == 2 and classify(
+                    readings[0].frame, readings[0].y, readings[1].frame, readings[1].y,
+                    ring.theta, slack=rig.slack) == "farther":
+                edge = True  # the approach met an edge: the plan's tail cannot help now
+                break
             if n < len(actions) - 1:
                 yield ctx.decide()
             continue
@@ -189,9 +209,67 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
             if pose is None:
                 raise _Lost(f"{req.describe()}: no position after {act.describe()}: {why}",
                             retry=True)
-    claim = fuse(the_plan.strategy, readings, rig.params, slack=rig.slack)
-    return _record(ctx, req, the_plan, claim, readings, truths, attempt, t_start, t_request,
-                   expected)
+    side: list[Reading] = []
+    if edge:
+        yield ctx.decide()
+        side = yield from _side_test(ctx, rig, req, attempt, k, pose, readings[0], truths,
+                                     len(actions), faults)
+    claim = fuse(the_plan.strategy, readings[:2] if side else readings, rig.params,
+                 slack=rig.slack, side=side)
+    return _record(ctx, req, the_plan, claim, readings + side, truths, attempt, t_start,
+                   t_request, expected, edge_tolerance)
+
+
+def _predicted_side_test(rig: Rig, pose: Position, k: int, first: Reading,
+                         dy: float) -> SideTest:
+    """The side test's turns where the plan's approach will leave the robot.
+
+    The approach drives ``dy`` along transducer ``k``'s axis and turns back (compile_plan),
+    so the robot's centre moves ``dy`` along that axis and its heading is unchanged.
+    """
+    axis = first.frame.axis
+    there = Pose(pose.x + dy * math.cos(axis), pose.y + dy * math.sin(axis), pose.heading)
+    return side_test(rig.ring, there, k, first.frame, first.y)
+
+
+def _side_test(ctx: Context, rig: Rig, req: Request, attempt: int, k: int, pose: Position,
+               first: Reading, truths: list[tuple[float, float] | None], index: int,
+               faults: Collection[str]) -> Gen:
+    """Turn left, read, turn over to the right, read (paper, Section 4.1); the readings.
+
+    Each turn goes through the server as the command the robot binds to ``turn-left`` or
+    ``turn-right``, with the request's priority, like the plan's own steps; ``plan_step``
+    records carry ``purpose="edge side"``.
+    """
+    env, ring, trace = ctx.env, rig.ring, ctx.trace
+    test = side_test(ring, _pose(pose), k, first.frame, first.y)
+    side: list[Reading] = []
+    for j, turn in enumerate(test.turns()):
+        began = env.now
+        act = Action("turn", turn, ())
+        sent, status = yield from _motion(ctx, rig, req, act, pose, faults)
+        trace.emit(env.now, kinds.PLAN_STEP, request=req.label or req.describe(),
+                   attempt=attempt, index=index + 2 * j, steps=[], action="turn",
+                   started=began, amount=turn, commands=sent, status=status,
+                   purpose="edge side")
+        if sent:
+            pose, why = yield from where(ctx)
+            if pose is None:
+                raise _Lost(f"{req.describe()}: no position after {act.describe()}: {why}",
+                            retry=True)
+        began = env.now
+        got = yield from _read(ctx, rig, (k,), env.now)
+        yield from _still(ctx, pose, f"{req.describe()} was reading")
+        y, fired = got[k]
+        side.append(Reading(Frame.of(ring, _pose(pose), k), y, k, fired))
+        truths.append(_truth(rig, fired, k))
+        trace.emit(env.now, kinds.PLAN_STEP, request=req.label or req.describe(),
+                   attempt=attempt, index=index + 2 * j + 1, steps=[], action="read",
+                   started=began, transducer=k, range=y, fired=fired, commands=[],
+                   status="done", purpose="edge side")
+        if j == 0:
+            yield ctx.decide()
+    return side
 
 
 def _pose(pos: Position) -> Pose:
@@ -217,7 +295,8 @@ def _dist(a: tuple[float, float] | None, b: tuple[float, float]) -> float | None
 
 def _record(ctx: Context, req: Request, the_plan: Plan, claim: Claim,
             readings: list[Reading], truths: list[tuple[float, float] | None], attempt: int,
-            t_start: float, t_request: float, expected: float) -> dict[str, Any]:
+            t_start: float, t_request: float, expected: float,
+            edge_tolerance: float | None = None) -> dict[str, Any]:
     env = ctx.env
     estimate = claim.estimate()
     truth = truths[claim.source]
@@ -236,7 +315,8 @@ def _record(ctx: Context, req: Request, the_plan: Plan, claim: Claim,
         truth=None if truth is None else list(truth), error=error, within=within,
         requested_tolerance=req.tolerance, deadline=req.deadline,
         promised_tolerance=the_plan.tolerance, promised_probability=the_plan.probability,
-        predicted_time=the_plan.time, expected_time=expected, plan_time=env.now - t_start,
+        edge_tolerance=edge_tolerance, predicted_time=the_plan.time, expected_time=expected,
+        plan_time=env.now - t_start,
         time=elapsed, met=met,
         first_truth=None if truths[0] is None else list(truths[0]),
         first_error=_dist(truths[0], estimate),

@@ -205,8 +205,39 @@ def _second(y_a: float, y_b: float, outcome: str, params: SonarParams) -> float 
     return min(max(y, params.y_min), params.y_max)
 
 
+def _edge_side(region: Region, readings: Sequence[Reading], side: Sequence[Reading],
+               params: SonarParams, slack: float) -> Claim:
+    """One strip after an approach's edge: the first arc outside every cone proved empty.
+
+    The approach's reading proved its cone empty nearer than ``y_b``; each side-test reading
+    ``t`` proved its turned cone empty nearer than ``y_t``. The first reading's point is on
+    its arc, outside all of them: a turn towards the strip that holds it reads the point (or
+    something nearer) and keeps that strip, a turn towards an empty strip reads past it and
+    rules it out (the paper's "the side where the reading changes").
+    """
+    a, b, theta = readings[0], readings[1], params.theta
+
+    def keep(px: np.ndarray, py: np.ndarray) -> np.ndarray:
+        mask = ~_in_cone(px, py, b.frame, theta, b.y + slack)
+        for t in side:
+            mask &= ~_in_cone(px, py, t.frame, theta, t.y - slack)
+        return mask
+
+    intervals = _arc_intervals(a, theta, keep)
+    if not intervals:  # inconsistent readings (noise, a moving scene): keep both strips
+        return _claim(region, "farther", readings, 0, 1, params, slack)
+    if intervals[-1][1] < 0.0:
+        label, strips = "edge in the left strip", region.intervals[:1]
+    elif intervals[0][0] > 0.0:
+        label, strips = "edge in the right strip", region.intervals[-1:]
+    else:
+        label, strips = "edge in both side strips", region.intervals
+    flat = Region(label, strips, region.depth, 1.0)
+    return Claim("farther", label, a.frame, a.y, intervals, 1.0, 0, flat)
+
+
 def fuse(strategy: str, readings: Sequence[Reading], params: SonarParams, *,
-         slack: float = 0.005) -> Claim:
+         slack: float = 0.005, side: Sequence[Reading] = ()) -> Claim:
     """The claim that a plan's readings support (paper, Section 4, case analyses).
 
     Parameters
@@ -219,14 +250,20 @@ def fuse(strategy: str, readings: Sequence[Reading], params: SonarParams, *,
         The analysis's parameters (cone angle, ring radius).
     slack : float
         Allowance (m) when deciding that two readings see the same point.
+    side : sequence of Reading
+        The side test's readings, taken after an approach found an edge (turned left and
+        right, :mod:`~des_robot.studies.requests.edge`); ``readings`` then holds the first
+        reading and the approach's only.
 
     Returns
     -------
     Claim
         ``repeat``: the first reading's arc. An approach whose second reading sees the same
         point: the new, narrower arc (and then the tail's fusion, if any); seeing farther:
-        the edge lies in one of the two side strips. Two-reading tails: the overlap (same
-        point, with the overlap's probability), or the strip holding the edge.
+        the edge lies in one of the two side strips, or, with the side test's readings, in
+        the part of one strip they leave (``"edge in the left strip"``, or the right).
+        Two-reading tails: the overlap (same point, with the overlap's probability), or the
+        strip holding the edge.
     """
     head, tail = split_strategy(strategy)
     theta = params.theta
@@ -242,6 +279,8 @@ def fuse(strategy: str, readings: Sequence[Reading], params: SonarParams, *,
             y_new = _second(a.y, b.y, "farther", params)
             assert y_new is not None
             region = approach_regions(params, a.y, dy, max(y_new, a.y - dy + 1e-6))[0]
+            if side:
+                return _edge_side(region, readings, side, params, slack)
             return _claim(region, "farther", readings, 0, 1, params, slack)
         i = 1
     if tail == "none":

@@ -46,6 +46,10 @@ class Request:
     retries : int, default 2
         How often the request starts again (new reading, new plan) when a step is lost to
         another client or interrupted.
+    edge_side : bool, default True
+        After an approach whose reading says "edge", turn a little either way and read
+        again to tell which side strip holds it (paper, Section 4.1); ``False`` stops at
+        the two-strip claim.
     label : str
         A name for the trace and the reports.
 
@@ -74,6 +78,7 @@ class Request:
     standoff: float | None = None
     retries: int = 2
     label: str = ""
+    edge_side: bool = True
 
     def __post_init__(self) -> None:
         who = f"request for {self._sensor_name()}"
@@ -106,6 +111,8 @@ class Request:
         if isinstance(self.retries, bool) or not isinstance(self.retries, int) or \
                 self.retries < 0:
             raise ValueError(f"{who}: retries must be an integer >= 0, got {self.retries!r}")
+        if not isinstance(self.edge_side, bool):
+            raise ValueError(f"{who}: edge_side must be True or False, got {self.edge_side!r}")
 
     def _sensor_name(self) -> str:
         return f"transducer {self.sensor}" if isinstance(self.sensor, int) else str(self.sensor)
@@ -122,7 +129,7 @@ class Request:
         return {"request": self.label or self.describe(), "sensor": self.sensor,
                 "tolerance": self.tolerance, "deadline": self.deadline,
                 "strategies": list(self.strategies), "min_probability": self.min_probability,
-                "standoff": self.standoff}
+                "standoff": self.standoff, "edge_side": self.edge_side}
 
 
 def sonar_params(ring: Any, timing: Any, decision_time: float) -> SonarParams:
