@@ -229,7 +229,7 @@ def _predicted_side_test(rig: Rig, pose: Position, k: int, first: Reading,
     """
     axis = first.frame.axis
     there = Pose(pose.x + dy * math.cos(axis), pose.y + dy * math.sin(axis), pose.heading)
-    return side_test(rig.ring, there, k, first.frame, first.y)
+    return side_test(rig.ring, rig.params, there, k, first.frame, first.y)
 
 
 def _side_test(ctx: Context, rig: Rig, req: Request, attempt: int, k: int, pose: Position,
@@ -237,14 +237,17 @@ def _side_test(ctx: Context, rig: Rig, req: Request, attempt: int, k: int, pose:
                faults: Collection[str]) -> Gen:
     """Turn left, read, turn over to the right, read (paper, Section 4.1); the readings.
 
+    (A strip wider than one turned cone can cover takes several turns and readings.)
+
     Each turn goes through the server as the command the robot binds to ``turn-left`` or
     ``turn-right``, with the request's priority, like the plan's own steps; ``plan_step``
     records carry ``purpose="edge side"``.
     """
     env, ring, trace = ctx.env, rig.ring, ctx.trace
-    test = side_test(ring, _pose(pose), k, first.frame, first.y)
+    test = side_test(ring, rig.params, _pose(pose), k, first.frame, first.y)
+    turns = test.turns()
     side: list[Reading] = []
-    for j, turn in enumerate(test.turns()):
+    for j, turn in enumerate(turns):
         began = env.now
         act = Action("turn", turn, ())
         sent, status = yield from _motion(ctx, rig, req, act, pose, faults)
@@ -267,7 +270,7 @@ def _side_test(ctx: Context, rig: Rig, req: Request, attempt: int, k: int, pose:
                    attempt=attempt, index=index + 2 * j + 1, steps=[], action="read",
                    started=began, transducer=k, range=y, fired=fired, commands=[],
                    status="done", purpose="edge side")
-        if j == 0:
+        if j < len(turns) - 1:
             yield ctx.decide()
     return side
 

@@ -20,10 +20,11 @@ first cone's edge on the first reading's arc, by an angular margin.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
-from des_robot.analysis.tolerance import Move, Plan, SonarParams
+from des_robot.analysis.tolerance import Move, Plan, SonarParams, max_rotation
 from des_robot.analysis.tolerance.rotation import rotation_footprints
 from des_robot.geometry import Pose, SonarRing
 from des_robot.studies.requests.compile import MIN_MOVE
@@ -114,40 +115,63 @@ def side_turn(ring: SonarRing, pose: Pose, transducer: int, point: tuple[float, 
 
 @dataclass(frozen=True)
 class SideTest:
-    """The turns telling which strip holds an edge: left by ``left``, right by ``right`` (rad).
+    """The turns telling which strip holds an edge, as headings from where the approach ended.
 
-    The robot turns left, reads, turns over to the right, reads; it is left turned right
-    (the request is answered there; a later request starts from a new reading anyway).
+    ``left`` and ``right`` are the turns (rad, > 0) after which the robot reads, in order:
+    usually one each, the smallest turn whose cone holds that strip's outer end. When a
+    strip is wider than what one turned cone can cover beside the approach's cone (the
+    approach drove more than two thirds of the way, ``dx > 2 z'``), it takes several turns
+    in equal steps, each within the analysis's ``max_rotation`` so that successive cones
+    overlap. The robot turns left, reads, ..., turns over to the right, reads, ...; it is
+    left turned right (the request is answered there; a later request starts from a new
+    reading anyway).
     """
 
-    left: float
-    right: float
+    left: tuple[float, ...]
+    right: tuple[float, ...]
 
-    def turns(self) -> tuple[float, float]:
-        """The signed turns (rad, + left) in order: left, then over to the right."""
-        return (self.left, -(self.left + self.right))
+    def headings(self) -> tuple[float, ...]:
+        """Heading offsets (rad, + left) at each reading."""
+        return (*self.left, *(-a for a in self.right))
+
+    def turns(self) -> tuple[float, ...]:
+        """The signed turns (rad, + left) the robot makes, one before each reading."""
+        at = (0.0, *self.headings())
+        return tuple(b - a for a, b in itertools.pairwise(at))
 
     def time(self, params: SonarParams, *, command: float, query: float, read: float) -> float:
         """Worst-case seconds of the test on the robot at hand.
 
-        The turns, each command and position query, two readings and two decisions
+        The turns, each command and position query, each reading and each decision
         (``read``: the longest wait for a reading, one ring cycle plus ``t_m``).
         """
-        turning = sum(abs(t) for t in self.turns()) / params.w_r
-        return turning + 2 * (command + query) + 2 * read + 2 * params.t_d
+        turns = self.turns()
+        turning = sum(abs(t) for t in turns) / params.w_r
+        return turning + len(turns) * (command + query + read + params.t_d)
 
 
-def side_test(ring: SonarRing, pose: Pose, transducer: int, first: Frame, y: float, *,
-              margin: float = MARGIN) -> SideTest:
-    """The two turns from ``pose`` (after the approach) covering each strip of ``first``'s arc.
+def side_test(ring: SonarRing, params: SonarParams, pose: Pose, transducer: int,
+              first: Frame, y: float, *, margin: float = MARGIN) -> SideTest:
+    """The turns from ``pose`` (after the approach) whose cones cover each strip of ``first``'s arc.
 
     ``first`` and ``y`` are the first reading's frame and range: each strip's outer end is
-    where that reading's arc meets its cone's edge (:func:`strip_end`).
+    where that reading's arc meets its cone's edge (:func:`strip_end`); :func:`side_turn`
+    gives the turn holding it. ``params`` gives ``max_rotation``, the largest step between
+    two cones that still overlap at the strips' depth.
     """
     theta = ring.theta
-    return SideTest(
-        side_turn(ring, pose, transducer, strip_end(first, y, theta, -1), -1, margin=margin),
-        side_turn(ring, pose, transducer, strip_end(first, y, theta, 1), 1, margin=margin))
+    ends = [strip_end(first, y, theta, side) for side in (-1, 1)]
+    here = Frame.of(ring, pose, transducer)
+    depth = min(here.local(end)[1] for end in ends)
+    step = 0.9 * max_rotation(params, min(max(depth, params.y_min), params.y_max))
+
+    def ladder(total: float) -> tuple[float, ...]:
+        n = max(1, math.ceil(total / step - 1e-9))
+        return tuple(total * (i + 1) / n for i in range(n))
+
+    left, right = (side_turn(ring, pose, transducer, end, side, margin=margin)
+                   for end, side in zip(ends, (-1, 1), strict=True))
+    return SideTest(ladder(left), ladder(right))
 
 
 def approach_distance(plan: Plan) -> float:
