@@ -438,9 +438,11 @@ def test_probabilistic_promises_hold_over_many_placements(labmate, strategy, tol
 
 
 def test_approach_promises_only_what_the_agreeing_reading_shows(labmate):
-    """On a point target the approach's probability 1 is conditional: it holds whenever
-    the new reading agrees (the tip is still in the narrower cone); when the tip falls out
-    the reading is farther, and the request reports the edge's two side strips instead."""
+    """On a point target the approach's probability 1 holds whenever the new reading
+    agrees (the tip is still in the narrower cone); when the tip falls out the reading is
+    farther, and the side test (a small turn either way) tells which of the edge's two
+    side strips holds it: one strip, never wider than the strip ``dx`` the plan record
+    promises as ``edge_tolerance``, and within the tolerance whenever that promise is."""
     rows = tip_trials(labmate, "approach", 0.3, 1.0, 40, seed=7)
     assert len(rows) == 40
     assert all(r["within"] for r in rows)
@@ -448,7 +450,12 @@ def test_approach_promises_only_what_the_agreeing_reading_shows(labmate):
     farther = [r for r in rows if r["outcome"] == "farther"]
     assert len(same) + len(farther) == 40
     assert all(r["met"] and r["error"] <= 0.15 for r in same)
-    assert all(len(r["region"]["intervals"]) == 2 and not r["met"] for r in farther)
+    assert farther
+    for r in farther:
+        assert r["label"] in ("edge in the left strip", "edge in the right strip")
+        assert len(r["region"]["intervals"]) == 1
+        assert r["region"]["span"] <= 1.02 * r["edge_tolerance"]
+        assert r["met"] or r["edge_tolerance"] > 0.3
     q = np.array([0.3 / (2 * r["readings"][0][1] * math.tan(THETA)) for r in rows])
     assert abs(len(same) - q.sum()) <= 3 * math.sqrt(float((q * (1 - q)).sum())) + 1
 
