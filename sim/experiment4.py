@@ -6,8 +6,10 @@ the doorway, so the nearest point in its cone is a door jamb's corner: the doorw
 A logical-sensor request asks for that point within a tolerance; the tolerance planner
 chooses the moves (approach, sideways, rotate, the neighbour's reading, or an approach
 followed by one of them), which go through the server with priority 3, below collision
-avoidance's 1. The main run makes three requests in turn; the report then sweeps
-tolerances x strategies over placements and writes experiment4.md/.json and tradeoff.png.
+avoidance's 1. When an approach meets an edge the request turns a little either way and
+reads again to tell which side strip holds it (the paper's Section 4.1). The main run makes
+three requests in turn; the report then sweeps tolerances x strategies over placements and
+writes experiment4.md/.json and tradeoff.png.
 
     des-robot run sim/experiment4.py
 """
@@ -54,7 +56,9 @@ def sweep_report(prepared, out):
              f"uniformly across its cone; collision avoidance running; standoff {STANDOFF} m. "
              "Times are from the request to its answer. 'corner in region': the jamb's "
              "corner lies in the region the request claims; 'met': it does and the estimate "
-             "is within half the requested tolerance of it.")
+             "is within half the requested tolerance of it. After an approach meets an edge "
+             "the request turns a little left and right to tell which strip holds it "
+             "(docs/experiments34.md, Section 2).")
     md = out / "experiment4.md"
     md.write_text(table_markdown(entries, title="Experiment 4: locating a doorway's edge",
                                  notes=notes), encoding="utf-8")

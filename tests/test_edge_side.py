@@ -17,6 +17,7 @@ from des_robot.analysis.tolerance import SonarParams, max_rotation
 from des_robot.core.loader import load_file
 from des_robot.experiments.recipes import collision_avoidance
 from des_robot.geometry import Pose, load_world
+from des_robot.runtime import Timing
 from des_robot.runtime.system import ring_for
 from des_robot.studies.requests import Frame, Reading, Request, classify, fuse, sonar_params
 from des_robot.studies.requests.doorway import placement, placements
@@ -29,7 +30,6 @@ from des_robot.studies.requests.edge import (
     strip_end,
 )
 from des_robot.studies.requests.trial import run_request
-from des_robot.runtime import Timing
 
 ROOT = Path(__file__).resolve().parent.parent
 PARAMS = SonarParams(r=0.38)
@@ -80,7 +80,7 @@ def test_side_turn_is_the_smallest_turn_whose_cone_holds_the_strip_end(ring):
         phi = side_turn(ring, pose, 0, end, side)
         assert phi > 0
 
-        def off(a: float) -> float:
+        def off(a: float, side: int = side, end: tuple[float, float] = end) -> float:
             f = Frame.of(ring, Pose(pose.x, pose.y, pose.heading - side * a), 0)
             lat, dep = f.local(end)
             return side * math.atan2(lat, dep)
@@ -156,7 +156,8 @@ def test_the_side_where_the_reading_changes_holds_the_edge(world, ring, params, 
     assert math.dist(claim.estimate(), place.corner) <= 1.02 * dx / 2
     # without the side test the same readings only give the two strips
     both = fuse("approach", [a, b], params)
-    assert len(both.intervals) == 2 and both.contains(place.corner)
+    assert len(both.intervals) == 2
+    assert both.contains(place.corner)
 
 
 # -- in simulation, through the server, with collision avoidance -----------------------------
@@ -180,7 +181,8 @@ def test_approach_with_the_side_test_meets_its_tolerance(labmate, world, ring, t
         r = trial.record
         assert r is not None, trial.failure
         assert r["first_truth"] == pytest.approx(list(p.corner))
-        assert r["within"] and r["met"], (i, r["label"], r["error"])
+        assert r["within"], (i, r["label"])
+        assert r["met"], (i, r["label"], r["error"])
         assert r["time"] <= r["expected_time"]
         assert r["edge_tolerance"] == pytest.approx(
             (r["readings"][0][1] - 0.5 * tol / math.tan(ring.theta)) * math.tan(ring.theta),
@@ -191,7 +193,8 @@ def test_approach_with_the_side_test_meets_its_tolerance(labmate, world, ring, t
             edges += 1
             assert r["label"] == f"edge in the {'left' if p.jamb == 'west' else 'right'} strip"
             turns = [s for s in steps if s["action"] == "turn"]
-            assert turns and all(s["status"] == "done" for s in turns)
+            assert turns
+            assert all(s["status"] == "done" for s in turns)
             assert turns[0]["commands"][0].startswith("TURN-LEFT ")
             assert turns[-1]["commands"][0].startswith("TURN-RIGHT ")
         else:
@@ -203,8 +206,11 @@ def test_edge_side_false_keeps_the_two_strips(labmate, world, ring, tuned):
     p = placement(world, ring, "east", 2.3, 0.4)
     req = Request(0, tolerance=0.4, strategies=("approach",), standoff=0.7, edge_side=False)
     r = run_request(labmate, world, p.start, req, avoidance=collision_avoidance(**tuned)).record
-    assert r is not None and r["outcome"] == "farther"
-    assert len(r["region"]["intervals"]) == 2 and r["within"] and not r["met"]
+    assert r is not None
+    assert r["outcome"] == "farther"
+    assert len(r["region"]["intervals"]) == 2
+    assert r["within"]
+    assert not r["met"]
     assert r["edge_tolerance"] is None
 
 
