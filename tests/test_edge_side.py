@@ -93,6 +93,14 @@ def test_side_turn_is_the_smallest_turn_whose_cone_holds_the_strip_end(ring):
         assert phi == pytest.approx(small, rel=0.15)
 
 
+def test_no_turn_reaches_a_strip_almost_beside_the_sensor(ring):
+    back = Pose(2.0, 0.0, math.radians(82.5))
+    first = Frame.of(ring, back, 0)
+    there = _approached(ring, back, 5.85)  # from 6 m to 0.15 m: the strip ends 70 degrees
+    with pytest.raises(ValueError, match="no turn up to 60 degrees brings the point"):
+        side_turn(ring, there, 0, strip_end(first, 6.0, ring.theta, -1), -1)
+
+
 def test_a_strip_wider_than_one_turned_cone_takes_steps_within_max_rotation(ring, params):
     """From 2.5 m to 0.75 m the strips are 0.34 m wide, more than the 0.29 m the narrow cone
     spans: one turn could not cover a strip and keep it next to the approach's cone."""

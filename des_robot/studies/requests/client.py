@@ -152,6 +152,8 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
         if dy <= 0.0:
             return 0.0
         test = _predicted_side_test(rig, start, k, readings[0], dy)
+        if test is None:
+            return 0.0
         return test.time(rig.params, command=rig.command_time, query=rig.query_time,
                          read=rig.schedule.cycle + measurement_time(rig.params))
 
@@ -169,6 +171,8 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
     actions = compile_plan(the_plan, offset)
     expected = spent + the_plan.time + overhead(the_plan)
     dy = approach_distance(the_plan) if req.edge_side else 0.0
+    if dy > 0.0 and _predicted_side_test(rig, start, k, readings[0], dy) is None:
+        dy = 0.0  # no turn can reach the strips from where the approach ends
     edge_tolerance = dy * math.tan(rig.params.theta) if dy > 0.0 else None
     trace.emit(env.now, kinds.PLAN, request=req.label or req.describe(), attempt=attempt,
                transducer=k, y=y0, strategy=the_plan.strategy, time=the_plan.time,
@@ -210,7 +214,7 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
                 raise _Lost(f"{req.describe()}: no position after {act.describe()}: {why}",
                             retry=True)
     side: list[Reading] = []
-    if edge:
+    if edge and edge_tolerance is not None:
         yield ctx.decide()
         side = yield from _side_test(ctx, rig, req, attempt, k, pose, readings[0], truths,
                                      len(actions), faults)
@@ -221,15 +225,20 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
 
 
 def _predicted_side_test(rig: Rig, pose: Position, k: int, first: Reading,
-                         dy: float) -> SideTest:
-    """The side test's turns where the plan's approach will leave the robot.
+                         dy: float) -> SideTest | None:
+    """The side test's turns where the plan's approach will leave the robot (``None``: none).
 
     The approach drives ``dy`` along transducer ``k``'s axis and turns back (compile_plan),
     so the robot's centre moves ``dy`` along that axis and its heading is unchanged.
+    ``None`` when no turn up to the side test's limit reaches a strip (an approach from far
+    to very near: the strips are then almost beside the sensor).
     """
     axis = first.frame.axis
     there = Pose(pose.x + dy * math.cos(axis), pose.y + dy * math.sin(axis), pose.heading)
-    return side_test(rig.ring, rig.params, there, k, first.frame, first.y)
+    try:
+        return side_test(rig.ring, rig.params, there, k, first.frame, first.y)
+    except ValueError:
+        return None
 
 
 def _side_test(ctx: Context, rig: Rig, req: Request, attempt: int, k: int, pose: Position,
@@ -244,7 +253,10 @@ def _side_test(ctx: Context, rig: Rig, req: Request, attempt: int, k: int, pose:
     records carry ``purpose="edge side"``.
     """
     env, ring, trace = ctx.env, rig.ring, ctx.trace
-    test = side_test(ring, rig.params, _pose(pose), k, first.frame, first.y)
+    try:
+        test = side_test(ring, rig.params, _pose(pose), k, first.frame, first.y)
+    except ValueError:  # the approach ended nearer than planned: keep the two strips
+        return []
     turns = test.turns()
     side: list[Reading] = []
     for j, turn in enumerate(turns):

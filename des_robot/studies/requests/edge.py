@@ -36,7 +36,7 @@ __all__ = ["MARGIN", "SideTest", "approach_distance", "edge_shift", "side_angle_
 MARGIN = math.radians(1.0)
 """Angle (rad) by which the turned cone must hold the strip's outer end (rounding of the
 robot's commands to their units, and the arc's slight curvature, stay inside it)."""
-_LIMIT = math.radians(45.0)
+_LIMIT = math.radians(60.0)
 _BISECT = 60
 
 
@@ -91,7 +91,7 @@ def side_turn(ring: SonarRing, pose: Pose, transducer: int, point: tuple[float, 
     Raises
     ------
     ValueError
-        If no turn up to 45 degrees brings the point inside the cone.
+        If no turn up to 60 degrees brings the point inside the cone.
     """
     if side not in (-1, 1):
         raise ValueError(f"side must be -1 (left) or +1 (right), got {side!r}")
