@@ -147,7 +147,8 @@ def test_monitor_reads_sensor_records_against_a_supervisor_made_in_a_file(tmp_pa
     code, out, _ = run(capsys, "monitor", "--spec", f"{HOLD_STOP_FILE}:hold-stop",
                        trace(tmp_path, creep))
     assert code == 1
-    assert "GO-FRWD is not allowed in state" in out and "t=1.0" in out
+    assert "GO-FRWD is not allowed in state" in out
+    assert "t=1.0" in out
     assert "string so far (1 events): LS-FRWD-c" in out
     cleared = [_sensor(0.5, "c"), _sensor(0.8, "f"), state(1.0, "IDLE", "FORWARD", "GO-FRWD"),
                broadcast(1.01, "GO-FRWD", "FORWARD")]
