@@ -308,3 +308,33 @@ def test_clicking_a_bumper_emergency_names_it_and_no_window(browser, bumped_run,
     assert browser.execute_script("return window.replay.emergency") == -1
     assert browser.execute_script("return window.replay.windowShown.kind") == "select"
     assert not browser.find_elements("id", "window-emergency")
+
+
+@pytest.fixture(scope="module")
+def moved_run(tmp_path_factory):
+    """sim/deadlock.py: the crate ahead (a mover) stands until 30 s, then is pushed north."""
+    out = tmp_path_factory.mktemp("browser") / "deadlock"
+    run_scenario(ROOT / "sim" / "deadlock.py", out, seed=0, until=40.0, plots=False,
+                 view=True)
+    return out, list(read_trace(out / "trace.jsonl"))
+
+
+def test_a_mover_is_drawn_where_its_records_put_it(browser, moved_run, tmp_path):
+    out, records = moved_run
+    stretches = [r for r in records if r["kind"] == "mover"]
+    assert {r["mover"] for r in stretches} == {"helper"}
+    open_page(browser, out / "view.html")
+    shape = browser.execute_script("return window.replay.data.world.movers[0]")
+    assert shape["name"] == "helper"
+    assert shape["pts"]  # the world's outline of it, not a placeholder circle
+    for t in (0.0, 20.0, 31.5, 33.0, 38.0):
+        scrub(browser, t)
+        drawn = browser.execute_script("return window.replay.movers")
+        last = [r for r in stretches if r["t"] <= t][-1]
+        d = last["v"] * (t - last["t"])
+        x, y = last["x"] + d * math.cos(last["heading"]), last["y"] + d * math.sin(last["heading"])
+        assert len(drawn) == 1
+        assert drawn[0]["name"] == "helper"
+        assert math.hypot(drawn[0]["x"] - x, drawn[0]["y"] - y) < 1e-3, (t, drawn, x, y)
+    assert drawn[0]["y"] > 4.0  # pushed out of the way by then (it starts at y = 3)
+    screenshot(browser, tmp_path, "mover")

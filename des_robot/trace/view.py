@@ -32,6 +32,7 @@ from des_robot.errors import writing
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.sonar.firing import FiringSchedule
 from des_robot.geometry.world import World
+from des_robot.trace import kinds
 from des_robot.trace.records import initial_state
 
 __all__ = ["EVENT_KINDS", "firing_schedule", "sensor_bands", "view_data", "view_html",
@@ -391,7 +392,11 @@ def view_data(records: Iterable[dict[str, Any]], *, world: World | None = None,
         order) when :func:`firing_schedule` finds the scans on the ring's schedule. ``em``
         lists a robot's emergency exits: ``t``, ``source``, ``command``, the contact's
         ``side``, ``other`` robot, ``x``, ``y`` and the transition ``from``, ``to``,
-        ``cause`` (``None`` where the trace has none).
+        ``cause`` (``None`` where the trace has none). With a world, ``world["movers"]``
+        lists the movers the trace's ``mover`` records move: ``name``, ``kind``, ``pts``
+        (the outline around its reference point, world axes; ``None`` if the world has no
+        such mover) and ``seg`` (columns ``t, x, y, h, v``: each stretch's start, heading
+        of travel and speed).
 
     Examples
     --------
@@ -407,7 +412,14 @@ def view_data(records: Iterable[dict[str, Any]], *, world: World | None = None,
     """
     robots: dict[str, _Robot] = {}
     clients: dict[str, int] = {}
+    movers: dict[str, dict[str, list[float]]] = {}
     for r in records:
+        if r["kind"] == kinds.MOVER:  # a moving obstacle's stretch: no robot's record
+            cols = movers.setdefault(r["mover"], {"t": [], "x": [], "y": [], "h": [], "v": []})
+            for key, field, digits in (("t", "t", 9), ("x", "x", _XY), ("y", "y", _XY),
+                                       ("h", "heading", 6), ("v", "v", 6)):
+                cols[key].append(_r(r[field], digits))
+            continue
         name = r.get("robot", "")
         rob = robots.get(name)
         if rob is None:
@@ -445,9 +457,16 @@ def view_data(records: Iterable[dict[str, Any]], *, world: World | None = None,
         for s in first.automaton.states:
             states.setdefault(s, len(states))
         transitions = [list(tr) for tr in first.automaton.transitions()]
+    drawn = _world(world) if world is not None else None
+    if drawn is not None:
+        outlines = {m.name: m for m in getattr(world, "movers", ())}
+        drawn["movers"] = [{"name": n, "kind": outlines[n].kind if n in outlines else "",
+                            "pts": [[_r(x, _XY), _r(y, _XY)]
+                                    for x, y in outlines[n].body.polygon]
+                            if n in outlines else None, "seg": cols}
+                           for n, cols in movers.items()]
     return {"title": title, "robots": robot_data, "clients": list(clients),
-            "states": list(states), "shapes": shapes,
-            "world": _world(world) if world is not None else None,
+            "states": list(states), "shapes": shapes, "world": drawn,
             "diagram": svg, "transitions": transitions}
 
 
