@@ -51,7 +51,10 @@ def build_simulation(run: Resolved, robot: ResolvedRobot | None = None, *, trace
         sim.add_client(ClientDef(recipe.spec(r.model), recipe.make(frame), recipe.decision_time))
     if robot is None and run.world.movers:  # a single run with movers: a fleet of one
         from des_robot.runtime.fleet import with_movers
-        sim.movers = with_movers(sim)
+        sim.movers = with_movers(sim, scripts=run.scenario.scripts)
+    elif robot is None and run.scenario.scripts:
+        raise ValueError(f"the scenario has {len(run.scenario.scripts)} mover script(s) but "
+                         f"world {run.world.name!r} has no movers")
     return sim
 
 

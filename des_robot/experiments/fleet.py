@@ -78,6 +78,11 @@ def _fleet_of(sc: Scenario, *, world: str | None, seed: int | None, trace: Trace
     """The resolved scenario and its fleet, with no robot built yet (:func:`_build_robots`)."""
     run = resolve(sc, Overrides(world=world, supervisors=supervisors), seed=seed)
     fleet = Fleet(run.world, env=simpy.Environment(), trace=trace or Trace())
+    if sc.scripts and not run.world.movers:
+        raise ModelLoadError(f"{_shown(sc.source) if sc.source else sc.name}: the scenario "
+                             f"has {len(sc.scripts)} "
+                             f"mover script(s) but world {run.world.name!r} has no movers")
+    fleet.scripts.extend(sc.scripts)
     return PreparedFleet(sc, run.world, fleet, {}, {}, run)
 
 

@@ -155,6 +155,11 @@ class Scenario:
     """The supervisors the server enforces in the run: names of the model's
     (``Model.supervisors``) or :class:`~des_robot.supervisory.Supervisor` objects the scenario
     declares itself (a sensor-event supervisor, say); see ``docs/supervisory.md``."""
+    scripts: Sequence[Callable[..., Any]] = ()
+    """Mover scripts: each ``script(env, movers)`` is a SimPy process function started with
+    the run, which moves the world's movers while it goes (``movers[name].go(path,
+    speeds)``, :class:`~des_robot.runtime.fleet.MoverTrack`); the world must have movers
+    (docs/worlds.md, "Movers")."""
     robots: Sequence[Member] = ()
     """A fleet: the robots sharing the world, each with its own server, controller and
     clients (none: the one robot of ``model``, ``start`` and ``clients``; docs/fleet.md)."""
@@ -195,6 +200,12 @@ class Scenario:
                 or not all(isinstance(n, str) or _is_supervisor(n) for n in sups):
             problems.append(f"supervisors must be a list of supervisor names or Supervisor "
                             f"objects, got {self.supervisors!r}")
+        if isinstance(self.scripts, (str, bytes)) or not isinstance(self.scripts, Sequence):
+            problems.append(f"scripts must be a list of mover scripts (functions of env and "
+                            f"movers), got {self.scripts!r}")
+        else:
+            problems += [f"scripts[{i}] is {f!r}, not a function" for i, f in
+                         enumerate(self.scripts) if not callable(f)]
         problems += _member_problems(self.robots)
         if problems:
             name = self.name if isinstance(self.name, str) else ""

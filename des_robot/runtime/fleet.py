@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import gc
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Generator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -59,7 +59,7 @@ from des_robot.runtime.watchdog import StopSignal, wall_clock
 from des_robot.trace import kinds
 from des_robot.trace.records import Trace
 
-__all__ = ["TOUCHING", "Fleet", "MoverTrack", "stopped_unbuilt", "with_movers"]
+__all__ = ["TOUCHING", "Fleet", "MoverScript", "MoverTrack", "stopped_unbuilt", "with_movers"]
 
 TOUCHING = 1e-3
 """Metres: a robot and a mover that keeps going (``on_contact="continue"``) nearer than this
@@ -177,17 +177,24 @@ class MoverTrack:
                     other=robot)
 
 
-def with_movers(sim: Simulation, name: str = "robot") -> Fleet | None:
+MoverScript = Callable[[simpy.Environment, Mapping[str, "MoverTrack"]], Generator[Any, Any, Any]]
+"""A scenario's mover script: ``script(env, movers)``, a SimPy process function that moves the
+world's movers (``movers[name].go(path, speeds)``) while the run goes."""
+
+
+def with_movers(sim: Simulation, name: str = "robot",
+                scripts: Sequence[MoverScript] = ()) -> Fleet | None:
     """Make a single run in a world with movers a fleet of one robot and its movers.
 
     ``sim`` (built, not run) is added as robot ``name`` (what the movers' records and the
-    robot's collision records call it) and the fleet's index and movers are started on its
-    environment; its records go to ``sim``'s trace. A world without movers leaves the run
-    as it is and gives ``None``.
+    robot's collision records call it) and the fleet's index, movers and mover ``scripts``
+    are started on its environment; its records go to ``sim``'s trace. A world without
+    movers leaves the run as it is and gives ``None``.
     """
     if not sim.world.movers:
         return None
     fleet = Fleet(sim.world, env=sim.env, trace=sim.trace)
+    fleet.scripts.extend(scripts)
     fleet.add(name, sim)
     fleet.start()
     return fleet
@@ -231,6 +238,8 @@ class Fleet:
         self._outlines: dict[float, dict[int, Pose]] = {}
         self.tracks: list[MoverTrack] = []
         """The world's movers, once the fleet runs (entities ``len(sims)`` on)."""
+        self.scripts: list[MoverScript] = []
+        """Mover scripts (:data:`MoverScript`) started with the movers by :meth:`start`."""
         self._touching: set[tuple[int, int]] = set()
         self.contacts = 0
         """Robot-robot contacts so far (each pair's touch once)."""
@@ -497,6 +506,9 @@ class Fleet:
         self._started = True
         if self.tracks:  # the movers are seen from the first firing on
             self._rebuild()
+        movers = {t.name: t for t in self.tracks}
+        for script in self.scripts:
+            self.env.process(script(self.env, movers))
         self.env.process(self._index())
         for track in self.tracks:
             self.env.process(track.run())
