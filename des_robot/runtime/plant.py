@@ -18,7 +18,7 @@ import simpy
 from des_robot.core.model import Model
 from des_robot.geometry import FiringSchedule, Pose, World
 from des_robot.geometry.robot import body_for, ring_for, robot_of
-from des_robot.geometry.sonar.noise import NoiseModel
+from des_robot.geometry.sonar.noise import FusedNoise, NoiseModel
 from des_robot.geometry.sonar.ring import Scan
 from des_robot.runtime.context import SensorBus
 from des_robot.runtime.driver import Segment, SimulatedDrive
@@ -79,6 +79,9 @@ class Plant:
         self._light_scan = (Scan(blank, blank, np.full(n, -1), np.full((n, 2), np.nan), blank)
                             if self.noise and all(getattr(nm, "elementwise", False)
                                                   for nm in self.noise) else None)
+        # the same models in the compiled kernel, with the same draws (None: not possible)
+        self._fused = (FusedNoise.of(self.noise, n, self._noise_rng)
+                       if self._light_scan is not None else None)
         self.bus = SensorBus(env, ring.n, ring.y_max, self.readings)
         self.sightings: Sightings | None = None
         """What else the ring sees besides the world (a fleet sets it)."""
@@ -102,6 +105,8 @@ class Plant:
         poses = [(self.driver.pose_at_time(t), g) for t, g in firings]
         if not self.noise:
             ring.read_into(world, poses, values)
+        elif self._fused is not None:
+            self._fused.read_into(ring, world, poses, values)
         elif self._light_scan is not None:
             # each reading's noise depends on that reading alone: compute only the group's
             # readings (the models still draw for every transducer, so the stream is the same)

@@ -11,7 +11,7 @@ from typing import Any
 
 import numba
 
-__all__ = ["nearest", "ranges_min"]
+__all__ = ["nearest", "noise_into", "ranges_min"]
 
 _jit = numba.njit(cache=True, nogil=True)
 
@@ -89,3 +89,28 @@ def nearest(poses: Any, pose_of: Any, angle_of: Any, mount_of: Any, bearing_of: 
             if d2 < best:
                 best, at, tt = d2, jj, t
         d2_out[c], local_out[c], t_out[c] = best, at, tt
+
+
+@_jit
+def noise_into(ideal: Any, pose_of: Any, transducer: Any, draws: Any, codes: Any, params: Any,
+               y_min: float, y_max: float, out: Any) -> None:  # pragma: no cover - compiled
+    """Apply elementwise noise models to clipped readings and write them clipped into ``out``.
+
+    Cone ``c`` read ``ideal[c]`` at firing ``pose_of[c]`` with transducer ``transducer[c]``;
+    model ``m`` (``codes[m]``, ``params[m]``) uses the number ``draws[firing, m, transducer]``
+    that the model drew for that transducer (code 0, ``cone_jit.NOISE_GAUSSIAN``, is the
+    Gaussian, any other the dropout). The arithmetic is the reference models' own
+    (:mod:`des_robot.geometry.sonar.noise`), operation for operation, so the readings agree
+    to the bit: ``r + (k * r) * z`` for the Gaussian, ``y_max`` where ``u < p`` for the dropout,
+    then the clip. Cones in order: a later cone overwrites an earlier one's slot.
+    """
+    for c in range(ideal.shape[0]):
+        r = ideal[c]
+        f, i = pose_of[c], transducer[c]
+        for m in range(codes.shape[0]):
+            x = draws[f, m, i]
+            if codes[m] == 0:  # cone_jit.NOISE_GAUSSIAN (the kernel's check holds them equal)
+                r = r + params[m] * r * x
+            elif x < params[m]:
+                r = y_max
+        out[i] = y_min if r < y_min else (y_max if r > y_max else r)

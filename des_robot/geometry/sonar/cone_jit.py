@@ -36,10 +36,15 @@ from numpy.typing import NDArray
 if TYPE_CHECKING:
     from des_robot.geometry.world import World
 
-__all__ = ["WorldArrays", "backend", "compiled", "sweep_kernels", "switched_off",
-           "world_arrays"]
+__all__ = ["NOISE_DROPOUT", "NOISE_GAUSSIAN", "WorldArrays", "backend", "compiled",
+           "noise_kernel", "sweep_kernels", "switched_off", "world_arrays"]
 
 _STATE: dict[str, Any] = {}
+
+NOISE_GAUSSIAN = 0
+"""Code of :class:`~des_robot.geometry.sonar.noise.ProportionalGaussian` in the noise kernel."""
+NOISE_DROPOUT = 1
+"""Code of :class:`~des_robot.geometry.sonar.noise.Dropout` in the noise kernel."""
 
 
 class WorldArrays(NamedTuple):
@@ -171,6 +176,48 @@ def _checked_sweep(kernels: tuple[Callable[..., float], Callable[..., float]]
                       "check; using the numpy code", RuntimeWarning, stacklevel=3)
         return None
     return kernels
+
+
+def noise_kernel() -> Callable[..., None] | None:
+    """The compiled noise kernel ``noise_into``, or ``None`` (apply the models with numpy).
+
+    Offered only where :func:`compiled` is (the same switch) and checked on a tiny case on
+    first use (a failure warns and leaves the models' own numpy code in use):
+    ``noise_into(ideal, pose_of, transducer, draws, codes, params, y_min, y_max, out)`` applies
+    the elementwise models coded ``codes`` (:data:`NOISE_GAUSSIAN`, :data:`NOISE_DROPOUT`)
+    with parameters ``params`` to the clipped readings ``ideal`` of the cones, using the
+    numbers ``draws[firing, model, transducer]`` the models drew, and writes each reading,
+    clipped, into ``out[transducer[c]]`` (see :class:`des_robot.geometry.sonar.noise.FusedNoise`).
+    """
+    if compiled() is None:
+        return None
+    if "noise" not in _STATE:
+        from des_robot.geometry.sonar import _cone_numba as k
+
+        _STATE["noise"] = _checked_noise(k.noise_into, (NOISE_GAUSSIAN, NOISE_DROPOUT))
+    return _STATE["noise"]
+
+
+def _checked_noise(kernel: Callable[..., None], codes: tuple[int, int]
+                   ) -> Callable[..., None] | None:
+    """Compile (or load) the noise kernel on two cones: one perturbed by 10 %, one lost."""
+    one = np.zeros(2, np.intp)
+    transducer = np.arange(2, dtype=np.intp)
+    draws = np.array([[[1.0, -1.0], [0.5, 0.0]]])  # firing 0: Gaussian draws, dropout draws
+    out = np.empty(2)
+    try:
+        kernel(np.array([2.0, 2.0]), one, transducer, draws, np.array(codes, np.intp),
+               np.array([0.1, 0.25]), 0.1, 10.0, out)
+    except Exception as exc:
+        warnings.warn(f"des-robot: the compiled noise kernel is unavailable "
+                      f"({type(exc).__name__}: {exc}); using the noise models' numpy code",
+                      RuntimeWarning, stacklevel=3)
+        return None
+    if not (out[0] == 2.0 + 0.1 * 2.0 * 1.0 and out[1] == 10.0):
+        warnings.warn("des-robot: the compiled noise kernel gave a wrong answer on its check; "
+                      "using the noise models' numpy code", RuntimeWarning, stacklevel=3)
+        return None
+    return kernel
 
 
 def backend() -> str:

@@ -8,23 +8,33 @@ full :class:`Scan`. Each model draws exactly ``ring.n`` numbers from ``rng`` per
 whatever the readings are, so the same seed gives the same readings and one model's draws never
 shift another's. :func:`noisy_ranges` scans, applies the models in order and clips the result to
 ``[y_min, y_max]``.
+
+The ``apply`` methods are the reference implementation. A run's hot path
+(:class:`~des_robot.runtime.plant.Plant`) applies :class:`ProportionalGaussian` and
+:class:`Dropout` through :class:`FusedNoise` instead: the same draws (the same ``Generator``
+methods called in the same order for the same number of values) and the same arithmetic,
+operation for operation, inside the compiled sonar kernel, so the readings are equal to the
+bit without numpy's per-call overhead on arrays of a handful of elements
+(``tests/test_noise_fast.py`` holds them equal).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import ClassVar, Protocol, runtime_checkable
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
 from des_robot.geometry.kinematics import Pose
+from des_robot.geometry.sonar.cone_jit import NOISE_DROPOUT, NOISE_GAUSSIAN, noise_kernel
 from des_robot.geometry.sonar.ring import Scan, SonarRing
 from des_robot.geometry.world import World
 
-__all__ = ["Dropout", "NoiseModel", "ProportionalGaussian", "SpecularMiss", "noisy_ranges"]
+__all__ = ["Dropout", "FusedNoise", "NoiseModel", "ProportionalGaussian", "SpecularMiss",
+           "noisy_ranges"]
 
 _F = NDArray[np.float64]
 
@@ -68,6 +78,10 @@ class ProportionalGaussian:
         """Add ``N(0, (k * reading)^2)`` to each reading."""
         return readings + self.k * readings * rng.standard_normal(ring.n)
 
+    def fused(self, rng: np.random.Generator) -> tuple[int, float, Callable[..., Any]]:
+        """The compiled kernel's code and parameter for this model, and its sampler of ``rng``."""
+        return NOISE_GAUSSIAN, self.k, rng.standard_normal
+
 
 @dataclass(frozen=True)
 class Dropout:
@@ -90,6 +104,10 @@ class Dropout:
     def apply(self, readings: _F, scan: Scan, ring: SonarRing, rng: np.random.Generator) -> _F:
         """Replace each reading by ``y_max`` with probability ``p``."""
         return np.where(rng.random(ring.n) < self.p, ring.y_max, readings)
+
+    def fused(self, rng: np.random.Generator) -> tuple[int, float, Callable[..., Any]]:
+        """The compiled kernel's code and parameter for this model, and its sampler of ``rng``."""
+        return NOISE_DROPOUT, self.p, rng.random
 
 
 @dataclass(frozen=True)
@@ -124,6 +142,84 @@ class SpecularMiss:
         with np.errstate(invalid="ignore"):
             oblique = scan.incidence > self.max_incidence  # nan (no hit) compares False
         return np.where(oblique & (rng.random(ring.n) < self.p), ring.y_max, readings)
+
+
+class FusedNoise:
+    """Elementwise noise models applied inside the compiled sonar kernel, with the same draws.
+
+    For each firing, in order, each model fills ``ring.n`` numbers from ``rng`` with the method
+    its ``apply`` calls (``standard_normal``, ``random``; into a row of a kept buffer through
+    the method's ``out=``, which fills the same values as a fresh array of that size); the
+    kernel then computes the ideal readings and applies the models operation for operation as
+    their ``apply`` does, and writes the clipped readings of the firing's transducers.
+    Build one with :meth:`of`, which declines what it cannot apply to the bit.
+
+    Parameters
+    ----------
+    models : sequence of ProportionalGaussian or Dropout
+        The models, in the order they apply.
+    n : int
+        Transducers in the ring (numbers each model draws per firing).
+    rng : numpy.random.Generator
+        The generator the models draw from.
+
+    Examples
+    --------
+    >>> import shapely
+    >>> from des_robot.geometry.sonar.ring import SonarRing
+    >>> room = World("room", shapely.box(-5.0, -5.0, 2.0, 5.0))
+    >>> ring, models = SonarRing(), [ProportionalGaussian(0.01), Dropout(0.1)]
+    >>> fast = FusedNoise.of(models, ring.n, np.random.default_rng(7))
+    >>> if fast is not None:  # the compiled kernels are available
+    ...     out = np.full(ring.n, ring.y_max)
+    ...     fast.read_into(ring, room, [(Pose(0.0, 0.0), range(ring.n))], out)
+    ...     ref = noisy_ranges(ring, room, Pose(0.0, 0.0), models, np.random.default_rng(7))
+    ...     assert (out == ref).all()
+    """
+
+    def __init__(self, models: Sequence[ProportionalGaussian | Dropout], n: int,
+                 rng: np.random.Generator) -> None:
+        parts = [m.fused(rng) for m in models]
+        self.models = tuple(models)
+        self.n = n
+        self.codes = np.array([c for c, _, _ in parts], dtype=np.intp)
+        self.params = np.array([p for _, p, _ in parts], dtype=float)
+        self._samplers = [s for _, _, s in parts]
+        self._draws = np.empty((0, len(parts), n))
+        self._rows: list[list[_F]] = []
+
+    @classmethod
+    def of(cls, models: Sequence[NoiseModel], n: int, rng: np.random.Generator
+           ) -> FusedNoise | None:
+        """The fused models, or ``None`` where the reference path must apply them.
+
+        ``None`` when there are no models, when one is not exactly a
+        :class:`ProportionalGaussian` or a :class:`Dropout` (a subclass may change
+        ``apply``), or when the compiled noise kernel is unavailable
+        (:func:`~des_robot.geometry.sonar.cone_jit.noise_kernel`).
+        """
+        if not models or any(type(m) not in (ProportionalGaussian, Dropout) for m in models):
+            return None
+        if noise_kernel() is None:
+            return None
+        return cls([m for m in models if isinstance(m, (ProportionalGaussian, Dropout))], n, rng)
+
+    def read_into(self, ring: SonarRing, world: World,
+                  firings: Sequence[tuple[Pose, Sequence[int]]], out: _F) -> None:
+        """Draw for each firing in order, then write the noisy readings into ``out``.
+
+        The same numbers in ``out`` (at each firing's transducers, a later firing
+        overwriting an earlier one) as applying the models' ``apply`` to each firing's
+        readings in turn and clipping, and the same state of ``rng`` afterwards.
+        """
+        k = len(firings)
+        if k > len(self._rows):
+            self._draws = np.empty((k, len(self._samplers), self.n))
+            self._rows = [list(row) for row in self._draws]
+        for row in self._rows[:k]:
+            for sample, values in zip(self._samplers, row, strict=True):
+                sample(out=values)
+        ring.read_noisy_into(world, firings, self._draws, self.codes, self.params, out)
 
 
 def noisy_ranges(

@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.sonar import reference
 from des_robot.geometry.sonar.cone import _cone_rows, _kernel, _kernel_min, _table
-from des_robot.geometry.sonar.cone_jit import compiled, world_arrays
+from des_robot.geometry.sonar.cone_jit import compiled, noise_kernel, world_arrays
 from des_robot.geometry.world import World
 
 __all__ = ["Scan", "SonarRing"]
@@ -480,6 +480,31 @@ class SonarRing:
             return
         cones = self._cones(tuple(_groups(firings)))
         self._compiled_into(kernels[0], world, firings, cones, cones.transducer, out)
+
+    def read_noisy_into(self, world: World, firings: Sequence[tuple[Pose, Sequence[int]]],
+                        draws: _F, codes: NDArray[np.intp], params: _F, out: _F) -> None:
+        """:meth:`read_into` with elementwise noise applied in the compiled kernel.
+
+        ``draws[f, m]`` are the ``n`` numbers noise model ``m`` drew for firing ``f``; the
+        models are coded ``codes`` with parameters ``params`` (see
+        :class:`des_robot.geometry.sonar.noise.FusedNoise`, which builds all three). Only
+        where :func:`~des_robot.geometry.sonar.cone_jit.noise_kernel` is available.
+
+        Raises
+        ------
+        RuntimeError
+            If the compiled kernels are not available in this process.
+        """
+        kernels, noise = compiled(), noise_kernel()
+        if kernels is None or noise is None:
+            raise RuntimeError("read_noisy_into needs the compiled kernels (cone_jit)")
+        if not firings:
+            return
+        cones = self._cones(tuple(_groups(firings)))
+        ideal = np.empty(len(cones.flat))
+        self._compiled_into(kernels[0], world, firings, cones, cones.flat, ideal)
+        noise(ideal, cones.pose_of, cones.transducer, draws, codes, params, self.y_min,
+              self.y_max, out)
 
     def _compiled_into(self, kernel: Any, world: World,
                        firings: Sequence[tuple[Pose, Sequence[int]]], cones: _Cones,
