@@ -186,7 +186,8 @@ class FusedNoise:
         self.params = np.array([p for _, p, _ in parts], dtype=float)
         self._samplers = [s for _, _, s in parts]
         self._draws = np.empty((0, len(parts), n))
-        self._rows: list[list[_F]] = []
+        self._fills: list[tuple[Callable[..., Any], _F]] = []
+        """Per firing, per model, in the order of the draws: the sampler and its row."""
 
     @classmethod
     def of(cls, models: Sequence[NoiseModel], n: int, rng: np.random.Generator
@@ -212,13 +213,14 @@ class FusedNoise:
         overwriting an earlier one) as applying the models' ``apply`` to each firing's
         readings in turn and clipping, and the same state of ``rng`` afterwards.
         """
-        k = len(firings)
-        if k > len(self._rows):
-            self._draws = np.empty((k, len(self._samplers), self.n))
-            self._rows = [list(row) for row in self._draws]
-        for row in self._rows[:k]:
-            for sample, values in zip(self._samplers, row, strict=True):
-                sample(out=values)
+        m = len(self._samplers)
+        k = len(firings) * m
+        if k > len(self._fills):
+            self._draws = np.empty((len(firings), m, self.n))
+            self._fills = [(self._samplers[j % m], self._draws[j // m, j % m])
+                           for j in range(k)]
+        for sample, values in self._fills[:k]:
+            sample(out=values)
         ring.read_noisy_into(world, firings, self._draws, self.codes, self.params, out)
 
 
