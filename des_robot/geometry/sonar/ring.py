@@ -535,10 +535,13 @@ class SonarRing:
         computed again against every segment within ``y_max`` (a room's walls hide most of a
         tiled world, and most readings are short).
         """
-        xs, ys = xyh[:, 0], xyh[:, 1]
+        # the firings' centres as plain floats: min and max of a handful of them without
+        # numpy's per-call cost (the same numbers: a minimum is exact)
+        xs = [p.x for p, _ in firings]
+        ys = [p.y for p, _ in firings]
+        x0, y0, x1, y1 = min(xs), min(ys), max(xs), max(ys)
         near = _NEAR_BOX
-        box = (float(xs.min()) - near, float(ys.min()) - near, float(xs.max()) + near,
-               float(ys.max()) + near)
+        box = (x0 - near, y0 - near, x1 + near, y1 + near)
         segments = world_arrays(world).segments
         kernel(xyh, cones.pose_of, cones.angle_of, cones.mount_of, cones.bearing_of,
                self.theta, segments, _near_cached(world, box), self.y_min, self.y_max, slots,
@@ -547,8 +550,7 @@ class SonarRing:
         if len(again) == 0:
             return
         reach = self.y_max + self.mount_radius
-        idx = _near_cached(world, (float(xs.min()) - reach, float(ys.min()) - reach,
-                                   float(xs.max()) + reach, float(ys.max()) + reach))
+        idx = _near_cached(world, (x0 - reach, y0 - reach, x1 + reach, y1 + reach))
         kernel(xyh, np.ascontiguousarray(cones.pose_of[again]),
                np.ascontiguousarray(cones.angle_of[again]),
                np.ascontiguousarray(cones.mount_of[again]),
