@@ -2,16 +2,19 @@
 
 Run from the repository root: ``python benchmarks/bench_runtime.py [--repeat 5]``.
 
-(a) Experiment 1 in the lab for 600 simulated seconds (trace kept in memory, no files):
-    simulated seconds per wall second, median over the repeats (the issue's target: >= 2000x).
+(a) Experiment 1 in the lab for 600 simulated seconds, as shipped (1 % sonar noise and
+    dropouts; trace kept in memory, no files): simulated seconds per wall second, median
+    over the repeats (issue 22's target: >= 2,500x), printed beside the bare SimPy round
+    trip of (b) measured in the same process, and the wall time of one simulated second
+    in such round trips (a figure that a loaded machine changes less than the factor).
 (b) One client sends N commands through a ``Simulation``'s server, one at a time (send, wait
     for the broadcast, send the next), with commands that do not move the robot and the sonar
     slowed so that it never fires; against a bare ``simpy.Store`` put/get loop of N messages
     in the same process, and against a bare round trip through a SimPy server process (the
     same hops: request Store, server process, reply Store). Wall time per message, medians
-    over the repeats, and the ratios (the issue's target: <= 3x). The server's trace keeps
-    nothing there, as the bare loops record nothing; the same run with the trace's records
-    kept in memory is printed after it.
+    over the repeats, and the ratios (issue 22's target: <= 2x the round trip). The
+    server's trace keeps nothing there, as the bare loops record nothing; the same run with
+    the trace's records kept in memory is printed after it.
 """
 
 from __future__ import annotations
@@ -130,12 +133,16 @@ def main() -> int:
     runs = [experiment1_speed(args.until) for _ in range(args.repeat)]
     speed = statistics.median(s for s, _ in runs)
     setup = statistics.median(p for _, p in runs)
+    model = load_model(ROOT / "models" / "labmate.py")
+    store_round_trip(200)  # warm up
+    trip_a = statistics.median(store_round_trip(args.messages) for _ in range(args.repeat))
     print(f"(a) experiment 1, lab, {args.until:g} simulated s: {speed:,.0f}x real time "
           f"(median of {args.repeat}; runs {', '.join(f'{s:,.0f}x' for s, _ in runs)}; "
-          f"prepare {setup * 1e3:.0f} ms) -- target >= 2000x: "
-          f"{'met' if speed >= 2000 else 'NOT met'}")
+          f"prepare {setup * 1e3:.0f} ms) -- target >= 2500x: "
+          f"{'met' if speed >= 2500 else 'NOT met'}; beside it, a bare round trip through "
+          f"a SimPy server process: {trip_a * 1e6:.2f} us, so a simulated second costs "
+          f"{1.0 / (speed * trip_a):,.0f} bare round trips")
 
-    model = load_model(ROOT / "models" / "labmate.py")
     server_per_message(model, 200)  # warm up
     store_per_message(200)
     store_round_trip(200)
@@ -151,9 +158,8 @@ def main() -> int:
     print(f"(b) per command, N = {args.messages}: through the server {server * 1e6:.1f} us; "
           f"bare simpy.Store put/get {store * 1e6:.2f} us (ratio {ratio:.1f}x); bare round "
           f"trip through a SimPy server process {trip * 1e6:.2f} us (ratio {ratio_trip:.1f}x) "
-          f"(medians of {args.repeat}) -- target <= 3x: "
-          f"{'met' if ratio <= 3 else 'NOT met'} against put/get, "
-          f"{'met' if ratio_trip <= 3 else 'NOT met'} against the round trip")
+          f"(medians of {args.repeat}) -- target <= 2x the round trip: "
+          f"{'met' if ratio_trip <= 2 else 'NOT met'}")
     print(f"    with the trace's records kept in memory: {kept * 1e6:.1f} us per command "
           f"(ratio {kept / store:.1f}x against put/get, {kept / trip:.1f}x against the round "
           f"trip)")
