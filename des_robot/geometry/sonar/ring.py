@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from des_robot.geometry.kinematics import Pose
 from des_robot.geometry.sonar import reference
 from des_robot.geometry.sonar.cone import _cone_rows, _kernel, _kernel_min, _table
-from des_robot.geometry.sonar.cone_jit import compiled, world_arrays
+from des_robot.geometry.sonar.cone_jit import compiled, noise_kernel, world_arrays
 from des_robot.geometry.world import World
 
 __all__ = ["Scan", "SonarRing"]
@@ -481,6 +481,31 @@ class SonarRing:
         cones = self._cones(tuple(_groups(firings)))
         self._compiled_into(kernels[0], world, firings, cones, cones.transducer, out)
 
+    def read_noisy_into(self, world: World, firings: Sequence[tuple[Pose, Sequence[int]]],
+                        draws: _F, codes: NDArray[np.intp], params: _F, out: _F) -> None:
+        """:meth:`read_into` with elementwise noise applied in the compiled kernel.
+
+        ``draws[f, m]`` are the ``n`` numbers noise model ``m`` drew for firing ``f``; the
+        models are coded ``codes`` with parameters ``params`` (see
+        :class:`des_robot.geometry.sonar.noise.FusedNoise`, which builds all three). Only
+        where :func:`~des_robot.geometry.sonar.cone_jit.noise_kernel` is available.
+
+        Raises
+        ------
+        RuntimeError
+            If the compiled kernels are not available in this process.
+        """
+        kernels, noise = compiled(), noise_kernel()
+        if kernels is None or noise is None:
+            raise RuntimeError("read_noisy_into needs the compiled kernels (cone_jit)")
+        if not firings:
+            return
+        cones = self._cones(tuple(_groups(firings)))
+        ideal = np.empty(len(cones.flat))
+        self._compiled_into(kernels[0], world, firings, cones, cones.flat, ideal)
+        noise(ideal, cones.pose_of, cones.transducer, draws, codes, params, self.y_min,
+              self.y_max, out)
+
     def _compiled_into(self, kernel: Any, world: World,
                        firings: Sequence[tuple[Pose, Sequence[int]]], cones: _Cones,
                        slots: NDArray[np.intp], out: _F) -> None:
@@ -510,10 +535,13 @@ class SonarRing:
         computed again against every segment within ``y_max`` (a room's walls hide most of a
         tiled world, and most readings are short).
         """
-        xs, ys = xyh[:, 0], xyh[:, 1]
+        # the firings' centres as plain floats: min and max of a handful of them without
+        # numpy's per-call cost (the same numbers: a minimum is exact)
+        xs = [p.x for p, _ in firings]
+        ys = [p.y for p, _ in firings]
+        x0, y0, x1, y1 = min(xs), min(ys), max(xs), max(ys)
         near = _NEAR_BOX
-        box = (float(xs.min()) - near, float(ys.min()) - near, float(xs.max()) + near,
-               float(ys.max()) + near)
+        box = (x0 - near, y0 - near, x1 + near, y1 + near)
         segments = world_arrays(world).segments
         kernel(xyh, cones.pose_of, cones.angle_of, cones.mount_of, cones.bearing_of,
                self.theta, segments, _near_cached(world, box), self.y_min, self.y_max, slots,
@@ -522,8 +550,7 @@ class SonarRing:
         if len(again) == 0:
             return
         reach = self.y_max + self.mount_radius
-        idx = _near_cached(world, (float(xs.min()) - reach, float(ys.min()) - reach,
-                                   float(xs.max()) + reach, float(ys.max()) + reach))
+        idx = _near_cached(world, (x0 - reach, y0 - reach, x1 + reach, y1 + reach))
         kernel(xyh, np.ascontiguousarray(cones.pose_of[again]),
                np.ascontiguousarray(cones.angle_of[again]),
                np.ascontiguousarray(cones.mount_of[again]),
