@@ -102,6 +102,9 @@ class Scenario:
         (:class:`~des_robot.runtime.faults.FaultOptions`); none: the paper's server.
     supervisors : sequence of str
         Names of the model's supervisors (``Model.supervisors``) the server enforces.
+    scripts : sequence of callable
+        Mover scripts: ``script(env, movers)``, SimPy process functions started with the
+        run that move the world's movers (``movers[name].go(path, speeds)``).
     robots : sequence of Member
         A fleet sharing the world, each robot with its own server, controller and clients;
         none (the default): the one robot of ``model``, ``start`` and ``clients``.
