@@ -104,6 +104,9 @@ class ClientSpec:
         check_priority(self.priority, f"client {self.name!r}")
 
 
+_F64 = np.dtype(float)
+
+
 @dataclass(frozen=True)
 class LogicalSensor:
     """A group of physical sensors read as one, through a fusion function.
@@ -157,8 +160,16 @@ class LogicalSensor:
         float
             The fused reading of the group.
         """
+        if self.fusion == "min" and type(physical) is np.ndarray and physical.dtype == _F64:
+            # the common case, on a handful of elements: plain floats beat a numpy reduction
+            # by 3x and give the same minimum (a NaN or an inf - inf sum falls back to numpy,
+            # whose minimum propagates NaN)
+            plain = list(map(physical.item, self.sensors))
+            total = sum(plain)
+            if total == total:
+                return min(plain)
         values = np.asarray(physical, dtype=float)[self._index]  # type: ignore[attr-defined]
-        if self.fusion == "min":  # the common case, without the table lookup
+        if self.fusion == "min":
             return float(values.min())
         f = FUSIONS[self.fusion] if isinstance(self.fusion, str) else self.fusion
         return float(f(values))

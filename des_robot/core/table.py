@@ -252,6 +252,7 @@ class DecisionTable:
         if problems:
             raise DeclarationError(problems, subject=name)
         self._index: dict[tuple[str, ...], int] | None = None
+        self._answer_of: dict[tuple[str, ...], tuple[int | None, Output | None]] | None = None
 
     @property
     def _compiled(self) -> dict[tuple[str, ...], int]:
@@ -265,6 +266,22 @@ class DecisionTable:
                         break
             self._index = index
         return self._index
+
+    @property
+    def _answers(self) -> dict[tuple[str, ...], tuple[int | None, Output | None]]:
+        """Every valid combination -> (its row's index, its output); built on first use.
+
+        ``(None, None)`` where no row covers it. Made from :attr:`_compiled`, so that a
+        lookup costs one dict access instead of a domain check per column.
+        """
+        if self._answer_of is None:
+            index, rows = self._compiled, self.rows
+            answers: dict[tuple[str, ...], tuple[int | None, Output | None]] = {}
+            for combo in self.combinations():
+                i = index.get(combo)
+                answers[combo] = (None, None) if i is None else (i, rows[i].output)
+            self._answer_of = answers
+        return self._answer_of
 
     # -- declaration -------------------------------------------------------------------
     def _rows(self, rows: Iterable[tuple[Any, Any]], problems: list[str]) -> list[Row]:
@@ -399,6 +416,16 @@ class DecisionTable:
         return itertools.product(*(self.domains[c] for c in self.columns))
 
     def _key(self, values: Mapping[str, str]) -> tuple[str, ...]:
+        try:  # the common case: a valid combination, known to :attr:`_answers`
+            key = tuple([values[c] for c in self.columns])
+            if key in self._answers:
+                return key
+        except (KeyError, TypeError):
+            pass
+        return self._checked_key(values)
+
+    def _checked_key(self, values: Mapping[str, str]) -> tuple[str, ...]:
+        """:meth:`_key` checking every column, with the message that names what is wrong."""
         missing = [c for c in self.columns if c not in values]
         if missing:
             raise ValueError(f"{self.name}: missing input values for {missing!r}")
@@ -429,7 +456,7 @@ class DecisionTable:
         ValueError
             If a value is missing or outside its domain.
         """
-        return self._compiled.get(self._key({**(values or {}), **kw}))
+        return self._answers[self._key({**(values or {}), **kw})][0]
 
     def lookup(self, values: Mapping[str, str] | None = None, **kw: str) -> Output:
         """The output for one full combination of input values.
@@ -453,12 +480,53 @@ class DecisionTable:
         LookupError
             If no row covers the combination (the table is not total).
         """
-        key = self._key({**(values or {}), **kw})
-        try:
-            return self.rows[self._compiled[key]].output
-        except KeyError:
+        return self.answer({**(values or {}), **kw})[1]
+
+    def answer(self, values: Mapping[str, str]) -> tuple[int, Output]:
+        """The row that answers this combination and its output, in one lookup.
+
+        ``(row_for(values), lookup(values))``, alternatives unresolved (see :meth:`resolve`).
+
+        Raises
+        ------
+        ValueError
+            If a value is missing or outside its domain.
+        LookupError
+            If no row covers the combination (the table is not total).
+
+        Examples
+        --------
+        >>> t = DecisionTable("t", inputs={"d": ("c", "f")},
+        ...                   rows=[(("c",), Command("L")), (("f",), NO_COMMAND)])
+        >>> t.answer({"d": "c"})
+        (0, Command(name='L', arg=None, si=None))
+        """
+        key = self._key(values)
+        row, out = self._answers[key]
+        if row is None or out is None:
             raise LookupError(f"{self.name}: no row covers "
-                              f"{dict(zip(self.columns, key, strict=True))!r}") from None
+                              f"{dict(zip(self.columns, key, strict=True))!r}")
+        return row, out
+
+    def resolve(self, out: Output, *, rng: random.Random | None = None) -> Command | None:
+        """The command an output issues (``None`` for none), alternatives resolved by policy.
+
+        What :meth:`decide` does with the output :meth:`lookup` found.
+
+        Raises
+        ------
+        ValueError
+            If an alternative must be chosen at random without ``rng``.
+        """
+        if isinstance(out, NoCommand):
+            return None
+        if isinstance(out, OneOf):
+            if self.choice == "first":
+                return out.options[0]
+            if rng is None:
+                raise ValueError(f"{self.name}: choice='random' needs a seeded rng")
+            return out.options[rng.randrange(len(out.options))]
+        return out
 
     def decide(self, values: Mapping[str, str] | None = None, *,
                rng: random.Random | None = None, **kw: str) -> Command | None:
@@ -498,16 +566,7 @@ class DecisionTable:
         >>> t.decide(d="f") is None, t.decide(d="c", rng=random.Random(1)).name
         (True, 'L')
         """
-        out = self.lookup(values, **kw)
-        if isinstance(out, NoCommand):
-            return None
-        if isinstance(out, OneOf):
-            if self.choice == "first":
-                return out.options[0]
-            if rng is None:
-                raise ValueError(f"{self.name}: choice='random' needs a seeded rng")
-            return out.options[rng.randrange(len(out.options))]
-        return out
+        return self.resolve(self.lookup(values, **kw), rng=rng)
 
     # -- checks ------------------------------------------------------------------------
     def missing(self) -> list[dict[str, str]]:

@@ -72,13 +72,12 @@ def table1_reaction(ctx: Context, table: DecisionTable, state: str,
     (``None`` for none) and the choice to keep.
     """
     values = {"state": state, **events}
-    row = table.row_for(values)
-    out = table.lookup(values)
+    row, out = table.answer(values)
     if isinstance(out, OneOf) and sticky is not None and sticky[0] == row:
         cmd: Command | None = sticky[1]  # keep turning the way we chose
     else:
         chosen = prefer(out) if prefer is not None and isinstance(out, OneOf) else None
-        cmd = chosen if chosen is not None else table.decide(values, rng=ctx.rng)
+        cmd = chosen if chosen is not None else table.resolve(out, rng=ctx.rng)
         sticky = (row, cmd) if isinstance(out, OneOf) and cmd is not None and \
             row is not None else None
     if cmd is not None:
@@ -149,6 +148,9 @@ def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
     states = table.domains.get("state", ())
     bands = config.bands
     own = {k: b.tracker() for k, b in bands.items()} if bands else None
+    if own is not None:
+        others = {k: v for k, v in inputs.items() if k not in own}
+        sensor_of = {k: ctx.sensors[inputs[k]] for k in own}
     straight = {c for c, a in ctx.actions.items() if a in STRAIGHT}
     stuck = False
     sticky: Sticky = None
@@ -168,10 +170,11 @@ def avoid_collisions(ctx: Context, config: AvoidanceConfig) -> Process:
             state = rest_look[0]  # at rest: answered as if moving in that state
         if own is None:
             events = ctx.events(inputs)
-        else:
+        else:  # the inputs with bands of their own, the others through the context's T
             ring = ctx.bus.current()
-            events = {k: own[k].update(ctx.sensors[inputs[k]].read(ring)) if k in own
-                      else ctx.event(inputs[k]) for k in inputs}
+            rest = ctx.events(others) if others else {}
+            events = {k: own[k].update(sensor_of[k].read(ring)) if k in own else rest[k]
+                      for k in inputs}
         if now != state and events[rest_look[1]] != close[rest_look[1]]:  # type: ignore[index]
             continue  # at rest with nothing close ahead: the other clients start it
         all_close = all(v == close[k] for k, v in events.items())
