@@ -164,3 +164,38 @@ def test_band_trackers_agree_across_paths(model):
                 continue
             want = float(ring[list(sensor.sensors)].min())
             assert fast.update(sensor.read(ring)) == slow.update(want)
+
+
+def test_a_scan_nobody_took_schedules_nothing_and_a_taken_one_fires():
+    env = simpy.Environment()
+    bus = SensorBus(env, 4, 5.0, lambda ready, values: None)
+    bus.publish()  # nobody asked: no event scheduled
+    assert env.peek() == float("inf")
+    assert bus.scans == 1
+    held = bus.next_scan()
+    assert not held.triggered
+    bus.publish()  # the holder is woken with the scan's count
+    assert held.triggered
+    assert held.value == 2
+    late = bus.next_scan()
+    assert late is not held
+    bus.publish()
+    assert late.value == 3
+
+
+def test_a_broadcast_nobody_took_schedules_nothing_and_a_taken_one_fires(model):
+    from des_robot.core.commands import Command
+    from des_robot.runtime.messages import broadcast
+
+    env = simpy.Environment()
+    ctx, _ = _context(model, env, 4)
+    state = model.rest_state
+    ctx.deliver(broadcast(Command("X"), "other", state, 0.0))
+    assert env.peek() == float("inf")
+    assert ctx.last_broadcast is not None
+    held = ctx.next_broadcast()
+    msg = broadcast(Command("Y"), "other", state, 1.0)
+    ctx.deliver(msg)
+    assert held.triggered
+    assert held.value is msg
+    assert ctx.next_broadcast() is not held

@@ -49,6 +49,7 @@ class SensorBus:
         self.scans = 0
         """Completed scans so far."""
         self._scan: simpy.Event = env.event()
+        self._scan_taken = False  # whether next_scan handed out the current event
         self._compute = compute
         self._pending: list[tuple[float, Any, Sequence[int]]] = []
 
@@ -68,11 +69,21 @@ class SensorBus:
 
     def next_scan(self) -> simpy.Event:
         """An event that fires when the next full scan is complete."""
+        self._scan_taken = True
         return self._scan
 
     def publish(self) -> None:
-        """Mark a scan complete and wake the waiting clients."""
+        """Mark a scan complete and wake the waiting clients.
+
+        An event that :meth:`next_scan` never handed out is left untriggered and stands for
+        the next scan instead: nobody can wait on it or look at it, so triggering it would
+        only cost the simulation a step that does nothing (the other events keep their
+        order, and so the trace its bytes).
+        """
         self.scans += 1
+        if not self._scan_taken:
+            return
+        self._scan_taken = False
         done, self._scan = self._scan, self.env.event()
         done.succeed(self.scans)
 
@@ -264,6 +275,7 @@ class ClientContext:
             self._interp = next((v for k, v in interpretation.items() if k not in sensors),
                                 None)
         self._broadcast: simpy.Event = env.event()
+        self._broadcast_taken = False  # whether next_broadcast handed out the current event
         self._waiting: dict[type, simpy.Event] = {}
         self.outbox: Channel | None = outbox
         """Where this client's commands go: its channel to the server (or a live transport)."""
@@ -540,6 +552,7 @@ class ClientContext:
 
     def next_broadcast(self) -> simpy.Event:
         """An event carrying the next :class:`Broadcast`."""
+        self._broadcast_taken = True
         return self._broadcast
 
     def wait_for(self, kind: type) -> simpy.Event:
@@ -557,8 +570,10 @@ class ClientContext:
             self.state = msg.state
             self.last_broadcast = msg
             self.heard[msg.sender] = msg.t
-            done, self._broadcast = self._broadcast, self.env.event()
-            done.succeed(msg)
+            if self._broadcast_taken:  # else nobody holds the event (see SensorBus.publish)
+                self._broadcast_taken = False
+                done, self._broadcast = self._broadcast, self.env.event()
+                done.succeed(msg)
         elif isinstance(msg, Position):
             self.position = msg
         elif isinstance(msg, Notice):
