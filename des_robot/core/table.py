@@ -487,6 +487,16 @@ class DecisionTable:
 
         ``(row_for(values), lookup(values))``, alternatives unresolved (see :meth:`resolve`).
 
+        Parameters
+        ----------
+        values : mapping column -> value
+            One value for every input column.
+
+        Returns
+        -------
+        tuple of (int, Command or NoCommand or OneOf)
+            The 0-based index into :attr:`rows` and that row's output.
+
         Raises
         ------
         ValueError
@@ -512,6 +522,18 @@ class DecisionTable:
         """The command an output issues (``None`` for none), alternatives resolved by policy.
 
         What :meth:`decide` does with the output :meth:`lookup` found.
+
+        Parameters
+        ----------
+        out : Command or NoCommand or OneOf
+            An output of this table (from :meth:`lookup` or :meth:`answer`).
+        rng : random.Random, optional
+            The generator that resolves a :class:`OneOf` under ``choice="random"``.
+
+        Returns
+        -------
+        Command or None
+            The command, ``None`` for no command.
 
         Raises
         ------
