@@ -177,6 +177,9 @@ class MoverTrack:
                     other=robot)
 
 
+_Ref = tuple[int, Any, float, float, float]
+"""An entity near a robot, for :meth:`Fleet._candidates`: (index, x, y, slack, speed)."""
+
 MoverScript = Callable[[simpy.Environment, Mapping[str, "MoverTrack"]], Generator[Any, Any, Any]]
 """A scenario's mover script: ``script(env, movers)``, a SimPy process function that moves the
 world's movers (``movers[name].go(path, speeds)``) while the run goes."""
@@ -233,6 +236,9 @@ class Fleet:
         self._speed: list[float] = []
         self._watch: list[set[int]] = []
         self._seen: list[list[int]] = []
+        self._seen_ref: list[list[_Ref]] = []
+        self._seen_movers: list[list[_Ref]] = []
+        self._ref_t = 0.0
         self._gen: dict[tuple[int, int], int] = {}
         self._started = False
         self._outlines: dict[float, dict[int, Pose]] = {}
@@ -342,6 +348,16 @@ class Fleet:
                     self._plan(i, j)
             self._watch[i] = keep
         self._seen = self._near(xy, seen)[:n]
+        # where the robots were at this rebuild: a robot's centre is within its top speed
+        # times the time since (or before) of these, which rules out most sightings unseen
+        # (a millimetre to spare over any rounding of the exact poses)
+        self._ref_t = self.env.now
+        pos = xy.tolist()
+        radius, speed = self._radius, self._speed
+        self._seen_ref = [[(j, pos[j][0], pos[j][1], radius[j] + 1e-3, speed[j])
+                           for j in s if j < n] for s in self._seen]
+        self._seen_movers = [[(j, None, 0.0, 0.0, 0.0) for j in s if j >= n]
+                             for s in self._seen]
 
     def _index(self) -> Any:
         while True:
@@ -433,6 +449,10 @@ class Fleet:
         reach = ring.mount_radius
         radius = self._radius
         outlines = self._outlines
+        cands = self._candidates(i, firings, values, reach)
+        if not cands:
+            return
+        t_ref = self._ref_t
         for t, pose, group in firings:
             memo = outlines.get(t)
             if memo is None:  # rings that fire at the same instants share the outlines
@@ -444,7 +464,11 @@ class Fleet:
             far = max(readings) + reach
             axes = None
             rows: list[tuple[float, float, float, float]] = []
-            for j in seen:
+            for j, rx, ry, slack, speed in cands:
+                if rx is not None:  # the bound of _candidates, for this firing alone
+                    lim = far + slack + speed * abs(t - t_ref)
+                    if (pose.x - rx) ** 2 + (pose.y - ry) ** 2 >= lim * lim:
+                        continue
                 pj = memo.get(j)
                 if pj is None:
                     pj = memo[j] = self._pose_of(j, t)
@@ -472,6 +496,42 @@ class Fleet:
                 rows += self._outline(j, pj)
             if rows:
                 ring.lower_into(np.array(rows), pose, group, values)
+
+    def _candidates(self, i: int, firings: list[tuple[float, Pose, Sequence[int]]],
+                    values: np.ndarray, reach: float) -> list[_Ref]:
+        """The entities robot ``i``'s ``firings`` might see: a superset, in index order.
+
+        Each as ``(j, x, y, slack, speed)``: where robot ``j`` was at the last rebuild, its
+        radius plus a millimetre, its top speed (a mover's ``x`` is ``None``: no bound).
+
+        Robot ``j`` was at ``ref_j`` at the last rebuild and its centre moves no faster than
+        its top speed, so at each firing it is at least ``dist(box, ref_j) - speed_j dt``
+        from the firing's centre (``box`` holds the firings' centres, ``dt`` the longest
+        time between a firing and the rebuild); if that, less its radius, is not nearer
+        than the longest reading plus the mount radius, no point of it is nearer any apex
+        than its reading, and the exact test of :meth:`_sightings` drops it too. Movers
+        (a script may change their speed) always go to the exact test.
+        """
+        refs = self._seen_ref[i]
+        movers = self._seen_movers[i]
+        if not refs:
+            return movers
+        t_ref = self._ref_t
+        dt = max(abs(t - t_ref) for t, _, _ in firings)
+        xs = [p.x for _, p, _ in firings]
+        ys = [p.y for _, p, _ in firings]
+        x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
+        far = float(values.max()) + reach  # not shorter than any fired group's longest
+        keep: list[_Ref] = []
+        for j, rx, ry, slack, speed in refs:
+            ddx = x0 - rx if rx < x0 else (rx - x1 if rx > x1 else 0.0)
+            ddy = y0 - ry if ry < y0 else (ry - y1 if ry > y1 else 0.0)
+            lim = far + slack + speed * dt
+            if ddx * ddx + ddy * ddy < lim * lim:
+                keep.append((j, rx, ry, slack, speed))
+        if movers:
+            return sorted(keep + movers, key=lambda r: r[0])
+        return keep
 
     def _outline(self, j: int, p: Pose) -> list[tuple[float, float, float, float]]:
         """Entity ``j``'s outline (a robot's, a mover's) at pose ``p``: edges (x1, y1, x2, y2)."""
