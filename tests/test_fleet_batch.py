@@ -60,7 +60,7 @@ def test_sighting_filter_keeps_every_reading_of_robots_and_movers_firing_togethe
     model = load_model(ROOT / "models" / "labmate.py")
     world = _room()
     fleet = Fleet(world, trace=Trace())
-    starts = [("a", Pose(0.0, 0.0)), ("b", Pose(3.5, 0.0, math.pi)),
+    starts = [("a", Pose(0.0, 0.0)), ("b", Pose(10.0, 0.0, math.pi)),
               ("c", Pose(-12.0, 0.0))]
     for k, (name, pose) in enumerate(starts):
         run = resolved_run(model, world, pose, [navigator(period=0.7)], seed=k,
@@ -93,7 +93,7 @@ def test_sighting_filter_keeps_every_reading_of_robots_and_movers_firing_togethe
         np.testing.assert_array_equal(values, expected)
         lowered += int((values < before).sum())
     assert lowered > 0  # a and b saw each other or the cart
-    # with every reading 1 m, b (3.5 m off) and c (12 m) are ruled out by the bound alone
+    # with every reading 1 m, b (10 m off) and c (12 m) are ruled out by the bound alone
     # (their poses are not computed); the mover always goes to the exact test
     a = fleet.sims[0]
     short = [(t, a.driver.pose_at_time(t), tuple(range(a.ring.n)))]
