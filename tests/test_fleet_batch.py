@@ -102,3 +102,8 @@ def test_sighting_filter_keeps_every_reading_of_robots_and_movers_firing_togethe
     assert kept == [n]
     full = [ref[0] for ref in fleet._candidates(0, short, before, a.ring.mount_radius)]
     assert {1, n} <= set(full)  # with the readings as they were, b and the cart may be seen
+    # a reading that is not a number gives no bound: every robot goes to the exact test
+    odd = np.full(a.ring.n, 1.0)
+    odd[3] = np.nan
+    assert [ref[0] for ref in fleet._candidates(0, short, odd, a.ring.mount_radius)] == \
+        [ref[0] for ref in sorted(fleet._seen_ref[0] + fleet._seen_movers[0])]

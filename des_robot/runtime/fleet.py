@@ -522,6 +522,9 @@ class Fleet:
         ys = [p.y for _, p, _ in firings]
         x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
         far = float(values.max()) + reach  # not shorter than any fired group's longest
+        if not far < math.inf:  # a reading not a number: no bound, the exact test for all
+            refs = refs + movers
+            return sorted(refs, key=lambda r: r[0]) if movers else refs
         keep: list[_Ref] = []
         for j, rx, ry, slack, speed in refs:
             ddx = x0 - rx if rx < x0 else (rx - x1 if rx > x1 else 0.0)
