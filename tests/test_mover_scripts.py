@@ -58,3 +58,32 @@ def test_scripts_are_checked():
     no_movers = dataclasses.replace(DEADLOCK, world="lab", start="start", scripts=[push_early])
     with pytest.raises(ModelLoadError, match=r"mover script.* world 'lab' has no movers"):
         prepare(no_movers, seed=0)
+
+
+def test_a_mover_sent_faster_than_declared_still_touches_the_robot(tmp_path):
+    """The fleet watches pairs within a distance made of each entity's top speed; a script that
+    sends a mover faster than its world declares must widen it, or the mover passes through."""
+    import json
+
+    world = {"name": "runway", "units": "m", "boundary": [[0, 0], [20, 0], [20, 4], [0, 4]],
+             "obstacles": [], "poses": {"start": [2.0, 2.0, 0]},
+             "movers": [{"name": "cart", "box": [0.6, 0.6], "path": [[15.0, 2.0], [16.0, 2.0]],
+                         "speed": 0.1, "start": 100.0}]}
+    path = tmp_path / "runway.json"
+    path.write_text(json.dumps(world))
+
+    def rush(env, movers):
+        yield env.timeout(1.0)
+        movers["cart"].go([(1.0, 2.0)], 8.0)  # 12 m in 1.5 s, through the robot's place
+
+    sc = dataclasses.replace(DEADLOCK, world=str(path), start="start", supervisors=[],
+                             clients=[], scripts=[rush], until=5.0)
+    sim = prepare(sc, seed=0).sim
+    sim.run(5.0)
+    hits = [r for r in sim.trace.records if r["kind"] == "collision"]
+    assert [h.get("other") for h in hits] == ["cart"]
+    assert 1.0 < hits[0]["t"] < 2.6
+    stops = [r for r in sim.trace.records if r["kind"] == "mover" and r["v"] == 0.0
+             and r["t"] > 1.0]
+    assert stops  # on_contact "stop": it stopped where it touched
+    assert stops[0]["x"] > 2.0  # in front of the robot, not through it

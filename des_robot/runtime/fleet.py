@@ -166,6 +166,12 @@ class MoverTrack:
                       for leg in route.legs())
         self.segment = self._segment(next(self._legs))
         self.fleet.env.process(self.run())
+        fleet = self.fleet
+        if route.top_speed > fleet._speed[self.index]:
+            # faster than it was declared: the watch and seeing distances (and the
+            # sightings' bound) assume each entity's top speed, so widen them at once
+            fleet._speed[self.index] = route.top_speed
+            fleet._rebuild()
 
     def halt(self, robot: str) -> None:
         """Stop for good where it is now: it touched ``robot`` (``on_contact="stop"``)."""
