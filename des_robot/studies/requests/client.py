@@ -187,15 +187,9 @@ def _attempt(ctx: Context, req: Request, rig: Rig, attempt: int, t_request: floa
         began = env.now
         if act.kind == "read":
             kk = (k + int(act.amount)) % ring.n
-            got = yield from _read(ctx, rig, (kk,), env.now)
-            yield from _still(ctx, pose, f"{req.describe()} was reading")
-            y, fired = got[kk]
-            readings.append(Reading(Frame.of(ring, _pose(pose), kk), y, kk, fired))
-            truths.append(_truth(rig, fired, kk))
-            trace.emit(env.now, kinds.PLAN_STEP, request=req.label or req.describe(),
-                       attempt=attempt, index=n, steps=list(act.steps), action="read",
-                       started=began, transducer=kk, range=y, fired=fired, commands=[],
-                       status="done")
+            got = yield from _read_step(ctx, rig, req, attempt, n, kk, pose, truths,
+                                        steps=list(act.steps))
+            readings.append(got)
             if dy > 0.0 and len(readings) == 2 and classify(
                     readings[0].frame, readings[0].y, readings[1].frame, readings[1].y,
                     ring.theta, slack=rig.slack) == "farther":
@@ -272,19 +266,32 @@ def _side_test(ctx: Context, rig: Rig, req: Request, attempt: int, k: int, pose:
             if pose is None:
                 raise _Lost(f"{req.describe()}: no position after {act.describe()}: {why}",
                             retry=True)
-        began = env.now
-        got = yield from _read(ctx, rig, (k,), env.now)
-        yield from _still(ctx, pose, f"{req.describe()} was reading")
-        y, fired = got[k]
-        side.append(Reading(Frame.of(ring, _pose(pose), k), y, k, fired))
-        truths.append(_truth(rig, fired, k))
-        trace.emit(env.now, kinds.PLAN_STEP, request=req.label or req.describe(),
-                   attempt=attempt, index=index + 2 * j + 1, steps=[], action="read",
-                   started=began, transducer=k, range=y, fired=fired, commands=[],
-                   status="done", purpose="edge side")
+        got = yield from _read_step(ctx, rig, req, attempt, index + 2 * j + 1, k, pose,
+                                    truths, purpose="edge side")
+        side.append(got)
         if j < len(turns) - 1:
             yield ctx.decide()
     return side
+
+
+def _read_step(ctx: Context, rig: Rig, req: Request, attempt: int, index: int, k: int,
+               pose: Position, truths: list[tuple[float, float] | None], *,
+               steps: list[Any] | None = None, **extra: Any) -> Gen:
+    """Read transducer ``k`` standing at ``pose``: the reading, its truth, its ``plan_step``.
+
+    ``extra`` goes into the record (``purpose="edge side"``); returns the :class:`Reading`.
+    """
+    env, ring = ctx.env, rig.ring
+    began = env.now
+    got = yield from _read(ctx, rig, (k,), env.now)
+    yield from _still(ctx, pose, f"{req.describe()} was reading")
+    y, fired = got[k]
+    truths.append(_truth(rig, fired, k))
+    ctx.trace.emit(env.now, kinds.PLAN_STEP, request=req.label or req.describe(),
+                   attempt=attempt, index=index, steps=steps or [], action="read",
+                   started=began, transducer=k, range=y, fired=fired, commands=[],
+                   status="done", **extra)
+    return Reading(Frame.of(ring, _pose(pose), k), y, k, fired)
 
 
 def _pose(pos: Position) -> Pose:
