@@ -1,0 +1,444 @@
+"""The digital-clock checker: hand-made networks answered by hand, witnesses replayed, and
+consistency properties over the random family of tests/timed_family.py."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from itertools import product
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from des_robot.analysis.timed.digital import check
+from des_robot.analysis.timed.model import Edge, Location, Network, TimedAutomaton
+from des_robot.analysis.timed.query import Answer, Predicate, parse_query
+from tests.timed_family import Case, cases, discrete_atoms, negate, networks
+
+# ---------------------------------------------------------------- an independent replay
+
+
+def _holds(net: Network, pred: Predicate, locs: list[int], vals: list[int],
+           clocks: list[Fraction]) -> bool:
+    """``pred`` at a concrete state, ignoring the deadlock atom (checked elsewhere)."""
+    v = [Fraction(0), *clocks]
+    env = dict(zip(net.var_names, vals, strict=True))
+    return any(all((locs[a] == k) != neg for a, k, neg in t.locations)
+               and all(g.holds(env[g.var]) for g in t.variables)
+               and all((v[c.i] - v[c.j] < c.bound) if c.strict else (v[c.i] - v[c.j] <= c.bound)
+                       for c in t.clocks)
+               for t in pred.terms)
+
+
+def _sat(constraints: tuple, clocks: list[Fraction]) -> bool:
+    v = [Fraction(0), *clocks]
+    return all((v[c.i] - v[c.j] < c.bound) if c.strict else (v[c.i] - v[c.j] <= c.bound)
+               for c in constraints)
+
+
+def replay(net: Network, answer: Answer) -> tuple[list[int], list[int], list[Fraction]]:
+    """Re-run ``answer.witness`` on ``net`` from the initial state, checking each delay
+    (no urgent or committed location, invariants at its end), each edge set (a legal
+    synchronisation, guards before, committed rule, updates in range, target invariants)
+    and the recorded state after it; the final state."""
+    steps = answer.witness
+    assert steps is not None
+    assert steps[0].edges == ()
+    assert steps[0].time == 0
+    autos = net.automata
+    locs = [a.initial for a in autos]
+    vals = list(net.initial_vars())
+    clocks = [Fraction(0)] * net.n_clocks
+    time = Fraction(0)
+    for step in steps:
+        d = step.time - time
+        assert d >= 0
+        if d:
+            assert not any(a.locations[k].urgent or a.locations[k].committed
+                           for a, k in zip(autos, locs, strict=True))
+            clocks = [c + d for c in clocks]
+            for a, k in zip(autos, locs, strict=True):
+                assert _sat(a.locations[k].invariant, clocks)
+        time = step.time
+        if step.edges:
+            locs, vals, clocks = _take(net, step.edges, locs, vals, clocks)
+        assert tuple(a.locations[k].name for a, k in zip(autos, locs, strict=True)) \
+            == step.locations
+        assert tuple(vals) == step.variables
+        assert tuple(clocks) == step.clocks
+    return locs, vals, clocks
+
+
+def _take(net: Network, names: tuple[str, ...], locs: list[int], vals: list[int],
+          clocks: list[Fraction]) -> tuple[list[int], list[int], list[Fraction]]:
+    autos = net.automata
+    env = dict(zip(net.var_names, vals, strict=True))
+    parts = []
+    for name in names:
+        who, label = name.split(": ", 1)
+        a = [x.name for x in autos].index(who)
+        parts.append([(a, e) for e in autos[a].edges
+                      if e.source == locs[a] and e.label == label])
+    for choice in product(*parts):
+        edges = [e for _, e in choice]
+        if not all(_sat(e.guard, clocks) and all(g.holds(env[g.var]) for g in e.var_guard)
+                   for e in edges):
+            continue
+        if len({a for a, _ in choice}) != len(choice):
+            continue
+        chans = {e.channel for e in edges}
+        if (len(choice) == 1 and edges[0].channel is not None
+                and net.channels[edges[0].channel] == "binary"):
+            continue
+        if edges[0].channel is not None:
+            if len(chans) != 1 or not edges[0].send or any(e.send for e in edges[1:]):
+                continue
+            ch = edges[0].channel
+            if net.channels[ch] == "binary" and len(edges) != 2:
+                continue
+            if net.channels[ch] == "broadcast":
+                # every other automaton with an enabled receiver takes part
+                inside = {a for a, _ in choice}
+                if any(b not in inside and any(
+                        e.source == locs[b] and e.channel == ch and not e.send
+                        and all(g.holds(env[g.var]) for g in e.var_guard)
+                        for e in autos[b].edges) for b in range(len(autos))):
+                    continue
+        elif len(choice) != 1:
+            continue
+        committed = [autos[a].locations[locs[a]].committed for a in range(len(autos))]
+        if any(committed) and not any(committed[a] for a, _ in choice):
+            continue
+        new_locs, new_vals, new_clocks = list(locs), list(vals), list(clocks)
+        for a, e in choice:
+            new_locs[a] = e.target
+            for i in e.resets:
+                new_clocks[i - 1] = Fraction(0)
+            for u in e.updates:
+                k = net.var_names.index(u.var)
+                base = 0 if u.source is None else new_vals[net.var_names.index(u.source)]
+                new_vals[k] = base + u.offset
+                lo, hi, _ = net.variables[u.var]
+                assert lo <= new_vals[k] <= hi
+        if all(_sat(autos[a].locations[e.target].invariant, new_clocks) for a, e in choice):
+            return new_locs, new_vals, new_clocks
+    raise AssertionError(f"no legal step {names} from {locs}, {vals}, {clocks}")
+
+
+def answer(net: Network, text: str, **kw: int) -> Answer:
+    """The checker's answer, its witness (if any) replayed, its final state checked."""
+    ans = check(net, text, **kw)
+    q = ans.query
+    if ans.witness is not None:
+        locs, vals, clocks = replay(net, ans)
+        dead = any(t.deadlock for t in q.predicate.terms)
+        if q.kind == "reach" and not dead:
+            assert _holds(net, q.predicate, locs, vals, clocks)
+        if q.kind == "invariant" and not dead:
+            assert not _holds(net, q.predicate, locs, vals, clocks)
+        if q.kind == "sup" and ans.value is not None:
+            assert clocks[q.clock - 1] == ans.value
+    return ans
+
+
+# ---------------------------------------------------------------- hand-made networks
+
+
+def lamp() -> Network:
+    """The UPPAAL tutorial's lamp: press to switch on; press again within [2, 10] or it
+    switches itself off at 10."""
+    lamp = TimedAutomaton(
+        "lamp", clocks=["x"], initial="off",
+        locations=[Location("off"), Location("on", invariant="x <= 10")],
+        edges=[Edge("off", "on", sync="press?", reset=["x"]),
+               Edge("on", "off", guard="x >= 2", sync="press?", label="press off"),
+               Edge("on", "off", guard="x == 10", label="timeout")])
+    user = TimedAutomaton("user", locations=[Location("idle")], initial="idle",
+                          edges=[Edge("idle", "idle", sync="press!")])
+    return Network([lamp, user], channels={"press": "binary"})
+
+
+def test_lamp_answers() -> None:
+    net = lamp()
+    # on: x runs from 0 and the invariant stops it at 10, where the timeout edge is enabled
+    assert answer(net, "sup{lamp.on}: x").value == 10
+    assert answer(net, "A[] lamp.off || x <= 10").holds
+    # pressing off needs x >= 2, so on and x == 1 is reachable but off is not entered then
+    ans = answer(net, "E<> lamp.on && x == 10")
+    assert ans.holds
+    assert ans.witness is not None
+    assert ans.witness[-1].time == 10
+    assert ans.witness[-1].clocks == (10,)
+    # off: x keeps growing without bound (no invariant); past sup_bound it is unbounded
+    ans = answer(net, "sup{lamp.off}: x", sup_bound=30)
+    assert ans.holds
+    assert ans.value is None
+    assert "sup_bound=30" in ans.notes[0]
+    assert str(ans) == "sup{lamp.off}: x: unbounded"
+    # the user can always press: never a deadlock
+    assert not answer(net, "E<> deadlock").holds
+
+
+def chain() -> Network:
+    """l0 -> l1 -> l2 -> l3 with stays in [1, 2], [0, 3], [0, 4]; t is never reset, and
+    time stops in l3 (urgent, no way out)."""
+    a = TimedAutomaton(
+        "A", clocks=["x"], initial="l0",
+        locations=[Location("l0", invariant="x <= 2"), Location("l1", invariant="x <= 3"),
+                   Location("l2", invariant="x <= 4"), Location("l3", urgent=True)],
+        edges=[Edge("l0", "l1", guard="x >= 1", reset=["x"]),
+               Edge("l1", "l2", reset=["x"]), Edge("l2", "l3")])
+    return Network([a], clocks=["t"])
+
+
+def test_chain_of_delays_sums_the_bounds() -> None:
+    net = chain()
+    # latest arrival at l3: 2 + 3 + 4 = 9; earliest: 1 + 0 + 0 = 1
+    ans = answer(net, "sup{A.l3}: t")
+    assert ans.value == 9
+    assert ans.attained
+    assert [int(s.time) for s in ans.witness or []] == [0, 2, 5, 9]
+    assert answer(net, "E<> A.l3 && t <= 1").holds
+    assert not answer(net, "E<> A.l3 && t <= 0").holds
+    # a constant of the query beyond the network's (t has none): caps must include it
+    assert answer(net, "E<> A.l3 && t >= 9").holds
+    assert not answer(net, "E<> A.l3 && t >= 10").holds
+    # time stops in l3, so the latest time anywhere is the arrival there
+    assert answer(net, "sup{true}: t").value == 9
+    # l3 implies deadlock, and the deadlock is nowhere else
+    assert answer(net, "A[] !A.l3 || deadlock").holds
+    assert not answer(net, "E<> !A.l3 && deadlock").holds
+
+
+def test_committed_location_blocks_delay_and_other_steps() -> None:
+    # A starts committed and leaves at once; B would move at y >= 1 but neither it nor
+    # time may go while A is in c, so (A.c, B.l1) is unreachable and y stays 0 in c
+    a = TimedAutomaton("A", locations=[Location("c", committed=True), Location("d")],
+                       initial="c", edges=[Edge("c", "d")])
+    b = TimedAutomaton("B", locations=[Location("l0"), Location("l1")], initial="l0",
+                       edges=[Edge("l0", "l1", guard="y >= 1")])
+    net = Network([a, b], clocks=["y"])
+    assert not answer(net, "E<> A.c && B.l1").holds
+    assert answer(net, "sup{A.c}: y").value == 0
+    assert answer(net, "E<> A.d && B.l1").holds
+    # with no way out of c the whole network is stuck at time 0: a deadlock
+    stuck = Network([TimedAutomaton("A", locations=[Location("c", committed=True)],
+                                    initial="c"), b], clocks=["y"])
+    assert answer(stuck, "E<> deadlock").holds
+    assert not answer(stuck, "E<> B.l1").holds
+
+
+def broadcast(n0: int, receivers: int) -> Network:
+    s = TimedAutomaton("S", locations=[Location("s0"), Location("s1")], initial="s0",
+                       edges=[Edge("s0", "s1", sync="go!")])
+    rs = [TimedAutomaton(f"R{k}", locations=[Location("r0"), Location("r1")], initial="r0",
+                         edges=[Edge("r0", "r1", guard=f"n == {k}", sync="go?")])
+          for k in range(1, receivers + 1)]
+    return Network([s, *rs], channels={"go": "broadcast"}, variables={"n": (0, 2, n0)})
+
+
+def test_broadcast_with_zero_one_two_receivers() -> None:
+    # no receiver at all: the sender still goes
+    assert answer(broadcast(0, 0), "E<> S.s1").holds
+    # R1 listens only when n == 1: with n = 0 the sender goes alone
+    net = broadcast(0, 1)
+    assert answer(net, "E<> S.s1 && R1.r0").holds
+    assert not answer(net, "E<> R1.r1").holds
+    # n = 1: R1 is enabled so must take part; it cannot be left behind
+    net = broadcast(1, 2)
+    ans = answer(net, "E<> S.s1")
+    assert ans.witness is not None
+    assert ans.witness[-1].edges == ("S: s0->s1", "R1: r0->r1")
+    assert not answer(net, "E<> S.s1 && R1.r0").holds
+    assert not answer(net, "E<> R2.r1").holds
+    # two receivers enabled (both guards n >= 1): both move with the sender
+    s = TimedAutomaton("S", locations=[Location("s0"), Location("s1")], initial="s0",
+                       edges=[Edge("s0", "s1", sync="go!")])
+    rs = [TimedAutomaton(f"R{k}", locations=[Location("r0"), Location("r1")], initial="r0",
+                         edges=[Edge("r0", "r1", guard="n >= 1", sync="go?")])
+          for k in (1, 2)]
+    two = Network([s, *rs], channels={"go": "broadcast"}, variables={"n": (0, 2, 1)})
+    ans = answer(two, "E<> S.s1")
+    assert ans.witness is not None
+    assert ans.witness[-1].edges == ("S: s0->s1", "R1: r0->r1", "R2: r0->r1")
+    assert answer(two, "A[] S.s0 || (R1.r1 && R2.r1)").holds
+
+
+def test_binary_channel_needs_a_receiver() -> None:
+    s = TimedAutomaton("S", locations=[Location("s0"), Location("s1")], initial="s0",
+                       edges=[Edge("s0", "s1", sync="go!")])
+    net = Network([s], channels={"go": "binary"})
+    assert not answer(net, "E<> S.s1").holds
+    assert answer(net, "E<> deadlock").holds
+
+
+def test_variable_leaving_its_range_is_an_error() -> None:
+    # n counts up every time unit; the third increment would make it 3
+    a = TimedAutomaton("A", clocks=["x"], initial="l",
+                       locations=[Location("l", invariant="x <= 1")],
+                       edges=[Edge("l", "l", guard="x == 1", reset=["x"], update="n += 1",
+                                   label="count")])
+    net = Network([a], variables={"n": (0, 2, 0)})
+    with pytest.raises(ValueError, match=r"variable 'n' would be 3, outside its range "
+                                         r"\[0, 2\], on edge A: count"):
+        check(net, "A[] n <= 2")
+
+
+def server(deadline: int) -> Network:
+    """A request is served after [2, 3] time units in busy, whose way out needs
+    x >= ``deadline``."""
+    a = TimedAutomaton(
+        "A", clocks=["x"], initial="idle",
+        locations=[Location("idle"), Location("busy", invariant="x <= 3"), Location("done")],
+        edges=[Edge("idle", "busy", reset=["x"]),
+               Edge("busy", "done", guard=f"x >= {deadline}"), Edge("done", "idle")])
+    return Network([a])
+
+
+def test_response_holds_and_fails_at_t() -> None:
+    net = server(2)
+    # busy lasts at most 3, and done follows: within 3 holds, within 2 does not (x = 3)
+    assert answer(net, "A.busy --> A.done within 3").holds
+    ans = answer(net, "A.busy --> A.done within 2")
+    assert not ans.holds
+    assert ans.witness is not None
+    assert ans.witness[-1].locations == ("busy",)
+    assert ans.witness[-1].clocks == (3,)
+    # p true in the initial state starts the watch at time 0
+    assert not answer(net, "A.idle --> A.done within 5").holds
+    # the way out needs x >= 5 but busy ends at 3: a time-lock while pending
+    locked = server(5)
+    ans = answer(locked, "A.busy --> A.done within 10")
+    assert not ans.holds
+    assert ans.witness is not None
+    assert ans.witness[-1].clocks == (3,)
+
+
+@pytest.mark.parametrize(("guard", "inv", "query", "message"), [
+    ("x < 3", "", "E<> A.l1",
+     r"automaton 'A': edge l0->l1: guard 'x < 3' has the strict constraint x < 3"),
+    ("x > 1", "", "E<> A.l1",
+     r"automaton 'A': edge l0->l1: guard 'x > 1' has the strict constraint x > 1"),
+    ("", "x < 2", "E<> A.l1",
+     r"automaton 'A': location 'l0': invariant 'x < 2' has the strict constraint x < 2"),
+    ("", "", "sup{A.l1 && x > 0}: x",
+     r"the query 'sup\{A.l1 && x > 0\}: x' has the strict constraint x > 0"),
+    ("x - y <= 1", "", "E<> A.l1", r"diagonal constraint x - y <= 1"),
+])
+def test_open_network_or_query_refused(guard: str, inv: str, query: str, message: str
+                                       ) -> None:
+    a = TimedAutomaton("A", initial="l0",
+                       locations=[Location("l0", invariant=inv), Location("l1")],
+                       edges=[Edge("l0", "l1", guard=guard)])
+    net = Network([a], clocks=["x", "y"])
+    with pytest.raises(ValueError, match=message):
+        check(net, query)
+
+
+def test_state_budget_and_arguments() -> None:
+    with pytest.raises(ValueError, match=r"more than max_states=5 states"):
+        check(lamp(), "A[] true", max_states=5)
+    with pytest.raises(ValueError, match=r"max_states must be >= 1, got 0"):
+        check(lamp(), "A[] true", max_states=0)
+    with pytest.raises(ValueError, match=r"sup_bound must be >= 0, got -1"):
+        check(lamp(), "sup{true}: x", sup_bound=-1)
+
+
+def test_deadlock_after_delay_is_not_now() -> None:
+    # l0 may be left while x <= 2; at x = 3 nothing is ever possible again
+    a = TimedAutomaton("A", clocks=["x"], initial="l0",
+                       locations=[Location("l0"), Location("l1", invariant="x <= 0")],
+                       edges=[Edge("l0", "l1", guard="x <= 2", reset=["x"]),
+                              Edge("l1", "l0")])
+    net = Network([a])
+    assert answer(net, "sup{deadlock}: x", sup_bound=20).value is None
+    assert not answer(net, "E<> deadlock && x <= 2").holds
+    ans = answer(net, "E<> deadlock")
+    assert ans.witness is not None
+    assert ans.witness[-1].clocks == (3,)
+
+
+def fischer(n: int, k: int = 2) -> Network:
+    """Fischer's mutual exclusion, closed: wait at most k in req, at least k + 1 in wait."""
+    procs = []
+    for i in range(1, n + 1):
+        procs.append(TimedAutomaton(
+            f"P{i}", clocks=["x"], initial="A",
+            locations=[Location("A"), Location("req", invariant=f"x <= {k}"),
+                       Location("wait"), Location("cs")],
+            edges=[Edge("A", "req", guard="id == 0", reset=["x"]),
+                   Edge("req", "wait", guard=f"x <= {k}", update=f"id = {i}", reset=["x"]),
+                   Edge("wait", "req", guard="id == 0", reset=["x"]),
+                   Edge("wait", "cs", guard=f"x >= {k + 1} && id == {i}"),
+                   Edge("cs", "A", update="id = 0")]))
+    return Network(procs, variables={"id": (0, n, 0)})
+
+
+def test_fischer_mutual_exclusion() -> None:
+    net = fischer(2)
+    assert answer(net, "A[] !P1.cs || !P2.cs").holds
+    # waiting only k (not k + 1) breaks it: both can be in cs
+    bad = Network([TimedAutomaton(
+        a.name, clocks=a.clocks, initial=a.initial, locations=a.locations,
+        edges=[Edge(e.source, e.target, guard=e.guard.replace(">= 3", ">= 2"),
+                    update=e.update, reset=e.reset) for e in a.edges])
+        for a in net.declared], variables={"id": (0, 2, 0)})
+    assert not answer(bad, "A[] !P1.cs || !P2.cs").holds
+
+
+# ---------------------------------------------------------------- properties of the family
+
+SUP_BOUND = 40
+
+
+@settings(max_examples=150, deadline=None)
+@given(cases())
+def test_family_witnesses_replay(case: Case) -> None:
+    ans = answer(case.net, case.text, sup_bound=SUP_BOUND)
+    if case.kind in ("reach", "invariant", "response"):
+        # a witness exactly when the answer rests on a reached state
+        assert (ans.witness is not None) == (ans.holds == (case.kind == "reach"))
+    assert ans.states >= 1
+
+
+def _atoms(draw: st.DrawFn, net: Network) -> list[str]:
+    return discrete_atoms(draw, net)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.data(), networks())
+def test_family_invariant_is_dual_of_reach(data: st.DataObject, net: Network) -> None:
+    atoms = data.draw(st.composite(_atoms)(net))
+    p = " && ".join(atoms)
+    assert check(net, f"A[] {p}").holds == (not check(net, f"E<> {negate(atoms)}").holds)
+
+
+@settings(max_examples=100, deadline=None)
+@given(cases())
+def test_family_sup_bounds_reach_witness(case: Case) -> None:
+    net = case.net
+    pred = parse_query(net, case.text).predicate.text if case.kind != "response" else "true"
+    reach = answer(net, f"E<> {pred}")
+    for x in net.clock_names:
+        sup = check(net, f"sup{{{pred}}}: {x}", sup_bound=SUP_BOUND)
+        # sup holds (some state) exactly when E<> p holds
+        assert sup.holds == reach.holds
+        if reach.witness is not None and sup.value is not None:
+            assert sup.value >= reach.witness[-1].clocks[net.clock(x) - 1]
+        every = check(net, f"sup{{true}}: {x}", sup_bound=SUP_BOUND)
+        if reach.witness is not None and every.value is not None:
+            assert every.value >= max(s.clocks[net.clock(x) - 1] for s in reach.witness)
+
+
+@settings(max_examples=80, deadline=None)
+@given(cases(kinds=("response",)))
+def test_family_response_monotone_in_t(case: Case) -> None:
+    q = parse_query(case.net, case.text)
+    p = q.predicate.text
+    assert q.target is not None
+    tighter = check(case.net, case.text)
+    looser = check(case.net, f"{p} --> {q.target.text} within {q.within + 1}")
+    # holding within T implies holding within T + 1; failing needs p reachable
+    assert not tighter.holds or looser.holds
+    if not tighter.holds:
+        assert check(case.net, f"E<> {p}").holds
