@@ -211,16 +211,16 @@ def test_chain_of_delays_sums_the_bounds() -> None:
 
 
 def test_committed_location_blocks_delay_and_other_steps() -> None:
-    # A starts committed and leaves at once; B would move at y >= 1 but neither it nor
-    # time may go while A is in c, so (A.c, B.l1) is unreachable and y stays 0 in c
+    # A starts committed and leaves at once; B could move at any time, but only a step
+    # of A may come first, so (A.c, B.l1) is unreachable; no time passes in c, so y is 0
     a = TimedAutomaton("A", locations=[Location("c", committed=True), Location("d")],
                        initial="c", edges=[Edge("c", "d")])
     b = TimedAutomaton("B", locations=[Location("l0"), Location("l1")], initial="l0",
-                       edges=[Edge("l0", "l1", guard="y >= 1")])
+                       edges=[Edge("l0", "l1")])
     net = Network([a, b], clocks=["y"])
     assert not answer(net, "E<> A.c && B.l1").holds
     assert answer(net, "sup{A.c}: y").value == 0
-    assert answer(net, "E<> A.d && B.l1").holds
+    assert answer(net, "E<> A.d && B.l1 && y >= 3").holds
     # with no way out of c the whole network is stuck at time 0: a deadlock
     stuck = Network([TimedAutomaton("A", locations=[Location("c", committed=True)],
                                     initial="c"), b], clocks=["y"])
@@ -270,6 +270,33 @@ def test_binary_channel_needs_a_receiver() -> None:
     net = Network([s], channels={"go": "binary"})
     assert not answer(net, "E<> S.s1").holds
     assert answer(net, "E<> deadlock").holds
+
+
+def test_target_invariant_must_hold_after_the_step() -> None:
+    # l1 may be entered only while x <= 1 (x is not reset), so x never exceeds 1 there
+    a = TimedAutomaton("A", clocks=["x"], initial="l0",
+                       locations=[Location("l0"), Location("l1", invariant="x <= 1")],
+                       edges=[Edge("l0", "l1")])
+    net = Network([a])
+    assert answer(net, "sup{A.l1}: x").value == 1
+    assert not answer(net, "E<> A.l1 && x >= 2").holds
+    # past x = 1 in l0 the edge is blocked for good
+    assert answer(net, "E<> A.l0 && x >= 2 && deadlock").holds
+
+
+def test_updates_run_in_order_sender_first() -> None:
+    # the sender's n = 2 is done before the receiver copies n, and within one edge the
+    # second update sees the first: k = n - 1 after n = 2 is 1
+    s = TimedAutomaton("S", locations=[Location("s0"), Location("s1")], initial="s0",
+                       edges=[Edge("s0", "s1", sync="go!", update="n = 2, k = n - 1")])
+    r = TimedAutomaton("R", locations=[Location("r0"), Location("r1")], initial="r0",
+                       edges=[Edge("r0", "r1", sync="go?", update="m = n")])
+    net = Network([s, r], channels={"go": "binary"},
+                  variables={"n": (0, 2, 0), "m": (0, 2, 0), "k": (0, 2, 0)})
+    ans = answer(net, "E<> R.r1")
+    assert ans.witness is not None
+    assert ans.witness[-1].variables == (2, 2, 1)
+    assert answer(net, "A[] R.r0 || (m == 2 && k == 1)").holds
 
 
 def test_variable_leaving_its_range_is_an_error() -> None:
