@@ -169,11 +169,11 @@ def test_lamp_answers() -> None:
     assert ans.witness is not None
     assert ans.witness[-1].time == 10
     assert ans.witness[-1].clocks == (10,)
-    # off: x keeps growing without bound (no invariant); past sup_bound it is unbounded
-    ans = answer(net, "sup{lamp.off}: x", sup_bound=30)
+    # off: x keeps growing without bound (no invariant)
+    ans = answer(net, "sup{lamp.off}: x")
     assert ans.holds
     assert ans.value is None
-    assert "sup_bound=30" in ans.notes[0]
+    assert "grow for ever" in ans.notes[0]
     assert str(ans) == "sup{lamp.off}: x: unbounded"
     # the user can always press: never a deadlock
     assert not answer(net, "E<> deadlock").holds
@@ -198,6 +198,11 @@ def test_chain_of_delays_sums_the_bounds() -> None:
     assert ans.value == 9
     assert ans.attained
     assert [int(s.time) for s in ans.witness or []] == [0, 2, 5, 9]
+    # a maximum past sup_bound is reported as unbounded
+    over = answer(net, "sup{A.l3}: t", sup_bound=8)
+    assert over.holds
+    assert over.value is None
+    assert "its maximum 9 is past sup_bound=8" in over.notes[0]
     assert answer(net, "E<> A.l3 && t <= 1").holds
     assert not answer(net, "E<> A.l3 && t <= 0").holds
     # a constant of the query beyond the network's (t has none): caps must include it
@@ -455,6 +460,31 @@ def test_family_sup_bounds_reach_witness(case: Case) -> None:
         every = check(net, f"sup{{true}}: {x}", sup_bound=SUP_BOUND)
         if reach.witness is not None and every.value is not None:
             assert every.value >= max(s.clocks[net.clock(x) - 1] for s in reach.witness)
+
+
+@settings(max_examples=100, deadline=None)
+@given(cases(kinds=("sup",)))
+def test_family_sup_is_the_largest_reachable_value(case: Case) -> None:
+    net = case.net
+    q = parse_query(net, case.text)
+    x = net.clock_names[q.clock - 1]
+    p = q.predicate.text
+    sup = answer(net, case.text)
+    # reach queries carry their constant into the clock caps, so they check the sup on
+    # their own: v reachable and v + 1 not, or (unbounded) far past every constant
+    if sup.value is not None:
+        v = int(sup.value)
+        assert check(net, f"E<> {_and(p, f'{x} >= {v}')}").holds
+        assert not check(net, f"E<> {_and(p, f'{x} >= {v + 1}')}").holds
+    elif sup.holds:
+        assert check(net, f"E<> {_and(p, f'{x} >= 50')}").holds
+    else:
+        assert not check(net, f"E<> {p}").holds
+
+
+def _and(p: str, atom: str) -> str:
+    """``p && atom`` for a predicate ``p`` of ``||`` terms, distributed over the terms."""
+    return " || ".join(f"{term.strip()} && {atom}" for term in p.split("||"))
 
 
 @settings(max_examples=80, deadline=None)

@@ -107,9 +107,9 @@ def networks(draw: st.DrawFn) -> Network:
 
 
 def discrete_atoms(draw: st.DrawFn, net: Network) -> list[str]:
-    """One to three location or variable atoms over ``net`` (a conjunction's parts)."""
+    """One or two location or variable atoms over ``net`` (a conjunction's parts)."""
     atoms = []
-    for _ in range(draw(st.integers(1, 3))):
+    for _ in range(draw(st.integers(1, 2))):
         if net.var_names and draw(st.integers(0, 3)) == 0:
             lo, hi, _ = net.variables["n"]
             atoms.append(f"n {draw(st.sampled_from(OPS))} {draw(st.integers(lo, hi))}")

@@ -39,12 +39,14 @@ from fractions import Fraction
 from des_robot.analysis.timed.digital_space import DigitalSpace, Move, State
 from des_robot.analysis.timed.model import Constraint, Network
 from des_robot.analysis.timed.query import Answer, Predicate, Query, Step, parse_query
+from des_robot.analysis.timed.ticks import longest_ticks
 
 __all__ = ["check"]
 
 Key = tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...], int]
 """A search state: locations, variables, clocks, and the response clock ``z`` (-1: not
 pending; always -1 outside a response query)."""
+Successors = Callable[[Key], list[tuple[Move | None, Key]]]
 
 
 def _render(c: Constraint, names: tuple[str, ...]) -> str:
@@ -126,7 +128,7 @@ class _Search:
         self.start: Key = (s0[0], s0[1], s0[2], -1)
         self.parent: dict[Key, tuple[Key, Move | None] | None] = {}
 
-    def run(self, start: Key, successors: Callable[[Key], list[tuple[Move | None, Key]]],
+    def run(self, start: Key, successors: Successors,
             stop: Callable[[Key, list[tuple[Move | None, Key]]], bool]) -> Key | None:
         """Visit every state reachable from ``start``; the first where ``stop`` holds."""
         self.start = start
@@ -208,8 +210,10 @@ def check(net: Network, query: Query | str, *, max_states: int = 2_000_000,
     max_states : int
         The most states the search may store before it gives up.
     sup_bound : int
-        For ``sup``: the asked clock is followed exactly up to this value; a ``p``-state
-        past it is reported as an unbounded supremum (with a note saying so).
+        For ``sup``: a maximum past this value is reported as unbounded (with a note), as
+        is a clock that can grow for ever in ``p``-states. The cost does not grow with it:
+        the clock is capped at its largest constant plus one and the rest found as a longest
+        path of ticks (see ``_sup``), then followed exactly only up to the maximum found.
 
     Returns
     -------
@@ -241,14 +245,25 @@ def check(net: Network, query: Query | str, *, max_states: int = 2_000_000,
         raise ValueError(f"sup_bound must be >= 0, got {sup_bound}")
     _refuse_open(net, q)
     plain = _caps(net, q)
-    caps = list(plain)
-    if q.kind == "sup":
-        caps[q.clock] = max(caps[q.clock], sup_bound + 1)
-    space = DigitalSpace(net, caps, plain)
+    space = DigitalSpace(net, plain)
     search = _Search(net, space, max_states)
     p = _Pred(q.predicate, net, space)
+    successors = _successors(space)
+    start = search.start
+    if q.kind in ("reach", "invariant"):
+        want = q.kind == "reach"
+        found = search.run(start, successors, lambda k, _: p(k[0], k[1], k[2]) == want)
+        holds = (found is not None) == want
+        return Answer(q, holds, witness=None if found is None else search.witness(found),
+                      states=len(search.parent))
+    if q.kind == "sup":
+        return _sup(q, net, plain, search, p, sup_bound)
+    return _response(q, net, space, search, successors, p)
 
-    def plain_successors(key: Key) -> list[tuple[Move | None, Key]]:
+
+
+def _successors(space: DigitalSpace) -> Successors:
+    def successors(key: Key) -> list[tuple[Move | None, Key]]:
         locs, vals, clocks, z = key
         out: list[tuple[Move | None, Key]] = []
         later = space.tick(locs, clocks)
@@ -257,47 +272,63 @@ def check(net: Network, query: Query | str, *, max_states: int = 2_000_000,
         for move, (l2, v2, c2) in space.actions(locs, vals, clocks):
             out.append((move, (l2, v2, c2, z)))
         return out
-
-    start = search.start
-    if q.kind in ("reach", "invariant"):
-        want = q.kind == "reach"
-        found = search.run(start, plain_successors,
-                           lambda k, _: p(k[0], k[1], k[2]) == want)
-        holds = (found is not None) == want
-        return Answer(q, holds, witness=None if found is None else search.witness(found),
-                      states=len(search.parent))
-    if q.kind == "sup":
-        return _sup(q, search, plain_successors, p, sup_bound)
-    return _response(q, net, space, search, plain_successors, p)
+    return successors
 
 
-def _sup(q: Query, search: _Search, successors: Callable[[Key], list[tuple[Move | None, Key]]],
-         p: _Pred, sup_bound: int) -> Answer:
-    x = q.clock
-    best: list[Key] = []
+def _sup(q: Query, net: Network, plain: list[int], search: _Search, p: _Pred,
+         sup_bound: int) -> Answer:
+    """The supremum of clock ``x`` over the ``p``-states.
 
-    def stop(key: Key, _: object) -> bool:
-        if p(key[0], key[1], key[2]) and (not best or key[2][x] > best[0][2][x]):
-            best[:] = [key]
-            return key[2][x] > sup_bound
+    Up to its largest constant ``M`` the clock's value is in the state. Past it (capped at
+    ``M + 1``) the value no longer matters to the network or ``p``, so it is ``M + 1`` plus
+    the most ticks a run can take from the tick that passed ``M`` to a ``p``-state, without a
+    reset of ``x`` (:func:`.ticks.longest_ticks`; unbounded on a cycle through a tick). A
+    second search with ``x`` followed exactly up to that value finds the witness.
+    """
+    x, cap = q.clock, plain[q.clock]
+    successors = _successors(search.space)
+    low: list[Key] = []
+    high: list[Key] = []
+
+    def visit(key: Key, _: object) -> bool:
+        if p(key[0], key[1], key[2]):
+            if key[2][x] == cap:
+                high.append(key)
+            elif not low or key[2][x] > low[0][2][x]:
+                low[:] = [key]
         return False
 
-    over = search.run(search.start, successors, stop)
+    search.run(search.start, successors, visit)
     states = len(search.parent)
-    if not best:
-        return Answer(q, False, states=states)
-    witness = search.witness(best[0])
-    if over is not None:
-        return Answer(q, True, witness=witness, states=states,
-                      notes=[f"the clock passes sup_bound={sup_bound} in a state satisfying "
-                             f"the predicate: taken as unbounded"])
-    return Answer(q, True, value=Fraction(best[0][2][x]), attained=True, witness=witness,
-                  states=states)
+    if not high:
+        if not low:
+            return Answer(q, False, states=states)
+        return Answer(q, True, value=Fraction(low[0][2][x]), attained=True,
+                      witness=search.witness(low[0]), states=states)
+    graph = {u: [(v, 1 if m is None else 0) for m, v in successors(u) if v[2][x] == cap]
+             for u in search.parent if u[2][x] == cap}
+    entries = [v for u in search.parent if u[2][x] == cap - 1
+               for m, v in successors(u) if m is None and v[2][x] == cap]
+    ticks = longest_ticks(graph, entries, high)
+    if ticks is None or cap + ticks > sup_bound:
+        why = ("a run can let it grow for ever" if ticks is None
+               else f"its maximum {cap + ticks} is past sup_bound={sup_bound}")
+        return Answer(q, True, witness=search.witness(high[0]), states=states,
+                      notes=[f"the clock is unbounded over the states satisfying the "
+                             f"predicate: {why}"])
+    value = cap + ticks
+    exact = list(plain)
+    exact[x] = value
+    again = _Search(net, DigitalSpace(net, exact, plain), search.max_states)
+    top = again.run(again.start, _successors(again.space),
+                    lambda k, _: k[2][x] == value and p(k[0], k[1], k[2]))
+    assert top is not None, "the longest tick path has a run"
+    return Answer(q, True, value=Fraction(value), attained=True, witness=again.witness(top),
+                  states=states + len(again.parent))
 
 
 def _response(q: Query, net: Network, space: DigitalSpace, search: _Search,
-              successors: Callable[[Key], list[tuple[Move | None, Key]]], p: _Pred
-              ) -> Answer:
+              successors: Successors, p: _Pred) -> Answer:
     assert q.target is not None
     target = _Pred(q.target, net, space)
     limit = q.within + 1
