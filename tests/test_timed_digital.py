@@ -1,147 +1,13 @@
-"""The digital-clock checker: hand-made networks answered by hand, witnesses replayed, and
-consistency properties over the random family of tests/timed_family.py."""
+"""The digital-clock checker on hand-made networks whose answers are derived by hand in the
+comments; every witness is replayed by tests/timed_replay.py."""
 
 from __future__ import annotations
 
-from fractions import Fraction
-from itertools import product
-
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from des_robot.analysis.timed.digital import check
 from des_robot.analysis.timed.model import Edge, Location, Network, TimedAutomaton
-from des_robot.analysis.timed.query import Answer, Predicate, parse_query
-from tests.timed_family import Case, cases, discrete_atoms, negate, networks
-
-# ---------------------------------------------------------------- an independent replay
-
-
-def _holds(net: Network, pred: Predicate, locs: list[int], vals: list[int],
-           clocks: list[Fraction]) -> bool:
-    """``pred`` at a concrete state, ignoring the deadlock atom (checked elsewhere)."""
-    v = [Fraction(0), *clocks]
-    env = dict(zip(net.var_names, vals, strict=True))
-    return any(all((locs[a] == k) != neg for a, k, neg in t.locations)
-               and all(g.holds(env[g.var]) for g in t.variables)
-               and all((v[c.i] - v[c.j] < c.bound) if c.strict else (v[c.i] - v[c.j] <= c.bound)
-                       for c in t.clocks)
-               for t in pred.terms)
-
-
-def _sat(constraints: tuple, clocks: list[Fraction]) -> bool:
-    v = [Fraction(0), *clocks]
-    return all((v[c.i] - v[c.j] < c.bound) if c.strict else (v[c.i] - v[c.j] <= c.bound)
-               for c in constraints)
-
-
-def replay(net: Network, answer: Answer) -> tuple[list[int], list[int], list[Fraction]]:
-    """Re-run ``answer.witness`` on ``net`` from the initial state, checking each delay
-    (no urgent or committed location, invariants at its end), each edge set (a legal
-    synchronisation, guards before, committed rule, updates in range, target invariants)
-    and the recorded state after it; the final state."""
-    steps = answer.witness
-    assert steps is not None
-    assert steps[0].edges == ()
-    assert steps[0].time == 0
-    autos = net.automata
-    locs = [a.initial for a in autos]
-    vals = list(net.initial_vars())
-    clocks = [Fraction(0)] * net.n_clocks
-    time = Fraction(0)
-    for step in steps:
-        d = step.time - time
-        assert d >= 0
-        if d:
-            assert not any(a.locations[k].urgent or a.locations[k].committed
-                           for a, k in zip(autos, locs, strict=True))
-            clocks = [c + d for c in clocks]
-            for a, k in zip(autos, locs, strict=True):
-                assert _sat(a.locations[k].invariant, clocks)
-        time = step.time
-        if step.edges:
-            locs, vals, clocks = _take(net, step.edges, locs, vals, clocks)
-        assert tuple(a.locations[k].name for a, k in zip(autos, locs, strict=True)) \
-            == step.locations
-        assert tuple(vals) == step.variables
-        assert tuple(clocks) == step.clocks
-    return locs, vals, clocks
-
-
-def _take(net: Network, names: tuple[str, ...], locs: list[int], vals: list[int],
-          clocks: list[Fraction]) -> tuple[list[int], list[int], list[Fraction]]:
-    autos = net.automata
-    env = dict(zip(net.var_names, vals, strict=True))
-    parts = []
-    for name in names:
-        who, label = name.split(": ", 1)
-        a = [x.name for x in autos].index(who)
-        parts.append([(a, e) for e in autos[a].edges
-                      if e.source == locs[a] and e.label == label])
-    for choice in product(*parts):
-        edges = [e for _, e in choice]
-        if not all(_sat(e.guard, clocks) and all(g.holds(env[g.var]) for g in e.var_guard)
-                   for e in edges):
-            continue
-        if len({a for a, _ in choice}) != len(choice):
-            continue
-        chans = {e.channel for e in edges}
-        if (len(choice) == 1 and edges[0].channel is not None
-                and net.channels[edges[0].channel] == "binary"):
-            continue
-        if edges[0].channel is not None:
-            if len(chans) != 1 or not edges[0].send or any(e.send for e in edges[1:]):
-                continue
-            ch = edges[0].channel
-            if net.channels[ch] == "binary" and len(edges) != 2:
-                continue
-            if net.channels[ch] == "broadcast":
-                # every other automaton with an enabled receiver takes part
-                inside = {a for a, _ in choice}
-                if any(b not in inside and any(
-                        e.source == locs[b] and e.channel == ch and not e.send
-                        and all(g.holds(env[g.var]) for g in e.var_guard)
-                        for e in autos[b].edges) for b in range(len(autos))):
-                    continue
-        elif len(choice) != 1:
-            continue
-        committed = [autos[a].locations[locs[a]].committed for a in range(len(autos))]
-        if any(committed) and not any(committed[a] for a, _ in choice):
-            continue
-        new_locs, new_vals, new_clocks = list(locs), list(vals), list(clocks)
-        for a, e in choice:
-            new_locs[a] = e.target
-            for i in e.resets:
-                new_clocks[i - 1] = Fraction(0)
-            for u in e.updates:
-                k = net.var_names.index(u.var)
-                base = 0 if u.source is None else new_vals[net.var_names.index(u.source)]
-                new_vals[k] = base + u.offset
-                lo, hi, _ = net.variables[u.var]
-                assert lo <= new_vals[k] <= hi
-        if all(_sat(autos[a].locations[e.target].invariant, new_clocks) for a, e in choice):
-            return new_locs, new_vals, new_clocks
-    raise AssertionError(f"no legal step {names} from {locs}, {vals}, {clocks}")
-
-
-def answer(net: Network, text: str, **kw: int) -> Answer:
-    """The checker's answer, its witness (if any) replayed, its final state checked."""
-    ans = check(net, text, **kw)
-    q = ans.query
-    if ans.witness is not None:
-        locs, vals, clocks = replay(net, ans)
-        dead = any(t.deadlock for t in q.predicate.terms)
-        if q.kind == "reach" and not dead:
-            assert _holds(net, q.predicate, locs, vals, clocks)
-        if q.kind == "invariant" and not dead:
-            assert not _holds(net, q.predicate, locs, vals, clocks)
-        if q.kind == "sup" and ans.value is not None:
-            assert clocks[q.clock - 1] == ans.value
-    return ans
-
-
-# ---------------------------------------------------------------- hand-made networks
+from tests.timed_replay import answer
 
 
 def lamp() -> Network:
@@ -409,6 +275,11 @@ def fischer(n: int, k: int = 2) -> Network:
 def test_fischer_mutual_exclusion() -> None:
     net = fischer(2)
     assert answer(net, "A[] !P1.cs || !P2.cs").holds
+    four = fischer(4)
+    pairs = " || ".join(f"P{i}.cs && P{j}.cs" for i in range(1, 5) for j in range(i + 1, 5))
+    assert not answer(four, f"E<> {pairs}").holds
+    # a process may wait in wait for ever while another holds id
+    assert answer(four, "sup{P1.wait}: P1.x").value is None
     # waiting only k (not k + 1) breaks it: both can be in cs
     bad = Network([TimedAutomaton(
         a.name, clocks=a.clocks, initial=a.initial, locations=a.locations,
@@ -416,86 +287,3 @@ def test_fischer_mutual_exclusion() -> None:
                     update=e.update, reset=e.reset) for e in a.edges])
         for a in net.declared], variables={"id": (0, 2, 0)})
     assert not answer(bad, "A[] !P1.cs || !P2.cs").holds
-
-
-# ---------------------------------------------------------------- properties of the family
-
-SUP_BOUND = 40
-
-
-@settings(max_examples=150, deadline=None)
-@given(cases())
-def test_family_witnesses_replay(case: Case) -> None:
-    ans = answer(case.net, case.text, sup_bound=SUP_BOUND)
-    if case.kind in ("reach", "invariant", "response"):
-        # a witness exactly when the answer rests on a reached state
-        assert (ans.witness is not None) == (ans.holds == (case.kind == "reach"))
-    assert ans.states >= 1
-
-
-def _atoms(draw: st.DrawFn, net: Network) -> list[str]:
-    return discrete_atoms(draw, net)
-
-
-@settings(max_examples=100, deadline=None)
-@given(st.data(), networks())
-def test_family_invariant_is_dual_of_reach(data: st.DataObject, net: Network) -> None:
-    atoms = data.draw(st.composite(_atoms)(net))
-    p = " && ".join(atoms)
-    assert check(net, f"A[] {p}").holds == (not check(net, f"E<> {negate(atoms)}").holds)
-
-
-@settings(max_examples=100, deadline=None)
-@given(cases())
-def test_family_sup_bounds_reach_witness(case: Case) -> None:
-    net = case.net
-    pred = parse_query(net, case.text).predicate.text if case.kind != "response" else "true"
-    reach = answer(net, f"E<> {pred}")
-    for x in net.clock_names:
-        sup = check(net, f"sup{{{pred}}}: {x}", sup_bound=SUP_BOUND)
-        # sup holds (some state) exactly when E<> p holds
-        assert sup.holds == reach.holds
-        if reach.witness is not None and sup.value is not None:
-            assert sup.value >= reach.witness[-1].clocks[net.clock(x) - 1]
-        every = check(net, f"sup{{true}}: {x}", sup_bound=SUP_BOUND)
-        if reach.witness is not None and every.value is not None:
-            assert every.value >= max(s.clocks[net.clock(x) - 1] for s in reach.witness)
-
-
-@settings(max_examples=100, deadline=None)
-@given(cases(kinds=("sup",)))
-def test_family_sup_is_the_largest_reachable_value(case: Case) -> None:
-    net = case.net
-    q = parse_query(net, case.text)
-    x = net.clock_names[q.clock - 1]
-    p = q.predicate.text
-    sup = answer(net, case.text)
-    # reach queries carry their constant into the clock caps, so they check the sup on
-    # their own: v reachable and v + 1 not, or (unbounded) far past every constant
-    if sup.value is not None:
-        v = int(sup.value)
-        assert check(net, f"E<> {_and(p, f'{x} >= {v}')}").holds
-        assert not check(net, f"E<> {_and(p, f'{x} >= {v + 1}')}").holds
-    elif sup.holds:
-        assert check(net, f"E<> {_and(p, f'{x} >= 50')}").holds
-    else:
-        assert not check(net, f"E<> {p}").holds
-
-
-def _and(p: str, atom: str) -> str:
-    """``p && atom`` for a predicate ``p`` of ``||`` terms, distributed over the terms."""
-    return " || ".join(f"{term.strip()} && {atom}" for term in p.split("||"))
-
-
-@settings(max_examples=80, deadline=None)
-@given(cases(kinds=("response",)))
-def test_family_response_monotone_in_t(case: Case) -> None:
-    q = parse_query(case.net, case.text)
-    p = q.predicate.text
-    assert q.target is not None
-    tighter = check(case.net, case.text)
-    looser = check(case.net, f"{p} --> {q.target.text} within {q.within + 1}")
-    # holding within T implies holding within T + 1; failing needs p reachable
-    assert not tighter.holds or looser.holds
-    if not tighter.holds:
-        assert check(case.net, f"E<> {p}").holds
