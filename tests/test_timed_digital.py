@@ -287,3 +287,24 @@ def test_fischer_mutual_exclusion() -> None:
                     update=e.update, reset=e.reset) for e in a.edges])
         for a in net.declared], variables={"id": (0, 2, 0)})
     assert not answer(bad, "A[] !P1.cs || !P2.cs").holds
+
+
+def test_a_time_lock_at_fractional_times_only_is_missed() -> None:
+    # enter l at x = 0.75 (y reset), wait to y = 1 (x = 1.75): 'early' needs x <= 1, 'late'
+    # needs x >= 2 with y <= 1, and the invariant y <= 1 stops time: a dense-time time-lock
+    # in l. Integer runs enter l at x = 0 or 1, where 'early' or 'late' (at x = 2, y = 1)
+    # stays possible, so the digital checker cannot see it: the documented limit, noted
+    a = TimedAutomaton("A", initial="l0",
+                       locations=[Location("l0", invariant="x <= 1"),
+                                  Location("l", invariant="y <= 1"), Location("done")],
+                       edges=[Edge("l0", "l", reset=["y"]),
+                              Edge("l", "done", guard="x <= 1", label="early"),
+                              Edge("l", "done", guard="y <= 1 && x >= 2", label="late")])
+    net = Network([a], clocks=["x", "y"])
+    missed = answer(net, "E<> A.l && deadlock")
+    assert not missed.holds
+    assert "fractional times is missed" in missed.notes[0]
+    assert answer(net, "A.l --> A.done within 5").holds
+    # a deadlock the checker does find is real: done has no way out
+    assert answer(net, "E<> A.done && deadlock").holds
+    assert answer(net, "E<> A.l").notes == []

@@ -9,6 +9,14 @@ bounds, so each meets a closed predicate in an integer point and reaches its max
 one. The checker therefore refuses an open network (or query) rather than answer it
 inexactly; it is the independent second opinion on the zone checker, on small networks.
 
+One limit is not lifted by closedness: a *deadlock* or *time-lock* is a property of a state
+that is not closed (no step after any delay), and one reached only at fractional times is
+missed. Entering a location with ``y <= 1`` at ``x = 0.75`` (``y`` reset) and waiting to
+``y = 1`` strands a run whose ways out need ``x <= 1`` or ``x >= 2``; no integer run gets
+there. So ``deadlock`` atoms, and the time-lock half of a bounded response, are exact only
+at integer states: a ``deadlock`` found is real, one not found may exist in dense time
+(each such answer carries a note saying so).
+
 Examples
 --------
 >>> from des_robot.analysis.timed.model import Edge, Location, Network, TimedAutomaton
@@ -229,7 +237,8 @@ def check(net: Network, query: Query | str, *, max_states: int = 2_000_000,
     ``p`` holds and ``q`` does not, while nothing is pending, sets pending and ``z = 0``; a
     state where ``q`` holds clears it. The property fails iff a reachable pending state has
     ``z > T`` or has no successor at all (no action step and no tick: a deadlock with time
-    stopped, or a time-lock).
+    stopped, or a time-lock). The ``deadlock`` atom and the time-lock are exact at integer
+    states only (see the module docstring).
 
     Raises
     ------
@@ -239,6 +248,14 @@ def check(net: Network, query: Query | str, *, max_states: int = 2_000_000,
         edge), or more than ``max_states`` states.
     """
     q = parse_query(net, query) if isinstance(query, str) else query
+    ans = _check(net, q, max_states, sup_bound)
+    if q.kind == "response" or any(t.deadlock for t in q.predicate.terms):
+        ans.notes.append("deadlocks and time-locks are seen at integer times only: one that "
+                         "dense time reaches only at fractional times is missed")
+    return ans
+
+
+def _check(net: Network, q: Query, max_states: int, sup_bound: int) -> Answer:
     if max_states < 1:
         raise ValueError(f"max_states must be >= 1, got {max_states}")
     if sup_bound < 0:
