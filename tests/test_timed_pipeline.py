@@ -48,7 +48,13 @@ from des_robot.errors import DeclarationError
 from des_robot.runtime.params import Timing
 from des_robot.studies.timing.bound import reaction_bound
 from des_robot.studies.timing.sensing import SensorCosts
-from des_robot.studies.timing.timed import figures, reaction_network, span, witness_timing
+from des_robot.studies.timing.timed import (
+    figures,
+    reaction_network,
+    rounded_bound,
+    span,
+    witness_timing,
+)
 
 Y_MAX = 10.7  # the LABMATE's range: t_m = 62.39 ms
 
@@ -293,9 +299,15 @@ def test_decision_support_is_an_interval() -> None:
     net, q = reaction_network("distributed", 24, Timing(), SensorCosts(), y_max=Y_MAX,
                               decision=(0.03, 0.0705))
     assert (net.constants["TD_LO"], net.constants["TD_HI"]) == (30, 71)
-    worst = reaction_bound("distributed", 24, Timing(decision_time=0.0705), SensorCosts(),
-                           y_max=Y_MAX)
+    # the response's T is the bound of the network's figures: t_d at 71 ms, t_m at 63
+    y_up = 0.063 * Timing().v_s / 2
+    worst = reaction_bound("distributed", 24, Timing(decision_time=0.071), SensorCosts(),
+                           y_max=y_up)
     assert q["respond"].endswith(f"within {span(worst.total, worst.total, 1e-3).hi}")
+    exact = reaction_bound("distributed", 24, Timing(decision_time=0.0705), SensorCosts(),
+                           y_max=Y_MAX)
+    assert rounded_bound("distributed", 24, Timing(), SensorCosts(), y_max=Y_MAX,
+                         decision=(0.03, 0.0705)) > exact.total * 1000
 
 
 @given(st.floats(0, 2.0, allow_nan=False), st.sampled_from([1e-3, 1e-2, 2e-2, 0.1]))
@@ -390,3 +402,51 @@ def test_checkers_distributed_sup_within_the_bound_less_w_and_r(processors: int)
         slack = t.server_window + WHOLE_COSTS.read
         assert answer.value <= _units(bound.total - slack, CS)
         assert check(net, parse_query(net, q["respond"])).holds
+
+
+def test_checkers_labmate_centralized_in_milliseconds() -> None:
+    """The LABMATE's own figures: t_m = 62.39 ms is the span [62, 63], so the sup is the
+    bound with t_m = 63 ms, less one read."""
+    for check in _checkers():
+        for io in ("serial", "parallel"):
+            costs = SensorCosts(io=io)
+            net, q = reaction_network("centralized", 24, Timing(), costs, y_max=Y_MAX)
+            y_up = net.constants["TM_HI"] * 1e-3 * Timing().v_s / 2
+            bound = reaction_bound("centralized", 24, Timing(), costs, y_max=y_up)
+            answer = check(net, parse_query(net, q["worst"]))
+            assert answer.value == _units(bound.total - costs.read, 1e-3)
+            assert check(net, parse_query(net, q["respond"])).holds
+
+
+# whole units of 20 ms, two logical sensors of one transducer: small enough for the explorer
+U20 = 0.02
+SMALL = Timing(message_latency=0.02, server_window=0.02, server_latency=0.02,
+               decision_time=0.04, stop_time=0.1)
+SMALL_COSTS = SensorCosts(read=0.02, interpret=0.02, io="parallel")
+SMALL_Y = 0.04 * 343.0 / 2  # t_m = 40 ms
+
+
+@pytest.mark.slow
+def test_distributed_sup_is_the_bound_less_w_and_r_without_contention() -> None:
+    """No processor contention, parallel reads: every other term of L_d is reached at once
+    (about 1.6 million integer states, 90 s)."""
+    net, _ = reaction_network("distributed", 8, SMALL, SMALL_COSTS, y_max=SMALL_Y, unit=U20,
+                              logical=[1, 1])
+    worst, _, _ = explore(net, limit=3_000_000)
+    bound = reaction_bound("distributed", 8, SMALL, SMALL_COSTS, y_max=SMALL_Y,
+                           logical=[1, 1])
+    assert worst == _units(bound.total - SMALL.server_window - SMALL_COSTS.read, U20)
+
+
+@pytest.mark.slow
+def test_distributed_sup_within_the_bound_on_one_processor() -> None:
+    """One processor, the serial link: the bound is safe (and loose: 41 units of 20 ms were
+    measured against a bound of 59; the bound takes four processor waits at their longest)."""
+    t = SMALL.with_(processors=1)
+    costs = dataclasses.replace(SMALL_COSTS, io="serial")
+    net, _ = reaction_network("distributed", 8, t, costs, y_max=SMALL_Y, unit=U20,
+                              logical=[1, 1])
+    worst, _, _ = explore(net, limit=3_000_000)
+    bound = reaction_bound("distributed", 8, t, costs, y_max=SMALL_Y, logical=[1, 1])
+    assert worst is not None
+    assert worst <= _units(bound.total - t.server_window - costs.read, U20)

@@ -56,7 +56,7 @@ from des_robot.runtime.params import Timing
 from des_robot.studies.timing.bound import reaction_bound
 from des_robot.studies.timing.sensing import SensorCosts
 
-__all__ = ["figures", "reaction_network", "span", "witness_timing"]
+__all__ = ["figures", "reaction_network", "rounded_bound", "span", "witness_timing"]
 
 _TOL = 1e-9
 
@@ -152,23 +152,52 @@ def reaction_network(scheme: str, sensors: int, timing: Timing, costs: SensorCos
     (Network, dict)
         The network, and queries by name: ``"worst"``, the sup of the reaction latency
         (``r`` at the instant of the avoiding command's broadcast); ``"respond"``, that
-        every onset is answered within the analytic bound (rounded up to a unit);
+        every onset is answered within the analytic bound of the network's figures
+        (:func:`rounded_bound`);
         ``"reached"``, that a reaction happens at all.
 
     Examples
     --------
     >>> net, q = reaction_network("centralized", 24, Timing(), SensorCosts(), y_max=10.7)
     >>> [a.name for a in net.automata], q["worst"], q["respond"]
-    (['ring', 'obs', 'server', 'central'], 'sup{obs.done}: r', 'obs.seen --> obs.done within 1031')
+    (['ring', 'obs', 'server', 'central'], 'sup{obs.done}: r', 'obs.seen --> obs.done within 1034')
     """
     fig = figures(scheme, sensors, timing, costs, y_max=y_max, logical=logical, unit=unit,
                   decision=decision)
     net = pipeline_network(scheme, fig, group=group)
-    t = timing if decision is None else timing.with_(decision_time=decision[1])
-    bound = reaction_bound(scheme, sensors, t, costs, y_max=y_max, logical=logical)
-    within = span(bound.total, bound.total, unit).hi
+    within = rounded_bound(scheme, sensors, timing, costs, y_max=y_max, logical=logical,
+                           unit=unit, decision=decision)
     return net, {"worst": "sup{obs.done}: r", "respond": f"obs.seen --> obs.done within {within}",
                  "reached": "E<> obs.done"}
+
+
+def rounded_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts, *,
+                  y_max: float, logical: Sequence[int] | None = None, unit: float = 1e-3,
+                  decision: tuple[float, float] | None = None) -> int:
+    """``reaction_bound`` of the network's own figures, in whole units (rounded up).
+
+    Each figure is taken at the upper end of its span (t_m = 62.39 ms as 63), so that the
+    bound is comparable with the sup of :func:`reaction_network`'s network, whose
+    durations reach those ends: with the LABMATE's figures the network's worst case is up
+    to 5 x 0.61 ms above the bound of the exact figures, an artefact of the rounding.
+
+    Examples
+    --------
+    >>> rounded_bound("centralized", 24, Timing(), SensorCosts(), y_max=10.7)
+    1034
+    """
+    def up(seconds: float) -> float:
+        return span(seconds, seconds, unit).hi * unit
+
+    td = timing.decision_time if decision is None else decision[1]
+    t = timing.with_(message_latency=up(timing.message_latency),
+                     server_window=up(timing.server_window),
+                     server_latency=up(timing.server_latency), decision_time=up(td),
+                     stop_time=up(timing.stop_time), start_time=up(timing.start_time))
+    c = SensorCosts(read=up(costs.read), interpret=up(costs.interpret), io=costs.io)
+    y_up = up(timing.t_m(y_max)) * timing.v_s / 2
+    bound = reaction_bound(scheme, sensors, t, c, y_max=y_up, logical=logical)
+    return span(bound.total, bound.total, unit).hi
 
 
 def _names(width: int) -> list[str]:
