@@ -71,13 +71,14 @@ def _holds(constraints: Any, v: list[int]) -> bool:
 
 def explore(net: Network, *, track: str = "r", observer: str = "obs",
             live: tuple[str, ...] = ("seen", "done"), target: str = "done",
-            limit: int = 400_000) -> tuple[int | None, list[Step], int]:
+            limit: int = 400_000) -> tuple[int | None, list[Step], int, int]:
     """Max of clock ``track`` over reachable states with ``observer`` in ``target``.
 
     Integer time, one unit per delay step; every clock is capped one above the largest
     constant it meets, except ``track``, which counts exactly while the observer is in
     ``live`` and is 0 otherwise. Returns the max (``None``: not reached), a witness
-    schedule reaching it, and the number of states explored.
+    schedule reaching it, the number of states explored and the number of them with no
+    successor at all (time stopped and no step: a modelling error that would hide runs).
     """
     auts = net.automata
     names = net.var_names
@@ -167,18 +168,21 @@ def explore(net: Network, *, track: str = "r", observer: str = "obs",
     parent: dict[Any, Any] = {start: None}
     queue = deque([start])
     best: tuple[int, Any] | None = None
+    stuck = 0
     while queue:
         state = queue.popleft()
         if state[0][obs] == goal and (best is None or state[2][tr] > best[0]):
             best = (state[2][tr], state)
-        for nxt, labels in successors(state):
+        following = successors(state)
+        stuck += not following
+        for nxt, labels in following:
             if nxt not in parent:
                 parent[nxt] = (state, labels)
                 queue.append(nxt)
         if len(parent) > limit:
             raise RuntimeError(f"more than {limit} states")
     if best is None:
-        return None, [], len(parent)
+        return None, [], len(parent), stuck
     path = []
     node: Any = best[1]
     while parent[node] is not None:
@@ -192,7 +196,7 @@ def explore(net: Network, *, track: str = "r", observer: str = "obs",
             t += 1
         else:
             steps.append(_step(net, node, labels, t))
-    return best[0], steps, len(parent)
+    return best[0], steps, len(parent), stuck
 
 
 def _step(net: Network, state: Any, labels: tuple[str, ...], t: Fraction) -> Step:
@@ -266,11 +270,12 @@ def test_constants_are_the_timings_figures_in_units() -> None:
     assert (cc["I0_LO"], cc["I0_HI"]) == (48 * 3 + 50, 48 * 3 + 50)
 
 
-def test_logical_sensors_as_declared() -> None:
-    net, _ = reaction_network("distributed", 8, Timing(processors=1), SensorCosts(),
+@pytest.mark.parametrize("io", ["serial", "parallel"])
+def test_logical_sensors_as_declared(io: str) -> None:
+    net, _ = reaction_network("distributed", 8, Timing(processors=1), SensorCosts(io=io),
                               y_max=Y_MAX, logical=[2, 4, 2])
     assert [a.name for a in net.automata][3:6] == ["ls0", "ls1", "ls2"]
-    assert net.constants["R1_HI"] == 8
+    assert net.constants["R1_HI"] == (8 if io == "serial" else 2)
     assert net.constants["I2_HI"] == 6
     # the largest logical sensor is the one ahead: only it reads "close"
     readers = [a.name for a in net.automata
@@ -342,7 +347,8 @@ def test_bad_inputs_are_named() -> None:
 def test_centralized_sup_is_the_bound_less_one_read(io: str) -> None:
     costs = dataclasses.replace(WHOLE_COSTS, io=io)
     net, _ = reaction_network("centralized", 8, WHOLE, costs, y_max=WHOLE_Y, unit=CS)
-    worst, witness, _ = explore(net)
+    worst, witness, _, stuck = explore(net)
+    assert stuck == 0
     bound = reaction_bound("centralized", 8, WHOLE, costs, y_max=WHOLE_Y)
     assert worst == _units(bound.total - costs.read, CS)
     timing = witness_timing(Answer(parse_query(net, "sup{obs.done}: r"), True,
@@ -432,7 +438,8 @@ def test_distributed_sup_is_the_bound_less_w_and_r_without_contention() -> None:
     (about 1.6 million integer states, 90 s)."""
     net, _ = reaction_network("distributed", 8, SMALL, SMALL_COSTS, y_max=SMALL_Y, unit=U20,
                               logical=[1, 1])
-    worst, _, _ = explore(net, limit=3_000_000)
+    worst, _, _, stuck = explore(net, limit=3_000_000)
+    assert stuck == 0
     bound = reaction_bound("distributed", 8, SMALL, SMALL_COSTS, y_max=SMALL_Y,
                            logical=[1, 1])
     assert worst == _units(bound.total - SMALL.server_window - SMALL_COSTS.read, U20)
@@ -446,7 +453,8 @@ def test_distributed_sup_within_the_bound_on_one_processor() -> None:
     costs = dataclasses.replace(SMALL_COSTS, io="serial")
     net, _ = reaction_network("distributed", 8, t, costs, y_max=SMALL_Y, unit=U20,
                               logical=[1, 1])
-    worst, _, _ = explore(net, limit=3_000_000)
+    worst, _, _, stuck = explore(net, limit=3_000_000)
+    assert stuck == 0
     bound = reaction_bound("distributed", 8, t, costs, y_max=SMALL_Y, logical=[1, 1])
     assert worst is not None
     assert worst <= _units(bound.total - t.server_window - costs.read, U20)

@@ -85,7 +85,7 @@ class Figures:
     avoiding command's (stop, then start). ``serial``: one link for every reader, else
     each reads on its own. ``processors``: 0 for one each, else the shared pool's size.
     ``ahead``: the logical sensor whose transducer sees the onset (default: the one with
-    the longest read).
+    the longest read and interpretation, the first of those).
     """
 
     firing: Span
@@ -133,7 +133,8 @@ class Figures:
         """The reading process that sees the onset (see ``ahead``)."""
         if self.ahead is not None:
             return self.ahead
-        return max(range(len(self.reads)), key=lambda k: (self.reads[k].hi, -k))
+        return max(range(len(self.reads)),
+                   key=lambda k: (self.reads[k].hi + self.works[k].hi, -k))
 
 
 def _constants(f: Figures, scheme: str) -> dict[str, int]:

@@ -116,7 +116,8 @@ def figures(scheme: str, sensors: int, timing: Timing, costs: SensorCosts, *, y_
                                for n in sizes),
                    works=tuple(span(n * costs.interpret, n * costs.interpret, unit)
                                for n in sizes),
-                   decision=span(td[0], td[1], unit), **common)
+                   decision=span(td[0], td[1], unit),
+                   ahead=max(range(len(sizes)), key=lambda k: (sizes[k], -k)), **common)
 
 
 def reaction_network(scheme: str, sensors: int, timing: Timing, costs: SensorCosts, *,
