@@ -214,6 +214,11 @@ _TIMED = {"first": "read", "read": "read", "work": "interpret", "think_av": "dec
 """Locations whose stay is one of the figures a replay fixes, and which figure."""
 
 
+def _seconds(t: Fraction, unit: float) -> float:
+    # rounded so that 57 units of 10 ms read 0.57, not 0.5700000000000001
+    return round(float(t) * unit, 12)
+
+
 def witness_timing(answer: Answer, *, unit: float = 1e-3) -> dict[str, Any]:
     """The concrete figures of a checker's witness schedule, in seconds.
 
@@ -224,6 +229,14 @@ def witness_timing(answer: Answer, *, unit: float = 1e-3) -> dict[str, Any]:
     stays that are figures of a run (``"read"``, ``"interpret"``, ``"decide"``,
     ``"message"``) as ``(figure, start, length)`` in order; and ``window``, when each of
     the server's windows opened.
+
+    A replay in the simulator would fix the latencies and the window through the
+    ``Timing`` fields (``message_latency``, ``server_window``, ``server_latency``,
+    ``stop_time``, ``start_time``), the decision times through ``Timing.decision_time`` or a
+    client recipe's own ``decision_time``, the costs through ``SensorCosts``, and the onset
+    by placing an obstacle (a mover's script) so that it enters the close band ahead at
+    ``onset``; the runtime has no public hook yet for ``begins`` (a client starting its
+    loop late), nor for a firing time that varies between the ends of its span.
 
     Raises
     ------
@@ -240,7 +253,7 @@ def witness_timing(answer: Answer, *, unit: float = 1e-3) -> dict[str, Any]:
     before = steps[0].locations
     for step in steps[1:]:
         t = Fraction(step.time)
-        sec = float(t) * unit
+        sec = _seconds(t, unit)
         for e in step.edges:
             who, _, label = e.partition(": ")
             if who == "obs" and label == "onset":
@@ -256,15 +269,16 @@ def witness_timing(answer: Answer, *, unit: float = 1e-3) -> dict[str, Any]:
             if old != new or any(e.startswith(f"{who}: ") for e in step.edges):
                 if old in _TIMED and who not in ("ring", "obs", "server"):
                     stays = out["stays"][who]
-                    begin, length = float(since[who]) * unit, float(t - since[who]) * unit
+                    begin, length = _seconds(since[who], unit), _seconds(t - since[who], unit)
                     if old == "read" and stays and stays[-1][0] == "read":
                         # the serial read's first transducer and the rest: one read
-                        begin, length = stays[-1][1], stays.pop()[2] + length
+                        begin, length = stays[-1][1], round(stays.pop()[2] + length, 12)
                     stays.append((_TIMED[old], begin, length))
                 since[who] = t
         before = step.locations
     if out["onset"] is None:
         raise ValueError(f"{answer.query.text!r}: the witness has no onset (obs: onset)")
-    out["latency"] = None if out["reaction"] is None else out["reaction"] - out["onset"]
+    out["latency"] = None if out["reaction"] is None else \
+        round(out["reaction"] - out["onset"], 12)
     out["stays"] = {k: v for k, v in out["stays"].items() if v}
     return out
