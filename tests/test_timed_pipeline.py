@@ -397,16 +397,22 @@ def test_checkers_centralized_sup_is_the_bound_less_one_read() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("processors", [0, 1, 4])
-def test_checkers_distributed_sup_within_the_bound_less_w_and_r(processors: int) -> None:
-    t = WHOLE.with_(processors=processors)
+@pytest.mark.parametrize(("processors", "io"), [(0, "parallel"), (1, "serial"), (2, "serial")])
+def test_checkers_distributed_sup_within_the_bound_less_w_and_r(processors: int,
+                                                                io: str) -> None:
+    t = SMALL.with_(processors=processors)
+    costs = dataclasses.replace(SMALL_COSTS, io=io)
     for check in _checkers():
-        net, q = reaction_network("distributed", 8, t, WHOLE_COSTS, y_max=WHOLE_Y, unit=CS)
+        net, q = reaction_network("distributed", 8, t, costs, y_max=SMALL_Y, unit=U20,
+                                  logical=[1, 1])
         answer = check(net, parse_query(net, q["worst"]))
-        bound = reaction_bound("distributed", 8, t, WHOLE_COSTS, y_max=WHOLE_Y)
+        bound = reaction_bound("distributed", 8, t, costs, y_max=SMALL_Y, logical=[1, 1])
+        slack = _units(bound.total - t.server_window - costs.read, U20)
         assert answer.value is not None
-        slack = t.server_window + WHOLE_COSTS.read
-        assert answer.value <= _units(bound.total - slack, CS)
+        if processors == 0 and io == "parallel":  # every other term is reached at once
+            assert answer.value == slack
+        else:
+            assert answer.value <= slack
         assert check(net, parse_query(net, q["respond"])).holds
 
 
