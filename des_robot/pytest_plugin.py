@@ -2,7 +2,9 @@
 
 Registered through the ``pytest11`` entry point. ``pytest models/`` turns each check a model
 file declares (its objects' validation and its ``checks=[...]``) into one test item, which
-fails with the witness path in its message. Which files count as model files: ``*.py`` files
+fails with the witness path in its message; each query of a timed spec
+(:class:`~des_robot.analysis.timed.spec.TimedSpec`) is one more, skipped when the timed
+checker is not installed. Which files count as model files: ``*.py`` files
 that mention ``des_robot`` and sit in a folder named ``models``, or match one of the globs of
 the ini option ``des_robot_models``.
 """
@@ -55,10 +57,13 @@ class ModelFile(pytest.File):
 
     def collect(self) -> Iterator[ModelCheckItem]:
         """Load the file and yield its checks."""
-        from des_robot.core.loader import load_checks
+        from des_robot.analysis.timed.spec import timed_specs
+        from des_robot.core.loader import checks_in, load_file
 
         try:
-            found = load_checks(self.path)
+            module = load_file(self.path)
+            timed = [c for spec in timed_specs(vars(module)) for c in spec.checks()]
+            found = checks_in(module, self.path, timed)
         except ModelLoadError as exc:
             raise self.CollectError(str(exc)) from None
         seen: dict[str, int] = {}
@@ -78,8 +83,16 @@ class ModelCheckItem(pytest.Item):
         self.check = check
 
     def runtest(self) -> None:
-        """Run the check; a failing property raises :class:`CheckFailed` with its witness."""
-        assert_check(self.check)
+        """Run the check; a failing property raises :class:`CheckFailed` with its witness.
+
+        A timed spec's query is skipped, not passed, when the timed checker is not installed.
+        """
+        from des_robot.analysis.timed.spec import CheckerUnavailable
+
+        try:
+            assert_check(self.check)
+        except CheckerUnavailable as exc:
+            pytest.skip(str(exc))
 
     def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException],
                      style: Any = None) -> str:
@@ -87,6 +100,9 @@ class ModelCheckItem(pytest.Item):
         if isinstance(excinfo.value, CheckFailed):
             witness = excinfo.value.witness
             text = str(excinfo.value)
+            schedule = _schedule(self.check.subject, witness)
+            if schedule:
+                return f"{text}\nwitness schedule:\n{schedule}"
             if witness is not None and str(witness) not in text:
                 text += f"\nwitness: {witness}"
             return text
@@ -95,3 +111,17 @@ class ModelCheckItem(pytest.Item):
     def reportinfo(self) -> tuple[Path, int, str]:
         """Where the item comes from."""
         return self.path, 0, f"model check: {self.name}"
+
+
+def _schedule(subject: Any, witness: Any) -> str:
+    """A timed spec's witness schedule as aligned text, or ``""`` for other checks."""
+    from des_robot.analysis.timed.query import Answer
+    from des_robot.analysis.timed.spec import TimedSpec, schedule_rows
+
+    if not (isinstance(subject, TimedSpec) and isinstance(witness, Answer) and witness.witness):
+        return ""
+    rows = [("time", "edges", "locations", "variables", "clocks"),
+            *schedule_rows(subject.network, witness.witness)]
+    widths = [max(len(r[k]) for r in rows) for k in range(5)]
+    return "\n".join("  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip()
+                     for r in rows)

@@ -6,7 +6,10 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from des_robot.analysis.timed.spec import CheckerUnavailable, TimedSpec, timed_specs
 from des_robot.cli.common import EXIT_FAILED, EXIT_OK, error, format_table
+from des_robot.cli.verify import schedule_table
+from des_robot.core.check import CheckResult
 from des_robot.core.loader import checks_in, load_file
 from des_robot.core.model import Model, collect
 from des_robot.errors import ModelLoadError
@@ -46,7 +49,8 @@ def _cmd_check(args: argparse.Namespace) -> int:
         for path in paths:
             try:
                 module = load_file(path)
-                found += checks_in(module, path)
+                timed = [c for spec in timed_specs(vars(module)) for c in spec.checks()]
+                found += checks_in(module, path, timed)
                 models += collect(vars(module))[0]
             except ModelLoadError as exc:
                 # a folder may hold helpers that declare nothing; a broken file is an error
@@ -56,23 +60,41 @@ def _cmd_check(args: argparse.Namespace) -> int:
         return error(str(exc))
     if not found:
         return error(f"{args.model}: nothing to check in any of its {len(paths)} files")
-    results = []
+    results: list[CheckResult | None] = []
+    rows = []
+    schedules = []
+    not_run = ""
     for check in found:
         try:
-            results.append(check.run())
+            r = check.run()
+        except CheckerUnavailable as exc:  # not a pass: say it could not be run
+            results.append(None)
+            rows.append((check.subject_name, check.name, "n/a", str(exc)))
+            not_run = str(exc)
+            continue
         except (ValueError, TypeError) as exc:  # a check naming unknown states, say
             return error(f"{args.model}: check {check.name!r} could not run: {exc}")
-    rows = [(r.subject, r.check, "pass" if r.passed else "FAIL",
-             "" if r.passed else r.detail) for r in results]
+        results.append(r)
+        rows.append((r.subject, r.check, "pass" if r.passed else "FAIL",
+                     "" if r.passed else r.detail))
+        if not r.passed and isinstance(check.subject, TimedSpec):
+            table = schedule_table(check.subject.network, r.witness)
+            if table:
+                schedules.append(f"\nwitness of {r.subject}: {r.check}:\n{table}")
     print(format_table(("object", "check", "result", "witness / reason"), rows))
-    failed = sum(not r.passed for r in results)
+    for text in schedules:
+        print(text)
+    ran = [r for r in results if r is not None]
+    failed = sum(not r.passed for r in ran)
     for m in models:
         if m.robot is not None:
             print(f"\nrobot {m.robot.name} (model {m.name}):")
             for part, text in m.robot.describe():
                 print(f"  {part:8} {text}")
-    print(f"\n{len(results) - failed} of {len(results)} checks passed")
-    return EXIT_FAILED if failed else EXIT_OK
+    skipped = len(results) - len(ran)
+    print(f"\n{len(ran) - failed} of {len(results)} checks passed"
+          + (f"; {skipped} not run: {not_run}" if skipped else ""))
+    return EXIT_FAILED if failed or skipped else EXIT_OK
 
 
 def register(sub: Any) -> None:
@@ -80,8 +102,9 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "check", help="validate a model file and run the checks it declares",
         description="Load MODEL.py by path (or every model file of a folder), run every "
-                    "validation rule and declared check, and print one line per check. Exit "
-                    "0: all pass; 1: a check failed; 2: the input could not be used.",
+                    "validation rule, declared check and timed spec query, and print one line "
+                    "per check. Exit 0: all pass; 1: a check failed (or a timed query could "
+                    "not run: no timed checker); 2: the input could not be used.",
         epilog="examples:\n  des-robot check models/labmate.py\n  des-robot check models/",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("model", help="path of a Python model file, or a folder of them")

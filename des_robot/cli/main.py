@@ -16,6 +16,7 @@ from des_robot.cli import (
     run,
     timing,
     tolerance,
+    verify,
     view,
     worlds,
 )
@@ -31,7 +32,8 @@ from des_robot.cli.common import (
 
 __all__ = ["build_parser", "main"]
 
-SUBCOMMANDS = (check, render, run, view, live, paper, timing, tolerance, worlds, monitor)
+SUBCOMMANDS = (check, verify, render, run, view, live, paper, timing, tolerance, worlds,
+               monitor)
 """The subcommand modules, in the order ``--help`` lists them; each has ``register(sub)``."""
 
 
@@ -55,6 +57,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _intermix(parser: argparse.ArgumentParser, args: argparse.Namespace,
+              extras: list[str]) -> None:
+    """Give a subcommand's list positional the words argparse left after an option.
+
+    argparse takes a subcommand's positionals in one run (``verify MODEL Q1 --network N Q2``
+    would leave ``Q2``); a subcommand that sets ``intermixed=DEST`` gets them appended to
+    ``args.DEST``. Anything else left over is refused as argparse would.
+    """
+    dest = getattr(args, "intermixed", None)
+    if dest is not None:
+        words = [w for w in extras if not w.startswith("-")]
+        getattr(args, dest).extend(words)
+        extras = [w for w in extras if w.startswith("-")]
+    if extras:
+        parser.error(f"unrecognized arguments: {' '.join(extras)}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; return the exit code.
 
@@ -66,7 +85,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     debug = debug_wanted(words)
     try:
         parser = build_parser()
-        args = parser.parse_args(words)
+        args, extras = parser.parse_known_args(words)
+        _intermix(parser, args, extras)
         check_common_options(args)
     except UsageError as exc:
         return error(exc)

@@ -18,7 +18,7 @@ import stat
 import sys
 import threading
 import traceback
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from types import FrameType, ModuleType
@@ -340,15 +340,20 @@ def load_checks(path: str | Path) -> list[Check]:
     return checks_in(load_file(path), path)
 
 
-def checks_in(module: ModuleType, path: str | Path) -> list[Check]:
-    """Every check a loaded file (``module``, from ``path``) declares: see :func:`load_checks`."""
+def checks_in(module: ModuleType, path: str | Path, more: Sequence[Check] = ()) -> list[Check]:
+    """Every check a loaded file (``module``, from ``path``) declares: see :func:`load_checks`.
+
+    ``more`` are checks the caller found in the file by itself (the checks of its timed
+    specs, which this layer does not know); they count against "nothing to check".
+    """
     models, loose, checks = collect(vars(module))
     out: list[Check] = []
     for m in models:
         out += m.all_checks()
     out += [valid(x) for x in loose]
     out += checks
+    out += more
     if not out:
-        raise ModelLoadError(f"{path}: nothing to check (no Model, Automaton, DecisionTable "
-                             f"or Check at module level)")
+        raise ModelLoadError(f"{path}: nothing to check (no Model, Automaton, DecisionTable, "
+                             f"Check or TimedSpec at module level)")
     return out

@@ -1,0 +1,131 @@
+"""``des-robot verify``: answer timed queries about a network a model file declares."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from des_robot.analysis.timed.model import Network
+from des_robot.analysis.timed.query import Answer
+from des_robot.analysis.timed.spec import (
+    Expectation,
+    TimedSpec,
+    checker,
+    declared_networks,
+    expectation,
+    judge,
+    schedule_rows,
+)
+from des_robot.cli.common import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_OK, error, format_table
+from des_robot.core.loader import load_file
+from des_robot.errors import writing
+
+__all__ = ["register", "schedule_table"]
+
+_SCHEDULE = ("time", "edges", "locations", "variables", "clocks")
+
+
+def schedule_table(net: Network, answer: Any) -> str:
+    """An answer's witness schedule as a plain table (``""`` when it has none)."""
+    if not isinstance(answer, Answer) or not answer.witness:
+        return ""
+    return format_table(_SCHEDULE, schedule_rows(net, answer.witness))
+
+
+def _pick(path: str, found: dict[str, tuple[Network, TimedSpec | None]], name: str | None,
+          scenario: str | None) -> tuple[str, Network, TimedSpec | None] | str:
+    """The network to check, or the one-line reason there is none."""
+    if not found:
+        return (f"{path}: declares no timed network (a TimedSpec or a Network at module "
+                f"level); building the reaction pipeline from the model"
+                f"{' and scenario ' + repr(scenario) if scenario else ''} is not available "
+                f"yet")
+    if scenario is not None:
+        return (f"{path}: --scenario builds a network from a model that declares none; this "
+                f"one declares {sorted(found)} (choose with --network)")
+    if name is None:
+        if len(found) > 1:
+            return (f"{path}: declares {len(found)} timed networks {sorted(found)}; choose one "
+                    f"with --network")
+        name = next(iter(found))
+    if name not in found:
+        return f"{path}: no timed network {name!r} (declared: {sorted(found)})"
+    return (name, *found[name])
+
+
+def _cmd_verify(args: argparse.Namespace) -> int:
+    path = args.model
+    module = load_file(path)
+    picked = _pick(path, declared_networks(vars(module)), args.network, args.scenario)
+    if isinstance(picked, str):
+        return error(picked)
+    name, net, spec = picked
+    items: list[Expectation]
+    if args.queries:
+        problems: list[str] = []
+        read = [expectation(net, q, problems) for q in args.queries]
+        if problems:
+            return error(f"{path}: network {name!r}: " + "; ".join(problems))
+        items = [e for e in read if e is not None]
+    elif spec is not None and spec.expectations:
+        items = list(spec.expectations)
+    else:
+        return error(f"{path}: network {name!r} declares no queries; give QUERY arguments")
+    if args.uppaal is not None:
+        from des_robot.analysis.timed.uppaal import to_uppaal_xml
+
+        text = to_uppaal_xml(net, [e.query for e in items])
+        out = Path(args.uppaal)
+        with writing(out):
+            out.write_text(text, encoding="utf-8")
+        print(f"wrote {out} (UPPAAL 4.x XML, {len(items)} queries)")
+    check = checker()
+    rows = []
+    witnesses = []
+    failed = 0
+    for e in items:
+        answer = check(net, e.query)
+        ok, said = judge(e, answer)
+        failed += not ok
+        rows.append((e.text, e.expected, said, "pass" if ok else "FAIL", answer.states))
+        table = schedule_table(net, answer)
+        if table and (not ok or e.query.kind == "sup"):
+            witnesses.append(f"\n{'witness' if not ok else 'schedule'} of {e.text}:\n{table}")
+    print(f"network {name} ({len(net.automata)} automata, {net.n_clocks} clocks)")
+    print(format_table(("query", "expected", "answer", "result", "states"), rows))
+    for text in witnesses:
+        print(text)
+    print(f"\n{len(items) - failed} of {len(items)} queries as expected")
+    return EXIT_FAILED if failed else EXIT_OK
+
+
+def register(sub: Any) -> None:
+    """Add ``verify`` to the top-level parser."""
+    p = sub.add_parser(
+        "verify", help="answer timed queries (E<>, A[], sup, -->) about a declared network",
+        description="Load MODEL.py, take the timed network it declares (a TimedSpec or a "
+                    "Network at module level; --network names one) and answer each QUERY, "
+                    "or the spec's own queries when none is given, with the zone checker. A "
+                    "failing query, and every sup, is followed by its witness schedule. "
+                    f"Exit 0: every query as expected; 1: one is not; {EXIT_BAD_INPUT}: the "
+                    "input could not be used (no network, an unknown name, a query that "
+                    "does not parse).",
+        epilog="query forms:\n  'E<> p'  'A[] p'  'sup{p}: x'  'sup{p}: x <= 40'  "
+               "'p --> q within T'\n"
+               "examples:\n  des-robot verify examples/timed_lamp.py\n"
+               "  des-robot verify examples/timed_lamp.py 'A[] !lamp.on || x <= 10'\n"
+               "  des-robot verify examples/timed_lamp.py --uppaal lamp.xml",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("model", help="path of a Python model file")
+    p.add_argument("queries", nargs="*", metavar="QUERY",
+                   help="a query; a plain one is expected to hold (sup: to be finite), "
+                        "'sup{p}: x <= N' to be at most N")
+    p.add_argument("--network", metavar="NAME",
+                   help="the declared network (a TimedSpec's name or a Network's variable)")
+    p.add_argument("--scenario", metavar="S",
+                   help="for a model with no declared network: build the reaction pipeline "
+                        "of this scenario (not available yet)")
+    p.add_argument("--uppaal", metavar="OUT.xml",
+                   help="also write the network and the queries as UPPAAL 4.x XML")
+    p.set_defaults(func=_cmd_verify, intermixed="queries")
