@@ -172,3 +172,11 @@ def test_the_example_with_the_zone_checker(pytester):
     (models / "lamp.py").write_text(LAMP.read_text())
     result = pytester.runpytest("models")
     result.assert_outcomes(passed=4, failed=1)
+
+
+def test_the_examples_of_docs_verify_run():
+    import doctest
+
+    result = doctest.testfile(str(ROOT / "docs" / "verify.md"), module_relative=False)
+    assert result.attempted >= 7
+    assert result.failed == 0
