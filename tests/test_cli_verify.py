@@ -63,6 +63,36 @@ def test_a_model_with_no_timed_network_exits_2_saying_the_pipeline_is_not_there_
     assert "Traceback" not in err
 
 
+def test_a_missing_model_file_exits_2_naming_it(tmp_path, capsys):
+    assert main(["verify", str(tmp_path / "none.py")]) == 2
+    assert "none.py: no such file" in capsys.readouterr().err
+
+
+def test_a_network_uppaal_cannot_read_exits_2_naming_the_names(tmp_path, capsys):
+    path = model(tmp_path, """
+        from des_robot.analysis.timed import Location, Network, TimedAutomaton
+        from des_robot.analysis.timed.spec import TimedSpec
+        SPEC = TimedSpec("s", Network([TimedAutomaton("A", [Location("int")], "int")]),
+                         ["E<> A.int"])
+        """)
+    assert main(["verify", path, "--uppaal", str(tmp_path / "out.xml")]) == 2
+    assert "network 's': cannot export to UPPAAL: ['int'] are not UPPAAL identifiers" in \
+        capsys.readouterr().err
+    assert not (tmp_path / "out.xml").exists()
+
+
+def test_a_checker_error_on_the_model_exits_2_naming_the_query(monkeypatch, capsys):
+    def check(net, query):
+        raise ValueError("variable 'n' = 4 leaves [0, 3] on edge A: l0->l1")
+
+    module = types.ModuleType(CHECKER_MODULE)
+    module.check = check
+    monkeypatch.setitem(sys.modules, CHECKER_MODULE, module)
+    assert main(["verify", LAMP, "--network", "lamp"]) == 2
+    assert ("query 'E<> lamp.bright': variable 'n' = 4 leaves [0, 3]"
+            in capsys.readouterr().err)
+
+
 def test_an_unknown_network_name_exits_2_naming_the_declared_ones(capsys):
     assert main(["verify", LAMP, "--network", "nope"]) == 2
     assert ("no timed network 'nope' (declared: ['lamp', 'lamp-double-press'])"

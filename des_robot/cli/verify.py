@@ -75,7 +75,10 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     if args.uppaal is not None:
         from des_robot.analysis.timed.uppaal import to_uppaal_xml
 
-        text = to_uppaal_xml(net, [e.query for e in items])
+        try:
+            text = to_uppaal_xml(net, [e.query for e in items])
+        except ValueError as exc:  # a name UPPAAL would not read
+            return error(f"{path}: network {name!r}: {exc}")
         out = Path(args.uppaal)
         with writing(out):
             out.write_text(text, encoding="utf-8")
@@ -85,7 +88,10 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     witnesses = []
     failed = 0
     for e in items:
-        answer = check(net, e.query)
+        try:
+            answer = check(net, e.query)
+        except ValueError as exc:  # the model misbehaves: a variable leaves its range, say
+            return error(f"{path}: network {name!r}: query {e.text!r}: {exc}")
         ok, said = judge(e, answer)
         failed += not ok
         rows.append((e.text, e.expected, said, "pass" if ok else "FAIL", answer.states))
