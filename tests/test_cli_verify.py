@@ -1,3 +1,4 @@
+import re
 import sys
 import textwrap
 import types
@@ -203,3 +204,28 @@ def test_the_double_press_spec_fails_with_two_presses_one_apart(capsys):
     assert "witness of A[] !lamp.bright || y >= 2:" in out
     assert "lamp: press quickly" in out
     assert "0 of 1 queries as expected" in out
+
+
+
+def test_the_help_examples_read_over_the_example_model(monkeypatch, tmp_path, capsys):
+    from des_robot.cli.main import build_parser
+
+    sub = build_parser()._subparsers._group_actions[0].choices["verify"]
+    lines = [ln.split("des-robot verify ", 1)[1] for ln in sub.epilog.splitlines()
+             if "des-robot verify " in ln]
+    assert len(lines) == 3
+    no_checker(monkeypatch)
+    for line in lines:
+        words = [w.strip("'") for w in re.findall(r"'[^']*'|\S+", line)]
+        words = [str(ROOT / w) if w.endswith(".py") else
+                 str(tmp_path / w) if w.endswith(".xml") else w for w in words]
+        assert main(["verify", *words]) == 2  # read, then stopped for want of the checker
+        assert capsys.readouterr().err.startswith("error: timed checker not available")
+    assert ET.parse(tmp_path / "lamp.xml").getroot().tag == "nta"
+
+
+def test_words_left_after_the_options_go_to_verify_only(capsys):
+    assert main(["verify", LAMP, "--network", "lamp", "--bogus"]) == 2
+    assert "des-robot: unrecognized arguments: --bogus" in capsys.readouterr().err
+    assert main(["check", LAMP, "extra"]) == 2
+    assert "des-robot: unrecognized arguments: extra" in capsys.readouterr().err

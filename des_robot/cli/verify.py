@@ -119,9 +119,10 @@ def register(sub: Any) -> None:
                     "does not parse).",
         epilog="query forms:\n  'E<> p'  'A[] p'  'sup{p}: x'  'sup{p}: x <= 40'  "
                "'p --> q within T'\n"
-               "examples:\n  des-robot verify examples/timed_lamp.py\n"
-               "  des-robot verify examples/timed_lamp.py 'A[] !lamp.on || x <= 10'\n"
-               "  des-robot verify examples/timed_lamp.py --uppaal lamp.xml",
+               "examples:\n  des-robot verify examples/timed_lamp.py --network lamp\n"
+               "  des-robot verify examples/timed_lamp.py --network lamp "
+               "'A[] !lamp.low || y <= 10'\n"
+               "  des-robot verify examples/timed_lamp.py --network lamp --uppaal lamp.xml",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("model", help="path of a Python model file")
     p.add_argument("queries", nargs="*", metavar="QUERY",
