@@ -418,16 +418,17 @@ def test_checkers_distributed_sup_within_the_bound_less_w_and_r(processors: int,
 
 def test_checkers_labmate_centralized_in_milliseconds() -> None:
     """The LABMATE's own figures: t_m = 62.39 ms is the span [62, 63], so the sup is the
-    bound with t_m = 63 ms, less one read."""
-    for check in _checkers():
-        for io in ("serial", "parallel"):
-            costs = SensorCosts(io=io)
-            net, q = reaction_network("centralized", 24, Timing(), costs, y_max=Y_MAX)
-            y_up = net.constants["TM_HI"] * 1e-3 * Timing().v_s / 2
-            bound = reaction_bound("centralized", 24, Timing(), costs, y_max=y_up)
-            answer = check(net, parse_query(net, q["worst"]))
-            assert answer.value == _units(bound.total - costs.read, 1e-3)
-            assert check(net, parse_query(net, q["respond"])).holds
+    bound with t_m = 63 ms, less one read. In milliseconds the integer-time state space is
+    past millions of states: the zone checker alone."""
+    check = pytest.importorskip("des_robot.analysis.timed.zones").check
+    for io in ("serial", "parallel"):
+        costs = SensorCosts(io=io)
+        net, q = reaction_network("centralized", 24, Timing(), costs, y_max=Y_MAX)
+        y_up = net.constants["TM_HI"] * 1e-3 * Timing().v_s / 2
+        bound = reaction_bound("centralized", 24, Timing(), costs, y_max=y_up)
+        answer = check(net, parse_query(net, q["worst"]))
+        assert answer.value == _units(bound.total - costs.read, 1e-3)
+        assert check(net, parse_query(net, q["respond"])).holds
 
 
 # whole units of 20 ms, two logical sensors of one transducer: small enough for the explorer
