@@ -79,6 +79,16 @@ def test_judging_answers_against_expectations():
     assert judge(sup, answer(spec, 2, False, None)) == (True, "no state satisfies it")
 
 
+def test_a_sup_expected_finite_fails_when_unbounded():
+    spec = TimedSpec("s", net(), ["sup{A.l0}: x", ("sup{A.l1}: x", False)])
+    finite, unbounded = spec.expectations
+    assert judge(finite, answer(spec, 0, True, Fraction(4)))[0]
+    assert judge(finite, answer(spec, 0, False, None))[0]  # nothing satisfies p
+    assert judge(finite, answer(spec, 0, True, None)) == (False, "unbounded")
+    assert judge(unbounded, answer(spec, 1, True, None))[0]
+    assert not judge(unbounded, answer(spec, 1, True, Fraction(3)))[0]
+
+
 def test_specs_and_networks_are_found_among_a_modules_globals():
     n, m = net(), net()
     a, b = TimedSpec("a", n, []), TimedSpec("b", n, [])

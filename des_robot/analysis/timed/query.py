@@ -112,8 +112,9 @@ class Answer:
     """A checker's answer to one query.
 
     ``holds``: for reach, whether the state is reachable; for invariant and response,
-    whether the property holds; for sup, whether the supremum is finite. ``value``: the
-    supremum for sup (``None`` if unbounded or nothing satisfies ``p``), with ``attained``
+    whether the property holds; for sup, whether some reachable state satisfies ``p``.
+    ``value``: the supremum for sup (``None`` when ``holds`` and it is unbounded, or when
+    nothing satisfies ``p``: ``holds`` false), with ``attained``
     saying whether it is a maximum (a closed bound) or only approached. ``witness``: a
     concrete schedule reaching what the answer rests on (the reached state, the violating
     state, the state of the supremum), ``symbolic`` the same path as location vectors with

@@ -151,6 +151,11 @@ def judge(e: Expectation, answer: Answer) -> tuple[bool, str]:
         # no state satisfying p (value None, not holds): a supremum below any limit
         ok = not answer.holds if answer.value is None else answer.value <= e.limit
         return ok, said
+    if answer.query.kind == "sup":
+        # expected to hold: finite (a value, or no state satisfying p); holds with no value
+        # is unbounded
+        finite = answer.value is not None or not answer.holds
+        return finite == e.holds, said
     return answer.holds == e.holds, said
 
 
