@@ -1,0 +1,219 @@
+"""Difference-bound matrices: zones of clock valuations as free functions on numpy arrays.
+
+A zone over clocks ``x_1..x_n`` (``x_0`` the constant zero) is an ``(n+1) x (n+1)`` matrix
+``Z`` whose entry ``Z[i, j]`` bounds ``x_i - x_j`` (Bengtsson and Yi, "Timed Automata:
+Semantics, Algorithms and Tools", 2004, section 4). A bound ``(c, <)`` or ``(c, <=)`` is one
+int64, ``2*c`` if strict and ``2*c + 1`` if not, so that the order of the integers is the
+order of the bounds and ``(c, <) < (c, <=)``; :data:`INF` stands for no bound. Every function
+takes and returns *canonical* (closed) matrices and never changes its argument; an empty zone
+is ``None``.
+
+Examples
+--------
+>>> z = up(zero(2))                         # x == y, both free to grow
+>>> z = constrain(z, 1, 0, bound(5, False))  # x <= 5
+>>> z = reset(z, [2])                        # y := 0
+>>> z = constrain(up(z), 0, 2, bound(-1, True))  # y > 1
+>>> to_string(z, ["x", "y"])
+'x>1 && y>1 && x-y<=5 && x-y>=0'
+>>> constrain(z, 2, 0, bound(1, False)) is None   # y <= 1 too: empty
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from fractions import Fraction
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "INF",
+    "LE_ZERO",
+    "add",
+    "bound",
+    "close",
+    "constrain",
+    "contains",
+    "decode",
+    "extrapolate",
+    "includes",
+    "intersect",
+    "reset",
+    "to_string",
+    "up",
+    "zero",
+]
+
+DBM = NDArray[np.int64]
+INF = 1 << 60
+"""No bound (``x_i - x_j < infinity``)."""
+LE_ZERO = 1
+"""The bound ``(0, <=)``."""
+
+
+def bound(c: int, strict: bool) -> int:
+    """The encoding of ``(c, <)`` (``strict``) or ``(c, <=)``."""
+    return 2 * c + (0 if strict else 1)
+
+
+def decode(b: int) -> tuple[int, bool] | None:
+    """``(c, strict)`` of an encoded bound, ``None`` for :data:`INF`."""
+    if b >= INF:
+        return None
+    return b >> 1, not b & 1
+
+
+def _add(a: DBM, b: DBM) -> DBM:
+    """Bound sums, elementwise with broadcasting: values add, strict if either is."""
+    s = ((a >> 1) + (b >> 1)) * 2 + (a & b & 1)
+    return np.where((a >= INF) | (b >= INF), INF, s)
+
+
+def add(a: int, b: int) -> int:
+    """The sum of two encoded bounds (strict if either is)."""
+    if a >= INF or b >= INF:
+        return INF
+    return ((a >> 1) + (b >> 1)) * 2 + (a & b & 1)
+
+
+def zero(n: int) -> DBM:
+    """The zone where all ``n`` clocks are 0."""
+    return np.full((n + 1, n + 1), LE_ZERO, dtype=np.int64)
+
+
+def close(z: DBM) -> DBM | None:
+    """The canonical form by Floyd-Warshall shortest paths; ``None`` if the zone is empty."""
+    z = z.copy()
+    for k in range(z.shape[0]):
+        np.minimum(z, _add(z[:, k:k + 1], z[k:k + 1, :]), out=z)
+        if z[k, k] < LE_ZERO:
+            return None
+    if (np.diagonal(z) < LE_ZERO).any():
+        return None
+    return z
+
+
+def constrain(z: DBM, i: int, j: int, b: int) -> DBM | None:
+    """``z`` and ``x_i - x_j`` bounded by ``b``, closed incrementally; ``None`` if empty.
+
+    Only the paths through the tightened entry can get shorter, so two pivot rounds (on
+    ``i`` and ``j``) restore canonical form (Bengtsson and Yi 2004, section 4.2, ``and``).
+    """
+    if b >= z[i, j]:
+        return z
+    if add(int(z[j, i]), b) < LE_ZERO:
+        return None
+    z = z.copy()
+    z[i, j] = b
+    for k in (i, j):
+        np.minimum(z, _add(z[:, k:k + 1], z[k:k + 1, :]), out=z)
+    return z
+
+
+def up(z: DBM) -> DBM:
+    """The delay successors: every clock's upper bound removed (differences kept)."""
+    z = z.copy()
+    z[1:, 0] = INF
+    return z
+
+
+def reset(z: DBM, clocks: Iterable[int]) -> DBM:
+    """``z`` with each clock of ``clocks`` set to 0 (stays canonical)."""
+    z = z.copy()
+    for x in clocks:
+        z[x, :] = z[0, :]
+        z[:, x] = z[:, 0]
+        z[x, x] = LE_ZERO
+    return z
+
+
+def includes(big: DBM, small: DBM) -> bool:
+    """Whether ``small`` is a subset of ``big`` (both canonical and non-empty)."""
+    return bool((small <= big).all())
+
+
+def intersect(a: DBM, b: DBM) -> DBM | None:
+    """The intersection of two zones, ``None`` if empty."""
+    return close(np.minimum(a, b))
+
+
+def extrapolate(z: DBM, m: Sequence[int]) -> DBM:
+    """Maximal-bound extrapolation ``Extra_M`` (``m[i]`` the largest constant of clock i).
+
+    A bound ``x_i - x_j <= c`` beyond ``m[i]`` is dropped, one below ``-m[j]`` becomes
+    ``< -m[j]``; then the result is closed again. This is the classic normalisation (Bengtsson
+    and Yi 2004, section 4.3; Behrmann, Bouyer, Larsen and Pelanek, "Lower and Upper Bounds in
+    Zone Based Abstractions of Timed Automata", 2004, where it is called ``Extra_M``). It is
+    exact for reachability on automata without diagonal constraints; with ``x - y ~ c``
+    guards it may over-approximate (Bouyer, "Untameable Timed Automata!", 2003).
+    """
+    mm = np.asarray(m, dtype=np.int64)
+    upper = (2 * mm + 1)[:, None]          # (m_i, <=) per row
+    lower = (-2 * mm)[None, :]             # (-m_j, <) per column
+    out = np.where((z < INF) & (z > upper), INF, z)
+    out = np.where(out < lower, lower, out)
+    np.fill_diagonal(out, LE_ZERO)
+    closed = close(out)
+    if closed is None:  # extrapolation only enlarges a non-empty zone
+        raise AssertionError("extrapolation emptied a zone")
+    return closed
+
+
+def contains(z: DBM, point: Sequence[Fraction | int]) -> bool:
+    """Whether the valuation ``point`` (``point[0]`` is 0) lies in ``z``."""
+    n = z.shape[0]
+    for i in range(n):
+        for j in range(n):
+            b = int(z[i, j])
+            if b >= INF:
+                continue
+            d = point[i] - point[j]
+            c = b >> 1
+            if d > c or (d == c and not b & 1):
+                return False
+    return True
+
+
+def _atom(b: int, left: str, right: str | None, negate: bool) -> str:
+    c, strict = b >> 1, not b & 1
+    if negate:  # the bound on x_0 - x_j is a lower bound on x_j
+        return f"{left}{'>' if strict else '>='}{-c}"
+    name = left if right is None else f"{left}-{right}"
+    return f"{name}{'<' if strict else '<='}{c}"
+
+
+def to_string(z: DBM | None, names: Sequence[str]) -> str:
+    """A readable form: bounds per clock, then differences not implied by them."""
+    if z is None:
+        return "false"
+    n = z.shape[0]
+    parts: list[str] = []
+    for i in range(1, n):
+        lo, hi = int(z[0, i]), int(z[i, 0])
+        x = names[i - 1]
+        if hi < INF and lo == -hi + 2 and hi & 1:  # x <= c and x >= c
+            parts.append(f"{x}=={hi >> 1}")
+            continue
+        if lo < LE_ZERO:
+            parts.append(_atom(lo, x, None, True))
+        if hi < INF:
+            parts.append(_atom(hi, x, None, False))
+    for i in range(1, n):
+        for j in range(1, n):
+            b = int(z[i, j])
+            if i == j or b >= INF:
+                continue
+            implied = add(int(z[i, 0]), int(z[0, j]))
+            if b < implied:
+                if j < i and int(z[j, i]) < INF and int(z[j, i]) == -b + 2 and b & 1:
+                    continue  # an equality, written once below
+                if i < j and int(z[j, i]) < INF and int(z[j, i]) == -b + 2 and b & 1:
+                    parts.append(f"{names[i - 1]}-{names[j - 1]}=={b >> 1}")
+                    continue
+                if j < i:  # a lower bound on x_j - x_i reads better the other way round
+                    parts.append(_atom(b, f"{names[j - 1]}-{names[i - 1]}", None, True))
+                else:
+                    parts.append(_atom(b, names[i - 1], names[j - 1], False))
+    return " && ".join(parts) if parts else "true"
