@@ -19,6 +19,7 @@ from des_robot.analysis.timed.dbm import (
     contains,
     decode,
     extrapolate,
+    free,
     includes,
     intersect,
     reset,
@@ -179,3 +180,16 @@ def test_extrapolation_drops_a_bound_above_the_constant():
 def test_to_string(cons, text):
     assert to_string(build(cons), ["x", "y"]) == text
     assert to_string(None, ["x", "y"]) == "false"
+
+
+@settings(max_examples=40, deadline=None)
+@given(atoms, st.sampled_from([1, 2]))
+def test_free_forgets_one_clock(cons, x):
+    z = build(cons)
+    if z is None:
+        return
+    f = free(z, x)
+    values = [Fraction(k, 8) for k in range(73)]
+    for p in [p for p in POINTS if max(p) <= 4]:
+        pre = any(sat(cons, tuple(v if k == x else c for k, c in enumerate(p))) for v in values)
+        assert contains(f, p) == pre, p

@@ -38,6 +38,7 @@ __all__ = [
     "contains",
     "decode",
     "extrapolate",
+    "free",
     "includes",
     "intersect",
     "reset",
@@ -126,6 +127,15 @@ def reset(z: DBM, clocks: Iterable[int]) -> DBM:
         z[x, :] = z[0, :]
         z[:, x] = z[:, 0]
         z[x, x] = LE_ZERO
+    return z
+
+
+def free(z: DBM, x: int) -> DBM:
+    """``z`` with every constraint on clock ``x`` removed but ``x >= 0`` (stays canonical)."""
+    z = z.copy()
+    z[x, :] = INF
+    z[:, x] = z[:, 0]
+    z[x, x] = LE_ZERO
     return z
 
 

@@ -1,0 +1,215 @@
+"""The passed/waiting exploration of a zone graph, and predicates as the explorer tests them.
+
+:class:`Search` keeps the symbolic states found (with their parents, for witnesses), drops a
+state whose zone is included in a passed one with the same discrete part, and extrapolates
+every zone with the model's and the query's constants. The query kinds (:mod:`.zones`,
+:mod:`.response`) drive it.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections import deque
+from collections.abc import Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import NamedTuple
+
+from des_robot.analysis.timed import dbm
+from des_robot.analysis.timed.model import Constraint, Network, VarGuard
+from des_robot.analysis.timed.query import Answer, Predicate, Query
+from des_robot.analysis.timed.witness import replay, schedule
+from des_robot.analysis.timed.zonegraph import Move, ZoneGraph
+
+__all__ = ["Node", "Search", "Term", "bounds", "constants", "initial", "negate", "terms"]
+
+_NEG = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
+
+
+class Term(NamedTuple):
+    """A conjunction as the checker tests it; ``deadlock`` None when it does not matter."""
+
+    locations: tuple[tuple[int, int, bool], ...]
+    variables: tuple[VarGuard, ...]
+    clocks: tuple[Constraint, ...]
+    deadlock: bool | None
+
+
+def terms(p: Predicate) -> list[Term]:
+    """The terms of ``p`` as the explorer tests them."""
+    return [Term(t.locations, t.variables, t.clocks, True if t.deadlock else None)
+            for t in p.terms]
+
+
+def negate(p: Predicate) -> list[Term]:
+    """``not p`` as a disjunction: each term's negation is a union of its negated atoms."""
+    per_term: list[list[Term]] = []
+    for t in p.terms:
+        alts = [Term(((a, k, not neg),), (), (), None) for a, k, neg in t.locations]
+        alts += [Term((), (VarGuard(g.var, _NEG[g.op], g.value),), (), None)
+                 for g in t.variables]
+        # not (x_i - x_j < c) is x_j - x_i <= -c: one zone per negated clock atom
+        alts += [Term((), (), (Constraint(c.j, c.i, -c.bound, not c.strict),), None)
+                 for c in t.clocks]
+        if t.deadlock:
+            alts.append(Term((), (), (), False))
+        per_term.append(alts)
+    out = []
+    for combo in itertools.product(*per_term):
+        dead = {t.deadlock for t in combo} - {None}
+        if len(dead) > 1:
+            continue
+        out.append(Term(tuple(x for t in combo for x in t.locations),
+                         tuple(x for t in combo for x in t.variables),
+                         tuple(x for t in combo for x in t.clocks),
+                         dead.pop() if dead else None))
+    return out
+
+
+@dataclass
+class Node:
+    """A symbolic state, with its parent and the move from it (``-1``, ``None``: initial)."""
+
+    locs: tuple[int, ...]
+    vals: tuple[int, ...]
+    pending: bool
+    zone: dbm.DBM
+    parent: int
+    move: Move | None
+
+
+def _restrict(z: dbm.DBM, clocks: Sequence[Constraint]) -> dbm.DBM | None:
+    out: dbm.DBM | None = z
+    for c in clocks:
+        if out is None:
+            return None
+        out = dbm.constrain(out, c.i, c.j, dbm.bound(c.bound, c.strict))
+    return out
+
+
+class Search:
+    """The passed/waiting exploration shared by every query kind."""
+
+    def __init__(self, net: Network, query: Query, max_states: int, extra: int,
+                 constants: Sequence[tuple[int, int]]) -> None:
+        self.net, self.query, self.max_states = net, query, max_states
+        self.graph = ZoneGraph(net, extra)
+        m = [*net.max_constants(), *([0] * extra)]
+        for k, c in constants:
+            m[k] = max(m[k], c)
+        self.m = m
+        self.nodes: list[Node] = []
+        self.passed: dict[tuple[tuple[int, ...], tuple[int, ...], bool], list[int]] = {}
+        self.waiting: deque[int] = deque()
+
+    def add(self, node: Node) -> None:
+        """Extrapolate ``node``'s zone and keep it unless a passed state includes it."""
+        node.zone = dbm.extrapolate(node.zone, self.m)
+        key = (node.locs, node.vals, node.pending)
+        same = self.passed.setdefault(key, [])
+        if any(dbm.includes(self.nodes[k].zone, node.zone) for k in same):
+            return
+        if len(self.nodes) >= self.max_states:
+            raise ValueError(f"the zone graph of {self.query.text!r} has more than max_states="
+                             f"{self.max_states} symbolic states; raise max_states")
+        same[:] = [k for k in same if not dbm.includes(node.zone, self.nodes[k].zone)]
+        same.append(len(self.nodes))
+        self.waiting.append(len(self.nodes))
+        self.nodes.append(node)
+
+    def successors(self, k: int) -> list[Node]:
+        """The successors of state ``k`` (not yet extrapolated nor added)."""
+        node = self.nodes[k]
+        out = []
+        for combo in self.graph.moves(node.locs, node.vals):
+            if self.graph.guarded(node.zone, self._discrete(node, combo)) is None:
+                continue
+            move = self.graph.step(node.locs, node.vals, combo)
+            move, pending = self.mark(node.pending, move)
+            _, z = self.graph.post(node.zone, move)
+            if z is not None:
+                out.append(Node(move.locs, move.vals, pending, z, k, move))
+        return out
+
+    def _discrete(self, node: Node, combo: tuple[tuple[int, int], ...]) -> Move:
+        guard = tuple(c for a, e in combo for c in self.net.automata[a].edges[e].guard)
+        return Move(combo, (), guard, (), (), node.locs, node.vals)
+
+    def mark(self, pending: bool, move: Move) -> tuple[Move, bool]:
+        """The response checker's bookkeeping on a step (none for other queries)."""
+        return move, pending
+
+    def matches(self, node: Node, terms: Sequence[Term], dead: bool) -> list[dbm.DBM]:
+        """The zones where some term holds in ``node`` (deadlock flag given)."""
+        found = []
+        env = dict(zip(self.net.var_names, node.vals, strict=True))
+        for t in terms:
+            if t.deadlock is not None and t.deadlock != dead:
+                continue
+            if not all((node.locs[a] == k) != neg for a, k, neg in t.locations):
+                continue
+            if not all(g.holds(env[g.var]) for g in t.variables):
+                continue
+            z = _restrict(node.zone, t.clocks)
+            if z is not None:
+                found.append(z)
+        return found
+
+    def path(self, k: int) -> list[Node]:
+        """The states from the initial one to ``k``."""
+        out = []
+        while k >= 0:
+            out.append(self.nodes[k])
+            k = self.nodes[k].parent
+        return out[::-1]
+
+    def finish(self, answer: Answer, k: int, final: Sequence[tuple[int, int, Fraction, bool]]
+               ) -> Answer:
+        """Attach the symbolic path to node ``k`` and a replayed concrete schedule.
+
+        ``final``: rational constraints ``(i, j, c, strict)`` the last point must meet.
+        """
+        path = self.path(k)
+        names = self.graph.clock_names()
+        answer.symbolic = [(self.graph.names(n.locs), dbm.to_string(n.zone, names))
+                           for n in path]
+        first = path[0]
+        frees = tuple(range(self.net.n_clocks + 1, self.graph.n + 1)) if not first.pending \
+            else ()
+        answer.witness = schedule(self.graph, first.locs, first.vals, frees,
+                                  [n.move for n in path[1:] if n.move is not None], final)
+        replay(self.net, answer.witness)
+        answer.states = len(self.nodes)
+        return answer
+
+
+def bounds(clocks: Sequence[Constraint]) -> list[tuple[int, int, Fraction, bool]]:
+    """Clock constraints as the rational ``(i, j, c, strict)`` a witness's end must meet."""
+    return [(c.i, c.j, Fraction(c.bound), c.strict) for c in clocks]
+
+
+def constants(*preds: Predicate | None) -> list[tuple[int, int]]:
+    """``(clock, |c|)`` per clock atom of the predicates, for extrapolation."""
+    out = []
+    for p in preds:
+        for t in (p.terms if p is not None else ()):
+            for c in t.clocks:
+                out += [(c.i, abs(c.bound)), (c.j, abs(c.bound))]
+    return [(k, c) for k, c in out if k]
+
+
+
+
+def initial(search: Search, pending: bool = False) -> None:
+    """Add the initial state (checker clocks forgotten unless ``pending``)."""
+    g = search.graph
+    locs = tuple(a.initial for a in search.net.automata)
+    z = g.initial_zone()
+    if not pending:
+        for x in range(search.net.n_clocks + 1, g.n + 1):
+            z = dbm.free(z, x)
+    z1 = g.delay(locs, z)
+    if z1 is not None:
+        search.add(Node(locs, search.net.initial_vars(), pending, z1, -1, None))
+
+

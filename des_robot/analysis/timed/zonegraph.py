@@ -1,0 +1,167 @@
+"""The zone graph of a network: symbolic states and their successors (UPPAAL's semantics).
+
+A symbolic state is ``(locations, variables, zone)``; its zone is already *delayed* (closed
+under time passing as far as the invariants allow, unless a location is urgent or committed).
+:class:`ZoneGraph` computes the initial state and the successors of one, and records per step
+what the witness pass needs to replay it exactly (:class:`Move`). The checker that explores
+the graph is :mod:`.zones`.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from typing import NamedTuple
+
+from des_robot.analysis.timed import dbm
+from des_robot.analysis.timed.model import CompiledEdge, Constraint, Network
+
+__all__ = ["Move", "ZoneGraph"]
+
+
+class Move(NamedTuple):
+    """One action step of the network: the edges, their clock effect, the target."""
+
+    edges: tuple[tuple[int, int], ...]
+    """``(automaton, edge index)``, the sender (or the internal edge) first."""
+    labels: tuple[str, ...]
+    guard: tuple[Constraint, ...]
+    resets: tuple[int, ...]
+    frees: tuple[int, ...]
+    """Clocks forgotten (the response checker's clock, when nothing is pending)."""
+    locs: tuple[int, ...]
+    vals: tuple[int, ...]
+
+
+class ZoneGraph:
+    """Successor computation on a network whose clock space may have ``extra`` clocks added.
+
+    The extra clocks (indices after the network's) belong to the checker, not the model.
+    """
+
+    def __init__(self, net: Network, extra: int = 0) -> None:
+        self.net = net
+        self.n = net.n_clocks + extra
+        self.ranges = [net.variables[v][:2] for v in net.var_names]
+        self.var_index = {v: k for k, v in enumerate(net.var_names)}
+
+    def names(self, locs: Sequence[int]) -> tuple[str, ...]:
+        """The location names of a location vector."""
+        return tuple(a.locations[k].name for a, k in zip(self.net.automata, locs, strict=True))
+
+    def clock_names(self) -> list[str]:
+        """Clock names for zone strings (the checker's extra clocks as ``#1``...)."""
+        extra = self.n - self.net.n_clocks
+        return [*self.net.clock_names, *(f"#{k + 1}" for k in range(extra))]
+
+    def delays(self, locs: Sequence[int]) -> bool:
+        """Whether time may pass in this location vector."""
+        return not any(a.locations[k].urgent or a.locations[k].committed
+                       for a, k in zip(self.net.automata, locs, strict=True))
+
+    def invariant(self, locs: Sequence[int], z: dbm.DBM | None) -> dbm.DBM | None:
+        """``z`` restricted to the invariants of ``locs``."""
+        for a, k in zip(self.net.automata, locs, strict=True):
+            for c in a.locations[k].invariant:
+                if z is None:
+                    return None
+                z = dbm.constrain(z, c.i, c.j, dbm.bound(c.bound, c.strict))
+        return z
+
+    def delay(self, locs: Sequence[int], z: dbm.DBM | None) -> dbm.DBM | None:
+        """The invariant-respecting time successors of ``z`` (none in urgent/committed)."""
+        z = self.invariant(locs, z)
+        if z is None or not self.delays(locs):
+            return z
+        return self.invariant(locs, dbm.up(z))
+
+    def initial_zone(self) -> dbm.DBM:
+        """All clocks 0 (before the initial invariants and delay)."""
+        return dbm.zero(self.n)
+
+    def _var_ok(self, e: CompiledEdge, vals: Sequence[int]) -> bool:
+        return all(g.holds(vals[self.var_index[g.var]]) for g in e.var_guard)
+
+    def moves(self, locs: tuple[int, ...], vals: tuple[int, ...]
+              ) -> list[tuple[tuple[int, int], ...]]:
+        """The edge combinations enabled by locations and variables (clocks not looked at)."""
+        net = self.net
+        out: list[tuple[tuple[int, int], ...]] = []
+        for a, aut in enumerate(net.automata):
+            for ei in aut.out[locs[a]]:
+                e = aut.edges[ei]
+                if not self._var_ok(e, vals) or (e.channel is not None and not e.send):
+                    continue
+                if e.channel is None:
+                    out.append(((a, ei),))
+                    continue
+                options = []
+                for b, other in enumerate(net.automata):
+                    if b == a:
+                        continue
+                    mine = [(b, ej) for ej in other.out[locs[b]]
+                            if other.edges[ej].channel == e.channel
+                            and not other.edges[ej].send
+                            and self._var_ok(other.edges[ej], vals)]
+                    options.append(mine)
+                if net.channels[e.channel] == "binary":
+                    out += [((a, ei), r) for mine in options for r in mine]
+                else:  # every automaton that can receive takes part
+                    present = [mine for mine in options if mine]
+                    out += [((a, ei), *combo) for combo in itertools.product(*present)]
+        if any(aut.locations[locs[a]].committed for a, aut in enumerate(net.automata)):
+            out = [m for m in out
+                   if any(net.automata[a].locations[locs[a]].committed for a, _ in m)]
+        return out
+
+    def step(self, locs: tuple[int, ...], vals: tuple[int, ...], combo: tuple[tuple[int, int], ...]
+             ) -> Move:
+        """The discrete effect of an edge combination (ValueError if a variable overflows)."""
+        net = self.net
+        new_locs = list(locs)
+        new_vals = list(vals)
+        guard: list[Constraint] = []
+        resets: set[int] = set()
+        labels = []
+        for a, ei in combo:
+            aut = net.automata[a]
+            e = aut.edges[ei]
+            guard += e.guard
+            resets.update(e.resets)
+            new_locs[a] = e.target
+            labels.append(f"{aut.name}: {e.label}")
+            for u in e.updates:
+                k = self.var_index[u.var]
+                v = (new_vals[self.var_index[u.source]] if u.source else 0) + u.offset
+                lo, hi = self.ranges[k]
+                if not lo <= v <= hi:
+                    state = ", ".join(f"{n}={x}" for n, x in zip(net.var_names, vals,
+                                                                   strict=True))
+                    raise ValueError(f"variable {u.var!r} would become {v}, outside its range "
+                                     f"[{lo}, {hi}], on edge {aut.name}: {e.label} (locations "
+                                     f"{list(self.names(locs))}, variables {state})")
+                new_vals[k] = v
+        return Move(tuple(combo), tuple(labels), tuple(guard), tuple(sorted(resets)), (),
+                    tuple(new_locs), tuple(new_vals))
+
+    def guarded(self, z: dbm.DBM, move: Move) -> dbm.DBM | None:
+        """``z`` restricted to the move's clock guards."""
+        out: dbm.DBM | None = z
+        for c in move.guard:
+            if out is None:
+                return None
+            out = dbm.constrain(out, c.i, c.j, dbm.bound(c.bound, c.strict))
+        return out
+
+    def post(self, z: dbm.DBM, move: Move) -> tuple[dbm.DBM | None, dbm.DBM | None]:
+        """``(after the step, after the following delay)``; ``None`` where empty."""
+        g = self.guarded(z, move)
+        if g is None:
+            return None, None
+        g = dbm.reset(g, move.resets)
+        for x in move.frees:
+            g = dbm.free(g, x)
+        g = self.invariant(move.locs, g)
+        if g is None:
+            return None, None
+        return g, self.delay(move.locs, g)

@@ -1,0 +1,147 @@
+"""The zone-based checker: forward exploration of the zone graph with inclusion checking.
+
+Symbolic states ``(locations, variables, zone)`` are explored breadth first from the initial
+one (Bengtsson and Yi, "Timed Automata: Semantics, Algorithms and Tools", 2004, section 5);
+a new state is dropped when its zone is included in a passed state's with the same discrete
+part. Zones are extrapolated (``Extra_M``, :func:`.dbm.extrapolate`) with each clock's
+largest constant in the model and in the query, so the graph is finite. Breadth first means
+the witness path is one of the shortest in steps.
+
+``deadlock`` in a predicate is read on symbolic states: it holds in a state none of whose
+points has an action successor after any delay, i.e. the state has no successor at all. A
+state where only some points are stuck is not reported (UPPAAL would subtract zones here).
+
+Examples
+--------
+>>> from des_robot.analysis.timed.model import Edge, Location, Network, TimedAutomaton
+>>> a = TimedAutomaton("A", clocks=["x"], initial="l0",
+...                    locations=[Location("l0", invariant="x <= 4"), Location("l1")],
+...                    edges=[Edge("l0", "l1", guard="x >= 1")])
+>>> net = Network([a])
+>>> answer = check(net, parse_query(net, "sup{A.l0}: x"))
+>>> answer.value, answer.attained, answer.symbolic
+(Fraction(4, 1), True, [(('l0',), 'x<=4')])
+>>> check(net, parse_query(net, "E<> A.l1 && x > 7")).holds
+True
+>>> check(net, parse_query(net, "A[] A.l0 || x >= 1")).holds
+True
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from des_robot.analysis.timed import dbm
+from des_robot.analysis.timed.model import Network
+from des_robot.analysis.timed.query import Answer, Query
+from des_robot.analysis.timed.response import response
+from des_robot.analysis.timed.search import Search, Term, bounds, constants, initial, negate, terms
+from des_robot.analysis.timed.witness import replay
+
+__all__ = ["check", "replay"]
+
+
+def check(net: Network, query: Query, *, max_states: int = 1_000_000,
+          sup_bound: int = 10**9) -> Answer:
+    """Answer ``query`` on ``net`` by exploring its zone graph.
+
+    Parameters
+    ----------
+    net : Network
+        The model.
+    query : Query
+        From :func:`~des_robot.analysis.timed.query.parse_query`.
+    max_states : int
+        Symbolic states kept at most; more raise ``ValueError``.
+    sup_bound : int
+        For ``sup``: the asked clock's extrapolation constant ``B``. Values up to ``B`` are
+        exact; a state where the clock can exceed ``B`` gives ``holds=True, value=None``
+        (unbounded, or at least beyond ``B``: a note says which bound). ``holds=False,
+        value=None`` means no reachable state satisfies ``p``.
+
+    Returns
+    -------
+    Answer
+        ``symbolic`` and ``witness`` lead to the state the answer rests on: the reached state
+        (reach), the violating one (invariant, response), the supremum's (sup); both are
+        ``None`` when there is no such state (unreachable, invariant holds, response holds).
+        The witness's last row has no edges when it only delays to the point that shows the
+        answer. Every witness has passed :func:`replay`.
+
+    Raises
+    ------
+    ValueError
+        A variable update leaves its range on a reachable step (named); too many states;
+        a response whose ``p`` holds clock atoms or ``deadlock`` (refused: ``p`` and ``q``
+        must be location/variable predicates).
+
+    Notes
+    -----
+    Response ``p --> q within T`` adds a clock ``z`` (extrapolation constant ``T``) and a
+    pending flag: a step into a state where ``p`` holds and ``q`` does not, with nothing
+    pending (or the initial state), sets pending and resets ``z``; reaching ``q`` clears it.
+    The property fails iff a reachable pending state allows ``z > T`` or has no successor.
+    Zeno cycles (steps forever without time passing) while pending are not detected.
+    """
+    if query.kind == "reach":
+        return _reach(net, query, terms(query.predicate), max_states, reach=True)
+    if query.kind == "invariant":
+        return _reach(net, query, negate(query.predicate), max_states, reach=False)
+    if query.kind == "sup":
+        return _sup(net, query, max_states, sup_bound)
+    if query.kind == "response":
+        return response(net, query, max_states)
+    raise ValueError(f"query kind {query.kind!r} is not one of reach, invariant, sup, response")
+
+
+def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach: bool
+           ) -> Answer:
+    search = Search(net, query, max_states, 0, constants(query.predicate))
+    initial(search)
+    while search.waiting:
+        k = search.waiting.popleft()
+        succ = search.successors(k)
+        hit = search.matches(search.nodes[k], terms, not succ)
+        if hit:
+            t = next(t for t in terms if search.matches(search.nodes[k], [t], not succ))
+            return search.finish(Answer(query, reach), k, bounds(t.clocks))
+        for s in succ:
+            search.add(s)
+    return Answer(query, not reach, states=len(search.nodes))
+
+
+def _sup(net: Network, query: Query, max_states: int, sup_bound: int) -> Answer:
+    x = query.clock
+    search = Search(net, query, max_states, 0, [*constants(query.predicate), (x, sup_bound)])
+    wanted = terms(query.predicate)
+    initial(search)
+    best: tuple[int, int, Term] | None = None
+    while search.waiting:
+        k = search.waiting.popleft()
+        succ = search.successors(k)
+        for t in wanted:
+            for z in search.matches(search.nodes[k], [t], not succ):
+                b = int(z[x, 0])
+                if best is None or b > best[0]:
+                    best = (b, k, t)
+        if best is not None and best[0] >= dbm.INF:
+            break
+        for s in succ:
+            search.add(s)
+    if best is None:
+        return Answer(query, False, states=len(search.nodes))
+    b, k, t = best
+    final = bounds(t.clocks)
+    decoded = dbm.decode(b)
+    if decoded is None:
+        answer = Answer(query, True, notes=[
+            f"clock {net.clock_names[x - 1]!r} exceeds sup_bound={sup_bound} in a state "
+            f"satisfying the predicate: unbounded, or beyond the bound"])
+        return search.finish(answer, k, [*final, (0, x, Fraction(-sup_bound), True)])
+    c, strict = decoded
+    answer = Answer(query, True, value=Fraction(c), attained=not strict)
+    if strict:
+        final += [(0, x, -Fraction(c) + Fraction(1, 1000), False)]
+    else:
+        final += [(0, x, -Fraction(c), False)]
+    return search.finish(answer, k, final)
