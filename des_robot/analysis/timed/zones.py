@@ -14,6 +14,7 @@ state where only some points are stuck is not reported (UPPAAL would subtract zo
 Examples
 --------
 >>> from des_robot.analysis.timed.model import Edge, Location, Network, TimedAutomaton
+>>> from des_robot.analysis.timed.query import parse_query
 >>> a = TimedAutomaton("A", clocks=["x"], initial="l0",
 ...                    locations=[Location("l0", invariant="x <= 4"), Location("l1")],
 ...                    edges=[Edge("l0", "l1", guard="x >= 1")])

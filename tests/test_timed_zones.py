@@ -1,0 +1,268 @@
+"""The zone checker on hand-made networks whose answers are derived by hand in comments."""
+
+from __future__ import annotations
+
+import time
+from fractions import Fraction
+
+import pytest
+
+from des_robot.analysis.timed.model import Edge, Location, Network, TimedAutomaton
+from des_robot.analysis.timed.query import Answer, Step, parse_query
+from des_robot.analysis.timed.zones import check, replay
+
+
+def ask(net: Network, text: str, **kw: int) -> Answer:
+    answer = check(net, parse_query(net, text), **kw)
+    if answer.witness is not None:
+        replay(net, answer.witness)
+        assert answer.symbolic is not None
+        assert len(answer.symbolic) == sum(1 for s in answer.witness if s.edges) + 1
+    return answer
+
+
+def fischer(n: int, a: int, b: int) -> Network:
+    """Fischer's protocol: ``req`` lasts at most ``a`` before writing id, ``wait`` more than ``b``.
+
+    Mutual exclusion holds iff b >= a: a process that writes id and then waits more than b
+    >= a outlasts every other process that had seen id == 0 (each of them writes within a of
+    its read, which came before our write), so when it finds its own id nobody overwrites it
+    later. With b < a, P1 can write, wait b + e and enter while P2, having read id == 0 at
+    the same time, still sits in req; P2 then writes, waits and enters too.
+    """
+    procs = []
+    for i in range(1, n + 1):
+        procs.append(TimedAutomaton(
+            f"P{i}", clocks=["x"], initial="idle",
+            locations=[Location("idle"), Location("req", invariant=f"x <= {a}"),
+                       Location("wait"), Location("cs")],
+            edges=[Edge("idle", "req", guard="id == 0", reset=["x"]),
+                   Edge("req", "wait", guard=f"x <= {a}", reset=["x"], update=f"id = {i}"),
+                   Edge("wait", "req", guard="id == 0", reset=["x"]),
+                   Edge("wait", "cs", guard=f"x > {b} && id == {i}"),
+                   Edge("cs", "idle", update="id = 0")]))
+    return Network(procs, variables={"id": (0, n, 0)})
+
+
+@pytest.mark.parametrize(("n", "a", "b", "holds"), [
+    (2, 2, 2, True), (2, 2, 3, True), (2, 3, 2, False), (3, 1, 1, True), (3, 2, 1, False)])
+def test_fischer_mutual_exclusion_iff_wait_outlasts_request(n, a, b, holds):
+    net = fischer(n, a, b)
+    both = " || ".join(f"P{i}.cs && P{j}.cs" for i in range(1, n + 1)
+                       for j in range(i + 1, n + 1))
+    reach = ask(net, f"E<> {both}")
+    assert reach.holds is not holds
+    if n == 2:
+        inv = ask(net, "A[] !P1.cs || !P2.cs")
+        assert inv.holds is holds
+        assert inv.states > 0
+    if not holds:
+        last = reach.witness[-1]
+        assert last.locations.count("cs") >= 2
+        # the run is timed: somebody waited strictly more than b before entering
+        assert last.time > b
+
+
+def test_fischer_four_processes_timing():
+    net = fischer(4, 2, 2)
+    start = time.perf_counter()
+    answer = ask(net, "E<> " + " || ".join(f"P{i}.cs && P{j}.cs" for i in range(1, 5)
+                                           for j in range(i + 1, 5)))
+    elapsed = time.perf_counter() - start
+    assert not answer.holds
+    assert answer.states > 100
+    print(f"fischer-4: {answer.states} symbolic states, {elapsed:.2f} s")
+
+
+def lamp() -> Network:
+    lamp = TimedAutomaton(
+        "lamp", clocks=["x"], initial="off",
+        locations=[Location("off"), Location("on", invariant="x <= 10")],
+        edges=[Edge("off", "on", sync="press?", reset=["x"]),
+               Edge("on", "off", guard="x >= 2", sync="press?", label="press off"),
+               Edge("on", "off", guard="x == 10", label="timeout")])
+    user = TimedAutomaton("user", locations=[Location("idle")], initial="idle",
+                          edges=[Edge("idle", "idle", sync="press!")])
+    return Network([lamp, user], channels={"press": "binary"})
+
+
+def test_lamp_stays_on_at_most_ten():
+    net = lamp()
+    # x is reset on switching on and the invariant caps it at 10; the timeout reaches it
+    sup = ask(net, "sup{lamp.on}: x")
+    assert (sup.value, sup.attained) == (10, True)
+    assert sup.witness[-1].clocks == (Fraction(10),)
+    assert sup.witness[-1].locations == ("on", "idle")
+    assert ask(net, "A[] !lamp.on || x <= 10").holds
+    assert not ask(net, "E<> lamp.on && x > 10").holds
+    # x only grows in off (nothing resets it there), so off at x < 2 is the initial state only
+    assert ask(net, "E<> lamp.off && x < 2 && x > 0").symbolic == [(("off", "idle"), "true")]
+    off = ask(net, "E<> lamp.off && x >= 2")
+    assert off.holds
+    assert off.witness[-1].locations[0] == "off"
+
+
+def chain(last_urgent: bool) -> Network:
+    a = TimedAutomaton(
+        "A", clocks=["x"], initial="l0",
+        locations=[Location("l0", invariant="x <= 3"), Location("l1", invariant="x <= 5"),
+                   Location("l2", invariant="x <= 4"), Location("end", urgent=last_urgent)],
+        edges=[Edge("l0", "l1", guard="x >= 1", reset=["x"]),
+               Edge("l1", "l2", guard="x >= 2", reset=["x"]),
+               Edge("l2", "end", guard="x >= 1")])
+    return Network([a], clocks=["t"])
+
+
+def test_chain_sup_is_sum_of_upper_bounds():
+    # t is never reset: at most 3 + 5 + 4 time units pass before end, none in urgent end
+    net = chain(True)
+    sup = ask(net, "sup{A.end}: t")
+    assert (sup.value, sup.attained) == (12, True)
+    assert sup.witness[-1].clocks[0] == 12  # clocks: shared t, then x
+    low = ask(net, "E<> A.end && t < 4")
+    assert not low.holds  # at least 1 + 2 + 1
+    assert ask(net, "E<> A.end && t == 4").holds
+    # end not urgent: t grows without bound there
+    unb = ask(chain(False), "sup{A.end}: t", sup_bound=1000)
+    assert unb.holds
+    assert unb.value is None
+    assert "sup_bound=1000" in unb.notes[0]
+    assert unb.witness[-1].clocks[0] > 1000
+
+
+def test_strict_sup_not_attained():
+    a = TimedAutomaton("A", clocks=["x"], initial="l0",
+                       locations=[Location("l0", invariant="x < 5"), Location("l1")],
+                       edges=[Edge("l0", "l1")])
+    net = Network([a])
+    sup = ask(net, "sup{A.l0}: x")
+    assert (sup.value, sup.attained) == (5, False)
+    assert str(sup) == "sup{A.l0}: x: sup (not attained) = 5"
+    x = sup.witness[-1].clocks[0]
+    assert Fraction(5) - Fraction(1, 1000) <= x < 5
+    none = ask(net, "sup{A.l1 && x > 3 && x < 2}: x")
+    assert (none.holds, none.value) == (False, None)
+
+
+def committed_net(committed: bool) -> Network:
+    a = TimedAutomaton("A", clocks=["x"], initial="l0",
+                       locations=[Location("l0"), Location("c", committed=committed),
+                                  Location("l1")],
+                       edges=[Edge("l0", "c", reset=["x"], update="go = 1"), Edge("c", "l1")])
+    b = TimedAutomaton("B", locations=[Location("b0"), Location("b1")], initial="b0",
+                       edges=[Edge("b0", "b1", guard="go == 1")])
+    return Network([a, b], variables={"go": (0, 1, 0)})
+
+
+def test_committed_location_blocks_delay_and_other_automata():
+    # entering c resets x and enables B, but nothing else may happen until A leaves c
+    net = committed_net(True)
+    assert not ask(net, "E<> A.c && x > 0").holds
+    assert not ask(net, "E<> A.c && B.b1").holds
+    assert ask(net, "E<> A.l1 && B.b1").holds
+    plain = committed_net(False)
+    assert ask(plain, "E<> A.c && x > 0").holds
+    both = ask(plain, "E<> A.c && B.b1")
+    assert both.holds
+
+
+def test_urgent_location_blocks_delay_only():
+    a = TimedAutomaton("A", clocks=["x"], initial="l0",
+                       locations=[Location("l0", urgent=True), Location("l1")],
+                       edges=[Edge("l0", "l1")])
+    b = TimedAutomaton("B", locations=[Location("b0"), Location("b1")], initial="b0",
+                       edges=[Edge("b0", "b1")])
+    net = Network([a, b])
+    assert not ask(net, "E<> A.l0 && x > 0").holds
+    assert ask(net, "E<> A.l0 && B.b1").holds
+
+
+def broadcast(en1: int, en2: int, kind: str = "broadcast") -> Network:
+    s = TimedAutomaton("S", locations=[Location("s0"), Location("s1")], initial="s0",
+                       edges=[Edge("s0", "s1", sync="b!")])
+    rs = [TimedAutomaton(f"R{k}", locations=[Location("r0"), Location("r1")], initial="r0",
+                         edges=[Edge("r0", "r1", sync="b?", guard=f"en{k} == 1")])
+          for k in (1, 2)]
+    return Network([s, *rs], channels={"b": kind},
+                   variables={"en1": (0, 1, en1), "en2": (0, 1, en2)})
+
+
+@pytest.mark.parametrize(("en1", "en2", "after"), [
+    (0, 0, "R1.r0 && R2.r0"), (1, 0, "R1.r1 && R2.r0"), (1, 1, "R1.r1 && R2.r1")])
+def test_broadcast_takes_every_able_receiver(en1, en2, after):
+    net = broadcast(en1, en2)
+    # the sender may go with no receiver; every enabled receiver must take part
+    sent = ask(net, "E<> S.s1")
+    assert sent.holds
+    assert len(sent.witness[-1 if sent.witness[-1].edges else -2].edges) == 1 + en1 + en2
+    assert ask(net, f"A[] !S.s1 || {after}").holds
+
+
+def test_binary_channel_needs_exactly_one_receiver():
+    net = broadcast(1, 1, "binary")
+    assert not ask(net, "E<> S.s1 && R1.r1 && R2.r1").holds
+    assert not ask(net, "E<> S.s1 && R1.r0 && R2.r0").holds
+    assert ask(net, "E<> S.s1 && R2.r1").holds
+    assert not ask(broadcast(0, 0, "binary"), "E<> S.s1").holds
+
+
+def test_variable_leaving_its_range_is_an_error():
+    a = TimedAutomaton("A", locations=[Location("l")], initial="l",
+                       edges=[Edge("l", "l", update="n += 1", label="tick")])
+    net = Network([a], variables={"n": (0, 2, 0)})
+    with pytest.raises(ValueError, match=r"variable 'n' would become 3, outside its range "
+                                         r"\[0, 2\], on edge A: tick"):
+        check(net, parse_query(net, "A[] n <= 2"))
+
+
+def server(deadline_edge: bool) -> Network:
+    a = TimedAutomaton(
+        "A", clocks=["x"], initial="idle",
+        locations=[Location("idle"), Location("busy", invariant="x <= 4"), Location("done")],
+        edges=[Edge("idle", "busy", reset=["x"]),
+               *([Edge("busy", "done", guard="x >= 1")] if deadline_edge else []),
+               Edge("done", "idle")])
+    return Network([a])
+
+
+def test_response_holds_at_the_boundary_and_fails_just_below():
+    # busy lasts at most 4 (the invariant) and then must move to done
+    net = server(True)
+    assert ask(net, "A.busy --> A.done within 4").holds
+    late = ask(net, "A.busy --> A.done within 3")
+    assert not late.holds
+    last = late.witness[-1]
+    assert last.locations == ("busy",)
+    assert last.clocks[0] > 3  # x was reset when busy started: it measures the wait
+    # the requests from idle: idle is left at any time, so idle --> done is unbounded
+    assert not ask(net, "A.idle --> A.done within 100").holds
+
+
+def test_response_fails_on_a_deadlock_while_pending():
+    # without the edge, busy is a time-lock at x == 4: pending forever with no step
+    net = server(False)
+    stuck = ask(net, "A.busy --> A.done within 10")
+    assert not stuck.holds
+    assert "deadlock" in stuck.notes[0]
+    assert ask(net, "E<> A.busy && deadlock").holds
+    assert not ask(net, "E<> A.idle && deadlock").holds
+
+
+def test_response_refuses_clock_atoms_in_p():
+    net = server(True)
+    with pytest.raises(ValueError, match="p may hold only location and variable atoms"):
+        check(net, parse_query(net, "A.busy && x > 1 --> A.done within 4"))
+
+
+def test_replay_rejects_a_tampered_witness():
+    net = lamp()
+    answer = ask(net, "sup{lamp.on}: x")
+    steps = answer.witness
+    bad = [*steps[:-1], steps[-1]._replace(clocks=(Fraction(11),))]
+    with pytest.raises(ValueError, match="row"):
+        replay(net, bad)
+    early = [steps[0], Step(Fraction(1), ("lamp: press off", "user: idle->idle"), ("off", "idle"),
+                            (), (Fraction(1),))]
+    with pytest.raises(ValueError, match=r"row 1: \['lamp: press off', 'user: idle->idle'\] "
+                                         r"is not a step"):
+        replay(net, early)
