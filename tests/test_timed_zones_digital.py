@@ -1,0 +1,114 @@
+"""The zone checker against integer-time brute force on random closed timed automata.
+
+For closed automata (no strict constraints) the integer valuations reachable with integer
+delays are exactly the integer points of the states reachable in dense time (Henzinger,
+Manna and Pnueli, "What Good Are Digital Clocks?", ICALP 1992), so location reachability and
+``x == c`` reachability must agree with a plain search over integer clocks capped above every
+constant.
+"""
+
+from __future__ import annotations
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from des_robot.analysis.timed.model import Edge, Location, Network, TimedAutomaton
+from des_robot.analysis.timed.query import parse_query
+from des_robot.analysis.timed.zones import check, replay
+
+LOCS = ["a", "b", "c", "d"]
+CLOCKS = ["x", "y"]
+C = 3  # largest constant
+
+atom = st.tuples(st.sampled_from(CLOCKS), st.sampled_from(["<=", ">=", "=="]),
+                 st.integers(0, C))
+edge = st.tuples(st.sampled_from(LOCS), st.sampled_from(LOCS), st.lists(atom, max_size=2),
+                 st.lists(st.sampled_from(CLOCKS), max_size=2, unique=True))
+inv = st.one_of(st.none(), st.tuples(st.sampled_from(CLOCKS), st.integers(0, C)))
+automaton = st.tuples(st.lists(inv, min_size=4, max_size=4),
+                      st.lists(st.booleans(), min_size=4, max_size=4),
+                      st.lists(edge, min_size=1, max_size=6))
+
+
+def build(spec) -> Network:
+    invs, urgent, edges = spec
+    locations = [Location(n, invariant="" if i is None else f"{i[0]} <= {i[1]}", urgent=u)
+                 for n, i, u in zip(LOCS, invs, urgent, strict=True)]
+    return Network([TimedAutomaton(
+        "A", clocks=CLOCKS, initial="a", locations=locations,
+        edges=[Edge(s, t, guard=" && ".join(f"{x} {op} {c}" for x, op, c in g),
+                    reset=list(r), label=f"e{k}")
+               for k, (s, t, g, r) in enumerate(edges)])])
+
+
+def digital(net: Network) -> set[tuple[int, tuple[int, ...]]]:
+    """Reachable (location, integer clocks) with clocks capped at C + 1."""
+    aut = net.automata[0]
+
+    def ok(cs, v):
+        w = (0, *v)
+        return all(w[c.i] - w[c.j] <= c.bound for c in cs)
+
+    start = (aut.initial, (0,) * net.n_clocks)
+    seen = {start} if ok(aut.locations[aut.initial].invariant, start[1]) else set()
+    todo = list(seen)
+    while todo:
+        loc, v = todo.pop()
+        nxt = []
+        place = aut.locations[loc]
+        if not place.urgent:
+            d = tuple(min(x + 1, C + 1) for x in v)
+            if ok(place.invariant, d):
+                nxt.append((loc, d))
+        for k in aut.out[loc]:
+            e = aut.edges[k]
+            if ok(e.guard, v):
+                w = tuple(0 if i + 1 in e.resets else x for i, x in enumerate(v))
+                if ok(aut.locations[e.target].invariant, w):
+                    nxt.append((e.target, w))
+        for s in nxt:
+            if s not in seen:
+                seen.add(s)
+                todo.append(s)
+    return seen
+
+
+@settings(max_examples=60, deadline=None)
+@given(automaton)
+def test_zone_reachability_equals_integer_time_search(spec):
+    net = build(spec)
+    found = digital(net)
+    aut = net.automata[0]
+    for k, name in enumerate(LOCS):
+        answer = check(net, parse_query(net, f"E<> A.{name}"))
+        assert answer.holds == any(loc == k for loc, _ in found), name
+        if answer.witness is not None:
+            replay(net, answer.witness)
+        for c in range(C + 1):
+            want = any(loc == k and v[0] == c for loc, v in found)
+            got = check(net, parse_query(net, f"E<> A.{name} && x == {c} && y >= 0"))
+            assert got.holds == want, (name, c, aut.locations[k])
+            if got.witness is not None:
+                replay(net, got.witness)
+                assert got.witness[-1].clocks[0] == c
+
+
+@settings(max_examples=60, deadline=None)
+@given(automaton)
+def test_zone_sup_equals_integer_time_maximum(spec):
+    net = build(spec)
+    found = digital(net)
+    for k, name in enumerate(LOCS):
+        values = [v[0] for loc, v in found if loc == k]
+        # sup_bound C + 1: above it the zone checker says unbounded, the cap says C + 1
+        answer = check(net, parse_query(net, f"sup{{A.{name}}}: x"), sup_bound=C + 1)
+        if not values:
+            assert (answer.holds, answer.value) == (False, None)
+            continue
+        assert answer.holds
+        if answer.value is None or answer.value == C + 1:
+            assert max(values) == C + 1
+        else:
+            # closed zones: the supremum is a maximum, at an integer point
+            assert (answer.value, answer.attained) == (max(values), True)
+        replay(net, answer.witness)
