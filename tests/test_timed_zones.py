@@ -266,3 +266,17 @@ def test_replay_rejects_a_tampered_witness():
     with pytest.raises(ValueError, match=r"row 1: \['lamp: press off', 'user: idle->idle'\] "
                                          r"is not a step"):
         replay(net, early)
+
+
+def test_witness_delays_past_an_open_guard():
+    # l0 -> l1 needs x < 1; asking for x == 1 in l1 forces a delay strictly after the step,
+    # so the backward pass must read the strict bound d > 0 over the non-strict d >= 0
+    a = TimedAutomaton("A", clocks=["x"], initial="l0",
+                       locations=[Location("l0"), Location("l1")],
+                       edges=[Edge("l0", "l1", guard="x < 1")])
+    net = Network([a])
+    answer = ask(net, "E<> A.l1 && x == 1")
+    step, last = answer.witness[1], answer.witness[-1]
+    assert step.clocks[0] < 1
+    assert last.clocks == (Fraction(1),)
+    assert last.edges == ()

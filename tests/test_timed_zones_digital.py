@@ -9,6 +9,8 @@ constant.
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -112,3 +114,38 @@ def test_zone_sup_equals_integer_time_maximum(spec):
             # closed zones: the supremum is a maximum, at an integer point
             assert (answer.value, answer.attained) == (max(values), True)
         replay(net, answer.witness)
+
+
+strict_atom = st.tuples(st.sampled_from(CLOCKS), st.sampled_from(["<", ">", "<=", ">="]),
+                        st.integers(0, C))
+strict_edge = st.tuples(st.sampled_from(LOCS), st.sampled_from(LOCS),
+                        st.lists(strict_atom, max_size=2),
+                        st.lists(st.sampled_from(CLOCKS), max_size=2, unique=True))
+strict_automaton = st.tuples(st.lists(inv, min_size=4, max_size=4),
+                             st.lists(st.booleans(), min_size=4, max_size=4),
+                             st.lists(strict_edge, min_size=1, max_size=6))
+
+
+@settings(max_examples=60, deadline=None)
+@given(strict_automaton, st.sampled_from(LOCS), st.integers(0, C))
+def test_witnesses_with_strict_bounds_replay_and_end_where_asked(spec, name, c):
+    # dense time, open bounds: no integer oracle here, but every witness must be a run
+    # (replay re-checks it exactly) ending in a point of the asked state
+    net = build(spec)
+    reach = check(net, parse_query(net, f"E<> A.{name} && x > {c} && y < {c + 1}"))
+    if reach.witness is not None:
+        replay(net, reach.witness)
+        last = reach.witness[-1]
+        assert last.locations == (name,)
+        assert last.clocks[0] > c
+        assert last.clocks[1] < c + 1
+    sup = check(net, parse_query(net, f"sup{{A.{name} && y > {c}}}: x"), sup_bound=10)
+    if sup.witness is not None:
+        replay(net, sup.witness)
+        x, y = sup.witness[-1].clocks
+        assert y > c
+        if sup.value is not None:
+            if sup.attained:
+                assert x == sup.value
+            else:
+                assert 0 < sup.value - x <= Fraction(1, 1000)

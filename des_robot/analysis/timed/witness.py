@@ -111,8 +111,10 @@ def _delay(p: dbm.DBM, v: Sequence[Fraction], may_delay: bool) -> Fraction:
     rat = _rational(p)
     for k in range(1, len(v)):
         up, low = rat[k][0], rat[0][k]
-        if up is not None and _less(lo, (v[k] - up[0], up[1])):
-            lo = (v[k] - up[0], up[1])  # v_k - d <= c needs d >= v_k - c
+        if up is not None:  # v_k - d <= c needs d >= v_k - c (d > v_k - c if strict)
+            c = v[k] - up[0]
+            if c > lo[0] or (c == lo[0] and up[1]):
+                lo = (c, up[1])
         if low is not None and _less((v[k] + low[0], low[1]), hi):
             hi = (v[k] + low[0], low[1])
     return Fraction(0) if not may_delay else _choose(lo, hi)
