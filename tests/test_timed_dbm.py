@@ -18,11 +18,13 @@ from des_robot.analysis.timed.dbm import (
     constrain,
     contains,
     decode,
+    down,
     extrapolate,
     free,
     includes,
     intersect,
     reset,
+    subtract,
     to_string,
     up,
     zero,
@@ -193,3 +195,30 @@ def test_free_forgets_one_clock(cons, x):
     for p in [p for p in POINTS if max(p) <= 4]:
         pre = any(sat(cons, tuple(v if k == x else c for k, c in enumerate(p))) for v in values)
         assert contains(f, p) == pre, p
+
+
+@settings(max_examples=40, deadline=None)
+@given(atoms)
+def test_down_is_some_later_point_minus_a_delay(cons):
+    z = build(cons)
+    if z is None:
+        return
+    dz = down(z)
+    delays = [Fraction(k, 8) for k in range(73)]
+    for p in [p for p in POINTS if max(p) <= 4]:
+        later = any(sat(cons, tuple(v + d if k else v for k, v in enumerate(p)))
+                    for d in delays)
+        assert contains(dz, p) == later, p
+
+
+@settings(max_examples=60, deadline=None)
+@given(atoms, atoms)
+def test_subtract_is_disjoint_pieces_covering_the_difference(a_cons, b_cons):
+    a, b = build(a_cons), build(b_cons)
+    if a is None or b is None:
+        return
+    pieces = subtract(a, b)
+    for p in POINTS[::2]:
+        inside = [q for q in pieces if contains(q, p)]
+        assert len(inside) <= 1
+        assert bool(inside) == (sat(a_cons, p) and not sat(b_cons, p)), p

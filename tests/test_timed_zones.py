@@ -280,3 +280,25 @@ def test_witness_delays_past_an_open_guard():
     assert step.clocks[0] < 1
     assert last.clocks == (Fraction(1),)
     assert last.edges == ()
+
+
+def test_deadlock_is_read_per_point_of_the_zone():
+    # l0 has no invariant and its only edge needs x <= 5: the points x > 5 of l0 are stuck,
+    # though the symbolic state l0 has a successor
+    a = TimedAutomaton("A", clocks=["x"], initial="l0",
+                       locations=[Location("l0"), Location("l1", invariant="x <= 7")],
+                       edges=[Edge("l0", "l1", guard="x <= 5"),
+                              Edge("l1", "l0", guard="x >= 7", reset=["x"])])
+    net = Network([a])
+    dead = ask(net, "E<> A.l0 && deadlock")
+    assert dead.holds
+    assert dead.witness[-1].clocks[0] > 5
+    assert not ask(net, "E<> A.l0 && deadlock && x <= 5").holds
+    # l1 always reaches x == 7 and goes back: never stuck
+    assert not ask(net, "E<> A.l1 && deadlock").holds
+    # A[] with deadlock: its negation asks for points that are not stuck
+    moving = ask(net, "A[] deadlock || A.l1")
+    assert not moving.holds
+    assert moving.witness[-1].locations == ("l0",)
+    assert moving.witness[-1].clocks[0] <= 5
+    assert ask(net, "A[] deadlock || A.l1 || x <= 5").holds

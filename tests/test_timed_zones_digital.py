@@ -139,6 +139,10 @@ def test_witnesses_with_strict_bounds_replay_and_end_where_asked(spec, name, c):
         assert last.locations == (name,)
         assert last.clocks[0] > c
         assert last.clocks[1] < c + 1
+    dead = check(net, parse_query(net, f"E<> A.{name} && deadlock"))
+    if dead.witness is not None:
+        replay(net, dead.witness)
+        assert not can_step_later(net, LOCS.index(name), dead.witness[-1].clocks)
     sup = check(net, parse_query(net, f"sup{{A.{name} && y > {c}}}: x"), sup_bound=10)
     if sup.witness is not None:
         replay(net, sup.witness)
@@ -149,3 +153,71 @@ def test_witnesses_with_strict_bounds_replay_and_end_where_asked(spec, name, c):
                 assert x == sup.value
             else:
                 assert 0 < sup.value - x <= Fraction(1, 1000)
+
+
+def digital_stuck(net: Network, state: tuple[int, tuple[int, ...]]) -> bool:
+    """No action step from ``state`` now nor after any integer delay (clocks capped)."""
+    aut = net.automata[0]
+    loc, v = state
+    place = aut.locations[loc]
+
+    def ok(cs, w):
+        w = (0, *w)
+        return all(w[c.i] - w[c.j] <= c.bound for c in cs)
+
+    while True:
+        for k in aut.out[loc]:
+            e = aut.edges[k]
+            after = tuple(0 if i + 1 in e.resets else x for i, x in enumerate(v))
+            if ok(e.guard, v) and ok(aut.locations[e.target].invariant, after):
+                return False
+        nxt = tuple(min(x + 1, C + 1) for x in v)
+        if place.urgent or nxt == v or not ok(place.invariant, nxt):
+            return True
+        v = nxt
+
+
+@settings(max_examples=60, deadline=None)
+@given(automaton)
+def test_zone_deadlock_equals_integer_deadlock(spec):
+    net = build(spec)
+    found = digital(net)
+    for k, name in enumerate(LOCS):
+        want = any(loc == k and digital_stuck(net, (loc, v)) for loc, v in found)
+        answer = check(net, parse_query(net, f"E<> A.{name} && deadlock"))
+        assert answer.holds == want, name
+        if answer.witness is not None:
+            replay(net, answer.witness)
+            last = answer.witness[-1]
+            assert last.locations == (name,)
+            assert not can_step_later(net, k, last.clocks)
+
+
+def can_step_later(net: Network, loc: int, v: tuple[Fraction, ...]) -> bool:
+    """Whether some edge from ``loc`` can be taken at ``v`` after a rational delay."""
+    aut = net.automata[0]
+    place = aut.locations[loc]
+    for e in (aut.edges[k] for k in aut.out[loc]):
+        lo, lo_strict, hi, hi_strict, fine = Fraction(0), False, None, False, True
+        cons = [(c, False) for c in (*e.guard, *place.invariant)]
+        cons += [(c, c.i in e.resets) for c in aut.locations[e.target].invariant]
+        w = (Fraction(0), *v)
+        for c, reset in cons:
+            if reset:
+                fine &= c.bound > 0 if c.strict else c.bound >= 0
+            elif c.i and c.j:
+                d = w[c.i] - w[c.j]
+                fine &= d < c.bound if c.strict else d <= c.bound
+            elif c.i:  # w_i + d < c
+                b = c.bound - w[c.i]
+                if hi is None or b < hi or (b == hi and c.strict):
+                    hi, hi_strict = b, c.strict
+            else:  # -(w_j + d) < c, so d > -c - w_j
+                b = -c.bound - w[c.j]
+                if b > lo or (b == lo and c.strict):
+                    lo, lo_strict = b, c.strict
+        if place.urgent:
+            hi, hi_strict = Fraction(0), False
+        if fine and (hi is None or lo < hi or (lo == hi and not lo_strict and not hi_strict)):
+            return True
+    return False

@@ -37,11 +37,13 @@ __all__ = [
     "constrain",
     "contains",
     "decode",
+    "down",
     "extrapolate",
     "free",
     "includes",
     "intersect",
     "reset",
+    "subtract",
     "to_string",
     "up",
     "zero",
@@ -118,6 +120,41 @@ def up(z: DBM) -> DBM:
     z = z.copy()
     z[1:, 0] = INF
     return z
+
+
+def down(z: DBM) -> DBM:
+    """The delay predecessors: every clock's lower bound relaxed to ``>= 0``.
+
+    A point below ``z``'s upper bounds and within its differences reaches ``z`` by waiting
+    (canonical form makes ``x_i - x_j`` bounds cover the waits), so dropping the lower bounds
+    and closing is exact.
+    """
+    z = z.copy()
+    z[0, 1:] = LE_ZERO
+    closed = close(z)
+    if closed is None:  # only grows a non-empty zone
+        raise AssertionError("down emptied a zone")
+    return closed
+
+
+def subtract(z: DBM, d: DBM) -> list[DBM]:
+    """``z`` minus ``d`` as disjoint zones: per bound of ``d``, the part of ``z`` beyond it."""
+    pieces: list[DBM] = []
+    rest: DBM | None = z
+    n = z.shape[0]
+    for i in range(n):
+        for j in range(n):
+            b = int(d[i, j])
+            if rest is None:
+                return pieces
+            if i == j or b >= INF or b >= rest[i, j]:
+                continue
+            # not (x_i - x_j < c) is x_j - x_i <= -c: the encoding of the negation is 1 - b
+            beyond = constrain(rest, j, i, 1 - b)
+            if beyond is not None:
+                pieces.append(beyond)
+            rest = constrain(rest, i, j, b)
+    return pieces
 
 
 def reset(z: DBM, clocks: Iterable[int]) -> DBM:

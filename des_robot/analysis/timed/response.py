@@ -4,13 +4,11 @@ The checker adds a clock ``z`` and a flag to every symbolic state: a step into a
 ``p`` holds and ``q`` does not, with nothing pending, sets the flag and resets ``z`` (as does
 the initial state); a state where ``q`` holds clears it (and ``z`` is forgotten, so that
 states differing only in a stale ``z`` merge). The property fails iff a reachable pending
-state allows ``z > T`` or has no successor. ``p`` and ``q`` are location/variable
+state allows ``z > T`` or holds a deadlocked point. ``p`` and ``q`` are location/variable
 predicates: since they then change only at action steps, the flag is exact.
 """
 
 from __future__ import annotations
-
-from fractions import Fraction
 
 from des_robot.analysis.timed.model import Constraint, Network
 from des_robot.analysis.timed.query import Answer, Predicate, Query
@@ -54,23 +52,19 @@ def response(net: Network, query: Query, max_states: int) -> Answer:
     search = _Response(net, query, max_states)
     locs = tuple(a.initial for a in net.automata)
     initial(search, search.starts(False, locs, net.initial_vars()))
-    late = (0, search.z, Fraction(-query.within), True)  # z > T
+    late = Term((), (), (Constraint(0, search.z, -query.within, True),), None)  # z > T
+    stuck = Term((), (), (), True)
     while search.waiting:
         k = search.waiting.popleft()
         node = search.nodes[k]
-        succ = search.successors(k)
         if node.pending:
-            if search.matches(node, [_late_term(query.within, search.z)], not succ):
+            if search.matches(node, [late]):
                 answer = Answer(query, False, notes=[
                     f"q can be missed for more than {query.within} time units after p"])
-                return search.finish(answer, k, [late])
-            if not succ:
+                return search.finish(answer, k, late)
+            if search.matches(node, [stuck]):
                 answer = Answer(query, False, notes=["a deadlock while waiting for q"])
-                return search.finish(answer, k, [])
-        for s in succ:
+                return search.finish(answer, k, stuck)
+        for s in search.successors(k):
             search.add(s)
     return Answer(query, True, states=len(search.nodes))
-
-
-def _late_term(within: int, z: int) -> Term:
-    return Term((), (), (Constraint(0, z, -within, True),), None)

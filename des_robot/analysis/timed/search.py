@@ -21,7 +21,7 @@ from des_robot.analysis.timed.query import Answer, Predicate, Query
 from des_robot.analysis.timed.witness import replay, schedule
 from des_robot.analysis.timed.zonegraph import Move, ZoneGraph
 
-__all__ = ["Node", "Search", "Term", "bounds", "constants", "initial", "negate", "terms"]
+__all__ = ["Node", "Search", "Term", "constants", "initial", "negate", "terms"]
 
 _NEG = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
 
@@ -139,21 +139,27 @@ class Search:
         """The response checker's bookkeeping on a step (none for other queries)."""
         return move, pending
 
-    def matches(self, node: Node, terms: Sequence[Term], dead: bool) -> list[dbm.DBM]:
-        """The zones where some term holds in ``node`` (deadlock flag given)."""
-        found = []
-        env = dict(zip(self.net.var_names, node.vals, strict=True))
-        for t in terms:
-            if t.deadlock is not None and t.deadlock != dead:
-                continue
-            if not all((node.locs[a] == k) != neg for a, k, neg in t.locations):
-                continue
-            if not all(g.holds(env[g.var]) for g in t.variables):
-                continue
-            z = _restrict(node.zone, t.clocks)
-            if z is not None:
-                found.append(z)
-        return found
+    def term_zones(self, locs: tuple[int, ...], vals: tuple[int, ...], z: dbm.DBM, t: Term
+                   ) -> list[dbm.DBM]:
+        """The parts of ``z`` where ``t`` holds (none if its discrete atoms fail)."""
+        env = dict(zip(self.net.var_names, vals, strict=True))
+        if not all((locs[a] == k) != neg for a, k, neg in t.locations):
+            return []
+        if not all(g.holds(env[g.var]) for g in t.variables):
+            return []
+        r = _restrict(z, t.clocks)
+        if r is None:
+            return []
+        if t.deadlock is None:
+            return [r]
+        if t.deadlock:
+            return self.graph.stuck(locs, vals, r)
+        return self.graph.enabled(locs, vals, r)
+
+    def matches(self, node: Node, terms: Sequence[Term]) -> list[tuple[Term, dbm.DBM]]:
+        """The zones where each term holds in ``node``."""
+        return [(t, z) for t in terms
+                for z in self.term_zones(node.locs, node.vals, node.zone, t)]
 
     def path(self, k: int) -> list[Node]:
         """The states from the initial one to ``k``."""
@@ -163,29 +169,27 @@ class Search:
             k = self.nodes[k].parent
         return out[::-1]
 
-    def finish(self, answer: Answer, k: int, final: Sequence[tuple[int, int, Fraction, bool]]
-               ) -> Answer:
+    def finish(self, answer: Answer, k: int, term: Term,
+               final: Sequence[tuple[int, int, Fraction, bool]] = ()) -> Answer:
         """Attach the symbolic path to node ``k`` and a replayed concrete schedule.
 
-        ``final``: rational constraints ``(i, j, c, strict)`` the last point must meet.
+        The schedule ends in a point where ``term`` holds and that meets ``final``, rational
+        constraints ``(i, j, c, strict)``.
         """
         path = self.path(k)
         names = self.graph.clock_names()
         answer.symbolic = [(self.graph.names(n.locs), dbm.to_string(n.zone, names))
                            for n in path]
-        first = path[0]
+        first, last = path[0], path[-1]
         frees = tuple(range(self.net.n_clocks + 1, self.graph.n + 1)) if not first.pending \
             else ()
-        answer.witness = schedule(self.graph, first.locs, first.vals, frees,
-                                  [n.move for n in path[1:] if n.move is not None], final)
+        answer.witness = schedule(
+            self.graph, first.locs, first.vals, frees,
+            [n.move for n in path[1:] if n.move is not None], final,
+            lambda z: self.term_zones(last.locs, last.vals, z, term))
         replay(self.net, answer.witness)
         answer.states = len(self.nodes)
         return answer
-
-
-def bounds(clocks: Sequence[Constraint]) -> list[tuple[int, int, Fraction, bool]]:
-    """Clock constraints as the rational ``(i, j, c, strict)`` a witness's end must meet."""
-    return [(c.i, c.j, Fraction(c.bound), c.strict) for c in clocks]
 
 
 def constants(*preds: Predicate | None) -> list[tuple[int, int]]:
@@ -196,8 +200,6 @@ def constants(*preds: Predicate | None) -> list[tuple[int, int]]:
             for c in t.clocks:
                 out += [(c.i, abs(c.bound)), (c.j, abs(c.bound))]
     return [(k, c) for k, c in out if k]
-
-
 
 
 def initial(search: Search, pending: bool = False) -> None:

@@ -23,7 +23,7 @@ ValueError: row 1: the delay of 5 to time 5 breaks the invariant of A.l0
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from fractions import Fraction
 
 from des_robot.analysis.timed import dbm
@@ -122,11 +122,13 @@ def _delay(p: dbm.DBM, v: Sequence[Fraction], may_delay: bool) -> Fraction:
 
 def schedule(graph: ZoneGraph, locs: tuple[int, ...], vals: tuple[int, ...],
              frees: tuple[int, ...], moves: Sequence[Move],
-             final: Sequence[tuple[int, int, Fraction, bool]]) -> list[Step]:
+             final: Sequence[tuple[int, int, Fraction, bool]],
+             region: Callable[[dbm.DBM], list[dbm.DBM]] = lambda z: [z]) -> list[Step]:
     """A concrete run along ``moves`` from the initial state, ending in ``final``.
 
-    ``frees``: checker clocks forgotten in the initial state; ``final``: rational
-    constraints ``x_i - x_j < c`` (strict) or ``<= c`` on the last point.
+    ``frees``: checker clocks forgotten in the initial state; ``region`` maps the exact
+    last zone to the zones the last point may lie in (the answer's state); ``final``:
+    rational constraints ``x_i - x_j < c`` (strict) or ``<= c`` on the last point.
     """
     z = graph.initial_zone()
     for x in frees:
@@ -143,9 +145,13 @@ def schedule(graph: ZoneGraph, locs: tuple[int, ...], vals: tuple[int, ...],
         posts.append(p)
         delayed.append(e)
         states.append((mv.locs, mv.vals))
-    m: list[list[_Bound]] | None = _rational(delayed[-1])
-    for i, j, c, strict in final:
-        m = _and(m, i, j, c, strict) if m is not None else None
+    m: list[list[_Bound]] | None = None
+    for piece in region(delayed[-1]):
+        m = _rational(piece)
+        for i, j, c, strict in final:
+            m = _and(m, i, j, c, strict) if m is not None else None
+        if m is not None:
+            break
     if m is None:
         raise AssertionError("the last zone of a path does not meet the answer's constraints")
     v = _pick(m)

@@ -153,6 +153,48 @@ class ZoneGraph:
             out = dbm.constrain(out, c.i, c.j, dbm.bound(c.bound, c.strict))
         return out
 
+    def enabled(self, locs: tuple[int, ...], vals: tuple[int, ...], z: dbm.DBM
+                ) -> list[dbm.DBM]:
+        """Per enabled edge combination, the points of ``z`` that can take it after a delay.
+
+        A point can take a step when the guards hold and, after the resets, the target
+        invariants do; waiting first keeps it in ``z`` (a delayed zone), hence ``down``.
+        """
+        out = []
+        wait = self.delays(locs)
+        for combo in self.moves(locs, vals):
+            new = list(locs)
+            resets: set[int] = set()
+            guard: list[Constraint] = []
+            for a, ei in combo:
+                e = self.net.automata[a].edges[ei]
+                new[a] = e.target
+                resets.update(e.resets)
+                guard += e.guard
+            for aut, k in zip(self.net.automata, new, strict=True):
+                for c in aut.locations[k].invariant:
+                    if c.i not in resets:
+                        guard.append(c)
+                    elif c.bound < 0 or (c.bound == 0 and c.strict):
+                        guard.append(Constraint(0, 0, -1, False))  # 0 breaks it: never
+            g: dbm.DBM | None = z
+            for c in guard:
+                g = dbm.constrain(g, c.i, c.j, dbm.bound(c.bound, c.strict)) \
+                    if g is not None else None
+            if g is not None and wait:
+                g = dbm.intersect(dbm.down(g), z)
+            if g is not None:
+                out.append(g)
+        return out
+
+    def stuck(self, locs: tuple[int, ...], vals: tuple[int, ...], z: dbm.DBM
+              ) -> list[dbm.DBM]:
+        """The points of ``z`` with no action step after any delay, as disjoint zones."""
+        pieces = [z]
+        for e in self.enabled(locs, vals, z):
+            pieces = [p for q in pieces for p in dbm.subtract(q, e)]
+        return pieces
+
     def post(self, z: dbm.DBM, move: Move) -> tuple[dbm.DBM | None, dbm.DBM | None]:
         """``(after the step, after the following delay)``; ``None`` where empty."""
         g = self.guarded(z, move)

@@ -7,9 +7,11 @@ part. Zones are extrapolated (``Extra_M``, :func:`.dbm.extrapolate`) with each c
 largest constant in the model and in the query, so the graph is finite. Breadth first means
 the witness path is one of the shortest in steps.
 
-``deadlock`` in a predicate is read on symbolic states: it holds in a state none of whose
-points has an action successor after any delay, i.e. the state has no successor at all. A
-state where only some points are stuck is not reported (UPPAAL would subtract zones here).
+``deadlock`` in a predicate is read per point, as UPPAAL does: it holds at the points of a
+state's zone from which no action step is possible after any delay. They are the zone minus,
+per enabled edge combination, the delay predecessors of the points that can take it
+(:meth:`.zonegraph.ZoneGraph.stuck`); so a state with successors may still hold deadlocked
+points (``x > 5`` when the only edge needs ``x <= 5``).
 
 Examples
 --------
@@ -36,7 +38,7 @@ from des_robot.analysis.timed import dbm
 from des_robot.analysis.timed.model import Network
 from des_robot.analysis.timed.query import Answer, Query
 from des_robot.analysis.timed.response import response
-from des_robot.analysis.timed.search import Search, Term, bounds, constants, initial, negate, terms
+from des_robot.analysis.timed.search import Search, Term, constants, initial, negate, terms
 from des_robot.analysis.timed.witness import replay
 
 __all__ = ["check", "replay"]
@@ -81,7 +83,8 @@ def check(net: Network, query: Query, *, max_states: int = 1_000_000,
     Response ``p --> q within T`` adds a clock ``z`` (extrapolation constant ``T``) and a
     pending flag: a step into a state where ``p`` holds and ``q`` does not, with nothing
     pending (or the initial state), sets pending and resets ``z``; reaching ``q`` clears it.
-    The property fails iff a reachable pending state allows ``z > T`` or has no successor.
+    The property fails iff a reachable pending state allows ``z > T`` or holds a deadlocked
+    point (see ``deadlock`` above: no action step after any delay, a time-lock included).
     Zeno cycles (steps forever without time passing) while pending are not detected.
     """
     if query.kind == "reach":
@@ -101,12 +104,10 @@ def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach
     initial(search)
     while search.waiting:
         k = search.waiting.popleft()
-        succ = search.successors(k)
-        hit = search.matches(search.nodes[k], terms, not succ)
+        hit = search.matches(search.nodes[k], terms)
         if hit:
-            t = next(t for t in terms if search.matches(search.nodes[k], [t], not succ))
-            return search.finish(Answer(query, reach), k, bounds(t.clocks))
-        for s in succ:
+            return search.finish(Answer(query, reach), k, hit[0][0])
+        for s in search.successors(k):
             search.add(s)
     return Answer(query, not reach, states=len(search.nodes))
 
@@ -119,30 +120,25 @@ def _sup(net: Network, query: Query, max_states: int, sup_bound: int) -> Answer:
     best: tuple[int, int, Term] | None = None
     while search.waiting:
         k = search.waiting.popleft()
-        succ = search.successors(k)
-        for t in wanted:
-            for z in search.matches(search.nodes[k], [t], not succ):
-                b = int(z[x, 0])
-                if best is None or b > best[0]:
-                    best = (b, k, t)
+        for t, z in search.matches(search.nodes[k], wanted):
+            b = int(z[x, 0])
+            if best is None or b > best[0]:
+                best = (b, k, t)
         if best is not None and best[0] >= dbm.INF:
             break
-        for s in succ:
+        for s in search.successors(k):
             search.add(s)
     if best is None:
         return Answer(query, False, states=len(search.nodes))
     b, k, t = best
-    final = bounds(t.clocks)
     decoded = dbm.decode(b)
     if decoded is None:
         answer = Answer(query, True, notes=[
             f"clock {net.clock_names[x - 1]!r} exceeds sup_bound={sup_bound} in a state "
             f"satisfying the predicate: unbounded, or beyond the bound"])
-        return search.finish(answer, k, [*final, (0, x, Fraction(-sup_bound), True)])
+        return search.finish(answer, k, t, [(0, x, Fraction(-sup_bound), True)])
     c, strict = decoded
     answer = Answer(query, True, value=Fraction(c), attained=not strict)
-    if strict:
-        final += [(0, x, -Fraction(c) + Fraction(1, 1000), False)]
-    else:
-        final += [(0, x, -Fraction(c), False)]
-    return search.finish(answer, k, final)
+    # the point of the supremum, or one within 1/1000 below it when it is not attained
+    low = -Fraction(c) + (Fraction(1, 1000) if strict else 0)
+    return search.finish(answer, k, t, [(0, x, low, False)])
