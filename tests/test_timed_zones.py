@@ -302,3 +302,16 @@ def test_deadlock_is_read_per_point_of_the_zone():
     assert moving.witness[-1].locations == ("l0",)
     assert moving.witness[-1].clocks[0] <= 5
     assert ask(net, "A[] deadlock || A.l1 || x <= 5").holds
+
+
+def test_deadlock_between_integer_guards():
+    # b is urgent and is left only at x <= 2 or x >= 3; a waits any real time first, so
+    # entering b at x == 5/2 is stuck (integer time never sees it)
+    a = TimedAutomaton("A", clocks=["x"], initial="a",
+                       locations=[Location("a"), Location("b", urgent=True)],
+                       edges=[Edge("a", "b"), Edge("b", "a", guard="x <= 2"),
+                              Edge("b", "a", guard="x >= 3")])
+    net = Network([a])
+    dead = ask(net, "E<> A.b && deadlock")
+    assert dead.holds
+    assert 2 < dead.witness[-1].clocks[0] < 3

@@ -179,13 +179,19 @@ def digital_stuck(net: Network, state: tuple[int, tuple[int, ...]]) -> bool:
 
 @settings(max_examples=60, deadline=None)
 @given(automaton)
-def test_zone_deadlock_equals_integer_deadlock(spec):
+def test_zone_deadlock_covers_integer_deadlock_and_its_witness_is_stuck(spec):
+    # Deadlock is not closed: entering an urgent location at x == 2.5 between guards x <= 2
+    # and x >= 3 is stuck, which integer time never sees. The other way holds: an integer
+    # point stuck for integer delays is stuck for all (closed integer guards enable closed
+    # integer intervals of delays). So integer deadlock implies zone deadlock, and every zone
+    # deadlock witness must end at a point that is exactly stuck.
     net = build(spec)
     found = digital(net)
     for k, name in enumerate(LOCS):
         want = any(loc == k and digital_stuck(net, (loc, v)) for loc, v in found)
         answer = check(net, parse_query(net, f"E<> A.{name} && deadlock"))
-        assert answer.holds == want, name
+        if want:
+            assert answer.holds, name
         if answer.witness is not None:
             replay(net, answer.witness)
             last = answer.witness[-1]
@@ -216,7 +222,7 @@ def can_step_later(net: Network, loc: int, v: tuple[Fraction, ...]) -> bool:
                 b = -c.bound - w[c.j]
                 if b > lo or (b == lo and c.strict):
                     lo, lo_strict = b, c.strict
-        if place.urgent:
+        if place.urgent and (hi is None or hi > 0):  # no delay: d <= 0 as well
             hi, hi_strict = Fraction(0), False
         if fine and (hi is None or lo < hi or (lo == hi and not lo_strict and not hi_strict)):
             return True
