@@ -315,3 +315,10 @@ def test_deadlock_between_integer_guards():
     dead = ask(net, "E<> A.b && deadlock")
     assert dead.holds
     assert 2 < dead.witness[-1].clocks[0] < 3
+
+
+def test_constants_beyond_the_encoding_are_refused():
+    net = chain(False)
+    with pytest.raises(ValueError, match=r"a clock constant 10000000000000 \(model, query or "
+                                         r"sup_bound\) is above 1099511627776"):
+        check(net, parse_query(net, "sup{A.end}: t"), sup_bound=10**13)

@@ -68,10 +68,17 @@ def decode(b: int) -> tuple[int, bool] | None:
     return b >> 1, not b & 1
 
 
+_HALF = INF >> 1
+
+
 def _add(a: DBM, b: DBM) -> DBM:
-    """Bound sums, elementwise with broadcasting: values add, strict if either is."""
+    """Bound sums, elementwise with broadcasting: values add, strict if either is.
+
+    Finite bounds stay far below ``INF / 2`` in magnitude, so a sum with an ``INF`` term is
+    the only one that lands above ``INF / 2``: one comparison saturates it back to ``INF``.
+    """
     s = ((a >> 1) + (b >> 1)) * 2 + (a & b & 1)
-    return np.where((a >= INF) | (b >= INF), INF, s)
+    return np.where(s >= _HALF, INF, s)
 
 
 def add(a: int, b: int) -> int:
@@ -202,6 +209,8 @@ def extrapolate(z: DBM, m: Sequence[int]) -> DBM:
     out = np.where((z < INF) & (z > upper), INF, z)
     out = np.where(out < lower, lower, out)
     np.fill_diagonal(out, LE_ZERO)
+    if (out == z).all():  # nothing beyond the constants: still canonical
+        return z
     closed = close(out)
     if closed is None:  # extrapolation only enlarges a non-empty zone
         raise AssertionError("extrapolation emptied a zone")

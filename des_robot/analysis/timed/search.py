@@ -23,6 +23,8 @@ from des_robot.analysis.timed.zonegraph import Move, ZoneGraph
 
 __all__ = ["Node", "Search", "Term", "constants", "initial", "negate", "terms"]
 
+MAX_CONSTANT = 1 << 40
+"""The largest clock constant the checker accepts."""
 _NEG = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
 
 
@@ -97,6 +99,9 @@ class Search:
         m = [*net.max_constants(), *([0] * extra)]
         for k, c in constants:
             m[k] = max(m[k], c)
+        if max(m) > MAX_CONSTANT:  # the bound encoding's sums must stay far from INF
+            raise ValueError(f"a clock constant {max(m)} (model, query or sup_bound) is above "
+                             f"{MAX_CONSTANT}, more than the zone encoding holds exactly")
         self.m = m
         self.nodes: list[Node] = []
         self.passed: dict[tuple[tuple[int, ...], tuple[int, ...], bool], list[int]] = {}
