@@ -227,3 +227,62 @@ def can_step_later(net: Network, loc: int, v: tuple[Fraction, ...]) -> bool:
         if fine and (hi is None or lo < hi or (lo == hi and not lo_strict and not hi_strict)):
             return True
     return False
+
+
+def digital_response(net: Network, p: set[int], q: set[int], t: int) -> bool:
+    """Whether ``p --> q within t`` fails with integer time: late or stuck while pending."""
+    aut = net.automata[0]
+
+    def ok(cs, w):
+        w = (0, *w)
+        return all(w[c.i] - w[c.j] <= c.bound for c in cs)
+
+    def arrive(loc, pending, z):
+        if loc in q:
+            return False, 0
+        if loc in p and not pending:
+            return True, 0
+        return pending, z
+
+    start = (aut.initial, (0,) * net.n_clocks, *arrive(aut.initial, False, 0))
+    seen = {start} if ok(aut.locations[aut.initial].invariant, start[1]) else set()
+    todo = list(seen)
+    while todo:
+        loc, v, pending, z = todo.pop()
+        if pending and (z > t or digital_stuck(net, (loc, v))):
+            return True
+        nxt = []
+        place = aut.locations[loc]
+        if not place.urgent:
+            d = tuple(min(x + 1, C + 1) for x in v)
+            if ok(place.invariant, d):
+                nxt.append((loc, d, pending, min(z + 1, t + 1) if pending else 0))
+        for k in aut.out[loc]:
+            e = aut.edges[k]
+            w = tuple(0 if i + 1 in e.resets else x for i, x in enumerate(v))
+            if ok(e.guard, v) and ok(aut.locations[e.target].invariant, w):
+                nxt.append((e.target, w, *arrive(e.target, pending, z)))
+        for s in nxt:
+            if s not in seen:
+                seen.add(s)
+                todo.append(s)
+    return False
+
+
+@settings(max_examples=60, deadline=None)
+@given(automaton, st.sets(st.integers(0, 3), min_size=1), st.sets(st.integers(0, 3)),
+       st.integers(0, 4))
+def test_zone_response_agrees_with_integer_time(spec, p, q, t):
+    # late (z > T) is closed-exact; a stuck point may be open (see the deadlock test), so
+    # an integer failure must be a zone failure, and a zone failure for lateness an integer one
+    net = build(spec)
+    text = (" || ".join(f"A.{LOCS[k]}" for k in sorted(p)) + " --> "
+            + (" || ".join(f"A.{LOCS[k]}" for k in sorted(q)) or "false") + f" within {t}")
+    answer = check(net, parse_query(net, text))
+    fails = digital_response(net, p, q, t)
+    if fails:
+        assert not answer.holds, text
+    if not answer.holds:
+        replay(net, answer.witness)
+        if "time units" in answer.notes[0]:
+            assert fails, text
