@@ -20,7 +20,9 @@ __all__ = ["response"]
 
 class _Response(Search):
     def __init__(self, net: Network, query: Query, max_states: int) -> None:
-        super().__init__(net, query, max_states, 1, [(net.n_clocks + 1, query.within)])
+        # the clock's name in symbolic states: time since p started waiting for q
+        super().__init__(net, query, max_states, ("since_p",),
+                         [(net.n_clocks + 1, query.within)])
         self.z = net.n_clocks + 1
         assert query.target is not None
         self.p, self.q = query.predicate, query.target

@@ -92,11 +92,11 @@ def _restrict(z: dbm.DBM, clocks: Sequence[Constraint]) -> dbm.DBM | None:
 class Search:
     """The passed/waiting exploration shared by every query kind."""
 
-    def __init__(self, net: Network, query: Query, max_states: int, extra: int,
+    def __init__(self, net: Network, query: Query, max_states: int, extra: Sequence[str],
                  constants: Sequence[tuple[int, int]]) -> None:
         self.net, self.query, self.max_states = net, query, max_states
         self.graph = ZoneGraph(net, extra)
-        m = [*net.max_constants(), *([0] * extra)]
+        m = [*net.max_constants(), *([0] * len(extra))]
         for k, c in constants:
             m[k] = max(m[k], c)
         if max(m) > MAX_CONSTANT:  # the bound encoding's sums must stay far from INF

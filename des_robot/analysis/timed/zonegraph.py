@@ -36,12 +36,14 @@ class Move(NamedTuple):
 class ZoneGraph:
     """Successor computation on a network whose clock space may have ``extra`` clocks added.
 
-    The extra clocks (indices after the network's) belong to the checker, not the model.
+    The extra clocks (named, indices after the network's) belong to the checker, not the
+    model.
     """
 
-    def __init__(self, net: Network, extra: int = 0) -> None:
+    def __init__(self, net: Network, extra: Sequence[str] = ()) -> None:
         self.net = net
-        self.n = net.n_clocks + extra
+        self.extra = tuple(extra)
+        self.n = net.n_clocks + len(self.extra)
         self.ranges = [net.variables[v][:2] for v in net.var_names]
         self.var_index = {v: k for k, v in enumerate(net.var_names)}
 
@@ -50,9 +52,8 @@ class ZoneGraph:
         return tuple(a.locations[k].name for a, k in zip(self.net.automata, locs, strict=True))
 
     def clock_names(self) -> list[str]:
-        """Clock names for zone strings (the checker's extra clocks as ``#1``...)."""
-        extra = self.n - self.net.n_clocks
-        return [*self.net.clock_names, *(f"#{k + 1}" for k in range(extra))]
+        """Clock names for zone strings, the checker's extra clocks last."""
+        return [*self.net.clock_names, *self.extra]
 
     def delays(self, locs: Sequence[int]) -> bool:
         """Whether time may pass in this location vector."""

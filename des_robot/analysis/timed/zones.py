@@ -100,7 +100,7 @@ def check(net: Network, query: Query, *, max_states: int = 1_000_000,
 
 def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach: bool
            ) -> Answer:
-    search = Search(net, query, max_states, 0, constants(query.predicate))
+    search = Search(net, query, max_states, (), constants(query.predicate))
     initial(search)
     while search.waiting:
         k = search.waiting.popleft()
@@ -114,7 +114,7 @@ def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach
 
 def _sup(net: Network, query: Query, max_states: int, sup_bound: int) -> Answer:
     x = query.clock
-    search = Search(net, query, max_states, 0, [*constants(query.predicate), (x, sup_bound)])
+    search = Search(net, query, max_states, (), [*constants(query.predicate), (x, sup_bound)])
     wanted = terms(query.predicate)
     initial(search)
     best: tuple[int, int, Term] | None = None
