@@ -252,3 +252,26 @@ def test_a_command_that_keeps_the_state_counts_before_a_bump_during_its_broadcas
     events = [e for _, _, e in trace_events(records, model.automaton.events)]
     assert events[-2:] == ["AHEAD", "HIT"]  # ... but the command was before it
     assert monitor(model.automaton, events) is None
+
+
+def test_a_touch_a_hair_outside_an_arc_is_recorded_as_the_bumper_its_record_reads():
+    """Found by the property test: a head-on touch at bearing -1e-17 (an arc starting at 0)
+    pressed no bumper, but its record, rounded to 9 decimals, says bearing 0.0, which the arc
+    holds; the bumper is now found from the bearing as recorded."""
+    from des_robot.geometry.contact import Touch
+
+    robot = Robot("agv", body=Body.rectangle(1.0, 0.5),
+                  drive=Drive("synchro", speed=0.5, turn_rate=1.0),
+                  sonar=SonarRing(n=4, mount_radius=0.25, y_min=0.1, y_max=4.0),
+                  bumpers=Bumpers(sides=(), arcs={"arc": (0.0, 1.0)}, event="HIT"),
+                  bindings={**{c: a for c, (_, a) in MOTIONS.items()}, "HALT": "stop",
+                            "ACK": "reset", "WHERE": "get-position"}, done_event="FIN")
+    model = Model("agv", automaton=automaton(through_rest=False), commands=COMMANDS,
+                  robot=robot)
+    sim = Simulation(model, world([]), Pose(1.8, 1.8, 0.0), [],
+                     options=RunOptions(record_scans=False))
+    for bearing, pressed in ((-1e-17, "arc"), (-4e-10, "arc"), (-1e-6, None), (0.5, "arc")):
+        sim.arbiter.contact(Touch("front", bearing), Pose(1.8, 1.8, 0.0))
+        (record,) = [r for r in sim.trace.records if r["kind"] == "collision"][-1:]
+        assert record["bumper"] == pressed
+        assert robot.bumpers.hit(record["side"], record["bearing"]) == record["bumper"]

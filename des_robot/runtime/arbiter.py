@@ -27,7 +27,7 @@ from des_robot.runtime.options import RunOptions
 from des_robot.runtime.params import Timing
 from des_robot.runtime.server import Server
 from des_robot.trace import kinds
-from des_robot.trace.records import Trace
+from des_robot.trace.records import Trace, as_recorded
 
 __all__ = ["Arbiter"]
 
@@ -100,7 +100,11 @@ class Arbiter:
         the dead motion's priority (:meth:`Server.held`).
         """
         bumpers = self.robot.bumpers
-        bumper = bumpers.hit(touch.side, touch.bearing)
+        # the bumper is found from the bearing as the record gives it: a touch a hair
+        # outside an arc's edge that the record rounds onto the edge would otherwise be
+        # recorded with no bumper at a bearing the bumper holds
+        bearing = as_recorded(touch.bearing)
+        bumper = bumpers.hit(touch.side, touch.bearing if bearing is None else bearing)
         extra: dict[str, Any] = {} if other is None else {"other": other}
         self.trace.emit(self.env.now, kinds.COLLISION, x=pose.x, y=pose.y, side=touch.side,
                         bumper=bumper, bearing=touch.bearing, **extra)

@@ -12,7 +12,7 @@ import orjson
 
 from des_robot.errors import named, writing
 
-__all__ = ["RobotTrace", "Trace", "initial_state", "read_trace"]
+__all__ = ["RobotTrace", "Trace", "as_recorded", "initial_state", "read_trace"]
 
 
 def _round(value: float) -> float | None:
@@ -20,6 +20,20 @@ def _round(value: float) -> float | None:
     if r == 0:
         return 0.0
     return r if -math.inf < r < math.inf else None  # NaN and infinities become null
+
+
+def as_recorded(value: float) -> float | None:
+    """A float as a record holds it: rounded to 9 decimals, -0.0 as 0.0, NaN and inf null.
+
+    For a decision taken on a value that is also recorded (a bumper found from a touch's
+    bearing), so that a reader of the trace, taking the recorded value, decides alike.
+
+    Examples
+    --------
+    >>> as_recorded(-4e-10), as_recorded(0.1234567891234), as_recorded(float("nan"))
+    (0.0, 0.123456789, None)
+    """
+    return _round(value)
 
 
 _MISS: Any = object()
