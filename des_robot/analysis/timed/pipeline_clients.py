@@ -98,7 +98,10 @@ def logical_sensor(k: int, cpu: Pool, link: Pool, *, ahead: bool) -> Built:
             *([Location("first", invariant="x <= F_HI")] if split else []),
             Location("work", invariant=f"x <= I{k}_HI"), Location("next", committed=True)]
     if link.shared:
-        locs.append(Location("link_queue"))
+        # the echo wakes every idle reader in one broadcast step, whose guards all read the
+        # state before it: taking the link there would let two readers take it at once, so
+        # each wakes into a committed location and requests from there, one after another
+        locs += [Location("link_queue"), Location("wake", committed=True)]
     if cpu.shared:
         locs.append(Location("cpu_queue"))
     if ahead:
@@ -114,7 +117,11 @@ def logical_sensor(k: int, cpu: Pool, link: Pool, *, ahead: bool) -> Built:
                             update=up, reset=("x",), label=label)
 
     edges = start("boot", update="booted += 1", label="boot")
-    edges += start("idle", sync="echo?")
+    if link.shared:
+        edges.append(Edge("idle", "wake", sync="echo?", label="echo"))
+        edges += start("wake")
+    else:
+        edges += start("idle", sync="echo?")
     edges += start("next", guard=f"fresh_{me} == 1")
     edges.append(Edge("next", "idle", guard=f"fresh_{me} == 0", label="wait"))
     edges += link.queued(me, "link_queue", first, reset=("x",), label="pass")
