@@ -416,10 +416,11 @@ def test_checkers_distributed_sup_within_the_bound_less_w_and_r(processors: int,
         assert check(net, parse_query(net, q["respond"])).holds
 
 
+@pytest.mark.slow
 def test_checkers_labmate_centralized_in_milliseconds() -> None:
     """The LABMATE's own figures: t_m = 62.39 ms is the span [62, 63], so the sup is the
     bound with t_m = 63 ms, less one read. In milliseconds the integer-time state space is
-    past millions of states: the zone checker alone."""
+    past millions of states: the zone checker alone (about four minutes here, so slow)."""
     check = pytest.importorskip("des_robot.analysis.timed.zones").check
     for io in ("serial", "parallel"):
         costs = SensorCosts(io=io)
@@ -465,3 +466,29 @@ def test_distributed_sup_within_the_bound_on_one_processor() -> None:
     bound = reaction_bound("distributed", 8, t, costs, y_max=SMALL_Y, logical=[1, 1])
     assert worst is not None
     assert worst <= _units(bound.total - t.server_window - costs.read, U20)
+
+
+def test_no_reader_takes_the_serial_link_inside_the_rings_broadcast() -> None:
+    """One echo wakes every idle reader in one broadcast step whose guards all read the state
+    before it, so a reader that took the link there would take it beside another (the
+    checkers stopped at ``link_busy`` 2 on the LABMATE's figures in 20 ms units). Every
+    request of a shared unit is its own step: no edge receiving on a broadcast channel
+    counts a unit of the link or a processor taken."""
+    net, _ = reaction_network("distributed", 8, Timing(processors=1), SensorCosts(),
+                              y_max=4.0, unit=0.02, logical=[1, 1])
+    assert SensorCosts().io == "serial"
+    takers: dict[tuple[str, str], set[str]] = {}
+    for a in net.automata:
+        for e in a.edges:
+            if e.channel is None or e.send or net.channels[e.channel] != "broadcast":
+                continue
+            if any("_q_" in g.var and g.op == "==" and g.value == 1 for g in e.var_guard):
+                continue  # the queue's head: one user at a time is first
+            for u in e.updates:
+                if u.var in ("link_busy", "cpu_busy") and u.source == u.var and u.offset > 0:
+                    takers.setdefault((e.channel, u.var), set()).add(a.name)
+    assert ("echo", "link_busy") not in takers, takers
+    assert all(len(who) == 1 for who in takers.values()), takers
+    woken = [a.name for a in net.automata
+             for e in a.edges if e.channel == "echo" and not e.send]
+    assert {"ls0", "ls1"} <= set(woken)
