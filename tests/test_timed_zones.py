@@ -322,3 +322,26 @@ def test_constants_beyond_the_encoding_are_refused():
     with pytest.raises(ValueError, match=r"a clock constant 10000000000000 \(model, query or "
                                          r"sup_bound\) is above 1099511627776"):
         check(net, parse_query(net, "sup{A.end}: t"), sup_bound=10**13)
+
+
+def test_a_clock_reset_before_any_read_is_forgotten_and_the_answers_stay():
+    """Active-clock reduction: the lamp's x is read in ``on`` only and reset on the way in,
+    so in ``off`` it is forgotten (states that differ only there are one), unless a query
+    reads it; the answers are those of the full zones (sup, reach, response)."""
+    from des_robot.analysis.timed.zonegraph import ZoneGraph
+
+    net = lamp()
+    graph = ZoneGraph(net)
+    x = net.clock_names.index("x") + 1
+    off, on = (net.automata[0].location(n) for n in ("off", "on"))
+    idle = net.automata[1].location("idle")
+    assert graph.inactive((off, idle)) == (x,)
+    assert graph.inactive((on, idle)) == ()
+    assert graph.inactive((off, idle), keep=frozenset({x})) == ()
+    assert ask(net, "sup{lamp.on}: x").value == 10
+    assert ask(net, "sup{lamp.off}: x").value is None  # unbounded: the query keeps x
+    assert ask(net, "E<> lamp.off && x > 12").holds
+    assert ask(net, "lamp.on --> lamp.off within 10").holds
+    assert not ask(net, "lamp.on --> lamp.off within 9").holds
+    # one symbolic state per discrete state when nothing reads x in off: 2 (off, on)
+    assert ask(net, "E<> lamp.on && lamp.off").states == 2

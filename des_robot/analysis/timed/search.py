@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import itertools
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import NamedTuple
@@ -21,7 +21,7 @@ from des_robot.analysis.timed.query import Answer, Predicate, Query
 from des_robot.analysis.timed.witness import replay, schedule
 from des_robot.analysis.timed.zonegraph import Move, ZoneGraph
 
-__all__ = ["Node", "Search", "Term", "constants", "initial", "negate", "terms"]
+__all__ = ["Node", "Search", "Term", "constants", "initial", "negate", "reads_of", "terms"]
 
 MAX_CONSTANT = 1 << 40
 """The largest clock constant the checker accepts."""
@@ -93,7 +93,8 @@ class Search:
     """The passed/waiting exploration shared by every query kind."""
 
     def __init__(self, net: Network, query: Query, max_states: int, extra: Sequence[str],
-                 constants: Sequence[tuple[int, int]]) -> None:
+                 constants: Sequence[tuple[int, int]],
+                 reads: Mapping[int, Sequence[Term]] | None = None) -> None:
         self.net, self.query, self.max_states = net, query, max_states
         self.graph = ZoneGraph(net, extra)
         m = [*net.max_constants(), *([0] * len(extra))]
@@ -103,13 +104,27 @@ class Search:
             raise ValueError(f"a clock constant {max(m)} (model, query or sup_bound) is above "
                              f"{MAX_CONSTANT}, more than the zone encoding holds exactly")
         self.m = m
+        # the query's clocks: read where the terms that read them may hold (``reads``, per
+        # clock), or everywhere when that is not given
+        self.keep = frozenset(k for k, _ in constants if 0 < k <= net.n_clocks)
+        self.query_active = {x: _query_active(net, x, reads.get(x, ()))
+                             for x in self.keep} if reads is not None else None
+        self._forgets: dict[tuple[int, ...], tuple[int, ...]] = {}
         self.nodes: list[Node] = []
         self.passed: dict[tuple[tuple[int, ...], tuple[int, ...], bool], list[int]] = {}
         self.waiting: deque[int] = deque()
 
     def add(self, node: Node) -> None:
-        """Extrapolate ``node``'s zone and keep it unless a passed state includes it."""
-        node.zone = dbm.extrapolate(node.zone, self.m)
+        """Forget inactive clocks, extrapolate, and keep ``node`` unless a passed state includes it.
+
+        Both abstractions keep the states' futures as they are (see
+        :meth:`.zonegraph.ZoneGraph.inactive` and :func:`.dbm.extrapolate`); a witness is
+        rebuilt from the moves, not from these zones.
+        """
+        z = node.zone
+        for x in self.forgotten(node.locs):
+            z = dbm.free(z, x)
+        node.zone = dbm.extrapolate(z, self.m)
         key = (node.locs, node.vals, node.pending)
         same = self.passed.setdefault(key, [])
         if any(dbm.includes(self.nodes[k].zone, node.zone) for k in same):
@@ -121,6 +136,27 @@ class Search:
         same.append(len(self.nodes))
         self.waiting.append(len(self.nodes))
         self.nodes.append(node)
+
+    def forgotten(self, locs: tuple[int, ...]) -> tuple[int, ...]:
+        """The clocks neither the automata nor the query can read before a reset, at ``locs``.
+
+        A query's clock is read where a term reading it holds; per automaton, that needs its
+        location to be one the term allows, or one from which its edges reach such a
+        location without resetting the clock. One automaton outside that set is enough:
+        the clock is reset before the query reads it.
+        """
+        out = self._forgets.get(locs)
+        if out is None:
+            if self.query_active is None:
+                out = self.graph.inactive(locs, self.keep)
+            else:
+                table = self.query_active
+                out = tuple(x for x in self.graph.inactive(locs)
+                            if x not in table
+                            or any(k not in where for k, where in zip(locs, table[x],
+                                                                     strict=True)))
+            self._forgets[locs] = out
+        return out
 
     def successors(self, k: int) -> list[Node]:
         """The successors of state ``k`` (not yet extrapolated nor added)."""
@@ -195,6 +231,43 @@ class Search:
         replay(self.net, answer.witness)
         answer.states = len(self.nodes)
         return answer
+
+
+def _query_active(net: Network, x: int, reads: Sequence[Term]) -> list[frozenset[int]]:
+    """Per automaton, where a term of ``reads`` may come to hold before ``x`` is reset.
+
+    See :meth:`Search.forgotten`.
+    """
+    out = []
+    for a, aut in enumerate(net.automata):
+        need = {k for k in range(len(aut.locations))
+                if any(all((k == m) != neg for b, m, neg in t.locations if b == a)
+                       for t in reads)}
+        changed = True
+        while changed:
+            changed = False
+            for e in aut.edges:
+                if e.target in need and e.source not in need and x not in e.resets:
+                    need.add(e.source)
+                    changed = True
+        out.append(frozenset(need))
+    return out
+
+
+def reads_of(wanted: Sequence[Term], clock: int | None = None) -> dict[int, list[Term]]:
+    """Per clock, the terms of ``wanted`` that read it.
+
+    Those with an atom on it, and every term for ``clock`` (a ``sup``'s clock, read wherever
+    its predicate holds).
+    """
+    out: dict[int, list[Term]] = {}
+    for t in wanted:
+        for c in t.clocks:
+            for k in {c.i, c.j} - {0}:
+                out.setdefault(k, []).append(t)
+    if clock is not None:
+        out[clock] = list(wanted)
+    return out
 
 
 def constants(*preds: Predicate | None) -> list[tuple[int, int]]:

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 from des_robot.analysis.timed import dbm
-from des_robot.analysis.timed.model import CompiledEdge, Constraint, Network
+from des_robot.analysis.timed.model import CompiledAutomaton, CompiledEdge, Constraint, Network
 
 __all__ = ["Move", "ZoneGraph"]
 
@@ -46,6 +46,29 @@ class ZoneGraph:
         self.n = net.n_clocks + len(self.extra)
         self.ranges = [net.variables[v][:2] for v in net.var_names]
         self.var_index = {v: k for k, v in enumerate(net.var_names)}
+        self._active = [_active_clocks(a) for a in net.automata]
+        self._inactive: dict[tuple[tuple[int, ...], frozenset[int]], tuple[int, ...]] = {}
+
+    def inactive(self, locs: tuple[int, ...], keep: frozenset[int] = frozenset()
+                 ) -> tuple[int, ...]:
+        """The network's clocks no automaton can read before resetting it, from ``locs``.
+
+        A clock is *active* for an automaton at a location when some path of its edges from
+        there compares the clock (an invariant or a guard) before one of its own edges resets
+        it. A clock active for no automaton at its current location is reset before any read
+        (another automaton's reset comes first at best), so its value is irrelevant and the
+        checker forgets it: states that differ only there become one (Daws and Yovine,
+        "Reducing the number of clock variables of timed automata", RTSS 1996; UPPAAL's
+        active-clock reduction). ``keep`` (the query's clocks) is never forgotten.
+        """
+        out = self._inactive.get((locs, keep))
+        if out is None:
+            used: set[int] = set(keep)
+            for table, k in zip(self._active, locs, strict=True):
+                used |= table[k]
+            out = tuple(x for x in range(1, self.net.n_clocks + 1) if x not in used)
+            self._inactive[locs, keep] = out
+        return out
 
     def names(self, locs: Sequence[int]) -> tuple[str, ...]:
         """The location names of a location vector."""
@@ -208,3 +231,21 @@ class ZoneGraph:
         if g is None:
             return None, None
         return g, self.delay(move.locs, g)
+
+
+def _active_clocks(a: CompiledAutomaton) -> list[frozenset[int]]:
+    """Per location of ``a``, the clocks it may read before its own edges reset them."""
+    read = [{c for atom in loc.invariant for c in (atom.i, atom.j) if c}
+            for loc in a.locations]
+    for e in a.edges:
+        read[e.source] |= {c for atom in e.guard for c in (atom.i, atom.j) if c}
+    active = [set(r) for r in read]
+    changed = True
+    while changed:  # a fixed point: what the target reads and the edge does not reset
+        changed = False
+        for e in a.edges:
+            more = active[e.target] - set(e.resets) - active[e.source]
+            if more:
+                active[e.source] |= more
+                changed = True
+    return [frozenset(x) for x in active]

@@ -38,7 +38,15 @@ from des_robot.analysis.timed import dbm
 from des_robot.analysis.timed.model import Network
 from des_robot.analysis.timed.query import Answer, Query
 from des_robot.analysis.timed.response import response
-from des_robot.analysis.timed.search import Search, Term, constants, initial, negate, terms
+from des_robot.analysis.timed.search import (
+    Search,
+    Term,
+    constants,
+    initial,
+    negate,
+    reads_of,
+    terms,
+)
 from des_robot.analysis.timed.witness import replay
 
 __all__ = ["check", "replay"]
@@ -100,7 +108,7 @@ def check(net: Network, query: Query, *, max_states: int = 1_000_000,
 
 def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach: bool
            ) -> Answer:
-    search = Search(net, query, max_states, (), constants(query.predicate))
+    search = Search(net, query, max_states, (), constants(query.predicate), reads_of(terms))
     initial(search)
     while search.waiting:
         k = search.waiting.popleft()
@@ -114,8 +122,9 @@ def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach
 
 def _sup(net: Network, query: Query, max_states: int, sup_bound: int) -> Answer:
     x = query.clock
-    search = Search(net, query, max_states, (), [*constants(query.predicate), (x, sup_bound)])
     wanted = terms(query.predicate)
+    search = Search(net, query, max_states, (), [*constants(query.predicate), (x, sup_bound)],
+                    reads_of(wanted, x))
     initial(search)
     best: tuple[int, int, Term] | None = None
     while search.waiting:
