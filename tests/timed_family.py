@@ -154,7 +154,8 @@ def cases(draw: st.DrawFn, kinds: tuple[str, ...] = ("reach", "invariant", "sup"
     (one of ``kinds``)."""
     net = draw(networks())
     kind = draw(st.sampled_from(kinds))
-    p = draw(predicates(net))
+    # a response's p holds location and variable atoms only (the zone checker refuses more)
+    p = draw(predicates(net, clocks=kind != "response"))
     if kind == "reach":
         text = f"E<> {p}"
     elif kind == "invariant":
