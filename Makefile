@@ -10,7 +10,7 @@ BIN    := $(VENV)/bin
 OUT    ?= out
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-slow setup graphviz openmpi chromium lint bench clean docs docs-inventories
+.PHONY: demo test test-slow test-heavy setup graphviz openmpi chromium lint bench clean docs docs-inventories
 
 setup: $(STAMP) graphviz openmpi chromium
 
@@ -71,7 +71,11 @@ test: setup
 	@$(BIN)/python -m pytest -q -n auto
 
 test-slow: setup
-	@$(BIN)/python -m pytest -q -n auto -m slow
+	@$(BIN)/python -m pytest -q -n auto -m "slow and not heavy"
+
+# the slow tests past ten minutes each (state spaces the timed checkers take long over)
+test-heavy: setup
+	@$(BIN)/python -m pytest -q -n auto -m heavy
 
 # the site: docs/_build/html/index.html, warnings as errors. Intersphinx reads local
 # inventories only (docs/conf.py says why): Debian's Python and SimPy documentation, installed

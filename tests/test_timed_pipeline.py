@@ -397,6 +397,7 @@ def test_checkers_centralized_sup_is_the_bound_less_one_read() -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.heavy  # the zone checker ran past 10 minutes on the first of these here
 @pytest.mark.parametrize(("processors", "io"), [(0, "parallel"), (1, "serial"), (2, "serial")])
 def test_checkers_distributed_sup_within_the_bound_less_w_and_r(processors: int,
                                                                 io: str) -> None:
