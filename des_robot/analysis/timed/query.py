@@ -146,6 +146,16 @@ _CLOCK_ATOM = re.compile(r"^\s*([A-Za-z_][\w.]*)\s*(?:-\s*([A-Za-z_][\w.]*)\s*)?
                          r"(<=|<|>=|>|==|!=)\s*(-?\d+|[A-Za-z_]\w*)\s*$")
 
 
+def _integer(net: Network, raw: str, problems: list[str], where: str) -> int | None:
+    """``raw`` as a whole number or a constant of ``net``; ``None`` (a problem named) if neither."""
+    if re.fullmatch(r"-?\d+", raw):
+        return int(raw)
+    if raw in net.constants:
+        return int(net.constants[raw])
+    problems.append(f"{where}: {raw!r} is not an integer or a constant")
+    return None
+
+
 def parse_predicate(net: Network, text: str, problems: list[str], where: str) -> Predicate:
     """Read a state predicate over ``net``; problems are appended, named by ``where``."""
     terms = []
@@ -170,13 +180,10 @@ def parse_predicate(net: Network, text: str, problems: list[str], where: str) ->
             m = _CLOCK_ATOM.match(p)
             if m is not None:
                 left, minus, op, raw = m.groups()
-                if re.fullmatch(r"-?\d+", raw):
-                    c = int(raw)
-                elif raw in net.constants:
-                    c = int(net.constants[raw])
-                else:
-                    problems.append(f"{where}: {raw!r} is not an integer or a constant")
+                value = _integer(net, raw, problems, where)
+                if value is None:
                     continue
+                c = value
                 if left in net.clock_names:
                     if op == "!=":
                         problems.append(f"{where}: a clock cannot be compared with '!='")
@@ -250,13 +257,8 @@ def parse_query(net: Network, text: str) -> Query:
             problems.append(f"{where}: a response needs 'within T' (unbounded leads-to is "
                             f"not supported)")
             within = 0
-        elif re.fullmatch(r"-?\d+", raw):
-            within = int(raw)
-        elif raw in net.constants:
-            within = int(net.constants[raw])
         else:
-            problems.append(f"{where}: {raw!r} is not an integer or a constant")
-            within = 0
+            within = _integer(net, raw, problems, where) or 0
         if within < 0:
             problems.append(f"{where}: 'within' must be >= 0, got {within}")
         for term in q.terms:
