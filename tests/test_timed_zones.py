@@ -345,3 +345,15 @@ def test_a_clock_reset_before_any_read_is_forgotten_and_the_answers_stay():
     assert not ask(net, "lamp.on --> lamp.off within 9").holds
     # one symbolic state per discrete state when nothing reads x in off: 2 (off, on)
     assert ask(net, "E<> lamp.on && lamp.off").states == 2
+
+
+def test_a_point_that_can_wait_for_its_guard_is_not_deadlocked_under_a_clock_atom():
+    """``x <= 0 && deadlock``: at x = 0 the loop needs x >= 1, which waiting reaches, so no
+    point is deadlocked; the clock atom picks points, it does not forbid the delay (the
+    checker read the deadlock inside the restricted zone and answered holds; the
+    integer-time checker of the crosscheck said no)."""
+    a = TimedAutomaton("A", initial="l0", locations=[Location("l0")],
+                       edges=[Edge("l0", "l0", guard="x >= 1")])
+    net = Network([a], clocks=["x"])
+    assert not ask(net, "E<> x <= 0 && deadlock").holds
+    assert ask(net, "E<> x >= 1").holds

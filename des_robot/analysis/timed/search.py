@@ -188,14 +188,14 @@ class Search:
             return []
         if not all(g.holds(env[g.var]) for g in t.variables):
             return []
-        r = _restrict(z, t.clocks)
-        if r is None:
-            return []
         if t.deadlock is None:
-            return [r]
-        if t.deadlock:
-            return self.graph.stuck(locs, vals, r)
-        return self.graph.enabled(locs, vals, r)
+            r = _restrict(z, t.clocks)
+            return [] if r is None else [r]
+        # a point is deadlocked by what it can do after delays in the whole zone, so the
+        # clock atoms restrict the deadlocked points, not the zone they may delay in
+        pieces = self.graph.stuck(locs, vals, z) if t.deadlock else \
+            self.graph.enabled(locs, vals, z)
+        return [r for p in pieces if (r := _restrict(p, t.clocks)) is not None]
 
     def matches(self, node: Node, terms: Sequence[Term]) -> list[tuple[Term, dbm.DBM]]:
         """The zones where each term holds in ``node``."""
