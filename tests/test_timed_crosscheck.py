@@ -70,3 +70,16 @@ def test_zone_witnesses_replay(case: Case) -> None:
         return
     locs, vals, clocks = replay(case.net, dense)
     assert holds_at(case.net, query.predicate, locs, vals, clocks) == (case.kind == "reach")
+
+
+@settings(max_examples=150, deadline=None)
+@given(cases(kinds=("reach", "invariant", "sup")))
+def test_lu_and_m_extrapolation_agree(case: Case) -> None:
+    # Extra+_LU (the default where exact) against Extra_M: the same answers and values; a
+    # query that asks for deadlock runs under Extra_M either way (the state counts are not
+    # compared: a coarser zone found earlier may prune differently, and either may be larger)
+    query = parse_query(case.net, case.text)
+    lu = zones.check(case.net, query)
+    m = zones.check(case.net, query, extrapolation="m")
+    why = (case.text, str(lu), str(m))
+    assert (lu.holds, lu.value, lu.attained) == (m.holds, m.value, m.attained), why

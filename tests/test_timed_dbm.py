@@ -20,6 +20,7 @@ from des_robot.analysis.timed.dbm import (
     decode,
     down,
     extrapolate,
+    extrapolate_lu,
     free,
     includes,
     intersect,
@@ -166,6 +167,33 @@ def test_extrapolation_grows_zone_is_idempotent_and_exact_below_the_constants(co
     assert (extrapolate(z, (0, 100, 100)) == z).all()
 
 
+@settings(max_examples=80, deadline=None)
+@given(atoms, st.tuples(*[st.integers(-1, 4)] * 4))
+def test_lu_extrapolation_is_coarser_than_extra_m_and_exact_above_the_constants(cons, lu):
+    # Extra_M(Z) with M = max(L, U) lies inside Extra+_LU(Z) (Behrmann et al. 2006,
+    # section 4): the LU abstraction only ever adds to what Extra_M adds
+    z = build(cons)
+    if z is None:
+        return
+    low, high = (0, lu[0], lu[1]), (0, lu[2], lu[3])
+    e = extrapolate_lu(z, low, high)
+    m = (0, *(max(a, b, 0) for a, b in zip(low[1:], high[1:], strict=True)))
+    assert includes(e, extrapolate(z, m))
+    assert includes(e, z)
+    assert (extrapolate_lu(z, (0, 100, 100), (0, 100, 100)) == z).all()
+
+
+def test_lu_extrapolation_keeps_a_clock_read_from_below_by_its_upper_bounds():
+    # r compared from below only (a sup's clock): how early it may be is forgotten, how late
+    # it may be is kept, and so is the other clock's zone
+    z = constrain(constrain(up(zero(2)), 1, 0, bound(4, False)), 0, 1, bound(-3, True))
+    assert to_string(z, ["x", "r"]) == "x>3 && x<=4 && r>3 && r<=4 && x-r==0"
+    e = extrapolate_lu(z, (0, 9, 9), (0, 9, -1))
+    assert to_string(e, ["x", "r"]) == "x>3 && x<=4 && r<=4 && x-r>=0"
+    # a clock never compared at all keeps nothing but its non-negativity
+    assert to_string(extrapolate_lu(z, (0, 9, -1), (0, 9, -1)), ["x", "r"]) == "x>3 && x<=4"
+
+
 def test_extrapolation_drops_a_bound_above_the_constant():
     z = constrain(constrain(up(zero(1)), 1, 0, bound(7, False)), 0, 1, bound(-6, True))
     assert to_string(z, ["x"]) == "x>6 && x<=7"
@@ -222,3 +250,26 @@ def test_subtract_is_disjoint_pieces_covering_the_difference(a_cons, b_cons):
         inside = [q for q in pieces if contains(q, p)]
         assert len(inside) <= 1
         assert bool(inside) == (sat(a_cons, p) and not sat(b_cons, p)), p
+
+
+@settings(max_examples=60, deadline=None)
+@given(atoms, st.tuples(*[st.integers(-1, 4)] * 2), st.sampled_from([(-1, 4), (4, -1), (-1, -1)]))
+def test_lu_extrapolation_short_cut_is_the_closure(cons, low, high):
+    # where only lower bounds of clocks never compared from above are dropped, the result
+    # is written down without Floyd-Warshall: it must be canonical, and be the set of
+    # points that reach the zone by raising those clocks alone
+    from des_robot.analysis.timed import dbm
+    z = build(cons)
+    if z is None:
+        return
+    e = extrapolate_lu(z, (0, *low), (0, *high))
+    assert (close(e) == e).all()
+    assert includes(e, z)
+    never = (False, high[0] < 0, high[1] < 0)
+    freed = dbm._lower_freed(z, np.array(never))
+    assert (close(freed) == freed).all()
+    raises = [Q * k for k in range(41)] + [Fraction(40)]
+    for p in POINTS[::23]:
+        ok = any(contains(z, (Fraction(0), p[1] + a, p[2] + b))
+                 for a in (raises if never[1] else [0]) for b in (raises if never[2] else [0]))
+        assert contains(freed, p) == ok, (p, to_string(z, ["x", "y"]))

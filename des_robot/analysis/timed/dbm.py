@@ -39,6 +39,7 @@ __all__ = [
     "decode",
     "down",
     "extrapolate",
+    "extrapolate_lu",
     "free",
     "includes",
     "intersect",
@@ -215,6 +216,69 @@ def extrapolate(z: DBM, m: Sequence[int]) -> DBM:
     if closed is None:  # extrapolation only enlarges a non-empty zone
         raise AssertionError("extrapolation emptied a zone")
     return closed
+
+
+def extrapolate_lu(z: DBM, lower: Sequence[int], upper: Sequence[int]) -> DBM:
+    """Lower/upper-bound extrapolation ``Extra+_LU`` (a negative constant: never compared).
+
+    ``lower[i]`` is the largest constant ``x_i`` is compared with from below (``x_i > c``,
+    ``x_i >= c``), ``upper[i]`` from above (``x_i < c``, ``x_i <= c``). With ``c_ij`` the
+    bound of ``x_i - x_j``: an entry beyond ``L(x_i)`` is dropped, so is the row of a clock
+    already above ``L(x_i)`` and, but for the lower bound itself, the column of a clock
+    above ``U(x_j)``, whose lower bound becomes ``> U(x_j)`` (Behrmann, Bouyer, Larsen and
+    Pelanek, "Lower and Upper Bounds in Zone-Based Abstractions of Timed Automata", STTT
+    2006, section 4, ``Extra+_LU``). The result holds :func:`extrapolate`'s zone and more:
+    only points that some point of ``z`` simulates (it can take every step they can, to
+    points that again simulate theirs), so reachability of locations, and the largest value
+    of a clock compared only from below, are kept exactly on diagonal-free automata. A point
+    it adds may be stuck where its simulator is not, so ``deadlock`` cannot be read on it.
+
+    Examples
+    --------
+    A clock ``r`` no guard reads from above keeps only its upper bounds:
+
+    >>> z = constrain(constrain(up(zero(2)), 1, 0, bound(4, False)), 0, 1, bound(-3, False))
+    >>> to_string(z, ["x", "r"])
+    'x>=3 && x<=4 && r>=3 && r<=4 && x-r==0'
+    >>> to_string(extrapolate_lu(z, [0, 9, 9], [0, 9, -1]), ["x", "r"])
+    'x>=3 && x<=4 && r<=4 && x-r>=0'
+    """
+    lo = np.asarray(lower, dtype=np.int64)
+    hi = np.asarray(upper, dtype=np.int64)
+    row0 = z[0]
+    # (L_i, <=) per row; -infinity: every bound is beyond it
+    drop = z > np.where(lo < 0, -INF, 2 * lo + 1)[:, None]
+    # a lower bound beyond L(x_i): -c_0i > L_i, i.e. c_0i below (-L_i, <)
+    drop |= (row0 < np.where(lo < 0, INF, -2 * lo))[:, None]
+    beyond_u = row0 < np.where(hi < 0, INF, -2 * hi)  # lower bound of x_j beyond U(x_j)
+    drop[1:, :] |= beyond_u[None, :]
+    drop[0, :] = False
+    np.fill_diagonal(drop, False)
+    out = np.where(drop, INF, z)
+    out[0] = np.where(beyond_u, np.where(hi < 0, LE_ZERO, -2 * hi), out[0])
+    changed = out != z
+    if not changed.any():
+        return z
+    never = hi < 0
+    never[0] = False
+    if not changed[:, ~never].any():
+        # only the lower bounds of clocks never compared from above were dropped: the
+        # closure is known, x_i - x_j <= (upper bound of x_i) for such x_j
+        return _lower_freed(z, never)
+    closed = close(out)
+    if closed is None:  # the abstraction only enlarges a non-empty zone
+        raise AssertionError("extrapolation emptied a zone")
+    return closed
+
+
+def _lower_freed(z: DBM, columns: NDArray[np.bool_]) -> DBM:
+    """``z`` with every lower bound of the clocks in ``columns`` removed (stays canonical)."""
+    out = z.copy()
+    out[:, columns] = z[:, :1]
+    out[0, columns] = LE_ZERO
+    idx = np.flatnonzero(columns)
+    out[idx, idx] = LE_ZERO
+    return out
 
 
 def contains(z: DBM, point: Sequence[Fraction | int]) -> bool:

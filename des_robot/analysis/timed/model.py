@@ -515,6 +515,29 @@ class Network:
             return self.clock_names.index(name) + 1
         raise ValueError(one_of("clock", name, self.clock_names))
 
+    def lu_constants(self) -> tuple[tuple[int, ...], tuple[int, ...]] | None:
+        """Per clock (index 0 the reference), the largest lower- and upper-bound constants.
+
+        For :func:`.dbm.extrapolate_lu`: ``x >= c`` and ``x > c`` count ``c`` for ``L(x)``,
+        ``x <= c`` and ``x < c`` for ``U(x)``, guards and invariants alike; ``-1`` where a
+        clock is never compared that way. ``None`` if an atom is diagonal (``x - y ~ c``),
+        where the abstraction is not exact.
+        """
+        low = [-1] * (self.n_clocks + 1)
+        high = [-1] * (self.n_clocks + 1)
+        low[0] = high[0] = 0
+        for a in self.automata:
+            atoms = [atom for loc in a.locations for atom in loc.invariant]
+            atoms += [atom for e in a.edges for atom in e.guard]
+            for atom in atoms:
+                if atom.i and atom.j:
+                    return None
+                if atom.i:
+                    high[atom.i] = max(high[atom.i], atom.bound, 0)
+                elif atom.j:
+                    low[atom.j] = max(low[atom.j], -atom.bound, 0)
+        return tuple(low), tuple(high)
+
     def max_constants(self) -> tuple[int, ...]:
         """Per clock (index 0 the reference, 0), the largest constant it is compared with.
 

@@ -94,19 +94,31 @@ class Search:
 
     def __init__(self, net: Network, query: Query, max_states: int, extra: Sequence[str],
                  constants: Sequence[tuple[int, int]],
-                 reads: Mapping[int, Sequence[Term]] | None = None) -> None:
+                 reads: Mapping[int, Sequence[Term]] | None = None, *,
+                 lower: Sequence[tuple[int, int]] = (), lu: bool = False) -> None:
         self.net, self.query, self.max_states = net, query, max_states
         self.graph = ZoneGraph(net, extra)
         m = [*net.max_constants(), *([0] * len(extra))]
-        for k, c in constants:
+        for k, c in [*constants, *lower]:
             m[k] = max(m[k], c)
         if max(m) > MAX_CONSTANT:  # the bound encoding's sums must stay far from INF
             raise ValueError(f"a clock constant {max(m)} (model, query or sup_bound) is above "
                              f"{MAX_CONSTANT}, more than the zone encoding holds exactly")
         self.m = m
+        # Extra+_LU where it is exact (no diagonal atom, no extra clock, see the caller);
+        # ``lower`` clocks are read from below only (a sup's clock)
+        model_lu = net.lu_constants() if lu and not extra else None
+        self.lu: tuple[list[int], list[int]] | None = None
+        if model_lu is not None and all(i == 0 or j == 0 for i, j in _pairs(query)):
+            low, high = list(model_lu[0]), list(model_lu[1])
+            for k, c in constants:
+                low[k], high[k] = max(low[k], c), max(high[k], c)
+            for k, c in lower:
+                low[k] = max(low[k], c)
+            self.lu = (low, high)
         # the query's clocks: read where the terms that read them may hold (``reads``, per
         # clock), or everywhere when that is not given
-        self.keep = frozenset(k for k, _ in constants if 0 < k <= net.n_clocks)
+        self.keep = frozenset(k for k, _ in [*constants, *lower] if 0 < k <= net.n_clocks)
         self.query_active = {x: _query_active(net, x, reads.get(x, ()))
                              for x in self.keep} if reads is not None else None
         self._forgets: dict[tuple[int, ...], tuple[int, ...]] = {}
@@ -124,7 +136,8 @@ class Search:
         z = node.zone
         for x in self.forgotten(node.locs):
             z = dbm.free(z, x)
-        node.zone = dbm.extrapolate(z, self.m)
+        node.zone = dbm.extrapolate(z, self.m) if self.lu is None else \
+            dbm.extrapolate_lu(z, *self.lu)
         key = (node.locs, node.vals, node.pending)
         same = self.passed.setdefault(key, [])
         if any(dbm.includes(self.nodes[k].zone, node.zone) for k in same):
@@ -231,6 +244,12 @@ class Search:
         replay(self.net, answer.witness)
         answer.states = len(self.nodes)
         return answer
+
+
+def _pairs(query: Query) -> list[tuple[int, int]]:
+    """The clock pairs of the query's clock atoms (``(i, 0)`` or ``(0, j)`` unless diagonal)."""
+    preds = [p for p in (query.predicate, query.target) if p is not None]
+    return [(c.i, c.j) for p in preds for t in p.terms for c in t.clocks]
 
 
 def _query_active(net: Network, x: int, reads: Sequence[Term]) -> list[frozenset[int]]:

@@ -3,8 +3,11 @@
 Symbolic states ``(locations, variables, zone)`` are explored breadth first from the initial
 one (Bengtsson and Yi, "Timed Automata: Semantics, Algorithms and Tools", 2004, section 5);
 a new state is dropped when its zone is included in a passed state's with the same discrete
-part. Zones are extrapolated (``Extra_M``, :func:`.dbm.extrapolate`) with each clock's
-largest constant in the model and in the query, so the graph is finite. Breadth first means
+part. Zones are extrapolated with each clock's largest constants in the model and in the
+query, so the graph is finite: ``Extra+_LU`` (:func:`.dbm.extrapolate_lu`, lower and upper
+bounds apart) where it is exact, ``Extra_M`` (:func:`.dbm.extrapolate`) elsewhere. A
+``sup``'s clock is read from below only, so its lower bounds are dropped and a state
+differs from a passed one by how late, not how early, its clock may be. Breadth first means
 the witness path is one of the shortest in steps.
 
 ``deadlock`` in a predicate is read per point, as UPPAAL does: it holds at the points of a
@@ -53,7 +56,7 @@ __all__ = ["check", "replay"]
 
 
 def check(net: Network, query: Query, *, max_states: int = 1_000_000,
-          sup_bound: int = 10**9) -> Answer:
+          sup_bound: int = 10**9, extrapolation: str = "lu") -> Answer:
     """Answer ``query`` on ``net`` by exploring its zone graph.
 
     Parameters
@@ -69,6 +72,11 @@ def check(net: Network, query: Query, *, max_states: int = 1_000_000,
         exact; a state where the clock can exceed ``B`` gives ``holds=True, value=None``
         (unbounded, or at least beyond ``B``: a note says which bound). ``holds=False,
         value=None`` means no reachable state satisfies ``p``.
+    extrapolation : str
+        ``"lu"`` (default): ``Extra+_LU`` (:func:`.dbm.extrapolate_lu`) wherever it is
+        exact, that is for reachability, invariants and ``sup`` on a network and query
+        without diagonal atoms, whose predicates do not ask for ``deadlock``; ``Extra_M``
+        elsewhere. ``"m"``: ``Extra_M`` always (the cross-check's reference).
 
     Returns
     -------
@@ -95,20 +103,25 @@ def check(net: Network, query: Query, *, max_states: int = 1_000_000,
     point (see ``deadlock`` above: no action step after any delay, a time-lock included).
     Zeno cycles (steps forever without time passing) while pending are not detected.
     """
+    if extrapolation not in ("lu", "m"):
+        raise ValueError(f"extrapolation must be 'lu' or 'm', got {extrapolation!r}")
+    lu = extrapolation == "lu"
     if query.kind == "reach":
-        return _reach(net, query, terms(query.predicate), max_states, reach=True)
+        return _reach(net, query, terms(query.predicate), max_states, reach=True, lu=lu)
     if query.kind == "invariant":
-        return _reach(net, query, negate(query.predicate), max_states, reach=False)
+        return _reach(net, query, negate(query.predicate), max_states, reach=False, lu=lu)
     if query.kind == "sup":
-        return _sup(net, query, max_states, sup_bound)
+        return _sup(net, query, max_states, sup_bound, lu)
     if query.kind == "response":
         return response(net, query, max_states)
     raise ValueError(f"query kind {query.kind!r} is not one of reach, invariant, sup, response")
 
 
-def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach: bool
-           ) -> Answer:
-    search = Search(net, query, max_states, (), constants(query.predicate), reads_of(terms))
+def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach: bool,
+           lu: bool) -> Answer:
+    # a point Extra+_LU adds may be stuck where the point simulating it is not
+    search = Search(net, query, max_states, (), constants(query.predicate), reads_of(terms),
+                    lu=lu and not any(t.deadlock for t in terms))
     initial(search)
     while search.waiting:
         k = search.waiting.popleft()
@@ -120,11 +133,12 @@ def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach
     return Answer(query, not reach, states=len(search.nodes))
 
 
-def _sup(net: Network, query: Query, max_states: int, sup_bound: int) -> Answer:
+def _sup(net: Network, query: Query, max_states: int, sup_bound: int, lu: bool) -> Answer:
     x = query.clock
     wanted = terms(query.predicate)
-    search = Search(net, query, max_states, (), [*constants(query.predicate), (x, sup_bound)],
-                    reads_of(wanted, x))
+    search = Search(net, query, max_states, (), constants(query.predicate),
+                    reads_of(wanted, x), lower=[(x, sup_bound)],
+                    lu=lu and not any(t.deadlock for t in wanted))
     initial(search)
     best: tuple[int, int, Term] | None = None
     while search.waiting:
