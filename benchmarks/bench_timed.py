@@ -13,6 +13,11 @@ Run from the repository root: ``python benchmarks/bench_timed.py [--repeat 3] [-
     from its own rate in a short probe); a checker that hits its cap is printed as not
     finished with its states and rate, never as a time.
 (c) The same pipeline in 20 ms units (fewer distinct phases), the same way.
+(d) The LABMATE's centralized pipeline (ring, observer, server, central controller) in
+    milliseconds, where the zone checker answers: ``sup{obs.done}: r`` by zones with
+    ``Extra+_LU`` (the default) and with ``Extra_M``, then the digital checker capped at
+    ``--dig-factor`` times the zone checker's time in the same run (a digital checker still
+    exploring at its cap is printed as not finished, so the ratio is at least that factor).
 
 Inputs are built before the clocks start.
 """
@@ -83,7 +88,8 @@ def part_a(repeat: int) -> None:
         print(f"{n:>3} {z[0]:>9.3f} {z[1]:>14} {d[0]:>10.3f} {d[1]:>14} {d[0] / z[0]:>9.2f}x")
 
 
-def capped(name: str, check: Checker, net: Network, q: Query, cap_s: float) -> None:
+def capped(name: str, check: Checker, net: Network, q: Query, cap_s: float
+           ) -> tuple[float, Answer | None]:
     probe = 2_000
     t, answer, note = timed(check, net, q, probe)
     if answer is None:
@@ -97,6 +103,7 @@ def capped(name: str, check: Checker, net: Network, q: Query, cap_s: float) -> N
     else:
         print(f"  {name:8} sup = {answer.value} ms in {t:.2f} s, {note} "
               f"({rate_now:,.0f} states/s)")
+    return t, answer
 
 
 def part_bc(unit: float, cap_s: float) -> None:
@@ -109,19 +116,47 @@ def part_bc(unit: float, cap_s: float) -> None:
         capped(name, chk, net, q, cap_s)
 
 
+def part_d(dig_factor: float) -> None:
+    net, qs = reaction_network("centralized", 24, Timing(), SensorCosts(), y_max=10.7)
+    q = parse_query(net, qs["worst"])
+    print(f"(d) LABMATE centralized pipeline, {len(net.automata)} automata, {net.n_clocks} "
+          f"clocks, unit 1 ms")
+    start = time.perf_counter()
+    lu = zones.check(net, q)
+    t_lu = time.perf_counter() - start
+    print(f"  zones LU sup = {lu.value} ms in {t_lu:.2f} s, {lu.states:,} states")
+    start = time.perf_counter()
+    m = zones.check(net, q, extrapolation="m")
+    t_m = time.perf_counter() - start
+    print(f"  zones M  sup = {m.value} ms in {t_m:.2f} s, {m.states:,} states "
+          f"({t_m / t_lu:.1f}x the LU time)")
+    t_dig, answer = capped("digital", digital.check, net, q, dig_factor * t_lu)
+    ratio = f"{t_dig / t_lu:.1f}x" if answer is not None else f"at least {t_dig / t_lu:.1f}x"
+    print(f"  digital / zones (LU): {ratio} (digital capped at about {dig_factor:g}x the zone "
+          f"time)")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="repeats of (a), median taken")
     ap.add_argument("--cap", type=float, default=30.0,
                     help="seconds' worth of states a checker may explore in (b) and (c)")
+    ap.add_argument("--dig-factor", type=float, default=12.0,
+                    help="(d): the digital checker's cap, in multiples of the zone time")
+    ap.add_argument("--only", choices=["a", "b", "c", "d"], help="run one part only")
     args = ap.parse_args(argv)
     if args.repeat < 1 or not args.cap > 0:
         ap.error("--repeat must be at least 1 and --cap positive")
-    part_a(args.repeat)
-    print("(b)", end=" ")
-    part_bc(1e-3, args.cap)
-    print("(c)", end=" ")
-    part_bc(0.02, args.cap)
+    if args.only in (None, "a"):
+        part_a(args.repeat)
+    if args.only in (None, "b"):
+        print("(b)", end=" ")
+        part_bc(1e-3, args.cap)
+    if args.only in (None, "c"):
+        print("(c)", end=" ")
+        part_bc(0.02, args.cap)
+    if args.only in (None, "d"):
+        part_d(args.dig_factor)
     return 0
 
 
