@@ -143,3 +143,16 @@ def test_another_robot_section_is_made_from_the_scouts_model(tmp_path):
     runs = [e for e in entries if e.title.startswith("The scout in the")]
     assert len(runs) == 2
     assert all(" 0 collisions" in e.text for e in runs)
+
+
+@pytest.mark.slow  # builds the whole paper (about 30 s)
+def test_the_proved_worst_case_is_beside_the_simulated_one(report):
+    _, _, md = report
+    block = md.split("## Proved worst-case reaction time (timed verification)")[1]
+    block = block.split("\n## ")[0]
+    for n in (8, 24, 48):
+        for io in ("serial", "parallel"):
+            assert re.search(rf"^\| {n} \| {io} \| \d+ \| \d+ \| [\d.]+ \| 5 \|", block, re.M), \
+                (n, io)
+    assert "No simulated reaction exceeds the proved worst case." in block
+    assert "Not proved yet: the distributed scheme's worst case." in block

@@ -25,6 +25,7 @@ from des_robot.paper.figures import (
 )
 from des_robot.paper.geometry_figures import geometry_entries
 from des_robot.paper.inputs import input_file
+from des_robot.paper.proved import proved_entry
 from des_robot.studies.timing.claim import claim_lines, compare
 from des_robot.studies.timing.grid import Grid
 from des_robot.studies.timing.report import write_report
@@ -230,6 +231,7 @@ def _timing_entry(folder: Path) -> list[Entry]:
               f"serial link that every reader shares or over parallel links, the one I/O "
               f"parameter of the run (docs/timing.md has a larger sweep).")
     verdicts = " ".join(claim_lines(equal, grid.axes))
+    proved = proved_entry(grid.scenario, equal_rows)
     return [
         Entry("Timing on equal hardware: distributed against centralized control",
               "Sections 1 and 5",
@@ -254,4 +256,5 @@ def _timing_entry(folder: Path) -> list[Entry]:
               images=[f"{more_folder.name}/response_time.png",
                       f"{more_folder.name}/reaction_latency.png"],
               markdown=(more_folder / "summary.md").read_text(encoding="utf-8")),
+        proved,
     ]
