@@ -25,6 +25,7 @@ Inputs are built before the clocks start.
 from __future__ import annotations
 
 import argparse
+import functools
 import statistics
 import sys
 import time
@@ -121,14 +122,10 @@ def part_d(dig_factor: float) -> None:
     q = parse_query(net, qs["worst"])
     print(f"(d) LABMATE centralized pipeline, {len(net.automata)} automata, {net.n_clocks} "
           f"clocks, unit 1 ms")
-    start = time.perf_counter()
-    lu = zones.check(net, q)
-    t_lu = time.perf_counter() - start
-    print(f"  zones LU sup = {lu.value} ms in {t_lu:.2f} s, {lu.states:,} states")
-    start = time.perf_counter()
-    m = zones.check(net, q, extrapolation="m")
-    t_m = time.perf_counter() - start
-    print(f"  zones M  sup = {m.value} ms in {t_m:.2f} s, {m.states:,} states "
+    t_lu, lu, note = timed(zones.check, net, q, 2_000_000)
+    print(f"  zones LU sup = {lu.value if lu else None} ms in {t_lu:.2f} s, {note}")
+    t_m, m, note = timed(functools.partial(zones.check, extrapolation="m"), net, q, 2_000_000)
+    print(f"  zones M  sup = {m.value if m else None} ms in {t_m:.2f} s, {note} "
           f"({t_m / t_lu:.1f}x the LU time)")
     t_dig, answer = capped("digital", digital.check, net, q, dig_factor * t_lu)
     ratio = f"{t_dig / t_lu:.1f}x" if answer is not None else f"at least {t_dig / t_lu:.1f}x"

@@ -526,17 +526,21 @@ class Network:
         low = [-1] * (self.n_clocks + 1)
         high = [-1] * (self.n_clocks + 1)
         low[0] = high[0] = 0
-        for a in self.automata:
-            atoms = [atom for loc in a.locations for atom in loc.invariant]
-            atoms += [atom for e in a.edges for atom in e.guard]
-            for atom in atoms:
-                if atom.i and atom.j:
-                    return None
-                if atom.i:
-                    high[atom.i] = max(high[atom.i], atom.bound, 0)
-                elif atom.j:
-                    low[atom.j] = max(low[atom.j], -atom.bound, 0)
+        for atom in self._clock_atoms():
+            if atom.i and atom.j:
+                return None
+            if atom.i:
+                high[atom.i] = max(high[atom.i], atom.bound, 0)
+            elif atom.j:
+                low[atom.j] = max(low[atom.j], -atom.bound, 0)
         return tuple(low), tuple(high)
+
+    def _clock_atoms(self) -> list[Constraint]:
+        """Every invariant and guard atom of every automaton."""
+        return [atom for a in self.automata
+                for atoms in [*(loc.invariant for loc in a.locations),
+                              *(e.guard for e in a.edges)]
+                for atom in atoms]
 
     def max_constants(self) -> tuple[int, ...]:
         """Per clock (index 0 the reference, 0), the largest constant it is compared with.
@@ -545,11 +549,8 @@ class Network:
         counts ``|c|`` for ``x_i`` and ``x_j`` (diagonal atoms count for both clocks).
         """
         m = [0] * (self.n_clocks + 1)
-        for a in self.automata:
-            atoms = [atom for loc in a.locations for atom in loc.invariant]
-            atoms += [atom for e in a.edges for atom in e.guard]
-            for atom in atoms:
-                for k in (atom.i, atom.j):
-                    if k:
-                        m[k] = max(m[k], abs(atom.bound))
+        for atom in self._clock_atoms():
+            for k in (atom.i, atom.j):
+                if k:
+                    m[k] = max(m[k], abs(atom.bound))
         return tuple(m)

@@ -117,11 +117,18 @@ def check(net: Network, query: Query, *, max_states: int = 1_000_000,
     raise ValueError(f"query kind {query.kind!r} is not one of reach, invariant, sup, response")
 
 
+def _lu_exact(lu: bool, wanted: list[Term]) -> bool:
+    """Whether ``Extra+_LU`` may be used: not where a term asks for ``deadlock``.
+
+    A point the abstraction adds may be stuck where the point simulating it is not.
+    """
+    return lu and not any(t.deadlock for t in wanted)
+
+
 def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach: bool,
            lu: bool) -> Answer:
-    # a point Extra+_LU adds may be stuck where the point simulating it is not
     search = Search(net, query, max_states, (), constants(query.predicate), reads_of(terms),
-                    lu=lu and not any(t.deadlock for t in terms))
+                    lu=_lu_exact(lu, terms))
     initial(search)
     while search.waiting:
         k = search.waiting.popleft()
@@ -138,7 +145,7 @@ def _sup(net: Network, query: Query, max_states: int, sup_bound: int, lu: bool) 
     wanted = terms(query.predicate)
     search = Search(net, query, max_states, (), constants(query.predicate),
                     reads_of(wanted, x), lower=[(x, sup_bound)],
-                    lu=lu and not any(t.deadlock for t in wanted))
+                    lu=_lu_exact(lu, wanted))
     initial(search)
     best: tuple[int, int, Term] | None = None
     while search.waiting:
