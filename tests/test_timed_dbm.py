@@ -7,7 +7,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from des_robot.analysis.timed.dbm import (
@@ -254,6 +254,8 @@ def test_subtract_is_disjoint_pieces_covering_the_difference(a_cons, b_cons):
 
 @settings(max_examples=60, deadline=None)
 @given(atoms, st.tuples(*[st.integers(-1, 4)] * 2), st.sampled_from([(-1, 4), (4, -1), (-1, -1)]))
+# y reaches 2 < y < x - 1 from y = 1/2 at x = 13/4 only by raises between quarters
+@example([(0, 2, -2, True), (2, 1, -1, True)], (0, 0), (4, -1))
 def test_lu_extrapolation_short_cut_is_the_closure(cons, low, high):
     # where only lower bounds of clocks never compared from above are dropped, the result
     # is written down without Floyd-Warshall: it must be canonical, and be the set of
@@ -268,8 +270,11 @@ def test_lu_extrapolation_short_cut_is_the_closure(cons, low, high):
     never = (False, high[0] < 0, high[1] < 0)
     freed = dbm._lower_freed(z, np.array(never))
     assert (close(freed) == freed).all()
-    raises = [Q * k for k in range(41)] + [Fraction(40)]
-    for p in POINTS[::23]:
+    # the zone's bounds are whole and the points on quarters, so an interval of raises that
+    # reaches the zone is bounded by quarters: it holds an eighth whenever it is not empty
+    raises = [Fraction(k, 8) for k in range(81)] + [Fraction(40)]
+    both = never[1] and never[2]
+    for p in POINTS[::97 if both else 23]:
         ok = any(contains(z, (Fraction(0), p[1] + a, p[2] + b))
                  for a in (raises if never[1] else [0]) for b in (raises if never[2] else [0]))
         assert contains(freed, p) == ok, (p, to_string(z, ["x", "y"]))
