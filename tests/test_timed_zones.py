@@ -357,3 +357,30 @@ def test_a_point_that_can_wait_for_its_guard_is_not_deadlocked_under_a_clock_ato
     net = Network([a], clocks=["x"])
     assert not ask(net, "E<> x <= 0 && deadlock").holds
     assert ask(net, "E<> x >= 1").holds
+
+
+def test_lu_bounds_are_per_location():
+    """Static guard analysis: Fischer's clock is read from above in ``req`` only (``a``) and
+    from below in ``wait`` only (``b``), nowhere else before a reset; the bounds at a state
+    are the automata's at their locations, and the answers stay those of ``Extra_M`` with
+    fewer symbolic states."""
+    from des_robot.analysis.timed.zonegraph import ZoneGraph
+
+    net = fischer(3, 2, 5)
+    graph = ZoneGraph(net)
+    p1 = net.automata[0]
+    idle, req, wait, cs = (p1.location(n) for n in ("idle", "req", "wait", "cs"))
+    x1, x2, x3 = (net.clock_names.index(f"P{i}.x") + 1 for i in (1, 2, 3))
+    low, high = graph.lu_bounds((req, wait, cs))
+    assert (low[x1], high[x1]) == (-1, 2)
+    assert (low[x2], high[x2]) == (5, -1)
+    assert (low[x3], high[x3]) == (-1, -1)
+    assert graph.lu_bounds((idle, idle, idle)) == ([0, -1, -1, -1], [0, -1, -1, -1])
+    both = " || ".join(f"P{i}.cs && P{j}.cs" for i in range(1, 4) for j in range(i + 1, 4))
+    for b in (1, 2, 5):
+        net = fischer(3, 2, b)
+        lu = check(net, parse_query(net, f"E<> {both}"))
+        m = check(net, parse_query(net, f"E<> {both}"), extrapolation="m")
+        assert lu.holds is m.holds is (b < 2)
+        if not lu.holds:
+            assert lu.states < m.states

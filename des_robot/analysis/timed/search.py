@@ -107,10 +107,14 @@ class Search:
         self.m = m
         # Extra+_LU where it is exact (no diagonal atom, no extra clock, see the caller);
         # ``lower`` clocks are read from below only (a sup's clock)
+        # Extra+_LU where it is exact (no diagonal atom, no extra clock, see the caller), with
+        # the automata's bounds at each state's locations; ``lower`` clocks are read from
+        # below only (a sup's clock)
         model_lu = net.lu_constants() if lu and not extra else None
         self.lu: tuple[list[int], list[int]] | None = None
+        self._lu_at: dict[tuple[int, ...], tuple[list[int], list[int]]] = {}
         if model_lu is not None and all(i == 0 or j == 0 for i, j in _pairs(query)):
-            low, high = list(model_lu[0]), list(model_lu[1])
+            low, high = [-1] * len(m), [-1] * len(m)
             for k, c in constants:
                 low[k], high[k] = max(low[k], c), max(high[k], c)
             for k, c in lower:
@@ -137,7 +141,7 @@ class Search:
         for x in self.forgotten(node.locs):
             z = dbm.free(z, x)
         node.zone = dbm.extrapolate(z, self.m) if self.lu is None else \
-            dbm.extrapolate_lu(z, *self.lu)
+            dbm.extrapolate_lu(z, *self.lu_at(node.locs))
         key = (node.locs, node.vals, node.pending)
         same = self.passed.setdefault(key, [])
         if any(dbm.includes(self.nodes[k].zone, node.zone) for k in same):
@@ -149,6 +153,17 @@ class Search:
         same.append(len(self.nodes))
         self.waiting.append(len(self.nodes))
         self.nodes.append(node)
+
+    def lu_at(self, locs: tuple[int, ...]) -> tuple[list[int], list[int]]:
+        """``L`` and ``U`` at ``locs``: the automata's there, and the query's everywhere."""
+        out = self._lu_at.get(locs)
+        if out is None:
+            assert self.lu is not None
+            low, high = self.graph.lu_bounds(locs)
+            out = ([max(a, b) for a, b in zip(low, self.lu[0], strict=True)],
+                   [max(a, b) for a, b in zip(high, self.lu[1], strict=True)])
+            self._lu_at[locs] = out
+        return out
 
     def forgotten(self, locs: tuple[int, ...]) -> tuple[int, ...]:
         """The clocks neither the automata nor the query can read before a reset, at ``locs``.

@@ -46,7 +46,9 @@ class ZoneGraph:
         self.n = net.n_clocks + len(self.extra)
         self.ranges = [net.variables[v][:2] for v in net.var_names]
         self.var_index = {v: k for k, v in enumerate(net.var_names)}
-        self._active = [_active_clocks(a) for a in net.automata]
+        self._bounds = [_clock_bounds(a) for a in net.automata]
+        self._active = [[frozenset(b) for b in per] for per in self._bounds]
+        self._lu: dict[tuple[int, ...], tuple[list[int], list[int]]] = {}
         self._inactive: dict[tuple[tuple[int, ...], frozenset[int]], tuple[int, ...]] = {}
 
     def inactive(self, locs: tuple[int, ...], keep: frozenset[int] = frozenset()
@@ -68,6 +70,25 @@ class ZoneGraph:
                 used |= table[k]
             out = tuple(x for x in range(1, self.net.n_clocks + 1) if x not in used)
             self._inactive[locs, keep] = out
+        return out
+
+    def lu_bounds(self, locs: tuple[int, ...]) -> tuple[list[int], list[int]]:
+        """The location-based ``L`` and ``U`` of every clock at ``locs`` (index 0 the reference).
+
+        Per clock, the largest over the automata of their bounds at their current location
+        (:func:`_clock_bounds`); ``-1`` where none may compare it before a reset. Sound for
+        ``Extra+_LU`` with the bounds taken at the state's own locations (Behrmann, Bouyer,
+        Larsen and Pelanek, STTT 2006, who state their abstractions for location-based
+        bounds).
+        """
+        out = self._lu.get(locs)
+        if out is None:
+            low, high = [-1] * (self.n + 1), [-1] * (self.n + 1)
+            low[0] = high[0] = 0
+            for per, k in zip(self._bounds, locs, strict=True):
+                for x, (lo, hi) in per[k].items():
+                    low[x], high[x] = max(low[x], lo), max(high[x], hi)
+            out = self._lu[locs] = (low, high)
         return out
 
     def names(self, locs: Sequence[int]) -> tuple[str, ...]:
@@ -235,17 +256,52 @@ class ZoneGraph:
 
 def _active_clocks(a: CompiledAutomaton) -> list[frozenset[int]]:
     """Per location of ``a``, the clocks it may read before its own edges reset them."""
-    read = [{c for atom in loc.invariant for c in (atom.i, atom.j) if c}
-            for loc in a.locations]
+    return [frozenset(b) for b in _clock_bounds(a)]
+
+
+def _clock_bounds(a: CompiledAutomaton) -> list[dict[int, tuple[int, int]]]:
+    """Per location of ``a``, per clock it may read before a reset: its largest ``L`` and ``U``.
+
+    ``L`` and ``U`` are the largest constants it may compare the clock with from below and
+    from above (``-1``: never): the location-based bounds of static guard analysis
+    (Behrmann, Bouyer, Fleury and Larsen, "Static Guard Analysis in Timed Automata
+    Verification", TACAS 2003). What the location's invariant and its edges' guards
+    compare, and what the targets' bounds hold for the clocks an edge does not reset, to a
+    fixed point. Atoms are read as
+    :meth:`.model.Network.lu_constants` reads them (a diagonal atom counts ``|c|`` both
+    ways for both clocks; the checker uses the bounds only without diagonal atoms).
+    """
+    out: list[dict[int, tuple[int, int]]] = [{} for _ in a.locations]
+
+    def note(k: int, atoms: Sequence[Constraint]) -> None:
+        for atom in atoms:
+            if atom.i and atom.j:
+                pairs = [(atom.i, abs(atom.bound), abs(atom.bound)),
+                         (atom.j, abs(atom.bound), abs(atom.bound))]
+            elif atom.i:
+                pairs = [(atom.i, -1, max(atom.bound, 0))]
+            elif atom.j:
+                pairs = [(atom.j, max(-atom.bound, 0), -1)]
+            else:
+                pairs = []
+            for x, lo, hi in pairs:
+                old = out[k].get(x, (-1, -1))
+                out[k][x] = (max(old[0], lo), max(old[1], hi))
+
+    for k, loc in enumerate(a.locations):
+        note(k, loc.invariant)
     for e in a.edges:
-        read[e.source] |= {c for atom in e.guard for c in (atom.i, atom.j) if c}
-    active = [set(r) for r in read]
+        note(e.source, e.guard)
     changed = True
     while changed:  # a fixed point: what the target reads and the edge does not reset
         changed = False
         for e in a.edges:
-            more = active[e.target] - set(e.resets) - active[e.source]
-            if more:
-                active[e.source] |= more
-                changed = True
-    return [frozenset(x) for x in active]
+            src = out[e.source]
+            for x, (lo, hi) in out[e.target].items():
+                if x in e.resets:
+                    continue
+                old = src.get(x, (-1, -1))
+                if lo > old[0] or hi > old[1]:
+                    src[x] = (max(old[0], lo), max(old[1], hi))
+                    changed = True
+    return out

@@ -3,9 +3,10 @@
 Symbolic states ``(locations, variables, zone)`` are explored breadth first from the initial
 one (Bengtsson and Yi, "Timed Automata: Semantics, Algorithms and Tools", 2004, section 5);
 a new state is dropped when its zone is included in a passed state's with the same discrete
-part. Zones are extrapolated with each clock's largest constants in the model and in the
-query, so the graph is finite: ``Extra+_LU`` (:func:`.dbm.extrapolate_lu`, lower and upper
-bounds apart) where it is exact, ``Extra_M`` (:func:`.dbm.extrapolate`) elsewhere. A
+part. Zones are extrapolated with each clock's largest constants, so the graph is finite:
+``Extra+_LU`` (:func:`.dbm.extrapolate_lu`, lower and upper bounds apart, those the automata
+may still compare from their current locations plus the query's) where it is exact,
+``Extra_M`` (:func:`.dbm.extrapolate`, the model's and the query's largest) elsewhere. A
 ``sup``'s clock is read from below only, so its lower bounds are dropped and a state
 differs from a passed one by how late, not how early, its clock may be. Breadth first means
 the witness path is one of the shortest in steps.
