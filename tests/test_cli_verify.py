@@ -56,12 +56,62 @@ def steps(*rows):
             for t, edges, locs, clocks in rows]
 
 
-def test_a_model_with_no_timed_network_exits_2_saying_the_pipeline_is_not_there_yet(capsys):
-    assert main(["verify", str(ROOT / "examples" / "door.py"), "--scenario", "s.py"]) == 2
+def test_a_model_with_no_timed_network_and_no_scenario_exits_2_asking_for_one(capsys):
+    assert main(["verify", str(ROOT / "examples" / "door.py")]) == 2
     err = capsys.readouterr().err
     assert "door.py: declares no timed network" in err
-    assert "scenario 's.py' is not available yet" in err
+    assert "give --scenario S" in err
     assert "Traceback" not in err
+
+
+AGV, AGV_STUDY = str(ROOT / "models" / "agv.py"), str(ROOT / "sim" / "agv_timing.py")
+
+
+def test_scenario_builds_the_reaction_pipeline_of_a_robot_unlike_the_labmate(capsys):
+    """The AGV (an uneven front fan of 8, logical sensors of 3, 2, 2 and 1, its own drive
+    delays): the centralized pipeline from its study's run, the sup at most the analytic
+    bound, and a limit below the sup fails with the witness schedule."""
+    assert main(["verify", AGV, "--scenario", AGV_STUDY, "--scheme", "centralized"]) == 0
+    out = capsys.readouterr().out
+    bound = int(re.search(r"analytic bound (\d+)", out).group(1))
+    sup = int(re.search(r"max = (\d+)", out).group(1))
+    assert "8 transducers, a processor each, serial I/O" in out
+    assert 0 < sup <= bound
+    assert f"sup{{obs.done}}: r <= {bound}" in out
+    assert "schedule of" in out
+    assert "obs: react" in out
+    assert main(["verify", AGV, "--scenario", AGV_STUDY, "--scheme", "centralized",
+                 f"sup{{obs.done}}: r <= {sup - 1}"]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL" in out
+    assert "witness of" in out
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    ([], "its timing study has schemes ['centralized', 'distributed']; choose one with "
+         "--scheme"),
+    (["--scheme", "nope"], "scheme 'nope' must be one of ['centralized', 'distributed']"),
+    (["--scheme", "centralized", "--sensors", "12"], "varying the number of sensors "
+                                                      "re-spaces an evenly spaced ring"),
+    (["--scheme", "centralized", "--unit", "0"], "--unit must be a positive number"),
+    (["--scheme", "centralized", "--processors", "-1"], "--processors must be a whole number"),
+    (["--scheme", "centralized", "--max-states", "0"], "--max-states must be a whole number"),
+    (["--scheme", "distributed", "--max-states", "50"], "more than max_states=50 symbolic "
+                                                        "states"),
+])
+def test_scenario_bad_input_exits_2_naming_it(extra, message, capsys):
+    assert main(["verify", AGV, "--scenario", AGV_STUDY, *extra]) == 2
+    err = capsys.readouterr().err
+    assert message in err
+    assert "Traceback" not in err
+
+
+def test_scenario_of_another_model_exits_2_naming_both(capsys):
+    assert main(["verify", str(ROOT / "models" / "labmate.py"), "--scenario", AGV_STUDY,
+                 "--scheme", "centralized"]) == 2
+    err = capsys.readouterr().err
+    assert "agv_timing.py: its scenario runs model '../models/agv.py', not" in err
+    assert "labmate.py" in err
 
 
 def test_a_missing_model_file_exits_2_naming_it(tmp_path, capsys):
@@ -213,7 +263,7 @@ def test_the_help_examples_read_over_the_example_model(monkeypatch, tmp_path, ca
     sub = build_parser()._subparsers._group_actions[0].choices["verify"]
     lines = [ln.split("des-robot verify ", 1)[1] for ln in sub.epilog.splitlines()
              if "des-robot verify " in ln]
-    assert len(lines) == 3
+    assert len(lines) == 4
     no_checker(monkeypatch)
     for line in lines:
         words = [w.strip("'") for w in re.findall(r"'[^']*'|\S+", line)]

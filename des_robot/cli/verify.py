@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 from pathlib import Path
 from typing import Any
 
@@ -34,16 +35,17 @@ def schedule_table(net: Network, answer: Any) -> str:
 
 
 def _pick(path: str, found: dict[str, tuple[Network, TimedSpec | None]], name: str | None,
-          scenario: str | None) -> tuple[str, Network, TimedSpec | None] | str:
-    """The network to check, or the one-line reason there is none."""
+          scenario: str | None) -> tuple[str, Network, TimedSpec | None] | str | None:
+    """The network to check, the one-line reason there is none, or ``None``: build one."""
+    if scenario is not None:
+        if found:
+            return (f"{path}: --scenario builds a network from a model that declares none; "
+                    f"this one declares {sorted(found)} (choose with --network)")
+        return None
     if not found:
         return (f"{path}: declares no timed network (a TimedSpec or a Network at module "
-                f"level); building the reaction pipeline from the model"
-                f"{' and scenario ' + repr(scenario) if scenario else ''} is not available "
-                f"yet")
-    if scenario is not None:
-        return (f"{path}: --scenario builds a network from a model that declares none; this "
-                f"one declares {sorted(found)} (choose with --network)")
+                f"level); give --scenario S (a timing scenario that runs this model) to "
+                f"build its reaction pipeline")
     if name is None:
         if len(found) > 1:
             return (f"{path}: declares {len(found)} timed networks {sorted(found)}; choose one "
@@ -54,17 +56,60 @@ def _pick(path: str, found: dict[str, tuple[Network, TimedSpec | None]], name: s
     return (name, *found[name])
 
 
+def _from_scenario(path: str, args: argparse.Namespace) -> tuple[str, Network, list[str]] | str:
+    """The reaction pipeline of ``--scenario``'s study for the model, or why there is none."""
+    from des_robot.errors import ModelLoadError
+    from des_robot.studies.timing.runner import load_study
+    from des_robot.studies.timing.timed import study_network
+
+    try:
+        study = load_study(args.scenario)
+        if Path(study.path.parent / study.scenario.model).resolve() != Path(path).resolve():
+            return (f"{args.scenario}: its scenario runs model {study.scenario.model!r}, not "
+                    f"{path}; give that model, or a scenario that runs this one")
+        schemes = sorted(study.schemes)
+        scheme = args.scheme
+        if scheme is None:
+            if len(schemes) > 1:
+                return (f"{args.scenario}: its timing study has schemes {schemes}; choose one "
+                        f"with --scheme")
+            scheme = schemes[0]
+        for option, value in (("--sensors", args.sensors), ("--processors", args.processors)):
+            if value is not None and value < 0:
+                return f"{option} must be a whole number >= 0, got {value}"
+        if not args.unit > 0:
+            return f"--unit must be a positive number of milliseconds, got {args.unit:g}"
+        built = study_network(args.scenario, scheme=scheme, sensors=args.sensors,
+                              processors=args.processors, io=args.io,
+                              unit=args.unit * 1e-3)
+    except (ModelLoadError, ValueError) as exc:
+        return str(exc)
+    cpus = "a processor each" if not built.processors else f"{built.processors} processors"
+    print(f"{args.scenario}, scheme {scheme!r}: {built.sensors} transducers, {cpus}, "
+          f"{built.io} I/O, units of {args.unit:g} ms; analytic bound {built.bound}")
+    name = f"{built.pipeline} reaction pipeline"
+    return name, built.network, [built.queries["bounded"]]
+
+
 def _cmd_verify(args: argparse.Namespace) -> int:
     path = args.model
     module = load_file(path)
     picked = _pick(path, declared_networks(vars(module)), args.network, args.scenario)
     if isinstance(picked, str):
         return error(picked)
-    name, net, spec = picked
+    defaults: list[str] = []
+    if picked is None:
+        built = _from_scenario(path, args)
+        if isinstance(built, str):
+            return error(built)
+        name, net, defaults = built
+        spec = None
+    else:
+        name, net, spec = picked
     items: list[Expectation]
-    if args.queries:
+    if args.queries or defaults:
         problems: list[str] = []
-        read = [expectation(net, q, problems) for q in args.queries]
+        read = [expectation(net, q, problems) for q in (args.queries or defaults)]
         if problems:
             return error(f"{path}: network {name!r}: " + "; ".join(problems))
         items = [e for e in read if e is not None]
@@ -84,6 +129,11 @@ def _cmd_verify(args: argparse.Namespace) -> int:
             out.write_text(text, encoding="utf-8")
         print(f"wrote {out} (UPPAAL 4.x XML, {len(items)} queries)")
     check = checker()
+    if args.max_states is not None:
+        if args.max_states < 1:
+            return error(f"--max-states must be a whole number >= 1, got {args.max_states}")
+        check = functools.partial(check, max_states=args.max_states)
+    print(f"network {name} ({len(net.automata)} automata, {net.n_clocks} clocks)", flush=True)
     rows = []
     witnesses = []
     failed = 0
@@ -98,7 +148,6 @@ def _cmd_verify(args: argparse.Namespace) -> int:
         table = schedule_table(net, answer)
         if table and (not ok or e.query.kind == "sup"):
             witnesses.append(f"\n{'witness' if not ok else 'schedule'} of {e.text}:\n{table}")
-    print(f"network {name} ({len(net.automata)} automata, {net.n_clocks} clocks)")
     print(format_table(("query", "expected", "answer", "result", "states"), rows))
     for text in witnesses:
         print(text)
@@ -122,7 +171,9 @@ def register(sub: Any) -> None:
                "examples:\n  des-robot verify examples/timed_lamp.py --network lamp\n"
                "  des-robot verify examples/timed_lamp.py --network lamp "
                "'A[] !lamp.low || y <= 10'\n"
-               "  des-robot verify examples/timed_lamp.py --network lamp --uppaal lamp.xml",
+               "  des-robot verify examples/timed_lamp.py --network lamp --uppaal lamp.xml\n"
+               "  des-robot verify models/labmate.py --scenario sim/timing.py "
+               "--scheme centralized",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("model", help="path of a Python model file")
     p.add_argument("queries", nargs="*", metavar="QUERY",
@@ -132,7 +183,23 @@ def register(sub: Any) -> None:
                    help="the declared network (a TimedSpec's name or a Network's variable)")
     p.add_argument("--scenario", metavar="S",
                    help="for a model with no declared network: build the reaction pipeline "
-                        "of this scenario (not available yet)")
+                        "of the timing study of scenario file S (which runs MODEL.py) from "
+                        "one of its runs' figures; default query: the sup of the reaction "
+                        "latency at most the analytic bound")
+    p.add_argument("--scheme", help="with --scenario: the study's scheme (needed when it has "
+                                    "several)")
+    p.add_argument("--sensors", type=int, metavar="N",
+                   help="with --scenario: transducers in the ring (default the model's)")
+    p.add_argument("--processors", type=int, metavar="K",
+                   help="with --scenario: shared processors, 0 one per process (default the "
+                        "scenario's)")
+    p.add_argument("--io", choices=["serial", "parallel"],
+                   help="with --scenario: how transducers are read (default the study's)")
+    p.add_argument("--unit", type=float, default=1.0, metavar="MS",
+                   help="with --scenario: the network's time unit in ms (default 1)")
+    p.add_argument("--max-states", type=int, metavar="N",
+                   help="symbolic states the checker may keep per query (default 1,000,000); "
+                        "more is an error")
     p.add_argument("--uppaal", metavar="OUT.xml",
                    help="also write the network and the queries as UPPAAL 4.x XML")
     p.set_defaults(func=_cmd_verify, intermixed="queries")

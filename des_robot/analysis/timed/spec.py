@@ -63,7 +63,7 @@ class CheckerUnavailable(DesRobotError):
     """The timed checker (:data:`CHECKER_MODULE`) is not installed, so a query cannot run."""
 
 
-def checker() -> Callable[[Network, Query], Answer]:
+def checker() -> Callable[..., Answer]:
     """The zone checker's ``check`` function, imported now.
 
     Raises
@@ -78,7 +78,7 @@ def checker() -> Callable[[Network, Query], Answer]:
             raise
         raise CheckerUnavailable(f"timed checker not available ({CHECKER_MODULE} is not "
                                  f"installed)") from None
-    func: Callable[[Network, Query], Answer] = zones.check
+    func: Callable[..., Answer] = zones.check
     return func
 
 

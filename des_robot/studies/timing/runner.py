@@ -45,8 +45,8 @@ from des_robot.trace.metrics import (
 )
 from des_robot.trace.records import Trace
 
-__all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "load_study", "run",
-           "study_world"]
+__all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "load_study", "logical_sizes",
+           "run", "study_world"]
 
 
 def ahead(model: Model) -> dict[str, str]:
@@ -81,6 +81,12 @@ def ahead(model: Model) -> dict[str, str]:
         if state is not None:
             out[state] = ahead_sensor(model, backward=backward)
     return out
+
+
+def logical_sizes(model: Model) -> list[int]:
+    """The transducers of each logical sensor the study's table reads, in wiring order."""
+    return [len(model.sensors[ls].sensors)
+            for ls in dict.fromkeys(model.inputs_of(study_table(model)).values())]
 
 
 def _close_threshold(model: Model, sensor: str) -> float:
@@ -269,8 +275,7 @@ def run(spec: RunSpec) -> dict[str, Any]:
     threshold = _close_threshold(model, next(iter(facing.values())))
     onsets = close_onsets(records, world, ring, looks, threshold, horizon=horizon)
     reaction = onset_to_reaction(onsets, avoiding(decs, scheme.roles, table_states), horizon)
-    logical = [len(model.sensors[ls].sensors) for ls in dict.fromkeys(
-        model.inputs_of(study_table(model)).values())]
+    logical = logical_sizes(model)
     bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max,
                             logical=logical)
              if scheme.bound is not None else None)

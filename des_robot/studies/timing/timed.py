@@ -46,17 +46,22 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from fractions import Fraction
+from pathlib import Path
 from typing import Any
 
 from des_robot.analysis.timed.model import Network
 from des_robot.analysis.timed.pipeline import Figures, Span, pipeline_network
 from des_robot.analysis.timed.query import Answer
+from des_robot.errors import one_of
+from des_robot.geometry.robot import ring_for
 from des_robot.runtime.params import Timing
 from des_robot.studies.timing.bound import reaction_bound
 from des_robot.studies.timing.sensing import SensorCosts
 
-__all__ = ["figures", "reaction_network", "rounded_bound", "span", "witness_timing"]
+__all__ = ["StudyNetwork", "figures", "reaction_network", "rounded_bound", "span",
+           "study_network", "witness_timing"]
 
 _TOL = 1e-9
 
@@ -170,6 +175,91 @@ def reaction_network(scheme: str, sensors: int, timing: Timing, costs: SensorCos
                            unit=unit, decision=decision)
     return net, {"worst": "sup{obs.done}: r", "respond": f"obs.seen --> obs.done within {within}",
                  "reached": "E<> obs.done"}
+
+
+@dataclass(frozen=True)
+class StudyNetwork:
+    """The reaction pipeline of one grid point of a timing study, and what it was built from."""
+
+    network: Network
+    queries: dict[str, str]
+    """As :func:`reaction_network` names them, with ``"bounded"``: the sup at most the
+    analytic bound of the network's figures."""
+    scheme: str
+    """The study's scheme (its clients), whose pipeline shape is ``pipeline``."""
+    pipeline: str
+    sensors: int
+    processors: int
+    io: str
+    bound: int
+    """:func:`rounded_bound` of the figures, in units."""
+    unit: float
+
+
+def study_network(scenario: str | Path, *, scheme: str, sensors: int | None = None,
+                  processors: int | None = None, io: str | None = None,
+                  unit: float = 1e-3) -> StudyNetwork:
+    """The reaction pipeline of a scenario file's timing study, as one of its runs has it.
+
+    The run is built as ``des-robot timing`` builds it (:func:`.runner.build`, the
+    resolver's ``Timing`` of the scenario with ``processors``, the study's ``SensorCosts``
+    with ``io``, the model's ring with ``sensors`` transducers), and its figures become
+    the network of :func:`reaction_network` for the scheme's pipeline shape
+    (``Scheme.bound``), with the model's logical sensors and the ring's range.
+
+    Parameters
+    ----------
+    scenario : str or Path
+        A scenario file (its ``costs`` and ``schemes``, or the study's defaults).
+    scheme : str
+        One of the study's schemes.
+    sensors, processors, io : optional
+        The grid point; default the model's ring, the scenario's processors, the costs' I/O.
+    unit : float
+        Seconds per time unit of the network.
+
+    Raises
+    ------
+    ModelLoadError, ValueError
+        What the study cannot use, in one line naming the file or the part (the messages
+        of ``des-robot timing``); a scheme with no pipeline shape.
+    """
+    from des_robot.experiments.scenario import naming
+    from des_robot.studies.timing.runner import (
+        RunSpec,
+        build,
+        check_study,
+        load_study,
+        logical_sizes,
+    )
+
+    study = load_study(scenario)
+    with naming(study.scenario):
+        robot = study.model.robot
+        if robot is None or robot.sonar is None:
+            raise ValueError(f"model {study.model.name!r}: the timing study needs the robot "
+                             f"and its sonar ring (Model(robot=Robot(sonar=SonarRing(...))))")
+        if scheme not in study.schemes:
+            raise ValueError(one_of("scheme", scheme, sorted(study.schemes)))
+        pipeline = study.schemes[scheme].bound
+        if pipeline is None:
+            raise ValueError(f"scheme {scheme!r} declares no pipeline shape (Scheme.bound "
+                             f"'centralized' or 'distributed'), so it has no reaction network")
+        n = robot.sonar.n if sensors is None else sensors
+        k = int(study.scenario.timing.get("processors", 0)) if processors is None \
+            else processors
+        spec = RunSpec(scenario=str(scenario), scheme=scheme, sensors=n, processors=k,
+                       replication=study.scenario.seed, until=study.scenario.until, io=io)
+        check_study(spec)
+        sim, _, model, _, _, costs = build(spec)
+        y_max = ring_for(model).y_max
+        logical = logical_sizes(model) if pipeline == "distributed" else None
+        net, queries = reaction_network(pipeline, n, sim.timing, costs, y_max=y_max,
+                                        logical=logical, unit=unit)
+        bound = rounded_bound(pipeline, n, sim.timing, costs, y_max=y_max, logical=logical,
+                              unit=unit)
+    queries["bounded"] = f"{queries['worst']} <= {bound}"
+    return StudyNetwork(net, queries, scheme, pipeline, n, k, costs.io, bound, unit)
 
 
 def rounded_bound(scheme: str, sensors: int, timing: Timing, costs: SensorCosts, *,
