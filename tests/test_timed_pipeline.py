@@ -493,3 +493,31 @@ def test_no_reader_takes_the_serial_link_inside_the_rings_broadcast() -> None:
     woken = [a.name for a in net.automata
              for e in a.edges if e.channel == "echo" and not e.send]
     assert {"ls0", "ls1"} <= set(woken)
+
+
+def test_the_onset_waits_for_the_robot_to_move_whose_first_command_takes_the_start() -> None:
+    """``moving``: the onset comes after the first navigation command's broadcast (the robot
+    starts at rest); that command takes the drive's start time, the later ones none. Neither
+    changes the worst case (the loop's steady state holds every phase), but a witness's
+    first pass is then one the simulator can run (tests/test_timed_replay.py)."""
+    slow_start = WHOLE.with_(start_time=0.1)
+    fig = figures("centralized", 8, slow_start, WHOLE_COSTS, y_max=WHOLE_Y, unit=CS)
+    assert fig.start == Span(10, 10)
+    results = {}
+    for moving in (False, True):
+        net = pipeline_network("centralized", dataclasses.replace(fig, moving=moving))
+        results[moving] = explore(net)
+    (free, _, _, stuck_free), (waits, witness, _, stuck) = results[False], results[True]
+    assert stuck == stuck_free == 0
+    assert waits == free
+    labels = [(s.time, e) for s in witness for e in s.edges]
+    first_bcast = min(t for t, e in labels if e == "server: broadcast")
+    onset = min(t for t, e in labels if e == "obs: onset")
+    assert onset >= first_bcast
+    executed = [t for t, e in labels if e in ("server: execute", "server: executed")]
+    # the first navigation command: execute, then executed after the start time (10 units)
+    assert executed[1] - executed[0] == 10
+    # a later one takes no time (the query)
+    assert executed[3] - executed[2] == 0
+    instant = dataclasses.replace(fig, start=Span(0, 0))  # the avoiding command's start stays
+    assert explore(pipeline_network("centralized", instant))[0] == waits

@@ -11,17 +11,20 @@ avoiding command's broadcast":
   firing (the echo) every reader's ``fresh_*`` is set (a pass starts only after an echo
   newer than its previous start) and, at the end of group G's firing, ``close`` becomes
   what the firing saw (``armed``: whether the onset preceded its start);
-- ``obs`` picks the onset at any instant once every client has begun its loop (its clock
-  ``r`` reset then, ``onset`` set), waits in ``seen`` and enters the urgent ``done`` when the
-  server broadcasts the avoiding command (so ``sup{obs.done}: r`` is the reaction latency);
+- ``obs`` picks the onset at any instant once every client has begun its loop and the
+  robot moves (the first navigation command's broadcast, ``moving``; see
+  :attr:`Figures.moving`), its clock ``r`` reset then, ``onset`` set; waits in ``seen``
+  and enters the urgent ``done`` when the server broadcasts the avoiding command (so
+  ``sup{obs.done}: r`` is the reaction latency);
 - the clients (:mod:`.pipeline_clients`): the central controller, or the logical sensors,
   the avoidance decider (with ``board``, the post of "close" in flight) and the navigator;
   each begins its loop at any instant of the first ``boot`` units, so that every phase
   between the ring and the clients is covered;
 - ``server``: a window from the first arrival, the selection, the message to the
-  controller, the execution (the stop and the start of the avoiding command; the
-  navigation query's own time), the message back and the broadcast; commands arriving
-  while it decides wait for the next window, which opens at once.
+  controller, the execution (the stop and the start of the avoiding command; the drive's
+  start for the first navigation command, which starts the robot from rest, and the
+  navigation query's own time for the later ones), the message back and the broadcast;
+  commands arriving while it decides wait for the next window, which opens at once.
 
 Every duration is a :class:`Span` ``[lo, hi]``: a step is possible from ``lo`` and taken by
 ``hi``.
@@ -101,17 +104,29 @@ class Figures:
     query: Span = Span(0, 0)
     first: Span = Span(0, 0)
     """One transducer's read over the serial link: the earliest a pass has read any."""
+    start: Span = Span(0, 0)
+    """The first navigation command's execution: the robot starts from rest (the drive's
+    start time); later navigation commands take ``query``."""
     serial: bool = True
     processors: int = 0
     ahead: int | None = None
     side_news: bool = True
     """Whether the decider may be deciding on other sides' news when "close" arrives."""
+    moving: bool = True
+    """Whether the onset waits for the robot to move: for the first navigation command's
+    broadcast (the study's robot starts at rest, and its first navigation command is the one
+    that starts it; an onset ahead counts in a motion state only). Else any instant once
+    every client has begun."""
+    cycles: int = 0
+    """The onset comes no earlier than the end of this many whole cycles of the ring (group
+    G's echoes, counted up to it): a replay's, whose robot must have come from afar
+    (:mod:`des_robot.studies.timing.replay`). 0: no such wait."""
 
     def problems(self) -> list[str]:
         """Every problem of the figures, named."""
         out: list[str] = []
         for name in ("firing", "message", "window", "select", "execute", "decision", "query",
-                     "first"):
+                     "first", "start"):
             out += getattr(self, name).problems(name)
         for name in ("reads", "works"):
             for k, s in enumerate(getattr(self, name)):
@@ -119,7 +134,7 @@ class Figures:
         if len(self.reads) != len(self.works) or not self.reads:
             out.append(f"reads and works need one span per reading process each, got "
                        f"{len(self.reads)} and {len(self.works)}")
-        for name in ("groups", "boot", "processors"):
+        for name in ("groups", "boot", "processors", "cycles"):
             v = getattr(self, name)
             low = 1 if name == "groups" else 0
             if isinstance(v, bool) or not isinstance(v, int) or v < low:
@@ -140,7 +155,7 @@ class Figures:
 def _constants(f: Figures, scheme: str) -> dict[str, int]:
     c = {"B": f.boot}
     for key, s in (("TM", f.firing), ("C", f.message), ("W", f.window), ("L", f.select),
-                   ("X", f.execute), ("Q", f.query), ("F", f.first)):
+                   ("X", f.execute), ("Q", f.query), ("F", f.first), ("S", f.start)):
         c[f"{key}_LO"], c[f"{key}_HI"] = s.lo, s.hi
     if scheme == "distributed":
         c["TD_LO"], c["TD_HI"] = f.decision.lo, f.decision.hi
@@ -150,7 +165,7 @@ def _constants(f: Figures, scheme: str) -> dict[str, int]:
     return c
 
 
-def _ring(groups: int, group: int, readers: list[str]) -> TimedAutomaton:
+def _ring(groups: int, group: int, readers: list[str], cycles: int) -> TimedAutomaton:
     edges = []
     for k in range(groups):
         nxt = (k + 1) % groups
@@ -159,6 +174,14 @@ def _ring(groups: int, group: int, readers: list[str]) -> TimedAutomaton:
             ups.append("close = armed")
         if nxt == group:  # group G fires: it sees the obstacle if the onset came first
             ups.append("armed = onset")
+        if k == group and cycles:  # one more whole cycle, counted up to ``cycles``
+            edges.append(Edge(f"g{k}", f"g{nxt}", guard=f"s >= TM_LO && cycles < {cycles}",
+                              sync="echo!", reset=["s"],
+                              update=", ".join([*ups, "cycles += 1"]), label=f"echo{k}"))
+            edges.append(Edge(f"g{k}", f"g{nxt}", guard=f"s >= TM_LO && cycles == {cycles}",
+                              sync="echo!", reset=["s"], update=", ".join(ups),
+                              label=f"echo{k}"))
+            continue
         edges.append(Edge(f"g{k}", f"g{nxt}", guard="s >= TM_LO", sync="echo!", reset=["s"],
                           update=", ".join(ups), label=f"echo{k}"))
     return TimedAutomaton("ring", clocks=["s"], initial="g0", edges=edges,
@@ -166,23 +189,26 @@ def _ring(groups: int, group: int, readers: list[str]) -> TimedAutomaton:
                                      for k in range(groups)])
 
 
-def _observer() -> TimedAutomaton:
+def _observer(moving: bool, cycles: int) -> TimedAutomaton:
+    guard = "booted == NB && moving == 1" if moving else "booted == NB"
+    if cycles:
+        guard += f" && cycles == {cycles}"
     return TimedAutomaton(
         "obs", clocks=["r"], initial="before",
         locations=[Location("before"), Location("seen"), Location("done", urgent=True),
                    Location("after")],
-        edges=[Edge("before", "seen", guard="booted == NB", update="onset = 1", reset=["r"],
+        edges=[Edge("before", "seen", guard=guard, update="onset = 1", reset=["r"],
                     label="onset"),
                Edge("seen", "done", sync="react?", label="react"),
                Edge("done", "after", label="after")])
 
 
 def _server() -> TimedAutomaton:
-    busy = ["window", "select", "to_av", "exec_av", "back_av", "to_nav", "exec_nav",
-            "back_nav", "reacted"]
+    busy = ["window", "select", "to_av", "exec_av", "back_av", "to_nav", "exec_go",
+            "exec_nav", "back_nav", "reacted"]
     inv = {"window": "y <= W_HI", "select": "y <= L_HI", "to_av": "y <= C_HI",
            "exec_av": "y <= X_HI", "back_av": "y <= C_HI", "to_nav": "y <= C_HI",
-           "exec_nav": "y <= Q_HI", "back_nav": "y <= C_HI"}
+           "exec_go": "y <= S_HI", "exec_nav": "y <= Q_HI", "back_nav": "y <= C_HI"}
     edges = [Edge("idle", "window", sync="arrive_av?", update="av = 1", reset=["y"],
                   label="open"),
              Edge("idle", "window", sync="arrive_nav?", update="nav = 1", reset=["y"],
@@ -199,14 +225,19 @@ def _server() -> TimedAutomaton:
         Edge("to_av", "exec_av", guard="y >= C_LO", reset=["y"], label="execute"),
         Edge("exec_av", "back_av", guard="y >= X_LO", reset=["y"], label="executed"),
         Edge("back_av", "reacted", guard="y >= C_LO", sync="react!", label="broadcast"),
-        Edge("to_nav", "exec_nav", guard="y >= C_LO", reset=["y"], label="execute"),
+        # the first navigation command starts the robot from rest; the later ones query
+        Edge("to_nav", "exec_go", guard="y >= C_LO && moving == 0", reset=["y"],
+             label="execute"),
+        Edge("exec_go", "back_nav", guard="y >= S_LO", reset=["y"], label="executed"),
+        Edge("to_nav", "exec_nav", guard="y >= C_LO && moving == 1", reset=["y"],
+             label="execute"),
         Edge("exec_nav", "back_nav", guard="y >= Q_LO", reset=["y"], label="executed"),
         Edge("back_nav", "window", guard="y >= C_LO && av == 1", sync="bcast_nav!",
-             reset=["y"], label="broadcast"),
+             update="moving = 1", reset=["y"], label="broadcast"),
         Edge("back_nav", "window", guard="y >= C_LO && av == 0 && nav == 1",
-             sync="bcast_nav!", reset=["y"], label="broadcast"),
+             sync="bcast_nav!", update="moving = 1", reset=["y"], label="broadcast"),
         Edge("back_nav", "idle", guard="y >= C_LO && av == 0 && nav == 0", sync="bcast_nav!",
-             label="broadcast"),
+             update="moving = 1", label="broadcast"),
     ]
     return TimedAutomaton("server", clocks=["y"], initial="idle", edges=edges,
                           locations=[Location("idle")]
@@ -247,7 +278,7 @@ def pipeline_network(scheme: str, figures: Figures, *, group: int = 0) -> Networ
                         f"logical sensors")
     if problems:
         raise DeclarationError(problems, subject="pipeline")
-    flags = ("onset", "armed", "close", "av", "nav", "wav", "wnav")
+    flags = ("onset", "armed", "close", "av", "nav", "wav", "wnav", "moving")
     variables: dict[str, tuple[int, int, int]] = dict.fromkeys(flags, (0, 1, 0))
     parts: list[Built]
     if scheme == "centralized":
@@ -271,7 +302,10 @@ def pipeline_network(scheme: str, figures: Figures, *, group: int = 0) -> Networ
     variables["booted"] = (0, booting, 0)
     constants = _constants(figures, scheme)
     constants["NB"] = booting
-    automata = [_ring(figures.groups, group, readers), _observer(), _server()]
+    if figures.cycles:
+        variables["cycles"] = (0, figures.cycles, 0)
+    automata = [_ring(figures.groups, group, readers, figures.cycles),
+                _observer(figures.moving, figures.cycles), _server()]
     automata += [p.automaton for p in parts]
     channels = {"echo": "broadcast", "react": "broadcast", "bcast_nav": "broadcast",
                 "arrive_av": "binary", "arrive_nav": "binary"}

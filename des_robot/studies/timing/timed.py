@@ -20,12 +20,14 @@ so the sup it proves is safe; with figures that are whole units (the defaults in
 for t_m = 62.39 ms, which becomes [62, 63]) the spans are points.
 
 **What is modelled.** The ring's firing cycle (groups in turn, each ``t_m``); the onset at
-any instant after every client has begun its loop; the reads (one serial link, first come
+any instant after every client has begun its loop and the first navigation command (the
+one that starts the robot) has been broadcast; the reads (one serial link, first come
 first served, or parallel), the interpretations and the decisions on a pool of
 ``Timing.processors`` (first come first served; 0: one each); the passes' fresh-echo rule;
 the post of "close" to the decider (one message latency); the messages to and from the
 server; the window, the selection, the controller's execution (stop and start for the
-avoiding command; the navigation query takes no time) and the broadcast; the navigator's
+avoiding command; the drive's start for the first navigation command, which starts the
+robot from rest; the later navigation queries take no time) and the broadcast; the navigator's
 queries that keep the server busy; each client beginning its loop at any instant of the
 first sonar cycle (every phase between ring and clients).
 
@@ -111,6 +113,7 @@ def figures(scheme: str, sensors: int, timing: Timing, costs: SensorCosts, *, y_
                      timing.stop_time + timing.start_time, unit),
         "boot": groups * firing.hi, "serial": costs.io == "serial",
         "first": span(costs.read, costs.read, unit),
+        "start": span(timing.start_time, timing.start_time, unit),
         "processors": int(timing.processors)}
     if scheme == "centralized":
         work = sensors * costs.interpret
