@@ -57,7 +57,8 @@ def central_controller(ctx: ClientContext, *, table: DecisionTable,
                        inputs: Mapping[str, LogicalSensor], bands: Mapping[str, Bands],
                        costs: SensorCosts, t_m: float, mirror: bool = True,
                        angle: float | None = None,
-                       groups: Sequence[Sequence[int]] = ()) -> Process:
+                       groups: Sequence[Sequence[int]] = (),
+                       begin: float | None = None) -> Process:
     """The central controller: read all, interpret all, decide, command; one after another.
 
     Each pass waits for an echo newer than the previous pass's start, reads every transducer
@@ -69,7 +70,9 @@ def central_controller(ctx: ClientContext, *, table: DecisionTable,
     FORWARD or BACKWARD, else the navigation rule (:func:`navigation_command`). It sends
     the command and waits for the server's answer before the next pass, so it issues exactly
     one command per pass. ``inputs`` maps Table 1's input columns to logical sensors,
-    ``bands`` the same columns to their interpretations.
+    ``bands`` the same columns to their interpretations. With ``begin`` (seconds, >= 0) the
+    first pass starts at that instant whatever the ring has done (the timed network's
+    ``boot``, a witness's phase), else at the first echo.
     """
     states = table.domains.get("state", ())
     trackers = {col: bands[col].tracker() for col in inputs}
@@ -77,8 +80,13 @@ def central_controller(ctx: ClientContext, *, table: DecisionTable,
     work = len(everyone) * costs.interpret + ctx.decision_time
     sticky: Sticky = None
     start = 0.0
+    if begin is not None:
+        yield ctx.env.timeout(begin)
     while True:
-        start = yield from fresh_pass(ctx, t_m, start)
+        if begin is not None:  # the first pass of a set phase: now, fresh or not
+            start, begin = float(ctx.env.now), None
+        else:
+            start = yield from fresh_pass(ctx, t_m, start)
         values = yield from read_serially(ctx, everyone, costs.read, costs.io)
         yield ctx.decide(work)
         events = {col: trackers[col].update(ls.read(values)) for col, ls in inputs.items()}
@@ -147,7 +155,8 @@ def parallel_avoidance(ctx: ClientContext, *, table: DecisionTable,
                        inputs: Mapping[str, LogicalSensor], bands: Mapping[str, Bands],
                        costs: SensorCosts, t_m: float, latency: float, mirror: bool = True,
                        angle: float | None = None,
-                       groups: Sequence[Sequence[int]] = ()) -> Process:
+                       groups: Sequence[Sequence[int]] = (),
+                       begin: float | None = None) -> Process:
     """The distributed scheme's commanding sensor: the logical sensors and a decider.
 
     It starts one :func:`logical_sensor` process per logical sensor that feeds the table's

@@ -9,6 +9,7 @@ navigating one.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
@@ -118,11 +119,13 @@ def _inputs(frame: Frame, table: str | None, who: str
 
 def centralized(costs: SensorCosts | None = None, *, name: str = "central",
                 priority: int = 1, table: str | None = None, mirror: bool | None = None,
-                angle: float | None = None) -> ClientRecipe:
+                angle: float | None = None, begin: float | None = None) -> ClientRecipe:
     """The conventional scheme's one client (see :func:`~.clients.central_controller`).
 
     It reads every transducer of the model's ring and answers from the model's reaction
     table (:func:`study_table`), its turns swapped as :func:`reaction_mirror` says.
+    ``begin``: the instant its first pass starts (the phase of a timed witness,
+    :mod:`.replay`); default at the first echo.
 
     Examples
     --------
@@ -130,13 +133,16 @@ def centralized(costs: SensorCosts | None = None, *, name: str = "central",
     'central'
     """
     c = costs or SensorCosts()
+    if begin is not None and (isinstance(begin, bool) or not isinstance(begin, (int, float))
+                              or not math.isfinite(begin) or begin < 0):
+        raise ValueError(f"centralized({name!r}): begin must be a time >= 0 s, got {begin!r}")
 
     def make(frame: Frame) -> ClientProcess:
         tab, inputs, bands = _inputs(frame, table, name)
         return functools.partial(central_controller, table=tab, inputs=inputs,
                                  bands=bands, costs=c, t_m=frame.schedule.t_m,
                                  mirror=reaction_mirror(frame.model, mirror), angle=angle,
-                                 groups=frame.schedule.groups)
+                                 groups=frame.schedule.groups, begin=begin)
 
     return ClientRecipe(name, ClientKind.GENERAL_CONTROLLER, make, priority)
 

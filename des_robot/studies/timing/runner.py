@@ -11,15 +11,18 @@ from __future__ import annotations
 import dataclasses
 import json
 import time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from des_robot.core.interpretation import Bands
 from des_robot.core.loader import load_file, load_model
 from des_robot.core.model import Model
 from des_robot.core.robot import Feed
 from des_robot.errors import ModelLoadError, one_of
 from des_robot.experiments.build import build_simulation
+from des_robot.experiments.recipes import ClientRecipe
 from des_robot.experiments.resolve import Overrides, resolve
 from des_robot.experiments.scenario import Scenario, load_scenario, naming, scenario_world
 from des_robot.geometry import World
@@ -38,6 +41,7 @@ from des_robot.studies.timing.sensing import (
 )
 from des_robot.studies.timing.stats import describe
 from des_robot.trace.metrics import (
+    Onset,
     decisions,
     execution_intervals,
     onset_to_reaction,
@@ -45,8 +49,8 @@ from des_robot.trace.metrics import (
 )
 from des_robot.trace.records import Trace
 
-__all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "load_study", "logical_sizes",
-           "run", "study_world"]
+__all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "close_threshold", "load_study",
+           "logical_sizes", "reactions", "run", "sensor_bands", "study_world"]
 
 
 def ahead(model: Model) -> dict[str, str]:
@@ -83,20 +87,41 @@ def ahead(model: Model) -> dict[str, str]:
     return out
 
 
+def reactions(records: Sequence[Mapping[str, Any]], model: Model, world: World,
+              scheme: Scheme, *, first: bool = False) -> tuple[list[Onset], dict[str, Any]]:
+    """A run's close onsets ahead and their reactions (``onset_to_reaction``'s summary).
+
+    ``first``: the first onset only (a replay's), the others still returned.
+    """
+    horizon = float(records[-1]["t"])
+    table = model.tables[study_table(model)]
+    facing = ahead(model)
+    looks = {s: model.sensors[ls].sensors for s, ls in facing.items()}
+    threshold = close_threshold(model, next(iter(facing.values())))
+    onsets = close_onsets(records, world, ring_for(model), looks, threshold, horizon=horizon)
+    found = avoiding(decisions(records), scheme.roles, tuple(table.domains.get("state", ())))
+    return onsets, onset_to_reaction(onsets[:1] if first else onsets, found, horizon)
+
+
 def logical_sizes(model: Model) -> list[int]:
     """The transducers of each logical sensor the study's table reads, in wiring order."""
     return [len(model.sensors[ls].sensors)
             for ls in dict.fromkeys(model.inputs_of(study_table(model)).values())]
 
 
-def _close_threshold(model: Model, sensor: str) -> float:
-    """The close-entry reading of ``sensor`` as the reaction table reads it (m)."""
+def sensor_bands(model: Model, sensor: str) -> Bands:
+    """The interpretation the reaction table reads ``sensor`` through."""
     decl = model.reactions.of(REACTION)
     feeds = model.wiring.get(decl.table, {}) if decl is not None else {}
     feed = next((f for f in feeds.values() if isinstance(f, Feed) and f.sensor == sensor),
                 None)
     bands = model.bands_for(feed) if feed is not None else None
-    return close_entry(bands if bands is not None else interpretation_for(model, sensor))
+    return bands if bands is not None else interpretation_for(model, sensor)
+
+
+def close_threshold(model: Model, sensor: str) -> float:
+    """The close-entry reading of ``sensor`` as the reaction table reads it (m)."""
+    return close_entry(sensor_bands(model, sensor))
 
 
 @dataclass(frozen=True)
@@ -205,15 +230,25 @@ class RunSpec:
                            "replication": self.replication}, sort_keys=True)
 
 
-def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, SensorCosts]:
-    """The simulation of one run, ready to run, and what its metrics need."""
+def build(spec: RunSpec, *, world: World | None = None,
+          clients: Sequence[ClientRecipe] | None = None,
+          start: tuple[float, float, float] | None = None, noise: bool = True,
+          ) -> tuple[Simulation, Study, Model, World, Scheme, SensorCosts]:
+    """The simulation of one run, ready to run, and what its metrics need.
+
+    The keywords make a variant of the run (a witness's replay, :mod:`.replay`): another
+    world, other clients than the scheme's, another start pose, no sonar noise.
+    """
     study = load_study(spec.scenario)
     sc = study.scenario
+    if start is not None or not noise:
+        sc = dataclasses.replace(sc, start=sc.start if start is None else start,
+                                 noise=sc.noise if noise else ())
     scheme = study.schemes.get(spec.scheme)
     if scheme is None:
         raise ValueError(one_of("scheme", spec.scheme, sorted(study.schemes)))
     model = with_sensors(study.model, spec.sensors)
-    world = study_world(study, spec.world)
+    world = study_world(study, spec.world) if world is None else world
     changes = {**dict(spec.timing), "processors": spec.processors}
     if "n_groups" in changes:  # a count, though a sweep carries it as a number
         changes["n_groups"] = int(changes["n_groups"])
@@ -223,7 +258,8 @@ def build(spec: RunSpec) -> tuple[Simulation, Study, Model, World, Scheme, Senso
         interpret=study.costs.interpret if spec.interpret_time is None else spec.interpret_time,
         io=study.costs.io if spec.io is None else spec.io)
     resolved = resolve(sc, Overrides(world=world, timing=changes, model=model,
-                                     clients=scheme.clients(costs)),
+                                     clients=scheme.clients(costs) if clients is None
+                                     else clients),
                        seed=spec.replication, door="timing")
     sim = build_simulation(resolved, trace=Trace())
     return sim, study, model, world, scheme, costs
@@ -267,14 +303,8 @@ def run(spec: RunSpec) -> dict[str, Any]:
     records = sim.trace.records
     horizon = float(records[-1]["t"])
     decs = decisions(records)
-    table = model.tables[study_table(model)]
-    table_states = tuple(table.domains.get("state", ()))
     ring = ring_for(model)
-    facing = ahead(model)
-    looks = {s: model.sensors[ls].sensors for s, ls in facing.items()}
-    threshold = _close_threshold(model, next(iter(facing.values())))
-    onsets = close_onsets(records, world, ring, looks, threshold, horizon=horizon)
-    reaction = onset_to_reaction(onsets, avoiding(decs, scheme.roles, table_states), horizon)
+    _, reaction = reactions(records, model, world, scheme)
     logical = logical_sizes(model)
     bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max,
                             logical=logical)
