@@ -152,7 +152,13 @@ def test_the_proved_worst_case_is_beside_the_simulated_one(report):
     block = block.split("\n## ")[0]
     for n in (8, 24, 48):
         for io in ("serial", "parallel"):
-            assert re.search(rf"^\| {n} \| {io} \| \d+ \| \d+ \| [\d.]+ \| 5 \|", block, re.M), \
-                (n, io)
+            m = re.search(rf"^\| {n} \| {io} \| (\d+) \| \d+ \| ([^|]+) \| [\d.]+ \| 5 \|",
+                          block, re.M)
+            assert m, (n, io)
+            proved, replayed = float(m.group(1)), m.group(2).strip()
+            if n == 48:  # 7.5 degrees apart, 11-degree half-cones
+                assert replayed == "- (cones overlap)"
+            else:  # the witness, replayed in the simulator, within 1 ms of the proof
+                assert proved - 1 <= float(replayed) <= proved, (n, io, replayed)
     assert "No simulated reaction exceeds the proved worst case." in block
     assert "Not proved yet: the distributed scheme's worst case." in block

@@ -21,6 +21,7 @@ from des_robot.analysis.timed.query import parse_query
 from des_robot.geometry.robot import ring_for
 from des_robot.paper.entry import Entry
 from des_robot.runtime.params import Timing
+from des_robot.studies.timing.replay import replay_worst_case
 from des_robot.studies.timing.runner import load_study
 from des_robot.studies.timing.sensing import SensorCosts, with_sensors
 from des_robot.studies.timing.timed import reaction_network, rounded_bound
@@ -31,12 +32,16 @@ MAX_STATES = 200_000
 """Symbolic states the checker may keep per grid point (the LABMATE's take under 10,000)."""
 
 
-def proved_rows(scenario: str | Path, rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+def proved_rows(scenario: str | Path, rows: Sequence[dict[str, Any]], *,
+                replay: bool = False) -> list[dict[str, Any]]:
     """Per centralized grid point of ``rows`` (a sweep's runs): the proof and the runs.
 
     Each result has ``sensors``, ``io``, ``sup`` (ms, the checker's), ``bound`` (ms,
     ``reaction_bound`` of the rounded figures), ``simulated`` (s, the longest answered
-    reaction over the point's runs, ``None`` if none), ``runs``, ``states`` and ``seconds``.
+    reaction over the point's runs, ``None`` if none), ``replayed`` (s, the longest reaction
+    of the witness replayed in the simulator, :func:`.replay.replay_worst_case`, ``None``
+    with ``replay_note`` saying why; only with ``replay``), ``runs``, ``states`` and
+    ``seconds``.
     """
     study = load_study(scenario)
     points: dict[tuple[int, str], list[dict[str, Any]]] = {}
@@ -56,12 +61,24 @@ def proved_rows(scenario: str | Path, rows: Sequence[dict[str, Any]]) -> list[di
         seconds = time.perf_counter() - start
         lats = [r["reaction_latency"]["max"] for r in runs
                 if r["reaction_latency"].get("max") is not None]
+        replayed, why = None, "not asked"
+        try:
+            if replay:
+                replayed, why = replay_worst_case(scenario, sensors=n, io=io).latency, ""
+                why = why if replayed is not None else "no run answered the onset"
+        except ValueError as exc:
+            why = str(exc)
         out.append({"sensors": n, "io": io, "runs": len(runs),
                     "sup": None if answer.value is None else float(answer.value),
                     "bound": rounded_bound("centralized", n, timing, costs, y_max=y_max),
                     "simulated": max(lats) if lats else None,
+                    "replayed": replayed, "replay_note": why,
                     "states": answer.states, "seconds": seconds})
     return out
+
+
+def _why(note: str) -> str:
+    return "- (cones overlap)" if "cones overlap" in note else "-"
 
 
 def _ms(seconds: float | None) -> str:
@@ -70,12 +87,13 @@ def _ms(seconds: float | None) -> str:
 
 def proved_entry(scenario: str | Path, rows: Sequence[dict[str, Any]]) -> Entry:
     """The report's entry: the proved worst case beside the bound and the simulated worst."""
-    found = proved_rows(scenario, rows)
-    table = ["| transducers | I/O | proved worst (ms) | bound (ms) | simulated longest (ms) "
-             "| runs | symbolic states | check (s) |",
-             "|---:|---|---:|---:|---:|---:|---:|---:|"]
+    found = proved_rows(scenario, rows, replay=True)
+    table = ["| transducers | I/O | proved worst (ms) | bound (ms) | witness replayed (ms) "
+             "| simulated longest (ms) | runs | symbolic states | check (s) |",
+             "|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
     table += [f"| {f['sensors']} | {f['io']} | "
               f"{'unbounded' if f['sup'] is None else format(f['sup'], 'g')} | {f['bound']} | "
+              f"{_ms(f['replayed']) if f['replayed'] is not None else _why(f['replay_note'])} | "
               f"{_ms(f['simulated'])} | {f['runs']} | {f['states']:,} | {f['seconds']:.1f} |"
               for f in found]
     above = [f for f in found if f["sup"] is not None and f["simulated"] is not None
@@ -92,7 +110,12 @@ def proved_entry(scenario: str | Path, rows: Sequence[dict[str, Any]]) -> Entry:
         "the time from a close onset ahead to the avoiding command's broadcast, on each grid "
         "point's own figures in whole milliseconds rounded outward (t_m = 62.39 ms is any "
         "firing between 62 and 63 ms), beside `reaction_bound` of the same rounded figures "
-        "and the longest reaction the sweep's runs measured. " + verdict + " The central "
+        "and the longest reaction the sweep's runs measured. The witness of each proof, "
+        "replayed in the simulator (the controller's first pass and the onset at the "
+        "witness's instants, a plank only the witness's transducer sees, t_m made 63 ms), "
+        "gives a reaction within 1 ms of the proof where a transducer can see an obstacle "
+        "alone; on 48 transducers the cones overlap, so none can, and the proof is safe but "
+        "not reached by any geometry. " + verdict + " The central "
         "controller is one process, so 1 to 4 processors give the same network. "
         "Not proved yet: the distributed scheme's worst case. Its network (ring, "
         "observer, server, four logical sensors, decider, navigator, the post of \"close\") "

@@ -63,9 +63,9 @@ from des_robot.studies.timing.timed import figures, span, witness_timing
 __all__ = ["Replay", "replay_worst_case"]
 
 SHIFTS = (0.0, -0.0002, 0.0002)
+"""Offsets (s) of the controller's first pass tried against ties (see the module)."""
 _THICK = 0.02
 """The plank's thickness (m)."""
-"""Offsets (s) of the controller's first pass tried against ties (see the module)."""
 
 
 @dataclass(frozen=True)

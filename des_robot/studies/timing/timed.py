@@ -323,13 +323,11 @@ def witness_timing(answer: Answer, *, unit: float = 1e-3) -> dict[str, Any]:
     ``"message"``) as ``(figure, start, length)`` in order; and ``window``, when each of
     the server's windows opened.
 
-    A replay in the simulator would fix the latencies and the window through the
-    ``Timing`` fields (``message_latency``, ``server_window``, ``server_latency``,
-    ``stop_time``, ``start_time``), the decision times through ``Timing.decision_time`` or a
-    client recipe's own ``decision_time``, the costs through ``SensorCosts``, and the onset
-    by placing an obstacle (a mover's script) so that it enters the close band ahead at
-    ``onset``; the runtime has no public hook yet for ``begins`` (a client starting its
-    loop late), nor for a firing time that varies between the ends of its span.
+    :func:`.replay.replay_worst_case` runs the centralized scheme's witness in the
+    simulator: figures that are whole units (every span a point), the central controller's
+    ``begins`` through ``centralized(begin=...)``, the onset by an obstacle's distance.
+    The distributed clients have no ``begin`` yet, and no run has a firing time that
+    varies between the ends of its span.
 
     Raises
     ------
