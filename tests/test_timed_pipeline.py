@@ -421,7 +421,9 @@ def test_checkers_distributed_sup_within_the_bound_less_w_and_r(processors: int,
 def test_checkers_labmate_centralized_in_milliseconds() -> None:
     """The LABMATE's own figures: t_m = 62.39 ms is the span [62, 63], so the sup is the
     bound with t_m = 63 ms, less one read. In milliseconds the integer-time state space is
-    past millions of states: the zone checker alone (about four minutes here, so slow)."""
+    past millions of states: the zone checker alone. Each sup takes a few seconds; the
+    bounded response runs under ``Extra_M`` (no ``Extra+_LU`` for response) and takes most
+    of the time, so slow."""
     check = pytest.importorskip("des_robot.analysis.timed.zones").check
     for io in ("serial", "parallel"):
         costs = SensorCosts(io=io)
