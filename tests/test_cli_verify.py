@@ -37,7 +37,7 @@ def model(tmp_path, text):
 def stub(monkeypatch, answers):
     """Stand in for the zone checker: answer each query text with ``answers[text]``."""
 
-    def check(net, query):
+    def check(net, query, **options):
         holds, value, witness = answers[query.text]
         return Answer(query, holds, value=value, attained=value is not None,
                       witness=witness, states=3)
@@ -133,7 +133,7 @@ def test_a_network_uppaal_cannot_read_exits_2_naming_the_names(tmp_path, capsys)
 
 
 def test_a_checker_error_on_the_model_exits_2_naming_the_query(monkeypatch, capsys):
-    def check(net, query):
+    def check(net, query, **options):
         raise ValueError("variable 'n' = 4 leaves [0, 3] on edge A: l0->l1")
 
     module = types.ModuleType(CHECKER_MODULE)

@@ -384,3 +384,16 @@ def test_lu_bounds_are_per_location():
         assert lu.holds is m.holds is (b < 2)
         if not lu.holds:
             assert lu.states < m.states
+
+
+def test_progress_is_told_the_states_kept_and_waiting(monkeypatch):
+    from des_robot.analysis.timed import search
+
+    monkeypatch.setattr(search, "PROGRESS_EVERY", 50)
+    net = fischer(4, 2, 2)
+    told: list[tuple[int, int]] = []
+    answer = check(net, parse_query(net, "E<> P1.cs && P2.cs"),
+                   progress=lambda states, waiting: told.append((states, waiting)))
+    assert not answer.holds
+    assert [s for s, _ in told] == list(range(50, answer.states + 1, 50))
+    assert all(0 < w <= s for s, w in told)

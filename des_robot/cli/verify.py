@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import functools
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +33,30 @@ def schedule_table(net: Network, answer: Any) -> str:
     if not isinstance(answer, Answer) or not answer.witness:
         return ""
     return format_table(_SCHEDULE, schedule_rows(net, answer.witness))
+
+
+class _Progress:
+    """A long search's count on stderr.
+
+    On a terminal one line kept up to date, else a line per hundred thousand states.
+    """
+
+    def __init__(self) -> None:
+        self.tty = sys.stderr.isatty()
+        self.shown = False
+
+    def report(self, states: int, waiting: int) -> None:
+        text = f"  {states:,} symbolic states kept, {waiting:,} waiting"
+        if self.tty:
+            print(f"\r{text}", end="", file=sys.stderr, flush=True)
+            self.shown = True
+        elif states % 100_000 == 0:
+            print(text, file=sys.stderr, flush=True)
+
+    def done(self) -> None:
+        if self.shown:
+            print("\r\033[K", end="", file=sys.stderr, flush=True)
+            self.shown = False
 
 
 def _pick(path: str, found: dict[str, tuple[Network, TimedSpec | None]], name: str | None,
@@ -133,15 +158,18 @@ def _cmd_verify(args: argparse.Namespace) -> int:
         if args.max_states < 1:
             return error(f"--max-states must be a whole number >= 1, got {args.max_states}")
         check = functools.partial(check, max_states=args.max_states)
+    watch = _Progress()
     print(f"network {name} ({len(net.automata)} automata, {net.n_clocks} clocks)", flush=True)
     rows = []
     witnesses = []
     failed = 0
     for e in items:
         try:
-            answer = check(net, e.query)
+            answer = check(net, e.query, progress=watch.report)
         except ValueError as exc:  # the model misbehaves: a variable leaves its range, say
+            watch.done()
             return error(f"{path}: network {name!r}: query {e.text!r}: {exc}")
+        watch.done()
         ok, said = judge(e, answer)
         failed += not ok
         rows.append((e.text, e.expected, said, "pass" if ok else "FAIL", answer.states))

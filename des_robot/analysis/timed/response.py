@@ -12,17 +12,18 @@ from __future__ import annotations
 
 from des_robot.analysis.timed.model import Constraint, Network
 from des_robot.analysis.timed.query import Answer, Predicate, Query
-from des_robot.analysis.timed.search import Search, Term, initial
+from des_robot.analysis.timed.search import Progress, Search, Term, initial
 from des_robot.analysis.timed.zonegraph import Move
 
 __all__ = ["response"]
 
 
 class _Response(Search):
-    def __init__(self, net: Network, query: Query, max_states: int) -> None:
+    def __init__(self, net: Network, query: Query, max_states: int,
+                 progress: Progress | None = None) -> None:
         # the clock's name in symbolic states: time since p started waiting for q
         super().__init__(net, query, max_states, ("since_p",),
-                         [(net.n_clocks + 1, query.within)])
+                         [(net.n_clocks + 1, query.within)], progress=progress)
         self.z = net.n_clocks + 1
         assert query.target is not None
         self.p, self.q = query.predicate, query.target
@@ -45,13 +46,14 @@ class _Response(Search):
         return move, True
 
 
-def response(net: Network, query: Query, max_states: int) -> Answer:
+def response(net: Network, query: Query, max_states: int,
+             progress: Progress | None = None) -> Answer:
     """Check ``p --> q within T`` (see :func:`.zones.check`)."""
     for term in query.predicate.terms:
         if term.clocks or term.deadlock:
             raise ValueError(f"response {query.text!r}: p may hold only location and variable "
                              f"atoms here (clock atoms and 'deadlock' in p are not supported)")
-    search = _Response(net, query, max_states)
+    search = _Response(net, query, max_states, progress)
     locs = tuple(a.initial for a in net.automata)
     initial(search, search.starts(False, locs, net.initial_vars()))
     late = Term((), (), (Constraint(0, search.z, -query.within, True),), None)  # z > T

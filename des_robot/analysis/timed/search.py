@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import itertools
 from collections import deque
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import NamedTuple
@@ -21,7 +21,12 @@ from des_robot.analysis.timed.query import Answer, Predicate, Query
 from des_robot.analysis.timed.witness import replay, schedule
 from des_robot.analysis.timed.zonegraph import Move, ZoneGraph
 
-__all__ = ["Node", "Search", "Term", "constants", "initial", "negate", "reads_of", "terms"]
+__all__ = ["PROGRESS_EVERY", "Node", "Progress", "Search", "Term", "constants", "initial",
+           "negate", "reads_of", "terms"]
+
+Progress = Callable[[int, int], None]
+"""Told ``(symbolic states kept, waiting)`` every :data:`PROGRESS_EVERY` states."""
+PROGRESS_EVERY = 10_000
 
 MAX_CONSTANT = 1 << 40
 """The largest clock constant the checker accepts."""
@@ -95,8 +100,10 @@ class Search:
     def __init__(self, net: Network, query: Query, max_states: int, extra: Sequence[str],
                  constants: Sequence[tuple[int, int]],
                  reads: Mapping[int, Sequence[Term]] | None = None, *,
-                 lower: Sequence[tuple[int, int]] = (), lu: bool = False) -> None:
+                 lower: Sequence[tuple[int, int]] = (), lu: bool = False,
+                 progress: Progress | None = None) -> None:
         self.net, self.query, self.max_states = net, query, max_states
+        self.progress = progress
         self.graph = ZoneGraph(net, extra)
         m = [*net.max_constants(), *([0] * len(extra))]
         for k, c in [*constants, *lower]:
@@ -153,6 +160,8 @@ class Search:
         same.append(len(self.nodes))
         self.waiting.append(len(self.nodes))
         self.nodes.append(node)
+        if self.progress is not None and len(self.nodes) % PROGRESS_EVERY == 0:
+            self.progress(len(self.nodes), len(self.waiting))
 
     def lu_at(self, locs: tuple[int, ...]) -> tuple[list[int], list[int]]:
         """``L`` and ``U`` at ``locs``: the automata's there, and the query's everywhere."""

@@ -43,6 +43,7 @@ from des_robot.analysis.timed.model import Network
 from des_robot.analysis.timed.query import Answer, Query
 from des_robot.analysis.timed.response import response
 from des_robot.analysis.timed.search import (
+    Progress,
     Search,
     Term,
     constants,
@@ -57,7 +58,8 @@ __all__ = ["check", "replay"]
 
 
 def check(net: Network, query: Query, *, max_states: int = 1_000_000,
-          sup_bound: int = 10**9, extrapolation: str = "lu") -> Answer:
+          sup_bound: int = 10**9, extrapolation: str = "lu",
+          progress: Progress | None = None) -> Answer:
     """Answer ``query`` on ``net`` by exploring its zone graph.
 
     Parameters
@@ -78,6 +80,9 @@ def check(net: Network, query: Query, *, max_states: int = 1_000_000,
         exact, that is for reachability, invariants and ``sup`` on a network and query
         without diagonal atoms, whose predicates do not ask for ``deadlock``; ``Extra_M``
         elsewhere. ``"m"``: ``Extra_M`` always (the cross-check's reference).
+    progress : callable, optional
+        ``progress(states, waiting)`` every :data:`.search.PROGRESS_EVERY` symbolic states
+        kept (a long search's front end shows it).
 
     Returns
     -------
@@ -108,13 +113,15 @@ def check(net: Network, query: Query, *, max_states: int = 1_000_000,
         raise ValueError(f"extrapolation must be 'lu' or 'm', got {extrapolation!r}")
     lu = extrapolation == "lu"
     if query.kind == "reach":
-        return _reach(net, query, terms(query.predicate), max_states, reach=True, lu=lu)
+        return _reach(net, query, terms(query.predicate), max_states, reach=True, lu=lu,
+                      progress=progress)
     if query.kind == "invariant":
-        return _reach(net, query, negate(query.predicate), max_states, reach=False, lu=lu)
+        return _reach(net, query, negate(query.predicate), max_states, reach=False, lu=lu,
+                      progress=progress)
     if query.kind == "sup":
-        return _sup(net, query, max_states, sup_bound, lu)
+        return _sup(net, query, max_states, sup_bound, lu, progress)
     if query.kind == "response":
-        return response(net, query, max_states)
+        return response(net, query, max_states, progress)
     raise ValueError(f"query kind {query.kind!r} is not one of reach, invariant, sup, response")
 
 
@@ -127,9 +134,9 @@ def _lu_exact(lu: bool, wanted: list[Term]) -> bool:
 
 
 def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach: bool,
-           lu: bool) -> Answer:
+           lu: bool, progress: Progress | None) -> Answer:
     search = Search(net, query, max_states, (), constants(query.predicate), reads_of(terms),
-                    lu=_lu_exact(lu, terms))
+                    lu=_lu_exact(lu, terms), progress=progress)
     initial(search)
     while search.waiting:
         k = search.waiting.popleft()
@@ -141,12 +148,13 @@ def _reach(net: Network, query: Query, terms: list[Term], max_states: int, reach
     return Answer(query, not reach, states=len(search.nodes))
 
 
-def _sup(net: Network, query: Query, max_states: int, sup_bound: int, lu: bool) -> Answer:
+def _sup(net: Network, query: Query, max_states: int, sup_bound: int, lu: bool,
+         progress: Progress | None) -> Answer:
     x = query.clock
     wanted = terms(query.predicate)
     search = Search(net, query, max_states, (), constants(query.predicate),
                     reads_of(wanted, x), lower=[(x, sup_bound)],
-                    lu=_lu_exact(lu, wanted))
+                    lu=_lu_exact(lu, wanted), progress=progress)
     initial(search)
     best: tuple[int, int, Term] | None = None
     while search.waiting:
