@@ -106,6 +106,13 @@ def test_scenario_bad_input_exits_2_naming_it(extra, message, capsys):
     assert "Traceback" not in err
 
 
+def test_scenario_options_without_a_scenario_exit_2(capsys):
+    assert main(["verify", LAMP, "--network", "lamp", "--scheme", "centralized",
+                 "--unit", "1"]) == 2
+    assert "--scheme, --unit build a network from a scenario: give --scenario S" in \
+        capsys.readouterr().err
+
+
 def test_scenario_of_another_model_exits_2_naming_both(capsys):
     assert main(["verify", str(ROOT / "models" / "labmate.py"), "--scenario", AGV_STUDY,
                  "--scheme", "centralized"]) == 2

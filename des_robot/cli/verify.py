@@ -102,22 +102,27 @@ def _from_scenario(path: str, args: argparse.Namespace) -> tuple[str, Network, l
         for option, value in (("--sensors", args.sensors), ("--processors", args.processors)):
             if value is not None and value < 0:
                 return f"{option} must be a whole number >= 0, got {value}"
-        if not args.unit > 0:
-            return f"--unit must be a positive number of milliseconds, got {args.unit:g}"
+        unit = 1.0 if args.unit is None else args.unit
+        if not unit > 0:
+            return f"--unit must be a positive number of milliseconds, got {unit:g}"
         built = study_network(args.scenario, scheme=scheme, sensors=args.sensors,
-                              processors=args.processors, io=args.io,
-                              unit=args.unit * 1e-3)
+                              processors=args.processors, io=args.io, unit=unit * 1e-3)
     except (ModelLoadError, ValueError) as exc:
         return str(exc)
     cpus = "a processor each" if not built.processors else f"{built.processors} processors"
     print(f"{args.scenario}, scheme {scheme!r}: {built.sensors} transducers, {cpus}, "
-          f"{built.io} I/O, units of {args.unit:g} ms; analytic bound {built.bound}")
+          f"{built.io} I/O, units of {unit:g} ms; analytic bound {built.bound}")
     name = f"{built.pipeline} reaction pipeline"
     return name, built.network, [built.queries["bounded"]]
 
 
 def _cmd_verify(args: argparse.Namespace) -> int:
     path = args.model
+    lone = [opt for opt, v in (("--scheme", args.scheme), ("--sensors", args.sensors),
+                               ("--processors", args.processors), ("--io", args.io),
+                               ("--unit", args.unit)) if v is not None]
+    if lone and args.scenario is None:
+        return error(f"{', '.join(lone)} build a network from a scenario: give --scenario S")
     module = load_file(path)
     picked = _pick(path, declared_networks(vars(module)), args.network, args.scenario)
     if isinstance(picked, str):
@@ -223,7 +228,7 @@ def register(sub: Any) -> None:
                         "scenario's)")
     p.add_argument("--io", choices=["serial", "parallel"],
                    help="with --scenario: how transducers are read (default the study's)")
-    p.add_argument("--unit", type=float, default=1.0, metavar="MS",
+    p.add_argument("--unit", type=float, metavar="MS",
                    help="with --scenario: the network's time unit in ms (default 1)")
     p.add_argument("--max-states", type=int, metavar="N",
                    help="symbolic states the checker may keep per query (default 1,000,000); "
