@@ -73,7 +73,12 @@ def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
     from des_robot.cli.timing_vary import parse_vary
     from des_robot.experiments.scenario import naming
     from des_robot.studies.timing.grid import Grid
-    from des_robot.studies.timing.runner import check_study, load_study, study_world
+    from des_robot.studies.timing.runner import (
+        check_study,
+        load_study,
+        study_defaults,
+        study_world,
+    )
     from des_robot.studies.timing.sensing import with_sensors
 
     study = load_study(args.scenario)
@@ -85,14 +90,11 @@ def _grid(args: argparse.Namespace) -> tuple[Any, Any]:
         axes["world"] = [args.world]
     axes.setdefault("scheme", list(study.schemes))
     with naming(study.scenario):
-        robot = study.model.robot
-        if robot is None or robot.sonar is None:
-            raise ValueError(f"model {study.model.name!r}: the timing study needs the robot "
-                             f"and its sonar ring (Model(robot=Robot(sonar=SonarRing(...))))")
-        axes.setdefault("sensors", [robot.sonar.n])
+        ring_n, cpus = study_defaults(study)
+        axes.setdefault("sensors", [ring_n])
         for n in axes["sensors"]:
             with_sensors(study.model, n)  # the model's ring as declared, or re-spaced
-        axes.setdefault("processors", [int(study.scenario.timing.get("processors", 0))])
+        axes.setdefault("processors", [cpus])
         for name in axes.get("world", []):
             study_world(study, name)
     replications = _number("--replications", args.replications, int, minimum=1)

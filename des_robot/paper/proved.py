@@ -62,12 +62,12 @@ def proved_rows(scenario: str | Path, rows: Sequence[dict[str, Any]], *,
         lats = [r["reaction_latency"]["max"] for r in runs
                 if r["reaction_latency"].get("max") is not None]
         replayed, why = None, "not asked"
-        try:
-            if replay:
-                replayed, why = replay_worst_case(scenario, sensors=n, io=io).latency, ""
-                why = why if replayed is not None else "no run answered the onset"
-        except ValueError as exc:
-            why = str(exc)
+        if replay:
+            try:
+                replayed = replay_worst_case(scenario, sensors=n, io=io).latency
+                why = "" if replayed is not None else "no run answered the onset"
+            except ValueError as exc:
+                why = str(exc)
         out.append({"sensors": n, "io": io, "runs": len(runs),
                     "sup": None if answer.value is None else float(answer.value),
                     "bound": rounded_bound("centralized", n, timing, costs, y_max=y_max),

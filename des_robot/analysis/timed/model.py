@@ -515,25 +515,12 @@ class Network:
             return self.clock_names.index(name) + 1
         raise ValueError(one_of("clock", name, self.clock_names))
 
-    def lu_constants(self) -> tuple[tuple[int, ...], tuple[int, ...]] | None:
-        """Per clock (index 0 the reference), the largest lower- and upper-bound constants.
+    def diagonal_free(self) -> bool:
+        """Whether no guard or invariant compares two clocks (``x - y ~ c``).
 
-        For :func:`.dbm.extrapolate_lu`: ``x >= c`` and ``x > c`` count ``c`` for ``L(x)``,
-        ``x <= c`` and ``x < c`` for ``U(x)``, guards and invariants alike; ``-1`` where a
-        clock is never compared that way. ``None`` if an atom is diagonal (``x - y ~ c``),
-        where the abstraction is not exact.
+        Where one does, ``Extra+_LU`` is not exact and the checker keeps ``Extra_M``.
         """
-        low = [-1] * (self.n_clocks + 1)
-        high = [-1] * (self.n_clocks + 1)
-        low[0] = high[0] = 0
-        for atom in self._clock_atoms():
-            if atom.i and atom.j:
-                return None
-            if atom.i:
-                high[atom.i] = max(high[atom.i], atom.bound, 0)
-            elif atom.j:
-                low[atom.j] = max(low[atom.j], -atom.bound, 0)
-        return tuple(low), tuple(high)
+        return not any(atom.i and atom.j for atom in self._clock_atoms())
 
     def _clock_atoms(self) -> list[Constraint]:
         """Every invariant and guard atom of every automaton."""

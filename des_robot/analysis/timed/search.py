@@ -112,15 +112,13 @@ class Search:
             raise ValueError(f"a clock constant {max(m)} (model, query or sup_bound) is above "
                              f"{MAX_CONSTANT}, more than the zone encoding holds exactly")
         self.m = m
-        # Extra+_LU where it is exact (no diagonal atom, no extra clock, see the caller);
-        # ``lower`` clocks are read from below only (a sup's clock)
         # Extra+_LU where it is exact (no diagonal atom, no extra clock, see the caller), with
         # the automata's bounds at each state's locations; ``lower`` clocks are read from
-        # below only (a sup's clock)
-        model_lu = net.lu_constants() if lu and not extra else None
+        # below only (a sup's clock). ``self.lu`` holds the query's own bounds.
         self.lu: tuple[list[int], list[int]] | None = None
         self._lu_at: dict[tuple[int, ...], tuple[list[int], list[int]]] = {}
-        if model_lu is not None and all(i == 0 or j == 0 for i, j in _pairs(query)):
+        if lu and not extra and net.diagonal_free() \
+                and all(i == 0 or j == 0 for i, j in _pairs(query)):
             low, high = [-1] * len(m), [-1] * len(m)
             for k, c in constants:
                 low[k], high[k] = max(low[k], c), max(high[k], c)

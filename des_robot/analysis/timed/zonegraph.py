@@ -48,7 +48,6 @@ class ZoneGraph:
         self.var_index = {v: k for k, v in enumerate(net.var_names)}
         self._bounds = [_clock_bounds(a) for a in net.automata]
         self._active = [[frozenset(b) for b in per] for per in self._bounds]
-        self._lu: dict[tuple[int, ...], tuple[list[int], list[int]]] = {}
         self._inactive: dict[tuple[tuple[int, ...], frozenset[int]], tuple[int, ...]] = {}
 
     def inactive(self, locs: tuple[int, ...], keep: frozenset[int] = frozenset()
@@ -81,15 +80,12 @@ class ZoneGraph:
         Larsen and Pelanek, STTT 2006, who state their abstractions for location-based
         bounds).
         """
-        out = self._lu.get(locs)
-        if out is None:
-            low, high = [-1] * (self.n + 1), [-1] * (self.n + 1)
-            low[0] = high[0] = 0
-            for per, k in zip(self._bounds, locs, strict=True):
-                for x, (lo, hi) in per[k].items():
-                    low[x], high[x] = max(low[x], lo), max(high[x], hi)
-            out = self._lu[locs] = (low, high)
-        return out
+        low, high = [-1] * (self.n + 1), [-1] * (self.n + 1)
+        low[0] = high[0] = 0
+        for per, k in zip(self._bounds, locs, strict=True):
+            for x, (lo, hi) in per[k].items():
+                low[x], high[x] = max(low[x], lo), max(high[x], hi)
+        return low, high
 
     def names(self, locs: Sequence[int]) -> tuple[str, ...]:
         """The location names of a location vector."""
@@ -254,11 +250,6 @@ class ZoneGraph:
         return g, self.delay(move.locs, g)
 
 
-def _active_clocks(a: CompiledAutomaton) -> list[frozenset[int]]:
-    """Per location of ``a``, the clocks it may read before its own edges reset them."""
-    return [frozenset(b) for b in _clock_bounds(a)]
-
-
 def _clock_bounds(a: CompiledAutomaton) -> list[dict[int, tuple[int, int]]]:
     """Per location of ``a``, per clock it may read before a reset: its largest ``L`` and ``U``.
 
@@ -267,9 +258,8 @@ def _clock_bounds(a: CompiledAutomaton) -> list[dict[int, tuple[int, int]]]:
     (Behrmann, Bouyer, Fleury and Larsen, "Static Guard Analysis in Timed Automata
     Verification", TACAS 2003). What the location's invariant and its edges' guards
     compare, and what the targets' bounds hold for the clocks an edge does not reset, to a
-    fixed point. Atoms are read as
-    :meth:`.model.Network.lu_constants` reads them (a diagonal atom counts ``|c|`` both
-    ways for both clocks; the checker uses the bounds only without diagonal atoms).
+    fixed point. A diagonal atom counts ``|c|`` both ways for both clocks (the checker uses
+    the bounds only on diagonal-free networks, :meth:`.model.Network.diagonal_free`).
     """
     out: list[dict[int, tuple[int, int]]] = [{} for _ in a.locations]
 

@@ -56,6 +56,7 @@ from des_robot.studies.timing.runner import (
     load_study,
     reactions,
     sensor_bands,
+    study_defaults,
 )
 from des_robot.studies.timing.sensing import firing_order
 from des_robot.studies.timing.timed import figures, span, witness_timing
@@ -185,10 +186,11 @@ def replay_worst_case(scenario: str | Path, *, sensors: int | None = None,
     scheme = study.schemes.get("centralized")
     if scheme is None or scheme.bound != "centralized":
         raise ValueError(f"{scenario}: the replay needs the study's 'centralized' scheme")
+    ring_n, _ = study_defaults(study)
     robot = study.model.robot
-    if robot is None or robot.sonar is None or robot.drive is None:
-        raise ValueError(f"{scenario}: the replay needs the robot's sonar ring and drive")
-    n = robot.sonar.n if sensors is None else sensors
+    if robot is None or robot.drive is None:
+        raise ValueError(f"{scenario}: the replay needs the robot's drive")
+    n = ring_n if sensors is None else sensors
     spec = RunSpec(str(scenario), "centralized", n, processors, study.scenario.seed, 1.0, io=io)
     sim, _, model, _, _, costs = build(spec)
     y_max = ring_for(model).y_max
@@ -208,6 +210,8 @@ def replay_worst_case(scenario: str | Path, *, sensors: int | None = None,
     speed = robot.drive.speed
     threshold = close_threshold(model, sensor)
     far_level = _far_level(model, sensor)
+    # the robot drives along +x: the range along j's axis closes cos(a) as fast
+    closing = math.cos(float(ring_for(model).angles[j]))
     if fig.serial:  # the pass reads j at its place in the firing order, not the earliest
         place = firing_order(range(n), sim.schedule.groups).index(j) + 1
         fig = dataclasses.replace(fig, first=span(place * costs.read, place * costs.read, 1e-3))
@@ -227,8 +231,6 @@ def replay_worst_case(scenario: str | Path, *, sensors: int | None = None,
         sim, *_ = build(spec, world=_world(model, j, None, 0.0), start=(0.0, 0.0, 0.0),
                         noise=False, clients=[centralized(costs, begin=begin)])
         sim.run(target)
-        # the robot drives along +x: the range along j's axis closes about cos(a) as fast
-        closing = math.cos(float(ring_for(model).angles[j]))
         travelled = RunPath(sim.trace.records).pose(target).x * closing
         if threshold + travelled > far_level + 0.01:
             break

@@ -41,6 +41,7 @@ from des_robot.studies.timing.sensing import (
 )
 from des_robot.studies.timing.stats import describe
 from des_robot.trace.metrics import (
+    Decision,
     Onset,
     decisions,
     execution_intervals,
@@ -50,7 +51,8 @@ from des_robot.trace.metrics import (
 from des_robot.trace.records import Trace
 
 __all__ = ["RunSpec", "Study", "ahead", "build", "check_study", "close_threshold", "load_study",
-           "logical_sizes", "reactions", "run", "sensor_bands", "study_world"]
+           "logical_sizes", "reactions", "run", "sensor_bands", "study_defaults",
+           "study_world"]
 
 
 def ahead(model: Model) -> dict[str, str]:
@@ -87,11 +89,28 @@ def ahead(model: Model) -> dict[str, str]:
     return out
 
 
+def study_defaults(study: Study) -> tuple[int, int]:
+    """The grid point a study runs unvaried: the model's transducers and the processors.
+
+    Raises
+    ------
+    ValueError
+        If the model has no robot or no sonar ring.
+    """
+    robot = study.model.robot
+    if robot is None or robot.sonar is None:
+        raise ValueError(f"model {study.model.name!r}: the timing study needs the robot "
+                         f"and its sonar ring (Model(robot=Robot(sonar=SonarRing(...))))")
+    return robot.sonar.n, int(study.scenario.timing.get("processors", 0))
+
+
 def reactions(records: Sequence[Mapping[str, Any]], model: Model, world: World,
-              scheme: Scheme, *, first: bool = False) -> tuple[list[Onset], dict[str, Any]]:
+              scheme: Scheme, *, first: bool = False, decs: Sequence[Decision] | None = None,
+              ) -> tuple[list[Onset], dict[str, Any]]:
     """A run's close onsets ahead and their reactions (``onset_to_reaction``'s summary).
 
-    ``first``: the first onset only (a replay's), the others still returned.
+    ``first``: the first onset only (a replay's), the others still returned. ``decs``: the
+    run's decisions, if already read from ``records``.
     """
     horizon = float(records[-1]["t"])
     table = model.tables[study_table(model)]
@@ -99,7 +118,8 @@ def reactions(records: Sequence[Mapping[str, Any]], model: Model, world: World,
     looks = {s: model.sensors[ls].sensors for s, ls in facing.items()}
     threshold = close_threshold(model, next(iter(facing.values())))
     onsets = close_onsets(records, world, ring_for(model), looks, threshold, horizon=horizon)
-    found = avoiding(decisions(records), scheme.roles, tuple(table.domains.get("state", ())))
+    found = avoiding(decisions(records) if decs is None else decs, scheme.roles,
+                     tuple(table.domains.get("state", ())))
     return onsets, onset_to_reaction(onsets[:1] if first else onsets, found, horizon)
 
 
@@ -304,7 +324,7 @@ def run(spec: RunSpec) -> dict[str, Any]:
     horizon = float(records[-1]["t"])
     decs = decisions(records)
     ring = ring_for(model)
-    _, reaction = reactions(records, model, world, scheme)
+    _, reaction = reactions(records, model, world, scheme, decs=decs)
     logical = logical_sizes(model)
     bound = (reaction_bound(scheme.bound, spec.sensors, sim.timing, costs, y_max=ring.y_max,
                             logical=logical)

@@ -234,23 +234,20 @@ def study_network(scenario: str | Path, *, scheme: str, sensors: int | None = No
         check_study,
         load_study,
         logical_sizes,
+        study_defaults,
     )
 
     study = load_study(scenario)
     with naming(study.scenario):
-        robot = study.model.robot
-        if robot is None or robot.sonar is None:
-            raise ValueError(f"model {study.model.name!r}: the timing study needs the robot "
-                             f"and its sonar ring (Model(robot=Robot(sonar=SonarRing(...))))")
+        ring_n, cpus = study_defaults(study)
         if scheme not in study.schemes:
             raise ValueError(one_of("scheme", scheme, sorted(study.schemes)))
         pipeline = study.schemes[scheme].bound
         if pipeline is None:
             raise ValueError(f"scheme {scheme!r} declares no pipeline shape (Scheme.bound "
                              f"'centralized' or 'distributed'), so it has no reaction network")
-        n = robot.sonar.n if sensors is None else sensors
-        k = int(study.scenario.timing.get("processors", 0)) if processors is None \
-            else processors
+        n = ring_n if sensors is None else sensors
+        k = cpus if processors is None else processors
         spec = RunSpec(scenario=str(scenario), scheme=scheme, sensors=n, processors=k,
                        replication=study.scenario.seed, until=study.scenario.until, io=io)
         check_study(spec)
